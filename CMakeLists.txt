@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.20)
+
+# The version lives here and only here; headers and packages get it from CMake.
+project(Penumbra VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Adaptive soft shadows for linear and area lights")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PENUMBRA_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PENUMBRA_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(PENUMBRA_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(PENUMBRA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# --- third-party packages (Debian 12; see docs/DEPENDENCIES.md for their quirks) -------------
+find_package(PkgConfig REQUIRED)
+find_package(OpenMesh REQUIRED)          # targets OpenMeshCore, OpenMeshTools (not namespaced)
+find_package(embree 3.13 REQUIRED)       # target embree (not namespaced)
+find_package(TBB REQUIRED)               # TBB::tbb
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenEXR 3 REQUIRED)         # OpenEXR::OpenEXR
+find_package(PNG REQUIRED)               # PNG::PNG
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+# OpenColorIO's CMake config is broken on Debian 12 (include path "/include"): use pkg-config.
+pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
+
+configure_file(lib/include/penumbra/version.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/penumbra/version.h @ONLY)
+
+add_subdirectory(lib)
+add_subdirectory(color)
+add_subdirectory(app)
+
+if(PENUMBRA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

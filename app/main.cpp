@@ -1,0 +1,49 @@
+// penumbra: render meshes and scenes with soft shadows from linear and area lights.
+// One subcommand per job; `penumbra SUBCOMMAND --help` documents each.
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "penumbra/version.h"
+
+namespace {
+
+void print_usage(FILE* out) {
+  std::fprintf(out,
+               "penumbra %s: soft shadows from linear and area lights\n"
+               "\n"
+               "usage: penumbra COMMAND [OPTIONS]\n"
+               "\n"
+               "commands:\n"
+               "  render   render a scene file or a bare mesh to a linear EXR and a display PNG\n"
+               "\n"
+               "`penumbra COMMAND --help` describes a command's options.\n",
+               PENUMBRA_VERSION_STRING);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace penumbra::app;
+  if (argc < 2) {
+    print_usage(stderr);
+    return kUsage;
+  }
+  const std::string command = argv[1];
+  std::vector<std::string> args(argv + 2, argv + argc);
+  if (command == "--help" || command == "-h" || command == "help") {
+    print_usage(stdout);
+    return kOk;
+  }
+  if (command == "--version") {
+    std::printf("penumbra %s\n", PENUMBRA_VERSION_STRING);
+    return kOk;
+  }
+  if (command == "render") return render_command(args);
+  std::fprintf(stderr, "penumbra: unknown command '%s'\n\n", command.c_str());
+  print_usage(stderr);
+  return kUsage;
+}

@@ -1,0 +1,13 @@
+# The colour stage: OCIO output transforms and image IO (OpenEXR, libpng). Only here.
+add_library(penumbra_color
+  src/output_transform.cpp
+  src/exr_io.cpp
+  src/png_io.cpp)
+target_include_directories(penumbra_color PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(penumbra_color PUBLIC penumbra_scene
+  PRIVATE PkgConfig::OCIO OpenEXR::OpenEXR PNG::PNG TBB::tbb)
+target_compile_definitions(penumbra_color PRIVATE
+  PENUMBRA_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  PENUMBRA_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/share/penumbra")
+add_library(Penumbra::color ALIAS penumbra_color)

@@ -1,0 +1,82 @@
+// OpenEXR reading and writing (OpenEXR 3.1). Only this file includes OpenEXR.
+
+#include <ImfChannelList.h>
+#include <ImfChromaticities.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
+#include <half.h>
+
+#include "penumbra/atomic_file.h"
+#include "penumbra/color/image_io.h"
+#include "penumbra/error.h"
+
+namespace penumbra::color {
+
+void write_exr(const std::string& path, const Image& image, ExrPixelType type, const ExrMetadata& metadata) {
+  if (image.width <= 0 || image.height <= 0) throw Error(path + ": cannot write an empty image");
+  for (const ImageChannel& c : image.channels)
+    if (c.values.size() != image.pixel_count())
+      throw Error(path + ": channel '" + c.name + "' has the wrong number of values");
+
+  Imf::Header header(image.width, image.height);
+  header.compression() = Imf::ZIP_COMPRESSION;
+  if (metadata.rec709_chromaticities) Imf::addChromaticities(header, Imf::Chromaticities());  // Rec.709, D65
+  for (const auto& [name, value] : metadata.strings) header.insert(name, Imf::StringAttribute(value));
+
+  const Imf::PixelType pixel_type = type == ExrPixelType::half ? Imf::HALF : Imf::FLOAT;
+  std::vector<std::vector<half>> halves;
+  if (type == ExrPixelType::half) {
+    halves.reserve(image.channels.size());
+    for (const ImageChannel& c : image.channels) halves.emplace_back(c.values.begin(), c.values.end());
+  }
+  Imf::FrameBuffer frame;
+  for (size_t k = 0; k < image.channels.size(); ++k) {
+    const ImageChannel& c = image.channels[k];
+    header.channels().insert(c.name, Imf::Channel(pixel_type));
+    char* base = type == ExrPixelType::half ? reinterpret_cast<char*>(halves[k].data())
+                                           : reinterpret_cast<char*>(const_cast<float*>(c.values.data()));
+    const size_t elem = type == ExrPixelType::half ? sizeof(half) : sizeof(float);
+    frame.insert(c.name, Imf::Slice(pixel_type, base, elem, elem * size_t(image.width)));
+  }
+  write_file_atomically(path, [&](const std::string& tmp) {
+    try {
+      Imf::OutputFile file(tmp.c_str(), header);
+      file.setFrameBuffer(frame);
+      file.writePixels(image.height);
+    } catch (const std::exception& e) {
+      throw Error(path + ": cannot write EXR: " + e.what());
+    }
+  });
+}
+
+Image read_exr(const std::string& path) {
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow();
+    const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+    if (w <= 0 || h <= 0 || w * h > (int64_t(1) << 28))
+      throw InputError(path, "", "unsupported data window " + std::to_string(w) + "x" + std::to_string(h));
+    Image image{int(w), int(h)};
+    Imf::FrameBuffer frame;
+    for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it) {
+      ImageChannel& c = image.add_channel(it.name());
+      // The slice base is offset so that data-window coordinates index the vector from 0.
+      char* base = reinterpret_cast<char*>(c.values.data()) -
+                   (int64_t(dw.min.x) + int64_t(dw.min.y) * w) * int64_t(sizeof(float));
+      frame.insert(it.name(), Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * size_t(w)));
+    }
+    file.setFrameBuffer(frame);
+    file.readPixels(dw.min.y, dw.max.y);
+    return image;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path, "", std::string("cannot read EXR: ") + e.what());
+  }
+}
+
+}  // namespace penumbra::color

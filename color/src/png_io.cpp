@@ -1,0 +1,153 @@
+// PNG reading and writing with libpng's classic API (the simplified API cannot write text
+// chunks). libpng reports errors by longjmp, so each function keeps the setjmp frame free of
+// objects with destructors and turns the jump into an exception afterwards.
+
+#include <png.h>
+
+#include <cerrno>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+#include "penumbra/atomic_file.h"
+#include "penumbra/color/image_io.h"
+#include "penumbra/error.h"
+
+namespace penumbra::color {
+namespace {
+
+struct ErrorSink {
+  char message[256] = {0};
+};
+
+void on_png_error(png_structp png, png_const_charp msg) {
+  auto* sink = static_cast<ErrorSink*>(png_get_error_ptr(png));
+  std::snprintf(sink->message, sizeof(sink->message), "%s", msg);
+  png_longjmp(png, 1);
+}
+void on_png_warning(png_structp, png_const_charp) {}
+
+struct FileCloser {
+  void operator()(FILE* f) const {
+    if (f) std::fclose(f);
+  }
+};
+using FilePtr = std::unique_ptr<FILE, FileCloser>;
+
+// Returns false with sink.message set when libpng failed.
+bool write_png_file(FILE* fp, int width, int height, const uint8_t* rgba, png_text* texts, int text_count,
+                    bool srgb, ErrorSink& sink) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, on_png_error, on_png_warning);
+  if (!png) return false;
+  png_infop info = png_create_info_struct(png);
+  if (!info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_init_io(png, fp);
+  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB_ALPHA,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (srgb) png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+  if (text_count) png_set_text(png, info, texts, text_count);
+  png_write_info(png, info);
+  for (int y = 0; y < height; ++y)
+    png_write_row(png, const_cast<png_bytep>(rgba + size_t(y) * size_t(width) * 4));
+  png_write_end(png, info);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+struct ReadResult {
+  png_uint_32 width = 0, height = 0;
+  uint8_t* pixels = nullptr;  // malloc'd RGBA8
+  int srgb = 0;
+  png_textp texts = nullptr;
+  int text_count = 0;
+};
+
+bool read_png_file(FILE* fp, ReadResult& out, ErrorSink& sink, png_structp& png, png_infop& info) {
+  png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &sink, on_png_error, on_png_warning);
+  if (!png) return false;
+  info = png_create_info_struct(png);
+  if (!info || setjmp(png_jmpbuf(png))) return false;
+  png_init_io(png, fp);
+  png_set_user_limits(png, 1u << 16, 1u << 16);
+  png_read_info(png, info);
+  out.width = png_get_image_width(png, info);
+  out.height = png_get_image_height(png, info);
+  if (uint64_t(out.width) * out.height > (uint64_t(1) << 28)) png_error(png, "image too large");
+  int color = png_get_color_type(png, info), depth = png_get_bit_depth(png, info);
+  // Normalise every PNG to 8-bit RGBA.
+  if (depth == 16) png_set_strip_16(png);
+  if (color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
+  if (color == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+  if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+  if (color == PNG_COLOR_TYPE_GRAY || color == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_gray_to_rgb(png);
+  if (!(color & PNG_COLOR_MASK_ALPHA) && !png_get_valid(png, info, PNG_INFO_tRNS))
+    png_set_filler(png, 0xFF, PNG_FILLER_AFTER);
+  png_read_update_info(png, info);
+  out.pixels = static_cast<uint8_t*>(std::malloc(size_t(out.width) * out.height * 4));
+  if (!out.pixels) png_error(png, "out of memory");
+  for (png_uint_32 y = 0; y < out.height; ++y) png_read_row(png, out.pixels + size_t(y) * out.width * 4, nullptr);
+  png_read_end(png, info);
+  int intent;
+  out.srgb = png_get_sRGB(png, info, &intent) ? 1 : 0;
+  png_get_text(png, info, &out.texts, &out.text_count);
+  return true;
+}
+
+}  // namespace
+
+void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba,
+               const PngMetadata& metadata) {
+  if (width <= 0 || height <= 0 || rgba.size() != size_t(width) * size_t(height) * 4)
+    throw Error(path + ": PNG pixel buffer does not match " + std::to_string(width) + "x" + std::to_string(height));
+  std::vector<png_text> texts;
+  for (const auto& [key, value] : metadata.text) {
+    png_text t{};
+    t.compression = PNG_TEXT_COMPRESSION_NONE;
+    t.key = const_cast<char*>(key.c_str());
+    t.text = const_cast<char*>(value.c_str());
+    t.text_length = value.size();
+    texts.push_back(t);
+  }
+  write_file_atomically(path, [&](const std::string& tmp) {
+    FilePtr fp(std::fopen(tmp.c_str(), "wb"));
+    if (!fp) throw Error(path + ": cannot write: " + std::strerror(errno));
+    ErrorSink sink;
+    if (!write_png_file(fp.get(), width, height, rgba.data(), texts.data(), int(texts.size()), metadata.srgb, sink))
+      throw Error(path + ": cannot write PNG: " + sink.message);
+    if (std::fflush(fp.get()) != 0) throw Error(path + ": cannot write: " + std::strerror(errno));
+  });
+}
+
+Image read_png(const std::string& path, PngMetadata* metadata) {
+  FilePtr fp(std::fopen(path.c_str(), "rb"));
+  if (!fp) throw InputError(path, "", std::strerror(errno));
+  ErrorSink sink;
+  ReadResult r;
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  bool ok = read_png_file(fp.get(), r, sink, png, info);
+  Image image;
+  if (ok) {
+    image = Image(int(r.width), int(r.height));
+    const char* names[4] = {"R", "G", "B", "A"};
+    for (int c = 0; c < 4; ++c) {
+      std::vector<float>& v = image.add_channel(names[c]).values;
+      for (size_t i = 0; i < v.size(); ++i) v[i] = r.pixels[4 * i + size_t(c)] / 255.0f;
+    }
+    if (metadata) {
+      metadata->srgb = r.srgb != 0;
+      metadata->text.clear();
+      for (int i = 0; i < r.text_count; ++i) metadata->text[r.texts[i].key] = r.texts[i].text ? r.texts[i].text : "";
+    }
+  }
+  std::free(r.pixels);
+  png_destroy_read_struct(&png, &info, nullptr);
+  if (!ok) throw InputError(path, "", std::string("cannot read PNG: ") + (sink.message[0] ? sink.message : "not a PNG file"));
+  return image;
+}
+
+}  // namespace penumbra::color

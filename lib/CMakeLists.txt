@@ -1,0 +1,42 @@
+# Penumbra's stages, one library each; data flows downwards:
+#   penumbra_scene    geometry (OpenMesh), scene types and loaders (nlohmann-json), lights' closed forms
+#   penumbra_backend  intersection backend (Embree 3)
+#   penumbra_render   integrators and the render driver (TBB)
+# Each third-party library is linked PRIVATE by exactly one stage.
+
+set(PENUMBRA_PUBLIC_INCLUDE
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:include>)
+
+add_library(penumbra_scene
+  src/core/atomic_file.cpp
+  src/core/camera.cpp
+  src/core/image.cpp
+  src/core/light.cpp
+  src/core/mesh.cpp
+  src/core/scene.cpp
+  src/geometry/declared_counts.cpp
+  src/geometry/mesh_io.cpp
+  src/lights/irradiance.cpp
+  src/scene/bare_mesh_scene.cpp
+  src/scene/json_scene.cpp
+  src/scene/loader_registry.cpp
+  src/scene/transform.cpp)
+target_include_directories(penumbra_scene PUBLIC ${PENUMBRA_PUBLIC_INCLUDE})
+target_link_libraries(penumbra_scene PRIVATE OpenMeshCore nlohmann_json::nlohmann_json)
+# OpenMesh's headers trigger warnings of their own; they are not ours to fix.
+set_source_files_properties(src/geometry/mesh_io.cpp PROPERTIES COMPILE_OPTIONS "-Wno-deprecated-copy")
+
+add_library(penumbra_backend src/backend/ray_queries.cpp)
+target_link_libraries(penumbra_backend PUBLIC penumbra_scene PRIVATE embree)
+
+add_library(penumbra_render
+  src/integrator/brute_force.cpp
+  src/render/renderer.cpp)
+target_link_libraries(penumbra_render PUBLIC penumbra_scene PRIVATE penumbra_backend TBB::tbb)
+
+# The whole library for consumers.
+add_library(penumbra INTERFACE)
+target_link_libraries(penumbra INTERFACE penumbra_render penumbra_backend penumbra_scene)
+add_library(Penumbra::penumbra ALIAS penumbra)

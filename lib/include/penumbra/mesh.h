@@ -1,0 +1,27 @@
+#pragma once
+// The geometry stage's output: an indexed triangle mesh with one normal per vertex.
+// Mesh files are read into this by mesh_io.h; the scene places copies of it in the world.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "penumbra/math.h"
+
+namespace penumbra {
+
+/// An indexed triangle mesh. `normals` is empty or has one unit normal per position.
+struct TriangleMesh {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;
+  std::vector<std::array<uint32_t, 3>> triangles;
+
+  size_t vertex_count() const { return positions.size(); }
+  size_t triangle_count() const { return triangles.size(); }
+  Bounds3 bounds() const;
+};
+
+/// Area-weighted smooth vertex normals (degenerate triangles contribute nothing).
+std::vector<Vec3> compute_vertex_normals(const TriangleMesh& mesh);
+
+}  // namespace penumbra

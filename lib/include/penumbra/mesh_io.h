@@ -1,0 +1,44 @@
+#pragma once
+// Reading and writing mesh files: OBJ, PLY (ascii and binary), OFF, STL (ascii and binary), OM.
+// Polygons are triangulated; normals come from the file when it has them (not for STL, whose
+// per-vertex normals are faceted), else they are computed. A file that is missing, malformed,
+// empty, has non-finite coordinates or faces that index missing vertices is an InputError naming it.
+
+#include <string>
+#include <vector>
+
+#include "penumbra/mesh.h"
+
+namespace penumbra {
+
+/// What was read from a mesh file, besides the mesh itself.
+struct MeshFileReport {
+  std::string format;           ///< "obj", "ply", "off", "stl" or "om"
+  size_t file_faces = 0;        ///< polygons the file holds (before triangulation)
+  bool normals_from_file = false;
+};
+
+/// Options for read_mesh.
+struct MeshReadOptions {
+  bool use_file_normals = true;  ///< false: always recompute smooth vertex normals
+};
+
+/// Reads a mesh file; the format comes from the extension. Throws InputError.
+TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options = {},
+                       MeshFileReport* report = nullptr);
+
+/// Options for write_mesh.
+struct MeshWriteOptions {
+  bool binary = false;         ///< PLY, STL: binary encoding (OM is always binary)
+  bool write_normals = true;   ///< write vertex normals where the format carries them
+};
+
+/// Writes a mesh; the format comes from the extension. The file is written to a temporary
+/// name beside it and renamed, so a failure never leaves a partial file. Throws Error.
+void write_mesh(const TriangleMesh& mesh, const std::string& path,
+                const MeshWriteOptions& options = {});
+
+/// File extensions (lower case, without the dot) read_mesh and write_mesh understand.
+const std::vector<std::string>& mesh_file_extensions();
+
+}  // namespace penumbra

@@ -1,0 +1,75 @@
+#pragma once
+// Rendering a scene: one camera ray through each pixel centre, direct illumination of the hit
+// point by every light with soft shadows, optionally one mirror reflection.
+//
+//   penumbra::Scene scene = penumbra::load_scene("data/scenes/default.json");
+//   penumbra::RenderParams params;          // brute force, 100 light samples per pixel
+//   penumbra::RenderResult result = penumbra::render(scene, params);
+//   // result.image has channels R G B A, visibility.tests, visibility.fraction
+//
+// The image depends only on the scene, the parameters and the seed: not on the thread count,
+// the tile order or the machine.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "penumbra/image.h"
+#include "penumbra/scene.h"
+
+namespace penumbra {
+
+/// Render parameters; unset optionals take the scene's integrator settings, then the defaults.
+struct RenderParams {
+  std::optional<IntegratorType> integrator;  ///< default brute
+  std::optional<int> samples_per_pixel;      ///< light samples per point per light, default 100
+  std::optional<uint64_t> seed;              ///< default 0
+  std::optional<int> reflection_depth;       ///< mirror bounces, default 1
+  std::optional<int> width;                  ///< override the camera's resolution
+  std::optional<int> height;
+  int threads = 0;                           ///< 0: all hardware threads
+  int tile_size = 16;                        ///< pixels per tile side
+  /// Called from the render threads with (tiles done, tiles total); keep it cheap.
+  std::function<void(size_t, size_t)> progress;
+  /// Set to true from any thread to stop; render() then throws CancelledError.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+/// Upper bounds that keep a bad parameter from exhausting the machine.
+struct RenderLimits {
+  static constexpr int max_resolution = 16384;
+  static constexpr int max_samples_per_pixel = 1 << 20;
+  static constexpr int max_reflection_depth = 8;
+};
+
+/// What a render cost.
+struct RenderStats {
+  std::string integrator;
+  int width = 0, height = 0;
+  int samples_per_pixel = 0;
+  uint64_t seed = 0;
+  int reflection_depth = 0;
+  int threads = 0;
+  uint64_t visibility_tests = 0;  ///< active lanes of every occlusion query
+  uint64_t camera_rays = 0;
+  uint64_t reflection_rays = 0;
+  uint64_t triangles = 0;
+  double build_seconds = 0;   ///< acceleration structure
+  double render_seconds = 0;  ///< tracing and shading
+};
+
+/// The rendered image and its statistics.
+struct RenderResult {
+  /// Channels: R, G, B, A (linear scene-referred Rec.709), visibility.tests (occlusion queries
+  /// per pixel), visibility.fraction (unoccluded-weighted visible fraction of the lights at the
+  /// primary hit; 1 where nothing was hit).
+  Image image;
+  RenderStats stats;
+};
+
+/// Renders `scene`. Throws InputError for parameters out of range, CancelledError on cancel.
+RenderResult render(const Scene& scene, const RenderParams& params = {});
+
+}  // namespace penumbra

@@ -1,0 +1,50 @@
+#pragma once
+// The scene-loader registry. A loader turns a file into a Scene; it is chosen by the file's
+// extension. Penumbra registers JSON scenes (".json") and every mesh format (a bare mesh becomes
+// a scene with an auto-framed camera, a ground plane and a default light). Programs may register
+// their own loaders; every Penumbra entry point then uses them.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "penumbra/scene.h"
+
+namespace penumbra {
+
+/// The default light a bare-mesh scene gets.
+enum class DefaultLight { rect, linear };
+
+/// Options for loading a scene.
+struct SceneLoadOptions {
+  DefaultLight default_light = DefaultLight::rect;  ///< bare meshes only
+};
+
+/// A loader: reads `path` into a Scene or throws InputError.
+using SceneLoader = std::function<Scene(const std::string& path, const SceneLoadOptions&)>;
+
+/// Registers `loader` for files ending in `.extension` (case-insensitive, no dot), replacing any
+/// earlier loader for it. Thread-safe.
+void register_scene_loader(const std::string& extension, SceneLoader loader);
+
+/// The extensions that have a loader, sorted.
+std::vector<std::string> scene_loader_extensions();
+
+/// Loads a scene with the loader registered for its extension. Throws InputError.
+Scene load_scene(const std::string& path, const SceneLoadOptions& options = {});
+
+/// Loads a JSON scene file (DESIGN: docs/SCENE_FORMAT.md). Throws InputError naming the JSON
+/// path of the bad element.
+Scene load_json_scene(const std::string& path, const SceneLoadOptions& options = {});
+
+/// Parses a JSON scene from text; relative mesh paths resolve against `base_dir`.
+/// `name` is used in error messages.
+Scene parse_json_scene(const std::string& text, const std::string& name,
+                       const std::string& base_dir);
+
+/// Wraps a mesh into a scene: camera framing its bounds (y up), a ground plane under it and a
+/// default light that casts a visible soft shadow on the ground.
+Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
+                           const SceneLoadOptions& options = {});
+
+}  // namespace penumbra

@@ -1,0 +1,205 @@
+// Embree 3 behind RayQueries. Notes on Debian's Embree 3.13 (DESIGN.md §5): ray masks are
+// compiled in, so every ray sets mask = 0xFFFFFFFF or it may miss; occluded rays come back with
+// tfar = -inf; packets need alignment and an int valid mask; the device reports errors only
+// through its callback, which is turned into exceptions here.
+
+#include "ray_queries.h"
+
+#include <embree3/rtcore.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+
+#include <string>
+#include <vector>
+
+#include "penumbra/error.h"
+
+namespace penumbra::backend {
+namespace {
+
+// The callback runs inside Embree's C API, which must not be unwound by a C++ exception: it
+// records the message, and check_device() throws it once control is back in our code.
+void record_device_error(void* user, RTCError code, const char* message) {
+  auto* last = static_cast<std::string*>(user);
+  if (last->empty())
+    *last = "Embree error " + std::to_string(int(code)) + ": " + (message ? message : "");
+}
+
+template <int N, typename RTCRayN>
+void fill_packet(const ShadowPacket<N>& p, RTCRayN& r) {
+  for (int i = 0; i < N; ++i) {
+    r.org_x[i] = p.org_x[i];
+    r.org_y[i] = p.org_y[i];
+    r.org_z[i] = p.org_z[i];
+    r.dir_x[i] = p.dir_x[i];
+    r.dir_y[i] = p.dir_y[i];
+    r.dir_z[i] = p.dir_z[i];
+    r.tnear[i] = p.tnear[i];
+    r.tfar[i] = p.tfar[i];
+    r.time[i] = 0;
+    r.mask[i] = 0xFFFFFFFFu;
+    r.id[i] = unsigned(i);
+    r.flags[i] = 0;
+  }
+}
+
+template <int N, typename RTCRayN>
+void read_packet(ShadowPacket<N>& p, const RTCRayN& r, QueryCounters& counters) {
+  uint64_t active = 0;
+  for (int i = 0; i < N; ++i) {
+    active += p.valid[i] != 0;
+    p.occluded[i] = p.valid[i] != 0 && r.tfar[i] == -INFINITY;
+  }
+  counters.visibility_tests += active;
+}
+
+}  // namespace
+
+struct RayQueries::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  float scene_scale = 1;
+  std::string last_error;  // written by record_device_error
+  // Per mesh: triangles and vertex normals, for hit records.
+  struct MeshData {
+    const TriangleMesh* mesh;
+    uint32_t material;
+  };
+  std::vector<MeshData> meshes;
+
+  void check_device(const char* what) {
+    RTCError e = rtcGetDeviceError(device);
+    if (e != RTC_ERROR_NONE || !last_error.empty())
+      throw Error(std::string("during ") + what + ": " +
+                  (last_error.empty() ? "Embree error " + std::to_string(int(e)) : last_error));
+  }
+
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+RayQueries::RayQueries(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+  impl_->device = rtcNewDevice(nullptr);
+  if (!impl_->device) throw Error("cannot create Embree device: " + std::to_string(int(rtcGetDeviceError(nullptr))));
+  rtcSetDeviceErrorFunction(impl_->device, record_device_error, &impl_->last_error);
+  impl_->scene = rtcNewScene(impl_->device);
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+
+  Bounds3 bounds = scene.bounds();
+  impl_->scene_scale = bounds.empty() ? 1.0f : std::max(max_abs_component(bounds.lo), max_abs_component(bounds.hi));
+
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const TriangleMesh& mesh = scene.meshes[m].mesh;
+    RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    // New buffers (not shared ones): Embree pads them past the last element as its SIMD loads need.
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+      vertices[3 * i + 0] = mesh.positions[i].x;
+      vertices[3 * i + 1] = mesh.positions[i].y;
+      vertices[3 * i + 2] = mesh.positions[i].z;
+    }
+    auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), mesh.triangles.size()));
+    for (size_t i = 0; i < mesh.triangles.size(); ++i)
+      for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
+    rtcCommitGeometry(geom);
+    unsigned id = rtcAttachGeometry(impl_->scene, geom);
+    rtcReleaseGeometry(geom);
+    impl_->check_device("geometry setup");
+    if (id != impl_->meshes.size()) throw Error("Embree assigned an unexpected geometry id");
+    impl_->meshes.push_back({&mesh, scene.meshes[m].material});
+  }
+  rtcCommitScene(impl_->scene);
+  impl_->check_device("BVH build");
+}
+
+RayQueries::~RayQueries() = default;
+
+std::optional<SurfaceHit> RayQueries::intersect(const Ray& ray, QueryCounters& counters) const {
+  ++counters.closest_hit_queries;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  rh.ray.org_x = ray.origin.x, rh.ray.org_y = ray.origin.y, rh.ray.org_z = ray.origin.z;
+  rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y, rh.ray.dir_z = ray.direction.z;
+  rh.ray.tnear = ray.tnear;
+  rh.ray.tfar = ray.tfar;
+  rh.ray.time = 0;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+
+  const Impl::MeshData& md = impl_->meshes[rh.hit.geomID];
+  const auto& tri = md.mesh->triangles[rh.hit.primID];
+  const float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
+  const auto& P = md.mesh->positions;
+  SurfaceHit hit;
+  hit.t = rh.ray.tfar;
+  // The barycentric position lies on the triangle; origin + t*dir can be off it by the
+  // ray's rounding, which matters for the shadow rays spawned here.
+  hit.position = P[tri[0]] * w + P[tri[1]] * u + P[tri[2]] * v;
+  hit.geometric_normal = normalize(cross(P[tri[1]] - P[tri[0]], P[tri[2]] - P[tri[0]]));
+  const auto& N = md.mesh->normals;
+  hit.shading_normal = N.empty() ? hit.geometric_normal
+                                 : normalize(N[tri[0]] * w + N[tri[1]] * u + N[tri[2]] * v);
+  if (!is_finite(hit.shading_normal) || hit.shading_normal == Vec3{})
+    hit.shading_normal = hit.geometric_normal;
+  hit.mesh = rh.hit.geomID;
+  hit.material = md.material;
+  return hit;
+}
+
+bool RayQueries::occluded(const Ray& ray, QueryCounters& counters) const {
+  ++counters.visibility_tests;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  RTCRay r;
+  r.org_x = ray.origin.x, r.org_y = ray.origin.y, r.org_z = ray.origin.z;
+  r.dir_x = ray.direction.x, r.dir_y = ray.direction.y, r.dir_z = ray.direction.z;
+  r.tnear = ray.tnear;
+  r.tfar = ray.tfar;
+  r.time = 0;
+  r.mask = 0xFFFFFFFFu;
+  r.id = 0;
+  r.flags = 0;
+  rtcOccluded1(impl_->scene, &context, &r);
+  return r.tfar == -INFINITY;
+}
+
+// Shadow packets use the incoherent context: measured faster than the coherent one here
+// (DESIGN.md §5), since the lanes of a packet go to different points of the light.
+#define PENUMBRA_OCCLUDED_N(N)                                                       \
+  void RayQueries::occluded(ShadowPacket<N>& packet, QueryCounters& counters) const { \
+    RTCIntersectContext context;                                                     \
+    rtcInitIntersectContext(&context);                                               \
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;                           \
+    alignas(64) RTCRay##N rays;                                                      \
+    fill_packet<N>(packet, rays);                                                    \
+    rtcOccluded##N(packet.valid, impl_->scene, &context, &rays);                     \
+    read_packet<N>(packet, rays, counters);                                          \
+  }
+PENUMBRA_OCCLUDED_N(4)
+PENUMBRA_OCCLUDED_N(8)
+PENUMBRA_OCCLUDED_N(16)
+#undef PENUMBRA_OCCLUDED_N
+
+float RayQueries::origin_offset(Vec3 p) const {
+  // Relative offset: float rounding of a hit grows with |p|; the scene-scale floor covers points
+  // near the origin of a scene that is far from it in size.
+  return 4e-5f * std::max(max_abs_component(p), 1e-2f * impl_->scene_scale);
+}
+
+void enable_fast_float_mode() {
+  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+}
+
+}  // namespace penumbra::backend

@@ -1,0 +1,186 @@
+#include "declared_counts.h"
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "penumbra/error.h"
+
+namespace penumbra::geometry {
+namespace {
+
+uint64_t file_size_of(const std::string& path) {
+  std::error_code ec;
+  auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw InputError(path, "", "cannot read: " + ec.message());
+  return size;
+}
+
+size_t ply_type_size(const std::string& type) {
+  static const std::pair<const char*, size_t> sizes[] = {
+      {"char", 1},  {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},   {"ushort", 2},
+      {"int16", 2}, {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},   {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  for (auto& [name, size] : sizes)
+    if (type == name) return size;
+  return 0;
+}
+
+DeclaredCounts read_ply(const std::string& path, uint64_t size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("ply", 0) != 0) throw InputError(path, "line 1", "not a PLY file (no 'ply' magic)");
+  DeclaredCounts counts;
+  uint64_t min_bytes = 0;  // the least the body can take for what the header declares
+  std::string element;
+  uint64_t element_count = 0;
+  uint64_t element_bytes = 0;
+  auto close_element = [&]() {
+    // ascii elements take at least 2 bytes each ("0\n"); binary ones their fixed property sizes
+    // (a face list at least its count byte and three indices).
+    uint64_t per = counts.binary ? std::max<uint64_t>(element_bytes, 1) : 2;
+    if (element_count > (UINT64_MAX / 16) / per) min_bytes = UINT64_MAX;
+    else min_bytes += element_count * per;
+  };
+  int line_no = 1;
+  bool ended = false;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "format") {
+      std::string f;
+      words >> f;
+      counts.binary = f != "ascii";
+    } else if (keyword == "element") {
+      if (!element.empty()) close_element();
+      words >> element;
+      if (!(words >> element_count))
+        throw InputError(path, "line " + std::to_string(line_no), "element without a count");
+      element_bytes = 0;
+      if (element == "vertex") counts.vertices = element_count;
+      if (element == "face") counts.faces = element_count;
+    } else if (keyword == "property") {
+      std::string type;
+      words >> type;
+      if (type == "list") {
+        std::string count_type, item_type;
+        words >> count_type >> item_type;
+        element_bytes += ply_type_size(count_type) + 3 * ply_type_size(item_type);
+      } else {
+        element_bytes += ply_type_size(type);
+      }
+    } else if (keyword == "end_header") {
+      ended = true;
+      break;
+    }
+    if (line_no > 10000) break;
+  }
+  if (!ended) throw InputError(path, "header", "PLY header has no end_header");
+  if (!element.empty()) close_element();
+  uint64_t header_bytes = uint64_t(in.tellg());
+  if (min_bytes > size - std::min(size, header_bytes))
+    throw InputError(path, "header",
+                     "declares " + std::to_string(counts.vertices.value_or(0)) + " vertices and " +
+                         std::to_string(counts.faces.value_or(0)) +
+                         " faces, more than the file's " + std::to_string(size) +
+                         " bytes can hold (truncated or corrupt)");
+  return counts;
+}
+
+DeclaredCounts read_off(const std::string& path, uint64_t size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string magic;
+  in >> magic;
+  if (magic.size() < 3 || magic.compare(magic.size() - 3, 3, "OFF") != 0)
+    throw InputError(path, "line 1", "not an OFF file (no 'OFF' magic)");
+  DeclaredCounts counts;
+  std::string word;
+  // Skip comments between the magic and the counts.
+  while (in >> std::ws && in.peek() == '#') std::getline(in, word);
+  if (in.peek() == 'B') {  // "OFF BINARY"
+    in >> word;
+    counts.binary = true;
+  }
+  uint64_t nv = 0, nf = 0;
+  if (!(in >> nv >> nf)) throw InputError(path, "header", "OFF header has no vertex/face counts");
+  if (nv > size / 2 || nf > size / 2 || nv + nf > size / 2)
+    throw InputError(path, "header",
+                     "declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                         " faces, more than the file's " + std::to_string(size) +
+                         " bytes can hold (truncated or corrupt)");
+  counts.vertices = nv;
+  counts.faces = nf;
+  return counts;
+}
+
+// Counts "v " and "f " lines. OBJ has no header, so this is the only way to know what it holds.
+DeclaredCounts read_obj(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  DeclaredCounts counts;
+  uint64_t v = 0, f = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    size_t i = line.find_first_not_of(" \t");
+    if (i == std::string::npos || i + 1 >= line.size()) continue;
+    if ((line[i + 1] == ' ' || line[i + 1] == '\t')) {
+      if (line[i] == 'v') ++v;
+      else if (line[i] == 'f') ++f;
+    }
+  }
+  counts.vertices = v;
+  counts.faces = f;
+  return counts;
+}
+
+DeclaredCounts read_stl(const std::string& path, uint64_t size) {
+  std::ifstream in(path, std::ios::binary);
+  DeclaredCounts counts;
+  std::vector<char> head(std::min<uint64_t>(size, 84));
+  in.read(head.data(), std::streamsize(head.size()));
+  // Binary STL has an 80-byte header and a 32-bit count; an ascii one begins "solid" and holds
+  // "facet" keywords (some binary files begin "solid" too, so the size decides).
+  uint32_t n = 0;
+  if (size >= 84) {
+    std::memcpy(&n, head.data() + 80, 4);
+    if (84 + uint64_t(n) * 50 == size) {
+      counts.binary = true;
+      counts.faces = n;
+      return counts;
+    }
+  }
+  if (size >= 5 && std::string(head.data(), 5) == "solid") {
+    in.seekg(0);
+    uint64_t facets = 0;
+    std::string word;
+    while (in >> word)
+      if (word == "endfacet") ++facets;
+    counts.faces = facets;
+    return counts;
+  }
+  if (size >= 84)
+    throw InputError(path, "header",
+                     "binary STL declares " + std::to_string(n) +
+                         " triangles but the file has " + std::to_string(size) +
+                         " bytes (truncated or corrupt)");
+  throw InputError(path, "", "not an STL file (too short)");
+}
+
+}  // namespace
+
+DeclaredCounts read_declared_counts(const std::string& path, const std::string& format) {
+  uint64_t size = file_size_of(path);
+  if (size == 0) throw InputError(path, "", "file is empty");
+  if (format == "ply") return read_ply(path, size);
+  if (format == "off") return read_off(path, size);
+  if (format == "obj") return read_obj(path);
+  if (format == "stl") return read_stl(path, size);
+  return {};
+}
+
+}  // namespace penumbra::geometry

@@ -1,0 +1,23 @@
+#pragma once
+// What a mesh file says it holds, read from its header (PLY, OFF, binary STL) or by counting its
+// element lines (OBJ, ascii STL), before OpenMesh reads it. OpenMesh's readers allocate whatever a
+// header declares and silently drop faces they cannot use (DESIGN.md §5), so the geometry stage
+// checks the declaration against the file size first and the faces read against it afterwards.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace penumbra::geometry {
+
+struct DeclaredCounts {
+  std::optional<uint64_t> vertices;  ///< unknown for STL (OpenMesh merges vertices)
+  std::optional<uint64_t> faces;     ///< unknown for OM
+  bool binary = false;
+};
+
+/// Reads the declaration of the mesh file `path` of format `format` ("obj", "ply", ...).
+/// Throws InputError when the header is malformed or declares more than the file can hold.
+DeclaredCounts read_declared_counts(const std::string& path, const std::string& format);
+
+}  // namespace penumbra::geometry

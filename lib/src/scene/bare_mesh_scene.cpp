@@ -1,0 +1,75 @@
+// A bare mesh file is a scene too: frame it, put it on a ground plane, light it so a soft
+// shadow falls where the camera sees it.
+
+#include "penumbra/error.h"
+#include "penumbra/irradiance.h"
+#include "penumbra/scene_loader.h"
+
+namespace penumbra {
+namespace {
+
+TriangleMesh make_quad(Vec3 corner, Vec3 edge_u, Vec3 edge_v) {
+  TriangleMesh quad;
+  quad.positions = {corner, corner + edge_u, corner + edge_u + edge_v, corner + edge_v};
+  Vec3 n = normalize(cross(edge_u, edge_v));
+  quad.normals.assign(4, n);
+  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return quad;
+}
+
+}  // namespace
+
+Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
+                           const SceneLoadOptions& options) {
+  Bounds3 b = mesh.bounds();
+  if (b.empty() || !(b.radius() > 0)) throw InputError(name, "", "mesh has no extent to frame");
+  const Vec3 c = b.center();
+  const float r = b.radius();
+
+  Scene scene;
+  scene.source = name;
+  scene.materials = {Material{"mesh", {0.8f, 0.8f, 0.8f}, {0, 0, 0}},
+                     Material{"ground", {0.7f, 0.7f, 0.7f}, {0, 0, 0}}};
+
+  // Ground: a square 10 radii wide under the mesh, facing +y (meshes are taken as y-up).
+  const float half = 5 * r;
+  Vec3 ground_corner{c.x - half, b.lo.y, c.z - half};
+  scene.meshes.push_back({"ground", make_quad(ground_corner, {0, 0, 2 * half}, {2 * half, 0, 0}), 1});
+  scene.meshes.push_back({name, std::move(mesh), 0});
+
+  // Camera: in front (+z), a little to the right and above, the whole mesh in view.
+  Camera& cam = scene.camera;
+  cam.width = 640;
+  cam.height = 480;
+  cam.vertical_fov_degrees = 35;
+  cam.look_at = {c.x, c.y - 0.15f * r, c.z};
+  const float distance = r / std::sin(float(kPi / 180.0) * cam.vertical_fov_degrees / 2) * 1.35f;
+  cam.position = c + normalize(Vec3{0.35f, 0.45f, 1.0f}) * distance;
+  cam.up = {0, 1, 0};
+
+  // Light: above, to the left and slightly in front, so the shadow falls right and back, on
+  // ground the camera sees. Its size makes a penumbra about as wide as the mesh is thin.
+  const float size = 0.9f * r;
+  const Vec3 centre{c.x - 1.3f * r, b.hi.y + 2.2f * r, c.z + 0.4f * r};
+  const Vec3 ground_point{c.x, b.lo.y, c.z};
+  const Vec3 up{0, 1, 0};
+  if (options.default_light == DefaultLight::rect) {
+    // cross(edge_u, edge_v) = (1,0,0) x (0,0,1) = -y: it shines down.
+    RectLight light{centre - Vec3{size / 2, 0, size / 2}, {size, 0, 0}, {0, 0, size}, {1, 1, 1}};
+    // Radiance that makes the unoccluded irradiance under the mesh pi, so the white ground
+    // shows its albedo there.
+    float e = luminance(rect_irradiance(light, ground_point, up));
+    light.radiance = Vec3{1.0f, 0.96f, 0.9f} * float(kPi / e);
+    scene.lights.push_back(light);
+  } else {
+    // A tube of about the rect's diagonal, along x, scaled to the same irradiance.
+    const float len = 1.4f * size;
+    LinearLight light{centre - Vec3{len / 2, 0, 0}, centre + Vec3{len / 2, 0, 0}, {1, 1, 1}};
+    float e = luminance(linear_irradiance(light, ground_point, up));
+    light.intensity = Vec3{1.0f, 0.96f, 0.9f} * float(kPi / e);
+    scene.lights.push_back(light);
+  }
+  return scene;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,301 @@
+// JSON scene files (format: docs/SCENE_FORMAT.md). Every error names the file and the JSON
+// pointer of the element that is wrong, e.g. "scene.json: /lights/1/edge_v: zero-area rect light".
+// Unknown keys are errors too: a misspelt key silently ignored is a scene that renders wrong.
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <map>
+#include <sstream>
+
+#include "penumbra/error.h"
+#include "penumbra/mesh_io.h"
+#include "penumbra/render.h"
+#include "penumbra/scene_loader.h"
+#include "transform.h"
+
+namespace penumbra {
+namespace {
+
+using nlohmann::json;
+
+// A JSON value with the file and pointer it came from, and typed, checked accessors.
+class Node {
+ public:
+  Node(const json& value, std::string file, std::string pointer)
+      : value_(value), file_(std::move(file)), pointer_(std::move(pointer)) {}
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(file_, pointer_.empty() ? "/" : pointer_, what);
+  }
+  const json& raw() const { return value_; }
+  const std::string& pointer() const { return pointer_; }
+
+  bool has(const char* key) const { return value_.is_object() && value_.contains(key); }
+  Node operator[](const char* key) const {
+    if (!has(key)) fail(std::string("missing required key '") + key + "'");
+    return Node(value_.at(key), file_, pointer_ + "/" + key);
+  }
+  Node at(size_t i) const { return Node(value_.at(i), file_, pointer_ + "/" + std::to_string(i)); }
+  size_t size() const { return value_.size(); }
+
+  void expect_object(std::initializer_list<const char*> allowed) const {
+    if (!value_.is_object()) fail("expected an object");
+    for (auto it = value_.begin(); it != value_.end(); ++it) {
+      bool ok = false;
+      for (const char* k : allowed) ok = ok || it.key() == k;
+      if (!ok) {
+        std::string choices;
+        for (const char* k : allowed) choices += (choices.empty() ? "" : ", ") + std::string(k);
+        Node(it.value(), file_, pointer_ + "/" + it.key())
+            .fail("unknown key '" + it.key() + "' (allowed: " + choices + ")");
+      }
+    }
+  }
+  void expect_array() const {
+    if (!value_.is_array()) fail("expected an array");
+  }
+  double number() const {
+    if (!value_.is_number()) fail("expected a number");
+    double v = value_.get<double>();
+    if (!std::isfinite(v)) fail("expected a finite number");
+    return v;
+  }
+  double number_in(double lo, double hi) const {
+    double v = number();
+    if (v < lo || v > hi)
+      fail("value " + value_.dump() + " out of range [" + fmt(lo) + ", " + fmt(hi) + "]");
+    return v;
+  }
+  int64_t integer_in(int64_t lo, int64_t hi) const {
+    if (!value_.is_number_integer()) fail("expected an integer");
+    int64_t v = value_.get<int64_t>();
+    if (v < lo || v > hi)
+      fail("value " + std::to_string(v) + " out of range [" + std::to_string(lo) + ", " +
+           std::to_string(hi) + "]");
+    return v;
+  }
+  std::string string() const {
+    if (!value_.is_string()) fail("expected a string");
+    return value_.get<std::string>();
+  }
+  Vec3 vec3() const {
+    if (!value_.is_array() || value_.size() != 3) fail("expected an array of 3 numbers");
+    return {float(at(0).number()), float(at(1).number()), float(at(2).number())};
+  }
+  Vec3 nonnegative_rgb() const {
+    Vec3 c = vec3();
+    if (c.x < 0 || c.y < 0 || c.z < 0) fail("colour components must be >= 0");
+    return c;
+  }
+  Vec3 reflectance() const {
+    Vec3 c = nonnegative_rgb();
+    if (c.x > 1 || c.y > 1 || c.z > 1) fail("reflectance components must be in [0, 1]");
+    return c;
+  }
+
+ private:
+  static std::string fmt(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+  const json& value_;
+  std::string file_;
+  std::string pointer_;
+};
+
+void read_camera(const Node& node, Camera& cam) {
+  node.expect_object({"position", "look_at", "up", "fov", "resolution"});
+  cam.position = node["position"].vec3();
+  cam.look_at = node["look_at"].vec3();
+  if (node.has("up")) cam.up = node["up"].vec3();
+  if (node.has("fov")) cam.vertical_fov_degrees = float(node["fov"].number_in(0.1, 179));
+  if (node.has("resolution")) {
+    Node res = node["resolution"];
+    if (!res.raw().is_array() || res.size() != 2) res.fail("expected [width, height]");
+    cam.width = int(res.at(0).integer_in(1, RenderLimits::max_resolution));
+    cam.height = int(res.at(1).integer_in(1, RenderLimits::max_resolution));
+  }
+  Vec3 forward = cam.look_at - cam.position;
+  if (length(forward) <= 0) node["look_at"].fail("look_at equals position");
+  if (length(cross(normalize(forward), normalize(cam.up))) < 1e-4f)
+    node.has("up") ? node["up"].fail("up is parallel to the view direction")
+                   : node.fail("the default up (0,1,0) is parallel to the view direction; set 'up'");
+}
+
+Light read_light(const Node& node) {
+  std::string type = node["type"].string();
+  if (type == "rect") {
+    node.expect_object({"type", "corner", "edge_u", "edge_v", "radiance"});
+    RectLight light{node["corner"].vec3(), node["edge_u"].vec3(), node["edge_v"].vec3(), {1, 1, 1}};
+    if (node.has("radiance")) light.radiance = node["radiance"].nonnegative_rgb();
+    float scale = std::max(length(light.edge_u), length(light.edge_v));
+    if (!(light.area() > 1e-10f * scale * scale) || !(scale > 0))
+      node["edge_v"].fail("zero-area rect light (edge_u and edge_v are zero or parallel)");
+    return light;
+  }
+  if (type == "linear") {
+    node.expect_object({"type", "a", "b", "intensity"});
+    LinearLight light{node["a"].vec3(), node["b"].vec3(), {1, 1, 1}};
+    if (node.has("intensity")) light.intensity = node["intensity"].nonnegative_rgb();
+    if (!(light.length() > 0)) node["b"].fail("zero-length linear light (a equals b)");
+    return light;
+  }
+  node["type"].fail("unknown light type '" + type + "' (choices: rect, linear)");
+}
+
+scene::Transform read_transform(const Node& node) {
+  node.expect_object({"scale", "rotate", "translate"});
+  scene::Transform t;
+  if (node.has("scale")) {
+    Node s = node["scale"];
+    t.scale = s.raw().is_array() ? s.vec3() : Vec3{1, 1, 1} * float(s.number());
+    if (t.scale.x == 0 || t.scale.y == 0 || t.scale.z == 0) s.fail("scale must not be zero");
+  }
+  if (node.has("rotate")) t.rotate_degrees = node["rotate"].vec3();
+  if (node.has("translate")) t.translate = node["translate"].vec3();
+  return t;
+}
+
+TriangleMesh read_quad(const Node& node) {
+  node.expect_object({"corner", "edge_u", "edge_v"});
+  Vec3 corner = node["corner"].vec3(), eu = node["edge_u"].vec3(), ev = node["edge_v"].vec3();
+  Vec3 n = cross(eu, ev);
+  if (!(length(n) > 0)) node["edge_v"].fail("zero-area quad (edge_u and edge_v are zero or parallel)");
+  TriangleMesh quad;
+  quad.positions = {corner, corner + eu, corner + eu + ev, corner + ev};
+  quad.normals.assign(4, normalize(n));
+  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return quad;
+}
+
+void read_integrator(const Node& node, IntegratorSettings& s) {
+  node.expect_object({"type", "spp", "seed", "reflection_depth"});
+  if (node.has("type")) {
+    try {
+      s.type = parse_integrator(node["type"].string());
+    } catch (const InputError& e) {
+      node["type"].fail(e.what());
+    }
+  }
+  if (node.has("spp")) s.samples_per_pixel = int(node["spp"].integer_in(1, RenderLimits::max_samples_per_pixel));
+  if (node.has("seed")) s.seed = uint64_t(node["seed"].integer_in(0, INT64_MAX));
+  if (node.has("reflection_depth"))
+    s.reflection_depth = int(node["reflection_depth"].integer_in(0, RenderLimits::max_reflection_depth));
+}
+
+std::string line_and_column(const std::string& text, size_t byte) {
+  size_t line = 1, col = 1;
+  for (size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+}
+
+}  // namespace
+
+Scene parse_json_scene(const std::string& text, const std::string& name, const std::string& base_dir) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    // nlohmann's text is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
+    size_t colon = what.find(": ");
+    throw InputError(name, line_and_column(text, e.byte),
+                     "malformed JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
+  }
+  Node root(doc, name, "");
+  root.expect_object({"camera", "materials", "meshes", "lights", "integrator", "background", "comment"});
+
+  Scene scene;
+  scene.source = name;
+  read_camera(root["camera"], scene.camera);
+  if (root.has("background")) scene.background = root["background"].nonnegative_rgb();
+
+  std::map<std::string, uint32_t> material_ids{{"default", 0}};
+  if (root.has("materials")) {
+    Node mats = root["materials"];
+    if (!mats.raw().is_object()) mats.fail("expected an object of named materials");
+    for (auto it = mats.raw().begin(); it != mats.raw().end(); ++it) {
+      Node m(it.value(), name, mats.pointer() + "/" + it.key());
+      m.expect_object({"albedo", "mirror"});
+      Material mat{it.key(), {0.8f, 0.8f, 0.8f}, {0, 0, 0}};
+      if (m.has("albedo")) mat.albedo = m["albedo"].reflectance();
+      if (m.has("mirror")) mat.mirror = m["mirror"].reflectance();
+      if (max_component(mat.albedo + mat.mirror) > 1)
+        m.fail("albedo + mirror exceeds 1: the material would create energy");
+      if (it.key() == "default") {
+        scene.materials[0] = mat;
+      } else {
+        material_ids[it.key()] = uint32_t(scene.materials.size());
+        scene.materials.push_back(mat);
+      }
+    }
+  }
+
+  Node meshes = root["meshes"];
+  meshes.expect_array();
+  if (meshes.size() == 0) meshes.fail("a scene needs at least one mesh");
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    Node m = meshes.at(i);
+    m.expect_object({"file", "quad", "material", "transform", "name"});
+    SceneMesh sm;
+    if (m.has("file") == m.has("quad")) m.fail("a mesh needs exactly one of 'file' or 'quad'");
+    if (m.has("file")) {
+      std::filesystem::path file = m["file"].string();
+      if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
+      sm.name = file.string();
+      try {
+        sm.mesh = read_mesh(sm.name);
+      } catch (const InputError& e) {
+        m["file"].fail(e.what());
+      }
+    } else {
+      sm.mesh = read_quad(m["quad"]);
+      sm.name = "quad";
+    }
+    if (m.has("name")) sm.name = m["name"].string();
+    if (m.has("transform")) scene::apply_transform(read_transform(m["transform"]), sm.mesh);
+    if (m.has("material")) {
+      std::string mat = m["material"].string();
+      auto it = material_ids.find(mat);
+      if (it == material_ids.end()) {
+        std::string known;
+        for (const auto& [k, v] : material_ids) known += (known.empty() ? "" : ", ") + k;
+        m["material"].fail("unknown material '" + mat + "' (defined: " + known + ")");
+      }
+      sm.material = it->second;
+    }
+    scene.meshes.push_back(std::move(sm));
+  }
+
+  Node lights = root["lights"];
+  lights.expect_array();
+  if (lights.size() == 0) lights.fail("a scene needs at least one light");
+  for (size_t i = 0; i < lights.size(); ++i) scene.lights.push_back(read_light(lights.at(i)));
+
+  if (root.has("integrator")) read_integrator(root["integrator"], scene.integrator);
+  return scene;
+}
+
+Scene load_json_scene(const std::string& path, const SceneLoadOptions&) {
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  if (!in || std::filesystem::is_directory(path, ec))
+    throw InputError(path, "", std::filesystem::exists(path, ec) ? "cannot read" : "no such file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string base = std::filesystem::path(path).parent_path().string();
+  return parse_json_scene(text.str(), path, base.empty() ? "." : base);
+}
+
+}  // namespace penumbra

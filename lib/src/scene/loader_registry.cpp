@@ -1,0 +1,78 @@
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include "penumbra/error.h"
+#include "penumbra/mesh_io.h"
+#include "penumbra/scene_loader.h"
+
+namespace penumbra {
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+Scene load_bare_mesh(const std::string& path, const SceneLoadOptions& options) {
+  Scene scene = make_bare_mesh_scene(read_mesh(path), path, options);
+  scene.source = path;
+  return scene;
+}
+
+// The registry is built on first use, so static-library users never depend on static
+// initialisation order for the built-in loaders.
+struct Registry {
+  std::mutex mutex;
+  std::map<std::string, SceneLoader> loaders;
+  Registry() {
+    loaders["json"] = load_json_scene;
+    for (const std::string& ext : mesh_file_extensions()) loaders[ext] = load_bare_mesh;
+  }
+};
+
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+}  // namespace
+
+void register_scene_loader(const std::string& extension, SceneLoader loader) {
+  std::string ext = lower(extension);
+  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+  if (ext.empty() || !loader) throw Error("register_scene_loader: empty extension or loader");
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  r.loaders[ext] = std::move(loader);
+}
+
+std::vector<std::string> scene_loader_extensions() {
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  std::vector<std::string> out;
+  for (const auto& [ext, loader] : r.loaders) out.push_back(ext);
+  return out;
+}
+
+Scene load_scene(const std::string& path, const SceneLoadOptions& options) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  ext = lower(ext.empty() ? ext : ext.substr(1));
+  SceneLoader loader;
+  {
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    auto it = r.loaders.find(ext);
+    if (it == r.loaders.end()) {
+      std::string known;
+      for (const auto& [e, l] : r.loaders) known += (known.empty() ? "" : ", ") + e;
+      throw InputError(path, "", "no scene loader for '." + ext + "' files (known: " + known + ")");
+    }
+    loader = it->second;
+  }
+  return loader(path, options);
+}
+
+}  // namespace penumbra
