@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <iostream>
 #include <mutex>
 #include <sstream>
 
@@ -47,8 +48,18 @@ std::mutex omerr_mutex;
 
 class OmerrCapture {
  public:
-  OmerrCapture() { omerr().connect(buffer_); }
-  ~OmerrCapture() { omerr().disconnect(buffer_); }
+  OmerrCapture() {
+    // OpenMesh chats on its log and output streams ("#bytes written"); a library must not.
+    omlog().disable();
+    omout().disable();
+    // Its errors become part of our exception messages instead of going to stderr.
+    had_cerr_ = omerr().disconnect(std::cerr);
+    omerr().connect(buffer_);
+  }
+  ~OmerrCapture() {
+    omerr().disconnect(buffer_);
+    if (had_cerr_) omerr().connect(std::cerr);
+  }
   std::string text() {
     omerr().flush();
     std::string s = buffer_.str();
@@ -58,6 +69,7 @@ class OmerrCapture {
 
  private:
   std::ostringstream buffer_;
+  bool had_cerr_ = false;
 };
 
 std::string first_line(const std::string& s) {

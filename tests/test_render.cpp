@@ -1,0 +1,194 @@
+// The renderer against exact answers. The test scene: a ground plane, a half-plane occluder at
+// height 1 over x < 0, and a light at height 3 over x in [-0.5, 0.5]. From a ground point at x,
+// the occluder's edge hides the light's part x_light < -2x, so the umbra is x < -0.25, the lit
+// region x > 0.25, and the penumbra between has an exact closed form (the visible sub-light).
+
+#include <catch2/catch.hpp>
+
+#include "penumbra/error.h"
+#include "penumbra/irradiance.h"
+#include "penumbra/render.h"
+
+using namespace penumbra;
+
+namespace {
+
+TriangleMesh quad(Vec3 corner, Vec3 eu, Vec3 ev) {
+  TriangleMesh q;
+  q.positions = {corner, corner + eu, corner + eu + ev, corner + ev};
+  q.normals.assign(4, normalize(cross(eu, ev)));
+  q.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return q;
+}
+
+constexpr float kAlbedo = 0.5f;
+
+Scene half_plane_scene(const Light& light) {
+  Scene s;
+  s.materials = {Material{"grey", {kAlbedo, kAlbedo, kAlbedo}, {0, 0, 0}}};
+  s.meshes.push_back({"ground", quad({-10, 0, -10}, {0, 0, 20}, {20, 0, 0}), 0});
+  s.meshes.push_back({"occluder", quad({-10, 1, -10}, {0, 0, 20}, {10, 0, 0}), 0});
+  s.lights.push_back(light);
+  // Looking straight down from below the occluder; image x is world x.
+  s.camera.position = {0, 0.5f, 0};
+  s.camera.look_at = {0, 0, 0};
+  s.camera.up = {0, 0, -1};
+  s.camera.vertical_fov_degrees = 30;
+  s.camera.width = 64;
+  s.camera.height = 16;
+  return s;
+}
+
+const RectLight kRect{{-0.5f, 3, -0.5f}, {1, 0, 0}, {0, 0, 1}, {4, 4, 4}};
+const LinearLight kLine{{-0.5f, 3, 0}, {0.5f, 3, 0}, {4, 4, 4}};
+
+// The ground point a pixel centre sees.
+Vec3 ground_point(const Camera& cam, int x, int y) {
+  Vec3 d = cam.ray_direction(x + 0.5f, y + 0.5f);
+  return cam.position + d * (-cam.position.y / d.y);
+}
+
+// Exact radiance at a ground point: the light's part with x_light > -2x is visible.
+float exact_radiance(const Light& light, Vec3 p) {
+  const double s0 = std::clamp(0.5 - 2.0 * p.x, 0.0, 1.0);  // parameter of x_light = -2x
+  const Vec3 up{0, 1, 0};
+  double e;
+  if (auto* r = std::get_if<RectLight>(&light))
+    e = kPi * r->radiance.x * rect_patch_form_factor(*r, p, up, s0, 1, 0, 1);
+  else
+    e = std::get<LinearLight>(light).intensity.x * linear_light_factor(std::get<LinearLight>(light), p, up, s0, 1);
+  return float(kAlbedo / kPi * e);
+}
+
+float at(const Image& img, const char* channel, int x, int y) {
+  return img.at(channel).values[size_t(y) * size_t(img.width) + size_t(x)];
+}
+
+}  // namespace
+
+TEST_CASE("brute force matches the exact soft shadow of a half-plane", "[render]") {
+  for (const Light& light : {Light(kRect), Light(kLine)}) {
+    INFO(light_type_name(light));
+    Scene scene = half_plane_scene(light);
+    RenderParams params;
+    params.samples_per_pixel = 1024;
+    RenderResult r = render(scene, params);
+    const Image& img = r.image;
+    const int y = 8;
+    float lit = 0, previous = -1;
+    int lit_pixels = 0, umbra_pixels = 0, penumbra_pixels = 0;
+    for (int x = 0; x < img.width; ++x) {
+      Vec3 p = ground_point(scene.camera, x, y);
+      float expected = exact_radiance(light, p), got = at(img, "R", x, y);
+      INFO("pixel " << x << " at x=" << p.x << ": expected " << expected << ", got " << got);
+      CHECK(got == Approx(expected).margin(0.01f * exact_radiance(light, {1, 0, 0})));
+      CHECK(at(img, "A", x, y) == 1.0f);
+      if (p.x > 0.26f) {
+        ++lit_pixels;
+        lit = std::max(lit, got);
+        CHECK(at(img, "visibility.fraction", x, y) == Approx(1.0f));
+      } else if (p.x < -0.26f) {
+        ++umbra_pixels;
+        CHECK(got == 0.0f);  // every shadow ray blocked: exactly dark
+        CHECK(at(img, "visibility.fraction", x, y) == 0.0f);
+      } else {
+        ++penumbra_pixels;
+        float f = at(img, "visibility.fraction", x, y);
+        CHECK(f >= 0.0f);
+        CHECK(f <= 1.0f);
+      }
+      // Monotone across the shadow edge (a little slack for Monte Carlo noise); beyond it the
+      // ground darkens again with distance from the light.
+      if (p.x < 0.25f) CHECK(got >= previous - 0.002f * exact_radiance(light, {1, 0, 0}));
+      previous = std::max(previous, got);
+      CHECK(at(img, "visibility.tests", x, y) > 0);
+    }
+    CHECK(lit_pixels > 5);
+    CHECK(umbra_pixels > 5);
+    CHECK(penumbra_pixels > 5);
+    CHECK(lit > 0);
+    CHECK(r.stats.camera_rays == uint64_t(img.width) * uint64_t(img.height));
+    CHECK(r.stats.visibility_tests > 0);
+  }
+}
+
+TEST_CASE("the image does not depend on thread count or tile size", "[render]") {
+  Scene scene = half_plane_scene(kRect);
+  scene.camera.width = 40;
+  scene.camera.height = 24;
+  RenderParams one;
+  one.threads = 1;
+  one.samples_per_pixel = 37;
+  RenderParams two = one;
+  two.threads = 2;
+  two.tile_size = 7;
+  RenderResult a = render(scene, one), b = render(scene, two);
+  REQUIRE(a.image.channels.size() == b.image.channels.size());
+  for (size_t c = 0; c < a.image.channels.size(); ++c) CHECK(a.image.channels[c].values == b.image.channels[c].values);
+  CHECK(a.stats.visibility_tests == b.stats.visibility_tests);
+
+  // A different seed is different noise around the same answer.
+  RenderParams other = one;
+  other.seed = 12345;
+  RenderResult c = render(scene, other);
+  CHECK(c.image.at("R").values != a.image.at("R").values);
+}
+
+TEST_CASE("a mirror floor shows the lit ceiling it reflects, exactly", "[render]") {
+  // A black perfect mirror on the ground, a diffuse ceiling at y = 2 facing down, lit by a light
+  // at y = 0.2 facing up. The camera (at y = 0.5, looking down) sees the ceiling only through
+  // the mirror.
+  Scene s;
+  s.materials = {Material{"mirror", {0, 0, 0}, {1, 1, 1}}, Material{"ceiling", {kAlbedo, kAlbedo, kAlbedo}, {0, 0, 0}}};
+  s.meshes.push_back({"ground", quad({-10, 0, -10}, {0, 0, 20}, {20, 0, 0}), 0});
+  s.meshes.push_back({"ceiling", quad({-10, 2, -10}, {20, 0, 0}, {0, 0, 20}), 1});
+  const RectLight up{{-0.5f, 0.2f, -0.5f}, {0, 0, 1}, {1, 0, 0}, {4, 4, 4}};
+  REQUIRE(up.normal().y == Approx(1));
+  s.lights.push_back(up);
+  s.camera = half_plane_scene(kRect).camera;
+
+  RenderParams params;
+  params.samples_per_pixel = 256;
+  params.reflection_depth = 0;
+  RenderResult flat = render(s, params);
+  float sum_flat = 0;
+  for (float v : flat.image.at("R").values) sum_flat += v;
+  CHECK(sum_flat == 0.0f);
+  CHECK(flat.stats.reflection_rays == 0);
+
+  params.reflection_depth = 1;
+  RenderResult mirrored = render(s, params);
+  CHECK(mirrored.stats.reflection_rays == uint64_t(s.camera.width) * uint64_t(s.camera.height));
+  for (int x : {3, 20, 32, 50}) {
+    Vec3 d = s.camera.ray_direction(x + 0.5f, 8.5f);
+    Vec3 g = s.camera.position + d * (-s.camera.position.y / d.y);
+    Vec3 r{d.x, -d.y, d.z};
+    Vec3 c = g + r * ((2 - g.y) / r.y);  // the ceiling point seen in the mirror
+    float expected = float(kAlbedo / kPi) * rect_irradiance(up, c, {0, -1, 0}).x;
+    INFO("pixel " << x);
+    CHECK(at(mirrored.image, "R", x, 8) == Approx(expected).epsilon(0.03));
+  }
+}
+
+TEST_CASE("bad render parameters are errors", "[render][errors]") {
+  Scene scene = half_plane_scene(kRect);
+  RenderParams p;
+  p.width = 0;
+  CHECK_THROWS_AS(render(scene, p), InputError);
+  p = {};
+  p.samples_per_pixel = -3;
+  CHECK_THROWS_AS(render(scene, p), InputError);
+  p = {};
+  p.width = RenderLimits::max_resolution + 1;
+  CHECK_THROWS_WITH(render(scene, p), Catch::Contains("out of range"));
+  scene.lights.clear();
+  CHECK_THROWS_WITH(render(scene, {}), Catch::Contains("no lights"));
+}
+
+TEST_CASE("a render can be cancelled", "[render]") {
+  Scene scene = half_plane_scene(kRect);
+  std::atomic<bool> cancel{true};
+  RenderParams p;
+  p.cancel = &cancel;
+  CHECK_THROWS_AS(render(scene, p), CancelledError);
+}

@@ -1,0 +1,140 @@
+// Scene files: the bundled default scene, every class of bad input, bare meshes, the registry.
+
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "penumbra/error.h"
+#include "penumbra/scene_loader.h"
+#include "test_util.h"
+
+using namespace penumbra;
+using penumbra::test::data_path;
+
+namespace {
+
+const char* kValid = R"({
+  "camera": {"position": [0, 2, 6], "look_at": [0, 0, 0], "fov": 40, "resolution": [64, 48]},
+  "materials": {"white": {"albedo": [0.8, 0.8, 0.8]}},
+  "meshes": [{"quad": {"corner": [-5, 0, -5], "edge_u": [0, 0, 10], "edge_v": [10, 0, 0]}, "material": "white"}],
+  "lights": [{"type": "rect", "corner": [-0.5, 3, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": [5, 5, 5]}]
+})";
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_json_scene(text, "bad.json", PENUMBRA_TEST_DATA_DIR);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// kValid with `from` replaced by `to`.
+std::string edit(const std::string& from, const std::string& to) {
+  std::string s = kValid;
+  size_t at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  return s.replace(at, from.size(), to);
+}
+
+}  // namespace
+
+TEST_CASE("the bundled default scene loads", "[scene]") {
+  Scene s = load_scene(data_path("scenes/default.json"));
+  CHECK(s.meshes.size() == 3);
+  CHECK(s.triangle_count() == 2 + 3674 + 6320);
+  CHECK(s.lights.size() == 1);
+  CHECK(std::holds_alternative<RectLight>(s.lights[0]));
+  CHECK(s.camera.width == 800);
+  CHECK(s.camera.height == 600);
+  CHECK(s.materials.size() == 4);  // default + 3 named
+  REQUIRE(s.integrator.samples_per_pixel);
+  CHECK(*s.integrator.samples_per_pixel == 100);
+}
+
+TEST_CASE("a valid scene parses with transforms applied", "[scene]") {
+  Scene s = parse_json_scene(edit(R"("material": "white"})", R"("material": "white", "transform": {"scale": 2, "translate": [1, 0, 0]}})"),
+                             "ok.json", ".");
+  Bounds3 b = s.bounds();
+  CHECK(b.lo.x == Approx(-9));
+  CHECK(b.hi.x == Approx(11));
+  CHECK(s.meshes[0].material == 1);
+}
+
+TEST_CASE("scene errors name the file and the JSON element", "[scene][errors]") {
+  struct Bad {
+    std::string text;
+    std::string expect;
+  };
+  const Bad cases[] = {
+      {"{ \"camera\": ", "bad.json: line 1"},
+      {"[1, 2]", "bad.json: /: expected an object"},
+      {edit(R"("fov": 40)", R"("fov": 40, "fvo": 3)"), "/camera/fvo: unknown key 'fvo'"},
+      {edit(R"("type": "rect")", R"("type": "sphere")"), "/lights/0/type: unknown light type 'sphere'"},
+      {edit(R"("edge_v": [0, 0, 1])", R"("edge_v": [2, 0, 0])"), "/lights/0/edge_v: zero-area rect light"},
+      {edit(R"("radiance": [5, 5, 5])", R"("radiance": [5, -1, 5])"), "/lights/0/radiance: colour components must be >= 0"},
+      {edit(R"("resolution": [64, 48])", R"("resolution": [0, 48])"), "/camera/resolution/0: value 0 out of range"},
+      {edit(R"("resolution": [64, 48])", R"("resolution": [64, 1000000])"), "/camera/resolution/1: value 1000000 out of range"},
+      {edit(R"("position": [0, 2, 6])", R"("position": [0, 2])"), "/camera/position: expected an array of 3 numbers"},
+      {edit(R"("position": [0, 2, 6])", R"("position": [0, "x", 6])"), "/camera/position/1: expected a number"},
+      {edit(R"("position": [0, 2, 6])", R"("position": [0, 0, 0])"), "/camera/look_at: look_at equals position"},
+      {edit(R"("material": "white")", R"("material": "gold")"), "/meshes/0/material: unknown material 'gold'"},
+      {edit(R"({"quad")", R"({"file": "meshes/missing.obj", "quad")"), "/meshes/0: a mesh needs exactly one of"},
+      {edit(R"("quad": {"corner": [-5, 0, -5], "edge_u": [0, 0, 10], "edge_v": [10, 0, 0]})", R"("file": "meshes/missing.obj")"),
+       "/meshes/0/file:"},
+      {edit(R"("albedo": [0.8, 0.8, 0.8])", R"("albedo": [1.8, 0.8, 0.8])"), "/materials/white/albedo: reflectance"},
+      {edit(R"("lights": [)", R"("integrator": {"type": "magic"}, "lights": [)"), "/integrator/type: unknown integrator 'magic'"},
+      {edit(R"("lights": [)", R"("integrator": {"spp": 0}, "lights": [)"), "/integrator/spp: value 0 out of range"},
+  };
+  for (const Bad& b : cases) {
+    INFO(b.text);
+    CHECK_THAT(error_of(b.text), Catch::Contains(b.expect));
+  }
+  // A linear light of zero length.
+  std::string linear = edit(R"({"type": "rect", "corner": [-0.5, 3, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": [5, 5, 5]})",
+                            R"({"type": "linear", "a": [0, 3, 0], "b": [0, 3, 0]})");
+  CHECK_THAT(error_of(linear), Catch::Contains("/lights/0/b: zero-length linear light"));
+  // The missing mesh's own error is kept in the message.
+  CHECK_THAT(error_of(edit(R"("quad": {"corner": [-5, 0, -5], "edge_u": [0, 0, 10], "edge_v": [10, 0, 0]})", R"("file": "meshes/missing.obj")")),
+             Catch::Contains("missing.obj: no such file"));
+}
+
+TEST_CASE("load_scene reports missing files and unknown extensions", "[scene][errors]") {
+  CHECK_THROWS_WITH(load_scene("/nonexistent/scene.json"), Catch::Contains("/nonexistent/scene.json") && Catch::Contains("no such file"));
+  CHECK_THROWS_WITH(load_scene("scene.unknownext"), Catch::Contains("no scene loader for '.unknownext'"));
+}
+
+TEST_CASE("a bare mesh is a scene with a ground, a camera that sees it and a default light", "[scene]") {
+  Scene s = load_scene(data_path("meshes/bunny.obj"));
+  REQUIRE(s.meshes.size() == 2);
+  CHECK(s.meshes[0].name == "ground");
+  REQUIRE(s.lights.size() == 1);
+  CHECK(std::holds_alternative<RectLight>(s.lights[0]));
+  Bounds3 mesh = s.meshes[1].mesh.bounds();
+  // The ground is at the bottom of the mesh and the light above it.
+  CHECK(s.meshes[0].mesh.bounds().hi.y == Approx(mesh.lo.y));
+  CHECK(std::get<RectLight>(s.lights[0]).corner.y > mesh.hi.y);
+  // The camera looks at the mesh from outside it.
+  Vec3 to_centre = normalize(mesh.center() - s.camera.position);
+  CHECK(dot(to_centre, normalize(s.camera.look_at - s.camera.position)) > 0.99f);
+  CHECK(length(mesh.center() - s.camera.position) > mesh.radius());
+
+  SceneLoadOptions linear;
+  linear.default_light = DefaultLight::linear;
+  Scene l = load_scene(data_path("meshes/bunny.obj"), linear);
+  REQUIRE(std::holds_alternative<LinearLight>(l.lights[0]));
+}
+
+TEST_CASE("programs can register their own scene loaders", "[scene]") {
+  register_scene_loader(".testfmt", [](const std::string& path, const SceneLoadOptions& o) {
+    TriangleMesh tri;
+    tri.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    tri.triangles = {{0, 1, 2}};
+    tri.normals = compute_vertex_normals(tri);
+    return make_bare_mesh_scene(tri, path, o);
+  });
+  auto exts = scene_loader_extensions();
+  CHECK(std::find(exts.begin(), exts.end(), "testfmt") != exts.end());
+  Scene s = load_scene("anything.TESTFMT");
+  CHECK(s.triangle_count() == 3);
+}
