@@ -2,6 +2,7 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 add_executable(penumbra_tests
+  test_backend.cpp
   test_irradiance.cpp
   test_mesh_io.cpp
   test_scene.cpp
@@ -11,6 +12,8 @@ target_link_libraries(penumbra_tests PRIVATE penumbra penumbra_color Catch2::Cat
 # Tests also reach into the stages' private headers (samplers, light sampling).
 target_include_directories(penumbra_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_definitions(penumbra_tests PRIVATE PENUMBRA_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+# A user's $OCIO must not change what the tests see. (Sanitizer options, which need a second
+# variable, are set by scripts/run-tests: catch_discover_tests cannot pass a list here.)
 catch_discover_tests(penumbra_tests PROPERTIES ENVIRONMENT "OCIO=")
 
 # The command line, end to end: exit codes, messages, files written or left alone.

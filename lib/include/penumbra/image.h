@@ -3,6 +3,7 @@
 // writers exchange. Channel names follow OpenEXR ("R", "G", "B", "A", "layer.name" for AOVs).
 
 #include <cstddef>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -18,13 +19,15 @@ struct ImageChannel {
 struct Image {
   int width = 0;
   int height = 0;
-  std::vector<ImageChannel> channels;
+  /// A deque, so references returned by add_channel stay valid as channels are added.
+  std::deque<ImageChannel> channels;
 
   Image() = default;
   Image(int w, int h) : width(w), height(h) {}
 
   size_t pixel_count() const { return size_t(width) * size_t(height); }
   /// Adds a channel filled with `fill` and returns it (replacing a channel of the same name).
+  /// The reference stays valid until the channel is removed.
   ImageChannel& add_channel(const std::string& name, float fill = 0.0f);
   /// The channel named `name`, or nullptr.
   const ImageChannel* find(const std::string& name) const;

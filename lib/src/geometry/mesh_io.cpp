@@ -42,34 +42,39 @@ std::string require_mesh_format(const std::string& path) {
   return ext;
 }
 
-// OpenMesh's error stream is global; capture it for the duration of one read or write.
-// Reads are serialised because of it (mesh IO is not on any hot path).
+// OpenMesh's error stream is global. It is redirected once, for the life of the process, into a
+// buffer that each read or write clears and then inspects (connecting per call would leak: OpenMesh's
+// multiplexer does not free disconnected targets). Mesh IO is serialised because of it; it is not
+// on any hot path.
 std::mutex omerr_mutex;
 
 class OmerrCapture {
  public:
   OmerrCapture() {
-    // OpenMesh chats on its log and output streams ("#bytes written"); a library must not.
-    omlog().disable();
-    omout().disable();
-    // Its errors become part of our exception messages instead of going to stderr.
-    had_cerr_ = omerr().disconnect(std::cerr);
-    omerr().connect(buffer_);
-  }
-  ~OmerrCapture() {
-    omerr().disconnect(buffer_);
-    if (had_cerr_) omerr().connect(std::cerr);
+    buffer().str("");
+    buffer().clear();
   }
   std::string text() {
     omerr().flush();
-    std::string s = buffer_.str();
+    std::string s = buffer().str();
     while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
     return s;
   }
 
  private:
-  std::ostringstream buffer_;
-  bool had_cerr_ = false;
+  static std::ostringstream& buffer() {
+    static std::ostringstream* captured = [] {
+      // OpenMesh chats on its log and output streams ("#bytes written"); a library must not.
+      omlog().disable();
+      omout().disable();
+      // Its errors become part of our exception messages instead of going to stderr.
+      omerr().disconnect(std::cerr);
+      auto* b = new std::ostringstream;  // lives as long as OpenMesh's stream refers to it
+      omerr().connect(*b);
+      return b;
+    }();
+    return *captured;
+  }
 };
 
 std::string first_line(const std::string& s) {
