@@ -24,10 +24,14 @@ namespace po = boost::program_options;
 namespace {
 
 std::atomic<bool> g_cancel{false};
-extern "C" void on_signal(int) { g_cancel = true; }
+extern "C" void on_signal(int) {
+  g_cancel = true;
+}
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -35,7 +39,8 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-nlohmann::json stats_json(const RenderStats& s, double load, double output, const std::string& scene) {
+nlohmann::json stats_json(const RenderStats& s, double load, double output,
+                          const std::string& scene) {
   return {{"scene", scene},
           {"integrator", s.integrator},
           {"width", s.width},
@@ -49,7 +54,11 @@ nlohmann::json stats_json(const RenderStats& s, double load, double output, cons
           {"visibility_tests_per_pixel", double(s.visibility_tests) / (double(s.width) * s.height)},
           {"camera_rays", s.camera_rays},
           {"reflection_rays", s.reflection_rays},
-          {"seconds", {{"load", load}, {"build", s.build_seconds}, {"render", s.render_seconds}, {"output", output}}}};
+          {"seconds",
+           {{"load", load},
+            {"build", s.build_seconds},
+            {"render", s.render_seconds},
+            {"output", output}}}};
 }
 
 }  // namespace
@@ -63,25 +72,25 @@ int render_command(const std::vector<std::string>& args) {
   po::options_description opts(
       "usage: penumbra render SCENE_OR_MESH -o OUT.exr [options]\n\n"
       "Renders a JSON scene or a bare mesh (OBJ, PLY, OFF, STL, OM: auto-framed camera, ground\n"
-      "plane, default light) to a linear scene-referred OpenEXR, optionally a display PNG.\n\noptions");
-  opts.add_options()
-      ("help,h", "show this help")
-      ("output,o", po::value(&exr_path), "linear OpenEXR output (R G B A + AOVs)")
-      ("png", po::value(&png_path), "display-encoded 8-bit PNG output")
-      ("stats", po::value(&stats_path), "write render statistics as JSON")
-      ("width", po::value(&width), "image width (default: the scene's)")
-      ("height", po::value(&height), "image height (default: the scene's)")
-      ("spp", po::value(&spp), "light samples per pixel per light (default 100)")
-      ("integrator", po::value(&integrator), "brute (default: the scene's, else brute)")
-      ("reflection-depth", po::value(&reflection_depth), "mirror bounces (default 1)")
-      ("threads", po::value(&threads), "render threads (default: all cores)")
-      ("seed", po::value(&seed), "sampler seed (default: the scene's, else 0)")
-      ("light", po::value(&light), "default light of a bare mesh: rect (default) or linear")
-      ("config", po::value(&config), "OCIO config (default: $OCIO, else the bundled config)")
-      ("display", po::value(&display), "OCIO display for the PNG (default: the config's)")
-      ("view", po::value(&view), "OCIO view for the PNG (default: the display's)")
-      ("half", po::bool_switch(&half), "write the EXR as half floats (default float)")
-      ("quiet,q", po::bool_switch(&quiet), "no progress output");
+      "plane, default light) to a linear scene-referred OpenEXR, optionally a display "
+      "PNG.\n\noptions");
+  opts.add_options()("help,h", "show this help")("output,o", po::value(&exr_path),
+                                                 "linear OpenEXR output (R G B A + AOVs)")(
+      "png", po::value(&png_path), "display-encoded 8-bit PNG output")(
+      "stats", po::value(&stats_path), "write render statistics as JSON")(
+      "width", po::value(&width), "image width (default: the scene's)")(
+      "height", po::value(&height), "image height (default: the scene's)")(
+      "spp", po::value(&spp), "light samples per pixel per light (default 100)")(
+      "integrator", po::value(&integrator), "brute (default: the scene's, else brute)")(
+      "reflection-depth", po::value(&reflection_depth), "mirror bounces (default 1)")(
+      "threads", po::value(&threads), "render threads (default: all cores)")(
+      "seed", po::value(&seed), "sampler seed (default: the scene's, else 0)")(
+      "light", po::value(&light), "default light of a bare mesh: rect (default) or linear")(
+      "config", po::value(&config), "OCIO config (default: $OCIO, else the bundled config)")(
+      "display", po::value(&display), "OCIO display for the PNG (default: the config's)")(
+      "view", po::value(&view), "OCIO view for the PNG (default: the display's)")(
+      "half", po::bool_switch(&half), "write the EXR as half floats (default float)")(
+      "quiet,q", po::bool_switch(&quiet), "no progress output");
   po::options_description hidden;
   hidden.add_options()("input", po::value(&input));
   po::options_description all;
@@ -107,8 +116,10 @@ int render_command(const std::vector<std::string>& args) {
   };
   if (input.empty()) return usage_error("no scene or mesh file given");
   if (exr_path.empty()) return usage_error("no output given (-o OUT.exr)");
-  if (lower_extension(exr_path) != ".exr") return usage_error("-o must name an .exr file: " + exr_path);
-  if (!png_path.empty() && lower_extension(png_path) != ".png") return usage_error("--png must name a .png file: " + png_path);
+  if (lower_extension(exr_path) != ".exr")
+    return usage_error("-o must name an .exr file: " + exr_path);
+  if (!png_path.empty() && lower_extension(png_path) != ".png")
+    return usage_error("--png must name a .png file: " + png_path);
   if (!light.empty() && light != "rect" && light != "linear")
     return usage_error("--light must be rect or linear, not '" + light + "'");
 
@@ -125,7 +136,8 @@ int render_command(const std::vector<std::string>& args) {
 
     // The display transform first: a bad config, display or view fails before any work.
     std::optional<color::OutputTransform> display_transform;
-    if (!png_path.empty()) display_transform.emplace(color::OutputTransformParams{config, "", display, view, {}});
+    if (!png_path.empty())
+      display_transform.emplace(color::OutputTransformParams{config, "", display, view, {}});
 
     auto t0 = Clock::now();
     SceneLoadOptions load_options;
@@ -146,7 +158,8 @@ int render_command(const std::vector<std::string>& args) {
     exr_meta.strings["software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
     exr_meta.strings["penumbra:integrator"] = result.stats.integrator;
     exr_meta.strings["penumbra:colorspace"] = "Linear Rec.709 (sRGB)";
-    color::write_exr(exr_path, result.image, half ? color::ExrPixelType::half : color::ExrPixelType::float32, exr_meta);
+    color::write_exr(exr_path, result.image,
+                     half ? color::ExrPixelType::half : color::ExrPixelType::float32, exr_meta);
     std::printf("wrote %s\n", exr_path.c_str());
     if (display_transform) {
       color::PngMetadata png_meta;
@@ -154,19 +167,22 @@ int render_command(const std::vector<std::string>& args) {
       png_meta.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
       png_meta.text["penumbra:display"] = display_transform->display();
       png_meta.text["penumbra:view"] = display_transform->view();
-      color::write_png(png_path, result.image.width, result.image.height, display_transform->to_8bit(result.image), png_meta);
+      color::write_png(png_path, result.image.width, result.image.height,
+                       display_transform->to_8bit(result.image), png_meta);
       std::printf("wrote %s\n", png_path.c_str());
     }
     const double output_seconds = seconds_since(t0);
     if (!stats_path.empty()) {
-      write_text_file_atomically(stats_path, stats_json(result.stats, load_seconds, output_seconds, input).dump(2) + "\n");
+      write_text_file_atomically(
+          stats_path, stats_json(result.stats, load_seconds, output_seconds, input).dump(2) + "\n");
       std::printf("wrote %s\n", stats_path.c_str());
     }
     if (!quiet) {
       const RenderStats& s = result.stats;
-      std::fprintf(stderr, "%dx%d, %s, %.2f visibility tests/pixel, render %.2fs on %d threads\n", s.width,
-                   s.height, s.integrator.c_str(), double(s.visibility_tests) / (double(s.width) * s.height),
-                   s.render_seconds, s.threads);
+      std::fprintf(stderr, "%dx%d, %s, %.2f visibility tests/pixel, render %.2fs on %d threads\n",
+                   s.width, s.height, s.integrator.c_str(),
+                   double(s.visibility_tests) / (double(s.width) * s.height), s.render_seconds,
+                   s.threads);
     }
     return kOk;
   } catch (const CancelledError&) {

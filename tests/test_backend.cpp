@@ -45,8 +45,10 @@ void check_packets(const RayQueries& rays, std::mt19937& rng) {
     rays.occluded(p, counters);
     CHECK(counters.visibility_tests == uint64_t(active));
     for (int i = 0; i < N; ++i) {
-      if (p.valid[i]) CHECK(bool(p.occluded[i]) == expected[i]);
-      else CHECK(p.occluded[i] == 0);
+      if (p.valid[i])
+        CHECK(bool(p.occluded[i]) == expected[i]);
+      else
+        CHECK(p.occluded[i] == 0);
     }
   }
 }

@@ -41,7 +41,8 @@ std::string read_all(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("the bundled config maps scene-linear 0.18 to sRGB 0.4614 through the Standard view", "[color]") {
+TEST_CASE("the bundled config maps scene-linear 0.18 to sRGB 0.4614 through the Standard view",
+          "[color]") {
   OutputTransform t({bundled_config_path(), "", "sRGB", "Standard", {}});
   CHECK(t.display() == "sRGB");
   CHECK(t.view() == "Standard");
@@ -66,13 +67,19 @@ TEST_CASE("the default display and view are sRGB / Standard; Raw is the identity
   CHECK(rgb[2] == -0.5f);
 }
 
-TEST_CASE("unknown display, view, colour space or config are errors naming the choices", "[color][errors]") {
+TEST_CASE("unknown display, view, colour space or config are errors naming the choices",
+          "[color][errors]") {
   const std::string cfg = bundled_config_path();
-  CHECK_THROWS_WITH(OutputTransform({cfg, "", "Nope", "", {}}), Catch::Contains("unknown display 'Nope'") && Catch::Contains("sRGB"));
-  CHECK_THROWS_WITH(OutputTransform({cfg, "", "sRGB", "Filmic", {}}), Catch::Contains("unknown view 'Filmic'") && Catch::Contains("Standard"));
-  CHECK_THROWS_WITH(OutputTransform({cfg, "bogus", "", "", {}}), Catch::Contains("unknown colour space 'bogus'") && Catch::Contains("ACEScg"));
-  CHECK_THROWS_WITH(OutputTransform({cfg, "", "", "", {"nolook"}}), Catch::Contains("unknown look 'nolook'"));
-  CHECK_THROWS_WITH(OutputTransform({"/nonexistent/config.ocio", "", "", "", {}}), Catch::Contains("/nonexistent/config.ocio"));
+  CHECK_THROWS_WITH(OutputTransform({cfg, "", "Nope", "", {}}),
+                    Catch::Contains("unknown display 'Nope'") && Catch::Contains("sRGB"));
+  CHECK_THROWS_WITH(OutputTransform({cfg, "", "sRGB", "Filmic", {}}),
+                    Catch::Contains("unknown view 'Filmic'") && Catch::Contains("Standard"));
+  CHECK_THROWS_WITH(OutputTransform({cfg, "bogus", "", "", {}}),
+                    Catch::Contains("unknown colour space 'bogus'") && Catch::Contains("ACEScg"));
+  CHECK_THROWS_WITH(OutputTransform({cfg, "", "", "", {"nolook"}}),
+                    Catch::Contains("unknown look 'nolook'"));
+  CHECK_THROWS_WITH(OutputTransform({"/nonexistent/config.ocio", "", "", "", {}}),
+                    Catch::Contains("/nonexistent/config.ocio"));
 }
 
 TEST_CASE("$OCIO is honoured when no config is given", "[color]") {
@@ -119,7 +126,8 @@ TEST_CASE("PNG round trip keeps pixels and text", "[color][io]") {
   REQUIRE(back.height == 7);
   const char* names[4] = {"R", "G", "B", "A"};
   for (size_t i = 0; i < 13 * 7; ++i)
-    for (int c = 0; c < 4; ++c) REQUIRE(uint8_t(back.at(names[c]).values[i] * 255.0f + 0.5f) == rgba[4 * i + size_t(c)]);
+    for (int c = 0; c < 4; ++c)
+      REQUIRE(uint8_t(back.at(names[c]).values[i] * 255.0f + 0.5f) == rgba[4 * i + size_t(c)]);
   CHECK(back_meta.srgb);
   CHECK(back_meta.text["penumbra:view"] == "Standard");
 }

@@ -33,20 +33,26 @@ struct Case {
 
 }  // namespace
 
-TEST_CASE("rect light form factor matches Monte Carlo, including horizon clipping", "[irradiance]") {
+TEST_CASE("rect light form factor matches Monte Carlo, including horizon clipping",
+          "[irradiance]") {
   RectLight light{{-0.5f, 2.0f, -0.5f}, {1, 0, 0}, {0, 0, 1}, {1, 1, 1}};  // faces down
   REQUIRE(light.normal().y == Approx(-1));
   const Case cases[] = {
-      {{0, 0, 0}, {0, 1, 0}},                             // straight below
+      {{0, 0, 0}, {0, 1, 0}},                                 // straight below
       {{1.5f, 0.3f, -0.7f}, normalize(Vec3{0.3f, 1, 0.2f})},  // off to the side, tilted
-      {{0.2f, 1.9f, 0.1f}, normalize(Vec3{1, 0.05f, 0})},   // close under, light straddles the horizon
+      {{0.2f, 1.9f, 0.1f},
+       normalize(Vec3{1, 0.05f, 0})},  // close under, light straddles the horizon
       {{0.0f, 1.0f, 0.0f}, normalize(Vec3{-1, 0.3f, 0.4f})},  // most of the light below the horizon
   };
   for (const Case& c : cases) {
     auto [mc, se] = monte_carlo(
-        [&](float s, float t) { return double(lights::sample_rect(light, c.x, c.n, s, t).geometry); }, 2000000, 7);
+        [&](float s, float t) {
+          return double(lights::sample_rect(light, c.x, c.n, s, t).geometry);
+        },
+        2000000, 7);
     double exact = double(luminance(rect_irradiance(light, c.x, c.n)));
-    INFO("x = " << c.x.x << "," << c.x.y << "," << c.x.z << "  exact " << exact << "  mc " << mc << " +- " << se);
+    INFO("x = " << c.x.x << "," << c.x.y << "," << c.x.z << "  exact " << exact << "  mc " << mc
+                << " +- " << se);
     CHECK(exact == Approx(mc).margin(4 * se + 1e-6));
   }
 }
@@ -57,7 +63,8 @@ TEST_CASE("rect light is one-sided", "[irradiance]") {
   CHECK(rect_form_factor(light, {0, 1, 0}, {0, 1, 0}) > 0.1);
 }
 
-TEST_CASE("polygon form factor of a huge polygon covering the hemisphere tends to 1", "[irradiance]") {
+TEST_CASE("polygon form factor of a huge polygon covering the hemisphere tends to 1",
+          "[irradiance]") {
   std::vector<Vec3> quad = {{-1e4f, 1, -1e4f}, {1e4f, 1, -1e4f}, {1e4f, 1, 1e4f}, {-1e4f, 1, 1e4f}};
   CHECK(polygon_form_factor({0, 0, 0}, {0, 1, 0}, quad) == Approx(1.0).margin(1e-3));
 }
@@ -67,21 +74,24 @@ TEST_CASE("rect patch form factors add up to the whole light's", "[irradiance]")
   Vec3 x{0.4f, 0.2f, 0.3f}, n = normalize(Vec3{0.2f, 1, -0.1f});
   double sum = 0;
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 4; ++j) sum += rect_patch_form_factor(light, x, n, i / 3.0, (i + 1) / 3.0, j / 4.0, (j + 1) / 4.0);
+    for (int j = 0; j < 4; ++j)
+      sum += rect_patch_form_factor(light, x, n, i / 3.0, (i + 1) / 3.0, j / 4.0, (j + 1) / 4.0);
   CHECK(sum == Approx(rect_form_factor(light, x, n)).epsilon(1e-9));
 }
 
-TEST_CASE("linear light closed form matches Monte Carlo, including horizon clipping", "[irradiance]") {
+TEST_CASE("linear light closed form matches Monte Carlo, including horizon clipping",
+          "[irradiance]") {
   LinearLight light{{-1, 1.5f, 0}, {1.5f, 1.2f, 0.3f}, {1, 1, 1}};
   const Case cases[] = {
       {{0, 0, 0}, {0, 1, 0}},
       {{2.5f, 0.2f, -1}, normalize(Vec3{-0.4f, 1, 0.1f})},
       {{0.0f, 1.0f, 0.2f}, normalize(Vec3{1, 0.1f, 0})},  // the segment crosses the horizon
-      {{-3.0f, 1.4f, 0.0f}, {1, 0, 0}},                  // looking along the line
+      {{-3.0f, 1.4f, 0.0f}, {1, 0, 0}},                   // looking along the line
   };
   for (const Case& c : cases) {
     auto [mc, se] = monte_carlo(
-        [&](float u, float) { return double(lights::sample_linear(light, c.x, c.n, u).geometry); }, 2000000, 11);
+        [&](float u, float) { return double(lights::sample_linear(light, c.x, c.n, u).geometry); },
+        2000000, 11);
     double exact = linear_light_factor(light, c.x, c.n);
     INFO("exact " << exact << "  mc " << mc << " +- " << se);
     CHECK(exact == Approx(mc).margin(4 * se + 1e-6));

@@ -74,11 +74,13 @@ TEST_CASE("every format round-trips a real mesh", "[mesh]") {
     bool keeps_order;    // STL stores triangle soup: vertices come back merged, reordered
     bool keeps_normals;  // STL stores only face normals
   };
-  const Format formats[] = {{"obj", false, true, true}, {"ply", false, true, true}, {"ply", true, true, true},
-                            {"off", false, true, true}, {"om", true, true, true},   {"stl", false, false, false},
+  const Format formats[] = {{"obj", false, true, true}, {"ply", false, true, true},
+                            {"ply", true, true, true},  {"off", false, true, true},
+                            {"om", true, true, true},   {"stl", false, false, false},
                             {"stl", true, false, false}};
   for (const Format& f : formats) {
-    const std::string path = dir.file(std::string("copy_") + (f.binary ? "bin." : "ascii.") + f.name);
+    const std::string path =
+        dir.file(std::string("copy_") + (f.binary ? "bin." : "ascii.") + f.name);
     INFO(path);
     write_mesh(original, path, {f.binary, true});
     MeshFileReport report;
@@ -110,19 +112,23 @@ TEST_CASE("every format round-trips a real mesh", "[mesh]") {
 TEST_CASE("bad mesh files give an error that names the file", "[mesh][errors]") {
   ScratchDir dir;
   SECTION("missing") {
-    CHECK_THAT(error_of(dir.file("nope.obj")), Catch::Contains("nope.obj") && Catch::Contains("no such file"));
+    CHECK_THAT(error_of(dir.file("nope.obj")),
+               Catch::Contains("nope.obj") && Catch::Contains("no such file"));
   }
   SECTION("unknown extension") {
     write_text(dir.file("a.xyz"), "1 2 3\n");
-    CHECK_THAT(error_of(dir.file("a.xyz")), Catch::Contains("a.xyz") && Catch::Contains("unknown mesh format"));
+    CHECK_THAT(error_of(dir.file("a.xyz")),
+               Catch::Contains("a.xyz") && Catch::Contains("unknown mesh format"));
   }
   SECTION("empty file") {
     write_text(dir.file("empty.off"), "");
-    CHECK_THAT(error_of(dir.file("empty.off")), Catch::Contains("empty.off") && Catch::Contains("empty"));
+    CHECK_THAT(error_of(dir.file("empty.off")),
+               Catch::Contains("empty.off") && Catch::Contains("empty"));
   }
   SECTION("vertices but no faces") {
     write_text(dir.file("nofaces.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
-    CHECK_THAT(error_of(dir.file("nofaces.obj")), Catch::Contains("nofaces.obj") && Catch::Contains("no faces"));
+    CHECK_THAT(error_of(dir.file("nofaces.obj")),
+               Catch::Contains("nofaces.obj") && Catch::Contains("no faces"));
   }
   SECTION("non-finite coordinate") {
     write_text(dir.file("nan.obj"), "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
@@ -130,24 +136,31 @@ TEST_CASE("bad mesh files give an error that names the file", "[mesh][errors]") 
   }
   SECTION("OBJ face index out of range is not silently dropped") {
     write_text(dir.file("range.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 99\n");
-    CHECK_THAT(error_of(dir.file("range.obj")), Catch::Contains("range.obj") && Catch::Contains("declares 2 faces"));
+    CHECK_THAT(error_of(dir.file("range.obj")),
+               Catch::Contains("range.obj") && Catch::Contains("declares 2 faces"));
   }
   SECTION("PLY face naming a missing vertex") {
     write_text(dir.file("range.ply"),
-               "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-               "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 99\n");
+               "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
+               "y\nproperty float z\n"
+               "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 "
+               "0\n0 1 0\n3 0 1 99\n");
     CHECK_THAT(error_of(dir.file("range.ply")), Catch::Contains("range.ply"));
   }
   SECTION("PLY header declaring far more than the file holds fails before allocating") {
-    write_text(dir.file("huge.ply"),
-               "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\n"
-               "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
-               "end_header\n");
-    CHECK_THAT(error_of(dir.file("huge.ply")), Catch::Contains("huge.ply") && Catch::Contains("more than the file"));
+    write_text(
+        dir.file("huge.ply"),
+        "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\n"
+        "property float y\nproperty float z\nelement face 1\nproperty list uchar int "
+        "vertex_indices\n"
+        "end_header\n");
+    CHECK_THAT(error_of(dir.file("huge.ply")),
+               Catch::Contains("huge.ply") && Catch::Contains("more than the file"));
   }
   SECTION("OFF header declaring billions of vertices") {
     write_text(dir.file("huge.off"), "OFF\n3000000000 1 0\n0 0 0\n");
-    CHECK_THAT(error_of(dir.file("huge.off")), Catch::Contains("huge.off") && Catch::Contains("more than the file"));
+    CHECK_THAT(error_of(dir.file("huge.off")),
+               Catch::Contains("huge.off") && Catch::Contains("more than the file"));
   }
   SECTION("binary STL whose count does not match its size") {
     std::string stl(84, '\0');
@@ -155,7 +168,8 @@ TEST_CASE("bad mesh files give an error that names the file", "[mesh][errors]") 
     std::memcpy(&stl[80], &n, 4);
     stl += std::string(50, '\0');
     write_text(dir.file("bad.stl"), stl);
-    CHECK_THAT(error_of(dir.file("bad.stl")), Catch::Contains("bad.stl") && Catch::Contains("4000000000"));
+    CHECK_THAT(error_of(dir.file("bad.stl")),
+               Catch::Contains("bad.stl") && Catch::Contains("4000000000"));
   }
 }
 

@@ -13,13 +13,7 @@ using namespace penumbra;
 
 namespace {
 
-TriangleMesh quad(Vec3 corner, Vec3 eu, Vec3 ev) {
-  TriangleMesh q;
-  q.positions = {corner, corner + eu, corner + eu + ev, corner + ev};
-  q.normals.assign(4, normalize(cross(eu, ev)));
-  q.triangles = {{0, 1, 2}, {0, 2, 3}};
-  return q;
-}
+TriangleMesh quad(Vec3 corner, Vec3 eu, Vec3 ev) { return make_quad_mesh(corner, eu, ev); }
 
 constexpr float kAlbedo = 0.5f;
 
@@ -56,7 +50,8 @@ float exact_radiance(const Light& light, Vec3 p) {
   if (auto* r = std::get_if<RectLight>(&light))
     e = kPi * r->radiance.x * rect_patch_form_factor(*r, p, up, s0, 1, 0, 1);
   else
-    e = std::get<LinearLight>(light).intensity.x * linear_light_factor(std::get<LinearLight>(light), p, up, s0, 1);
+    e = std::get<LinearLight>(light).intensity.x *
+        linear_light_factor(std::get<LinearLight>(light), p, up, s0, 1);
   return float(kAlbedo / kPi * e);
 }
 
@@ -124,7 +119,8 @@ TEST_CASE("the image does not depend on thread count or tile size", "[render]") 
   two.tile_size = 7;
   RenderResult a = render(scene, one), b = render(scene, two);
   REQUIRE(a.image.channels.size() == b.image.channels.size());
-  for (size_t c = 0; c < a.image.channels.size(); ++c) CHECK(a.image.channels[c].values == b.image.channels[c].values);
+  for (size_t c = 0; c < a.image.channels.size(); ++c)
+    CHECK(a.image.channels[c].values == b.image.channels[c].values);
   CHECK(a.stats.visibility_tests == b.stats.visibility_tests);
 
   // A different seed is different noise around the same answer.
@@ -139,7 +135,8 @@ TEST_CASE("a mirror floor shows the lit ceiling it reflects, exactly", "[render]
   // at y = 0.2 facing up. The camera (at y = 0.5, looking down) sees the ceiling only through
   // the mirror.
   Scene s;
-  s.materials = {Material{"mirror", {0, 0, 0}, {1, 1, 1}}, Material{"ceiling", {kAlbedo, kAlbedo, kAlbedo}, {0, 0, 0}}};
+  s.materials = {Material{"mirror", {0, 0, 0}, {1, 1, 1}},
+                 Material{"ceiling", {kAlbedo, kAlbedo, kAlbedo}, {0, 0, 0}}};
   s.meshes.push_back({"ground", quad({-10, 0, -10}, {0, 0, 20}, {20, 0, 0}), 0});
   s.meshes.push_back({"ceiling", quad({-10, 2, -10}, {20, 0, 0}, {0, 0, 20}), 1});
   const RectLight up{{-0.5f, 0.2f, -0.5f}, {0, 0, 1}, {1, 0, 0}, {4, 4, 4}};

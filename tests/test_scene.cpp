@@ -53,8 +53,10 @@ TEST_CASE("the bundled default scene loads", "[scene]") {
 }
 
 TEST_CASE("a valid scene parses with transforms applied", "[scene]") {
-  Scene s = parse_json_scene(edit(R"("material": "white"})", R"("material": "white", "transform": {"scale": 2, "translate": [1, 0, 0]}})"),
-                             "ok.json", ".");
+  Scene s = parse_json_scene(
+      edit(R"("material": "white"})",
+           R"("material": "white", "transform": {"scale": 2, "translate": [1, 0, 0]}})"),
+      "ok.json", ".");
   Bounds3 b = s.bounds();
   CHECK(b.lo.x == Approx(-9));
   CHECK(b.hi.x == Approx(11));
@@ -70,41 +72,61 @@ TEST_CASE("scene errors name the file and the JSON element", "[scene][errors]") 
       {"{ \"camera\": ", "bad.json: line 1"},
       {"[1, 2]", "bad.json: /: expected an object"},
       {edit(R"("fov": 40)", R"("fov": 40, "fvo": 3)"), "/camera/fvo: unknown key 'fvo'"},
-      {edit(R"("type": "rect")", R"("type": "sphere")"), "/lights/0/type: unknown light type 'sphere'"},
-      {edit(R"("edge_v": [0, 0, 1])", R"("edge_v": [2, 0, 0])"), "/lights/0/edge_v: zero-area rect light"},
-      {edit(R"("radiance": [5, 5, 5])", R"("radiance": [5, -1, 5])"), "/lights/0/radiance: colour components must be >= 0"},
-      {edit(R"("resolution": [64, 48])", R"("resolution": [0, 48])"), "/camera/resolution/0: value 0 out of range"},
-      {edit(R"("resolution": [64, 48])", R"("resolution": [64, 1000000])"), "/camera/resolution/1: value 1000000 out of range"},
-      {edit(R"("position": [0, 2, 6])", R"("position": [0, 2])"), "/camera/position: expected an array of 3 numbers"},
-      {edit(R"("position": [0, 2, 6])", R"("position": [0, "x", 6])"), "/camera/position/1: expected a number"},
-      {edit(R"("position": [0, 2, 6])", R"("position": [0, 0, 0])"), "/camera/look_at: look_at equals position"},
-      {edit(R"("material": "white")", R"("material": "gold")"), "/meshes/0/material: unknown material 'gold'"},
-      {edit(R"({"quad")", R"({"file": "meshes/missing.obj", "quad")"), "/meshes/0: a mesh needs exactly one of"},
-      {edit(R"("quad": {"corner": [-5, 0, -5], "edge_u": [0, 0, 10], "edge_v": [10, 0, 0]})", R"("file": "meshes/missing.obj")"),
+      {edit(R"("type": "rect")", R"("type": "sphere")"),
+       "/lights/0/type: unknown light type 'sphere'"},
+      {edit(R"("edge_v": [0, 0, 1])", R"("edge_v": [2, 0, 0])"),
+       "/lights/0/edge_v: zero-area rect light"},
+      {edit(R"("radiance": [5, 5, 5])", R"("radiance": [5, -1, 5])"),
+       "/lights/0/radiance: colour components must be >= 0"},
+      {edit(R"("resolution": [64, 48])", R"("resolution": [0, 48])"),
+       "/camera/resolution/0: value 0 out of range"},
+      {edit(R"("resolution": [64, 48])", R"("resolution": [64, 1000000])"),
+       "/camera/resolution/1: value 1000000 out of range"},
+      {edit(R"("position": [0, 2, 6])", R"("position": [0, 2])"),
+       "/camera/position: expected an array of 3 numbers"},
+      {edit(R"("position": [0, 2, 6])", R"("position": [0, "x", 6])"),
+       "/camera/position/1: expected a number"},
+      {edit(R"("position": [0, 2, 6])", R"("position": [0, 0, 0])"),
+       "/camera/look_at: look_at equals position"},
+      {edit(R"("material": "white")", R"("material": "gold")"),
+       "/meshes/0/material: unknown material 'gold'"},
+      {edit(R"({"quad")", R"({"file": "meshes/missing.obj", "quad")"),
+       "/meshes/0: a mesh needs exactly one of"},
+      {edit(R"("quad": {"corner": [-5, 0, -5], "edge_u": [0, 0, 10], "edge_v": [10, 0, 0]})",
+            R"("file": "meshes/missing.obj")"),
        "/meshes/0/file:"},
-      {edit(R"("albedo": [0.8, 0.8, 0.8])", R"("albedo": [1.8, 0.8, 0.8])"), "/materials/white/albedo: reflectance"},
-      {edit(R"("lights": [)", R"("integrator": {"type": "magic"}, "lights": [)"), "/integrator/type: unknown integrator 'magic'"},
-      {edit(R"("lights": [)", R"("integrator": {"spp": 0}, "lights": [)"), "/integrator/spp: value 0 out of range"},
+      {edit(R"("albedo": [0.8, 0.8, 0.8])", R"("albedo": [1.8, 0.8, 0.8])"),
+       "/materials/white/albedo: reflectance"},
+      {edit(R"("lights": [)", R"("integrator": {"type": "magic"}, "lights": [)"),
+       "/integrator/type: unknown integrator 'magic'"},
+      {edit(R"("lights": [)", R"("integrator": {"spp": 0}, "lights": [)"),
+       "/integrator/spp: value 0 out of range"},
   };
   for (const Bad& b : cases) {
     INFO(b.text);
     CHECK_THAT(error_of(b.text), Catch::Contains(b.expect));
   }
   // A linear light of zero length.
-  std::string linear = edit(R"({"type": "rect", "corner": [-0.5, 3, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": [5, 5, 5]})",
-                            R"({"type": "linear", "a": [0, 3, 0], "b": [0, 3, 0]})");
+  std::string linear = edit(
+      R"({"type": "rect", "corner": [-0.5, 3, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": [5, 5, 5]})",
+      R"({"type": "linear", "a": [0, 3, 0], "b": [0, 3, 0]})");
   CHECK_THAT(error_of(linear), Catch::Contains("/lights/0/b: zero-length linear light"));
   // The missing mesh's own error is kept in the message.
-  CHECK_THAT(error_of(edit(R"("quad": {"corner": [-5, 0, -5], "edge_u": [0, 0, 10], "edge_v": [10, 0, 0]})", R"("file": "meshes/missing.obj")")),
+  CHECK_THAT(error_of(edit(
+                 R"("quad": {"corner": [-5, 0, -5], "edge_u": [0, 0, 10], "edge_v": [10, 0, 0]})",
+                 R"("file": "meshes/missing.obj")")),
              Catch::Contains("missing.obj: no such file"));
 }
 
 TEST_CASE("load_scene reports missing files and unknown extensions", "[scene][errors]") {
-  CHECK_THROWS_WITH(load_scene("/nonexistent/scene.json"), Catch::Contains("/nonexistent/scene.json") && Catch::Contains("no such file"));
-  CHECK_THROWS_WITH(load_scene("scene.unknownext"), Catch::Contains("no scene loader for '.unknownext'"));
+  CHECK_THROWS_WITH(load_scene("/nonexistent/scene.json"),
+                    Catch::Contains("/nonexistent/scene.json") && Catch::Contains("no such file"));
+  CHECK_THROWS_WITH(load_scene("scene.unknownext"),
+                    Catch::Contains("no scene loader for '.unknownext'"));
 }
 
-TEST_CASE("a bare mesh is a scene with a ground, a camera that sees it and a default light", "[scene]") {
+TEST_CASE("a bare mesh is a scene with a ground, a camera that sees it and a default light",
+          "[scene]") {
   Scene s = load_scene(data_path("meshes/bunny.obj"));
   REQUIRE(s.meshes.size() == 2);
   CHECK(s.meshes[0].name == "ground");

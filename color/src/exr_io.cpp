@@ -16,7 +16,8 @@
 
 namespace penumbra::color {
 
-void write_exr(const std::string& path, const Image& image, ExrPixelType type, const ExrMetadata& metadata) {
+void write_exr(const std::string& path, const Image& image, ExrPixelType type,
+               const ExrMetadata& metadata) {
   if (image.width <= 0 || image.height <= 0) throw Error(path + ": cannot write an empty image");
   for (const ImageChannel& c : image.channels)
     if (c.values.size() != image.pixel_count())
@@ -24,21 +25,25 @@ void write_exr(const std::string& path, const Image& image, ExrPixelType type, c
 
   Imf::Header header(image.width, image.height);
   header.compression() = Imf::ZIP_COMPRESSION;
-  if (metadata.rec709_chromaticities) Imf::addChromaticities(header, Imf::Chromaticities());  // Rec.709, D65
-  for (const auto& [name, value] : metadata.strings) header.insert(name, Imf::StringAttribute(value));
+  if (metadata.rec709_chromaticities)
+    Imf::addChromaticities(header, Imf::Chromaticities());  // Rec.709, D65
+  for (const auto& [name, value] : metadata.strings)
+    header.insert(name, Imf::StringAttribute(value));
 
   const Imf::PixelType pixel_type = type == ExrPixelType::half ? Imf::HALF : Imf::FLOAT;
   std::vector<std::vector<half>> halves;
   if (type == ExrPixelType::half) {
     halves.reserve(image.channels.size());
-    for (const ImageChannel& c : image.channels) halves.emplace_back(c.values.begin(), c.values.end());
+    for (const ImageChannel& c : image.channels)
+      halves.emplace_back(c.values.begin(), c.values.end());
   }
   Imf::FrameBuffer frame;
   for (size_t k = 0; k < image.channels.size(); ++k) {
     const ImageChannel& c = image.channels[k];
     header.channels().insert(c.name, Imf::Channel(pixel_type));
-    char* base = type == ExrPixelType::half ? reinterpret_cast<char*>(halves[k].data())
-                                           : reinterpret_cast<char*>(const_cast<float*>(c.values.data()));
+    char* base = type == ExrPixelType::half
+                     ? reinterpret_cast<char*>(halves[k].data())
+                     : reinterpret_cast<char*>(const_cast<float*>(c.values.data()));
     const size_t elem = type == ExrPixelType::half ? sizeof(half) : sizeof(float);
     frame.insert(c.name, Imf::Slice(pixel_type, base, elem, elem * size_t(image.width)));
   }
@@ -59,7 +64,8 @@ Image read_exr(const std::string& path) {
     const Imath::Box2i dw = file.header().dataWindow();
     const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
     if (w <= 0 || h <= 0 || w * h > (int64_t(1) << 28))
-      throw InputError(path, "", "unsupported data window " + std::to_string(w) + "x" + std::to_string(h));
+      throw InputError(path, "",
+                       "unsupported data window " + std::to_string(w) + "x" + std::to_string(h));
     Image image{int(w), int(h)};
     Imf::FrameBuffer frame;
     for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it) {
@@ -67,7 +73,8 @@ Image read_exr(const std::string& path) {
       // The slice base is offset so that data-window coordinates index the vector from 0.
       char* base = reinterpret_cast<char*>(c.values.data()) -
                    (int64_t(dw.min.x) + int64_t(dw.min.y) * w) * int64_t(sizeof(float));
-      frame.insert(it.name(), Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * size_t(w)));
+      frame.insert(it.name(),
+                   Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * size_t(w)));
     }
     file.setFrameBuffer(frame);
     file.readPixels(dw.min.y, dw.max.y);

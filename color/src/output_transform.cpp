@@ -61,7 +61,8 @@ struct OutputTransform::Impl {
   OCIO::ConstCPUProcessorRcPtr cpu;
 };
 
-OutputTransform::OutputTransform(const OutputTransformParams& params) : impl_(std::make_unique<Impl>()) {
+OutputTransform::OutputTransform(const OutputTransformParams& params)
+    : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.config_path = resolve_config_path(params.config);
   OCIO::ConstConfigRcPtr config;
@@ -78,28 +79,33 @@ OutputTransform::OutputTransform(const OutputTransformParams& params) : impl_(st
     spaces.push_back(config->getColorSpaceNameByIndex(i));
   m.input_space = params.input_space.empty() ? OCIO::ROLE_SCENE_LINEAR : params.input_space;
   if (!config->getColorSpace(m.input_space.c_str()))
-    throw InputError(m.config_path, "", "unknown colour space '" + m.input_space + "' (choices: " + join(spaces) + ")");
+    throw InputError(
+        m.config_path, "",
+        "unknown colour space '" + m.input_space + "' (choices: " + join(spaces) + ")");
 
   std::vector<std::string> displays;
   for (int i = 0; i < config->getNumDisplays(); ++i) displays.push_back(config->getDisplay(i));
   m.display = params.display.empty() ? config->getDefaultDisplay() : params.display;
   if (std::find(displays.begin(), displays.end(), m.display) == displays.end())
-    throw InputError(m.config_path, "", "unknown display '" + m.display + "' (choices: " + join(displays) + ")");
+    throw InputError(m.config_path, "",
+                     "unknown display '" + m.display + "' (choices: " + join(displays) + ")");
 
   std::vector<std::string> views;
   for (int i = 0; i < config->getNumViews(m.display.c_str()); ++i)
     views.push_back(config->getView(m.display.c_str(), i));
   m.view = params.view.empty() ? config->getDefaultView(m.display.c_str()) : params.view;
   if (std::find(views.begin(), views.end(), m.view) == views.end())
-    throw InputError(m.config_path, "", "unknown view '" + m.view + "' for display '" + m.display +
-                                            "' (choices: " + join(views) + ")");
+    throw InputError(m.config_path, "",
+                     "unknown view '" + m.view + "' for display '" + m.display +
+                         "' (choices: " + join(views) + ")");
 
   std::vector<std::string> looks;
   for (int i = 0; i < config->getNumLooks(); ++i) looks.push_back(config->getLookNameByIndex(i));
   for (const std::string& look : params.looks)
     if (!config->getLook(look.c_str()))
-      throw InputError(m.config_path, "", "unknown look '" + look + "' (choices: " +
-                                              (looks.empty() ? std::string("none") : join(looks)) + ")");
+      throw InputError(m.config_path, "",
+                       "unknown look '" + look + "' (choices: " +
+                           (looks.empty() ? std::string("none") : join(looks)) + ")");
 
   try {
     auto dvt = OCIO::DisplayViewTransform::Create();
@@ -118,7 +124,8 @@ OutputTransform::OutputTransform(const OutputTransformParams& params) : impl_(st
     }
     m.cpu = processor->getDefaultCPUProcessor();
   } catch (const OCIO::Exception& e) {
-    throw InputError(m.config_path, "", std::string("cannot build the display transform: ") + e.what());
+    throw InputError(m.config_path, "",
+                     std::string("cannot build the display transform: ") + e.what());
   }
 }
 
@@ -126,17 +133,26 @@ OutputTransform::~OutputTransform() = default;
 OutputTransform::OutputTransform(OutputTransform&&) noexcept = default;
 OutputTransform& OutputTransform::operator=(OutputTransform&&) noexcept = default;
 
-const std::string& OutputTransform::config_path() const { return impl_->config_path; }
-const std::string& OutputTransform::input_space() const { return impl_->input_space; }
-const std::string& OutputTransform::display() const { return impl_->display; }
-const std::string& OutputTransform::view() const { return impl_->view; }
+const std::string& OutputTransform::config_path() const {
+  return impl_->config_path;
+}
+const std::string& OutputTransform::input_space() const {
+  return impl_->input_space;
+}
+const std::string& OutputTransform::display() const {
+  return impl_->display;
+}
+const std::string& OutputTransform::view() const {
+  return impl_->view;
+}
 
 void OutputTransform::apply_rgb(float* rgb, size_t pixels) const {
   constexpr size_t kChunk = 4096;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, kChunk), [&](const tbb::blocked_range<size_t>& r) {
-    OCIO::PackedImageDesc desc(rgb + 3 * r.begin(), long(r.size()), 1, 3);
-    impl_->cpu->apply(desc);
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, pixels, kChunk),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      OCIO::PackedImageDesc desc(rgb + 3 * r.begin(), long(r.size()), 1, 3);
+                      impl_->cpu->apply(desc);
+                    });
 }
 
 std::vector<uint8_t> OutputTransform::to_8bit(const Image& image, bool keep_alpha) const {

@@ -36,9 +36,10 @@ struct FileCloser {
 using FilePtr = std::unique_ptr<FILE, FileCloser>;
 
 // Returns false with sink.message set when libpng failed.
-bool write_png_file(FILE* fp, int width, int height, const uint8_t* rgba, png_text* texts, int text_count,
-                    bool srgb, ErrorSink& sink) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, on_png_error, on_png_warning);
+bool write_png_file(FILE* fp, int width, int height, const uint8_t* rgba, png_text* texts,
+                    int text_count, bool srgb, ErrorSink& sink) {
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, on_png_error, on_png_warning);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
   if (!info || setjmp(png_jmpbuf(png))) {
@@ -89,7 +90,8 @@ bool read_png_file(FILE* fp, ReadResult& out, ErrorSink& sink, png_structp& png,
   png_read_update_info(png, info);
   out.pixels = static_cast<uint8_t*>(std::malloc(size_t(out.width) * out.height * 4));
   if (!out.pixels) png_error(png, "out of memory");
-  for (png_uint_32 y = 0; y < out.height; ++y) png_read_row(png, out.pixels + size_t(y) * out.width * 4, nullptr);
+  for (png_uint_32 y = 0; y < out.height; ++y)
+    png_read_row(png, out.pixels + size_t(y) * out.width * 4, nullptr);
   png_read_end(png, info);
   int intent;
   out.srgb = png_get_sRGB(png, info, &intent) ? 1 : 0;
@@ -102,7 +104,8 @@ bool read_png_file(FILE* fp, ReadResult& out, ErrorSink& sink, png_structp& png,
 void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba,
                const PngMetadata& metadata) {
   if (width <= 0 || height <= 0 || rgba.size() != size_t(width) * size_t(height) * 4)
-    throw Error(path + ": PNG pixel buffer does not match " + std::to_string(width) + "x" + std::to_string(height));
+    throw Error(path + ": PNG pixel buffer does not match " + std::to_string(width) + "x" +
+                std::to_string(height));
   std::vector<png_text> texts;
   for (const auto& [key, value] : metadata.text) {
     png_text t{};
@@ -116,7 +119,8 @@ void write_png(const std::string& path, int width, int height, const std::vector
     FilePtr fp(std::fopen(tmp.c_str(), "wb"));
     if (!fp) throw Error(path + ": cannot write: " + std::strerror(errno));
     ErrorSink sink;
-    if (!write_png_file(fp.get(), width, height, rgba.data(), texts.data(), int(texts.size()), metadata.srgb, sink))
+    if (!write_png_file(fp.get(), width, height, rgba.data(), texts.data(), int(texts.size()),
+                        metadata.srgb, sink))
       throw Error(path + ": cannot write PNG: " + sink.message);
     if (std::fflush(fp.get()) != 0) throw Error(path + ": cannot write: " + std::strerror(errno));
   });
@@ -141,12 +145,16 @@ Image read_png(const std::string& path, PngMetadata* metadata) {
     if (metadata) {
       metadata->srgb = r.srgb != 0;
       metadata->text.clear();
-      for (int i = 0; i < r.text_count; ++i) metadata->text[r.texts[i].key] = r.texts[i].text ? r.texts[i].text : "";
+      for (int i = 0; i < r.text_count; ++i)
+        metadata->text[r.texts[i].key] = r.texts[i].text ? r.texts[i].text : "";
     }
   }
   std::free(r.pixels);
   png_destroy_read_struct(&png, &info, nullptr);
-  if (!ok) throw InputError(path, "", std::string("cannot read PNG: ") + (sink.message[0] ? sink.message : "not a PNG file"));
+  if (!ok)
+    throw InputError(
+        path, "",
+        std::string("cannot read PNG: ") + (sink.message[0] ? sink.message : "not a PNG file"));
   return image;
 }
 

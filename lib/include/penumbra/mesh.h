@@ -21,6 +21,10 @@ struct TriangleMesh {
   Bounds3 bounds() const;
 };
 
+/// A parallelogram corner + [0,1]*edge_u + [0,1]*edge_v as two triangles, facing
+/// cross(edge_u, edge_v).
+TriangleMesh make_quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v);
+
 /// Area-weighted smooth vertex normals (degenerate triangles contribute nothing).
 std::vector<Vec3> compute_vertex_normals(const TriangleMesh& mesh);
 

@@ -2,7 +2,8 @@
 // Reading and writing mesh files: OBJ, PLY (ascii and binary), OFF, STL (ascii and binary), OM.
 // Polygons are triangulated; normals come from the file when it has them (not for STL, whose
 // per-vertex normals are faceted), else they are computed. A file that is missing, malformed,
-// empty, has non-finite coordinates or faces that index missing vertices is an InputError naming it.
+// empty, has non-finite coordinates or faces that index missing vertices is an InputError naming
+// it.
 
 #include <string>
 #include <vector>
@@ -13,8 +14,8 @@ namespace penumbra {
 
 /// What was read from a mesh file, besides the mesh itself.
 struct MeshFileReport {
-  std::string format;           ///< "obj", "ply", "off", "stl" or "om"
-  size_t file_faces = 0;        ///< polygons the file holds (before triangulation)
+  std::string format;     ///< "obj", "ply", "off", "stl" or "om"
+  size_t file_faces = 0;  ///< polygons the file holds (before triangulation)
   bool normals_from_file = false;
 };
 
@@ -29,8 +30,8 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options =
 
 /// Options for write_mesh.
 struct MeshWriteOptions {
-  bool binary = false;         ///< PLY, STL: binary encoding (OM is always binary)
-  bool write_normals = true;   ///< write vertex normals where the format carries them
+  bool binary = false;        ///< PLY, STL: binary encoding (OM is always binary)
+  bool write_normals = true;  ///< write vertex normals where the format carries them
 };
 
 /// Writes a mesh; the format comes from the extension. The file is written to a temporary

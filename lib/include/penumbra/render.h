@@ -29,8 +29,8 @@ struct RenderParams {
   std::optional<int> reflection_depth;       ///< mirror bounces, default 1
   std::optional<int> width;                  ///< override the camera's resolution
   std::optional<int> height;
-  int threads = 0;                           ///< 0: all hardware threads
-  int tile_size = 16;                        ///< pixels per tile side
+  int threads = 0;     ///< 0: all hardware threads
+  int tile_size = 16;  ///< pixels per tile side
   /// Called from the render threads with (tiles done, tiles total); keep it cheap.
   std::function<void(size_t, size_t)> progress;
   /// Set to true from any thread to stop; render() then throws CancelledError.

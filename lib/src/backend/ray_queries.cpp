@@ -82,27 +82,31 @@ struct RayQueries::Impl {
 
 RayQueries::RayQueries(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   impl_->device = rtcNewDevice(nullptr);
-  if (!impl_->device) throw Error("cannot create Embree device: " + std::to_string(int(rtcGetDeviceError(nullptr))));
+  if (!impl_->device)
+    throw Error("cannot create Embree device: " + std::to_string(int(rtcGetDeviceError(nullptr))));
   rtcSetDeviceErrorFunction(impl_->device, record_device_error, &impl_->last_error);
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
 
   Bounds3 bounds = scene.bounds();
-  impl_->scene_scale = bounds.empty() ? 1.0f : std::max(max_abs_component(bounds.lo), max_abs_component(bounds.hi));
+  impl_->scene_scale =
+      bounds.empty() ? 1.0f : std::max(max_abs_component(bounds.lo), max_abs_component(bounds.hi));
 
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const TriangleMesh& mesh = scene.meshes[m].mesh;
     RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // New buffers (not shared ones): Embree pads them past the last element as its SIMD loads need.
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), mesh.positions.size()));
     for (size_t i = 0; i < mesh.positions.size(); ++i) {
       vertices[3 * i + 0] = mesh.positions[i].x;
       vertices[3 * i + 1] = mesh.positions[i].y;
       vertices[3 * i + 2] = mesh.positions[i].z;
     }
-    auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), mesh.triangles.size()));
+    auto* indices = static_cast<uint32_t*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(uint32_t), mesh.triangles.size()));
     for (size_t i = 0; i < mesh.triangles.size(); ++i)
       for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
     rtcCommitGeometry(geom);
@@ -147,8 +151,8 @@ std::optional<SurfaceHit> RayQueries::intersect(const Ray& ray, QueryCounters& c
   hit.position = P[tri[0]] * w + P[tri[1]] * u + P[tri[2]] * v;
   hit.geometric_normal = normalize(cross(P[tri[1]] - P[tri[0]], P[tri[2]] - P[tri[0]]));
   const auto& N = md.mesh->normals;
-  hit.shading_normal = N.empty() ? hit.geometric_normal
-                                 : normalize(N[tri[0]] * w + N[tri[1]] * u + N[tri[2]] * v);
+  hit.shading_normal =
+      N.empty() ? hit.geometric_normal : normalize(N[tri[0]] * w + N[tri[1]] * u + N[tri[2]] * v);
   if (!is_finite(hit.shading_normal) || hit.shading_normal == Vec3{})
     hit.shading_normal = hit.geometric_normal;
   hit.mesh = rh.hit.geomID;
@@ -176,15 +180,15 @@ bool RayQueries::occluded(const Ray& ray, QueryCounters& counters) const {
 
 // Shadow packets use the incoherent context: measured faster than the coherent one here
 // (DESIGN.md §5), since the lanes of a packet go to different points of the light.
-#define PENUMBRA_OCCLUDED_N(N)                                                       \
+#define PENUMBRA_OCCLUDED_N(N)                                                        \
   void RayQueries::occluded(ShadowPacket<N>& packet, QueryCounters& counters) const { \
-    RTCIntersectContext context;                                                     \
-    rtcInitIntersectContext(&context);                                               \
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;                           \
-    alignas(64) RTCRay##N rays;                                                      \
-    fill_packet<N>(packet, rays);                                                    \
-    rtcOccluded##N(packet.valid, impl_->scene, &context, &rays);                     \
-    read_packet<N>(packet, rays, counters);                                          \
+    RTCIntersectContext context;                                                      \
+    rtcInitIntersectContext(&context);                                                \
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;                            \
+    alignas(64) RTCRay##N rays;                                                       \
+    fill_packet<N>(packet, rays);                                                     \
+    rtcOccluded##N(packet.valid, impl_->scene, &context, &rays);                      \
+    read_packet<N>(packet, rays, counters);                                           \
   }
 PENUMBRA_OCCLUDED_N(4)
 PENUMBRA_OCCLUDED_N(8)

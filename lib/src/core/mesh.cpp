@@ -8,6 +8,14 @@ Bounds3 TriangleMesh::bounds() const {
   return b;
 }
 
+TriangleMesh make_quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v) {
+  TriangleMesh quad;
+  quad.positions = {corner, corner + edge_u, corner + edge_u + edge_v, corner + edge_v};
+  quad.normals.assign(4, normalize(cross(edge_u, edge_v)));
+  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return quad;
+}
+
 std::vector<Vec3> compute_vertex_normals(const TriangleMesh& mesh) {
   std::vector<Vec3> normals(mesh.positions.size());
   for (const auto& t : mesh.triangles) {

@@ -20,8 +20,8 @@ uint64_t file_size_of(const std::string& path) {
 
 size_t ply_type_size(const std::string& type) {
   static const std::pair<const char*, size_t> sizes[] = {
-      {"char", 1},  {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},   {"ushort", 2},
-      {"int16", 2}, {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},   {"uint32", 4},
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
       {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   for (auto& [name, size] : sizes)
     if (type == name) return size;
@@ -32,7 +32,8 @@ DeclaredCounts read_ply(const std::string& path, uint64_t size) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   std::getline(in, line);
-  if (line.rfind("ply", 0) != 0) throw InputError(path, "line 1", "not a PLY file (no 'ply' magic)");
+  if (line.rfind("ply", 0) != 0)
+    throw InputError(path, "line 1", "not a PLY file (no 'ply' magic)");
   DeclaredCounts counts;
   uint64_t min_bytes = 0;  // the least the body can take for what the header declares
   std::string element;
@@ -42,8 +43,10 @@ DeclaredCounts read_ply(const std::string& path, uint64_t size) {
     // ascii elements take at least 2 bytes each ("0\n"); binary ones their fixed property sizes
     // (a face list at least its count byte and three indices).
     uint64_t per = counts.binary ? std::max<uint64_t>(element_bytes, 1) : 2;
-    if (element_count > (UINT64_MAX / 16) / per) min_bytes = UINT64_MAX;
-    else min_bytes += element_count * per;
+    if (element_count > (UINT64_MAX / 16) / per)
+      min_bytes = UINT64_MAX;
+    else
+      min_bytes += element_count * per;
   };
   int line_no = 1;
   bool ended = false;
@@ -129,8 +132,10 @@ DeclaredCounts read_obj(const std::string& path) {
     size_t i = line.find_first_not_of(" \t");
     if (i == std::string::npos || i + 1 >= line.size()) continue;
     if ((line[i + 1] == ' ' || line[i + 1] == '\t')) {
-      if (line[i] == 'v') ++v;
-      else if (line[i] == 'f') ++f;
+      if (line[i] == 'v')
+        ++v;
+      else if (line[i] == 'f')
+        ++f;
     }
   }
   counts.vertices = v;
@@ -165,9 +170,8 @@ DeclaredCounts read_stl(const std::string& path, uint64_t size) {
   }
   if (size >= 84)
     throw InputError(path, "header",
-                     "binary STL declares " + std::to_string(n) +
-                         " triangles but the file has " + std::to_string(size) +
-                         " bytes (truncated or corrupt)");
+                     "binary STL declares " + std::to_string(n) + " triangles but the file has " +
+                         std::to_string(size) + " bytes (truncated or corrupt)");
   throw InputError(path, "", "not an STL file (too short)");
 }
 

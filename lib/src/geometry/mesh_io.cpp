@@ -30,7 +30,8 @@ using TriMesh = OpenMesh::TriMesh_ArrayKernelT<>;
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   if (!ext.empty()) ext.erase(0, 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -38,14 +39,15 @@ std::string require_mesh_format(const std::string& path) {
   std::string ext = lower_extension(path);
   const auto& known = mesh_file_extensions();
   if (std::find(known.begin(), known.end(), ext) == known.end())
-    throw InputError(path, "", "unknown mesh format '." + ext + "' (known: obj, ply, off, stl, om)");
+    throw InputError(path, "",
+                     "unknown mesh format '." + ext + "' (known: obj, ply, off, stl, om)");
   return ext;
 }
 
 // OpenMesh's error stream is global. It is redirected once, for the life of the process, into a
-// buffer that each read or write clears and then inspects (connecting per call would leak: OpenMesh's
-// multiplexer does not free disconnected targets). Mesh IO is serialised because of it; it is not
-// on any hot path.
+// buffer that each read or write clears and then inspects (connecting per call would leak:
+// OpenMesh's multiplexer does not free disconnected targets). Mesh IO is serialised because of it;
+// it is not on any hot path.
 std::mutex omerr_mutex;
 
 class OmerrCapture {
@@ -94,8 +96,8 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
   const std::string format = require_mesh_format(path);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(path, "", std::filesystem::exists(path, ec) ? "not a regular file"
-                                                                 : "no such file");
+    throw InputError(path, "",
+                     std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
   const geometry::DeclaredCounts declared = geometry::read_declared_counts(path, format);
 
   PolyMesh poly;
@@ -119,8 +121,9 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
     messages = capture.text();
   }
   if (!ok)
-    throw InputError(path, "", "cannot read " + format + " file" +
-                                   (messages.empty() ? "" : ": " + first_line(messages)));
+    throw InputError(
+        path, "",
+        "cannot read " + format + " file" + (messages.empty() ? "" : ": " + first_line(messages)));
 
   const uint64_t faces_read = poly.n_faces();
   if (declared.faces && faces_read != *declared.faces) {
@@ -148,8 +151,10 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
     int k = 0;
     for (auto v : poly.fv_range(f)) {
       uint32_t idx = uint32_t(v.idx());
-      if (k == 0) first = idx;
-      else if (k >= 2) mesh.triangles.push_back({first, prev, idx});
+      if (k == 0)
+        first = idx;
+      else if (k >= 2)
+        mesh.triangles.push_back({first, prev, idx});
       prev = idx;
       ++k;
     }
@@ -181,7 +186,8 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
   return mesh;
 }
 
-void write_mesh(const TriangleMesh& mesh, const std::string& path, const MeshWriteOptions& options) {
+void write_mesh(const TriangleMesh& mesh, const std::string& path,
+                const MeshWriteOptions& options) {
   const std::string format = require_mesh_format(path);
   TriMesh tri;
   tri.request_vertex_normals();

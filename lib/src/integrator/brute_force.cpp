@@ -2,8 +2,8 @@
 // Each light gets `samples` scrambled-Sobol' points (2-D on rects, 1-D on lines); the points a
 // shading point sees (above its horizon, in front of the light) go into 16-wide shadow packets.
 
-#include "direct_light_estimator.h"
 #include "../lights/light_sampling.h"
+#include "direct_light_estimator.h"
 #include "sampler.h"
 
 namespace penumbra::integrator {

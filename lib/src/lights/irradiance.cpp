@@ -11,13 +11,27 @@ namespace {
 struct D3 {
   double x, y, z;
 };
-D3 to_d(Vec3 v) { return {v.x, v.y, v.z}; }
-D3 sub(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-D3 add(D3 a, D3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-D3 scale(D3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double ddot(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-D3 dcross(D3 a, D3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-double dlen(D3 a) { return std::sqrt(ddot(a, a)); }
+D3 to_d(Vec3 v) {
+  return {v.x, v.y, v.z};
+}
+D3 sub(D3 a, D3 b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+D3 add(D3 a, D3 b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+D3 scale(D3 a, double s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
+double ddot(D3 a, D3 b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+D3 dcross(D3 a, D3 b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+double dlen(D3 a) {
+  return std::sqrt(ddot(a, a));
+}
 
 // Lambert's contour integral over a polygon given relative to x (x at the origin), already
 // clipped to the upper hemisphere of n. Returns the signed sum; |sum| / (2 pi) is the form factor.
@@ -82,7 +96,8 @@ double rect_patch_form_factor(const RectLight& light, Vec3 x, Vec3 n, double s0,
   if (!sees_front(light, x)) return 0;
   D3 c = sub(to_d(light.corner), to_d(x)), eu = to_d(light.edge_u), ev = to_d(light.edge_v);
   D3 rel[4] = {add(c, add(scale(eu, s0), scale(ev, t0))), add(c, add(scale(eu, s1), scale(ev, t0))),
-               add(c, add(scale(eu, s1), scale(ev, t1))), add(c, add(scale(eu, s0), scale(ev, t1)))};
+               add(c, add(scale(eu, s1), scale(ev, t1))),
+               add(c, add(scale(eu, s0), scale(ev, t1)))};
   return form_factor_relative(rel, 4, to_d(n));
 }
 
@@ -100,23 +115,25 @@ double linear_light_factor(const LinearLight& light, Vec3 x, Vec3 n, double u0, 
   if (len <= 0 || u1 <= u0) return 0;
   D3 T = scale(ab, 1 / len);
   D3 xa = sub(to_d(x), a);
-  double t_x = ddot(xa, T);                 // x's coordinate along the axis, from a
-  D3 foot_to_x = sub(xa, scale(T, t_x));    // x - P0
+  double t_x = ddot(xa, T);               // x's coordinate along the axis, from a
+  D3 foot_to_x = sub(xa, scale(T, t_x));  // x - P0
   double d2 = ddot(foot_to_x, foot_to_x);
   // A point on the line itself sees an infinite irradiance; clamp the distance so it stays
   // finite (such points are inside the emitter and never shaded in practice).
   double d2_min = 1e-12 * len * len;
   if (d2 < d2_min) d2 = d2_min;
-  double A = -ddot(dn, foot_to_x);          // n . (P0 - x)
-  double B = ddot(dn, T);                   // n . T
+  double A = -ddot(dn, foot_to_x);                  // n . (P0 - x)
+  double B = ddot(dn, T);                           // n . T
   double lo = u0 * len - t_x, hi = u1 * len - t_x;  // t range relative to P0
   // Horizon: keep the part of the segment where A + B t >= 0.
   if (std::fabs(B) < 1e-300) {
     if (A <= 0) return 0;
   } else {
     double t_star = -A / B;
-    if (B > 0) lo = std::max(lo, t_star);
-    else hi = std::min(hi, t_star);
+    if (B > 0)
+      lo = std::max(lo, t_star);
+    else
+      hi = std::min(hi, t_star);
   }
   if (hi <= lo) return 0;
   auto primitive = [&](double t) {

@@ -20,8 +20,8 @@ inline LightSample sample_rect(const RectLight& light, Vec3 x, Vec3 n, float s, 
   Vec3 d = ls.point - x;
   float r2 = dot(d, d);
   Vec3 area_normal = cross(light.edge_u, light.edge_v);  // length = area
-  float cos_x = dot(n, d);                 // * r
-  float cos_l_area = -dot(area_normal, d);  // * r * area
+  float cos_x = dot(n, d);                               // * r
+  float cos_l_area = -dot(area_normal, d);               // * r * area
   if (cos_x > 0 && cos_l_area > 0 && r2 > 0) ls.geometry = cos_x * cos_l_area / (r2 * r2);
   return ls;
 }

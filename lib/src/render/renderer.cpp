@@ -106,7 +106,8 @@ class PathTracer {
     if (depth < max_depth_ && max_component(mat.mirror) > 0) {
       backend::Ray reflected;
       reflected.origin = sp.shadow_origin;
-      reflected.direction = normalize(ray.direction - sp.normal * (2 * dot(ray.direction, sp.normal)));
+      reflected.direction =
+          normalize(ray.direction - sp.normal * (2 * dot(ray.direction, sp.normal)));
       if (dot(reflected.direction, sp.geometric_normal) > 0) {
         ++reflection_rays;
         PixelResult r = trace(reflected, pixel_seed, depth + 1, counters, reflection_rays);
@@ -168,36 +169,39 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
 
   t0 = Clock::now();
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, tile_count, 1), [&](const tbb::blocked_range<size_t>& range) {
-      backend::enable_fast_float_mode();
-      backend::QueryCounters counters;
-      uint64_t reflections = 0;
-      for (size_t tile = range.begin(); tile != range.end(); ++tile) {
-        if (cancelled.load(std::memory_order_relaxed) ||
-            (params.cancel && params.cancel->load(std::memory_order_relaxed))) {
-          cancelled = true;
-          break;
-        }
-        const int x0 = int(tile % size_t(tiles_x)) * T, y0 = int(tile / size_t(tiles_x)) * T;
-        for (int y = y0; y < std::min(y0 + T, H); ++y)
-          for (int x = x0; x < std::min(x0 + T, W); ++x) {
-            const size_t i = size_t(y) * size_t(W) + size_t(x);
-            const uint64_t before = counters.visibility_tests;
-            backend::Ray ray{r.camera.position, r.camera.ray_direction(x + 0.5f, y + 0.5f), 0, INFINITY};
-            PixelResult px = tracer.trace(ray, integrator::pixel_seed(r.seed, uint32_t(x), uint32_t(y), 0),
-                                          0, counters, reflections);
-            R[i] = px.radiance.x, G[i] = px.radiance.y, B[i] = px.radiance.z, A[i] = px.alpha;
-            tests[i] = float(counters.visibility_tests - before);
-            fraction[i] = px.visible_fraction;
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, tile_count, 1), [&](const tbb::blocked_range<size_t>& range) {
+          backend::enable_fast_float_mode();
+          backend::QueryCounters counters;
+          uint64_t reflections = 0;
+          for (size_t tile = range.begin(); tile != range.end(); ++tile) {
+            if (cancelled.load(std::memory_order_relaxed) ||
+                (params.cancel && params.cancel->load(std::memory_order_relaxed))) {
+              cancelled = true;
+              break;
+            }
+            const int x0 = int(tile % size_t(tiles_x)) * T, y0 = int(tile / size_t(tiles_x)) * T;
+            for (int y = y0; y < std::min(y0 + T, H); ++y)
+              for (int x = x0; x < std::min(x0 + T, W); ++x) {
+                const size_t i = size_t(y) * size_t(W) + size_t(x);
+                const uint64_t before = counters.visibility_tests;
+                backend::Ray ray{r.camera.position, r.camera.ray_direction(x + 0.5f, y + 0.5f), 0,
+                                 INFINITY};
+                PixelResult px =
+                    tracer.trace(ray, integrator::pixel_seed(r.seed, uint32_t(x), uint32_t(y), 0),
+                                 0, counters, reflections);
+                R[i] = px.radiance.x, G[i] = px.radiance.y, B[i] = px.radiance.z, A[i] = px.alpha;
+                tests[i] = float(counters.visibility_tests - before);
+                fraction[i] = px.visible_fraction;
+              }
+            size_t done = ++tiles_done;
+            if (params.progress) params.progress(done, tile_count);
           }
-        size_t done = ++tiles_done;
-        if (params.progress) params.progress(done, tile_count);
-      }
-      std::lock_guard<std::mutex> lock(totals_mutex);
-      totals.visibility_tests += counters.visibility_tests;
-      totals.closest_hit_queries += counters.closest_hit_queries;
-      reflection_total += reflections;
-    });
+          std::lock_guard<std::mutex> lock(totals_mutex);
+          totals.visibility_tests += counters.visibility_tests;
+          totals.closest_hit_queries += counters.closest_hit_queries;
+          reflection_total += reflections;
+        });
   });
   stats.render_seconds = seconds_since(t0);
   if (cancelled) throw CancelledError();

@@ -6,19 +6,6 @@
 #include "penumbra/scene_loader.h"
 
 namespace penumbra {
-namespace {
-
-TriangleMesh make_quad(Vec3 corner, Vec3 edge_u, Vec3 edge_v) {
-  TriangleMesh quad;
-  quad.positions = {corner, corner + edge_u, corner + edge_u + edge_v, corner + edge_v};
-  Vec3 n = normalize(cross(edge_u, edge_v));
-  quad.normals.assign(4, n);
-  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
-  return quad;
-}
-
-}  // namespace
-
 Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
                            const SceneLoadOptions& options) {
   Bounds3 b = mesh.bounds();
@@ -34,7 +21,8 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
   // Ground: a square 10 radii wide under the mesh, facing +y (meshes are taken as y-up).
   const float half = 5 * r;
   Vec3 ground_corner{c.x - half, b.lo.y, c.z - half};
-  scene.meshes.push_back({"ground", make_quad(ground_corner, {0, 0, 2 * half}, {2 * half, 0, 0}), 1});
+  scene.meshes.push_back(
+      {"ground", make_quad_mesh(ground_corner, {0, 0, 2 * half}, {2 * half, 0, 0}), 1});
   scene.meshes.push_back({name, std::move(mesh), 0});
 
   // Camera: in front (+z), a little to the right and above, the whole mesh in view.

@@ -122,8 +122,9 @@ void read_camera(const Node& node, Camera& cam) {
   Vec3 forward = cam.look_at - cam.position;
   if (length(forward) <= 0) node["look_at"].fail("look_at equals position");
   if (length(cross(normalize(forward), normalize(cam.up))) < 1e-4f)
-    node.has("up") ? node["up"].fail("up is parallel to the view direction")
-                   : node.fail("the default up (0,1,0) is parallel to the view direction; set 'up'");
+    node.has("up")
+        ? node["up"].fail("up is parallel to the view direction")
+        : node.fail("the default up (0,1,0) is parallel to the view direction; set 'up'");
 }
 
 Light read_light(const Node& node) {
@@ -164,12 +165,9 @@ TriangleMesh read_quad(const Node& node) {
   node.expect_object({"corner", "edge_u", "edge_v"});
   Vec3 corner = node["corner"].vec3(), eu = node["edge_u"].vec3(), ev = node["edge_v"].vec3();
   Vec3 n = cross(eu, ev);
-  if (!(length(n) > 0)) node["edge_v"].fail("zero-area quad (edge_u and edge_v are zero or parallel)");
-  TriangleMesh quad;
-  quad.positions = {corner, corner + eu, corner + eu + ev, corner + ev};
-  quad.normals.assign(4, normalize(n));
-  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
-  return quad;
+  if (!(length(n) > 0))
+    node["edge_v"].fail("zero-area quad (edge_u and edge_v are zero or parallel)");
+  return make_quad_mesh(corner, eu, ev);
 }
 
 void read_integrator(const Node& node, IntegratorSettings& s) {
@@ -181,10 +179,12 @@ void read_integrator(const Node& node, IntegratorSettings& s) {
       node["type"].fail(e.what());
     }
   }
-  if (node.has("spp")) s.samples_per_pixel = int(node["spp"].integer_in(1, RenderLimits::max_samples_per_pixel));
+  if (node.has("spp"))
+    s.samples_per_pixel = int(node["spp"].integer_in(1, RenderLimits::max_samples_per_pixel));
   if (node.has("seed")) s.seed = uint64_t(node["seed"].integer_in(0, INT64_MAX));
   if (node.has("reflection_depth"))
-    s.reflection_depth = int(node["reflection_depth"].integer_in(0, RenderLimits::max_reflection_depth));
+    s.reflection_depth =
+        int(node["reflection_depth"].integer_in(0, RenderLimits::max_reflection_depth));
 }
 
 std::string line_and_column(const std::string& text, size_t byte) {
@@ -202,7 +202,8 @@ std::string line_and_column(const std::string& text, size_t byte) {
 
 }  // namespace
 
-Scene parse_json_scene(const std::string& text, const std::string& name, const std::string& base_dir) {
+Scene parse_json_scene(const std::string& text, const std::string& name,
+                       const std::string& base_dir) {
   json doc;
   try {
     doc = json::parse(text);
@@ -210,11 +211,13 @@ Scene parse_json_scene(const std::string& text, const std::string& name, const s
     std::string what = e.what();
     // nlohmann's text is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
     size_t colon = what.find(": ");
-    throw InputError(name, line_and_column(text, e.byte),
-                     "malformed JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
+    throw InputError(
+        name, line_and_column(text, e.byte),
+        "malformed JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
   }
   Node root(doc, name, "");
-  root.expect_object({"camera", "materials", "meshes", "lights", "integrator", "background", "comment"});
+  root.expect_object(
+      {"camera", "materials", "meshes", "lights", "integrator", "background", "comment"});
 
   Scene scene;
   scene.source = name;

@@ -20,8 +20,8 @@ struct ExrMetadata {
 };
 
 /// Writes every channel of `image` (ZIP compressed). Throws Error.
-void write_exr(const std::string& path, const Image& image, ExrPixelType type = ExrPixelType::float32,
-               const ExrMetadata& metadata = {});
+void write_exr(const std::string& path, const Image& image,
+               ExrPixelType type = ExrPixelType::float32, const ExrMetadata& metadata = {});
 
 /// Reads every channel of an EXR as float. Throws InputError naming the file.
 Image read_exr(const std::string& path);

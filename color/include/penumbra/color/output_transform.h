@@ -18,10 +18,10 @@ namespace penumbra::color {
 
 /// What to transform from and to. Empty strings take the config's defaults.
 struct OutputTransformParams {
-  std::string config;       ///< path of a config.ocio; empty: $OCIO, else the bundled config
-  std::string input_space;  ///< empty: the config's scene_linear role
-  std::string display;      ///< empty: the config's default display
-  std::string view;         ///< empty: the display's default view
+  std::string config;              ///< path of a config.ocio; empty: $OCIO, else the bundled config
+  std::string input_space;         ///< empty: the config's scene_linear role
+  std::string display;             ///< empty: the config's default display
+  std::string view;                ///< empty: the display's default view
   std::vector<std::string> looks;  ///< applied in order, in their process spaces
 };
 
