@@ -65,7 +65,10 @@ nlohmann::json stats_json(const RenderStats& s, double load, double output,
 
 int render_command(const std::vector<std::string>& args) {
   std::string input, exr_path, png_path, stats_path, integrator, config, display, view, light;
+  std::string patch_samples, split, boundary_value, packets, blocks;
   int width = 0, height = 0, spp = 0, threads = 0, reflection_depth = -1;
+  int initial_patches = 0, max_depth = 0, samples_per_patch = 0;
+  double illumination_threshold = 0, noise_threshold = 0;
   uint64_t seed = 0;
   bool half = false, quiet = false;
 
@@ -125,12 +128,35 @@ int render_command(const std::vector<std::string>& args) {
 
   try {
     RenderParams params;
-    if (vm.count("integrator")) params.integrator = parse_integrator(integrator);
-    if (vm.count("spp")) params.samples_per_pixel = spp;
-    if (vm.count("seed")) params.seed = seed;
+    IntegratorSettings& set = params.settings;
+    auto on_off = [](const std::string& option, const std::string& value) {
+      if (value == "on") return true;
+      if (value == "off") return false;
+      throw InputError("--" + option + " must be on or off, not '" + value + "'");
+    };
+    if (vm.count("integrator")) set.type = parse_integrator(integrator);
+    if (vm.count("spp")) set.samples_per_pixel = spp;
+    if (vm.count("seed")) set.seed = seed;
+    if (vm.count("reflection-depth")) set.reflection_depth = reflection_depth;
+    if (vm.count("patch-samples")) set.patch_samples = parse_patch_samples(patch_samples);
+    if (vm.count("split")) set.split = parse_patch_split(split);
+    if (vm.count("initial-patches")) set.initial_patches = initial_patches;
+    if (vm.count("illumination-threshold")) set.illumination_threshold = illumination_threshold;
+    if (vm.count("noise-threshold")) set.noise_threshold = noise_threshold;
+    if (vm.count("max-depth")) set.max_depth = max_depth;
+    if (vm.count("samples-per-patch")) set.samples_per_patch = samples_per_patch;
+    if (vm.count("packets")) set.packets = on_off("packets", packets);
+    if (vm.count("boundary-value")) set.boundary_value = on_off("boundary-value", boundary_value);
+    if (vm.count("blocks")) {
+      if (blocks == "off")
+        set.block_size = 0;
+      else if (blocks == "4" || blocks == "8" || blocks == "16")
+        set.block_size = std::stoi(blocks);
+      else
+        throw InputError("--blocks must be 4, 8, 16 or off, not '" + blocks + "'");
+    }
     if (vm.count("width")) params.width = width;
     if (vm.count("height")) params.height = height;
-    if (vm.count("reflection-depth")) params.reflection_depth = reflection_depth;
     params.threads = threads;
     if (threads < 0) return usage_error("--threads must be >= 0");
 

@@ -13,12 +13,14 @@ add_library(penumbra_scene
   src/core/atomic_file.cpp
   src/core/camera.cpp
   src/core/image.cpp
+  src/core/integrator_settings.cpp
   src/core/light.cpp
   src/core/mesh.cpp
   src/core/scene.cpp
   src/geometry/declared_counts.cpp
   src/geometry/mesh_io.cpp
   src/lights/irradiance.cpp
+  src/lights/patched_light.cpp
   src/scene/bare_mesh_scene.cpp
   src/scene/json_scene.cpp
   src/scene/loader_registry.cpp
@@ -32,7 +34,8 @@ add_library(penumbra_backend src/backend/ray_queries.cpp)
 target_link_libraries(penumbra_backend PUBLIC penumbra_scene PRIVATE embree)
 
 add_library(penumbra_render
-  src/integrator/brute_force.cpp
+  src/integrator/adaptive.cpp
+  src/integrator/monte_carlo.cpp
   src/render/renderer.cpp)
 target_link_libraries(penumbra_render PUBLIC penumbra_scene PRIVATE penumbra_backend TBB::tbb)
 

@@ -13,7 +13,9 @@ using namespace penumbra;
 
 namespace {
 
-TriangleMesh quad(Vec3 corner, Vec3 eu, Vec3 ev) { return make_quad_mesh(corner, eu, ev); }
+TriangleMesh quad(Vec3 corner, Vec3 eu, Vec3 ev) {
+  return make_quad_mesh(corner, eu, ev);
+}
 
 constexpr float kAlbedo = 0.5f;
 
@@ -61,73 +63,96 @@ float at(const Image& img, const char* channel, int x, int y) {
 
 }  // namespace
 
-TEST_CASE("brute force matches the exact soft shadow of a half-plane", "[render]") {
-  for (const Light& light : {Light(kRect), Light(kLine)}) {
-    INFO(light_type_name(light));
-    Scene scene = half_plane_scene(light);
-    RenderParams params;
-    params.samples_per_pixel = 1024;
-    RenderResult r = render(scene, params);
-    const Image& img = r.image;
-    const int y = 8;
-    float lit = 0, previous = -1;
-    int lit_pixels = 0, umbra_pixels = 0, penumbra_pixels = 0;
-    for (int x = 0; x < img.width; ++x) {
-      Vec3 p = ground_point(scene.camera, x, y);
-      float expected = exact_radiance(light, p), got = at(img, "R", x, y);
-      INFO("pixel " << x << " at x=" << p.x << ": expected " << expected << ", got " << got);
-      CHECK(got == Approx(expected).margin(0.01f * exact_radiance(light, {1, 0, 0})));
-      CHECK(at(img, "A", x, y) == 1.0f);
-      if (p.x > 0.26f) {
-        ++lit_pixels;
-        lit = std::max(lit, got);
-        CHECK(at(img, "visibility.fraction", x, y) == Approx(1.0f));
-      } else if (p.x < -0.26f) {
-        ++umbra_pixels;
-        CHECK(got == 0.0f);  // every shadow ray blocked: exactly dark
-        CHECK(at(img, "visibility.fraction", x, y) == 0.0f);
-      } else {
-        ++penumbra_pixels;
-        float f = at(img, "visibility.fraction", x, y);
-        CHECK(f >= 0.0f);
-        CHECK(f <= 1.0f);
+struct IntegratorCase {
+  IntegratorType type;
+  int spp;
+  float tolerance;  // of the lit radiance at x = 1
+};
+
+TEST_CASE("every integrator matches the exact soft shadow of a half-plane", "[render]") {
+  const IntegratorCase cases[] = {{IntegratorType::brute, 1024, 0.01f},
+                                  {IntegratorType::ratio, 256, 0.01f},
+                                  {IntegratorType::adaptive, 0, 0.02f}};
+  for (const IntegratorCase& ic : cases)
+    for (const Light& light : {Light(kRect), Light(kLine)}) {
+      INFO(integrator_name(ic.type) << " " << light_type_name(light));
+      Scene scene = half_plane_scene(light);
+      RenderParams params;
+      params.settings.type = ic.type;
+      if (ic.spp) params.settings.samples_per_pixel = ic.spp;
+      RenderResult r = render(scene, params);
+      const Image& img = r.image;
+      const int y = 8;
+      float lit = 0, previous = -1;
+      int lit_pixels = 0, umbra_pixels = 0, penumbra_pixels = 0;
+      for (int x = 0; x < img.width; ++x) {
+        Vec3 p = ground_point(scene.camera, x, y);
+        float expected = exact_radiance(light, p), got = at(img, "R", x, y);
+        INFO("pixel " << x << " at x=" << p.x << ": expected " << expected << ", got " << got);
+        CHECK(got == Approx(expected).margin(ic.tolerance * exact_radiance(light, {1, 0, 0})));
+        CHECK(at(img, "A", x, y) == 1.0f);
+        if (p.x > 0.26f) {
+          ++lit_pixels;
+          lit = std::max(lit, got);
+          CHECK(at(img, "visibility.fraction", x, y) == Approx(1.0f));
+        } else if (p.x < -0.26f) {
+          ++umbra_pixels;
+          CHECK(got == 0.0f);  // every shadow ray blocked: exactly dark
+          CHECK(at(img, "visibility.fraction", x, y) == 0.0f);
+        } else {
+          ++penumbra_pixels;
+          float f = at(img, "visibility.fraction", x, y);
+          CHECK(f >= 0.0f);
+          CHECK(f <= 1.0f);
+        }
+        // Monotone across the shadow edge (a little slack for Monte Carlo noise); beyond it the
+        // ground darkens again with distance from the light.
+        if (p.x < 0.25f)
+          CHECK(got >= previous - 0.2f * ic.tolerance * exact_radiance(light, {1, 0, 0}));
+        previous = std::max(previous, got);
+        if (ic.type != IntegratorType::adaptive) CHECK(at(img, "visibility.tests", x, y) > 0);
       }
-      // Monotone across the shadow edge (a little slack for Monte Carlo noise); beyond it the
-      // ground darkens again with distance from the light.
-      if (p.x < 0.25f) CHECK(got >= previous - 0.002f * exact_radiance(light, {1, 0, 0}));
-      previous = std::max(previous, got);
-      CHECK(at(img, "visibility.tests", x, y) > 0);
+      CHECK(lit_pixels > 5);
+      CHECK(umbra_pixels > 5);
+      CHECK(penumbra_pixels > 5);
+      CHECK(lit > 0);
+      CHECK(r.stats.camera_rays == uint64_t(img.width) * uint64_t(img.height));
+      CHECK(r.stats.visibility_tests > 0);
     }
-    CHECK(lit_pixels > 5);
-    CHECK(umbra_pixels > 5);
-    CHECK(penumbra_pixels > 5);
-    CHECK(lit > 0);
-    CHECK(r.stats.camera_rays == uint64_t(img.width) * uint64_t(img.height));
-    CHECK(r.stats.visibility_tests > 0);
-  }
 }
 
 TEST_CASE("the image does not depend on thread count or tile size", "[render]") {
-  Scene scene = half_plane_scene(kRect);
-  scene.camera.width = 40;
-  scene.camera.height = 24;
-  RenderParams one;
-  one.threads = 1;
-  one.samples_per_pixel = 37;
-  RenderParams two = one;
-  two.threads = 2;
-  two.tile_size = 7;
-  RenderResult a = render(scene, one), b = render(scene, two);
-  REQUIRE(a.image.channels.size() == b.image.channels.size());
-  for (size_t c = 0; c < a.image.channels.size(); ++c)
-    CHECK(a.image.channels[c].values == b.image.channels[c].values);
-  CHECK(a.stats.visibility_tests == b.stats.visibility_tests);
+  for (IntegratorType type :
+       {IntegratorType::brute, IntegratorType::ratio, IntegratorType::adaptive})
+    for (PatchSamples placement : {PatchSamples::corner, PatchSamples::jittered}) {
+      if (type != IntegratorType::adaptive && placement == PatchSamples::jittered) continue;
+      INFO(integrator_name(type) << (placement == PatchSamples::jittered ? " jittered" : ""));
+      Scene scene = half_plane_scene(kRect);
+      scene.camera.width = 43;
+      scene.camera.height = 29;
+      RenderParams one;
+      one.threads = 1;
+      one.settings.type = type;
+      one.settings.samples_per_pixel = 37;
+      one.settings.patch_samples = placement;
+      RenderParams two = one;
+      two.threads = 2;
+      two.tile_size = 8;
+      RenderResult a = render(scene, one), b = render(scene, two);
+      REQUIRE(a.image.channels.size() == b.image.channels.size());
+      for (size_t c = 0; c < a.image.channels.size(); ++c)
+        CHECK(a.image.channels[c].values == b.image.channels[c].values);
+      CHECK(a.stats.visibility_tests == b.stats.visibility_tests);
+    }
 
   // A different seed is different noise around the same answer.
+  Scene scene = half_plane_scene(kRect);
+  RenderParams one;
+  one.settings.type = IntegratorType::brute;
+  one.settings.samples_per_pixel = 37;
   RenderParams other = one;
-  other.seed = 12345;
-  RenderResult c = render(scene, other);
-  CHECK(c.image.at("R").values != a.image.at("R").values);
+  other.settings.seed = 12345;
+  CHECK(render(scene, other).image.at("R").values != render(scene, one).image.at("R").values);
 }
 
 TEST_CASE("a mirror floor shows the lit ceiling it reflects, exactly", "[render]") {
@@ -145,15 +170,16 @@ TEST_CASE("a mirror floor shows the lit ceiling it reflects, exactly", "[render]
   s.camera = half_plane_scene(kRect).camera;
 
   RenderParams params;
-  params.samples_per_pixel = 256;
-  params.reflection_depth = 0;
+  params.settings.type = IntegratorType::brute;
+  params.settings.samples_per_pixel = 256;
+  params.settings.reflection_depth = 0;
   RenderResult flat = render(s, params);
   float sum_flat = 0;
   for (float v : flat.image.at("R").values) sum_flat += v;
   CHECK(sum_flat == 0.0f);
   CHECK(flat.stats.reflection_rays == 0);
 
-  params.reflection_depth = 1;
+  params.settings.reflection_depth = 1;
   RenderResult mirrored = render(s, params);
   CHECK(mirrored.stats.reflection_rays == uint64_t(s.camera.width) * uint64_t(s.camera.height));
   for (int x : {3, 20, 32, 50}) {
@@ -173,7 +199,7 @@ TEST_CASE("bad render parameters are errors", "[render][errors]") {
   p.width = 0;
   CHECK_THROWS_AS(render(scene, p), InputError);
   p = {};
-  p.samples_per_pixel = -3;
+  p.settings.samples_per_pixel = -3;
   CHECK_THROWS_AS(render(scene, p), InputError);
   p = {};
   p.width = RenderLimits::max_resolution + 1;

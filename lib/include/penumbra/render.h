@@ -3,9 +3,9 @@
 // point by every light with soft shadows, optionally one mirror reflection.
 //
 //   penumbra::Scene scene = penumbra::load_scene("data/scenes/default.json");
-//   penumbra::RenderParams params;          // brute force, 100 light samples per pixel
+//   penumbra::RenderParams params;          // the adaptive integrator, default settings
 //   penumbra::RenderResult result = penumbra::render(scene, params);
-//   // result.image has channels R G B A, visibility.tests, visibility.fraction
+//   // result.image has channels R G B A, visibility.tests, visibility.fraction, visibility.noise
 //
 // The image depends only on the scene, the parameters and the seed: not on the thread count,
 // the tile order or the machine.
@@ -21,12 +21,9 @@
 
 namespace penumbra {
 
-/// Render parameters; unset optionals take the scene's integrator settings, then the defaults.
+/// Render parameters. Unset integrator settings take the scene's, then the defaults.
 struct RenderParams {
-  std::optional<IntegratorType> integrator;  ///< default brute
-  std::optional<int> samples_per_pixel;      ///< light samples per point per light, default 100
-  std::optional<uint64_t> seed;              ///< default 0
-  std::optional<int> reflection_depth;       ///< mirror bounces, default 1
+  IntegratorSettings settings;
   std::optional<int> width;                  ///< override the camera's resolution
   std::optional<int> height;
   int threads = 0;     ///< 0: all hardware threads
@@ -57,14 +54,24 @@ struct RenderStats {
   uint64_t reflection_rays = 0;
   uint64_t triangles = 0;
   double build_seconds = 0;   ///< acceleration structure
-  double render_seconds = 0;  ///< tracing and shading
+  double render_seconds = 0;  ///< tracing and shading (wall clock)
+  /// Adaptive integrator only: patches whose visibility was classified, patches split, 4x4
+  /// packets traced together / split into single points, inner points solved by boundary-value
+  /// interpolation, block-interior points decided by their block's perimeter.
+  uint64_t patches_visited = 0, subdivisions = 0, coherent_packets = 0, split_packets = 0;
+  uint64_t interpolated_points = 0, classified_points = 0;
+  /// Thread-seconds inside occlusion queries, and in the rest of shading (estimation): the
+  /// balance between visibility cost and bookkeeping.
+  double trace_thread_seconds = 0, estimate_thread_seconds = 0;
+  AdaptiveParams adaptive;  ///< the parameters used (adaptive only)
 };
 
 /// The rendered image and its statistics.
 struct RenderResult {
   /// Channels: R, G, B, A (linear scene-referred Rec.709), visibility.tests (occlusion queries
-  /// per pixel), visibility.fraction (unoccluded-weighted visible fraction of the lights at the
-  /// primary hit; 1 where nothing was hit).
+  /// per pixel, all bounces), visibility.fraction (unoccluded-weighted visible fraction of the
+  /// lights at the primary hit; 1 where nothing was hit), visibility.noise (the adaptive
+  /// integrator's largest noise measure at the primary hit; 0 for the others).
   Image image;
   RenderStats stats;
 };

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "penumbra/camera.h"
+#include "penumbra/integrator_settings.h"
 #include "penumbra/light.h"
 #include "penumbra/mesh.h"
 
@@ -27,17 +28,6 @@ struct SceneMesh {
   uint32_t material = 0;
 };
 
-/// Which estimator the renderer uses.
-enum class IntegratorType { brute };
-
-/// Integrator settings a scene file may carry; command-line options override them.
-struct IntegratorSettings {
-  std::optional<IntegratorType> type;
-  std::optional<int> samples_per_pixel;  ///< light samples per point (brute force)
-  std::optional<uint64_t> seed;
-  std::optional<int> reflection_depth;
-};
-
 /// Everything the renderer needs.
 struct Scene {
   Camera camera;
@@ -51,9 +41,5 @@ struct Scene {
   size_t triangle_count() const;
   Bounds3 bounds() const;
 };
-
-const char* integrator_name(IntegratorType type);
-/// Parses "brute"; throws InputError naming the choices otherwise.
-IntegratorType parse_integrator(const std::string& name);
 
 }  // namespace penumbra

@@ -7,6 +7,7 @@
 
 #include <embree3/rtcore.h>
 #include <pmmintrin.h>
+#include <x86intrin.h>
 #include <xmmintrin.h>
 
 #include <string>
@@ -162,6 +163,7 @@ std::optional<SurfaceHit> RayQueries::intersect(const Ray& ray, QueryCounters& c
 
 bool RayQueries::occluded(const Ray& ray, QueryCounters& counters) const {
   ++counters.visibility_tests;
+  const uint64_t c0 = __rdtsc();
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
@@ -175,25 +177,37 @@ bool RayQueries::occluded(const Ray& ray, QueryCounters& counters) const {
   r.id = 0;
   r.flags = 0;
   rtcOccluded1(impl_->scene, &context, &r);
+  counters.occlusion_cycles += __rdtsc() - c0;
   return r.tfar == -INFINITY;
 }
 
+namespace {
 // Shadow packets use the incoherent context: measured faster than the coherent one here
 // (DESIGN.md §5), since the lanes of a packet go to different points of the light.
-#define PENUMBRA_OCCLUDED_N(N)                                                        \
-  void RayQueries::occluded(ShadowPacket<N>& packet, QueryCounters& counters) const { \
-    RTCIntersectContext context;                                                      \
-    rtcInitIntersectContext(&context);                                                \
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;                            \
-    alignas(64) RTCRay##N rays;                                                       \
-    fill_packet<N>(packet, rays);                                                     \
-    rtcOccluded##N(packet.valid, impl_->scene, &context, &rays);                      \
-    read_packet<N>(packet, rays, counters);                                           \
-  }
-PENUMBRA_OCCLUDED_N(4)
-PENUMBRA_OCCLUDED_N(8)
-PENUMBRA_OCCLUDED_N(16)
-#undef PENUMBRA_OCCLUDED_N
+template <int N, typename RTCRayN, typename OccludedFn>
+void occluded_packet(RTCScene scene, ShadowPacket<N>& packet, QueryCounters& counters,
+                     OccludedFn occluded_fn) {
+  const uint64_t c0 = __rdtsc();
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  alignas(64) RTCRayN rays;
+  fill_packet<N>(packet, rays);
+  occluded_fn(packet.valid, scene, &context, &rays);
+  read_packet<N>(packet, rays, counters);
+  counters.occlusion_cycles += __rdtsc() - c0;
+}
+}  // namespace
+
+void RayQueries::occluded(ShadowPacket<4>& packet, QueryCounters& counters) const {
+  occluded_packet<4, RTCRay4>(impl_->scene, packet, counters, rtcOccluded4);
+}
+void RayQueries::occluded(ShadowPacket<8>& packet, QueryCounters& counters) const {
+  occluded_packet<8, RTCRay8>(impl_->scene, packet, counters, rtcOccluded8);
+}
+void RayQueries::occluded(ShadowPacket<16>& packet, QueryCounters& counters) const {
+  occluded_packet<16, RTCRay16>(impl_->scene, packet, counters, rtcOccluded16);
+}
 
 float RayQueries::origin_offset(Vec3 p) const {
   // Relative offset: float rounding of a hit grows with |p|; the scene-scale floor covers points

@@ -56,6 +56,7 @@ struct alignas(64) ShadowPacket {
 struct QueryCounters {
   uint64_t visibility_tests = 0;
   uint64_t closest_hit_queries = 0;
+  uint64_t occlusion_cycles = 0;  ///< TSC cycles spent inside occlusion queries
 };
 
 /// An acceleration structure over a scene's meshes.

@@ -1,7 +1,5 @@
 #include "penumbra/scene.h"
 
-#include "penumbra/error.h"
-
 namespace penumbra {
 
 size_t Scene::triangle_count() const {
@@ -14,19 +12,6 @@ Bounds3 Scene::bounds() const {
   Bounds3 b;
   for (const SceneMesh& m : meshes) b.extend(m.mesh.bounds());
   return b;
-}
-
-const char* integrator_name(IntegratorType type) {
-  switch (type) {
-    case IntegratorType::brute:
-      return "brute";
-  }
-  return "unknown";
-}
-
-IntegratorType parse_integrator(const std::string& name) {
-  if (name == "brute") return IntegratorType::brute;
-  throw InputError("unknown integrator '" + name + "' (choices: brute)");
 }
 
 }  // namespace penumbra

@@ -1,10 +1,13 @@
-// The render driver: resolves parameters, builds the backend, splits the image into tiles, runs
-// them on TBB's threads, and traces camera rays and one level of mirror reflections. Shading of
-// each hit is delegated to a DirectLightEstimator.
+// The render driver: resolves parameters, builds the backend, splits the image into tiles and
+// runs them on TBB's threads. A tile traces its camera rays, hands the grid of hits to the
+// estimator, then traces mirror reflections and shades their hits the same way, one bounce at a
+// time. Tiles are aligned to a multiple of 8 pixels, so that estimators that work on pixel blocks
+// see the same blocks whatever the tile size and thread count.
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <x86intrin.h>
 
 #include <atomic>
 #include <chrono>
@@ -30,20 +33,25 @@ struct Resolved {
   int spp;
   uint64_t seed;
   int reflection_depth;
+  AdaptiveParams adaptive;
   Camera camera;
   int threads;
+  int tile;
 };
 
 Resolved resolve(const Scene& scene, const RenderParams& p) {
+  const IntegratorSettings s = p.settings.over(scene.integrator);
   Resolved r;
-  r.integrator = p.integrator.value_or(scene.integrator.type.value_or(IntegratorType::brute));
-  r.spp = p.samples_per_pixel.value_or(scene.integrator.samples_per_pixel.value_or(100));
-  r.seed = p.seed.value_or(scene.integrator.seed.value_or(0));
-  r.reflection_depth = p.reflection_depth.value_or(scene.integrator.reflection_depth.value_or(1));
+  r.integrator = s.type.value_or(IntegratorType::adaptive);
+  r.spp = s.samples_per_pixel.value_or(100);
+  r.seed = s.seed.value_or(0);
+  r.reflection_depth = s.reflection_depth.value_or(1);
+  r.adaptive = s.adaptive();
   r.camera = scene.camera;
   if (p.width) r.camera.width = *p.width;
   if (p.height) r.camera.height = *p.height;
   r.threads = p.threads > 0 ? p.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  r.tile = (p.tile_size + 7) / 8 * 8;
 
   auto check = [](bool ok, const std::string& what) {
     if (!ok) throw InputError(what);
@@ -62,33 +70,107 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
   check(p.tile_size >= 1 && p.tile_size <= 1024, "tile size out of range (1..1024)");
   check(p.threads >= 0 && p.threads <= 1024, "thread count out of range (0..1024)");
   check(!scene.lights.empty(), "the scene has no lights");
+  if (r.integrator == IntegratorType::adaptive && r.adaptive.block_size > 0)
+    r.tile = (r.tile + r.adaptive.block_size - 1) / r.adaptive.block_size * r.adaptive.block_size;
   return r;
 }
 
-// What one camera path gives a pixel.
-struct PixelResult {
-  Vec3 radiance;
-  float alpha = 0;
-  float visible_fraction = 1;
-};
+// TSC cycles per second, measured once, to report cycle counts as seconds.
+double tsc_per_second() {
+  static const double rate = [] {
+    auto t0 = Clock::now();
+    uint64_t c0 = __rdtsc();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return double(__rdtsc() - c0) / seconds_since(t0);
+  }();
+  return rate;
+}
 
-class PathTracer {
+// Shades one tile: camera rays, then each bounce's hits through the estimator.
+class TileRenderer {
  public:
-  PathTracer(const Scene& scene, const backend::RayQueries& rays,
-             const integrator::DirectLightEstimator& estimator, int max_depth)
-      : scene_(scene), rays_(rays), estimator_(estimator), max_depth_(max_depth) {}
+  TileRenderer(const Scene& scene, const backend::RayQueries& rays,
+               const integrator::DirectLightEstimator& estimator, const Resolved& r)
+      : scene_(scene), rays_(rays), estimator_(estimator), r_(r) {}
 
-  // Radiance along `ray`; depth 0 is the camera ray.
-  PixelResult trace(const backend::Ray& ray, uint64_t pixel_seed, int depth,
-                    backend::QueryCounters& counters, uint64_t& reflection_rays) const {
-    PixelResult out;
-    std::optional<backend::SurfaceHit> hit = rays_.intersect(ray, counters);
-    if (!hit) {
-      out.radiance = scene_.background;
-      return out;
+  struct Output {
+    float *R, *G, *B, *A, *tests, *fraction, *noise;
+  };
+
+  void render(int x0, int y0, int w, int h, const Output& out,
+              integrator::EstimatorCounters& counters, uint64_t& reflection_rays) const {
+    const size_t n = size_t(w) * size_t(h);
+    std::vector<integrator::ShadingPoint> points(n);
+    std::vector<integrator::DirectLight> light(n);
+    std::vector<Vec3> radiance(n), throughput(n, Vec3{1, 1, 1}), direction(n);
+    std::vector<uint32_t> material(n), tests(n, 0);
+    std::vector<float> alpha(n, 0), fraction(n, 1), noise(n, 0);
+
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t i = size_t(y) * size_t(w) + size_t(x);
+        direction[i] = r_.camera.ray_direction(float(x0 + x) + 0.5f, float(y0 + y) + 0.5f);
+        if (trace(backend::Ray{r_.camera.position, direction[i], 0, INFINITY}, points[i],
+                  material[i], counters))
+          alpha[i] = 1;
+        else
+          radiance[i] = scene_.background;
+      }
+
+    for (int bounce = 0;; ++bounce) {
+      integrator::PointGrid grid{x0, y0, w, h, bounce, points.data()};
+      std::fill(light.begin(), light.end(), integrator::DirectLight{});
+      estimator_.estimate(grid, r_.seed, counters, light.data());
+      bool any_reflection = false;
+      for (size_t i = 0; i < n; ++i) {
+        if (!points[i].valid) continue;
+        const Material& mat = scene_.materials[material[i]];
+        radiance[i] += throughput[i] * mat.albedo * light[i].irradiance * float(1.0 / kPi);
+        tests[i] += light[i].visibility_tests;
+        if (bounce == 0) {
+          fraction[i] = light[i].unoccluded > 0 ? light[i].visible / light[i].unoccluded : 1.0f;
+          noise[i] = light[i].noise;
+        }
+        any_reflection |= bounce < r_.reflection_depth && max_component(mat.mirror) > 0;
+      }
+      if (!any_reflection) break;
+
+      for (size_t i = 0; i < n; ++i) {
+        integrator::ShadingPoint& p = points[i];
+        if (!p.valid) continue;
+        const Material& mat = scene_.materials[material[i]];
+        p.valid = false;
+        if (bounce >= r_.reflection_depth || max_component(mat.mirror) <= 0) continue;
+        Vec3 d = direction[i];
+        Vec3 reflected = normalize(d - p.normal * (2 * dot(d, p.normal)));
+        if (dot(reflected, p.geometric_normal) <= 0) continue;  // shading normal bent too far
+        ++reflection_rays;
+        throughput[i] = throughput[i] * mat.mirror;
+        direction[i] = reflected;
+        if (!trace(backend::Ray{p.shadow_origin, reflected, 0, INFINITY}, p, material[i], counters))
+          radiance[i] += throughput[i] * scene_.background;
+      }
     }
-    out.alpha = 1;
-    integrator::ShadingPoint sp;
+
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t i = size_t(y) * size_t(w) + size_t(x);
+        const size_t o = size_t(y0 + y) * size_t(r_.camera.width) + size_t(x0 + x);
+        out.R[o] = radiance[i].x, out.G[o] = radiance[i].y, out.B[o] = radiance[i].z;
+        out.A[o] = alpha[i];
+        out.tests[o] = float(tests[i]);
+        out.fraction[o] = fraction[i];
+        out.noise[o] = noise[i];
+      }
+  }
+
+ private:
+  // Closest hit along `ray`; fills the shading point (normals facing the ray) on a hit.
+  bool trace(const backend::Ray& ray, integrator::ShadingPoint& sp, uint32_t& material,
+             integrator::EstimatorCounters& counters) const {
+    std::optional<backend::SurfaceHit> hit = rays_.intersect(ray, counters.queries);
+    sp.valid = bool(hit);
+    if (!hit) return false;
     sp.position = hit->position;
     // Two-sided surfaces: shade the side the ray sees.
     sp.geometric_normal = dot(hit->geometric_normal, ray.direction) > 0 ? -hit->geometric_normal
@@ -96,32 +178,15 @@ class PathTracer {
     sp.normal = dot(hit->shading_normal, sp.geometric_normal) < 0 ? -hit->shading_normal
                                                                   : hit->shading_normal;
     sp.shadow_origin = sp.position + sp.geometric_normal * rays_.origin_offset(sp.position);
-
-    const Material& mat = scene_.materials[hit->material];
-    integrator::DirectLight direct =
-        estimator_.estimate(sp, integrator::mix64(pixel_seed + uint64_t(depth)), counters);
-    out.radiance = mat.albedo * direct.irradiance * float(1.0 / kPi);
-    out.visible_fraction = direct.unoccluded > 0 ? direct.visible / direct.unoccluded : 1.0f;
-
-    if (depth < max_depth_ && max_component(mat.mirror) > 0) {
-      backend::Ray reflected;
-      reflected.origin = sp.shadow_origin;
-      reflected.direction =
-          normalize(ray.direction - sp.normal * (2 * dot(ray.direction, sp.normal)));
-      if (dot(reflected.direction, sp.geometric_normal) > 0) {
-        ++reflection_rays;
-        PixelResult r = trace(reflected, pixel_seed, depth + 1, counters, reflection_rays);
-        out.radiance += mat.mirror * r.radiance;
-      }
-    }
-    return out;
+    sp.mesh = hit->mesh;
+    material = hit->material;
+    return true;
   }
 
- private:
   const Scene& scene_;
   const backend::RayQueries& rays_;
   const integrator::DirectLightEstimator& estimator_;
-  int max_depth_;
+  const Resolved& r_;
 };
 
 }  // namespace
@@ -133,11 +198,12 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   stats.integrator = integrator_name(r.integrator);
   stats.width = r.camera.width;
   stats.height = r.camera.height;
-  stats.samples_per_pixel = r.spp;
+  stats.samples_per_pixel = r.integrator == IntegratorType::adaptive ? 0 : r.spp;
   stats.seed = r.seed;
   stats.reflection_depth = r.reflection_depth;
   stats.threads = r.threads;
   stats.triangles = scene.triangle_count();
+  if (r.integrator == IntegratorType::adaptive) stats.adaptive = r.adaptive;
 
   tbb::task_arena arena(r.threads);
   std::unique_ptr<backend::RayQueries> rays;
@@ -146,33 +212,39 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   stats.build_seconds = seconds_since(t0);
 
   std::unique_ptr<integrator::DirectLightEstimator> estimator =
-      integrator::make_brute_force_estimator(scene, *rays, r.spp);
-  PathTracer tracer(scene, *rays, *estimator, r.reflection_depth);
+      r.integrator == IntegratorType::adaptive
+          ? integrator::make_adaptive_estimator(scene, *rays, r.adaptive)
+          : integrator::make_monte_carlo_estimator(scene, *rays, r.spp,
+                                                   r.integrator == IntegratorType::ratio);
+  TileRenderer tiles(scene, *rays, *estimator, r);
 
-  const int W = r.camera.width, H = r.camera.height, T = params.tile_size;
+  const int W = r.camera.width, H = r.camera.height, T = r.tile;
   Image& img = result.image;
   img = Image(W, H);
-  float* R = img.add_channel("R").values.data();
-  float* G = img.add_channel("G").values.data();
-  float* B = img.add_channel("B").values.data();
-  float* A = img.add_channel("A").values.data();
-  float* tests = img.add_channel("visibility.tests").values.data();
-  float* fraction = img.add_channel("visibility.fraction", 1.0f).values.data();
+  TileRenderer::Output out{img.add_channel("R").values.data(),
+                           img.add_channel("G").values.data(),
+                           img.add_channel("B").values.data(),
+                           img.add_channel("A").values.data(),
+                           img.add_channel("visibility.tests").values.data(),
+                           img.add_channel("visibility.fraction", 1.0f).values.data(),
+                           img.add_channel("visibility.noise").values.data()};
 
   const int tiles_x = (W + T - 1) / T, tiles_y = (H + T - 1) / T;
   const size_t tile_count = size_t(tiles_x) * size_t(tiles_y);
   std::atomic<size_t> tiles_done{0};
   std::atomic<bool> cancelled{false};
   std::mutex totals_mutex;
-  backend::QueryCounters totals;
+  integrator::EstimatorCounters totals;
   uint64_t reflection_total = 0;
+  double busy_seconds = 0;
 
   t0 = Clock::now();
   arena.execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<size_t>(0, tile_count, 1), [&](const tbb::blocked_range<size_t>& range) {
           backend::enable_fast_float_mode();
-          backend::QueryCounters counters;
+          auto busy0 = Clock::now();
+          integrator::EstimatorCounters counters;
           uint64_t reflections = 0;
           for (size_t tile = range.begin(); tile != range.end(); ++tile) {
             if (cancelled.load(std::memory_order_relaxed) ||
@@ -181,34 +253,39 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
               break;
             }
             const int x0 = int(tile % size_t(tiles_x)) * T, y0 = int(tile / size_t(tiles_x)) * T;
-            for (int y = y0; y < std::min(y0 + T, H); ++y)
-              for (int x = x0; x < std::min(x0 + T, W); ++x) {
-                const size_t i = size_t(y) * size_t(W) + size_t(x);
-                const uint64_t before = counters.visibility_tests;
-                backend::Ray ray{r.camera.position, r.camera.ray_direction(x + 0.5f, y + 0.5f), 0,
-                                 INFINITY};
-                PixelResult px =
-                    tracer.trace(ray, integrator::pixel_seed(r.seed, uint32_t(x), uint32_t(y), 0),
-                                 0, counters, reflections);
-                R[i] = px.radiance.x, G[i] = px.radiance.y, B[i] = px.radiance.z, A[i] = px.alpha;
-                tests[i] = float(counters.visibility_tests - before);
-                fraction[i] = px.visible_fraction;
-              }
+            tiles.render(x0, y0, std::min(T, W - x0), std::min(T, H - y0), out, counters,
+                         reflections);
             size_t done = ++tiles_done;
             if (params.progress) params.progress(done, tile_count);
           }
           std::lock_guard<std::mutex> lock(totals_mutex);
-          totals.visibility_tests += counters.visibility_tests;
-          totals.closest_hit_queries += counters.closest_hit_queries;
+          totals.queries.visibility_tests += counters.queries.visibility_tests;
+          totals.queries.closest_hit_queries += counters.queries.closest_hit_queries;
+          totals.patches_visited += counters.patches_visited;
+          totals.subdivisions += counters.subdivisions;
+          totals.coherent_packets += counters.coherent_packets;
+          totals.split_packets += counters.split_packets;
+          totals.interpolated_points += counters.interpolated_points;
+          totals.classified_points += counters.classified_points;
+          totals.queries.occlusion_cycles += counters.queries.occlusion_cycles;
           reflection_total += reflections;
+          busy_seconds += seconds_since(busy0);
         });
   });
   stats.render_seconds = seconds_since(t0);
   if (cancelled) throw CancelledError();
 
-  stats.visibility_tests = totals.visibility_tests;
+  stats.visibility_tests = totals.queries.visibility_tests;
   stats.reflection_rays = reflection_total;
-  stats.camera_rays = totals.closest_hit_queries - reflection_total;
+  stats.camera_rays = totals.queries.closest_hit_queries - reflection_total;
+  stats.patches_visited = totals.patches_visited;
+  stats.subdivisions = totals.subdivisions;
+  stats.coherent_packets = totals.coherent_packets;
+  stats.split_packets = totals.split_packets;
+  stats.interpolated_points = totals.interpolated_points;
+  stats.classified_points = totals.classified_points;
+  stats.trace_thread_seconds = double(totals.queries.occlusion_cycles) / tsc_per_second();
+  stats.estimate_thread_seconds = std::max(0.0, busy_seconds - stats.trace_thread_seconds);
   return result;
 }
 

@@ -171,20 +171,51 @@ TriangleMesh read_quad(const Node& node) {
 }
 
 void read_integrator(const Node& node, IntegratorSettings& s) {
-  node.expect_object({"type", "spp", "seed", "reflection_depth"});
-  if (node.has("type")) {
+  node.expect_object({"type", "spp", "seed", "reflection_depth", "patch_samples", "split",
+                      "initial_patches", "illumination_threshold", "noise_threshold", "max_depth",
+                      "samples_per_patch", "packets", "blocks", "boundary_value"});
+  // Parsers that throw InputError without a location get this element's location.
+  auto named = [&](const char* key, auto parse) {
+    Node n = node[key];
     try {
-      s.type = parse_integrator(node["type"].string());
+      return parse(n.string());
     } catch (const InputError& e) {
-      node["type"].fail(e.what());
+      n.fail(e.what());
     }
-  }
+  };
+  auto boolean = [&](const char* key) {
+    Node n = node[key];
+    if (!n.raw().is_boolean()) n.fail("expected true or false");
+    return n.raw().get<bool>();
+  };
+  if (node.has("type")) s.type = named("type", parse_integrator);
+  if (node.has("patch_samples")) s.patch_samples = named("patch_samples", parse_patch_samples);
+  if (node.has("split")) s.split = named("split", parse_patch_split);
   if (node.has("spp"))
     s.samples_per_pixel = int(node["spp"].integer_in(1, RenderLimits::max_samples_per_pixel));
   if (node.has("seed")) s.seed = uint64_t(node["seed"].integer_in(0, INT64_MAX));
   if (node.has("reflection_depth"))
     s.reflection_depth =
         int(node["reflection_depth"].integer_in(0, RenderLimits::max_reflection_depth));
+  if (node.has("initial_patches"))
+    s.initial_patches = int(node["initial_patches"].integer_in(1, 256));
+  if (node.has("illumination_threshold"))
+    s.illumination_threshold = node["illumination_threshold"].number_in(0, 1);
+  if (node.has("noise_threshold")) s.noise_threshold = node["noise_threshold"].number_in(0, 4);
+  if (node.has("max_depth")) s.max_depth = int(node["max_depth"].integer_in(0, 16));
+  if (node.has("samples_per_patch"))
+    s.samples_per_patch = int(node["samples_per_patch"].integer_in(1, 4));
+  if (node.has("packets")) s.packets = boolean("packets");
+  if (node.has("boundary_value")) s.boundary_value = boolean("boundary_value");
+  if (node.has("blocks")) {
+    Node b = node["blocks"];
+    if (b.raw().is_string() && b.string() == "off")
+      s.block_size = 0;
+    else if (b.raw().is_number_integer() && (b.raw() == 4 || b.raw() == 8 || b.raw() == 16))
+      s.block_size = b.raw().get<int>();
+    else
+      b.fail("expected 4, 8, 16 or \"off\"");
+  }
 }
 
 std::string line_and_column(const std::string& text, size_t byte) {

@@ -1,0 +1,611 @@
+// The adaptive linear/area-light estimator (DESIGN.md §2, with the changes §2.10 measured).
+//
+// For each light and each set of points (a "packet": up to 16 points of a 4x4 pixel block, or
+// one point), the light's parameter domain is split into patches; a few visibility samples per
+// patch classify it for every point as lit (all samples visible), dark (none) or mixed. Lit
+// patches cost nothing more: a point's result starts from its analytic unoccluded factor and
+// subtracts deficits, so only patches with occluded samples evaluate their own closed form.
+// Mixed patches are split while the noise measure is above the threshold and the patch is above
+// the size floor; the packet makes one decision per patch (split when any point is mixed), while
+// every point accumulates its own visibility and its own analytic patch factors.
+//
+// Sample placement:
+//  - corner (default): samples on a lattice that includes the patch corners, so neighbouring
+//    patches share them and a split adds only the new lattice points (2 for a rect bisection at
+//    k = 1, 1 for a line). Results are cached per packet and light by parameter position.
+//  - jittered: the paper's literal reading, k x k stratified jittered samples inside each patch,
+//    not shared; a split draws new ones.
+//
+// Noise measure: discontinuities per sample. Corner mode takes it over the whole light at the
+// current subdivision level (adjacent lattice pairs of that level's patches that differ, over the
+// distinct samples of that level); jittered mode over each patch's own k x k samples.
+//
+// On top, per N x N pixel block: the block's perimeter is shaded first; for each light where the
+// whole perimeter is lit (or umbra) and the block is one smooth surface, the interior takes the
+// analytic value (or zero) without rays. Optionally, boundary-value illumination fills the
+// inner 2x2 points of a 4x4 block from its 12 boundary points where those vary smoothly.
+
+#include <x86intrin.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <deque>
+#include <unordered_map>
+
+#include "../lights/patched_light.h"
+#include "direct_light_estimator.h"
+#include "ray_batch.h"
+#include "sampler.h"
+
+namespace penumbra::integrator {
+namespace {
+
+constexpr int kMaxLanes = 16;
+
+enum class Status : uint8_t { none, lit, umbra, mixed };
+
+// What solving one light for one point gave.
+struct LightResult {
+  double total = 0;    // analytic unoccluded factor
+  double visible = 0;  // estimated visible factor
+  Status status = Status::none;
+  float noise = 0;
+  bool solved = false;
+};
+
+struct Patch {
+  lights::ParamRect r;
+  int depth = 0;
+  uint32_t id = 0;  // jittered mode: seeds the patch's samples
+};
+
+// Visibility of one light position from every lane of a packet.
+struct Sample {
+  double s, t;
+  LaneMask visible = 0;
+  uint32_t level_stamp = 0;
+};
+
+// Per-packet cache of corner samples keyed by their exact parameter position; neighbouring
+// patches compute shared corners from the same doubles, so equal positions are equal keys.
+class SampleCache {
+ public:
+  void clear() {
+    index_.clear();
+    samples_.clear();
+  }
+  // Returns the sample's index and whether it is new.
+  std::pair<uint32_t, bool> find_or_add(double s, double t) {
+    uint64_t ks, kt;
+    std::memcpy(&ks, &s, 8);
+    std::memcpy(&kt, &t, 8);
+    const uint64_t key = mix64(ks) ^ (kt * 0x9e3779b97f4a7c15ull);
+    auto [it, inserted] = index_.try_emplace(key, uint32_t(samples_.size()));
+    if (inserted) samples_.push_back({s, t, 0, 0});
+    // A hash collision between different positions is astronomically unlikely with 64-bit keys
+    // over a few hundred samples; it would merge two samples, never crash.
+    return {it->second, inserted};
+  }
+  Sample& operator[](uint32_t i) { return samples_[i]; }
+
+ private:
+  std::unordered_map<uint64_t, uint32_t> index_;
+  // A deque: queued rays hold pointers to samples' masks while more samples are added.
+  std::deque<Sample> samples_;
+};
+
+// A set of points that share one decision per patch.
+struct Packet {
+  int count = 0;
+  int point[kMaxLanes];  // indices into the grid
+};
+
+class AdaptiveEstimator final : public DirectLightEstimator {
+ public:
+  AdaptiveEstimator(const Scene& scene, const backend::RayQueries& rays, const AdaptiveParams& p)
+      : rays_(rays), params_(p) {
+    for (const Light& l : scene.lights) lights_.emplace_back(l);
+  }
+
+  void estimate(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
+                DirectLight* out) const override {
+    Workspace ws(grid, lights_.size(), seed, counters);
+    const int B = params_.block_size > 0 ? params_.block_size : 4;
+    for (int by = 0; by < grid.height; by += B)
+      for (int bx = 0; bx < grid.width; bx += B)
+        solve_block(ws, bx, by, std::min(B, grid.width - bx), std::min(B, grid.height - by));
+
+    const size_t L = lights_.size();
+    for (int i = 0; i < grid.width * grid.height; ++i) {
+      if (!grid.points[i].valid) continue;
+      DirectLight& d = out[i];
+      d = DirectLight{};
+      for (size_t l = 0; l < L; ++l) {
+        const LightResult& r = ws.result(i, l);
+        const Vec3 scale = lights_[l].irradiance_scale();
+        d.irradiance += scale * float(r.visible);
+        d.unoccluded += luminance(scale) * float(r.total);
+        d.visible += luminance(scale) * float(r.visible);
+        d.noise = std::max(d.noise, r.noise);
+      }
+      d.visibility_tests = ws.tests[size_t(i)];
+    }
+  }
+
+ private:
+  struct Workspace {
+    Workspace(const PointGrid& g, size_t lights, uint64_t s, EstimatorCounters& c)
+        : grid(g),
+          light_count(lights),
+          seed(s),
+          counters(c),
+          results(size_t(g.width) * size_t(g.height) * lights),
+          tests(size_t(g.width) * size_t(g.height), 0) {}
+    LightResult& result(int point, size_t light) {
+      return results[size_t(point) * light_count + light];
+    }
+    const ShadingPoint& point(int i) const { return grid.points[i]; }
+    int index(int x, int y) const { return y * grid.width + x; }
+
+    const PointGrid& grid;
+    size_t light_count;
+    uint64_t seed;
+    EstimatorCounters& counters;
+    std::vector<LightResult> results;
+    std::vector<uint32_t> tests;
+    SampleCache cache;
+    std::vector<Patch> level, next;
+  };
+
+  // ---- blocks -------------------------------------------------------------------------------
+
+  void solve_block(Workspace& ws, int bx, int by, int w, int h) const {
+    const size_t L = lights_.size();
+    std::vector<bool> all_lights(L, true);
+    if (params_.block_size == 0 || params_.block_size == 4 || w < 3 || h < 3) {
+      // No classification: the block is solved as 4x4 packets.
+      for (int y = by; y < by + h; y += 4)
+        for (int x = bx; x < bx + w; x += 4)
+          solve_4x4(ws, x, y, std::min(4, bx + w - x), std::min(4, by + h - y), all_lights, {});
+      return;
+    }
+    // Perimeter first, in order around the block so that packets are contiguous runs.
+    std::vector<int> perimeter;
+    for (int x = bx; x < bx + w; ++x) perimeter.push_back(ws.index(x, by));
+    for (int y = by + 1; y < by + h; ++y) perimeter.push_back(ws.index(bx + w - 1, y));
+    for (int x = bx + w - 2; x >= bx; --x) perimeter.push_back(ws.index(x, by + h - 1));
+    for (int y = by + h - 2; y > by; --y) perimeter.push_back(ws.index(bx, y));
+    solve_points(ws, perimeter, all_lights);
+
+    // Which lights the perimeter decides for the interior.
+    const bool smooth = block_is_one_smooth_surface(ws, bx, by, w, h);
+    std::vector<bool> interior_lights(L, true);
+    std::vector<Status> decided(L, Status::none);
+    bool any_to_solve = false;
+    for (size_t l = 0; l < L; ++l) {
+      bool all_lit = true, all_dark = true, any_umbra = false;
+      for (int p : perimeter) {
+        if (!ws.point(p).valid) continue;
+        Status s = ws.result(p, l).status;
+        all_lit &= s == Status::lit || s == Status::none;
+        all_dark &= s == Status::umbra || s == Status::none;
+        any_umbra |= s == Status::umbra;
+      }
+      if (smooth && all_lit)
+        decided[l] = Status::lit;
+      else if (smooth && all_dark && any_umbra)
+        decided[l] = Status::umbra;
+      interior_lights[l] = decided[l] == Status::none;
+      any_to_solve |= interior_lights[l];
+    }
+    // Interior points of decided lights: analytic or dark, no rays.
+    for (int y = by + 1; y < by + h - 1; ++y)
+      for (int x = bx + 1; x < bx + w - 1; ++x) {
+        const int p = ws.index(x, y);
+        if (!ws.point(p).valid) continue;
+        bool all_decided = true;
+        for (size_t l = 0; l < L; ++l) {
+          if (decided[l] == Status::none) {
+            all_decided = false;
+            continue;
+          }
+          LightResult& r = ws.result(p, l);
+          r.total = factor_total(l, ws.point(p));
+          r.visible = decided[l] == Status::lit ? r.total : 0.0;
+          r.status = r.total > 0 ? decided[l] : Status::none;
+          r.solved = true;
+        }
+        ws.counters.classified_points += all_decided;
+      }
+    if (!any_to_solve) return;
+    // The rest of the interior, as 4x4 packets (points already solved are skipped).
+    for (int y = by; y < by + h; y += 4)
+      for (int x = bx; x < bx + w; x += 4)
+        solve_4x4(ws, x, y, std::min(4, bx + w - x), std::min(4, by + h - y), interior_lights,
+                  perimeter);
+  }
+
+  // A 4x4 (or smaller) packet: solved directly, or boundary first and the inner 2x2 by
+  // boundary-value interpolation where that is safe.
+  void solve_4x4(Workspace& ws, int x0, int y0, int w, int h, const std::vector<bool>& lights,
+                 const std::vector<int>& already) const {
+    auto unsolved = [&](int p) {
+      return ws.point(p).valid && std::find(already.begin(), already.end(), p) == already.end();
+    };
+    const bool bvi = params_.boundary_value && w == 4 && h == 4;
+    std::vector<int> first, inner;
+    for (int y = y0; y < y0 + h; ++y)
+      for (int x = x0; x < x0 + w; ++x) {
+        const int p = ws.index(x, y);
+        if (!unsolved(p)) continue;
+        const bool is_inner = bvi && x > x0 && x < x0 + 3 && y > y0 && y < y0 + 3;
+        (is_inner ? inner : first).push_back(p);
+      }
+    solve_points(ws, first, lights);
+    if (inner.empty()) return;
+
+    // Boundary-value illumination: the ring of 12 boundary points, in order.
+    int ring[12], k = 0;
+    for (int x = 0; x < 4; ++x) ring[k++] = ws.index(x0 + x, y0);
+    for (int y = 1; y < 4; ++y) ring[k++] = ws.index(x0 + 3, y0 + y);
+    for (int x = 2; x >= 0; --x) ring[k++] = ws.index(x0 + x, y0 + 3);
+    for (int y = 2; y >= 1; --y) ring[k++] = ws.index(x0, y0 + y);
+    bool ring_valid = block_is_one_smooth_surface(ws, x0, y0, 4, 4);
+    std::vector<bool> fallback(lights.size(), false);
+    bool any_fallback = false;
+    for (size_t l = 0; l < lights.size(); ++l) {
+      if (!lights[l]) continue;
+      // Smooth: visible fractions around the ring change by at most kMaxStep between neighbours.
+      constexpr double kMaxStep = 0.15;
+      bool smooth = ring_valid;
+      for (int i = 0; i < 12 && smooth; ++i) {
+        double a = fraction(ws.result(ring[i], l)), b = fraction(ws.result(ring[(i + 1) % 12], l));
+        smooth = std::fabs(a - b) <= kMaxStep;
+      }
+      if (!smooth) {
+        fallback[l] = any_fallback = true;
+        continue;
+      }
+      for (int p : inner) {
+        const int ix = p % ws.grid.width - x0, iy = p / ws.grid.width - y0;
+        // Coons (bilinearly blended) interpolation of the visible fraction from the boundary.
+        auto f = [&](int x, int y) { return fraction(ws.result(ws.index(x0 + x, y0 + y), l)); };
+        const double u = ix / 3.0, v = iy / 3.0;
+        const double coons = (1 - u) * f(0, iy) + u * f(3, iy) + (1 - v) * f(ix, 0) + v * f(ix, 3) -
+                             ((1 - u) * (1 - v) * f(0, 0) + u * (1 - v) * f(3, 0) +
+                              (1 - u) * v * f(0, 3) + u * v * f(3, 3));
+        LightResult& r = ws.result(p, l);
+        r.total = factor_total(l, ws.point(p));
+        r.visible = std::clamp(coons, 0.0, 1.0) * r.total;
+        r.status = r.total > 0 ? Status::mixed : Status::none;
+        r.solved = true;
+      }
+    }
+    ws.counters.interpolated_points += any_fallback ? 0 : inner.size();
+    if (any_fallback) solve_points(ws, inner, fallback);
+  }
+
+  static double fraction(const LightResult& r) { return r.total > 0 ? r.visible / r.total : 1.0; }
+
+  // One surface, gently curved: all points valid, on one mesh, normals within ~25 degrees.
+  bool block_is_one_smooth_surface(const Workspace& ws, int x0, int y0, int w, int h) const {
+    const ShadingPoint& ref = ws.point(ws.index(x0, y0));
+    if (!ref.valid) return false;
+    for (int y = y0; y < y0 + h; ++y)
+      for (int x = x0; x < x0 + w; ++x) {
+        const ShadingPoint& p = ws.point(ws.index(x, y));
+        if (!p.valid || p.mesh != ref.mesh || dot(p.normal, ref.normal) < 0.9f) return false;
+      }
+    return true;
+  }
+
+  // ---- packets ------------------------------------------------------------------------------
+
+  // Solves `points` for the lights flagged in `lights`, in packets of up to 16 coherent points
+  // (or one point each when packets are off or the points are not coherent).
+  void solve_points(Workspace& ws, const std::vector<int>& points,
+                    const std::vector<bool>& lights) const {
+    for (size_t l = 0; l < lights_.size(); ++l) {
+      if (!lights[l]) continue;
+      for (size_t start = 0; start < points.size(); start += kMaxLanes) {
+        Packet packet;
+        for (size_t i = start; i < std::min(points.size(), start + kMaxLanes); ++i)
+          if (ws.point(points[i]).valid && !ws.result(points[i], l).solved)
+            packet.point[packet.count++] = points[i];
+        if (packet.count == 0) continue;
+        if (params_.packets && packet.count > 1 && coherent(ws, packet, l)) {
+          ++ws.counters.coherent_packets;
+          solve_packet(ws, packet, l);
+        } else {
+          if (packet.count > 1) ++ws.counters.split_packets;
+          for (int i = 0; i < packet.count; ++i) {
+            Packet single;
+            single.count = 1;
+            single.point[0] = packet.point[i];
+            solve_packet(ws, single, l);
+          }
+        }
+      }
+    }
+  }
+
+  // Points that can share patch decisions: one surface, similar normals, close together
+  // relative to their distance from the light.
+  bool coherent(const Workspace& ws, const Packet& packet, size_t l) const {
+    const ShadingPoint& ref = ws.point(packet.point[0]);
+    const Vec3 centre = lights_[l].point(0.5, 0.5);
+    const float reach = 0.25f * length(centre - ref.position);
+    for (int i = 1; i < packet.count; ++i) {
+      const ShadingPoint& p = ws.point(packet.point[i]);
+      if (p.mesh != ref.mesh || dot(p.normal, ref.normal) < 0.8f ||
+          length(p.position - ref.position) > reach)
+        return false;
+    }
+    return true;
+  }
+
+  double factor_total(size_t l, const ShadingPoint& p) const {
+    return lights_[l].factor(p.position, p.normal, lights::ParamRect{});
+  }
+
+  // The heart: adaptive subdivision of light l for the points of one packet.
+  void solve_packet(Workspace& ws, const Packet& packet, size_t l) const {
+    const lights::PatchedLight& light = lights_[l];
+    const int n = packet.count;
+    double total[kMaxLanes], deficit[kMaxLanes] = {};
+    LaneMask active = 0;
+    int pivot = 0;
+    for (int k = 0; k < n; ++k) {
+      total[k] = factor_total(l, ws.point(packet.point[k]));
+      if (total[k] > 0) active |= LaneMask(1u << k);
+      if (total[k] > total[pivot]) pivot = k;
+    }
+    auto finish = [&](const LaneMask any_occluded, const LaneMask any_visible, const float* noise) {
+      for (int k = 0; k < n; ++k) {
+        LightResult& r = ws.result(packet.point[k], l);
+        r.solved = true;
+        r.total = total[k];
+        const bool on = active & (1u << k);
+        r.visible = on ? std::clamp(total[k] - deficit[k], 0.0, total[k]) : 0.0;
+        const bool occ = any_occluded & (1u << k), vis = any_visible & (1u << k);
+        r.status = !on ? Status::none : (!occ ? Status::lit : (!vis ? Status::umbra : Status::mixed));
+        // Exact where every sample agreed: the sum of deficits would leave rounding residue.
+        if (r.status == Status::umbra) r.visible = 0;
+        if (r.status == Status::lit) r.visible = total[k];
+        r.noise = noise ? noise[k] : 0.0f;
+      }
+    };
+    if (!active) {
+      finish(0, 0, nullptr);
+      return;
+    }
+    const ShadingPoint& pv = ws.point(packet.point[pivot]);
+
+    // Initial patches, shaped like the light, split as the pivot sees them.
+    int count = params_.initial_patches;
+    if (params_.illumination_threshold > 0)
+      count = std::clamp(int(std::ceil(light.apparent_size(pv.position, pv.normal) /
+                                       params_.illumination_threshold)),
+                         1, params_.max_initial_patches);
+    int nu = count, nv = 1;
+    if (light.is_rect()) {
+      nu = std::max(1, int(std::lround(std::sqrt(count * light.length_s() / light.length_t()))));
+      nv = std::max(1, int(std::lround(double(count) / nu)));
+    }
+    std::vector<double> su = initial_cuts(light, pv, nu, 0), tv = initial_cuts(light, pv, nv, 1);
+    ws.level.clear();
+    uint32_t next_id = 1;
+    for (int j = 0; j < nv; ++j)
+      for (int i = 0; i < nu; ++i)
+        ws.level.push_back({{su[i], su[i + 1], tv[j], tv[j + 1]}, 0, next_id++});
+
+    float noise[kMaxLanes] = {};
+    LaneMask any_occluded = 0, any_visible = 0;
+    RayBatch batch(rays_, ws.counters.queries);
+    const uint64_t packet_seed = pixel_seed(
+        ws.seed, uint32_t(ws.grid.x0 + packet.point[0] % ws.grid.width),
+        uint32_t(ws.grid.y0 + packet.point[0] / ws.grid.width), uint32_t(ws.grid.bounce * 64 + l));
+    const bool corner = params_.patch_samples == PatchSamples::corner;
+    const int k_side = params_.samples_per_patch;
+    const int lattice = corner ? (k_side + 1) : k_side;  // samples per patch side
+    const int per_patch = light.is_rect() ? lattice * lattice : lattice;
+    std::vector<uint32_t> patch_samples;  // per patch of the level: its sample indices
+    ws.cache.clear();
+
+    for (uint32_t level = 1; !ws.level.empty(); ++level) {
+      // 1. The samples this level's patches need, tracing the new ones in one batch.
+      patch_samples.assign(ws.level.size() * size_t(per_patch), 0);
+      uint32_t distinct = 0;
+      for (size_t pi = 0; pi < ws.level.size(); ++pi) {
+        const Patch& patch = ws.level[pi];
+        for (int b = 0; b < (light.is_rect() ? lattice : 1); ++b)
+          for (int a = 0; a < lattice; ++a) {
+            double s, t;
+            if (corner) {
+              s = a == 0 ? patch.r.s0
+                         : (a == k_side ? patch.r.s1
+                                        : patch.r.s0 + (patch.r.s1 - patch.r.s0) * a / k_side);
+              t = b == 0 ? patch.r.t0
+                         : (b == k_side ? patch.r.t1
+                                        : patch.r.t0 + (patch.r.t1 - patch.r.t0) * b / k_side);
+              if (!light.is_rect()) t = 0;
+            } else {
+              // Stratified jitter, seeded by the packet and the patch: lanes share positions.
+              const uint64_t h =
+                  mix64(packet_seed ^ (uint64_t(patch.id) << 16) ^ uint64_t(b * lattice + a));
+              s = patch.r.s0 +
+                  (patch.r.s1 - patch.r.s0) * (a + to_unit_float(uint32_t(h))) / lattice;
+              t = light.is_rect()
+                      ? patch.r.t0 + (patch.r.t1 - patch.r.t0) *
+                                         (b + to_unit_float(uint32_t(h >> 32))) / lattice
+                      : 0;
+            }
+            auto [index, is_new] =
+                ws.cache.find_or_add(corner ? s : s + 2.0 * patch.id, t);  // jittered: never shared
+            Sample& smp = ws.cache[index];
+            if (is_new) {
+              smp.s = s, smp.t = t;
+              queue_sample(ws, packet, active, light.point(s, t), &smp.visible, batch);
+            }
+            if (smp.level_stamp != level) {
+              smp.level_stamp = level;
+              ++distinct;
+            }
+            patch_samples[pi * size_t(per_patch) + size_t(b * lattice + a)] = index;
+          }
+      }
+      batch.flush();
+
+      // 2. The noise measure of this level (corner mode), per lane.
+      const int pairs_per_row = lattice - 1;
+      auto discontinuities = [&](size_t pi, LaneMask bit) {
+        const uint32_t* idx = &patch_samples[pi * size_t(per_patch)];
+        int d = 0;
+        auto vis = [&](int a, int b) { return bool(ws.cache[idx[b * lattice + a]].visible & bit); };
+        for (int b = 0; b < (light.is_rect() ? lattice : 1); ++b)
+          for (int a = 0; a < pairs_per_row; ++a) d += vis(a, b) != vis(a + 1, b);
+        if (light.is_rect())
+          for (int b = 0; b < pairs_per_row; ++b)
+            for (int a = 0; a < lattice; ++a) d += vis(a, b) != vis(a, b + 1);
+        return d;
+      };
+      float level_noise[kMaxLanes] = {};
+      if (corner) {
+        for (int k = 0; k < n; ++k) {
+          if (!(active & (1u << k))) continue;
+          int d = 0;
+          for (size_t pi = 0; pi < ws.level.size(); ++pi)
+            d += discontinuities(pi, LaneMask(1u << k));
+          // Interior lattice edges are shared by two patches and counted twice; halve them.
+          level_noise[k] = distinct ? 0.5f * float(d) / float(distinct) : 0.0f;
+        }
+      }
+
+      // 3. Classify every patch; split the mixed ones the measure says are too noisy.
+      ws.next.clear();
+      for (size_t pi = 0; pi < ws.level.size(); ++pi) {
+        const Patch& patch = ws.level[pi];
+        ++ws.counters.patches_visited;
+        const uint32_t* idx = &patch_samples[pi * size_t(per_patch)];
+        int visible_count[kMaxLanes] = {};
+        LaneMask all = active, none = active;
+        for (int q = 0; q < per_patch; ++q) {
+          const LaneMask v = ws.cache[idx[q]].visible;
+          all &= v;
+          none &= LaneMask(~v);
+          for (int k = 0; k < n; ++k) visible_count[k] += (v >> k) & 1;
+        }
+        const LaneMask mixed = LaneMask(active & ~all & ~none);
+        any_occluded |= LaneMask(active & ~all);
+        any_visible |= LaneMask(active & ~none);
+        float decision_noise = 0;
+        for (int k = 0; k < n; ++k)
+          if (mixed & (1u << k)) {
+            float nk = corner ? level_noise[k]
+                              : float(discontinuities(pi, LaneMask(1u << k))) / float(per_patch);
+            decision_noise = std::max(decision_noise, nk);
+            noise[k] = std::max(noise[k], nk);
+          }
+        if (mixed && patch.depth < params_.max_depth && decision_noise > params_.noise_threshold) {
+          split(light, pv, patch, next_id, ws.next);
+          ++ws.counters.subdivisions;
+          continue;
+        }
+        // Accept: every lane with occluded samples loses that share of the patch's factor.
+        for (int k = 0; k < n; ++k) {
+          if (!(active & (1u << k)) || (all & (1u << k))) continue;
+          const ShadingPoint& p = ws.point(packet.point[k]);
+          const double f = light.factor(p.position, p.normal, patch.r);
+          deficit[k] += f * (1.0 - double(visible_count[k]) / per_patch);
+        }
+      }
+      std::swap(ws.level, ws.next);
+    }
+    finish(any_occluded, any_visible, noise);
+  }
+
+  // Rays from every active lane to light point `target`. Lanes that see it below their horizon
+  // count it visible: the closed forms already clipped that part away (counting it occluded
+  // darkens grazing points).
+  void queue_sample(Workspace& ws, const Packet& packet, LaneMask active, Vec3 target,
+                    LaneMask* mask, RayBatch& batch) const {
+    for (int k = 0; k < packet.count; ++k) {
+      const LaneMask bit = LaneMask(1u << k);
+      if (!(active & bit)) continue;
+      const ShadingPoint& p = ws.point(packet.point[k]);
+      if (dot(p.normal, target - p.position) <= 0) {
+        *mask |= bit;
+        continue;
+      }
+      batch.add(p.shadow_origin, target, mask, bit, &ws.tests[size_t(packet.point[k])]);
+    }
+  }
+
+  // Cut positions of the initial grid along one axis.
+  std::vector<double> initial_cuts(const lights::PatchedLight& light, const ShadingPoint& pivot,
+                                   int count, int axis) const {
+    std::vector<double> cuts(size_t(count) + 1);
+    for (int i = 0; i <= count; ++i) cuts[size_t(i)] = double(i) / count;
+    if (params_.split == PatchSplit::even && count > 1) {
+      // Successive even splits of the remaining part keep each strip an equal share.
+      for (int i = 1; i < count; ++i) {
+        lights::ParamRect rest;
+        (axis == 0 ? rest.s0 : rest.t0) = cuts[size_t(i) - 1];
+        // Split off 1/(count-i+1) of the rest: repeated halving does not give thirds, so
+        // bisection on the cut with the analytic factor does it directly.
+        double lo = cuts[size_t(i) - 1], hi = 1;
+        lights::ParamRect whole = rest;
+        const double target = light.factor(pivot.position, pivot.normal, whole) / (count - i + 1);
+        if (!(target > 0)) break;
+        for (int it = 0; it < 14; ++it) {
+          double m = 0.5 * (lo + hi);
+          lights::ParamRect part = rest;
+          (axis == 0 ? part.s1 : part.t1) = m;
+          if (light.factor(pivot.position, pivot.normal, part) < target)
+            lo = m;
+          else
+            hi = m;
+        }
+        cuts[size_t(i)] = 0.5 * (lo + hi);
+      }
+    }
+    return cuts;
+  }
+
+  // Bisects a patch along its longer side (in world units), at the midpoint or evenly for the
+  // pivot.
+  void split(const lights::PatchedLight& light, const ShadingPoint& pivot, const Patch& patch,
+             uint32_t& next_id, std::vector<Patch>& out) const {
+    const int axis = light.is_rect() && (patch.r.t1 - patch.r.t0) * light.length_t() >
+                                            (patch.r.s1 - patch.r.s0) * light.length_s()
+                         ? 1
+                         : 0;
+    const double lo = axis == 0 ? patch.r.s0 : patch.r.t0, hi = axis == 0 ? patch.r.s1 : patch.r.t1;
+    const double cut = params_.split == PatchSplit::even
+                           ? light.even_split(pivot.position, pivot.normal, patch.r, axis)
+                           : 0.5 * (lo + hi);
+    Patch a = patch, b = patch;
+    (axis == 0 ? a.r.s1 : a.r.t1) = cut;
+    (axis == 0 ? b.r.s0 : b.r.t0) = cut;
+    a.depth = b.depth = patch.depth + 1;
+    a.id = next_id++;
+    b.id = next_id++;
+    out.push_back(a);
+    out.push_back(b);
+  }
+
+  const backend::RayQueries& rays_;
+  AdaptiveParams params_;
+  std::vector<lights::PatchedLight> lights_;
+};
+
+}  // namespace
+
+std::unique_ptr<DirectLightEstimator> make_adaptive_estimator(const Scene& scene,
+                                                              const backend::RayQueries& rays,
+                                                              const AdaptiveParams& params) {
+  return std::make_unique<AdaptiveEstimator>(scene, rays, params);
+}
+
+}  // namespace penumbra::integrator
