@@ -10,5 +10,6 @@ namespace penumbra::app {
 enum ExitCode { kOk = 0, kFailure = 1, kUsage = 2, kCancelled = 130 };
 
 int render_command(const std::vector<std::string>& args);
+int compare_command(const std::vector<std::string>& args);
 
 }  // namespace penumbra::app

@@ -19,6 +19,7 @@ void print_usage(FILE* out) {
                "\n"
                "commands:\n"
                "  render   render a scene file or a bare mesh to a linear EXR and a display PNG\n"
+               "  compare  measure a render's error against a reference render\n"
                "\n"
                "`penumbra COMMAND --help` describes a command's options.\n",
                PENUMBRA_VERSION_STRING);
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     return kOk;
   }
   if (command == "render") return render_command(args);
+  if (command == "compare") return compare_command(args);
   std::fprintf(stderr, "penumbra: unknown command '%s'\n\n", command.c_str());
   print_usage(stderr);
   return kUsage;

@@ -41,24 +41,45 @@ std::string lower_extension(const std::string& path) {
 
 nlohmann::json stats_json(const RenderStats& s, double load, double output,
                           const std::string& scene) {
-  return {{"scene", scene},
-          {"integrator", s.integrator},
-          {"width", s.width},
-          {"height", s.height},
-          {"spp", s.samples_per_pixel},
-          {"seed", s.seed},
-          {"reflection_depth", s.reflection_depth},
-          {"threads", s.threads},
-          {"triangles", s.triangles},
-          {"visibility_tests", s.visibility_tests},
-          {"visibility_tests_per_pixel", double(s.visibility_tests) / (double(s.width) * s.height)},
-          {"camera_rays", s.camera_rays},
-          {"reflection_rays", s.reflection_rays},
-          {"seconds",
-           {{"load", load},
-            {"build", s.build_seconds},
-            {"render", s.render_seconds},
-            {"output", output}}}};
+  nlohmann::json j = {
+      {"scene", scene},
+      {"integrator", s.integrator},
+      {"width", s.width},
+      {"height", s.height},
+      {"spp", s.samples_per_pixel},
+      {"seed", s.seed},
+      {"reflection_depth", s.reflection_depth},
+      {"threads", s.threads},
+      {"triangles", s.triangles},
+      {"visibility_tests", s.visibility_tests},
+      {"visibility_tests_per_pixel", double(s.visibility_tests) / (double(s.width) * s.height)},
+      {"camera_rays", s.camera_rays},
+      {"reflection_rays", s.reflection_rays},
+      {"seconds",
+       {{"load", load}, {"build", s.build_seconds}, {"render", s.render_seconds}, {"output", output}}},
+      {"thread_seconds",
+       {{"tracing", s.trace_thread_seconds}, {"estimating", s.estimate_thread_seconds}}}};
+  if (s.integrator == "adaptive") {
+    const AdaptiveParams& a = s.adaptive;
+    j["adaptive"] = {
+        {"patch_samples", a.patch_samples == PatchSamples::corner ? "corner" : "jittered"},
+        {"split", a.split == PatchSplit::midpoint ? "midpoint" : "even"},
+        {"initial_patches", a.initial_patches},
+        {"illumination_threshold", a.illumination_threshold},
+        {"noise_threshold", a.noise_threshold},
+        {"max_depth", a.max_depth},
+        {"samples_per_patch", a.samples_per_patch},
+        {"packets", a.packets},
+        {"blocks", a.block_size},
+        {"boundary_value", a.boundary_value},
+        {"patches_visited", s.patches_visited},
+        {"subdivisions", s.subdivisions},
+        {"coherent_packets", s.coherent_packets},
+        {"split_packets", s.split_packets},
+        {"interpolated_points", s.interpolated_points},
+        {"classified_points", s.classified_points}};
+  }
+  return j;
 }
 
 }  // namespace
@@ -77,23 +98,43 @@ int render_command(const std::vector<std::string>& args) {
       "Renders a JSON scene or a bare mesh (OBJ, PLY, OFF, STL, OM: auto-framed camera, ground\n"
       "plane, default light) to a linear scene-referred OpenEXR, optionally a display "
       "PNG.\n\noptions");
-  opts.add_options()("help,h", "show this help")("output,o", po::value(&exr_path),
-                                                 "linear OpenEXR output (R G B A + AOVs)")(
-      "png", po::value(&png_path), "display-encoded 8-bit PNG output")(
-      "stats", po::value(&stats_path), "write render statistics as JSON")(
-      "width", po::value(&width), "image width (default: the scene's)")(
-      "height", po::value(&height), "image height (default: the scene's)")(
-      "spp", po::value(&spp), "light samples per pixel per light (default 100)")(
-      "integrator", po::value(&integrator), "brute (default: the scene's, else brute)")(
-      "reflection-depth", po::value(&reflection_depth), "mirror bounces (default 1)")(
-      "threads", po::value(&threads), "render threads (default: all cores)")(
-      "seed", po::value(&seed), "sampler seed (default: the scene's, else 0)")(
-      "light", po::value(&light), "default light of a bare mesh: rect (default) or linear")(
-      "config", po::value(&config), "OCIO config (default: $OCIO, else the bundled config)")(
-      "display", po::value(&display), "OCIO display for the PNG (default: the config's)")(
-      "view", po::value(&view), "OCIO view for the PNG (default: the display's)")(
-      "half", po::bool_switch(&half), "write the EXR as half floats (default float)")(
-      "quiet,q", po::bool_switch(&quiet), "no progress output");
+  auto add = opts.add_options();
+  add("help,h", "show this help");
+  add("output,o", po::value(&exr_path), "linear OpenEXR output (R G B A + AOVs)");
+  add("png", po::value(&png_path), "display-encoded 8-bit PNG output");
+  add("stats", po::value(&stats_path), "write render statistics as JSON");
+  add("width", po::value(&width), "image width (default: the scene's)");
+  add("height", po::value(&height), "image height (default: the scene's)");
+  add("integrator", po::value(&integrator),
+      "adaptive, brute or ratio (default: the scene's, else adaptive)");
+  add("spp", po::value(&spp), "brute, ratio: light samples per pixel per light (default 100)");
+  add("patch-samples", po::value(&patch_samples), "adaptive: corner (default) or jittered");
+  add("split", po::value(&split),
+      "adaptive: midpoint (default) or even (equal angle / form factor for the pivot)");
+  add("initial-patches", po::value(&initial_patches),
+      "adaptive: initial patches per light (default 16)");
+  add("illumination-threshold", po::value(&illumination_threshold),
+      "adaptive: form factor per initial patch; > 0 replaces --initial-patches (default 0)");
+  add("noise-threshold", po::value(&noise_threshold),
+      "adaptive: split mixed patches while discontinuities/sample exceed this (default 0)");
+  add("max-depth", po::value(&max_depth),
+      "adaptive: most bisections below an initial patch (default 6)");
+  add("samples-per-patch", po::value(&samples_per_patch),
+      "adaptive: samples per patch side (corner: 1 = the corners; jittered: default 2)");
+  add("packets", po::value(&packets), "adaptive: on (default) or off: 4x4 points share decisions");
+  add("blocks", po::value(&blocks),
+      "adaptive: block classification size 4, 8 (default), 16 or off");
+  add("boundary-value", po::value(&boundary_value),
+      "adaptive: on or off (default): boundary-value illumination");
+  add("reflection-depth", po::value(&reflection_depth), "mirror bounces (default 1)");
+  add("threads", po::value(&threads), "render threads (default: all cores)");
+  add("seed", po::value(&seed), "sampler seed (default: the scene's, else 0)");
+  add("light", po::value(&light), "default light of a bare mesh: rect (default) or linear");
+  add("config", po::value(&config), "OCIO config (default: $OCIO, else the bundled config)");
+  add("display", po::value(&display), "OCIO display for the PNG (default: the config's)");
+  add("view", po::value(&view), "OCIO view for the PNG (default: the display's)");
+  add("half", po::bool_switch(&half), "write the EXR as half floats (default float)");
+  add("quiet,q", po::bool_switch(&quiet), "no progress output");
   po::options_description hidden;
   hidden.add_options()("input", po::value(&input));
   po::options_description all;

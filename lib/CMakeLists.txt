@@ -21,6 +21,7 @@ add_library(penumbra_scene
   src/geometry/mesh_io.cpp
   src/lights/irradiance.cpp
   src/lights/patched_light.cpp
+  src/metrics/metrics.cpp
   src/scene/bare_mesh_scene.cpp
   src/scene/json_scene.cpp
   src/scene/loader_registry.cpp

@@ -5,6 +5,7 @@ add_executable(penumbra_tests
   test_backend.cpp
   test_irradiance.cpp
   test_mesh_io.cpp
+  test_metrics.cpp
   test_scene.cpp
   test_render.cpp
   test_color.cpp)

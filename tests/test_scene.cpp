@@ -48,8 +48,8 @@ TEST_CASE("the bundled default scene loads", "[scene]") {
   CHECK(s.camera.width == 800);
   CHECK(s.camera.height == 600);
   CHECK(s.materials.size() == 4);  // default + 3 named
-  REQUIRE(s.integrator.samples_per_pixel);
-  CHECK(*s.integrator.samples_per_pixel == 100);
+  REQUIRE(s.integrator.type);
+  CHECK(*s.integrator.type == IntegratorType::adaptive);
 }
 
 TEST_CASE("a valid scene parses with transforms applied", "[scene]") {

@@ -11,6 +11,7 @@
 #include "penumbra/math.h"
 #include "penumbra/mesh.h"
 #include "penumbra/mesh_io.h"
+#include "penumbra/metrics.h"
 #include "penumbra/render.h"
 #include "penumbra/scene.h"
 #include "penumbra/scene_loader.h"

@@ -345,6 +345,28 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     return true;
   }
 
+  // A patch's unoccluded factor. Small, fully visible-side patches use the point-to-patch
+  // approximation at their centre (error of order (size/distance)^2, under 0.3% of the patch
+  // here), which costs a tenth of the exact contour integral.
+  static double patch_factor(const lights::PatchedLight& light, const ShadingPoint& p,
+                             const lights::ParamRect& r) {
+    if (light.is_rect()) {
+      const double ds = (r.s1 - r.s0) * light.length_s(), dt = (r.t1 - r.t0) * light.length_t();
+      const Vec3 c = light.point(0.5 * (r.s0 + r.s1), 0.5 * (r.t0 + r.t1));
+      const Vec3 d = c - p.position;
+      const double d2 = dot(d, d);
+      if ((ds * ds + dt * dt) < 0.0025 * d2) {
+        const double cos_x = dot(p.normal, d), cos_l = -dot(light.normal(), d);
+        bool corners_above = true;
+        for (double s : {r.s0, r.s1})
+          for (double t : {r.t0, r.t1})
+            corners_above &= dot(p.normal, light.point(s, t) - p.position) > 0;
+        if (corners_above && cos_l > 0) return cos_x * cos_l * ds * dt / (kPi * d2 * d2);
+      }
+    }
+    return light.factor(p.position, p.normal, r);
+  }
+
   double factor_total(size_t l, const ShadingPoint& p) const {
     return lights_[l].factor(p.position, p.normal, lights::ParamRect{});
   }
@@ -369,7 +391,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         const bool on = active & (1u << k);
         r.visible = on ? std::clamp(total[k] - deficit[k], 0.0, total[k]) : 0.0;
         const bool occ = any_occluded & (1u << k), vis = any_visible & (1u << k);
-        r.status = !on ? Status::none : (!occ ? Status::lit : (!vis ? Status::umbra : Status::mixed));
+        r.status =
+            !on ? Status::none : (!occ ? Status::lit : (!vis ? Status::umbra : Status::mixed));
         // Exact where every sample agreed: the sum of deficits would leave rounding residue.
         if (r.status == Status::umbra) r.visible = 0;
         if (r.status == Status::lit) r.visible = total[k];
@@ -457,29 +480,30 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       }
       batch.flush();
 
-      // 2. The noise measure of this level (corner mode), per lane.
-      const int pairs_per_row = lattice - 1;
-      auto discontinuities = [&](size_t pi, LaneMask bit) {
+      // 2. Discontinuities: adjacent lattice pairs whose visibility differs, for all lanes at
+      // once (XOR of the pair's masks), counted into per-lane totals.
+      auto add_discontinuities = [&](size_t pi, int* per_lane) {
         const uint32_t* idx = &patch_samples[pi * size_t(per_patch)];
-        int d = 0;
-        auto vis = [&](int a, int b) { return bool(ws.cache[idx[b * lattice + a]].visible & bit); };
-        for (int b = 0; b < (light.is_rect() ? lattice : 1); ++b)
-          for (int a = 0; a < pairs_per_row; ++a) d += vis(a, b) != vis(a + 1, b);
+        auto mask = [&](int a, int b) { return ws.cache[idx[b * lattice + a]].visible; };
+        auto count = [&](LaneMask differ) {
+          for (differ &= active; differ; differ &= LaneMask(differ - 1))
+            ++per_lane[__builtin_ctz(differ)];
+        };
+        const int rows = light.is_rect() ? lattice : 1;
+        for (int b = 0; b < rows; ++b)
+          for (int a = 0; a + 1 < lattice; ++a) count(LaneMask(mask(a, b) ^ mask(a + 1, b)));
         if (light.is_rect())
-          for (int b = 0; b < pairs_per_row; ++b)
-            for (int a = 0; a < lattice; ++a) d += vis(a, b) != vis(a, b + 1);
-        return d;
+          for (int b = 0; b + 1 < lattice; ++b)
+            for (int a = 0; a < lattice; ++a) count(LaneMask(mask(a, b) ^ mask(a, b + 1)));
       };
+      // Corner mode: the measure of the whole light at this level. Interior lattice edges are
+      // shared by two patches and counted twice, hence the half.
       float level_noise[kMaxLanes] = {};
       if (corner) {
-        for (int k = 0; k < n; ++k) {
-          if (!(active & (1u << k))) continue;
-          int d = 0;
-          for (size_t pi = 0; pi < ws.level.size(); ++pi)
-            d += discontinuities(pi, LaneMask(1u << k));
-          // Interior lattice edges are shared by two patches and counted twice; halve them.
-          level_noise[k] = distinct ? 0.5f * float(d) / float(distinct) : 0.0f;
-        }
+        int d[kMaxLanes] = {};
+        for (size_t pi = 0; pi < ws.level.size(); ++pi) add_discontinuities(pi, d);
+        for (int k = 0; k < n; ++k)
+          level_noise[k] = distinct ? 0.5f * float(d[k]) / float(distinct) : 0.0f;
       }
 
       // 3. Classify every patch; split the mixed ones the measure says are too noisy.
@@ -488,36 +512,43 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         const Patch& patch = ws.level[pi];
         ++ws.counters.patches_visited;
         const uint32_t* idx = &patch_samples[pi * size_t(per_patch)];
-        int visible_count[kMaxLanes] = {};
         LaneMask all = active, none = active;
         for (int q = 0; q < per_patch; ++q) {
           const LaneMask v = ws.cache[idx[q]].visible;
           all &= v;
           none &= LaneMask(~v);
-          for (int k = 0; k < n; ++k) visible_count[k] += (v >> k) & 1;
         }
         const LaneMask mixed = LaneMask(active & ~all & ~none);
         any_occluded |= LaneMask(active & ~all);
         any_visible |= LaneMask(active & ~none);
         float decision_noise = 0;
-        for (int k = 0; k < n; ++k)
-          if (mixed & (1u << k)) {
-            float nk = corner ? level_noise[k]
-                              : float(discontinuities(pi, LaneMask(1u << k))) / float(per_patch);
-            decision_noise = std::max(decision_noise, nk);
-            noise[k] = std::max(noise[k], nk);
+        if (mixed) {
+          float patch_noise[kMaxLanes];
+          if (corner) {
+            std::copy(level_noise, level_noise + n, patch_noise);
+          } else {
+            int d[kMaxLanes] = {};
+            add_discontinuities(pi, d);
+            for (int k = 0; k < n; ++k) patch_noise[k] = float(d[k]) / float(per_patch);
           }
+          for (LaneMask m = mixed; m; m &= LaneMask(m - 1)) {
+            const int k = __builtin_ctz(m);
+            decision_noise = std::max(decision_noise, patch_noise[k]);
+            noise[k] = std::max(noise[k], patch_noise[k]);
+          }
+        }
         if (mixed && patch.depth < params_.max_depth && decision_noise > params_.noise_threshold) {
           split(light, pv, patch, next_id, ws.next);
           ++ws.counters.subdivisions;
           continue;
         }
         // Accept: every lane with occluded samples loses that share of the patch's factor.
-        for (int k = 0; k < n; ++k) {
-          if (!(active & (1u << k)) || (all & (1u << k))) continue;
+        for (LaneMask m = LaneMask(active & ~all); m; m &= LaneMask(m - 1)) {
+          const int k = __builtin_ctz(m);
+          int visible_count = 0;
+          for (int q = 0; q < per_patch; ++q) visible_count += (ws.cache[idx[q]].visible >> k) & 1;
           const ShadingPoint& p = ws.point(packet.point[k]);
-          const double f = light.factor(p.position, p.normal, patch.r);
-          deficit[k] += f * (1.0 - double(visible_count[k]) / per_patch);
+          deficit[k] += patch_factor(light, p, patch.r) * (1.0 - double(visible_count) / per_patch);
         }
       }
       std::swap(ws.level, ws.next);

@@ -9,6 +9,7 @@ PatchedLight::PatchedLight(const Light& light) {
     scale_ = rect_->radiance * float(kPi);
     length_s_ = length(rect_->edge_u);
     length_t_ = length(rect_->edge_v);
+    normal_ = rect_->normal();
   } else {
     line_ = &std::get<LinearLight>(light);
     scale_ = line_->intensity;

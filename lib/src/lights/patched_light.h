@@ -19,6 +19,8 @@ class PatchedLight {
   explicit PatchedLight(const Light& light);
 
   bool is_rect() const { return rect_ != nullptr; }
+  /// The emitting side's unit normal (rects).
+  Vec3 normal() const { return normal_; }
   /// The point of the light at parameters (s, t).
   Vec3 point(double s, double t) const;
   /// The unoccluded factor of a patch at (x, n): form factor for rects, the line integral G
@@ -40,7 +42,7 @@ class PatchedLight {
  private:
   const RectLight* rect_ = nullptr;
   const LinearLight* line_ = nullptr;
-  Vec3 scale_;
+  Vec3 scale_, normal_;
   double length_s_ = 0, length_t_ = 0;
 };
 

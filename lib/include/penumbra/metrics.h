@@ -1,0 +1,41 @@
+#pragma once
+// Image quality against a reference (DESIGN.md §4). All metrics take linear scene-referred
+// images with R, G, B channels of the same size.
+//
+//   rmse           sqrt(mean over all pixels and R,G,B of (x - r)^2), as OpenImageIO's idiff
+//   relmse         mean over pixels and R,G,B of (x - r)^2 / (r^2 + 0.01)
+//   ssim           mean SSIM (11x11 Gaussian window, sigma 1.5) of the display-encoded luminance
+//                  (sRGB curve of the clamped Rec.709 luminance)
+//   penumbra_rmse  rmse over penumbra pixels: those whose reference visible fraction is in
+//                  (0.01, 0.99); penumbra_relative_rmse divides it by the reference's RMS there
+
+#include <optional>
+#include <vector>
+
+#include "penumbra/image.h"
+
+namespace penumbra {
+
+struct ImageMetrics {
+  double rmse = 0;
+  double relmse = 0;
+  double ssim = 1;
+  std::optional<double> penumbra_rmse;           ///< when a visible-fraction mask was given
+  std::optional<double> penumbra_relative_rmse;
+  size_t penumbra_pixels = 0;
+};
+
+/// Compares `test` to `reference`. `visible_fraction` (optional) is a channel of the reference's
+/// size whose values in (0.01, 0.99) mark the penumbra. Throws Error when sizes or channels
+/// do not match.
+ImageMetrics compare_images(const Image& test, const Image& reference,
+                            const std::vector<float>* visible_fraction = nullptr);
+
+/// A false-colour map of the per-pixel relative error |L(x) - L(r)| / (L(r) + 0.01) of luminance,
+/// black (0) through purple, red and yellow to white (>= max_error), as 8-bit RGBA.
+std::vector<uint8_t> error_heatmap(const Image& test, const Image& reference, double max_error = 0.2);
+
+/// The same colour scale for any per-pixel values in [0, max_value] (e.g. visibility tests).
+std::vector<uint8_t> false_colour(const std::vector<float>& values, double max_value);
+
+}  // namespace penumbra

@@ -1,0 +1,151 @@
+#include "penumbra/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "penumbra/error.h"
+
+namespace penumbra {
+namespace {
+
+struct Rgb {
+  const std::vector<float>& r;
+  const std::vector<float>& g;
+  const std::vector<float>& b;
+};
+
+Rgb channels_of(const Image& img, const char* what) {
+  for (const char* c : {"R", "G", "B"})
+    if (!img.find(c)) throw Error(std::string(what) + " image has no '" + c + "' channel");
+  return {img.at("R").values, img.at("G").values, img.at("B").values};
+}
+
+double srgb_encode(double v) {
+  v = std::clamp(v, 0.0, 1.0);
+  return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+}
+
+std::vector<double> display_luminance(const Rgb& c, size_t n) {
+  std::vector<double> out(n);
+  for (size_t i = 0; i < n; ++i)
+    out[i] = srgb_encode(0.2126 * c.r[i] + 0.7152 * c.g[i] + 0.0722 * c.b[i]);
+  return out;
+}
+
+// Separable Gaussian blur (11 taps, sigma 1.5) with the window renormalised at the borders.
+std::vector<double> blur(const std::vector<double>& in, int w, int h) {
+  constexpr int kRadius = 5;
+  double kernel[2 * kRadius + 1];
+  for (int i = -kRadius; i <= kRadius; ++i)
+    kernel[i + kRadius] = std::exp(-(i * i) / (2 * 1.5 * 1.5));
+  std::vector<double> tmp(in.size()), out(in.size());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double s = 0, ws = 0;
+      for (int k = -kRadius; k <= kRadius; ++k) {
+        int xx = x + k;
+        if (xx < 0 || xx >= w) continue;
+        s += kernel[k + kRadius] * in[size_t(y) * w + xx];
+        ws += kernel[k + kRadius];
+      }
+      tmp[size_t(y) * w + x] = s / ws;
+    }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double s = 0, ws = 0;
+      for (int k = -kRadius; k <= kRadius; ++k) {
+        int yy = y + k;
+        if (yy < 0 || yy >= h) continue;
+        s += kernel[k + kRadius] * tmp[size_t(yy) * w + x];
+        ws += kernel[k + kRadius];
+      }
+      out[size_t(y) * w + x] = s / ws;
+    }
+  return out;
+}
+
+double ssim(const std::vector<double>& x, const std::vector<double>& y, int w, int h) {
+  const size_t n = x.size();
+  std::vector<double> xx(n), yy(n), xy(n);
+  for (size_t i = 0; i < n; ++i) xx[i] = x[i] * x[i], yy[i] = y[i] * y[i], xy[i] = x[i] * y[i];
+  auto mx = blur(x, w, h), my = blur(y, w, h), sxx = blur(xx, w, h), syy = blur(yy, w, h),
+       sxy = blur(xy, w, h);
+  constexpr double C1 = 0.01 * 0.01, C2 = 0.03 * 0.03;
+  double sum = 0;
+  for (size_t i = 0; i < n; ++i) {
+    double vx = sxx[i] - mx[i] * mx[i], vy = syy[i] - my[i] * my[i], cxy = sxy[i] - mx[i] * my[i];
+    sum += ((2 * mx[i] * my[i] + C1) * (2 * cxy + C2)) /
+           ((mx[i] * mx[i] + my[i] * my[i] + C1) * (vx + vy + C2));
+  }
+  return sum / double(n);
+}
+
+void colour_at(double t, uint8_t* out) {
+  // black -> purple -> red -> yellow -> white
+  static const double stops[5][3] = {
+      {0, 0, 0}, {0.45, 0.05, 0.55}, {0.9, 0.15, 0.1}, {1, 0.85, 0.1}, {1, 1, 1}};
+  t = std::clamp(t, 0.0, 1.0) * 4;
+  int i = std::min(3, int(t));
+  double f = t - i;
+  for (int c = 0; c < 3; ++c)
+    out[c] = uint8_t(255 * ((1 - f) * stops[i][c] + f * stops[i + 1][c]) + 0.5);
+  out[3] = 255;
+}
+
+}  // namespace
+
+ImageMetrics compare_images(const Image& test, const Image& reference,
+                            const std::vector<float>* fraction) {
+  if (test.width != reference.width || test.height != reference.height)
+    throw Error("image sizes differ: " + std::to_string(test.width) + "x" +
+                std::to_string(test.height) + " vs reference " + std::to_string(reference.width) +
+                "x" + std::to_string(reference.height));
+  const size_t n = test.pixel_count();
+  if (n == 0) throw Error("empty images");
+  if (fraction && fraction->size() != n)
+    throw Error("the penumbra mask does not match the image size");
+  Rgb t = channels_of(test, "test"), r = channels_of(reference, "reference");
+  ImageMetrics m;
+  double se = 0, rel = 0, pen_se = 0, pen_ref = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const float tv[3] = {t.r[i], t.g[i], t.b[i]}, rv[3] = {r.r[i], r.g[i], r.b[i]};
+    const bool penumbra = fraction && (*fraction)[i] > 0.01f && (*fraction)[i] < 0.99f;
+    m.penumbra_pixels += penumbra;
+    for (int c = 0; c < 3; ++c) {
+      const double d = double(tv[c]) - double(rv[c]);
+      se += d * d;
+      rel += d * d / (double(rv[c]) * rv[c] + 0.01);
+      if (penumbra) pen_se += d * d, pen_ref += double(rv[c]) * rv[c];
+    }
+  }
+  m.rmse = std::sqrt(se / (3.0 * n));
+  m.relmse = rel / (3.0 * n);
+  m.ssim = ssim(display_luminance(t, n), display_luminance(r, n), test.width, test.height);
+  if (fraction) {
+    m.penumbra_rmse = m.penumbra_pixels ? std::sqrt(pen_se / (3.0 * m.penumbra_pixels)) : 0.0;
+    m.penumbra_relative_rmse = pen_ref > 0 ? std::sqrt(pen_se / pen_ref) : 0.0;
+  }
+  return m;
+}
+
+std::vector<uint8_t> false_colour(const std::vector<float>& values, double max_value) {
+  std::vector<uint8_t> out(values.size() * 4);
+  for (size_t i = 0; i < values.size(); ++i)
+    colour_at(max_value > 0 ? values[i] / max_value : 0, &out[4 * i]);
+  return out;
+}
+
+std::vector<uint8_t> error_heatmap(const Image& test, const Image& reference, double max_error) {
+  if (test.width != reference.width || test.height != reference.height)
+    throw Error("image sizes differ");
+  Rgb t = channels_of(test, "test"), r = channels_of(reference, "reference");
+  std::vector<float> err(test.pixel_count());
+  for (size_t i = 0; i < err.size(); ++i) {
+    double lt = 0.2126 * t.r[i] + 0.7152 * t.g[i] + 0.0722 * t.b[i];
+    double lr = 0.2126 * r.r[i] + 0.7152 * r.g[i] + 0.0722 * r.b[i];
+    err[i] = float(std::fabs(lt - lr) / (lr + 0.01));
+  }
+  return false_colour(err, max_error);
+}
+
+}  // namespace penumbra
