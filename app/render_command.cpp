@@ -112,13 +112,13 @@ int render_command(const std::vector<std::string>& args) {
   add("split", po::value(&split),
       "adaptive: midpoint (default) or even (equal angle / form factor for the pivot)");
   add("initial-patches", po::value(&initial_patches),
-      "adaptive: initial patches per light (default 16)");
+      "adaptive: initial patches per light (default 9)");
   add("illumination-threshold", po::value(&illumination_threshold),
       "adaptive: form factor per initial patch; > 0 replaces --initial-patches (default 0)");
   add("noise-threshold", po::value(&noise_threshold),
       "adaptive: split mixed patches while discontinuities/sample exceed this (default 0)");
   add("max-depth", po::value(&max_depth),
-      "adaptive: most bisections below an initial patch (default 6)");
+      "adaptive: most bisections below an initial patch (default 4)");
   add("samples-per-patch", po::value(&samples_per_patch),
       "adaptive: samples per patch side (corner: 1 = the corners; jittered: default 2)");
   add("packets", po::value(&packets), "adaptive: on (default) or off: 4x4 points share decisions");

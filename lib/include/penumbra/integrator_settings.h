@@ -34,16 +34,17 @@ struct AdaptiveParams {
   PatchSplit split = PatchSplit::midpoint;
   /// Initial patches per light: a rect gets about this many in a grid shaped like the light,
   /// a line this many segments. Ignored when illumination_threshold > 0.
-  int initial_patches = 16;
+  int initial_patches = 9;
   /// When > 0: the initial count is the pivot's form factor of the light divided by this
   /// (a form-factor quantum per patch), clamped to [1, max_initial_patches].
   double illumination_threshold = 0;
   int max_initial_patches = 256;
-  /// A partly visible patch is subdivided while its noise measure (discontinuities per sample)
-  /// is above this and it is above the size floor.
-  double noise_threshold = 0;
-  /// Size floor: the most times a patch is bisected below its initial size.
-  int max_depth = 6;
+  /// Partly visible patches are split down to max_depth bisections below their initial size;
+  /// past that, up to noise_extra_depth more, only while their noise measure (discontinuities
+  /// per sample) is above noise_threshold.
+  int max_depth = 4;
+  double noise_threshold = 0.5;
+  int noise_extra_depth = 4;
   /// Visibility samples per patch side: corner mode puts (k+1) per side on the lattice
   /// (k = 1: the corners); jittered mode puts k per side inside (default 2).
   int samples_per_patch = 1;

@@ -537,7 +537,12 @@ class AdaptiveEstimator final : public DirectLightEstimator {
             noise[k] = std::max(noise[k], patch_noise[k]);
           }
         }
-        if (mixed && patch.depth < params_.max_depth && decision_noise > params_.noise_threshold) {
+        // Mixed patches split down to the size floor; past it, only while the noise measure
+        // says the reconstruction is unreliable (visibility flipping from sample to sample).
+        const bool split_more = patch.depth < params_.max_depth ||
+                                (patch.depth < params_.max_depth + params_.noise_extra_depth &&
+                                 decision_noise > params_.noise_threshold);
+        if (mixed && split_more) {
           split(light, pv, patch, next_id, ws.next);
           ++ws.counters.subdivisions;
           continue;
