@@ -45,6 +45,7 @@ configure_file(lib/include/penumbra/version.h.in
 add_subdirectory(lib)
 add_subdirectory(color)
 add_subdirectory(app)
+add_subdirectory(bench)
 
 if(PENUMBRA_BUILD_TESTS)
   enable_testing()

@@ -21,3 +21,8 @@ catch_discover_tests(penumbra_tests PROPERTIES ENVIRONMENT "OCIO=")
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:penumbra_app>
                                  ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli PROPERTIES ENVIRONMENT "OCIO=")
+
+# The benchmark suite's quick mode on one scene (metrics sane, table and pictures produced).
+add_test(NAME bench_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_quick_test.sh
+                                 $<TARGET_FILE:penumbra_bench> $<TARGET_FILE:penumbra_app> ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_quick PROPERTIES ENVIRONMENT "OCIO=")

@@ -1,0 +1,9 @@
+# Benchmarks: programs, never timed unit tests (docs/BENCHMARKS.md says how to run them).
+add_executable(penumbra_bench penumbra_bench.cpp)
+target_link_libraries(penumbra_bench PRIVATE penumbra penumbra_color)
+target_compile_definitions(penumbra_bench PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Raw Embree calls beside the backend's, so the backend's overhead shows as a ratio.
+add_executable(ray_throughput ray_throughput.cpp)
+target_link_libraries(ray_throughput PRIVATE penumbra penumbra_backend embree TBB::tbb)
+target_include_directories(ray_throughput PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)

@@ -1,0 +1,401 @@
+// The benchmark suite (DESIGN.md §3-4): for each benchmark scene, a converged reference (brute
+// force, 4096 samples, cached), brute force at 100 samples and every other integrator, all
+// compared with the reference; the equal-error brute-force sample count of each render (from
+// brute-force renders at several N and 3 seeds, fitted as a power law); visibility tests, time
+// and peak memory. Writes a markdown report and pictures. Renders of one scene run back to back
+// in this one process, so their time ratios are comparable.
+//
+//   build/bench/penumbra_bench [--quick] [--scenes a,b] [--report docs/bench-results.md]
+//                              [--images docs/images] [--threads N]
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "penumbra/color/image_io.h"
+#include "penumbra/color/output_transform.h"
+#include "penumbra/penumbra.h"
+
+using namespace penumbra;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Options {
+  bool quick = false;
+  std::vector<std::string> scenes = {"dragon-rect", "bunny-teapot-linear", "armadillo-mixed-mirror",
+                                     "grille-rect"};
+  std::string report = "docs/bench-results.md";
+  std::string images = "docs/images";
+  std::string cache = "bench/cache";
+  int threads = 0;
+  int resolution = 0;  // 0: 1024 (256 quick)
+};
+
+struct Variant {
+  std::string name, description;
+  IntegratorSettings settings;
+};
+
+struct Run {
+  std::string variant;
+  RenderStats stats;
+  ImageMetrics metrics;
+  double seconds = 0;
+  double tests_per_pixel = 0;
+  double equal_error_n = 0;
+  Image image;
+};
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+uint64_t fnv1a(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::vector<Variant> variants() {
+  auto adaptive = [](std::function<void(IntegratorSettings&)> edit) {
+    IntegratorSettings s;
+    s.type = IntegratorType::adaptive;
+    edit(s);
+    return s;
+  };
+  IntegratorSettings brute, ratio;
+  brute.type = IntegratorType::brute, brute.samples_per_pixel = 100;
+  ratio.type = IntegratorType::ratio, ratio.samples_per_pixel = 100;
+  return {{"brute-100", "brute force, 100 samples per light", brute},
+          {"ratio-100", "ratio estimator, 100 samples per light", ratio},
+          {"adaptive", "adaptive, defaults (corner samples, packets, 8x8 blocks)",
+           adaptive([](auto&) {})},
+          {"adaptive-paper", "adaptive, the paper's jittered samples inside patches",
+           adaptive([](auto& s) { s.patch_samples = PatchSamples::jittered; })},
+          {"adaptive-even", "adaptive, equal-angle / equal-form-factor splits",
+           adaptive([](auto& s) { s.split = PatchSplit::even; })},
+          {"adaptive-no-packets", "adaptive, one point at a time",
+           adaptive([](auto& s) { s.packets = false; })},
+          {"adaptive-no-blocks", "adaptive, no block classification",
+           adaptive([](auto& s) { s.block_size = 0; })},
+          {"adaptive-bvi", "adaptive, boundary-value illumination on",
+           adaptive([](auto& s) { s.boundary_value = true; })}};
+}
+
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;
+}
+
+Run render_run(const Scene& scene, const Variant& v, const Options& o, int res) {
+  RenderParams p;
+  p.settings = v.settings;
+  p.width = res, p.height = res;
+  p.threads = o.threads;
+  auto t0 = std::chrono::steady_clock::now();
+  RenderResult r = render(scene, p);
+  Run run;
+  run.variant = v.name;
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() -
+                r.stats.build_seconds;
+  run.stats = r.stats;
+  run.tests_per_pixel = double(r.stats.visibility_tests) / (double(res) * res);
+  run.image = std::move(r.image);
+  return run;
+}
+
+// Display-encoded 8-bit RGBA of an image through the bundled config's sRGB / Standard view.
+std::vector<uint8_t> display(const Image& img) {
+  static color::OutputTransform t({color::bundled_config_path(), "", "sRGB", "Standard", {}});
+  return t.to_8bit(img);
+}
+
+// Places images side by side with a 4-pixel gap.
+std::vector<uint8_t> side_by_side(const std::vector<std::vector<uint8_t>>& parts, int w, int h,
+                                  int& out_w) {
+  const int gap = 4, n = int(parts.size());
+  out_w = n * w + (n - 1) * gap;
+  std::vector<uint8_t> out(size_t(out_w) * h * 4, 255);
+  for (int k = 0; k < n; ++k)
+    for (int y = 0; y < h; ++y)
+      std::copy_n(&parts[k][size_t(y) * w * 4], size_t(w) * 4,
+                  &out[(size_t(y) * out_w + size_t(k) * (w + gap)) * 4]);
+  return out;
+}
+
+// The crop window of side c with the most penumbra pixels, scaled up 2x (nearest).
+std::vector<uint8_t> crop(const std::vector<uint8_t>& rgba, int w, int x0, int y0, int c) {
+  std::vector<uint8_t> out(size_t(4) * c * c * 4);
+  for (int y = 0; y < 2 * c; ++y)
+    for (int x = 0; x < 2 * c; ++x)
+      std::copy_n(&rgba[(size_t(y0 + y / 2) * w + size_t(x0 + x / 2)) * 4], 4,
+                  &out[(size_t(y) * 2 * c + x) * 4]);
+  return out;
+}
+
+std::pair<int, int> penumbra_window(const std::vector<float>& fraction, int w, int h, int c) {
+  int best = -1, bx = 0, by = 0;
+  for (int y = 0; y + c <= h; y += c / 4)
+    for (int x = 0; x + c <= w; x += c / 4) {
+      int count = 0;
+      for (int j = y; j < y + c; j += 2)
+        for (int i = x; i < x + c; i += 2) {
+          float f = fraction[size_t(j) * w + i];
+          count += f > 0.01f && f < 0.99f;
+        }
+      if (count > best) best = count, bx = x, by = y;
+    }
+  return {bx, by};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw InputError(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--quick")
+      o.quick = true;
+    else if (a == "--report")
+      o.report = next();
+    else if (a == "--images")
+      o.images = next();
+    else if (a == "--cache")
+      o.cache = next();
+    else if (a == "--threads")
+      o.threads = std::stoi(next());
+    else if (a == "--resolution")
+      o.resolution = std::stoi(next());
+    else if (a == "--scenes") {
+      o.scenes.clear();
+      std::stringstream ss(next());
+      for (std::string s; std::getline(ss, s, ',');) o.scenes.push_back(s);
+    } else if (a == "--help" || a == "-h") {
+      std::printf(
+          "usage: penumbra_bench [--quick] [--scenes a,b,...] [--report FILE.md] [--images DIR]\n"
+          "                      [--cache DIR] [--threads N] [--resolution R]\n"
+          "Renders every benchmark scene with every integrator against a cached reference and\n"
+          "writes a markdown table and pictures. --quick: 256x256, 1024-sample references,\n"
+          "the small dragon. Run from the repository root.\n");
+      return 0;
+    } else {
+      std::fprintf(stderr, "penumbra_bench: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  try {
+    const int res = o.resolution ? o.resolution : (o.quick ? 256 : 1024);
+    const int ref_spp = o.quick ? 1024 : 4096;
+    const std::vector<int> curve_n =
+        o.quick ? std::vector<int>{8, 32, 100, 256} : std::vector<int>{8, 32, 100, 256, 1024};
+    const int seeds = 3;
+    fs::create_directories(o.cache);
+    fs::create_directories(o.images);
+    std::ostringstream md;
+    md << "<!-- generated by build/bench/penumbra_bench" << (o.quick ? " --quick" : "") << " -->\n";
+    md << "Resolution " << res << "x" << res << ", reference: brute force " << ref_spp
+       << " samples per light (cached). Equal-error N: the brute-force sample count with the same "
+          "RMSE, from a "
+          "piecewise log-log interpolation of brute force at N = ";
+    for (size_t i = 0; i < curve_n.size(); ++i) md << (i ? ", " : "") << curve_n[i];
+    md << " (" << seeds
+       << " seeds each). Ratios are brute force at that N over the render (higher is better).\n\n";
+
+    for (const std::string& name : o.scenes) {
+      const std::string path = std::string("data/scenes/bench/") + name + ".json";
+      std::string text = read_text(path);
+      if (o.quick) {  // the small dragon stands in for the fetched one
+        const std::string big = "../../../bench/assets/dragon_vrip.ply",
+                          small = "../../meshes/dragon_vrip_res4.ply";
+        for (size_t at; (at = text.find(big)) != std::string::npos;)
+          text.replace(at, big.size(), small);
+      }
+      auto t_load = std::chrono::steady_clock::now();
+      Scene scene = parse_json_scene(text, path, "data/scenes/bench");
+      const double load_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
+      std::fprintf(stderr, "%s: %zu triangles\n", name.c_str(), scene.triangle_count());
+
+      // Reference, cached by everything that determines it.
+      const std::string key =
+          text + "|" + std::to_string(res) + "|" + std::to_string(ref_spp) + "|ref-v1";
+      char hash[17];
+      std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)fnv1a(key));
+      const std::string ref_path = o.cache + "/" + name + "-" + hash + ".exr";
+      Image reference;
+      if (fs::exists(ref_path)) {
+        reference = color::read_exr(ref_path);
+      } else {
+        std::fprintf(stderr, "  reference (%d samples)...\n", ref_spp);
+        Variant v{"reference", "", {}};
+        v.settings.type = IntegratorType::brute, v.settings.samples_per_pixel = ref_spp,
+        v.settings.seed = 4242;
+        reference = render_run(scene, v, o, res).image;
+        color::write_exr(ref_path, reference);
+      }
+      const std::vector<float>& mask = reference.at("visibility.fraction").values;
+
+      // Brute-force error curve.
+      std::vector<double> log_n, log_err, curve_seconds, curve_tests;
+      for (int n : curve_n) {
+        double err = 0, secs = 0, tests = 0;
+        for (int s = 0; s < seeds; ++s) {
+          Variant v{"curve", "", {}};
+          v.settings.type = IntegratorType::brute, v.settings.samples_per_pixel = n,
+          v.settings.seed = uint64_t(100 + s);
+          Run r = render_run(scene, v, o, res);
+          err += compare_images(r.image, reference, &mask).rmse / seeds;
+          secs += r.seconds / seeds;
+          tests += r.tests_per_pixel / seeds;
+        }
+        log_n.push_back(std::log(n));
+        log_err.push_back(std::log(err));
+        curve_seconds.push_back(secs);
+        curve_tests.push_back(tests / n);
+        std::fprintf(stderr, "  brute %d: rmse %.3g, %.3fs\n", n, err, secs);
+      }
+      // Equal-error N: piecewise-linear interpolation of log error over log N (extrapolated
+      // with the end segments' slopes); time and tests are linear in N.
+      auto equal_error_n = [&](double rmse) {
+        const double le = std::log(std::max(rmse, 1e-12));
+        size_t i = 0;
+        while (i + 2 < log_n.size() && le < log_err[i + 1]) ++i;
+        const double t = (le - log_err[i]) / (log_err[i + 1] - log_err[i]);
+        return std::exp(log_n[i] + t * (log_n[i + 1] - log_n[i]));
+      };
+      const double slope = (log_err.back() - log_err.front()) / (log_n.back() - log_n.front());
+      double c = 0, d = 0;  // seconds = c + d N, least squares
+      {
+        double mx = 0, my = 0;
+        for (size_t i = 0; i < curve_n.size(); ++i)
+          mx += double(curve_n[i]) / curve_n.size(), my += curve_seconds[i] / curve_n.size();
+        double sxy = 0, sxx = 0;
+        for (size_t i = 0; i < curve_n.size(); ++i)
+          sxy += (curve_n[i] - mx) * (curve_seconds[i] - my),
+              sxx += (curve_n[i] - mx) * (curve_n[i] - mx);
+        d = sxy / sxx;
+        c = my - d * mx;
+      }
+      double tests_per_sample = 0;
+      for (double t : curve_tests) tests_per_sample += t / curve_tests.size();
+
+      std::vector<Run> runs;
+      for (const Variant& v : variants()) {
+        Run r = render_run(scene, v, o, res);
+        r.metrics = compare_images(r.image, reference, &mask);
+        r.equal_error_n = equal_error_n(r.metrics.rmse);
+        std::fprintf(stderr,
+                     "  %-20s %7.2f tests/px  %.3fs  rmse %.3g  penumbra %.2f%%  N_eq %.0f\n",
+                     v.name.c_str(), r.tests_per_pixel, r.seconds, r.metrics.rmse,
+                     100 * r.metrics.penumbra_relative_rmse.value_or(0), r.equal_error_n);
+        runs.push_back(std::move(r));
+      }
+
+      // The table.
+      md << "### " << name << "\n\n"
+         << scene.triangle_count() << " triangles, " << scene.lights.size() << " light(s); load "
+         << std::fixed;
+      md.precision(2);
+      md << load_seconds << " s, BVH build " << runs[0].stats.build_seconds
+         << " s; peak memory of the bench process so far " << peak_rss_mib()
+         << " MiB; brute-force error ~ N^" << slope << " over the curve.\n\n";
+      md << "| integrator | tests/px | time (s) | RMSE | relMSE | SSIM | penumbra rel. RMSE | "
+            "equal-error N | tests ratio | time ratio |\n";
+      md << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+      for (const Run& r : runs) {
+        const double n_eq = r.equal_error_n;
+        const double brute_tests = tests_per_sample * n_eq,
+                     brute_secs = std::max(0.0, c + d * n_eq);
+        char row[512];
+        std::snprintf(row, sizeof row,
+                      "| %s | %.2f | %.3f | %.3e | %.3e | %.5f | %.2f%% | %.0f | %.1fx | %.1fx |\n",
+                      r.variant.c_str(), r.tests_per_pixel, r.seconds, r.metrics.rmse,
+                      r.metrics.relmse, r.metrics.ssim,
+                      100 * r.metrics.penumbra_relative_rmse.value_or(0), n_eq,
+                      brute_tests / std::max(r.tests_per_pixel, 1e-9),
+                      brute_secs / std::max(r.seconds, 1e-9));
+        md << row;
+      }
+      md << "\n";
+
+      // Pictures: reference | brute-100 | adaptive, their error maps, the adaptive tests map,
+      // crops.
+      const Run& brute = runs[0];
+      const Run& adaptive = runs[2];
+      const Run& paper = runs[3];
+      const int w = res, h = res;
+      int cw = 0;
+      auto ref8 = display(reference), brute8 = display(brute.image),
+           adapt8 = display(adaptive.image), paper8 = display(paper.image);
+      const std::string prefix = o.images + "/" + name + (o.quick ? "-quick" : "");
+      const auto renders = side_by_side({ref8, brute8, adapt8, paper8}, w, h, cw);
+      color::write_png(prefix + "-renders.png", cw, h, renders);
+      color::write_png(
+          prefix + "-errors.png", cw, h,
+          side_by_side(
+              {error_heatmap(reference, reference), error_heatmap(brute.image, reference),
+               error_heatmap(adaptive.image, reference), error_heatmap(paper.image, reference)},
+              w, h, cw));
+      float max_tests = 1;
+      for (float t : adaptive.image.at("visibility.tests").values)
+        max_tests = std::max(max_tests, t);
+      for (float t : brute.image.at("visibility.tests").values) max_tests = std::max(max_tests, t);
+      color::write_png(
+          prefix + "-tests.png", cw, h,
+          side_by_side({false_colour(std::vector<float>(size_t(w) * h, 0.0f), max_tests),
+                        false_colour(brute.image.at("visibility.tests").values, max_tests),
+                        false_colour(adaptive.image.at("visibility.tests").values, max_tests),
+                        false_colour(paper.image.at("visibility.tests").values, max_tests)},
+                       w, h, cw));
+      const int cs = std::max(32, res / 8);
+      auto [px, py] = penumbra_window(mask, w, h, cs);
+      int ccw = 0;
+      auto crops = side_by_side({crop(ref8, w, px, py, cs), crop(brute8, w, px, py, cs),
+                                 crop(adapt8, w, px, py, cs), crop(paper8, w, px, py, cs)},
+                                2 * cs, 2 * cs, ccw);
+      color::write_png(prefix + "-penumbra-crop.png", ccw, 2 * cs, crops);
+      const std::string rel = fs::path(prefix).filename().string();
+      md << "Left to right: reference, brute-100, adaptive, adaptive-paper. Renders, relative "
+            "error (white = 20%), "
+            "visibility tests per pixel (white = "
+         << int(max_tests) << "), and a 2x crop of the penumbra at (" << px << ", " << py
+         << "):\n\n";
+      md << "![" << name << " renders](images/" << rel << "-renders.png)\n";
+      md << "![" << name << " errors](images/" << rel << "-errors.png)\n";
+      md << "![" << name << " tests](images/" << rel << "-tests.png)\n";
+      md << "![" << name << " crop](images/" << rel << "-penumbra-crop.png)\n\n";
+    }
+    // An existing report with markers gets only its marked section replaced.
+    std::string out = md.str();
+    const std::string begin = "<!-- bench:begin -->", end = "<!-- bench:end -->";
+    if (fs::exists(o.report)) {
+      std::string old = read_text(o.report);
+      size_t b0 = old.find(begin), e0 = old.find(end);
+      if (b0 != std::string::npos && e0 != std::string::npos && e0 > b0)
+        out = old.substr(0, b0 + begin.size()) + "\n" + out + old.substr(e0);
+    }
+    write_text_file_atomically(o.report, out);
+    std::printf("wrote %s\n", o.report.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra_bench: %s\n", e.what());
+    return 1;
+  }
+}
