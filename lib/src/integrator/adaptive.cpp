@@ -31,7 +31,6 @@
 #include <array>
 #include <cstring>
 #include <deque>
-#include <unordered_map>
 
 #include "../lights/patched_light.h"
 #include "direct_light_estimator.h"
@@ -67,30 +66,56 @@ struct Sample {
   uint32_t level_stamp = 0;
 };
 
-// Per-packet cache of corner samples keyed by their exact parameter position; neighbouring
-// patches compute shared corners from the same doubles, so equal positions are equal keys.
+// Per-packet cache of samples. Corner samples are found by their exact parameter position:
+// neighbouring patches compute shared corners from the same doubles, so equal positions are
+// equal keys. A flat open-addressing table (reused across packets, no allocation per sample).
 class SampleCache {
  public:
   void clear() {
-    index_.clear();
     samples_.clear();
+    std::fill(slots_.begin(), slots_.end(), kEmpty);
   }
-  // Returns the sample's index and whether it is new.
+  // A sample nobody else shares (jittered mode).
+  uint32_t add(double s, double t) {
+    samples_.push_back({s, t, 0, 0});
+    return uint32_t(samples_.size() - 1);
+  }
+  // Returns the index of the sample at (s, t) and whether it is new.
   std::pair<uint32_t, bool> find_or_add(double s, double t) {
-    uint64_t ks, kt;
-    std::memcpy(&ks, &s, 8);
-    std::memcpy(&kt, &t, 8);
-    const uint64_t key = mix64(ks) ^ (kt * 0x9e3779b97f4a7c15ull);
-    auto [it, inserted] = index_.try_emplace(key, uint32_t(samples_.size()));
-    if (inserted) samples_.push_back({s, t, 0, 0});
-    // A hash collision between different positions is astronomically unlikely with 64-bit keys
-    // over a few hundred samples; it would merge two samples, never crash.
-    return {it->second, inserted};
+    if (2 * (samples_.size() + 1) > slots_.size()) grow();
+    const size_t mask = slots_.size() - 1;
+    for (size_t i = hash(s, t) & mask;; i = (i + 1) & mask) {
+      if (slots_[i] == kEmpty) {
+        slots_[i] = add(s, t);
+        return {slots_[i], true};
+      }
+      const Sample& x = samples_[slots_[i]];
+      if (x.s == s && x.t == t) return {slots_[i], false};
+    }
   }
   Sample& operator[](uint32_t i) { return samples_[i]; }
 
  private:
-  std::unordered_map<uint64_t, uint32_t> index_;
+  static constexpr uint32_t kEmpty = ~0u;
+  static size_t hash(double s, double t) {
+    uint64_t ks, kt;
+    std::memcpy(&ks, &s, 8);
+    std::memcpy(&kt, &t, 8);
+    return size_t(mix64(ks ^ (kt * 0x9e3779b97f4a7c15ull)));
+  }
+  void grow() {
+    std::vector<uint32_t> old;
+    old.swap(slots_);
+    slots_.assign(std::max<size_t>(64, 2 * old.size()), kEmpty);
+    const size_t mask = slots_.size() - 1;
+    for (uint32_t idx : old) {
+      if (idx == kEmpty) continue;
+      size_t i = hash(samples_[idx].s, samples_[idx].t) & mask;
+      while (slots_[i] != kEmpty) i = (i + 1) & mask;
+      slots_[i] = idx;
+    }
+  }
+  std::vector<uint32_t> slots_;
   // A deque: queued rays hold pointers to samples' masks while more samples are added.
   std::deque<Sample> samples_;
 };
@@ -167,7 +192,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       // No classification: the block is solved as 4x4 packets.
       for (int y = by; y < by + h; y += 4)
         for (int x = bx; x < bx + w; x += 4)
-          solve_4x4(ws, x, y, std::min(4, bx + w - x), std::min(4, by + h - y), all_lights, {});
+          solve_4x4(ws, x, y, std::min(4, bx + w - x), std::min(4, by + h - y), all_lights);
       return;
     }
     // Perimeter first, in order around the block so that packets are contiguous runs.
@@ -219,19 +244,22 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         ws.counters.classified_points += all_decided;
       }
     if (!any_to_solve) return;
-    // The rest of the interior, as 4x4 packets (points already solved are skipped).
+    // The rest of the interior, as 4x4 packets.
     for (int y = by; y < by + h; y += 4)
       for (int x = bx; x < bx + w; x += 4)
-        solve_4x4(ws, x, y, std::min(4, bx + w - x), std::min(4, by + h - y), interior_lights,
-                  perimeter);
+        solve_4x4(ws, x, y, std::min(4, bx + w - x), std::min(4, by + h - y), interior_lights);
   }
 
   // A 4x4 (or smaller) packet: solved directly, or boundary first and the inner 2x2 by
   // boundary-value interpolation where that is safe.
-  void solve_4x4(Workspace& ws, int x0, int y0, int w, int h, const std::vector<bool>& lights,
-                 const std::vector<int>& already) const {
+  void solve_4x4(Workspace& ws, int x0, int y0, int w, int h,
+                 const std::vector<bool>& lights) const {
+    // Points a block's perimeter pass already solved for these lights are skipped.
     auto unsolved = [&](int p) {
-      return ws.point(p).valid && std::find(already.begin(), already.end(), p) == already.end();
+      if (!ws.point(p).valid) return false;
+      for (size_t l = 0; l < lights.size(); ++l)
+        if (lights[l] && !ws.result(p, l).solved) return true;
+      return false;
     };
     const bool bvi = params_.boundary_value && w == 4 && h == 4;
     std::vector<int> first, inner;
@@ -465,10 +493,9 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                       : 0;
             }
             auto [index, is_new] =
-                ws.cache.find_or_add(corner ? s : s + 2.0 * patch.id, t);  // jittered: never shared
+                corner ? ws.cache.find_or_add(s, t) : std::pair{ws.cache.add(s, t), true};
             Sample& smp = ws.cache[index];
             if (is_new) {
-              smp.s = s, smp.t = t;
               queue_sample(ws, packet, active, light.point(s, t), &smp.visible, batch);
             }
             if (smp.level_stamp != level) {
