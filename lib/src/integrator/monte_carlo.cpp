@@ -1,11 +1,12 @@
 // The Monte Carlo baselines: brute force and the ratio estimator (Heitz, Hill & McGuire 2018).
 // Each light gets `samples` scrambled-Sobol' points (2-D on rects, 1-D on lines); the points a
-// shading point sees (above its horizon, in front of the light) go into 16-wide shadow packets,
-// one point x 16 light samples each.
+// shading point sees (above its horizon, in front of the light) go through the same RayBatch as
+// the adaptive estimator's rays, one point x up to 16 light samples per packet.
 
 #include "../lights/light_sampling.h"
 #include "direct_light_estimator.h"
 #include "penumbra/irradiance.h"
+#include "ray_batch.h"
 #include "sampler.h"
 
 namespace penumbra::integrator {
@@ -22,13 +23,10 @@ class MonteCarloEstimator final : public DirectLightEstimator {
       for (int x = 0; x < grid.width; ++x) {
         const ShadingPoint& p = grid.points[y * grid.width + x];
         if (!p.valid) continue;
-        const uint64_t before = counters.queries.visibility_tests;
         out[y * grid.width + x] = estimate_point(
             p,
             pixel_seed(seed, uint32_t(grid.x0 + x), uint32_t(grid.y0 + y), uint32_t(grid.bounce)),
             counters);
-        out[y * grid.width + x].visibility_tests =
-            uint32_t(counters.queries.visibility_tests - before);
       }
   }
 
@@ -44,48 +42,42 @@ class MonteCarloEstimator final : public DirectLightEstimator {
       const auto* rect = std::get_if<RectLight>(&light);
       double sum_geometry = 0, sum_visible = 0;
 
-      backend::ShadowPacket<16> packet;
-      float lane_geometry[16];
-      int lanes = 0;
-      auto flush = [&]() {
-        rays_.occluded(packet, counters.queries);
-        for (int i = 0; i < lanes; ++i)
-          if (packet.valid[i] && !packet.occluded[i]) sum_visible += lane_geometry[i];
-        lanes = 0;
-      };
-      for (int s = 0; s < samples_; ++s) {
-        lights::LightSample ls;
-        if (rect) {
-          Sample2 u = sobol2(uint32_t(s), light_seed);
-          ls = lights::sample_rect(*rect, p.position, p.normal, u.u, u.v);
-        } else {
-          ls = lights::sample_linear(std::get<LinearLight>(light), p.position, p.normal,
-                                     sobol1(uint32_t(s), light_seed));
+      // Chunks of 16 samples: each sample's ray sets its bit of the chunk's mask when unblocked.
+      RayBatch batch(rays_, counters.queries);
+      float chunk_geometry[16];
+      for (int chunk = 0; chunk < samples_; chunk += 16) {
+        const int count = std::min(16, samples_ - chunk);
+        LaneMask visible = 0;
+        for (int i = 0; i < count; ++i) {
+          const uint32_t s = uint32_t(chunk + i);
+          lights::LightSample ls;
+          if (rect) {
+            Sample2 u = sobol2(s, light_seed);
+            ls = lights::sample_rect(*rect, p.position, p.normal, u.u, u.v);
+          } else {
+            ls = lights::sample_linear(std::get<LinearLight>(light), p.position, p.normal,
+                                       sobol1(s, light_seed));
+          }
+          chunk_geometry[i] = ls.geometry;
+          sum_geometry += ls.geometry;
+          if (ls.geometry > 0)
+            batch.add(p.shadow_origin, ls.point, &visible, LaneMask(1u << i),
+                      &out.visibility_tests);
         }
-        if (lanes == 0) packet.clear();
-        lane_geometry[lanes] = ls.geometry;
-        sum_geometry += ls.geometry;
-        if (ls.geometry > 0) {
-          Vec3 d = ls.point - p.shadow_origin;
-          float dist = length(d);
-          // Stop just short of the light: it is not geometry, but a surface it lies on may be.
-          packet.set(lanes, p.shadow_origin, d / dist, dist * (1 - 1e-4f));
-        }
-        if (++lanes == 16) flush();
+        batch.flush();
+        for (LaneMask m = visible; m; m &= LaneMask(m - 1))
+          sum_visible += chunk_geometry[__builtin_ctz(m)];
       }
-      if (lanes) flush();
 
-      double visible_fraction_of_estimate;
       Vec3 irradiance;
       if (ratio_) {
         // Analytic unoccluded irradiance times the weighted visible fraction: noise only where
         // the point is partly shadowed.
-        Vec3 exact = unoccluded_irradiance(light, p.position, p.normal);
-        double f = sum_geometry > 0 ? sum_visible / sum_geometry : 1.0;
+        const Vec3 exact = unoccluded_irradiance(light, p.position, p.normal);
+        const double f = sum_geometry > 0 ? sum_visible / sum_geometry : 1.0;
         irradiance = exact * float(f);
         out.unoccluded += luminance(exact);
-        visible_fraction_of_estimate = f;
-        out.visible += float(luminance(exact) * visible_fraction_of_estimate);
+        out.visible += float(luminance(exact) * f);
       } else {
         const double inv_n = 1.0 / samples_;
         irradiance = emission * float(sum_visible * inv_n);

@@ -16,9 +16,9 @@ class RayBatch {
  public:
   RayBatch(const backend::RayQueries& rays, backend::QueryCounters& counters)
       : rays_(rays), counters_(counters) {}
-  ~RayBatch() = default;
 
-  /// Queues a ray from `origin` to `target`; when traced, `*mask |= bit` if it is unblocked and
+  /// Queues a ray from `origin` to `target` (callers flush() before reading results); when traced,
+  /// `*mask |= bit` if it is unblocked and
   /// `(*tests)++` counts it for the point that owns it.
   void add(Vec3 origin, Vec3 target, LaneMask* mask, LaneMask bit, uint32_t* tests) {
     Vec3 d = target - origin;
