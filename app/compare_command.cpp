@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "options.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
 #include "penumbra/metrics.h"
@@ -32,30 +33,12 @@ int compare_command(const std::vector<std::string>& args) {
   add("heatmap-max", po::value(&heatmap_max), "relative error shown white (default 0.2)");
   add("penumbra-from", po::value(&penumbra_from),
       "take the penumbra mask (visibility.fraction) from this EXR (default: the reference)");
-  po::options_description hidden;
-  hidden.add_options()("test", po::value(&test_path))("reference", po::value(&reference_path));
-  po::options_description all;
-  all.add(opts).add(hidden);
-  po::positional_options_description positional;
-  positional.add("test", 1).add("reference", 1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "penumbra compare: %s\n(see penumbra compare --help)\n", e.what());
-    return kUsage;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kOk;
-  }
-  if (test_path.empty() || reference_path.empty()) {
-    std::fprintf(
-        stderr,
-        "penumbra compare: needs TEST.exr and REFERENCE.exr\n(see penumbra compare --help)\n");
-    return kUsage;
-  }
+  if (auto exit = parse_command_line("compare", args, opts,
+                                     {{"test", &test_path}, {"reference", &reference_path}}, vm))
+    return *exit;
+  if (test_path.empty() || reference_path.empty())
+    return usage_error("compare", "needs TEST.exr and REFERENCE.exr");
   try {
     Image test = color::read_exr(test_path);
     Image reference = color::read_exr(reference_path);

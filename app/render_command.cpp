@@ -13,6 +13,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "options.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/color/output_transform.h"
 #include "penumbra/penumbra.h"
@@ -56,7 +57,10 @@ nlohmann::json stats_json(const RenderStats& s, double load, double output,
       {"camera_rays", s.camera_rays},
       {"reflection_rays", s.reflection_rays},
       {"seconds",
-       {{"load", load}, {"build", s.build_seconds}, {"render", s.render_seconds}, {"output", output}}},
+       {{"load", load},
+        {"build", s.build_seconds},
+        {"render", s.render_seconds},
+        {"output", output}}},
       {"thread_seconds",
        {{"tracing", s.trace_thread_seconds}, {"estimating", s.estimate_thread_seconds}}}};
   if (s.integrator == "adaptive") {
@@ -135,29 +139,9 @@ int render_command(const std::vector<std::string>& args) {
   add("view", po::value(&view), "OCIO view for the PNG (default: the display's)");
   add("half", po::bool_switch(&half), "write the EXR as half floats (default float)");
   add("quiet,q", po::bool_switch(&quiet), "no progress output");
-  po::options_description hidden;
-  hidden.add_options()("input", po::value(&input));
-  po::options_description all;
-  all.add(opts).add(hidden);
-  po::positional_options_description positional;
-  positional.add("input", 1);
-
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "penumbra render: %s\n(see penumbra render --help)\n", e.what());
-    return kUsage;
-  }
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kOk;
-  }
-  auto usage_error = [](const std::string& what) {
-    std::fprintf(stderr, "penumbra render: %s\n(see penumbra render --help)\n", what.c_str());
-    return kUsage;
-  };
+  if (auto exit = parse_command_line("render", args, opts, {{"input", &input}}, vm)) return *exit;
+  auto usage_error = [](const std::string& what) { return app::usage_error("render", what); };
   if (input.empty()) return usage_error("no scene or mesh file given");
   if (exr_path.empty()) return usage_error("no output given (-o OUT.exr)");
   if (lower_extension(exr_path) != ".exr")
@@ -188,14 +172,7 @@ int render_command(const std::vector<std::string>& args) {
     if (vm.count("samples-per-patch")) set.samples_per_patch = samples_per_patch;
     if (vm.count("packets")) set.packets = on_off("packets", packets);
     if (vm.count("boundary-value")) set.boundary_value = on_off("boundary-value", boundary_value);
-    if (vm.count("blocks")) {
-      if (blocks == "off")
-        set.block_size = 0;
-      else if (blocks == "4" || blocks == "8" || blocks == "16")
-        set.block_size = std::stoi(blocks);
-      else
-        throw InputError("--blocks must be 4, 8, 16 or off, not '" + blocks + "'");
-    }
+    if (vm.count("blocks")) set.block_size = parse_block_size(blocks);
     if (vm.count("width")) params.width = width;
     if (vm.count("height")) params.height = height;
     params.threads = threads;

@@ -89,5 +89,7 @@ IntegratorType parse_integrator(const std::string& name);
 PatchSamples parse_patch_samples(const std::string& name);
 /// Parses "midpoint" or "even".
 PatchSplit parse_patch_split(const std::string& name);
+/// Parses a block classification size: "4", "8", "16", or "off" (0).
+int parse_block_size(const std::string& value);
 
 }  // namespace penumbra

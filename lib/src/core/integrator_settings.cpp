@@ -87,4 +87,10 @@ PatchSplit parse_patch_split(const std::string& name) {
   throw InputError("unknown patch split '" + name + "' (choices: midpoint, even)");
 }
 
+int parse_block_size(const std::string& value) {
+  if (value == "off") return 0;
+  if (value == "4" || value == "8" || value == "16") return std::stoi(value);
+  throw InputError("block size must be 4, 8, 16 or off, not '" + value + "'");
+}
+
 }  // namespace penumbra

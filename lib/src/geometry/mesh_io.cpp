@@ -16,6 +16,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "../core/file_extension.h"
 #include "declared_counts.h"
 #include "penumbra/atomic_file.h"
 #include "penumbra/error.h"
@@ -27,16 +28,8 @@ namespace {
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
 using TriMesh = OpenMesh::TriMesh_ArrayKernelT<>;
 
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  if (!ext.empty()) ext.erase(0, 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-
 std::string require_mesh_format(const std::string& path) {
-  std::string ext = lower_extension(path);
+  std::string ext = file_extension(path);
   const auto& known = mesh_file_extensions();
   if (std::find(known.begin(), known.end(), ext) == known.end())
     throw InputError(path, "",

@@ -32,35 +32,30 @@ std::vector<double> display_luminance(const Rgb& c, size_t n) {
   return out;
 }
 
-// Separable Gaussian blur (11 taps, sigma 1.5) with the window renormalised at the borders.
-std::vector<double> blur(const std::vector<double>& in, int w, int h) {
+// One 11-tap Gaussian (sigma 1.5) pass along lines of `length` values `step` apart, `lines` of
+// them `line_step` apart; the window is renormalised at the borders.
+void blur_pass(const std::vector<double>& in, std::vector<double>& out, int lines, int length,
+               size_t line_step, size_t step) {
   constexpr int kRadius = 5;
   double kernel[2 * kRadius + 1];
   for (int i = -kRadius; i <= kRadius; ++i)
     kernel[i + kRadius] = std::exp(-(i * i) / (2 * 1.5 * 1.5));
+  for (int line = 0; line < lines; ++line)
+    for (int i = 0; i < length; ++i) {
+      double sum = 0, weight = 0;
+      for (int k = std::max(-kRadius, -i); k <= std::min(kRadius, length - 1 - i); ++k) {
+        sum += kernel[k + kRadius] * in[size_t(line) * line_step + size_t(i + k) * step];
+        weight += kernel[k + kRadius];
+      }
+      out[size_t(line) * line_step + size_t(i) * step] = sum / weight;
+    }
+}
+
+// Separable Gaussian blur of a w x h image.
+std::vector<double> blur(const std::vector<double>& in, int w, int h) {
   std::vector<double> tmp(in.size()), out(in.size());
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      double s = 0, ws = 0;
-      for (int k = -kRadius; k <= kRadius; ++k) {
-        int xx = x + k;
-        if (xx < 0 || xx >= w) continue;
-        s += kernel[k + kRadius] * in[size_t(y) * w + xx];
-        ws += kernel[k + kRadius];
-      }
-      tmp[size_t(y) * w + x] = s / ws;
-    }
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      double s = 0, ws = 0;
-      for (int k = -kRadius; k <= kRadius; ++k) {
-        int yy = y + k;
-        if (yy < 0 || yy >= h) continue;
-        s += kernel[k + kRadius] * tmp[size_t(yy) * w + x];
-        ws += kernel[k + kRadius];
-      }
-      out[size_t(y) * w + x] = s / ws;
-    }
+  blur_pass(in, tmp, h, w, size_t(w), 1);   // rows
+  blur_pass(tmp, out, w, h, 1, size_t(w));  // columns
   return out;
 }
 

@@ -208,13 +208,14 @@ void read_integrator(const Node& node, IntegratorSettings& s) {
   if (node.has("packets")) s.packets = boolean("packets");
   if (node.has("boundary_value")) s.boundary_value = boolean("boundary_value");
   if (node.has("blocks")) {
-    Node b = node["blocks"];
-    if (b.raw().is_string() && b.string() == "off")
-      s.block_size = 0;
-    else if (b.raw().is_number_integer() && (b.raw() == 4 || b.raw() == 8 || b.raw() == 16))
-      s.block_size = b.raw().get<int>();
-    else
-      b.fail("expected 4, 8, 16 or \"off\"");
+    Node b = node["blocks"];  // 4, 8, 16 or "off"
+    const std::string value =
+        b.raw().is_number_integer() ? std::to_string(b.raw().get<int64_t>()) : b.string();
+    try {
+      s.block_size = parse_block_size(value);
+    } catch (const InputError& e) {
+      b.fail(e.what());
+    }
   }
 }
 

@@ -4,17 +4,13 @@
 #include <map>
 #include <mutex>
 
+#include "../core/file_extension.h"
 #include "penumbra/error.h"
 #include "penumbra/mesh_io.h"
 #include "penumbra/scene_loader.h"
 
 namespace penumbra {
 namespace {
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
 
 Scene load_bare_mesh(const std::string& path, const SceneLoadOptions& options) {
   Scene scene = make_bare_mesh_scene(read_mesh(path), path, options);
@@ -41,7 +37,7 @@ Registry& registry() {
 }  // namespace
 
 void register_scene_loader(const std::string& extension, SceneLoader loader) {
-  std::string ext = lower(extension);
+  std::string ext = to_lower(extension);
   if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
   if (ext.empty() || !loader) throw Error("register_scene_loader: empty extension or loader");
   Registry& r = registry();
@@ -58,8 +54,7 @@ std::vector<std::string> scene_loader_extensions() {
 }
 
 Scene load_scene(const std::string& path, const SceneLoadOptions& options) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  ext = lower(ext.empty() ? ext : ext.substr(1));
+  const std::string ext = file_extension(path);
   SceneLoader loader;
   {
     Registry& r = registry();
