@@ -217,6 +217,9 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < curve_n.size(); ++i) md << (i ? ", " : "") << curve_n[i];
     md << " (" << seeds
        << " seeds each). Ratios are brute force at that N over the render (higher is better).\n\n";
+    md << "Integrators:\n\n";
+    for (const Variant& v : variants()) md << "- `" << v.name << "`: " << v.description << "\n";
+    md << "\n";
 
     for (const std::string& name : o.scenes) {
       const std::string path = std::string("data/scenes/bench/") + name + ".json";

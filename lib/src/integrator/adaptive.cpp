@@ -181,6 +181,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     std::vector<uint32_t> tests;
     SampleCache cache;
     std::vector<Patch> level, next;
+    std::vector<uint32_t> patch_samples;  // per patch of the level: its sample indices
   };
 
   // ---- blocks -------------------------------------------------------------------------------
@@ -373,9 +374,9 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     return true;
   }
 
-  // A patch's unoccluded factor. Small, fully visible-side patches use the point-to-patch
-  // approximation at their centre (error of order (size/distance)^2, under 0.3% of the patch
-  // here), which costs a tenth of the exact contour integral.
+  // A patch's unoccluded factor. Small patches with every corner above the horizon use the
+  // point-to-patch approximation at their centre (relative error of order (size/distance)^2,
+  // about 0.25% at the 5% size cut-off), which costs a tenth of the exact contour integral.
   static double patch_factor(const lights::PatchedLight& light, const ShadingPoint& p,
                              const lights::ParamRect& r) {
     if (light.is_rect()) {
@@ -461,7 +462,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const int k_side = params_.samples_per_patch;
     const int lattice = corner ? (k_side + 1) : k_side;  // samples per patch side
     const int per_patch = light.is_rect() ? lattice * lattice : lattice;
-    std::vector<uint32_t> patch_samples;  // per patch of the level: its sample indices
+    std::vector<uint32_t>& patch_samples = ws.patch_samples;
     ws.cache.clear();
 
     for (uint32_t level = 1; !ws.level.empty(); ++level) {
