@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "commands.h"
 #include "options.h"
@@ -115,19 +116,34 @@ int render_command(const std::vector<std::string>& args) {
   add("patch-samples", po::value(&patch_samples), "adaptive: corner (default) or jittered");
   add("split", po::value(&split),
       "adaptive: midpoint (default) or even (equal angle / form factor for the pivot)");
+  // Defaults shown in the help come from the parameters themselves, so they cannot drift.
+  const AdaptiveParams defaults;
+  auto number = [](double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
   add("initial-patches", po::value(&initial_patches),
-      "adaptive: initial patches per light (default 9)");
+      ("adaptive: initial patches per light (default " + number(defaults.initial_patches) + ")")
+          .c_str());
   add("illumination-threshold", po::value(&illumination_threshold),
       "adaptive: form factor per initial patch; > 0 replaces --initial-patches (default 0)");
-  add("noise-threshold", po::value(&noise_threshold),
-      "adaptive: split mixed patches while discontinuities/sample exceed this (default 0)");
   add("max-depth", po::value(&max_depth),
-      "adaptive: most bisections below an initial patch (default 4)");
+      ("adaptive: bisections of a partly visible patch below its initial size (default " +
+       number(defaults.max_depth) + ")")
+          .c_str());
+  add("noise-threshold", po::value(&noise_threshold),
+      ("adaptive: past --max-depth, up to " + number(defaults.noise_extra_depth) +
+       " more bisections while discontinuities/sample exceed this (default " +
+       number(defaults.noise_threshold) + ")")
+          .c_str());
   add("samples-per-patch", po::value(&samples_per_patch),
       "adaptive: samples per patch side (corner: 1 = the corners; jittered: default 2)");
   add("packets", po::value(&packets), "adaptive: on (default) or off: 4x4 points share decisions");
   add("blocks", po::value(&blocks),
-      "adaptive: block classification size 4, 8 (default), 16 or off");
+      ("adaptive: block classification size 4, 8, 16 or off (default " +
+       (defaults.block_size ? number(defaults.block_size) : std::string("off")) + ")")
+          .c_str());
   add("boundary-value", po::value(&boundary_value),
       "adaptive: on or off (default): boundary-value illumination");
   add("reflection-depth", po::value(&reflection_depth), "mirror bounces (default 1)");
