@@ -11,5 +11,8 @@ enum ExitCode { kOk = 0, kFailure = 1, kUsage = 2, kCancelled = 130 };
 
 int render_command(const std::vector<std::string>& args);
 int compare_command(const std::vector<std::string>& args);
+int color_command(const std::vector<std::string>& args);
+int convert_command(const std::vector<std::string>& args);
+int info_command(const std::vector<std::string>& args);
 
 }  // namespace penumbra::app

@@ -20,6 +20,9 @@ void print_usage(FILE* out) {
                "commands:\n"
                "  render   render a scene file or a bare mesh to a linear EXR and a display PNG\n"
                "  compare  measure a render's error against a reference render\n"
+               "  color    apply an OpenColorIO transform to an EXR or PNG image\n"
+               "  convert  convert a mesh between OBJ, PLY, OFF, STL and OM\n"
+               "  info     describe meshes and scenes: counts, bounds, defects, lights\n"
                "\n"
                "`penumbra COMMAND --help` describes a command's options.\n",
                PENUMBRA_VERSION_STRING);
@@ -45,6 +48,9 @@ int main(int argc, char** argv) {
   }
   if (command == "render") return render_command(args);
   if (command == "compare") return compare_command(args);
+  if (command == "color") return color_command(args);
+  if (command == "convert") return convert_command(args);
+  if (command == "info") return info_command(args);
   std::fprintf(stderr, "penumbra: unknown command '%s'\n\n", command.c_str());
   print_usage(stderr);
   return kUsage;

@@ -4,7 +4,9 @@
 
 #include <boost/program_options.hpp>
 
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -27,18 +29,31 @@ inline int usage_error(const char* command, const std::string& what) {
   return kUsage;
 }
 
+/// A path's extension in lower case, with the dot (".exr"), or empty.
+inline std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
 /// Parses `args` against `visible` options and `positional` arguments into `vm`. Returns the
 /// exit code when the command should stop now (a usage error, or --help printed), else nullopt.
+/// Positional arguments after `positional` go to `rest` when given (else they are an error).
 inline std::optional<int> parse_command_line(
     const char* command, const std::vector<std::string>& args,
     const boost::program_options::options_description& visible,
-    const std::vector<Positional>& positional, boost::program_options::variables_map& vm) {
+    const std::vector<Positional>& positional, boost::program_options::variables_map& vm,
+    std::vector<std::string>* rest = nullptr) {
   namespace po = boost::program_options;
   po::options_description hidden, all;
   po::positional_options_description order;
   for (const Positional& p : positional) {
     hidden.add_options()(p.name, po::value(p.value));
     order.add(p.name, 1);
+  }
+  if (rest) {  // every further positional argument
+    hidden.add_options()("rest", po::value(rest)->composing());
+    order.add("rest", -1);
   }
   all.add(visible).add(hidden);
   try {

@@ -35,12 +35,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 nlohmann::json stats_json(const RenderStats& s, double load, double output,
                           const std::string& scene) {
   nlohmann::json j = {
@@ -92,6 +86,7 @@ nlohmann::json stats_json(const RenderStats& s, double load, double output,
 int render_command(const std::vector<std::string>& args) {
   std::string input, exr_path, png_path, stats_path, integrator, config, display, view, light;
   std::string patch_samples, split, boundary_value, packets, blocks;
+  std::vector<std::string> looks;
   int width = 0, height = 0, spp = 0, threads = 0, reflection_depth = -1;
   int initial_patches = 0, max_depth = 0, samples_per_patch = 0;
   double illumination_threshold = 0, noise_threshold = 0;
@@ -153,6 +148,7 @@ int render_command(const std::vector<std::string>& args) {
   add("config", po::value(&config), "OCIO config (default: $OCIO, else the bundled config)");
   add("display", po::value(&display), "OCIO display for the PNG (default: the config's)");
   add("view", po::value(&view), "OCIO view for the PNG (default: the display's)");
+  add("look", po::value(&looks)->composing(), "OCIO look for the PNG (repeatable, in order)");
   add("half", po::bool_switch(&half), "write the EXR as half floats (default float)");
   add("quiet,q", po::bool_switch(&quiet), "no progress output");
   po::variables_map vm;
@@ -196,8 +192,14 @@ int render_command(const std::vector<std::string>& args) {
 
     // The display transform first: a bad config, display or view fails before any work.
     std::optional<color::OutputTransform> display_transform;
-    if (!png_path.empty())
-      display_transform.emplace(color::OutputTransformParams{config, "", display, view, {}});
+    if (!png_path.empty()) {
+      color::OutputTransformParams display_params;
+      display_params.config = config;
+      display_params.display = display;
+      display_params.view = view;
+      display_params.looks = looks;
+      display_transform.emplace(display_params);
+    }
 
     auto t0 = Clock::now();
     SceneLoadOptions load_options;
@@ -227,6 +229,7 @@ int render_command(const std::vector<std::string>& args) {
       png_meta.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
       png_meta.text["penumbra:display"] = display_transform->display();
       png_meta.text["penumbra:view"] = display_transform->view();
+      png_meta.text["penumbra:transform"] = display_transform->description();
       color::write_png(png_path, result.image.width, result.image.height,
                        display_transform->to_8bit(result.image), png_meta);
       std::printf("wrote %s\n", png_path.c_str());

@@ -119,7 +119,13 @@ Run render_run(const Scene& scene, const Variant& v, const Options& o, int res) 
 
 // Display-encoded 8-bit RGBA of an image through the bundled config's sRGB / Standard view.
 std::vector<uint8_t> display(const Image& img) {
-  static color::OutputTransform t({color::bundled_config_path(), "", "sRGB", "Standard", {}});
+  static color::OutputTransform t = [] {
+    color::OutputTransformParams p;
+    p.config = color::bundled_config_path();
+    p.display = "sRGB";
+    p.view = "Standard";
+    return color::OutputTransform(p);
+  }();
   return t.to_8bit(img);
 }
 

@@ -18,6 +18,7 @@ add_library(penumbra_scene
   src/core/mesh.cpp
   src/core/scene.cpp
   src/geometry/declared_counts.cpp
+  src/geometry/mesh_analysis.cpp
   src/geometry/mesh_io.cpp
   src/lights/irradiance.cpp
   src/lights/patched_light.cpp

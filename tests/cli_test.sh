@@ -70,5 +70,63 @@ printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 99\n' >"$work/bad.obj"
 expect_failure "dropped face" "declares 2 faces" render "$work/bad.obj" -o "$work/out.exr" --png "$work/out.png"
 expect_failure "unknown option" "unrecognised option" render "$data/meshes/bunny.obj" -o "$work/out.exr" --frobnicate
 
+# --- penumbra color ------------------------------------------------------------------------
+"$bin" render "$data/meshes/bunny.obj" -o "$work/h.exr" --png "$work/look.png" --look "Plus One Stop" \
+  --half --width 32 --height 24 --spp 4 -q >/dev/null 2>&1 && pass || fail "render --look"
+grep -aq "penumbra:view" "$work/look.png" && grep -aq "Plus One Stop" "$work/look.png" && pass \
+  || fail "render's PNG does not record its view and look"
+exrheader "$work/h.exr" | grep -q "chromaticities" && pass || fail "render's EXR has no chromaticities"
+"$bin" color --list | grep -q "ACES 1.0 - SDR Video" && pass || fail "color --list"
+"$bin" color --help | grep -q -- "--look" && pass || fail "color --help"
+if "$bin" color "$work/h.exr" "$work/acescg.exr" --to ACEScg -q; then
+  hdr=$(exrheader "$work/acescg.exr")
+  echo "$hdr" | grep -q "visibility.tests, 16-bit floating-point" && pass || fail "color dropped an AOV or the half type"
+  echo "$hdr" | grep -q "ACEScg" && pass || fail "color EXR does not name its colour space"
+  echo "$hdr" | grep -q "red   (0.71" && pass || fail "color EXR lacks ACEScg chromaticities"
+else
+  fail "color --to ACEScg"
+fi
+"$bin" color "$work/h.exr" "$work/disp.png" --display "Display P3" --view Standard -q && [ -s "$work/disp.png" ] \
+  && pass || fail "color EXR -> PNG through a display"
+"$bin" color "$work/disp.png" "$work/back.exr" --to ACEScg -q && pass || fail "color PNG -> EXR"
+"$bin" color "$work/h.exr" "$work/float.exr" --float -q && exrheader "$work/float.exr" | grep -q "R, 32-bit floating-point" \
+  && pass || fail "color --float"
+expect_failure "color: unknown colour space" "unknown colour space 'Bogus' (choices:" color "$work/h.exr" "$work/out.exr" --to Bogus
+expect_failure "color: unknown look" "unknown look 'Nope'" color "$work/h.exr" "$work/out.exr" --look Nope
+expect_failure "color: missing input" "no_such.exr" color "$work/no_such.exr" "$work/out.exr"
+head -c 300 "$work/h.exr" >"$work/truncated.exr"
+expect_failure "color: truncated EXR" "truncated.exr" color "$work/truncated.exr" "$work/out.exr"
+expect_failure "color: both targets" "alternatives" color "$work/h.exr" "$work/out.exr" --to ACEScg --view Raw
+
+# --- penumbra convert and info -------------------------------------------------------------
+# expect_untouched NAME MESSAGE FILE ARGS...: non-zero exit, message, FILE keeps its contents.
+expect_untouched() {
+  local name=$1 message=$2 file=$3
+  shift 3
+  printf 'good' >"$file"
+  "$bin" "$@" >"$work/stdout" 2>"$work/stderr" && { fail "$name: exit code 0"; return; }
+  grep -qF -- "$message" "$work/stderr" || { fail "$name: stderr lacks '$message':"; cat "$work/stderr"; return; }
+  [ "$(cat "$file")" = good ] || { fail "$name: $file was overwritten"; return; }
+  ls -a "$work" | grep -q '\.tmp-' && { fail "$name: temporary file left behind"; return; }
+  pass
+}
+"$bin" convert "$data/meshes/bunny.obj" "$work/bunny.ply" | grep -q "1839 vertices, 3674 faces" && pass \
+  || fail "convert summary line"
+"$bin" convert "$work/bunny.ply" "$work/bunny_ascii.ply" --ascii -q && head -c 200 "$work/bunny_ascii.ply" | grep -q "format ascii" \
+  && pass || fail "convert --ascii"
+"$bin" convert "$work/bunny.ply" "$work/bunny.stl" --recompute-normals | grep -q "dropped (.stl has no vertex normals)" \
+  && pass || fail "convert says STL drops normals"
+head -c 2000 "$work/bunny_ascii.ply" >"$work/truncated.ply"
+expect_untouched "convert: truncated PLY" "truncated.ply" "$work/keep.obj" convert "$work/truncated.ply" "$work/keep.obj"
+expect_untouched "convert: unknown format" "unknown mesh format" "$work/keep.obj" convert "$work/bunny.ply" "$work/keep.xyz"
+expect_untouched "convert: encoding of OBJ" "apply to PLY and STL only" "$work/keep.obj" convert "$work/bunny.ply" "$work/keep.obj" --binary
+"$bin" info --json "$work/bunny.ply" >"$work/info.json" && pass || fail "info --json"
+for key in '"format": "ply"' '"vertices": 1839' '"faces": 3674' '"bounds"' '"boundary_edges"' '"non_manifold_vertices"'; do
+  grep -q "$key" "$work/info.json" && pass || fail "info --json lacks $key"
+done
+"$bin" info "$data/scenes/default.json" | grep -q "9996 triangles, 1 lights" && pass || fail "info of a scene"
+"$bin" info "$work/truncated.ply" >/dev/null 2>"$work/stderr" && fail "info of a truncated file exits 0" \
+  || { grep -q "truncated.ply" "$work/stderr" && pass || fail "info error does not name the file"; }
+
 echo "$passes passed, $failures failed"
 [ $failures -eq 0 ]

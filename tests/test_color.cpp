@@ -2,7 +2,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include "penumbra/color/image_io.h"
@@ -16,6 +19,15 @@ using penumbra::test::data_path;
 using penumbra::test::ScratchDir;
 
 namespace {
+
+OutputTransformParams display_params(const std::string& config, const std::string& display,
+                                     const std::string& view) {
+  OutputTransformParams p;
+  p.config = config;
+  p.display = display;
+  p.view = view;
+  return p;
+}
 
 Image gradient(int w, int h) {
   Image img(w, h);
@@ -43,7 +55,7 @@ std::string read_all(const std::string& path) {
 
 TEST_CASE("the bundled config maps scene-linear 0.18 to sRGB 0.4614 through the Standard view",
           "[color]") {
-  OutputTransform t({bundled_config_path(), "", "sRGB", "Standard", {}});
+  OutputTransform t(display_params(bundled_config_path(), "sRGB", "Standard"));
   CHECK(t.display() == "sRGB");
   CHECK(t.view() == "Standard");
   float rgb[6] = {0.18f, 0.18f, 0.18f, 1.0f, 0.0f, 0.5f};
@@ -56,10 +68,10 @@ TEST_CASE("the bundled config maps scene-linear 0.18 to sRGB 0.4614 through the 
 }
 
 TEST_CASE("the default display and view are sRGB / Standard; Raw is the identity", "[color]") {
-  OutputTransform def({bundled_config_path(), "", "", "", {}});
+  OutputTransform def(display_params(bundled_config_path(), "", ""));
   CHECK(def.display() == "sRGB");
   CHECK(def.view() == "Standard");
-  OutputTransform raw({bundled_config_path(), "", "sRGB", "Raw", {}});
+  OutputTransform raw(display_params(bundled_config_path(), "sRGB", "Raw"));
   float rgb[3] = {0.25f, 2.0f, -0.5f};
   raw.apply_rgb(rgb, 1);
   CHECK(rgb[0] == 0.25f);
@@ -70,15 +82,20 @@ TEST_CASE("the default display and view are sRGB / Standard; Raw is the identity
 TEST_CASE("unknown display, view, colour space or config are errors naming the choices",
           "[color][errors]") {
   const std::string cfg = bundled_config_path();
-  CHECK_THROWS_WITH(OutputTransform({cfg, "", "Nope", "", {}}),
+  CHECK_THROWS_WITH(OutputTransform(display_params(cfg, "Nope", "")),
                     Catch::Contains("unknown display 'Nope'") && Catch::Contains("sRGB"));
-  CHECK_THROWS_WITH(OutputTransform({cfg, "", "sRGB", "Filmic", {}}),
+  CHECK_THROWS_WITH(OutputTransform(display_params(cfg, "sRGB", "Filmic")),
                     Catch::Contains("unknown view 'Filmic'") && Catch::Contains("Standard"));
-  CHECK_THROWS_WITH(OutputTransform({cfg, "bogus", "", "", {}}),
+  OutputTransformParams bogus_space;
+  bogus_space.config = cfg;
+  bogus_space.input_space = "bogus";
+  CHECK_THROWS_WITH(OutputTransform(bogus_space),
                     Catch::Contains("unknown colour space 'bogus'") && Catch::Contains("ACEScg"));
-  CHECK_THROWS_WITH(OutputTransform({cfg, "", "", "", {"nolook"}}),
-                    Catch::Contains("unknown look 'nolook'"));
-  CHECK_THROWS_WITH(OutputTransform({"/nonexistent/config.ocio", "", "", "", {}}),
+  OutputTransformParams bogus_look;
+  bogus_look.config = cfg;
+  bogus_look.looks = {"nolook"};
+  CHECK_THROWS_WITH(OutputTransform(bogus_look), Catch::Contains("unknown look 'nolook'"));
+  CHECK_THROWS_WITH(OutputTransform(display_params("/nonexistent/config.ocio", "", "")),
                     Catch::Contains("/nonexistent/config.ocio"));
 }
 
@@ -90,11 +107,123 @@ TEST_CASE("$OCIO is honoured when no config is given", "[color]") {
                          "displays:\n  Mon:\n    - !<View> {name: Only, colorspace: lin}\n"
                          "colorspaces:\n  - !<ColorSpace>\n    name: lin\n";
   setenv("OCIO", path.c_str(), 1);
-  OutputTransform t({"", "", "", "", {}});
+  OutputTransform t(display_params("", "", ""));
   unsetenv("OCIO");
   CHECK(t.config_path() == path);
   CHECK(t.display() == "Mon");
   CHECK(t.view() == "Only");
+}
+
+namespace {
+OutputTransformParams space_params(const std::string& from, const std::string& to,
+                                   std::vector<std::string> looks = {}, bool inverse = false) {
+  OutputTransformParams p;
+  p.config = bundled_config_path();
+  p.input_space = from;
+  p.output_space = to;
+  p.looks = std::move(looks);
+  p.inverse = inverse;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("colour space and display transforms invert within 1e-5", "[color]") {
+  const float original[9] = {0.18f, 0.5f, 0.02f, 1.0f, 0.0f, 0.3f, 0.7f, 0.7f, 0.7f};
+  SECTION("scene_linear -> ACEScg -> scene_linear") {
+    float rgb[9];
+    std::copy(original, original + 9, rgb);
+    OutputTransform(space_params("", "ACEScg")).apply_rgb(rgb, 3);
+    CHECK(std::fabs(rgb[0] - original[0]) > 1e-3f);  // it did something
+    OutputTransform(space_params("", "ACEScg", {}, true)).apply_rgb(rgb, 3);
+    for (int i = 0; i < 9; ++i) CHECK(rgb[i] == Approx(original[i]).margin(1e-5));
+  }
+  SECTION("sRGB / Standard and its inverse") {
+    float rgb[9];
+    std::copy(original, original + 9, rgb);
+    OutputTransformParams p = display_params(bundled_config_path(), "sRGB", "Standard");
+    OutputTransform(p).apply_rgb(rgb, 3);
+    p.inverse = true;
+    OutputTransform(p).apply_rgb(rgb, 3);
+    for (int i = 0; i < 9; ++i) CHECK(rgb[i] == Approx(original[i]).margin(1e-5));
+  }
+}
+
+TEST_CASE("a look is applied in its process space", "[color]") {
+  // "Plus One Stop" doubles scene-linear values.
+  float rgb[3] = {0.18f, 0.25f, 1.0f};
+  OutputTransform t(space_params("", "Linear Rec.709 (sRGB)", {"Plus One Stop"}));
+  t.apply_rgb(rgb, 1);
+  CHECK(rgb[0] == Approx(0.36f).margin(1e-5));
+  CHECK(rgb[1] == Approx(0.5f).margin(1e-5));
+  CHECK(rgb[2] == Approx(2.0f).margin(1e-5));
+  // Through a display, the look comes before the view: 0.09 plus a stop is 0.18 -> 0.4614.
+  OutputTransformParams p = display_params(bundled_config_path(), "sRGB", "Standard");
+  p.looks = {"Plus One Stop"};
+  float grey[3] = {0.09f, 0.09f, 0.09f};
+  OutputTransform(p).apply_rgb(grey, 1);
+  CHECK(grey[0] == Approx(0.4614f).margin(2e-4));
+}
+
+TEST_CASE("a user's config with a LUT file on its search path works", "[color]") {
+  ScratchDir dir;
+  std::filesystem::create_directories(dir.path() / "luts");
+  // A 1D LUT that halves [0, 1].
+  std::ofstream(dir.file("luts/half.cube")) << "LUT_1D_SIZE 2\n0 0 0\n0.5 0.5 0.5\n";
+  const std::string config = dir.file("lut.ocio");
+  std::ofstream(config)
+      << "ocio_profile_version: 2.1\nsearch_path: luts\nroles:\n  default: lin\n"
+         "  scene_linear: lin\ndisplays:\n  Mon:\n    - !<View> {name: Halved, colorspace: "
+         "halved}\ncolorspaces:\n  - !<ColorSpace>\n    name: lin\n  - !<ColorSpace>\n"
+         "    name: halved\n    from_scene_reference: !<FileTransform> {src: half.cube, "
+         "interpolation: linear}\n";
+  OutputTransformParams p;
+  p.config = config;
+  OutputTransform t(p);
+  CHECK(t.view() == "Halved");
+  float rgb[3] = {0.4f, 1.0f, 0.0f};
+  t.apply_rgb(rgb, 1);
+  CHECK(rgb[0] == Approx(0.2f).margin(1e-4));
+  CHECK(rgb[1] == Approx(0.5f).margin(1e-4));
+  CHECK(rgb[2] == Approx(0.0f).margin(1e-4));
+  // The same LUT by colour space name.
+  p.output_space = "halved";
+  float g[3] = {0.8f, 0.8f, 0.8f};
+  OutputTransform(p).apply_rgb(g, 1);
+  CHECK(g[0] == Approx(0.4f).margin(1e-4));
+}
+
+TEST_CASE("config listings, file rules and chromaticities", "[color]") {
+  const ConfigSummary c = describe_config(bundled_config_path());
+  CHECK(c.default_display == "sRGB");
+  REQUIRE(c.displays.size() == 3);
+  for (const auto& d : c.displays) {
+    CHECK(std::count(d.views.begin(), d.views.end(), "Raw") == 1);
+    CHECK(std::count(d.views.begin(), d.views.end(), "Standard") == 1);
+    CHECK(std::count(d.views.begin(), d.views.end(), "ACES 1.0 - SDR Video") == 1);
+  }
+  CHECK(std::count_if(c.roles.begin(), c.roles.end(), [](const auto& r) {
+          return r.first == "scene_linear" && r.second == "Linear Rec.709 (sRGB)";
+        }) == 1);
+  CHECK(!c.looks.empty());
+  for (const char* name : {"ACEScg", "ACES2065-1", "CIE-XYZ-D65", "sRGB - Texture"})
+    CHECK(std::count_if(c.color_spaces.begin(), c.color_spaces.end(),
+                        [&](const auto& s) { return s.name == name; }) == 1);
+
+  CHECK(color_space_for_file(bundled_config_path(), "photo.png") == "sRGB - Texture");
+  CHECK(color_space_for_file(bundled_config_path(), "render.exr") == "Linear Rec.709 (sRGB)");
+
+  const std::vector<float> rec709 =
+      color_space_chromaticities(bundled_config_path(), "Linear Rec.709 (sRGB)");
+  const float expected[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+  REQUIRE(rec709.size() == 8);
+  for (int i = 0; i < 8; ++i) CHECK(rec709[size_t(i)] == Approx(expected[i]).margin(1e-3));
+  CHECK(color_space_chromaticities(bundled_config_path(), "sRGB - Texture").empty());  // not linear
+}
+
+TEST_CASE("the bundled config passes ociocheck", "[color]") {
+  if (std::system("command -v ociocheck >/dev/null 2>&1") != 0) FAIL("ociocheck is not installed");
+  const std::string cmd = "ociocheck --iconfig '" + bundled_config_path() + "' >/dev/null 2>&1";
+  CHECK(std::system(cmd.c_str()) == 0);
 }
 
 TEST_CASE("EXR round trip keeps every channel, float and half", "[color][io]") {

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "penumbra/error.h"
+#include "penumbra/mesh_analysis.h"
 #include "penumbra/mesh_io.h"
 #include "test_util.h"
 
@@ -187,4 +188,144 @@ TEST_CASE("a failed mesh write leaves an existing file untouched", "[mesh][error
   size_t files = 0;
   for (auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
   CHECK(files == 1);  // no temporary left behind
+}
+
+TEST_CASE("every format pair converts a real mesh keeping counts and positions",
+          "[mesh][convert]") {
+  ScratchDir dir;
+  const PolygonMesh bunny = read_polygon_mesh(data_path("meshes/bunny.obj"));
+  const char* formats[] = {"obj", "ply", "off", "stl", "om"};
+  for (const char* from : formats) {
+    const std::string source = dir.file(std::string("source.") + from);
+    write_mesh(bunny, source, {true, true});
+    const PolygonMesh a = read_polygon_mesh(source);
+    for (const char* to : formats) {
+      for (bool binary : {false, true}) {
+        if (!binary && !mesh_format_has_encodings(to)) continue;
+        const std::string target =
+            dir.file(std::string("from_") + from + (binary ? "_bin." : "_ascii.") + to);
+        INFO(source << " -> " << target);
+        write_mesh(a, target, {binary, true});
+        MeshFileReport report;
+        const PolygonMesh b = read_polygon_mesh(target, &report);
+        CHECK(report.format == to);
+        CHECK(b.face_count() == bunny.face_count());
+        // The bunny has no coincident vertices, so even STL's triangle soup comes back whole.
+        REQUIRE(b.vertex_count() == bunny.vertex_count());
+        const bool soup = std::string(from) == "stl" || std::string(to) == "stl";
+        const Bounds3 b0 = bunny.bounds(), b1 = b.bounds();
+        CHECK(length(b1.lo - b0.lo) < 1e-5f);
+        CHECK(length(b1.hi - b0.hi) < 1e-5f);
+        if (!soup) {  // STL readers renumber vertices; the others keep the order
+          float worst = 0;
+          for (size_t i = 0; i < bunny.vertex_count(); ++i)
+            worst = std::max(worst, length(b.positions[i] - bunny.positions[i]));
+          CHECK(worst < 1e-4f);  // ascii writers print about 6 significant digits
+          CHECK(
+              std::equal(b.face_indices.begin(), b.face_indices.end(), bunny.face_indices.begin()));
+        }
+        CHECK(report.normals_from_file == (!soup && !bunny.normals.empty()));
+      }
+    }
+  }
+}
+
+namespace {
+// A 3x2 grid of quads and one pentagon: polygons that the writers must keep.
+PolygonMesh polygon_mesh() {
+  PolygonMesh m;
+  for (int y = 0; y <= 2; ++y)
+    for (int x = 0; x <= 3; ++x) m.positions.push_back({float(x), float(y), 0});
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 3; ++x) {
+      const uint32_t v = uint32_t(y * 4 + x), q[4] = {v, v + 1, v + 5, v + 4};
+      m.add_face(q, 4);
+    }
+  m.positions.push_back({4, 0.5f, 0});
+  m.positions.push_back({4.2f, 1.5f, 0});
+  const uint32_t pentagon[5] = {3, 12, 13, 11, 7};
+  m.add_face(pentagon, 5);
+  return m;
+}
+}  // namespace
+
+TEST_CASE("polygons survive conversion; STL triangulates them", "[mesh][convert]") {
+  ScratchDir dir;
+  const PolygonMesh m = polygon_mesh();
+  for (const char* to : {"obj", "ply", "off", "om", "stl"}) {
+    const std::string path = dir.file(std::string("poly.") + to);
+    INFO(path);
+    write_mesh(m, path);
+    const PolygonMesh back = read_polygon_mesh(path);
+    if (std::string(to) == "stl") {
+      CHECK(back.is_triangles());
+      CHECK(back.face_count() == 6 * 2 + 3);
+    } else {
+      CHECK(back.face_count() == m.face_count());
+      CHECK(back.face_size(6) == 5);
+      CHECK(back.face_indices == m.face_indices);
+    }
+    CHECK(triangulate(back).triangle_count() == 15);
+  }
+}
+
+TEST_CASE("a non-manifold mesh converts without losing faces", "[mesh][convert]") {
+  ScratchDir dir;
+  // Three triangles on one edge (a fin), and a bow tie meeting at one vertex.
+  const std::string path = dir.file("fin.obj");
+  std::ofstream(path) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\n"
+                         "v 2 0 0\nv 2 1 0\nv 3 0 0\nv 3 1 0\n"
+                         "f 1 2 3\nf 2 1 4\nf 1 2 5\nf 2 6 7\nf 2 8 9\n";
+  const PolygonMesh fin = read_polygon_mesh(path);
+  REQUIRE(fin.face_count() == 5);
+  for (const char* to : {"obj", "ply", "off", "om", "stl"}) {
+    const std::string out = dir.file(std::string("fin_out.") + to);
+    INFO(out);
+    write_mesh(fin, out);
+    CHECK(read_polygon_mesh(out).face_count() == 5);
+  }
+}
+
+TEST_CASE("mesh analysis counts boundaries, non-manifold parts and degenerate faces",
+          "[mesh][info]") {
+  // A closed cube of quads.
+  PolygonMesh cube;
+  for (int i = 0; i < 8; ++i)
+    cube.positions.push_back({float(i & 1), float((i >> 1) & 1), float(i >> 2)});
+  const uint32_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) cube.add_face(f, 4);
+  MeshAnalysis a = analyze_mesh(cube);
+  CHECK(a.vertices == 8);
+  CHECK(a.faces == 6);
+  CHECK(a.triangles == 12);
+  CHECK(a.max_face_size == 4);
+  CHECK(a.edges == 12);
+  CHECK(a.boundary_edges == 0);
+  CHECK(a.non_manifold_edges == 0);
+  CHECK(a.non_manifold_vertices == 0);
+  CHECK(a.degenerate_faces == 0);
+  CHECK(a.surface_area == Approx(6.0));
+
+  SECTION("an open box has a boundary of four edges") {
+    PolygonMesh open;
+    open.positions = cube.positions;
+    for (int f = 0; f < 5; ++f) open.add_face(faces[f], 4);
+    a = analyze_mesh(open);
+    CHECK(a.boundary_edges == 4);
+    CHECK(a.non_manifold_vertices == 0);
+  }
+  SECTION("a fin and a bow tie are non-manifold; a repeated vertex is degenerate") {
+    PolygonMesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {2, 0, 0}, {2, 1, 0},
+                   {3, 0, 0}, {3, 1, 0}, {5, 5, 5}, {6, 6, 6},  {7, 7, 7}, {9, 9, 9}};
+    // The last face is a sliver of zero area; vertex 12 is used by none.
+    const uint32_t t[6][3] = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {1, 5, 6}, {5, 7, 8}, {9, 10, 11}};
+    for (const auto& f : t) m.add_face(f, 3);
+    a = analyze_mesh(m);
+    CHECK(a.non_manifold_edges == 1);     // edge 0-1 has three faces
+    CHECK(a.non_manifold_vertices >= 3);  // 0 and 1 on the fin, 5 the bow tie's knot
+    CHECK(a.degenerate_faces == 1);
+    CHECK(a.unused_vertices == 1);
+  }
 }

@@ -66,16 +66,17 @@ float at(const Image& img, const char* channel, int x, int y) {
 struct IntegratorCase {
   IntegratorType type;
   int spp;
-  float tolerance;     // per pixel, of the lit radiance at x = 1
-  int max_depth = 0;   // adaptive: 0 keeps the default
+  float tolerance;    // per pixel, of the lit radiance at x = 1
+  int max_depth = 0;  // adaptive: 0 keeps the default
   int initial_patches = 0;
 };
 
 TEST_CASE("every integrator matches the exact soft shadow of a half-plane", "[render]") {
-  const IntegratorCase cases[] = {{IntegratorType::brute, 1024, 0.01f},
-                                  {IntegratorType::ratio, 256, 0.01f},
-                                  {IntegratorType::adaptive, 0, 0.06f},  // defaults: tuned for speed
-                                  {IntegratorType::adaptive, 0, 0.04f, 6, 16}};  // finer: tighter
+  const IntegratorCase cases[] = {
+      {IntegratorType::brute, 1024, 0.01f},
+      {IntegratorType::ratio, 256, 0.01f},
+      {IntegratorType::adaptive, 0, 0.06f},          // defaults: tuned for speed
+      {IntegratorType::adaptive, 0, 0.04f, 6, 16}};  // finer: tighter
   for (const IntegratorCase& ic : cases)
     for (const Light& light : {Light(kRect), Light(kLine)}) {
       INFO(integrator_name(ic.type) << " " << light_type_name(light));
@@ -83,8 +84,8 @@ TEST_CASE("every integrator matches the exact soft shadow of a half-plane", "[re
       RenderParams params;
       params.settings.type = ic.type;
       if (ic.spp) params.settings.samples_per_pixel = ic.spp;
-    if (ic.max_depth) params.settings.max_depth = ic.max_depth;
-    if (ic.initial_patches) params.settings.initial_patches = ic.initial_patches;
+      if (ic.max_depth) params.settings.max_depth = ic.max_depth;
+      if (ic.initial_patches) params.settings.initial_patches = ic.initial_patches;
       RenderResult r = render(scene, params);
       const Image& img = r.image;
       const int y = 8;

@@ -25,8 +25,13 @@ void write_exr(const std::string& path, const Image& image, ExrPixelType type,
 
   Imf::Header header(image.width, image.height);
   header.compression() = Imf::ZIP_COMPRESSION;
-  if (metadata.rec709_chromaticities)
+  if (metadata.chromaticities.size() == 8) {
+    const std::vector<float>& c = metadata.chromaticities;
+    Imf::addChromaticities(
+        header, Imf::Chromaticities({c[0], c[1]}, {c[2], c[3]}, {c[4], c[5]}, {c[6], c[7]}));
+  } else if (metadata.rec709_chromaticities) {
     Imf::addChromaticities(header, Imf::Chromaticities());  // Rec.709, D65
+  }
   for (const auto& [name, value] : metadata.strings)
     header.insert(name, Imf::StringAttribute(value));
 
@@ -58,9 +63,24 @@ void write_exr(const std::string& path, const Image& image, ExrPixelType type,
   });
 }
 
-Image read_exr(const std::string& path) {
+Image read_exr(const std::string& path, ExrFileInfo* info) {
   try {
     Imf::InputFile file(path.c_str());
+    if (info) {
+      *info = ExrFileInfo{};
+      bool all_half = file.header().channels().begin() != file.header().channels().end();
+      for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it)
+        all_half &= it.channel().type == Imf::HALF;
+      info->pixel_type = all_half ? ExrPixelType::half : ExrPixelType::float32;
+      for (auto it = file.header().begin(); it != file.header().end(); ++it)
+        if (auto* text = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+          info->strings[it.name()] = text->value();
+      if (Imf::hasChromaticities(file.header())) {
+        const Imf::Chromaticities& c = Imf::chromaticities(file.header());
+        info->chromaticities = {c.red.x,  c.red.y,  c.green.x, c.green.y,
+                                c.blue.x, c.blue.y, c.white.x, c.white.y};
+      }
+    }
     const Imath::Box2i dw = file.header().dataWindow();
     const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
     if (w <= 0 || h <= 0 || w * h > (int64_t(1) << 28))

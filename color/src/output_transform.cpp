@@ -8,10 +8,13 @@
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
+#include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
 
 namespace penumbra::color {
@@ -56,8 +59,131 @@ std::string resolve_config_path(const std::string& explicit_config) {
   return bundled_config_path();
 }
 
+namespace {
+
+OCIO::ConstConfigRcPtr open_config(const std::string& path) {
+  try {
+    OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(path.c_str());
+    config->validate();
+    return config;
+  } catch (const OCIO::Exception& e) {
+    throw InputError(path, "", std::string("invalid OCIO config: ") + e.what());
+  }
+}
+
+std::vector<std::string> color_space_names(const OCIO::ConstConfigRcPtr& config) {
+  std::vector<std::string> spaces;
+  for (int i = 0; i < config->getNumColorSpaces(); ++i)
+    spaces.push_back(config->getColorSpaceNameByIndex(i));
+  return spaces;
+}
+
+void require_color_space(const OCIO::ConstConfigRcPtr& config, const std::string& path,
+                         const std::string& name) {
+  if (!config->getColorSpace(name.c_str()))
+    throw InputError(
+        path, "",
+        "unknown colour space '" + name + "' (choices: " + join(color_space_names(config)) + ")");
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+ConfigSummary describe_config(const std::string& config_arg) {
+  ConfigSummary out;
+  out.path = resolve_config_path(config_arg);
+  OCIO::ConstConfigRcPtr config = open_config(out.path);
+  out.default_display = config->getDefaultDisplay();
+  for (int i = 0; i < config->getNumDisplays(); ++i) {
+    ConfigSummary::Display d;
+    d.name = config->getDisplay(i);
+    for (int v = 0; v < config->getNumViews(d.name.c_str()); ++v)
+      d.views.push_back(config->getView(d.name.c_str(), v));
+    d.default_view = config->getDefaultView(d.name.c_str());
+    out.displays.push_back(d);
+  }
+  for (int i = 0; i < config->getNumColorSpaces(); ++i) {
+    OCIO::ConstColorSpaceRcPtr cs = config->getColorSpace(config->getColorSpaceNameByIndex(i));
+    out.color_spaces.push_back({cs->getName(), cs->getFamily(), cs->getEncoding(), cs->isData()});
+  }
+  for (int i = 0; i < config->getNumRoles(); ++i)
+    out.roles.emplace_back(config->getRoleName(i), config->getRoleColorSpace(i));
+  for (int i = 0; i < config->getNumLooks(); ++i) {
+    OCIO::ConstLookRcPtr look = config->getLook(config->getLookNameByIndex(i));
+    out.looks.push_back({look->getName(), look->getProcessSpace()});
+  }
+  return out;
+}
+
+std::string color_space_for_file(const std::string& config_arg, const std::string& image_path) {
+  const std::string path = resolve_config_path(config_arg);
+  OCIO::ConstConfigRcPtr config = open_config(path);
+  // Rules may name a role ("default"): report the colour space it stands for.
+  auto by_rules = [&] {
+    const char* name = config->getColorSpaceFromFilepath(image_path.c_str());
+    OCIO::ConstColorSpaceRcPtr cs = config->getColorSpace(name);
+    return std::string(cs ? cs->getName() : name);
+  };
+  if (!config->filepathOnlyMatchesDefaultRule(image_path.c_str())) return by_rules();
+  const std::string ext = lower(fs::path(image_path).extension().string());
+  if (ext == ".png") {
+    // No rule says: an 8-bit image is display-referred sRGB. Find the config's texture space.
+    const char* preferred[] = {"srgb - texture", "srgb_texture", "utility - srgb - texture",
+                               "srgb_tx", "srgb"};
+    for (const char* want : preferred)
+      for (const std::string& name : color_space_names(config))
+        if (lower(name) == want) return name;
+    for (const std::string& name : color_space_names(config))
+      if (lower(name).find("srgb") != std::string::npos &&
+          lower(name).find("linear") == std::string::npos)
+        return name;
+  }
+  return by_rules();
+}
+
+std::vector<float> color_space_chromaticities(const std::string& config_arg,
+                                              const std::string& space) {
+  const std::string path = resolve_config_path(config_arg);
+  OCIO::ConstConfigRcPtr config = open_config(path);
+  require_color_space(config, path, space);
+  if (!config->hasRole("cie_xyz_d65_interchange")) return {};
+  OCIO::ConstColorSpaceRcPtr xyz_space = config->getColorSpace("cie_xyz_d65_interchange");
+  if (!xyz_space) return {};
+  const char* xyz = xyz_space->getName();
+  OCIO::ConstCPUProcessorRcPtr cpu;
+  try {
+    cpu = config->getProcessor(space.c_str(), xyz)->getDefaultCPUProcessor();
+  } catch (const OCIO::Exception&) {
+    return {};
+  }
+  // Primaries, white, and a scaled white to check linearity.
+  float rgb[5][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}, {0.25f, 0.25f, 0.25f}};
+  for (auto& p : rgb) cpu->applyRGB(p);
+  for (int c = 0; c < 3; ++c) {
+    const float white = rgb[3][c], quarter = rgb[4][c];
+    const float sum = rgb[0][c] + rgb[1][c] + rgb[2][c];
+    if (std::fabs(quarter * 4 - white) > 1e-4f * std::max(1.0f, std::fabs(white)) ||
+        std::fabs(sum - white) > 1e-4f * std::max(1.0f, std::fabs(white)))
+      return {};  // not linear: no primaries describe it
+  }
+  std::vector<float> xy;
+  for (int k = 0; k < 4; ++k) {
+    const float X = rgb[k][0], Y = rgb[k][1], Z = rgb[k][2], sum = X + Y + Z;
+    if (!(std::fabs(sum) > 1e-8f)) return {};
+    xy.push_back(X / sum);
+    xy.push_back(Y / sum);
+  }
+  return xy;
+}
+
 struct OutputTransform::Impl {
-  std::string config_path, input_space, display, view;
+  std::string config_path, input_space, display, view, output_space;
+  std::vector<std::string> looks;
+  bool inverse = false;
   OCIO::ConstCPUProcessorRcPtr cpu;
 };
 
@@ -65,23 +191,46 @@ OutputTransform::OutputTransform(const OutputTransformParams& params)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.config_path = resolve_config_path(params.config);
-  OCIO::ConstConfigRcPtr config;
-  try {
-    config = OCIO::Config::CreateFromFile(m.config_path.c_str());
-    config->validate();
-  } catch (const OCIO::Exception& e) {
-    throw InputError(m.config_path, "", std::string("invalid OCIO config: ") + e.what());
-  }
+  m.looks = params.looks;
+  m.inverse = params.inverse;
+  OCIO::ConstConfigRcPtr config = open_config(m.config_path);
 
   // Names are checked here, not left to OCIO, so the error lists the choices.
-  std::vector<std::string> spaces;
-  for (int i = 0; i < config->getNumColorSpaces(); ++i)
-    spaces.push_back(config->getColorSpaceNameByIndex(i));
   m.input_space = params.input_space.empty() ? OCIO::ROLE_SCENE_LINEAR : params.input_space;
-  if (!config->getColorSpace(m.input_space.c_str()))
-    throw InputError(
-        m.config_path, "",
-        "unknown colour space '" + m.input_space + "' (choices: " + join(spaces) + ")");
+  require_color_space(config, m.config_path, m.input_space);
+  std::vector<std::string> looks;
+  for (int i = 0; i < config->getNumLooks(); ++i) looks.push_back(config->getLookNameByIndex(i));
+  for (const std::string& look : params.looks)
+    if (!config->getLook(look.c_str()))
+      throw InputError(m.config_path, "",
+                       "unknown look '" + look + "' (choices: " +
+                           (looks.empty() ? std::string("none") : join(looks)) + ")");
+  const auto direction = params.inverse ? OCIO::TRANSFORM_DIR_INVERSE : OCIO::TRANSFORM_DIR_FORWARD;
+
+  if (!params.output_space.empty()) {
+    m.output_space = params.output_space;
+    require_color_space(config, m.config_path, m.output_space);
+    try {
+      OCIO::ConstProcessorRcPtr processor;
+      if (params.looks.empty()) {
+        auto t = OCIO::ColorSpaceTransform::Create();
+        t->setSrc(m.input_space.c_str());
+        t->setDst(m.output_space.c_str());
+        processor = config->getProcessor(t, direction);
+      } else {
+        auto t = OCIO::LookTransform::Create();
+        t->setSrc(m.input_space.c_str());
+        t->setDst(m.output_space.c_str());
+        t->setLooks(join(params.looks).c_str());
+        processor = config->getProcessor(t, direction);
+      }
+      m.cpu = processor->getDefaultCPUProcessor();
+    } catch (const OCIO::Exception& e) {
+      throw InputError(m.config_path, "",
+                       std::string("cannot build the colour space transform: ") + e.what());
+    }
+    return;
+  }
 
   std::vector<std::string> displays;
   for (int i = 0; i < config->getNumDisplays(); ++i) displays.push_back(config->getDisplay(i));
@@ -99,14 +248,6 @@ OutputTransform::OutputTransform(const OutputTransformParams& params)
                      "unknown view '" + m.view + "' for display '" + m.display +
                          "' (choices: " + join(views) + ")");
 
-  std::vector<std::string> looks;
-  for (int i = 0; i < config->getNumLooks(); ++i) looks.push_back(config->getLookNameByIndex(i));
-  for (const std::string& look : params.looks)
-    if (!config->getLook(look.c_str()))
-      throw InputError(m.config_path, "",
-                       "unknown look '" + look + "' (choices: " +
-                           (looks.empty() ? std::string("none") : join(looks)) + ")");
-
   try {
     auto dvt = OCIO::DisplayViewTransform::Create();
     dvt->setSrc(m.input_space.c_str());
@@ -114,13 +255,16 @@ OutputTransform::OutputTransform(const OutputTransformParams& params)
     dvt->setView(m.view.c_str());
     OCIO::ConstProcessorRcPtr processor;
     if (params.looks.empty()) {
-      processor = config->getProcessor(dvt);
+      processor = config->getProcessor(dvt, direction);
     } else {
       auto pipeline = OCIO::LegacyViewingPipeline::Create();
       pipeline->setDisplayViewTransform(dvt);
       pipeline->setLooksOverrideEnabled(true);
       pipeline->setLooksOverride(join(params.looks).c_str());
       processor = pipeline->getProcessor(config, config->getCurrentContext());
+      // The legacy pipeline has no direction of its own: invert the transforms it built.
+      if (params.inverse)
+        processor = config->getProcessor(processor->createGroupTransform(), direction);
     }
     m.cpu = processor->getDefaultCPUProcessor();
   } catch (const OCIO::Exception& e) {
@@ -145,6 +289,17 @@ const std::string& OutputTransform::display() const {
 const std::string& OutputTransform::view() const {
   return impl_->view;
 }
+const std::string& OutputTransform::output_space() const {
+  return impl_->output_space;
+}
+
+std::string OutputTransform::description() const {
+  const Impl& m = *impl_;
+  std::string target = m.output_space.empty() ? m.display + " / " + m.view : m.output_space;
+  std::string s = m.inverse ? target + " -> " + m.input_space : m.input_space + " -> " + target;
+  if (!m.looks.empty()) s += " (looks: " + join(m.looks) + ")";
+  return s;
+}
 
 void OutputTransform::apply_rgb(float* rgb, size_t pixels) const {
   constexpr size_t kChunk = 4096;
@@ -155,28 +310,29 @@ void OutputTransform::apply_rgb(float* rgb, size_t pixels) const {
                     });
 }
 
-std::vector<uint8_t> OutputTransform::to_8bit(const Image& image, bool keep_alpha) const {
-  const size_t n = image.pixel_count();
-  const auto& R = image.at("R").values;
-  const auto& G = image.at("G").values;
-  const auto& B = image.at("B").values;
-  const ImageChannel* A = keep_alpha ? image.find("A") : nullptr;
-  std::vector<float> rgb(3 * n);
-  for (size_t i = 0; i < n; ++i) rgb[3 * i] = R[i], rgb[3 * i + 1] = G[i], rgb[3 * i + 2] = B[i];
-  apply_rgb(rgb.data(), n);
-  auto quantise = [](float v) {
-    if (!(v > 0)) return uint8_t(0);  // also NaN
-    if (v >= 1) return uint8_t(255);
-    return uint8_t(v * 255.0f + 0.5f);
-  };
-  std::vector<uint8_t> out(4 * n);
-  for (size_t i = 0; i < n; ++i) {
-    out[4 * i + 0] = quantise(rgb[3 * i + 0]);
-    out[4 * i + 1] = quantise(rgb[3 * i + 1]);
-    out[4 * i + 2] = quantise(rgb[3 * i + 2]);
-    out[4 * i + 3] = A ? quantise(A->values[i]) : 255;
+void OutputTransform::apply(Image& image) const {
+  const char* names[3] = {"R", "G", "B"};
+  std::vector<float>* channels[3];
+  for (int c = 0; c < 3; ++c) {
+    ImageChannel* channel = image.find(names[c]);
+    if (!channel) throw Error(std::string("image has no ") + names[c] + " channel to transform");
+    channels[c] = &channel->values;
   }
-  return out;
+  const size_t n = image.pixel_count();
+  std::vector<float> rgb(3 * n);
+  for (int c = 0; c < 3; ++c)
+    for (size_t i = 0; i < n; ++i) rgb[3 * i + size_t(c)] = (*channels[c])[i];
+  apply_rgb(rgb.data(), n);
+  for (int c = 0; c < 3; ++c)
+    for (size_t i = 0; i < n; ++i) (*channels[c])[i] = rgb[3 * i + size_t(c)];
+}
+
+std::vector<uint8_t> OutputTransform::to_8bit(const Image& image, bool keep_alpha) const {
+  Image display(image.width, image.height);
+  for (const char* name : {"R", "G", "B", "A"})
+    if (const ImageChannel* c = image.find(name)) display.add_channel(name).values = c->values;
+  apply(display);
+  return to_rgba8(display, keep_alpha);
 }
 
 }  // namespace penumbra::color

@@ -25,7 +25,8 @@ enum class PatchSamples {
 /// How patches are split.
 enum class PatchSplit {
   midpoint,  ///< at the parameter midpoint (samples shared exactly between neighbours)
-  even       ///< so that the pivot sees the halves evenly: equal angle (lines), equal form factor (rects)
+  even       ///< so that the pivot sees the halves evenly: equal angle (lines), equal form factor
+             ///< (rects)
 };
 
 /// The adaptive integrator's parameters, with the defaults measured best (docs/BENCHMARKS.md).
@@ -60,10 +61,10 @@ struct AdaptiveParams {
 
 /// Settings a scene file or command line may carry; unset fields fall through.
 struct IntegratorSettings {
-  std::optional<IntegratorType> type;       ///< default adaptive
-  std::optional<int> samples_per_pixel;     ///< brute, ratio: light samples per point, default 100
-  std::optional<uint64_t> seed;             ///< default 0
-  std::optional<int> reflection_depth;      ///< mirror bounces, default 1
+  std::optional<IntegratorType> type;    ///< default adaptive
+  std::optional<int> samples_per_pixel;  ///< brute, ratio: light samples per point, default 100
+  std::optional<uint64_t> seed;          ///< default 0
+  std::optional<int> reflection_depth;   ///< mirror bounces, default 1
   std::optional<PatchSamples> patch_samples;
   std::optional<PatchSplit> split;
   std::optional<int> initial_patches;

@@ -21,6 +21,29 @@ struct TriangleMesh {
   Bounds3 bounds() const;
 };
 
+/// A polygon mesh as a file holds it (for conversion): faces of any size, in the file's order
+/// and winding. Face f has indices face_indices[face_offsets[f] .. face_offsets[f+1]).
+struct PolygonMesh {
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;  ///< empty or one per position
+  std::vector<uint32_t> face_offsets{0};
+  std::vector<uint32_t> face_indices;
+
+  size_t vertex_count() const { return positions.size(); }
+  size_t face_count() const { return face_offsets.size() - 1; }
+  size_t face_size(size_t f) const { return face_offsets[f + 1] - face_offsets[f]; }
+  const uint32_t* face(size_t f) const { return face_indices.data() + face_offsets[f]; }
+  /// Appends a face (indices into positions).
+  void add_face(const uint32_t* indices, size_t count);
+  bool is_triangles() const;
+  Bounds3 bounds() const;
+};
+
+/// Fan-triangulates every face, keeping its winding; normals are kept.
+TriangleMesh triangulate(const PolygonMesh& mesh);
+/// The triangles as faces of a polygon mesh.
+PolygonMesh to_polygon_mesh(const TriangleMesh& mesh);
+
 /// A parallelogram corner + [0,1]*edge_u + [0,1]*edge_v as two triangles, facing
 /// cross(edge_u, edge_v).
 TriangleMesh make_quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v);

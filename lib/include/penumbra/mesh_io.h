@@ -28,9 +28,13 @@ struct MeshReadOptions {
 TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options = {},
                        MeshFileReport* report = nullptr);
 
+/// Reads a mesh file keeping its polygons as they are (for conversion). `normals` holds the
+/// file's vertex normals, or is empty when it has none (STL's faceted ones are not kept).
+PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report = nullptr);
+
 /// Options for write_mesh.
 struct MeshWriteOptions {
-  bool binary = false;        ///< PLY, STL: binary encoding (OM is always binary)
+  bool binary = false;        ///< PLY, STL: binary encoding (OM is always binary; OBJ, OFF ascii)
   bool write_normals = true;  ///< write vertex normals where the format carries them
 };
 
@@ -38,6 +42,16 @@ struct MeshWriteOptions {
 /// name beside it and renamed, so a failure never leaves a partial file. Throws Error.
 void write_mesh(const TriangleMesh& mesh, const std::string& path,
                 const MeshWriteOptions& options = {});
+/// Writes a polygon mesh the same way. STL holds only triangles: its faces are fan-triangulated.
+void write_mesh(const PolygonMesh& mesh, const std::string& path,
+                const MeshWriteOptions& options = {});
+
+/// Whether a format stores vertex normals (OBJ, PLY, OFF, OM; not STL).
+bool mesh_format_has_normals(const std::string& extension);
+/// Whether a format stores polygons of any size (all but STL).
+bool mesh_format_has_polygons(const std::string& extension);
+/// Whether a format has a binary and an ascii encoding (PLY, STL).
+bool mesh_format_has_encodings(const std::string& extension);
 
 /// File extensions (lower case, without the dot) read_mesh and write_mesh understand.
 const std::vector<std::string>& mesh_file_extensions();

@@ -20,7 +20,7 @@ struct ImageMetrics {
   double rmse = 0;
   double relmse = 0;
   double ssim = 1;
-  std::optional<double> penumbra_rmse;           ///< when a visible-fraction mask was given
+  std::optional<double> penumbra_rmse;  ///< when a visible-fraction mask was given
   std::optional<double> penumbra_relative_rmse;
   size_t penumbra_pixels = 0;
 };
@@ -33,7 +33,8 @@ ImageMetrics compare_images(const Image& test, const Image& reference,
 
 /// A false-colour map of the per-pixel relative error |L(x) - L(r)| / (L(r) + 0.01) of luminance,
 /// black (0) through purple, red and yellow to white (>= max_error), as 8-bit RGBA.
-std::vector<uint8_t> error_heatmap(const Image& test, const Image& reference, double max_error = 0.2);
+std::vector<uint8_t> error_heatmap(const Image& test, const Image& reference,
+                                   double max_error = 0.2);
 
 /// The same colour scale for any per-pixel values in [0, max_value] (e.g. visibility tests).
 std::vector<uint8_t> false_colour(const std::vector<float>& values, double max_value);

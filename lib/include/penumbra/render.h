@@ -24,7 +24,7 @@ namespace penumbra {
 /// Render parameters. Unset integrator settings take the scene's, then the defaults.
 struct RenderParams {
   IntegratorSettings settings;
-  std::optional<int> width;                  ///< override the camera's resolution
+  std::optional<int> width;  ///< override the camera's resolution
   std::optional<int> height;
   int threads = 0;     ///< 0: all hardware threads
   int tile_size = 16;  ///< pixels per tile side

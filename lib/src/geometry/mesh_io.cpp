@@ -7,13 +7,13 @@
 
 #include <OpenMesh/Core/IO/MeshIO.hh>  // must precede the mesh kernel include
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "../core/file_extension.h"
@@ -26,7 +26,6 @@ namespace penumbra {
 namespace {
 
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
-using TriMesh = OpenMesh::TriMesh_ArrayKernelT<>;
 
 std::string require_mesh_format(const std::string& path) {
   std::string ext = file_extension(path);
@@ -84,8 +83,17 @@ const std::vector<std::string>& mesh_file_extensions() {
   return ext;
 }
 
-TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
-                       MeshFileReport* report) {
+bool mesh_format_has_normals(const std::string& extension) {
+  return extension != "stl";
+}
+bool mesh_format_has_polygons(const std::string& extension) {
+  return extension != "stl";
+}
+bool mesh_format_has_encodings(const std::string& extension) {
+  return extension == "ply" || extension == "stl";
+}
+
+PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
   const std::string format = require_mesh_format(path);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
@@ -128,7 +136,7 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
   if (poly.n_vertices() == 0) throw InputError(path, "", "mesh has no vertices");
   if (faces_read == 0) throw InputError(path, "", "mesh has no faces");
 
-  TriangleMesh mesh;
+  PolygonMesh mesh;
   mesh.positions.reserve(poly.n_vertices());
   for (auto v : poly.vertices()) {
     const auto& p = poly.point(v);
@@ -137,25 +145,17 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
       throw InputError(path, "vertex " + std::to_string(v.idx() + 1), "non-finite coordinate");
     mesh.positions.push_back(q);
   }
-  // Fan triangulation keeps every polygon's vertex order (and so its facing).
-  mesh.triangles.reserve(poly.n_faces() * 2);
+  mesh.face_offsets.reserve(poly.n_faces() + 1);
+  mesh.face_indices.reserve(poly.n_faces() * 3);
+  std::vector<uint32_t> face;
   for (auto f : poly.faces()) {
-    uint32_t first = 0, prev = 0;
-    int k = 0;
-    for (auto v : poly.fv_range(f)) {
-      uint32_t idx = uint32_t(v.idx());
-      if (k == 0)
-        first = idx;
-      else if (k >= 2)
-        mesh.triangles.push_back({first, prev, idx});
-      prev = idx;
-      ++k;
-    }
+    face.clear();
+    for (auto v : poly.fv_range(f)) face.push_back(uint32_t(v.idx()));
+    mesh.add_face(face.data(), face.size());
   }
 
-  const bool file_has_normals = read_options.check(OpenMesh::IO::Options::VertexNormal) &&
-                                format != "stl";  // STL's vertex normals are faceted
-  bool normals_ok = file_has_normals && options.use_file_normals;
+  bool normals_ok = read_options.check(OpenMesh::IO::Options::VertexNormal) &&
+                    mesh_format_has_normals(format);  // STL's vertex normals are faceted
   if (normals_ok) {
     mesh.normals.reserve(poly.n_vertices());
     for (auto v : poly.vertices()) {
@@ -163,13 +163,13 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
       Vec3 m{n[0], n[1], n[2]};
       float l = length(m);
       if (!std::isfinite(l) || l < 1e-6f) {
-        normals_ok = false;  // a zero or broken normal: recompute them all
+        normals_ok = false;  // a zero or broken normal: the file's normals are not usable
+        mesh.normals.clear();
         break;
       }
       mesh.normals.push_back(m / l);
     }
   }
-  if (!normals_ok) mesh.normals = compute_vertex_normals(mesh);
 
   if (report) {
     report->format = format;
@@ -179,48 +179,77 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
   return mesh;
 }
 
+TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
+                       MeshFileReport* report) {
+  TriangleMesh mesh = triangulate(read_polygon_mesh(path, report));
+  if (!options.use_file_normals || mesh.normals.empty()) {
+    mesh.normals = compute_vertex_normals(mesh);
+    if (report) report->normals_from_file = false;
+  }
+  return mesh;
+}
+
 void write_mesh(const TriangleMesh& mesh, const std::string& path,
                 const MeshWriteOptions& options) {
+  write_mesh(to_polygon_mesh(mesh), path, options);
+}
+
+void write_mesh(const PolygonMesh& input, const std::string& path,
+                const MeshWriteOptions& options) {
   const std::string format = require_mesh_format(path);
-  TriMesh tri;
-  tri.request_vertex_normals();
-  tri.request_face_normals();
-  std::vector<TriMesh::VertexHandle> handles;
+  // STL holds triangles only; OpenMesh's STL writer would skip the other faces.
+  std::optional<PolygonMesh> triangulated;
+  if (!mesh_format_has_polygons(format) && !input.is_triangles())
+    triangulated = to_polygon_mesh(triangulate(input));
+  const PolygonMesh& mesh = triangulated ? *triangulated : input;
+
+  PolyMesh out;
+  out.request_vertex_normals();
+  out.request_face_normals();
+  std::vector<PolyMesh::VertexHandle> handles;
   handles.reserve(mesh.positions.size());
-  for (Vec3 p : mesh.positions) handles.push_back(tri.add_vertex({p.x, p.y, p.z}));
+  for (Vec3 p : mesh.positions) handles.push_back(out.add_vertex({p.x, p.y, p.z}));
   const bool have_normals = mesh.normals.size() == mesh.positions.size();
   if (have_normals)
     for (size_t i = 0; i < handles.size(); ++i)
-      tri.set_normal(handles[i], {mesh.normals[i].x, mesh.normals[i].y, mesh.normals[i].z});
+      out.set_normal(handles[i], {mesh.normals[i].x, mesh.normals[i].y, mesh.normals[i].z});
   size_t rejected = 0;
-  for (const auto& t : mesh.triangles) {
-    if (t[0] >= handles.size() || t[1] >= handles.size() || t[2] >= handles.size())
-      throw Error(path + ": triangle index out of range");
-    if (tri.add_face(handles[t[0]], handles[t[1]], handles[t[2]]).is_valid()) continue;
-    // A non-manifold triangle: give it its own copies of its vertices, as OpenMesh's readers
-    // do, so that no face is lost.
-    TriMesh::VertexHandle copies[3];
-    for (int k = 0; k < 3; ++k) {
-      copies[k] = tri.add_vertex(tri.point(handles[t[k]]));
-      if (have_normals) tri.set_normal(copies[k], tri.normal(handles[t[k]]));
+  std::vector<PolyMesh::VertexHandle> face;
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    face.clear();
+    for (size_t k = 0; k < mesh.face_size(f); ++k) {
+      const uint32_t v = mesh.face(f)[k];
+      if (v >= handles.size())
+        throw Error(path + ": face " + std::to_string(f + 1) + " indexes a missing vertex");
+      face.push_back(handles[v]);
     }
-    if (!tri.add_face(copies[0], copies[1], copies[2]).is_valid()) ++rejected;
+    if (out.add_face(face).is_valid()) continue;
+    // A non-manifold face: give it its own copies of its vertices, as OpenMesh's readers do,
+    // so that no face is lost.
+    for (auto& h : face) {
+      const auto original = h;
+      h = out.add_vertex(out.point(original));
+      if (have_normals) out.set_normal(h, out.normal(original));
+    }
+    if (!out.add_face(face).is_valid()) ++rejected;
   }
   if (rejected)
     throw Error(path + ": " + std::to_string(rejected) +
-                " degenerate triangles (a vertex used twice) cannot be written by OpenMesh");
-  tri.update_face_normals();
+                " degenerate faces (a vertex used twice) cannot be written by OpenMesh");
+  out.update_face_normals();
 
   OpenMesh::IO::Options write_options;
-  if (options.binary || format == "om") write_options += OpenMesh::IO::Options::Binary;
-  if (options.write_normals && have_normals && format != "stl")
+  // OpenMesh would also write a binary OFF, which hardly any other program reads.
+  if ((options.binary && mesh_format_has_encodings(format)) || format == "om")
+    write_options += OpenMesh::IO::Options::Binary;
+  if (options.write_normals && have_normals && mesh_format_has_normals(format))
     write_options += OpenMesh::IO::Options::VertexNormal;
   if (format == "stl") write_options += OpenMesh::IO::Options::FaceNormal;
 
   write_file_atomically(path, [&](const std::string& tmp) {
     std::lock_guard<std::mutex> lock(omerr_mutex);
     OmerrCapture capture;
-    if (!OpenMesh::IO::write_mesh(tri, tmp, write_options))
+    if (!OpenMesh::IO::write_mesh(out, tmp, write_options))
       throw Error(path + ": cannot write " + format + " file: " + first_line(capture.text()));
   });
 }

@@ -16,17 +16,57 @@
 
 namespace penumbra::color {
 
-/// What to transform from and to. Empty strings take the config's defaults.
+/// What to transform from and to. Empty strings take the config's defaults. The target is a
+/// display and view, or, when `output_space` is set, a colour space.
 struct OutputTransformParams {
   std::string config;              ///< path of a config.ocio; empty: $OCIO, else the bundled config
   std::string input_space;         ///< empty: the config's scene_linear role
   std::string display;             ///< empty: the config's default display
   std::string view;                ///< empty: the display's default view
   std::vector<std::string> looks;  ///< applied in order, in their process spaces
+  std::string output_space;        ///< non-empty: to this colour space instead of a display
+  bool inverse = false;            ///< the inverse: from the target back to input_space
 };
 
 /// The config path OutputTransform would use for `explicit_config` (see above).
 std::string resolve_config_path(const std::string& explicit_config);
+
+/// A config's contents, for listings (`penumbra color --list`).
+struct ConfigSummary {
+  struct Display {
+    std::string name;
+    std::vector<std::string> views;
+    std::string default_view;
+  };
+  struct ColorSpace {
+    std::string name;
+    std::string family;
+    std::string encoding;
+    bool is_data = false;
+  };
+  struct Look {
+    std::string name;
+    std::string process_space;
+  };
+  std::string path;
+  std::string default_display;
+  std::vector<Display> displays;
+  std::vector<ColorSpace> color_spaces;
+  std::vector<std::pair<std::string, std::string>> roles;  ///< role, colour space
+  std::vector<Look> looks;
+};
+
+/// Reads the config resolve_config_path(config) names. Throws InputError naming it.
+ConfigSummary describe_config(const std::string& config);
+
+/// The colour space an image file is in, by the config's file rules; where the config has no
+/// rule but the default one, its sRGB texture space for 8-bit formats (PNG), else scene_linear.
+std::string color_space_for_file(const std::string& config, const std::string& image_path);
+
+/// The CIE xy chromaticities of a linear colour space's primaries and white (red x, y, green x,
+/// y, blue x, y, white x, y), measured through the config's cie_xyz_d65_interchange role; empty
+/// when the config has no such role or the space is not linear (nothing honest to write).
+std::vector<float> color_space_chromaticities(const std::string& config, const std::string& space);
 
 /// The bundled config: $PENUMBRA_DATA_DIR/ocio/config.ocio, else the installed or source copy.
 std::string bundled_config_path();
@@ -44,9 +84,16 @@ class OutputTransform {
   const std::string& input_space() const;
   const std::string& display() const;
   const std::string& view() const;
+  /// The target colour space when transforming to one, else empty.
+  const std::string& output_space() const;
+  /// What the transform does, e.g. "scene_linear -> sRGB / Standard (looks: X)".
+  std::string description() const;
 
   /// Transforms `pixels` interleaved RGB triples in place.
   void apply_rgb(float* rgb, size_t pixels) const;
+  /// Transforms the image's R, G, B channels in place; other channels are left alone. Throws
+  /// Error when one of R, G, B is missing.
+  void apply(Image& image) const;
   /// The image's R, G, B through the transform, quantised to 8-bit RGBA. Alpha is the image's A
   /// channel when `keep_alpha` (and it has one), else opaque.
   std::vector<uint8_t> to_8bit(const Image& image, bool keep_alpha = false) const;

@@ -1,0 +1,145 @@
+// penumbra color: an OpenColorIO transform applied to an image, like ocioconvert. EXR in, EXR
+// out keeps every channel but R, G, B untouched; PNGs are 8-bit RGBA. The processor is built
+// once and applied to all pixels in parallel.
+
+#include <boost/program_options.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "options.h"
+#include "penumbra/color/image_io.h"
+#include "penumbra/color/output_transform.h"
+#include "penumbra/error.h"
+#include "penumbra/version.h"
+
+namespace penumbra::app {
+namespace po = boost::program_options;
+namespace {
+
+void print_config(const color::ConfigSummary& c) {
+  std::printf("config: %s\n\ndisplays (default %s):\n", c.path.c_str(), c.default_display.c_str());
+  for (const auto& d : c.displays) {
+    std::printf("  %s\n", d.name.c_str());
+    for (const auto& v : d.views)
+      std::printf("    %s%s\n", v.c_str(), v == d.default_view ? "  (default)" : "");
+  }
+  std::printf("\ncolour spaces:\n");
+  for (const auto& s : c.color_spaces)
+    std::printf("  %s%s%s%s\n", s.name.c_str(),
+                s.family.empty() ? "" : ("  [" + s.family + "]").c_str(),
+                s.encoding.empty() ? "" : ("  encoding " + s.encoding).c_str(),
+                s.is_data ? "  (data)" : "");
+  std::printf("\nroles:\n");
+  for (const auto& [role, space] : c.roles) std::printf("  %s: %s\n", role.c_str(), space.c_str());
+  std::printf("\nlooks:\n");
+  if (c.looks.empty()) std::printf("  (none)\n");
+  for (const auto& l : c.looks)
+    std::printf("  %s  (process space %s)\n", l.name.c_str(), l.process_space.c_str());
+}
+
+}  // namespace
+
+int color_command(const std::vector<std::string>& args) {
+  std::string in_path, out_path, config, from, to, display, view;
+  std::vector<std::string> looks;
+  bool list = false, half = false, full_float = false, inverse = false, quiet = false;
+  po::options_description opts(
+      "usage: penumbra color IN OUT [--from CS] (--to CS | --display D --view V) [--look L]...\n"
+      "       penumbra color --list [--config C]\n\n"
+      "Applies an OpenColorIO transform to an OpenEXR (half or float) or PNG image; OUT is EXR or\n"
+      "PNG by its extension. An EXR output keeps every channel other than R, G, B unchanged.\n"
+      "The config is --config, else $OCIO, else Penumbra's bundled config.\n\noptions");
+  auto add = opts.add_options();
+  add("help,h", "show this help");
+  add("config", po::value(&config), "OCIO config (default: $OCIO, else the bundled config)");
+  add("from", po::value(&from),
+      "input colour space (default: scene_linear for EXR; the file rules' choice, else the "
+      "config's sRGB texture space, for PNG)");
+  add("to", po::value(&to), "output colour space (instead of a display and view)");
+  add("display", po::value(&display), "output display (default: the config's)");
+  add("view", po::value(&view), "output view (default: the display's)");
+  add("look", po::value(&looks)->composing(), "look to apply (repeatable, in order)");
+  add("inverse", po::bool_switch(&inverse), "apply the inverse: from the target to --from");
+  add("half", po::bool_switch(&half), "EXR output as half floats (default: as the input)");
+  add("float", po::bool_switch(&full_float), "EXR output as 32-bit floats");
+  add("list", po::bool_switch(&list),
+      "list the config's displays, views, colour spaces, roles and looks");
+  add("quiet,q", po::bool_switch(&quiet), "no summary line");
+  po::variables_map vm;
+  if (auto exit =
+          parse_command_line("color", args, opts, {{"in", &in_path}, {"out", &out_path}}, vm))
+    return *exit;
+  auto usage = [](const std::string& what) { return usage_error("color", what); };
+  try {
+    if (list) {
+      print_config(color::describe_config(config));
+      return kOk;
+    }
+    if (in_path.empty() || out_path.empty()) return usage("need an input and an output image");
+    const std::string in_ext = lower_extension(in_path), out_ext = lower_extension(out_path);
+    for (const auto& [path, ext] : {std::pair{in_path, in_ext}, std::pair{out_path, out_ext}})
+      if (ext != ".exr" && ext != ".png") return usage(path + ": the image must be .exr or .png");
+    if (!to.empty() && (!display.empty() || !view.empty()))
+      return usage("--to and --display/--view are alternatives: give one");
+    if (half && full_float) return usage("--half and --float are alternatives");
+
+    // The processor first: a bad name fails before any pixel is read.
+    color::OutputTransformParams params;
+    params.config = config;
+    params.input_space = !from.empty()      ? from
+                         : in_ext == ".png" ? color::color_space_for_file(config, in_path)
+                                            : std::string();
+    params.output_space = to;
+    params.display = display;
+    params.view = view;
+    params.looks = looks;
+    params.inverse = inverse;
+    const color::OutputTransform transform(params);
+
+    color::ExrFileInfo exr_info;
+    Image image = in_ext == ".exr" ? color::read_exr(in_path, &exr_info) : color::read_png(in_path);
+    for (const char* c : {"R", "G", "B"})
+      if (!image.find(c))
+        throw InputError(in_path, "", std::string("has no ") + c + " channel to transform");
+    transform.apply(image);
+
+    if (out_ext == ".exr") {
+      color::ExrMetadata meta;
+      meta.strings = exr_info.strings;
+      meta.strings["software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
+      meta.strings["penumbra:transform"] = transform.description();
+      // Chromaticities only where they are true: a linear output space the config can measure.
+      meta.rec709_chromaticities = false;
+      const std::string target = inverse ? transform.input_space() : transform.output_space();
+      if (!target.empty()) {
+        meta.strings["penumbra:colorspace"] = target;
+        meta.chromaticities = color::color_space_chromaticities(transform.config_path(), target);
+      } else {
+        meta.strings.erase("penumbra:colorspace");
+      }
+      const bool as_half = half || (!full_float && in_ext == ".exr" &&
+                                    exr_info.pixel_type == color::ExrPixelType::half);
+      color::write_exr(out_path, image,
+                       as_half ? color::ExrPixelType::half : color::ExrPixelType::float32, meta);
+    } else {
+      color::PngMetadata meta;
+      meta.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
+      meta.text["penumbra:transform"] = transform.description();
+      meta.srgb = transform.output_space().empty() && transform.display() == "sRGB" && !inverse;
+      // The pixels are already encoded for the target: quantise them as they are.
+      const std::vector<uint8_t> rgba = color::to_rgba8(image, true);
+      color::write_png(out_path, image.width, image.height, rgba, meta);
+    }
+    if (!quiet)
+      std::fprintf(stderr, "%s: %dx%d, %s -> %s\n", out_path.c_str(), image.width, image.height,
+                   in_path.c_str(), transform.description().c_str());
+    return kOk;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra color: %s\n", e.what());
+    return kFailure;
+  }
+}
+
+}  // namespace penumbra::app

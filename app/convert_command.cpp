@@ -1,0 +1,99 @@
+// penumbra convert: a mesh from one format to another through the geometry stage's readers and
+// writers (OpenMesh), keeping polygons, counts and normals wherever both formats can.
+
+#include <boost/program_options.hpp>
+
+#include <cstdio>
+
+#include "commands.h"
+#include "options.h"
+#include "penumbra/error.h"
+#include "penumbra/mesh_io.h"
+
+namespace penumbra::app {
+namespace po = boost::program_options;
+
+int convert_command(const std::vector<std::string>& args) {
+  std::string in_path, out_path;
+  bool binary = false, ascii = false, recompute = false, no_normals = false,
+       triangulate_faces = false, quiet = false;
+  po::options_description opts(
+      "usage: penumbra convert IN OUT [options]\n\n"
+      "Converts a mesh between OBJ, PLY, OFF, STL and OM (formats by extension). Polygons, vertex\n"
+      "and face counts and vertex normals are kept where both formats carry them; STL holds\n"
+      "only triangles and no vertex normals. The output is written completely or not at all.\n\n"
+      "options");
+  auto add = opts.add_options();
+  add("help,h", "show this help");
+  add("binary", po::bool_switch(&binary), "binary PLY or STL (the default for both)");
+  add("ascii", po::bool_switch(&ascii), "ascii PLY or STL");
+  add("recompute-normals", po::bool_switch(&recompute),
+      "replace the file's normals by smooth area-weighted vertex normals");
+  add("no-normals", po::bool_switch(&no_normals), "write no vertex normals");
+  add("triangulate", po::bool_switch(&triangulate_faces), "fan-triangulate every polygon");
+  add("quiet,q", po::bool_switch(&quiet), "no summary line");
+  po::variables_map vm;
+  if (auto exit =
+          parse_command_line("convert", args, opts, {{"in", &in_path}, {"out", &out_path}}, vm))
+    return *exit;
+  auto usage = [](const std::string& what) { return usage_error("convert", what); };
+  if (in_path.empty() || out_path.empty()) return usage("need an input and an output mesh");
+  if (binary && ascii) return usage("--binary and --ascii are alternatives");
+  if (recompute && no_normals)
+    return usage("--recompute-normals and --no-normals are alternatives");
+  const std::string out_format =
+      lower_extension(out_path).substr(std::min<size_t>(1, lower_extension(out_path).size()));
+  const auto& known = mesh_file_extensions();
+  if (std::find(known.begin(), known.end(), out_format) == known.end())
+    return usage(out_path + ": unknown mesh format (known: obj, ply, off, stl, om)");
+  if ((binary || ascii) && !mesh_format_has_encodings(out_format))
+    return usage("--binary/--ascii apply to PLY and STL only, not ." + out_format);
+
+  try {
+    MeshFileReport report;
+    PolygonMesh mesh = read_polygon_mesh(in_path, &report);
+    const size_t faces_in = mesh.face_count();
+
+    std::string polygons = mesh.is_triangles() ? "triangles" : "polygons kept";
+    if (!mesh.is_triangles() && (triangulate_faces || !mesh_format_has_polygons(out_format))) {
+      mesh = to_polygon_mesh(triangulate(mesh));
+      polygons = "triangulated (" + std::to_string(faces_in) + " polygons -> " +
+                 std::to_string(mesh.face_count()) + " triangles)";
+      if (!triangulate_faces) polygons += ", as STL holds only triangles";
+    }
+
+    std::string normals;
+    if (no_normals) {
+      normals = mesh.normals.empty() ? "none" : "dropped (--no-normals)";
+      mesh.normals.clear();
+    } else if (recompute) {
+      mesh.normals = compute_vertex_normals(triangulate(mesh));
+      normals = "recomputed";
+    } else if (mesh.normals.empty()) {
+      normals = "none in the input";
+    } else {
+      normals = "kept";
+    }
+    if (!mesh.normals.empty() && !mesh_format_has_normals(out_format))
+      normals = "dropped (." + out_format + " has no vertex normals)";
+
+    MeshWriteOptions options;
+    options.binary = !ascii;  // binary unless asked: exact floats, a quarter of the size
+    options.write_normals = !mesh.normals.empty();
+    write_mesh(mesh, out_path, options);
+    if (!quiet) {
+      const std::string encoding =
+          mesh_format_has_encodings(out_format) ? (options.binary ? " binary" : " ascii") : "";
+      std::printf("%s (%s) -> %s (%s%s): %zu vertices, %zu faces; %s; normals %s\n",
+                  in_path.c_str(), report.format.c_str(), out_path.c_str(), out_format.c_str(),
+                  encoding.c_str(), mesh.vertex_count(), mesh.face_count(), polygons.c_str(),
+                  normals.c_str());
+    }
+    return kOk;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra convert: %s\n", e.what());
+    return kFailure;
+  }
+}
+
+}  // namespace penumbra::app

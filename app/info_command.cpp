@@ -1,0 +1,169 @@
+// penumbra info: what a mesh or scene file holds, for people (text) and scripts (--json).
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "options.h"
+#include "penumbra/error.h"
+#include "penumbra/irradiance.h"
+#include "penumbra/mesh_analysis.h"
+#include "penumbra/mesh_io.h"
+#include "penumbra/scene_loader.h"
+
+namespace penumbra::app {
+namespace po = boost::program_options;
+namespace {
+
+nlohmann::json vec(Vec3 v) {
+  return {v.x, v.y, v.z};
+}
+
+nlohmann::json mesh_json(const MeshAnalysis& a) {
+  return {{"vertices", a.vertices},
+          {"faces", a.faces},
+          {"triangles", a.triangles},
+          {"max_face_size", a.max_face_size},
+          {"bounds", {{"min", vec(a.bounds.lo)}, {"max", vec(a.bounds.hi)}}},
+          {"normals", a.has_normals},
+          {"edges", a.edges},
+          {"boundary_edges", a.boundary_edges},
+          {"non_manifold_edges", a.non_manifold_edges},
+          {"non_manifold_vertices", a.non_manifold_vertices},
+          {"unused_vertices", a.unused_vertices},
+          {"degenerate_faces", a.degenerate_faces},
+          {"surface_area", a.surface_area}};
+}
+
+nlohmann::json light_json(const Light& light) {
+  nlohmann::json j = {{"type", light_type_name(light)}};
+  std::visit(
+      [&](const auto& l) {
+        using T = std::decay_t<decltype(l)>;
+        if constexpr (std::is_same_v<T, LinearLight>) {
+          j["a"] = vec(l.a);
+          j["b"] = vec(l.b);
+          j["length"] = l.length();
+          j["intensity"] = vec(l.intensity);
+        } else {
+          std::vector<nlohmann::json> vertices;
+          for (Vec3 v : l.vertices()) vertices.push_back(vec(v));
+          j["vertices"] = vertices;
+          j["area"] = l.area();
+          j["radiance"] = vec(l.radiance);
+        }
+      },
+      light);
+  return j;
+}
+
+void print_mesh(const MeshAnalysis& a, const char* indent) {
+  std::printf("%svertices %zu, faces %zu (%zu triangles%s), normals %s\n", indent, a.vertices,
+              a.faces, a.triangles,
+              a.max_face_size > 3
+                  ? (", faces up to " + std::to_string(a.max_face_size) + "-gons").c_str()
+                  : "",
+              a.has_normals ? "yes" : "no");
+  std::printf("%sbounds [%g %g %g] .. [%g %g %g], surface area %g\n", indent, a.bounds.lo.x,
+              a.bounds.lo.y, a.bounds.lo.z, a.bounds.hi.x, a.bounds.hi.y, a.bounds.hi.z,
+              a.surface_area);
+  std::printf(
+      "%sedges %zu: %zu boundary, %zu non-manifold; non-manifold vertices %zu, unused "
+      "vertices %zu, degenerate faces %zu\n",
+      indent, a.edges, a.boundary_edges, a.non_manifold_edges, a.non_manifold_vertices,
+      a.unused_vertices, a.degenerate_faces);
+}
+
+bool is_mesh_file(const std::string& path) {
+  std::string ext = lower_extension(path);
+  if (!ext.empty()) ext.erase(0, 1);
+  const auto& known = mesh_file_extensions();
+  return std::find(known.begin(), known.end(), ext) != known.end();
+}
+
+}  // namespace
+
+int info_command(const std::vector<std::string>& args) {
+  std::vector<std::string> files;
+  bool as_json = false;
+  po::options_description opts(
+      "usage: penumbra info FILE... [--json]\n\n"
+      "Describes meshes (OBJ, PLY, OFF, STL, OM: format, counts, bounds, normals, boundary and\n"
+      "non-manifold edges and vertices, degenerate faces) and scenes (the same per mesh, plus\n"
+      "lights, camera and the total triangle count).\n\noptions");
+  auto add = opts.add_options();
+  add("help,h", "show this help");
+  add("json", po::bool_switch(&as_json), "print a JSON array, one object per file");
+  po::variables_map vm;
+  if (auto exit = parse_command_line("info", args, opts, {}, vm, &files)) return *exit;
+  if (files.empty()) return usage_error("info", "no file given");
+
+  nlohmann::json out = nlohmann::json::array();
+  int status = kOk;
+  for (const std::string& path : files) {
+    try {
+      nlohmann::json j = {{"file", path}};
+      if (is_mesh_file(path)) {
+        MeshFileReport report;
+        const PolygonMesh mesh = read_polygon_mesh(path, &report);
+        const MeshAnalysis a = analyze_mesh(mesh);
+        j["kind"] = "mesh";
+        j["format"] = report.format;
+        j.update(mesh_json(a));
+        if (!as_json) {
+          std::printf("%s: %s mesh\n", path.c_str(), report.format.c_str());
+          print_mesh(a, "  ");
+        }
+      } else {
+        const Scene scene = load_scene(path);
+        j["kind"] = "scene";
+        j["format"] = lower_extension(path).empty() ? "" : lower_extension(path).substr(1);
+        j["triangles"] = scene.triangle_count();
+        const Camera& c = scene.camera;
+        j["camera"] = {{"position", vec(c.position)},
+                       {"look_at", vec(c.look_at)},
+                       {"up", vec(c.up)},
+                       {"fov", c.vertical_fov_degrees},
+                       {"resolution", {c.width, c.height}}};
+        const Bounds3 b = scene.bounds();
+        j["bounds"] = {{"min", vec(b.lo)}, {"max", vec(b.hi)}};
+        j["meshes"] = nlohmann::json::array();
+        j["lights"] = nlohmann::json::array();
+        if (!as_json)
+          std::printf(
+              "%s: scene, %zu meshes, %zu triangles, %zu lights\n  camera at [%g %g %g] "
+              "looking at [%g %g %g], fov %g, %dx%d\n",
+              path.c_str(), scene.meshes.size(), scene.triangle_count(), scene.lights.size(),
+              c.position.x, c.position.y, c.position.z, c.look_at.x, c.look_at.y, c.look_at.z,
+              c.vertical_fov_degrees, c.width, c.height);
+        for (const SceneMesh& m : scene.meshes) {
+          const MeshAnalysis a = analyze_mesh(to_polygon_mesh(m.mesh));
+          nlohmann::json mj = {{"name", m.name}, {"material", scene.materials[m.material].name}};
+          mj.update(mesh_json(a));
+          j["meshes"].push_back(mj);
+          if (!as_json) {
+            std::printf("  mesh %s (material %s)\n", m.name.c_str(),
+                        scene.materials[m.material].name.c_str());
+            print_mesh(a, "    ");
+          }
+        }
+        for (const Light& l : scene.lights) {
+          nlohmann::json lj = light_json(l);
+          j["lights"].push_back(lj);
+          if (!as_json) std::printf("  light %s\n", lj.dump().c_str());
+        }
+      }
+      out.push_back(j);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "penumbra info: %s\n", e.what());
+      status = kFailure;
+    }
+  }
+  if (as_json) std::printf("%s\n", out.dump(2).c_str());
+  return status;
+}
+
+}  // namespace penumbra::app
