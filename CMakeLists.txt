@@ -15,6 +15,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(PENUMBRA_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(BUILD_SHARED_LIBS "Build the stage libraries as shared libraries" OFF)
 option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PENUMBRA_WERROR "Treat warnings as errors" OFF)
 
@@ -39,6 +40,10 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 # OpenColorIO's CMake config is broken on Debian 12 (include path "/include"): use pkg-config.
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
 
+include(GNUInstallDirs)
+# The installed program finds its shared libraries beside it, wherever the prefix is moved.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
 configure_file(lib/include/penumbra/version.h.in
                ${CMAKE_CURRENT_BINARY_DIR}/generated/penumbra/version.h @ONLY)
 
@@ -46,6 +51,7 @@ add_subdirectory(lib)
 add_subdirectory(color)
 add_subdirectory(app)
 add_subdirectory(bench)
+add_subdirectory(cmake)
 
 if(PENUMBRA_BUILD_TESTS)
   enable_testing()

@@ -3,3 +3,6 @@ add_executable(penumbra_app main.cpp render_command.cpp compare_command.cpp colo
 set_target_properties(penumbra_app PROPERTIES OUTPUT_NAME penumbra)
 target_link_libraries(penumbra_app PRIVATE penumbra penumbra_color Boost::program_options
                       nlohmann_json::nlohmann_json)
+# Plugins (PENUMBRA_PLUGIN_PATH) resolve Penumbra's functions against the program itself.
+set_target_properties(penumbra_app PROPERTIES ENABLE_EXPORTS ON)
+install(TARGETS penumbra_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -50,7 +50,12 @@ nlohmann::json light_json(const Light& light) {
           j["intensity"] = vec(l.intensity);
         } else {
           std::vector<nlohmann::json> vertices;
-          for (Vec3 v : l.vertices()) vertices.push_back(vec(v));
+          std::vector<Vec3> points;
+          if constexpr (std::is_same_v<T, RectLight>)
+            points = l.vertices();
+          else
+            points = l.vertices;
+          for (Vec3 v : points) vertices.push_back(vec(v));
           j["vertices"] = vertices;
           j["area"] = l.area();
           j["radiance"] = vec(l.radiance);

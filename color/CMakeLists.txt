@@ -4,10 +4,16 @@ add_library(penumbra_color
   src/exr_io.cpp
   src/png_io.cpp)
 target_include_directories(penumbra_color PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(penumbra_color PUBLIC penumbra_scene
   PRIVATE PkgConfig::OCIO OpenEXR::OpenEXR PNG::PNG TBB::tbb)
 target_compile_definitions(penumbra_color PRIVATE
   PENUMBRA_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-  PENUMBRA_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/share/penumbra")
+  PENUMBRA_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/penumbra")
 add_library(Penumbra::color ALIAS penumbra_color)
+set_target_properties(penumbra_color PROPERTIES EXPORT_NAME color)
+install(TARGETS penumbra_color EXPORT PenumbraTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/penumbra DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h")

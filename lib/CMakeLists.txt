@@ -7,7 +7,7 @@
 set(PENUMBRA_PUBLIC_INCLUDE
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
-    $<INSTALL_INTERFACE:include>)
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 add_library(penumbra_scene
   src/core/atomic_file.cpp
@@ -45,3 +45,16 @@ target_link_libraries(penumbra_render PUBLIC penumbra_scene PRIVATE penumbra_bac
 add_library(penumbra INTERFACE)
 target_link_libraries(penumbra INTERFACE penumbra_render penumbra_backend penumbra_scene)
 add_library(Penumbra::penumbra ALIAS penumbra)
+
+set_target_properties(penumbra_scene PROPERTIES EXPORT_NAME scene)
+set_target_properties(penumbra_backend PROPERTIES EXPORT_NAME backend)
+set_target_properties(penumbra_render PROPERTIES EXPORT_NAME render)
+target_compile_features(penumbra_scene PUBLIC cxx_std_17)
+install(TARGETS penumbra_scene penumbra_backend penumbra_render penumbra EXPORT PenumbraTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/penumbra DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h")
+install(FILES ${PROJECT_BINARY_DIR}/generated/penumbra/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra)

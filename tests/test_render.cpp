@@ -37,6 +37,27 @@ Scene half_plane_scene(const Light& light) {
 
 const RectLight kRect{{-0.5f, 3, -0.5f}, {1, 0, 0}, {0, 0, 1}, {4, 4, 4}};
 const LinearLight kLine{{-0.5f, 3, 0}, {0.5f, 3, 0}, {4, 4, 4}};
+const PolygonLight kTriangle{{{-0.5f, 3, -0.5f}, {0.5f, 3, 0}, {-0.5f, 3, 0.5f}}, {4, 4, 4}};
+PolygonLight hexagon() {
+  PolygonLight h{{}, {4, 4, 4}};
+  for (int i = 0; i < 6; ++i) {
+    const float a = float(i) * float(kPi) / 3;
+    h.vertices.push_back({0.5f * std::cos(a), 3, 0.5f * std::sin(a)});
+  }
+  return h;
+}
+
+// The part of a polygon with x >= x_min.
+std::vector<Vec3> clip_x(const std::vector<Vec3>& poly, float x_min) {
+  std::vector<Vec3> out;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const Vec3 a = poly[i], b = poly[(i + 1) % poly.size()];
+    if (a.x >= x_min) out.push_back(a);
+    if ((a.x >= x_min) != (b.x >= x_min))
+      out.push_back(a + (b - a) * ((x_min - a.x) / (b.x - a.x)));
+  }
+  return out;
+}
 
 // The ground point a pixel centre sees.
 Vec3 ground_point(const Camera& cam, int x, int y) {
@@ -51,6 +72,8 @@ float exact_radiance(const Light& light, Vec3 p) {
   double e;
   if (auto* r = std::get_if<RectLight>(&light))
     e = kPi * r->radiance.x * rect_patch_form_factor(*r, p, up, s0, 1, 0, 1);
+  else if (auto* poly = std::get_if<PolygonLight>(&light))
+    e = kPi * poly->radiance.x * polygon_form_factor(p, up, clip_x(poly->vertices, -2 * p.x));
   else
     e = std::get<LinearLight>(light).intensity.x *
         linear_light_factor(std::get<LinearLight>(light), p, up, s0, 1);
@@ -74,11 +97,13 @@ struct IntegratorCase {
 TEST_CASE("every integrator matches the exact soft shadow of a half-plane", "[render]") {
   const IntegratorCase cases[] = {
       {IntegratorType::brute, 1024, 0.01f},
-      {IntegratorType::ratio, 256, 0.01f},
+      // 1024: the radial parameterisation of polygons stratifies a straight edge less well than
+      // a rect's grid, so 256 samples leave noise above the tolerance there.
+      {IntegratorType::ratio, 1024, 0.01f},
       {IntegratorType::adaptive, 0, 0.06f},          // defaults: tuned for speed
       {IntegratorType::adaptive, 0, 0.04f, 6, 16}};  // finer: tighter
   for (const IntegratorCase& ic : cases)
-    for (const Light& light : {Light(kRect), Light(kLine)}) {
+    for (const Light& light : {Light(kRect), Light(kLine), Light(kTriangle), Light(hexagon())}) {
       INFO(integrator_name(ic.type) << " " << light_type_name(light));
       Scene scene = half_plane_scene(light);
       RenderParams params;

@@ -118,6 +118,37 @@ TEST_CASE("scene errors name the file and the JSON element", "[scene][errors]") 
              Catch::Contains("missing.obj: no such file"));
 }
 
+TEST_CASE("triangle and polygon lights parse, and their defects name the element", "[scene]") {
+  const std::string rect =
+      R"({"type": "rect", "corner": [-0.5, 3, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": [5, 5, 5]})";
+  const std::string triangle =
+      R"({"type": "triangle", "vertices": [[-0.5, 3, -0.5], [0.5, 3, 0], [-0.5, 3, 0.5]], "radiance": [2, 2, 2]})";
+  Scene s = parse_json_scene(edit(rect, triangle), "t.json", PENUMBRA_TEST_DATA_DIR);
+  REQUIRE(std::holds_alternative<PolygonLight>(s.lights[0]));
+  CHECK(std::string(light_type_name(s.lights[0])) == "triangle");
+  CHECK(std::get<PolygonLight>(s.lights[0]).radiance.x == 2.0f);
+  const std::string square =
+      R"({"type": "polygon", "vertices": [[-0.5, 3, -0.5], [0.5, 3, -0.5], [0.5, 3, 0.5], [-0.5, 3, 0.5]]})";
+  s = parse_json_scene(edit(rect, square), "p.json", PENUMBRA_TEST_DATA_DIR);
+  CHECK(std::string(light_type_name(s.lights[0])) == "polygon");
+
+  CHECK_THAT(error_of(edit(rect, R"({"type": "triangle", "vertices": [[0, 3, 0], [1, 3, 0]]})")),
+             Catch::Contains("/lights/0/vertices: a triangle light needs exactly 3 vertices"));
+  CHECK_THAT(
+      error_of(edit(
+          rect,
+          R"({"type": "polygon", "vertices": [[0, 3, 0], [2, 3, 0], [1, 3, 0.2], [1, 3, 2]]})")),
+      Catch::Contains("/lights/0/vertices: polygon light is not convex"));
+  CHECK_THAT(
+      error_of(edit(
+          rect,
+          R"({"type": "polygon", "vertices": [[0, 3, 0], [1, 3, 0], [1, 3, 1], [0, 3.5, 1]]})")),
+      Catch::Contains("/lights/0/vertices: polygon light is not planar"));
+  CHECK_THAT(error_of(edit(
+                 rect, R"({"type": "triangle", "vertices": [[0, 3, 0], [1, 3, 0], [2, 3, 0]]})")),
+             Catch::Contains("zero-area polygon light"));
+}
+
 TEST_CASE("load_scene reports missing files and unknown extensions", "[scene][errors]") {
   CHECK_THROWS_WITH(load_scene("/nonexistent/scene.json"),
                     Catch::Contains("/nonexistent/scene.json") && Catch::Contains("no such file"));

@@ -14,6 +14,10 @@ struct Camera {
   int width = 512;
   int height = 512;
 
+  /// A camera that frames `bounds` from the front (+z), a little right and above, y up.
+  static Camera framing(const Bounds3& bounds, int width = 640, int height = 480,
+                        float vertical_fov_degrees = 35);
+
   /// Unit direction of the ray through image position (px, py) in pixels (pixel centres at +0.5).
   Vec3 ray_direction(float px, float py) const;
 };

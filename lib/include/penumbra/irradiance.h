@@ -16,8 +16,8 @@
 
 namespace penumbra {
 
-/// Form factor from the point (x, n) to the polygon `vertices` (any winding; the polygon is
-/// treated as two-sided here: callers cull the back face). Horizon-clipped. In [0, 1].
+/// Form factor from the point (x, n) to the planar polygon `vertices` (at most 63; any winding:
+/// the polygon is two-sided here, callers cull the back face). Horizon-clipped. In [0, 1].
 double polygon_form_factor(Vec3 x, Vec3 n, const std::vector<Vec3>& vertices);
 
 /// Form factor of the front side of a rect light seen from (x, n); 0 when x is behind it.
@@ -29,6 +29,12 @@ double rect_patch_form_factor(const RectLight& light, Vec3 x, Vec3 n, double s0,
 
 /// Unoccluded irradiance (RGB) of a rect light at (x, n): pi * radiance * form factor.
 Vec3 rect_irradiance(const RectLight& light, Vec3 x, Vec3 n);
+
+/// Form factor of the front side of a polygon light seen from (x, n); 0 when x is behind it.
+double polygon_light_form_factor(const PolygonLight& light, Vec3 x, Vec3 n);
+
+/// Unoccluded irradiance (RGB) of a polygon light at (x, n).
+Vec3 polygon_irradiance(const PolygonLight& light, Vec3 x, Vec3 n);
 
 /// Geometric factor G of the sub-segment [u0,u1] (parameter along a->b) of a linear light:
 /// irradiance = intensity * G, G = integral of cos(theta_x)/r^2 dl, horizon-clipped.

@@ -3,6 +3,7 @@
 // the closed forms of their unoccluded illumination live in irradiance.h, their sampling in the
 // integrator.
 
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -36,10 +37,30 @@ struct LinearLight {
   float length() const { return penumbra::length(b - a); }
 };
 
-/// Any light Penumbra renders.
-using Light = std::variant<RectLight, LinearLight>;
+/// A planar convex polygon area light (a triangle when it has three vertices), 3 to
+/// kMaxVertices vertices. It emits uniform radiance from one side only, the side its vertices
+/// wind counter-clockwise around: toward cross(v1 - v0, v2 - v0).
+struct PolygonLight {
+  static constexpr size_t kMaxVertices = 16;
+  std::vector<Vec3> vertices;
+  Vec3 radiance{1, 1, 1};
 
-/// "rect" or "linear".
+  /// Unit normal of the emitting side (Newell's method, robust to near-collinear vertices).
+  Vec3 normal() const;
+  float area() const;
+  /// The area centroid.
+  Vec3 centroid() const;
+};
+
+/// Any light Penumbra renders.
+using Light = std::variant<RectLight, LinearLight, PolygonLight>;
+
+/// "rect", "linear", "triangle" (a three-vertex polygon) or "polygon".
 const char* light_type_name(const Light& light);
+
+/// What makes `light` unusable, or empty when nothing does: a zero-area or zero-length light,
+/// non-finite coordinates or emission, negative emission, a polygon that is not planar, not
+/// convex, or has too few or too many vertices.
+std::string light_defect(const Light& light);
 
 }  // namespace penumbra

@@ -44,6 +44,13 @@ TriangleMesh triangulate(const PolygonMesh& mesh);
 /// The triangles as faces of a polygon mesh.
 PolygonMesh to_polygon_mesh(const TriangleMesh& mesh);
 
+/// A triangle mesh from flat arrays: `vertex_count` xyz triples, `triangle_count` index
+/// triples, optionally `normals` (xyz per vertex; else they are computed). Throws InputError for
+/// an index out of range or a non-finite value.
+TriangleMesh make_triangle_mesh(const float* positions, size_t vertex_count,
+                                const uint32_t* indices, size_t triangle_count,
+                                const float* normals = nullptr);
+
 /// A parallelogram corner + [0,1]*edge_u + [0,1]*edge_v as two triangles, facing
 /// cross(edge_u, edge_v).
 TriangleMesh make_quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v);

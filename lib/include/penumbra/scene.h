@@ -40,6 +40,16 @@ struct Scene {
 
   size_t triangle_count() const;
   Bounds3 bounds() const;
+
+  /// Adds a material; returns its index for add_mesh. Throws InputError for reflectances
+  /// outside [0, 1].
+  uint32_t add_material(const Material& material);
+  /// Adds a mesh, already in world space, with material index `material`. Computes smooth
+  /// normals when it has none. Throws InputError (naming `name`) for an index out of range, a
+  /// non-finite position or an unknown material.
+  SceneMesh& add_mesh(TriangleMesh mesh, uint32_t material = 0, const std::string& name = "mesh");
+  /// Adds a light. Throws InputError for a degenerate or non-emitting light.
+  void add_light(const Light& light);
 };
 
 }  // namespace penumbra

@@ -13,4 +13,18 @@ Vec3 Camera::ray_direction(float px, float py) const {
   return normalize(forward + right * sx + true_up * sy);
 }
 
+Camera Camera::framing(const Bounds3& bounds, int width, int height, float vertical_fov_degrees) {
+  const Vec3 c = bounds.center();
+  const float r = bounds.radius();
+  Camera cam;
+  cam.width = width;
+  cam.height = height;
+  cam.vertical_fov_degrees = vertical_fov_degrees;
+  cam.look_at = {c.x, c.y - 0.15f * r, c.z};
+  const float distance = r / std::sin(float(kPi / 180.0) * vertical_fov_degrees / 2) * 1.35f;
+  cam.position = c + normalize(Vec3{0.35f, 0.45f, 1.0f}) * distance;
+  cam.up = {0, 1, 0};
+  return cam;
+}
+
 }  // namespace penumbra

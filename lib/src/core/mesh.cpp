@@ -1,5 +1,9 @@
 #include "penumbra/mesh.h"
 
+#include <string>
+
+#include "penumbra/error.h"
+
 namespace penumbra {
 
 Bounds3 TriangleMesh::bounds() const {
@@ -45,6 +49,36 @@ PolygonMesh to_polygon_mesh(const TriangleMesh& mesh) {
   poly.face_offsets.reserve(mesh.triangles.size() + 1);
   for (const auto& t : mesh.triangles) poly.add_face(t.data(), 3);
   return poly;
+}
+
+TriangleMesh make_triangle_mesh(const float* positions, size_t vertex_count,
+                                const uint32_t* indices, size_t triangle_count,
+                                const float* normals) {
+  TriangleMesh mesh;
+  mesh.positions.reserve(vertex_count);
+  for (size_t i = 0; i < vertex_count; ++i) {
+    const Vec3 p{positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]};
+    if (!is_finite(p))
+      throw InputError("mesh arrays: vertex " + std::to_string(i) + " is not finite");
+    mesh.positions.push_back(p);
+  }
+  mesh.triangles.reserve(triangle_count);
+  for (size_t t = 0; t < triangle_count; ++t) {
+    std::array<uint32_t, 3> tri{indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]};
+    for (uint32_t v : tri)
+      if (v >= vertex_count)
+        throw InputError("mesh arrays: triangle " + std::to_string(t) + " indexes vertex " +
+                         std::to_string(v) + " of " + std::to_string(vertex_count));
+    mesh.triangles.push_back(tri);
+  }
+  if (normals) {
+    for (size_t i = 0; i < vertex_count; ++i)
+      mesh.normals.push_back(
+          normalize(Vec3{normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]}));
+  } else {
+    mesh.normals = compute_vertex_normals(mesh);
+  }
+  return mesh;
 }
 
 TriangleMesh make_quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v) {

@@ -1,5 +1,7 @@
 #include "penumbra/scene.h"
 
+#include "penumbra/error.h"
+
 namespace penumbra {
 
 size_t Scene::triangle_count() const {
@@ -12,6 +14,41 @@ Bounds3 Scene::bounds() const {
   Bounds3 b;
   for (const SceneMesh& m : meshes) b.extend(m.mesh.bounds());
   return b;
+}
+
+uint32_t Scene::add_material(const Material& material) {
+  auto in_unit = [](Vec3 c) {
+    return is_finite(c) && c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x <= 1 && c.y <= 1 && c.z <= 1;
+  };
+  if (!in_unit(material.albedo) || !in_unit(material.mirror) ||
+      max_component(material.albedo + material.mirror) > 1)
+    throw InputError("material '" + material.name +
+                     "': albedo and mirror must be in [0, 1] and sum to at most 1");
+  materials.push_back(material);
+  return uint32_t(materials.size() - 1);
+}
+
+SceneMesh& Scene::add_mesh(TriangleMesh mesh, uint32_t material, const std::string& name) {
+  if (material >= materials.size())
+    throw InputError(name, "", "material index " + std::to_string(material) + " out of range");
+  if (mesh.triangles.empty()) throw InputError(name, "", "mesh has no triangles");
+  for (size_t i = 0; i < mesh.positions.size(); ++i)
+    if (!is_finite(mesh.positions[i]))
+      throw InputError(name, "vertex " + std::to_string(i), "non-finite position");
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (uint32_t v : mesh.triangles[t])
+      if (v >= mesh.positions.size())
+        throw InputError(name, "triangle " + std::to_string(t),
+                         "index " + std::to_string(v) + " out of range");
+  if (mesh.normals.size() != mesh.positions.size()) mesh.normals = compute_vertex_normals(mesh);
+  meshes.push_back({name, std::move(mesh), material});
+  return meshes.back();
+}
+
+void Scene::add_light(const Light& light) {
+  if (std::string defect = light_defect(light); !defect.empty())
+    throw InputError(std::string(light_type_name(light)) + " light: " + defect);
+  lights.push_back(light);
 }
 
 }  // namespace penumbra

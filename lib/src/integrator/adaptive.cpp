@@ -379,8 +379,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // about 0.25% at the 5% size cut-off), which costs a tenth of the exact contour integral.
   static double patch_factor(const lights::PatchedLight& light, const ShadingPoint& p,
                              const lights::ParamRect& r) {
-    if (light.is_rect()) {
-      const double ds = (r.s1 - r.s0) * light.length_s(), dt = (r.t1 - r.t0) * light.length_t();
+    if (light.is_area()) {
+      const double ds = light.extent(r, 0), dt = light.extent(r, 1);
       const Vec3 c = light.point(0.5 * (r.s0 + r.s1), 0.5 * (r.t0 + r.t1));
       const Vec3 d = c - p.position;
       const double d2 = dot(d, d);
@@ -390,7 +390,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         for (double s : {r.s0, r.s1})
           for (double t : {r.t0, r.t1})
             corners_above &= dot(p.normal, light.point(s, t) - p.position) > 0;
-        if (corners_above && cos_l > 0) return cos_x * cos_l * ds * dt / (kPi * d2 * d2);
+        if (corners_above && cos_l > 0)
+          return cos_x * cos_l * light.patch_area(r) / (kPi * d2 * d2);
       }
     }
     return light.factor(p.position, p.normal, r);
@@ -441,8 +442,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                                        params_.illumination_threshold)),
                          1, params_.max_initial_patches);
     int nu = count, nv = 1;
-    if (light.is_rect()) {
-      nu = std::max(1, int(std::lround(std::sqrt(count * light.length_s() / light.length_t()))));
+    if (light.is_area()) {
+      const lights::ParamRect whole;
+      const double aspect = light.extent(whole, 0) / light.extent(whole, 1);
+      nu = std::max(1, int(std::lround(std::sqrt(count * aspect))));
       nv = std::max(1, int(std::lround(double(count) / nu)));
     }
     std::vector<double> su = initial_cuts(light, pv, nu, 0), tv = initial_cuts(light, pv, nv, 1);
@@ -461,7 +464,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const bool corner = params_.patch_samples == PatchSamples::corner;
     const int k_side = params_.samples_per_patch;
     const int lattice = corner ? (k_side + 1) : k_side;  // samples per patch side
-    const int per_patch = light.is_rect() ? lattice * lattice : lattice;
+    const int per_patch = light.is_area() ? lattice * lattice : lattice;
     std::vector<uint32_t>& patch_samples = ws.patch_samples;
     ws.cache.clear();
 
@@ -471,7 +474,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       uint32_t distinct = 0;
       for (size_t pi = 0; pi < ws.level.size(); ++pi) {
         const Patch& patch = ws.level[pi];
-        for (int b = 0; b < (light.is_rect() ? lattice : 1); ++b)
+        for (int b = 0; b < (light.is_area() ? lattice : 1); ++b)
           for (int a = 0; a < lattice; ++a) {
             double s, t;
             if (corner) {
@@ -481,20 +484,21 @@ class AdaptiveEstimator final : public DirectLightEstimator {
               t = b == 0 ? patch.r.t0
                          : (b == k_side ? patch.r.t1
                                         : patch.r.t0 + (patch.r.t1 - patch.r.t0) * b / k_side);
-              if (!light.is_rect()) t = 0;
             } else {
               // Stratified jitter, seeded by the packet and the patch: lanes share positions.
               const uint64_t h =
                   mix64(packet_seed ^ (uint64_t(patch.id) << 16) ^ uint64_t(b * lattice + a));
               s = patch.r.s0 +
                   (patch.r.s1 - patch.r.s0) * (a + to_unit_float(uint32_t(h))) / lattice;
-              t = light.is_rect()
+              t = light.is_area()
                       ? patch.r.t0 + (patch.r.t1 - patch.r.t0) *
                                          (b + to_unit_float(uint32_t(h >> 32))) / lattice
                       : 0;
             }
+            if (!light.is_area()) t = 0;
+            const auto key = light.canonical(s, t);
             auto [index, is_new] =
-                corner ? ws.cache.find_or_add(s, t) : std::pair{ws.cache.add(s, t), true};
+                corner ? ws.cache.find_or_add(key[0], key[1]) : std::pair{ws.cache.add(s, t), true};
             Sample& smp = ws.cache[index];
             if (is_new) {
               queue_sample(ws, packet, active, light.point(s, t), &smp.visible, batch);
@@ -517,10 +521,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           for (differ &= active; differ; differ &= LaneMask(differ - 1))
             ++per_lane[__builtin_ctz(differ)];
         };
-        const int rows = light.is_rect() ? lattice : 1;
+        const int rows = light.is_area() ? lattice : 1;
         for (int b = 0; b < rows; ++b)
           for (int a = 0; a + 1 < lattice; ++a) count(LaneMask(mask(a, b) ^ mask(a + 1, b)));
-        if (light.is_rect())
+        if (light.is_area())
           for (int b = 0; b + 1 < lattice; ++b)
             for (int a = 0; a < lattice; ++a) count(LaneMask(mask(a, b) ^ mask(a, b + 1)));
       };
@@ -641,10 +645,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // pivot.
   void split(const lights::PatchedLight& light, const ShadingPoint& pivot, const Patch& patch,
              uint32_t& next_id, std::vector<Patch>& out) const {
-    const int axis = light.is_rect() && (patch.r.t1 - patch.r.t0) * light.length_t() >
-                                            (patch.r.s1 - patch.r.s0) * light.length_s()
-                         ? 1
-                         : 0;
+    const int axis = light.is_area() && light.extent(patch.r, 1) > light.extent(patch.r, 0) ? 1 : 0;
     const double lo = axis == 0 ? patch.r.s0 : patch.r.t0, hi = axis == 0 ? patch.r.s1 : patch.r.t1;
     const double cut = params_.split == PatchSplit::even
                            ? light.even_split(pivot.position, pivot.normal, patch.r, axis)

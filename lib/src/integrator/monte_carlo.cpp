@@ -1,5 +1,5 @@
 // The Monte Carlo baselines: brute force and the ratio estimator (Heitz, Hill & McGuire 2018).
-// Each light gets `samples` scrambled-Sobol' points (2-D on rects, 1-D on lines); the points a
+// Each light gets `samples` scrambled-Sobol' points (2-D on areas, 1-D on lines); the points a
 // shading point sees (above its horizon, in front of the light) go through the same RayBatch as
 // the adaptive estimator's rays, one point x up to 16 light samples per packet.
 
@@ -15,7 +15,9 @@ namespace {
 class MonteCarloEstimator final : public DirectLightEstimator {
  public:
   MonteCarloEstimator(const Scene& scene, const backend::RayQueries& rays, int samples, bool ratio)
-      : lights_(scene.lights), rays_(rays), samples_(samples), ratio_(ratio) {}
+      : lights_(scene.lights), rays_(rays), samples_(samples), ratio_(ratio) {
+    for (const Light& l : lights_) samplers_.emplace_back(l);
+  }
 
   void estimate(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
                 DirectLight* out) const override {
@@ -36,10 +38,10 @@ class MonteCarloEstimator final : public DirectLightEstimator {
     DirectLight out;
     for (size_t l = 0; l < lights_.size(); ++l) {
       const Light& light = lights_[l];
-      const Vec3 emission = lights::emission(light);
+      const lights::LightSampler& sampler = samplers_[l];
+      const Vec3 emission = sampler.emission();
       const float weight = luminance(emission);
       const uint64_t light_seed = mix64(seed ^ (0x51ed27u + l));
-      const auto* rect = std::get_if<RectLight>(&light);
       double sum_geometry = 0, sum_visible = 0;
 
       // Chunks of 16 samples: each sample's ray sets its bit of the chunk's mask when unblocked.
@@ -50,14 +52,9 @@ class MonteCarloEstimator final : public DirectLightEstimator {
         LaneMask visible = 0;
         for (int i = 0; i < count; ++i) {
           const uint32_t s = uint32_t(chunk + i);
-          lights::LightSample ls;
-          if (rect) {
-            Sample2 u = sobol2(s, light_seed);
-            ls = lights::sample_rect(*rect, p.position, p.normal, u.u, u.v);
-          } else {
-            ls = lights::sample_linear(std::get<LinearLight>(light), p.position, p.normal,
-                                       sobol1(s, light_seed));
-          }
+          const Sample2 u =
+              sampler.two_dimensional() ? sobol2(s, light_seed) : Sample2{sobol1(s, light_seed), 0};
+          const lights::LightSample ls = sampler.sample(p.position, p.normal, u.u, u.v);
           chunk_geometry[i] = ls.geometry;
           sum_geometry += ls.geometry;
           if (ls.geometry > 0)
@@ -90,6 +87,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
   }
 
   const std::vector<Light>& lights_;
+  std::vector<lights::LightSampler> samplers_;
   const backend::RayQueries& rays_;
   int samples_;
   bool ratio_;

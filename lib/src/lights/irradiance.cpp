@@ -69,8 +69,10 @@ int clip_to_hemisphere(const D3* in, int count, D3 n, D3* out) {
   return m;
 }
 
+constexpr int kMaxPolygon = 63;
+
 double form_factor_relative(const D3* rel, int count, D3 n) {
-  D3 clipped[16];
+  D3 clipped[kMaxPolygon + 1];
   int m = clip_to_hemisphere(rel, count, n, clipped);
   if (m < 3) return 0;
   return std::fabs(contour_sum(clipped, m, n)) / (2 * kPi);
@@ -84,8 +86,8 @@ bool sees_front(const RectLight& light, Vec3 x) {
 }  // namespace
 
 double polygon_form_factor(Vec3 x, Vec3 n, const std::vector<Vec3>& vertices) {
-  if (vertices.size() < 3 || vertices.size() > 15) return 0;
-  D3 rel[15];
+  if (vertices.size() < 3 || vertices.size() > size_t(kMaxPolygon)) return 0;
+  D3 rel[kMaxPolygon];
   D3 dx = to_d(x);
   for (size_t i = 0; i < vertices.size(); ++i) rel[i] = sub(to_d(vertices[i]), dx);
   return form_factor_relative(rel, int(vertices.size()), to_d(n));
@@ -107,6 +109,15 @@ double rect_form_factor(const RectLight& light, Vec3 x, Vec3 n) {
 
 Vec3 rect_irradiance(const RectLight& light, Vec3 x, Vec3 n) {
   return light.radiance * float(kPi * rect_form_factor(light, x, n));
+}
+
+double polygon_light_form_factor(const PolygonLight& light, Vec3 x, Vec3 n) {
+  if (light.vertices.size() < 3 || dot(x - light.vertices[0], light.normal()) <= 0) return 0;
+  return polygon_form_factor(x, n, light.vertices);
+}
+
+Vec3 polygon_irradiance(const PolygonLight& light, Vec3 x, Vec3 n) {
+  return light.radiance * float(kPi * polygon_light_form_factor(light, x, n));
 }
 
 double linear_light_factor(const LinearLight& light, Vec3 x, Vec3 n, double u0, double u1) {
@@ -149,6 +160,7 @@ Vec3 linear_irradiance(const LinearLight& light, Vec3 x, Vec3 n) {
 
 Vec3 unoccluded_irradiance(const Light& light, Vec3 x, Vec3 n) {
   if (auto* r = std::get_if<RectLight>(&light)) return rect_irradiance(*r, x, n);
+  if (auto* p = std::get_if<PolygonLight>(&light)) return polygon_irradiance(*p, x, n);
   return linear_irradiance(std::get<LinearLight>(light), x, n);
 }
 

@@ -26,14 +26,7 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
   scene.meshes.push_back({name, std::move(mesh), 0});
 
   // Camera: in front (+z), a little to the right and above, the whole mesh in view.
-  Camera& cam = scene.camera;
-  cam.width = 640;
-  cam.height = 480;
-  cam.vertical_fov_degrees = 35;
-  cam.look_at = {c.x, c.y - 0.15f * r, c.z};
-  const float distance = r / std::sin(float(kPi / 180.0) * cam.vertical_fov_degrees / 2) * 1.35f;
-  cam.position = c + normalize(Vec3{0.35f, 0.45f, 1.0f}) * distance;
-  cam.up = {0, 1, 0};
+  scene.camera = Camera::framing(b, 640, 480, 35);
 
   // Light: above, to the left and slightly in front, so the shadow falls right and back, on
   // ground the camera sees. Its size makes a penumbra about as wide as the mesh is thin.

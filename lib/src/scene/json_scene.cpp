@@ -133,19 +133,29 @@ Light read_light(const Node& node) {
     node.expect_object({"type", "corner", "edge_u", "edge_v", "radiance"});
     RectLight light{node["corner"].vec3(), node["edge_u"].vec3(), node["edge_v"].vec3(), {1, 1, 1}};
     if (node.has("radiance")) light.radiance = node["radiance"].nonnegative_rgb();
-    float scale = std::max(length(light.edge_u), length(light.edge_v));
-    if (!(light.area() > 1e-10f * scale * scale) || !(scale > 0))
-      node["edge_v"].fail("zero-area rect light (edge_u and edge_v are zero or parallel)");
+    if (std::string defect = light_defect(light); !defect.empty()) node["edge_v"].fail(defect);
     return light;
   }
   if (type == "linear") {
     node.expect_object({"type", "a", "b", "intensity"});
     LinearLight light{node["a"].vec3(), node["b"].vec3(), {1, 1, 1}};
     if (node.has("intensity")) light.intensity = node["intensity"].nonnegative_rgb();
-    if (!(light.length() > 0)) node["b"].fail("zero-length linear light (a equals b)");
+    if (std::string defect = light_defect(light); !defect.empty()) node["b"].fail(defect);
     return light;
   }
-  node["type"].fail("unknown light type '" + type + "' (choices: rect, linear)");
+  if (type == "triangle" || type == "polygon") {
+    node.expect_object({"type", "vertices", "radiance"});
+    Node list = node["vertices"];
+    list.expect_array();
+    if (type == "triangle" && list.size() != 3)
+      list.fail("a triangle light needs exactly 3 vertices, not " + std::to_string(list.size()));
+    PolygonLight light;
+    for (size_t i = 0; i < list.size(); ++i) light.vertices.push_back(list.at(i).vec3());
+    if (node.has("radiance")) light.radiance = node["radiance"].nonnegative_rgb();
+    if (std::string defect = light_defect(light); !defect.empty()) list.fail(defect);
+    return light;
+  }
+  node["type"].fail("unknown light type '" + type + "' (choices: rect, linear, triangle, polygon)");
 }
 
 scene::Transform read_transform(const Node& node) {
