@@ -85,7 +85,7 @@ void print_mesh(const MeshAnalysis& a, const char* indent) {
 bool is_mesh_file(const std::string& path) {
   std::string ext = lower_extension(path);
   if (!ext.empty()) ext.erase(0, 1);
-  const auto& known = mesh_file_extensions();
+  const auto known = readable_mesh_extensions();
   return std::find(known.begin(), known.end(), ext) != known.end();
 }
 

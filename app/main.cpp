@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "penumbra/plugin.h"
 #include "penumbra/version.h"
 
 namespace {
@@ -24,7 +25,8 @@ void print_usage(FILE* out) {
                "  convert  convert a mesh between OBJ, PLY, OFF, STL and OM\n"
                "  info     describe meshes and scenes: counts, bounds, defects, lights\n"
                "\n"
-               "`penumbra COMMAND --help` describes a command's options.\n",
+               "`penumbra COMMAND --help` describes a command's options. Plugins named by\n"
+               "PENUMBRA_PLUGIN_PATH (shared libraries, or directories of them) add formats.\n",
                PENUMBRA_VERSION_STRING);
 }
 
@@ -45,6 +47,13 @@ int main(int argc, char** argv) {
   if (command == "--version") {
     std::printf("penumbra %s\n", PENUMBRA_VERSION_STRING);
     return kOk;
+  }
+  // Plugins first: their formats are then known to every command.
+  try {
+    penumbra::load_plugins_from_environment();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra: PENUMBRA_PLUGIN_PATH: %s\n", e.what());
+    return kFailure;
   }
   if (command == "render") return render_command(args);
   if (command == "compare") return compare_command(args);

@@ -4,7 +4,7 @@ set(PENUMBRA_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Penumbra)
 
 install(EXPORT PenumbraTargets NAMESPACE Penumbra:: DESTINATION ${PENUMBRA_CMAKE_DIR})
 configure_package_config_file(PenumbraConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/PenumbraConfig.cmake
-                              INSTALL_DESTINATION ${PENUMBRA_CMAKE_DIR})
+                              INSTALL_DESTINATION ${PENUMBRA_CMAKE_DIR} PATH_VARS CMAKE_INSTALL_DATADIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/PenumbraConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/PenumbraConfig.cmake
@@ -17,6 +17,7 @@ if(BUILD_SHARED_LIBS)
 else()
   set(PENUMBRA_PC_LIBS_PRIVATE "-lOpenMeshCore -lembree3")
 endif()
+file(RELATIVE_PATH PENUMBRA_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
 configure_file(penumbra.pc.in ${CMAKE_CURRENT_BINARY_DIR}/penumbra.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/penumbra.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

@@ -16,10 +16,12 @@ add_library(penumbra_scene
   src/core/integrator_settings.cpp
   src/core/light.cpp
   src/core/mesh.cpp
+  src/core/plugins.cpp
   src/core/scene.cpp
   src/geometry/declared_counts.cpp
   src/geometry/mesh_analysis.cpp
   src/geometry/mesh_io.cpp
+  src/geometry/mesh_readers.cpp
   src/lights/irradiance.cpp
   src/lights/patched_light.cpp
   src/metrics/metrics.cpp
@@ -28,7 +30,7 @@ add_library(penumbra_scene
   src/scene/loader_registry.cpp
   src/scene/transform.cpp)
 target_include_directories(penumbra_scene PUBLIC ${PENUMBRA_PUBLIC_INCLUDE})
-target_link_libraries(penumbra_scene PRIVATE OpenMeshCore nlohmann_json::nlohmann_json)
+target_link_libraries(penumbra_scene PRIVATE OpenMeshCore nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # OpenMesh's headers trigger warnings of their own; they are not ours to fix.
 set_source_files_properties(src/geometry/mesh_io.cpp PROPERTIES COMPILE_OPTIONS "-Wno-deprecated-copy;-Wno-maybe-uninitialized")
 

@@ -10,6 +10,32 @@ add_executable(penumbra_tests
   test_render.cpp
   test_color.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra penumbra_color Catch2::Catch2WithMain)
+# The plugin test loads a plugin that resolves Penumbra's functions against the test program.
+set_target_properties(penumbra_tests PROPERTIES ENABLE_EXPORTS ON)
+
+# A plugin for a made-up mesh format (".tri"), built the way users build theirs: headers only.
+add_library(penumbra_test_plugin MODULE plugin/tri_format.cpp)
+target_include_directories(penumbra_test_plugin PRIVATE ${PROJECT_SOURCE_DIR}/lib/include
+                           ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(penumbra_tests penumbra_test_plugin)
+target_compile_definitions(penumbra_tests PRIVATE
+  PENUMBRA_TEST_PLUGIN="$<TARGET_FILE:penumbra_test_plugin>")
+
+# Every public header compiles on its own, with only Penumbra's include directories: no
+# third-party header (Embree, OpenMesh, OCIO, OpenEXR, Boost) can hide in one.
+file(GLOB PENUMBRA_PUBLIC_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}
+     ${PROJECT_SOURCE_DIR}/lib/include/penumbra/*.h ${PROJECT_SOURCE_DIR}/color/include/penumbra/color/*.h)
+set(header_sources)
+foreach(header ${PENUMBRA_PUBLIC_HEADERS})
+  string(MAKE_C_IDENTIFIER ${header} name)
+  set(source ${CMAKE_CURRENT_BINARY_DIR}/headers/${name}.cpp)
+  file(GENERATE OUTPUT ${source} CONTENT "#include \"${PROJECT_SOURCE_DIR}/${header}\"\n")
+  list(APPEND header_sources ${source})
+endforeach()
+add_library(public_headers_compile_alone OBJECT ${header_sources})
+target_include_directories(public_headers_compile_alone PRIVATE ${PROJECT_SOURCE_DIR}/lib/include
+                           ${PROJECT_SOURCE_DIR}/color/include ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(penumbra_tests public_headers_compile_alone)
 # Tests also reach into the stages' private headers (samplers, light sampling).
 target_include_directories(penumbra_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_definitions(penumbra_tests PRIVATE PENUMBRA_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -19,10 +45,20 @@ catch_discover_tests(penumbra_tests PROPERTIES ENVIRONMENT "OCIO=")
 
 # The command line, end to end: exit codes, messages, files written or left alone.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:penumbra_app>
-                                 ${PROJECT_SOURCE_DIR}/data)
+                                 ${PROJECT_SOURCE_DIR}/data $<TARGET_FILE:penumbra_test_plugin>)
 set_tests_properties(cli PROPERTIES ENVIRONMENT "OCIO=")
 
 # The benchmark suite's quick mode on one scene (metrics sane, table and pictures produced).
 add_test(NAME bench_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_quick_test.sh
                                  $<TARGET_FILE:penumbra_bench> $<TARGET_FILE:penumbra_app> ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_quick PROPERTIES ENVIRONMENT "OCIO=")
+
+# The installed package, as users consume it: cmake --install into a temporary prefix, then the
+# example in examples/embed built with find_package(Penumbra), and a tiny program built with
+# pkg-config. (Not under sanitizers: the consumers are built without them.)
+if(NOT PENUMBRA_SANITIZE)
+  add_test(NAME installed_package
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(installed_package PROPERTIES ENVIRONMENT "OCIO=" TIMEOUT 600)
+endif()

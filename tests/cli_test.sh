@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # End-to-end checks of the penumbra command: help, a real render, and bad input that must fail
 # with a clear message, a non-zero exit code, and no output file created or overwritten.
-# usage: cli_test.sh PENUMBRA_BINARY DATA_DIR
+# usage: cli_test.sh PENUMBRA_BINARY DATA_DIR [TEST_PLUGIN]
 set -u
 bin=$1
 data=$2
+plugin=${3:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failures=0
@@ -127,6 +128,22 @@ done
 "$bin" info "$data/scenes/default.json" | grep -q "9996 triangles, 1 lights" && pass || fail "info of a scene"
 "$bin" info "$work/truncated.ply" >/dev/null 2>"$work/stderr" && fail "info of a truncated file exits 0" \
   || { grep -q "truncated.ply" "$work/stderr" && pass || fail "info error does not name the file"; }
+
+# --- plugins: a made-up format reaches render, info and convert ---------------------------
+if [ -n "$plugin" ]; then
+  printf 'v 0 0 0\nv 1 0 0\nv 0 0 -1\nv 0.3 1 -0.3\nt 0 2 1\nt 0 1 3\nt 1 2 3\nt 2 0 3\n' >"$work/tet.tri"
+  "$bin" info "$work/tet.tri" >/dev/null 2>&1 && fail "a .tri file without the plugin is accepted" || pass
+  export PENUMBRA_PLUGIN_PATH=$plugin
+  "$bin" render "$work/tet.tri" -o "$work/tet.exr" --width 32 --height 24 -q >/dev/null && pass || fail "render through a plugin"
+  "$bin" info --json "$work/tet.tri" | grep -q '"faces": 4' && pass || fail "info through a plugin"
+  "$bin" convert "$work/tet.tri" "$work/tet.ply" -q && "$bin" info "$work/tet.ply" | grep -q "faces 4" && pass \
+    || fail "convert through a plugin"
+  PENUMBRA_PLUGIN_PATH=$work/nothere.so "$bin" info "$work/tet.ply" >/dev/null 2>"$work/stderr" && fail "a missing plugin is ignored" \
+    || { grep -q "nothere.so: plugin not found" "$work/stderr" && pass || fail "missing plugin message"; }
+  PENUMBRA_PLUGIN_PATH=$work/tet.ply "$bin" info "$work/tet.ply" >/dev/null 2>"$work/stderr" && fail "a non-plugin is loaded" \
+    || { grep -q "cannot load plugin" "$work/stderr" && pass || fail "non-plugin message"; }
+  unset PENUMBRA_PLUGIN_PATH
+fi
 
 echo "$passes passed, $failures failed"
 [ $failures -eq 0 ]

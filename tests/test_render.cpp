@@ -5,9 +5,16 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <fstream>
+
 #include "penumbra/error.h"
 #include "penumbra/irradiance.h"
+#include "penumbra/mesh_io.h"
+#include "penumbra/plugin.h"
 #include "penumbra/render.h"
+#include "penumbra/scene_loader.h"
+#include "test_util.h"
 
 using namespace penumbra;
 
@@ -245,4 +252,69 @@ TEST_CASE("a render can be cancelled", "[render]") {
   RenderParams p;
   p.cancel = &cancel;
   CHECK_THROWS_AS(render(scene, p), CancelledError);
+}
+
+TEST_CASE("registered mesh formats and plugins render through every entry point",
+          "[render][plugin]") {
+  penumbra::test::ScratchDir dir;
+  // A tetrahedron in the plugin's ".tri" format.
+  const std::string tri = dir.file("tet.tri");
+  std::ofstream(tri) << "# a tetrahedron\nv 0 0 0\nv 1 0 0\nv 0 0 -1\nv 0.3 1 -0.3\n"
+                        "t 0 2 1\nt 0 1 3\nt 1 2 3\nt 2 0 3\n";
+  CHECK_THROWS_WITH(read_mesh(tri), Catch::Contains("unknown mesh format '.tri'"));
+  CHECK_THROWS_WITH(load_plugin(dir.file("missing.so")), Catch::Contains("plugin not found"));
+  load_plugin(PENUMBRA_TEST_PLUGIN);
+  load_plugin(PENUMBRA_TEST_PLUGIN);  // twice is harmless
+
+  MeshFileReport report;
+  const TriangleMesh mesh = read_mesh(tri, {}, &report);
+  CHECK(mesh.triangle_count() == 4);
+  CHECK(report.format == "tri");
+  const auto exts = readable_mesh_extensions();
+  CHECK(std::count(exts.begin(), exts.end(), "tri") == 1);
+
+  Scene scene = load_scene(tri);  // a bare mesh: ground, camera, light
+  CHECK(scene.triangle_count() == 4 + 2);
+  RenderParams params;
+  params.width = 48;
+  params.height = 36;
+  const RenderResult r = render(scene, params);
+  const auto& R = r.image.at("R").values;
+  const auto& fraction = r.image.at("visibility.fraction").values;
+  CHECK(*std::max_element(R.begin(), R.end()) > 0.1f);
+  CHECK(*std::min_element(fraction.begin(), fraction.end()) < 0.9f);  // it casts a shadow
+
+  // The reader's errors and the checks every reader gets.
+  const std::string bad = dir.file("bad.tri");
+  std::ofstream(bad) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nt 0 1 7\n";
+  CHECK_THROWS_WITH(read_mesh(bad),
+                    Catch::Contains("bad.tri: face 1: vertex index 8 out of range"));
+  std::ofstream(bad) << "v 0 0 0\nq 1 2 3\n";
+  CHECK_THROWS_WITH(read_mesh(bad), Catch::Contains("bad.tri: line 2: unknown record q"));
+  CHECK_THROWS_AS(register_mesh_reader("obj", [](const std::string&) { return PolygonMesh{}; }),
+                  Error);
+}
+
+TEST_CASE("a scene built in code renders", "[render]") {
+  Scene scene;
+  const uint32_t white = scene.add_material({"white", {0.8f, 0.8f, 0.8f}, {0, 0, 0}});
+  const float ground[] = {-5, 0, -5, 5, 0, -5, 5, 0, 5, -5, 0, 5};
+  const uint32_t quads[] = {0, 2, 1, 0, 3, 2};
+  scene.add_mesh(make_triangle_mesh(ground, 4, quads, 2), white, "ground");
+  scene.add_light(LinearLight{{-1, 2, 0}, {1, 2, 0}, {3, 3, 3}});
+  scene.camera = Camera::framing(scene.bounds(), 32, 24);
+  const RenderResult r = render(scene);
+  CHECK(r.image.width == 32);
+  const auto& R = r.image.at("R").values;
+  CHECK(*std::max_element(R.begin(), R.end()) > 0);
+  CHECK(scene.meshes[0].mesh.normals.size() == 4);
+  CHECK(scene.meshes[0].mesh.normals[0].y == Approx(1));
+
+  const uint32_t out_of_range[] = {0, 1, 9};
+  CHECK_THROWS_WITH(make_triangle_mesh(ground, 4, out_of_range, 1),
+                    Catch::Contains("triangle 0 indexes vertex 9 of 4"));
+  CHECK_THROWS_WITH(scene.add_light(LinearLight{{0, 2, 0}, {0, 2, 0}, {1, 1, 1}}),
+                    Catch::Contains("zero-length"));
+  CHECK_THROWS_AS(scene.add_mesh(TriangleMesh{}, 7, "x"), InputError);
+  CHECK_THROWS_AS(scene.add_material({"hot", {2, 0, 0}, {0, 0, 0}}), InputError);
 }

@@ -5,6 +5,7 @@
 // empty, has non-finite coordinates or faces that index missing vertices is an InputError naming
 // it.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -53,7 +54,22 @@ bool mesh_format_has_polygons(const std::string& extension);
 /// Whether a format has a binary and an ascii encoding (PLY, STL).
 bool mesh_format_has_encodings(const std::string& extension);
 
-/// File extensions (lower case, without the dot) read_mesh and write_mesh understand.
+/// File extensions (lower case, without the dot) of the built-in formats, which read_mesh and
+/// write_mesh both understand.
 const std::vector<std::string>& mesh_file_extensions();
+
+/// A reader for a mesh format Penumbra does not have built in: reads `path` or throws
+/// InputError naming it.
+using MeshReader = std::function<PolygonMesh(const std::string& path)>;
+
+/// Registers `reader` for files ending in `.extension` (case-insensitive, no dot). From then on
+/// read_mesh and read_polygon_mesh read such files (checked like the built-in formats: finite
+/// positions, indices in range, at least one face), load_scene loads them as bare meshes, and
+/// `penumbra render`, `info` and `convert` (as input) accept them. The built-in formats cannot
+/// be replaced. Thread-safe.
+void register_mesh_reader(const std::string& extension, MeshReader reader);
+
+/// Every extension read_mesh reads: the built-in formats and the registered ones, sorted.
+std::vector<std::string> readable_mesh_extensions();
 
 }  // namespace penumbra

@@ -18,6 +18,7 @@
 
 #include "../core/file_extension.h"
 #include "declared_counts.h"
+#include "mesh_readers.h"
 #include "penumbra/atomic_file.h"
 #include "penumbra/error.h"
 #include "penumbra/mesh_io.h"
@@ -27,12 +28,18 @@ namespace {
 
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
 
+std::string known_formats() {
+  std::string s;
+  for (const std::string& e : readable_mesh_extensions()) s += (s.empty() ? "" : ", ") + e;
+  return s;
+}
+
 std::string require_mesh_format(const std::string& path) {
   std::string ext = file_extension(path);
   const auto& known = mesh_file_extensions();
   if (std::find(known.begin(), known.end(), ext) == known.end())
     throw InputError(path, "",
-                     "unknown mesh format '." + ext + "' (known: obj, ply, off, stl, om)");
+                     "unknown mesh format '." + ext + "' (known: " + known_formats() + ")");
   return ext;
 }
 
@@ -94,8 +101,17 @@ bool mesh_format_has_encodings(const std::string& extension) {
 }
 
 PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
-  const std::string format = require_mesh_format(path);
   std::error_code ec;
+  if (const MeshReader reader = geometry::registered_mesh_reader(file_extension(path))) {
+    if (!std::filesystem::is_regular_file(path, ec))
+      throw InputError(path, "",
+                       std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
+    PolygonMesh mesh = reader(path);
+    geometry::check_polygon_mesh(mesh, path);
+    if (report) *report = {file_extension(path), mesh.face_count(), !mesh.normals.empty()};
+    return mesh;
+  }
+  const std::string format = require_mesh_format(path);
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(path, "",
                      std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");

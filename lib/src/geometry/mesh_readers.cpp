@@ -1,0 +1,86 @@
+#include "mesh_readers.h"
+
+#include <algorithm>
+#include <map>
+#include <mutex>
+
+#include "../core/file_extension.h"
+#include "penumbra/error.h"
+#include "penumbra/scene_loader.h"
+
+namespace penumbra {
+namespace {
+
+struct Readers {
+  std::mutex mutex;
+  std::map<std::string, MeshReader> by_extension;
+};
+
+Readers& readers() {
+  static Readers r;
+  return r;
+}
+
+}  // namespace
+
+void register_mesh_reader(const std::string& extension, MeshReader reader) {
+  std::string ext = to_lower(extension);
+  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+  if (ext.empty() || !reader) throw Error("register_mesh_reader: empty extension or reader");
+  const auto& builtin = mesh_file_extensions();
+  if (std::find(builtin.begin(), builtin.end(), ext) != builtin.end())
+    throw Error("register_mesh_reader: '." + ext + "' is a built-in format");
+  {
+    Readers& r = readers();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    r.by_extension[ext] = std::move(reader);
+  }
+  // The format renders as a bare mesh, like the built-in ones.
+  register_scene_loader(ext, [](const std::string& path, const SceneLoadOptions& options) {
+    Scene scene = make_bare_mesh_scene(read_mesh(path), path, options);
+    scene.source = path;
+    return scene;
+  });
+}
+
+std::vector<std::string> readable_mesh_extensions() {
+  std::vector<std::string> out = mesh_file_extensions();
+  Readers& r = readers();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  for (const auto& [ext, reader] : r.by_extension) out.push_back(ext);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+namespace geometry {
+
+MeshReader registered_mesh_reader(const std::string& extension) {
+  Readers& r = readers();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  auto it = r.by_extension.find(extension);
+  return it == r.by_extension.end() ? MeshReader() : it->second;
+}
+
+void check_polygon_mesh(const PolygonMesh& mesh, const std::string& path) {
+  if (mesh.positions.empty()) throw InputError(path, "", "mesh has no vertices");
+  if (mesh.face_offsets.empty() || mesh.face_offsets.front() != 0 ||
+      mesh.face_offsets.back() != mesh.face_indices.size())
+    throw InputError(path, "", "inconsistent face offsets");
+  if (mesh.face_count() == 0) throw InputError(path, "", "mesh has no faces");
+  for (size_t i = 0; i < mesh.positions.size(); ++i)
+    if (!is_finite(mesh.positions[i]))
+      throw InputError(path, "vertex " + std::to_string(i + 1), "non-finite coordinate");
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    if (mesh.face_offsets[f + 1] < mesh.face_offsets[f] || mesh.face_size(f) < 3)
+      throw InputError(path, "face " + std::to_string(f + 1), "fewer than 3 vertices");
+    for (size_t k = 0; k < mesh.face_size(f); ++k)
+      if (mesh.face(f)[k] >= mesh.positions.size())
+        throw InputError(path, "face " + std::to_string(f + 1),
+                         "vertex index " + std::to_string(mesh.face(f)[k] + 1) + " out of range");
+  }
+  if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
+    throw InputError(path, "", "normals do not match the vertices one to one");
+}
+
+}  // namespace geometry
+}  // namespace penumbra
