@@ -71,12 +71,15 @@ nlohmann::json stats_json(const RenderStats& s, double load, double output,
         {"packets", a.packets},
         {"blocks", a.block_size},
         {"boundary_value", a.boundary_value},
+        {"complex_samples", a.complex_samples},
+        {"complex_probes", a.complex_probes},
         {"patches_visited", s.patches_visited},
         {"subdivisions", s.subdivisions},
         {"coherent_packets", s.coherent_packets},
         {"split_packets", s.split_packets},
         {"interpolated_points", s.interpolated_points},
-        {"classified_points", s.classified_points}};
+        {"classified_points", s.classified_points},
+        {"complex_points", s.complex_points}};
   }
   return j;
 }
@@ -88,7 +91,8 @@ int render_command(const std::vector<std::string>& args) {
   std::string patch_samples, split, boundary_value, packets, blocks;
   std::vector<std::string> looks;
   int width = 0, height = 0, spp = 0, threads = 0, reflection_depth = -1;
-  int initial_patches = 0, max_depth = 0, samples_per_patch = 0;
+  int initial_patches = 0, max_depth = 0, samples_per_patch = 0, complex_samples = 0,
+      complex_probes = 0;
   double illumination_threshold = 0, noise_threshold = 0;
   uint64_t seed = 0;
   bool half = false, quiet = false;
@@ -141,6 +145,16 @@ int render_command(const std::vector<std::string>& args) {
           .c_str());
   add("boundary-value", po::value(&boundary_value),
       "adaptive: on or off (default): boundary-value illumination");
+  add("complex-samples", po::value(&complex_samples),
+      ("adaptive: samples of the ratio-estimator fallback where corners can miss thin "
+       "occluders; 0 = off (default " +
+       number(defaults.complex_samples) + ")")
+          .c_str());
+  add("complex-probes", po::value(&complex_probes),
+      ("adaptive: Sobol' probes per packet (from its pivot) that check the corners' "
+       "classification (default " +
+       number(defaults.complex_probes) + ")")
+          .c_str());
   add("reflection-depth", po::value(&reflection_depth), "mirror bounces (default 1)");
   add("threads", po::value(&threads), "render threads (default: all cores)");
   add("seed", po::value(&seed), "sampler seed (default: the scene's, else 0)");
@@ -185,6 +199,8 @@ int render_command(const std::vector<std::string>& args) {
     if (vm.count("packets")) set.packets = on_off("packets", packets);
     if (vm.count("boundary-value")) set.boundary_value = on_off("boundary-value", boundary_value);
     if (vm.count("blocks")) set.block_size = parse_block_size(blocks);
+    if (vm.count("complex-samples")) set.complex_samples = complex_samples;
+    if (vm.count("complex-probes")) set.complex_probes = complex_probes;
     if (vm.count("width")) params.width = width;
     if (vm.count("height")) params.height = height;
     params.threads = threads;

@@ -51,8 +51,67 @@ struct Run {
   double seconds = 0;
   double tests_per_pixel = 0;
   double equal_error_n = 0;
+  double brute_penumbra_same_tests = 0;  // brute force's penumbra error at this run's tests/px
   Image image;
 };
+
+// A piecewise-linear function of log x through (xs, ys) in log-log, extrapolated with the end
+// segments' slopes. xs ascending.
+double log_log_interpolate(const std::vector<double>& log_x, const std::vector<double>& log_y,
+                           double x) {
+  const double lx = std::log(std::max(x, 1e-12));
+  size_t i = 0;
+  while (i + 2 < log_x.size() && lx > log_x[i + 1]) ++i;
+  const double t = (lx - log_x[i]) / (log_x[i + 1] - log_x[i]);
+  return std::exp(log_y[i] + t * (log_y[i + 1] - log_y[i]));
+}
+
+// Error against visibility tests per pixel as an SVG plot (log-log): the brute-force curve, the
+// sweep's points, the defaults marked.
+std::string sweep_svg(const std::vector<std::pair<double, double>>& brute,
+                      const std::vector<std::pair<double, double>>& sweep,
+                      std::pair<double, double> defaults, const std::string& title) {
+  double x0 = 1e30, x1 = 0, y0 = 1e30, y1 = 0;
+  auto extend = [&](std::pair<double, double> p) {
+    x0 = std::min(x0, p.first), x1 = std::max(x1, p.first);
+    y0 = std::min(y0, p.second), y1 = std::max(y1, p.second);
+  };
+  for (auto p : brute) extend(p);
+  for (auto p : sweep) extend(p);
+  extend(defaults);
+  const double lx0 = std::floor(std::log10(x0)), lx1 = std::ceil(std::log10(x1));
+  const double ly0 = std::floor(std::log10(y0)), ly1 = std::ceil(std::log10(y1));
+  const int W = 560, H = 380, L = 70, R = 20, T = 30, B = 50;
+  auto X = [&](double x) { return L + (std::log10(x) - lx0) / (lx1 - lx0) * (W - L - R); };
+  auto Y = [&](double y) { return H - B - (std::log10(y) - ly0) / (ly1 - ly0) * (H - T - B); };
+  std::ostringstream s;
+  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
+       "fill='white'/>\n<text x='"
+    << L << "' y='18' font-size='14'>" << title << "</text>\n";
+  for (double e = lx0; e <= lx1; ++e)
+    s << "<line x1='" << X(std::pow(10, e)) << "' y1='" << T << "' x2='" << X(std::pow(10, e))
+      << "' y2='" << H - B << "' stroke='#ddd'/><text x='" << X(std::pow(10, e)) - 10 << "' y='"
+      << H - B + 16 << "'>1e" << e << "</text>\n";
+  for (double e = ly0; e <= ly1; ++e)
+    s << "<line x1='" << L << "' y1='" << Y(std::pow(10, e)) << "' x2='" << W - R << "' y2='"
+      << Y(std::pow(10, e)) << "' stroke='#ddd'/><text x='" << L - 40 << "' y='"
+      << Y(std::pow(10, e)) + 4 << "'>1e" << e << "</text>\n";
+  s << "<text x='" << (W + L) / 2 - 80 << "' y='" << H - 10
+    << "'>visibility tests per pixel</text><text x='12' y='" << T + 10 << "'>RMSE</text>\n";
+  s << "<polyline fill='none' stroke='#c33' stroke-width='2' points='";
+  for (auto p : brute) s << X(p.first) << "," << Y(p.second) << " ";
+  s << "'/>\n";
+  for (auto p : sweep)
+    s << "<circle cx='" << X(p.first) << "' cy='" << Y(p.second) << "' r='4' fill='#36c'/>\n";
+  s << "<rect x='" << X(defaults.first) - 6 << "' y='" << Y(defaults.second) - 6
+    << "' width='12' height='12' fill='none' stroke='black' stroke-width='2'/>\n";
+  s << "<text x='" << W - R - 190 << "' y='" << T + 14
+    << "' fill='#c33'>brute force (N = 8 .. 1024)</text><text x='" << W - R - 190 << "' y='"
+    << T + 30 << "' fill='#36c'>adaptive sweep</text><text x='" << W - R - 190 << "' y='" << T + 46
+    << "'>[ ] the defaults</text>\n</svg>\n";
+  return s.str();
+}
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -91,7 +150,9 @@ std::vector<Variant> variants() {
           {"adaptive-no-blocks", "adaptive, no block classification",
            adaptive([](auto& s) { s.block_size = 0; })},
           {"adaptive-bvi", "adaptive, boundary-value illumination on",
-           adaptive([](auto& s) { s.boundary_value = true; })}};
+           adaptive([](auto& s) { s.boundary_value = true; })},
+          {"adaptive-no-guard", "adaptive, no thin-occluder guard (no probes, no fallback)",
+           adaptive([](auto& s) { s.complex_samples = 0; })}};
 }
 
 double peak_rss_mib() {
@@ -262,20 +323,23 @@ int main(int argc, char** argv) {
       const std::vector<float>& mask = reference.at("visibility.fraction").values;
 
       // Brute-force error curve.
-      std::vector<double> log_n, log_err, curve_seconds, curve_tests;
+      std::vector<double> log_n, log_err, log_pen, curve_seconds, curve_tests;
       for (int n : curve_n) {
-        double err = 0, secs = 0, tests = 0;
+        double err = 0, pen = 0, secs = 0, tests = 0;
         for (int s = 0; s < seeds; ++s) {
           Variant v{"curve", "", {}};
           v.settings.type = IntegratorType::brute, v.settings.samples_per_pixel = n,
           v.settings.seed = uint64_t(100 + s);
           Run r = render_run(scene, v, o, res);
-          err += compare_images(r.image, reference, &mask).rmse / seeds;
+          const ImageMetrics m = compare_images(r.image, reference, &mask);
+          err += m.rmse / seeds;
+          pen += m.penumbra_relative_rmse.value_or(0) / seeds;
           secs += r.seconds / seeds;
           tests += r.tests_per_pixel / seeds;
         }
         log_n.push_back(std::log(n));
         log_err.push_back(std::log(err));
+        log_pen.push_back(std::log(std::max(pen, 1e-12)));
         curve_seconds.push_back(secs);
         curve_tests.push_back(tests / n);
         std::fprintf(stderr, "  brute %d: rmse %.3g, %.3fs\n", n, err, secs);
@@ -306,10 +370,16 @@ int main(int argc, char** argv) {
       for (double t : curve_tests) tests_per_sample += t / curve_tests.size();
 
       std::vector<Run> runs;
-      for (const Variant& v : variants()) {
+      auto run_variant = [&](const Variant& v) {
         Run r = render_run(scene, v, o, res);
         r.metrics = compare_images(r.image, reference, &mask);
         r.equal_error_n = equal_error_n(r.metrics.rmse);
+        r.brute_penumbra_same_tests = log_log_interpolate(
+            log_n, log_pen, r.tests_per_pixel / std::max(tests_per_sample, 1e-9));
+        return r;
+      };
+      for (const Variant& v : variants()) {
+        Run r = run_variant(v);
         std::fprintf(stderr,
                      "  %-20s %7.2f tests/px  %.3fs  rmse %.3g  penumbra %.2f%%  N_eq %.0f\n",
                      v.name.c_str(), r.tests_per_pixel, r.seconds, r.metrics.rmse,
@@ -326,23 +396,61 @@ int main(int argc, char** argv) {
          << " s; peak memory of the bench process so far " << peak_rss_mib()
          << " MiB; brute-force error ~ N^" << slope << " over the curve.\n\n";
       md << "| integrator | tests/px | time (s) | RMSE | relMSE | SSIM | penumbra rel. RMSE | "
-            "equal-error N | tests ratio | time ratio |\n";
-      md << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+            "brute penumbra at same tests | equal-error N | tests ratio | time ratio |\n";
+      md << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
       for (const Run& r : runs) {
         const double n_eq = r.equal_error_n;
         const double brute_tests = tests_per_sample * n_eq,
                      brute_secs = std::max(0.0, c + d * n_eq);
         char row[512];
         std::snprintf(row, sizeof row,
-                      "| %s | %.2f | %.3f | %.3e | %.3e | %.5f | %.2f%% | %.0f | %.1fx | %.1fx |\n",
+                      "| %s | %.2f | %.3f | %.3e | %.3e | %.5f | %.2f%% | %.2f%% | %.0f | %.1fx | "
+                      "%.1fx |\n",
                       r.variant.c_str(), r.tests_per_pixel, r.seconds, r.metrics.rmse,
                       r.metrics.relmse, r.metrics.ssim,
-                      100 * r.metrics.penumbra_relative_rmse.value_or(0), n_eq,
+                      100 * r.metrics.penumbra_relative_rmse.value_or(0),
+                      100 * r.brute_penumbra_same_tests, n_eq,
                       brute_tests / std::max(r.tests_per_pixel, 1e-9),
                       brute_secs / std::max(r.seconds, 1e-9));
         md << row;
       }
       md << "\n";
+
+      // The knobs: noise threshold x illumination threshold (0: the fixed 9 initial patches).
+      {
+        const std::vector<double> noise =
+            o.quick ? std::vector<double>{0.25, 1.0} : std::vector<double>{0.125, 0.25, 0.5, 1, 2};
+        const std::vector<double> illum =
+            o.quick ? std::vector<double>{0, 0.02} : std::vector<double>{0, 0.05, 0.02, 0.01};
+        std::vector<std::pair<double, double>> brute_pts, sweep_pts;
+        for (size_t i = 0; i < curve_n.size(); ++i)
+          brute_pts.push_back({curve_tests[i] * curve_n[i], std::exp(log_err[i])});
+        md << "Sweep of the adaptive integrator's thresholds (other settings at their defaults; "
+              "illumination threshold 0 = the fixed 9 initial patches):\n\n"
+              "| noise threshold | illumination threshold | tests/px | RMSE | penumbra rel. RMSE | "
+              "equal-error N |\n|---:|---:|---:|---:|---:|---:|\n";
+        for (double nt : noise)
+          for (double it : illum) {
+            Variant v{"sweep", "", {}};
+            v.settings.type = IntegratorType::adaptive;
+            v.settings.noise_threshold = nt;
+            v.settings.illumination_threshold = it;
+            const Run r = run_variant(v);
+            sweep_pts.push_back({r.tests_per_pixel, r.metrics.rmse});
+            char row[256];
+            std::snprintf(row, sizeof row, "| %.3g | %.3g | %.2f | %.3e | %.2f%% | %.0f |\n", nt,
+                          it, r.tests_per_pixel, r.metrics.rmse,
+                          100 * r.metrics.penumbra_relative_rmse.value_or(0), r.equal_error_n);
+            md << row;
+            std::fprintf(stderr, "  sweep noise %.3g illum %.3g: %.2f tests/px rmse %.3g\n", nt, it,
+                         r.tests_per_pixel, r.metrics.rmse);
+          }
+        const std::string svg = o.images + "/" + name + (o.quick ? "-quick" : "") + "-sweep.svg";
+        write_text_file_atomically(
+            svg, sweep_svg(brute_pts, sweep_pts, {runs[2].tests_per_pixel, runs[2].metrics.rmse},
+                           name + ": RMSE vs visibility tests"));
+        md << "\n![" << name << " sweep](images/" << fs::path(svg).filename().string() << ")\n\n";
+      }
 
       // Pictures: reference | brute-100 | adaptive, their error maps, the adaptive tests map,
       // crops.

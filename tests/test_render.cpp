@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "ground_scene.h"
 #include "penumbra/error.h"
 #include "penumbra/irradiance.h"
 #include "penumbra/mesh_io.h"
@@ -20,26 +21,16 @@ using namespace penumbra;
 
 namespace {
 
+using test::ground_point;
+constexpr float kAlbedo = test::kGroundAlbedo;
+
 TriangleMesh quad(Vec3 corner, Vec3 eu, Vec3 ev) {
   return make_quad_mesh(corner, eu, ev);
 }
 
-constexpr float kAlbedo = 0.5f;
-
+// Looking straight down from below the occluder; image x is world x.
 Scene half_plane_scene(const Light& light) {
-  Scene s;
-  s.materials = {Material{"grey", {kAlbedo, kAlbedo, kAlbedo}, {0, 0, 0}}};
-  s.meshes.push_back({"ground", quad({-10, 0, -10}, {0, 0, 20}, {20, 0, 0}), 0});
-  s.meshes.push_back({"occluder", quad({-10, 1, -10}, {0, 0, 20}, {10, 0, 0}), 0});
-  s.lights.push_back(light);
-  // Looking straight down from below the occluder; image x is world x.
-  s.camera.position = {0, 0.5f, 0};
-  s.camera.look_at = {0, 0, 0};
-  s.camera.up = {0, 0, -1};
-  s.camera.vertical_fov_degrees = 30;
-  s.camera.width = 64;
-  s.camera.height = 16;
-  return s;
+  return test::ground_scene(light, {test::half_plane_occluder()}, 30, 64, 16);
 }
 
 const RectLight kRect{{-0.5f, 3, -0.5f}, {1, 0, 0}, {0, 0, 1}, {4, 4, 4}};
@@ -64,12 +55,6 @@ std::vector<Vec3> clip_x(const std::vector<Vec3>& poly, float x_min) {
       out.push_back(a + (b - a) * ((x_min - a.x) / (b.x - a.x)));
   }
   return out;
-}
-
-// The ground point a pixel centre sees.
-Vec3 ground_point(const Camera& cam, int x, int y) {
-  Vec3 d = cam.ray_direction(x + 0.5f, y + 0.5f);
-  return cam.position + d * (-cam.position.y / d.y);
 }
 
 // Exact radiance at a ground point: the light's part with x_light > -2x is visible.

@@ -57,6 +57,14 @@ struct AdaptiveParams {
   /// Boundary-value illumination: the inner 2x2 points of a 4x4 block take their visible
   /// fraction from the 12 boundary points where those vary smoothly.
   bool boundary_value = false;
+  /// Corner mode's guard against occluders thinner than a patch, which corners can miss: after
+  /// the initial patches are classified, `complex_probes` scrambled-Sobol' probes of the light
+  /// are traced from the packet's pivot. Where one disagrees with the patch it falls in
+  /// (occluded in a lit patch, visible in a dark one), the packet, and the interior of its
+  /// block when it is on a block's perimeter, is estimated by the ratio estimator with
+  /// `complex_samples` samples instead. complex_samples 0 = off.
+  int complex_samples = 64;
+  int complex_probes = 16;
 };
 
 /// Settings a scene file or command line may carry; unset fields fall through.
@@ -75,6 +83,8 @@ struct IntegratorSettings {
   std::optional<bool> packets;
   std::optional<int> block_size;
   std::optional<bool> boundary_value;
+  std::optional<int> complex_samples;
+  std::optional<int> complex_probes;
 
   /// This, with unset fields taken from `fallback`.
   IntegratorSettings over(const IntegratorSettings& fallback) const;

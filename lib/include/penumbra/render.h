@@ -60,6 +60,9 @@ struct RenderStats {
   /// interpolation, block-interior points decided by their block's perimeter.
   uint64_t patches_visited = 0, subdivisions = 0, coherent_packets = 0, split_packets = 0;
   uint64_t interpolated_points = 0, classified_points = 0;
+  /// Points (times lights) the adaptive integrator handed to its ratio-estimator fallback
+  /// because their visibility changed too often across the initial patches.
+  uint64_t complex_points = 0;
   /// Thread-seconds inside occlusion queries, and in the rest of shading (estimation): the
   /// balance between visibility cost and bookkeeping.
   double trace_thread_seconds = 0, estimate_thread_seconds = 0;

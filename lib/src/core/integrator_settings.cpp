@@ -23,6 +23,8 @@ IntegratorSettings IntegratorSettings::over(const IntegratorSettings& f) const {
   fill(r.packets, f.packets);
   fill(r.block_size, f.block_size);
   fill(r.boundary_value, f.boundary_value);
+  fill(r.complex_samples, f.complex_samples);
+  fill(r.complex_probes, f.complex_probes);
   return r;
 }
 
@@ -39,6 +41,8 @@ AdaptiveParams IntegratorSettings::adaptive() const {
   if (packets) a.packets = *packets;
   if (block_size) a.block_size = *block_size;
   if (boundary_value) a.boundary_value = *boundary_value;
+  if (complex_samples) a.complex_samples = *complex_samples;
+  if (complex_probes) a.complex_probes = *complex_probes;
 
   auto check = [](bool ok, const std::string& what) {
     if (!ok) throw InputError(what);
@@ -53,6 +57,9 @@ AdaptiveParams IntegratorSettings::adaptive() const {
         "samples per patch out of range (1..4)");
   check(a.block_size == 0 || a.block_size == 4 || a.block_size == 8 || a.block_size == 16,
         "block size must be 4, 8, 16 or off");
+  check(a.complex_samples >= 0 && a.complex_samples <= 4096,
+        "complex samples out of range (0..4096)");
+  check(a.complex_probes >= 0 && a.complex_probes <= 16, "complex probes out of range (0..16)");
   return a;
 }
 

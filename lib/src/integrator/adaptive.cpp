@@ -35,6 +35,7 @@
 #include "../lights/patched_light.h"
 #include "direct_light_estimator.h"
 #include "ray_batch.h"
+#include "sampled_visibility.h"
 #include "sampler.h"
 
 namespace penumbra::integrator {
@@ -51,6 +52,7 @@ struct LightResult {
   Status status = Status::none;
   float noise = 0;
   bool solved = false;
+  bool complex = false;  // estimated by the ratio-estimator fallback
 };
 
 struct Patch {
@@ -130,7 +132,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
  public:
   AdaptiveEstimator(const Scene& scene, const backend::RayQueries& rays, const AdaptiveParams& p)
       : rays_(rays), params_(p) {
-    for (const Light& l : scene.lights) lights_.emplace_back(l);
+    for (const Light& l : scene.lights) {
+      lights_.emplace_back(l);
+      samplers_.emplace_back(l);
+    }
   }
 
   void estimate(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
@@ -218,6 +223,17 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         all_dark &= s == Status::umbra || s == Status::none;
         any_umbra |= s == Status::umbra;
       }
+      bool any_complex = false;
+      for (int p : perimeter) any_complex |= ws.point(p).valid && ws.result(p, l).complex;
+      if (any_complex) {
+        // Corners missed what the perimeter's fallback saw: the interior needs it too, even
+        // where its own corners happen to agree.
+        for (int y = by + 1; y < by + h - 1; ++y)
+          for (int x = bx + 1; x < bx + w - 1; ++x)
+            if (ws.point(ws.index(x, y)).valid) solve_complex(ws, ws.index(x, y), l);
+        interior_lights[l] = false;
+        continue;
+      }
       if (smooth && all_lit)
         decided[l] = Status::lit;
       else if (smooth && all_dark && any_umbra)
@@ -233,7 +249,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         bool all_decided = true;
         for (size_t l = 0; l < L; ++l) {
           if (decided[l] == Status::none) {
-            all_decided = false;
+            all_decided &= !interior_lights[l];
             continue;
           }
           LightResult& r = ws.result(p, l);
@@ -327,6 +343,64 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         if (!p.valid || p.mesh != ref.mesh || dot(p.normal, ref.normal) < 0.9f) return false;
       }
     return true;
+  }
+
+  // The fallback for light l at one point: the ratio estimator (analytic unoccluded factor times
+  // the sampled visible fraction), seeded by the pixel so images do not depend on threads.
+  void solve_complex(Workspace& ws, int point, size_t l) const {
+    const ShadingPoint& p = ws.point(point);
+    LightResult& r = ws.result(point, l);
+    r.total = factor_total(l, p);
+    r.solved = r.complex = true;
+    r.status = Status::none;
+    r.visible = 0;
+    if (!(r.total > 0)) return;
+    const uint64_t seed = mix64(pixel_seed(ws.seed, uint32_t(ws.grid.x0 + point % ws.grid.width),
+                                           uint32_t(ws.grid.y0 + point / ws.grid.width),
+                                           uint32_t(ws.grid.bounce * 64 + l)) ^
+                                0x9e3779b97f4a7c15ull);
+    const SampledVisibility v =
+        sample_visibility(samplers_[l], p, seed, params_.complex_samples, rays_,
+                          ws.counters.queries, &ws.tests[size_t(point)]);
+    const double f = v.fraction();
+    r.visible = r.total * f;
+    r.status = f >= 1 ? Status::lit : (f <= 0 ? Status::umbra : Status::mixed);
+    ++ws.counters.complex_points;
+  }
+
+  // Lanes for which a probe (a scrambled-Sobol' point of the light) disagrees with the initial
+  // patch it falls in: occluded where every corner is visible, or the reverse.
+  LaneMask probe_disagreements(Workspace& ws, const Packet& packet, LaneMask active,
+                               const lights::PatchedLight& light, const std::vector<double>& su,
+                               const std::vector<double>& tv, int per_patch, uint64_t seed,
+                               RayBatch& batch) const {
+    const int count = params_.complex_probes;
+    const int nu = int(su.size()) - 1, nv = int(tv.size()) - 1;
+    LaneMask seen[16] = {};
+    size_t patch_of[16];
+    const uint64_t probe_seed = mix64(seed ^ 0x5bd1e995u);
+    for (int q = 0; q < count; ++q) {
+      const Sample2 u = sobol2(uint32_t(q), probe_seed);
+      const double s = u.u, t = light.is_area() ? double(u.v) : 0.0;
+      const int i =
+          std::clamp(int(std::upper_bound(su.begin(), su.end(), s) - su.begin()) - 1, 0, nu - 1);
+      const int j =
+          std::clamp(int(std::upper_bound(tv.begin(), tv.end(), t) - tv.begin()) - 1, 0, nv - 1);
+      patch_of[q] = size_t(light.is_area() ? j * nu + i : i);
+      queue_sample(ws, packet, active, light.point(s, t), &seen[q], batch);
+    }
+    batch.flush();
+    LaneMask disagree = 0;
+    for (int q = 0; q < count; ++q) {
+      const uint32_t* idx = &ws.patch_samples[patch_of[q] * size_t(per_patch)];
+      LaneMask all = active, none = active;
+      for (int c = 0; c < per_patch; ++c) {
+        all &= ws.cache[idx[c]].visible;
+        none &= LaneMask(~ws.cache[idx[c]].visible);
+      }
+      disagree |= LaneMask((all & ~seen[q]) | (none & seen[q]));
+    }
+    return LaneMask(disagree & active);
   }
 
   // ---- packets ------------------------------------------------------------------------------
@@ -512,6 +586,19 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       }
       batch.flush();
 
+      // Occluders thinner than the initial patches, which the corners missed: the packet takes
+      // the fallback.
+      if (level == 1 && corner && params_.complex_samples > 0) {
+        // Probed from the pivot alone: the packet's points are coherent, so they see the same
+        // occluders, and 16 probes cost one ray per probe rather than 16.
+        if (params_.complex_probes > 0 &&
+            probe_disagreements(ws, packet, LaneMask(1u << pivot), light, su, tv, per_patch,
+                                packet_seed, batch)) {
+          for (int k = 0; k < n; ++k) solve_complex(ws, packet.point[k], l);
+          return;
+        }
+      }
+
       // 2. Discontinuities: adjacent lattice pairs whose visibility differs, for all lanes at
       // once (XOR of the pair's masks), counted into per-lane totals.
       auto add_discontinuities = [&](size_t pi, int* per_lane) {
@@ -528,14 +615,17 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           for (int b = 0; b + 1 < lattice; ++b)
             for (int a = 0; a < lattice; ++a) count(LaneMask(mask(a, b) ^ mask(a, b + 1)));
       };
-      // Corner mode: the measure of the whole light at this level. Interior lattice edges are
-      // shared by two patches and counted twice, hence the half.
+      // Corner mode: the measure of the whole light at this level. On an area light, interior
+      // lattice edges are shared by two patches and counted twice, hence the half (edges on
+      // the light's boundary are counted once, so the measure reads a little low there); on a
+      // line, every pair belongs to one segment.
       float level_noise[kMaxLanes] = {};
       if (corner) {
         int d[kMaxLanes] = {};
         for (size_t pi = 0; pi < ws.level.size(); ++pi) add_discontinuities(pi, d);
+        const float share = light.is_area() ? 0.5f : 1.0f;
         for (int k = 0; k < n; ++k)
-          level_noise[k] = distinct ? 0.5f * float(d[k]) / float(distinct) : 0.0f;
+          level_noise[k] = distinct ? share * float(d[k]) / float(distinct) : 0.0f;
       }
 
       // 3. Classify every patch; split the mixed ones the measure says are too noisy.
@@ -663,6 +753,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   const backend::RayQueries& rays_;
   AdaptiveParams params_;
   std::vector<lights::PatchedLight> lights_;
+  std::vector<lights::LightSampler> samplers_;
 };
 
 }  // namespace

@@ -51,6 +51,7 @@ struct EstimatorCounters {
   uint64_t split_packets = 0;
   uint64_t interpolated_points = 0;
   uint64_t classified_points = 0;  ///< interior points a block's perimeter decided (no rays)
+  uint64_t complex_points = 0;     ///< point-lights solved by the ratio-estimator fallback
 };
 
 class DirectLightEstimator {

@@ -3,11 +3,8 @@
 // shading point sees (above its horizon, in front of the light) go through the same RayBatch as
 // the adaptive estimator's rays, one point x up to 16 light samples per packet.
 
-#include "../lights/light_sampling.h"
-#include "direct_light_estimator.h"
 #include "penumbra/irradiance.h"
-#include "ray_batch.h"
-#include "sampler.h"
+#include "sampled_visibility.h"
 
 namespace penumbra::integrator {
 namespace {
@@ -42,36 +39,16 @@ class MonteCarloEstimator final : public DirectLightEstimator {
       const Vec3 emission = sampler.emission();
       const float weight = luminance(emission);
       const uint64_t light_seed = mix64(seed ^ (0x51ed27u + l));
-      double sum_geometry = 0, sum_visible = 0;
-
-      // Chunks of 16 samples: each sample's ray sets its bit of the chunk's mask when unblocked.
-      RayBatch batch(rays_, counters.queries);
-      float chunk_geometry[16];
-      for (int chunk = 0; chunk < samples_; chunk += 16) {
-        const int count = std::min(16, samples_ - chunk);
-        LaneMask visible = 0;
-        for (int i = 0; i < count; ++i) {
-          const uint32_t s = uint32_t(chunk + i);
-          const Sample2 u =
-              sampler.two_dimensional() ? sobol2(s, light_seed) : Sample2{sobol1(s, light_seed), 0};
-          const lights::LightSample ls = sampler.sample(p.position, p.normal, u.u, u.v);
-          chunk_geometry[i] = ls.geometry;
-          sum_geometry += ls.geometry;
-          if (ls.geometry > 0)
-            batch.add(p.shadow_origin, ls.point, &visible, LaneMask(1u << i),
-                      &out.visibility_tests);
-        }
-        batch.flush();
-        for (LaneMask m = visible; m; m &= LaneMask(m - 1))
-          sum_visible += chunk_geometry[__builtin_ctz(m)];
-      }
+      const SampledVisibility sum = sample_visibility(sampler, p, light_seed, samples_, rays_,
+                                                      counters.queries, &out.visibility_tests);
+      const double sum_geometry = sum.geometry, sum_visible = sum.visible;
 
       Vec3 irradiance;
       if (ratio_) {
         // Analytic unoccluded irradiance times the weighted visible fraction: noise only where
         // the point is partly shadowed.
         const Vec3 exact = unoccluded_irradiance(light, p.position, p.normal);
-        const double f = sum_geometry > 0 ? sum_visible / sum_geometry : 1.0;
+        const double f = sum.fraction();
         irradiance = exact * float(f);
         out.unoccluded += luminance(exact);
         out.visible += float(luminance(exact) * f);

@@ -267,6 +267,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
           totals.split_packets += counters.split_packets;
           totals.interpolated_points += counters.interpolated_points;
           totals.classified_points += counters.classified_points;
+          totals.complex_points += counters.complex_points;
           totals.queries.occlusion_cycles += counters.queries.occlusion_cycles;
           reflection_total += reflections;
           busy_seconds += seconds_since(busy0);
@@ -284,6 +285,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   stats.split_packets = totals.split_packets;
   stats.interpolated_points = totals.interpolated_points;
   stats.classified_points = totals.classified_points;
+  stats.complex_points = totals.complex_points;
   stats.trace_thread_seconds = double(totals.queries.occlusion_cycles) / tsc_per_second();
   stats.estimate_thread_seconds = std::max(0.0, busy_seconds - stats.trace_thread_seconds);
   return result;

@@ -183,7 +183,8 @@ TriangleMesh read_quad(const Node& node) {
 void read_integrator(const Node& node, IntegratorSettings& s) {
   node.expect_object({"type", "spp", "seed", "reflection_depth", "patch_samples", "split",
                       "initial_patches", "illumination_threshold", "noise_threshold", "max_depth",
-                      "samples_per_patch", "packets", "blocks", "boundary_value"});
+                      "samples_per_patch", "packets", "blocks", "boundary_value", "complex_samples",
+                      "complex_probes"});
   // Parsers that throw InputError without a location get this element's location.
   auto named = [&](const char* key, auto parse) {
     Node n = node[key];
@@ -217,6 +218,10 @@ void read_integrator(const Node& node, IntegratorSettings& s) {
     s.samples_per_patch = int(node["samples_per_patch"].integer_in(1, 4));
   if (node.has("packets")) s.packets = boolean("packets");
   if (node.has("boundary_value")) s.boundary_value = boolean("boundary_value");
+  if (node.has("complex_samples"))
+    s.complex_samples = int(node["complex_samples"].integer_in(0, 4096));
+  if (node.has("complex_probes"))
+    s.complex_probes = int(node["complex_probes"].integer_in(0, 16));
   if (node.has("blocks")) {
     Node b = node["blocks"];  // 4, 8, 16 or "off"
     const std::string value =

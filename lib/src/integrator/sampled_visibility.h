@@ -1,0 +1,51 @@
+#pragma once
+// Monte Carlo visibility of one light from one point: `samples` scrambled-Sobol' points on the
+// light (2-D on areas, 1-D on lines), their rays traced 16 at a time through a RayBatch. The
+// brute-force and ratio estimators are built on it, and so is the adaptive estimator's fallback
+// for occluders its patch corners can miss.
+
+#include "../lights/light_sampling.h"
+#include "direct_light_estimator.h"
+#include "ray_batch.h"
+#include "sampler.h"
+
+namespace penumbra::integrator {
+
+/// Sums over the samples of the geometric factor g, and of g for the visible ones: emission *
+/// geometry / N estimates the unoccluded irradiance, visible / geometry the visible fraction.
+struct SampledVisibility {
+  double geometry = 0;
+  double visible = 0;
+  /// The ratio estimate of the visible fraction (1 when no sample had any weight).
+  double fraction() const { return geometry > 0 ? visible / geometry : 1.0; }
+};
+
+/// Samples `sampler`'s light from `p`; `seed` selects the scramble (the caller makes it depend
+/// only on the pixel, bounce and light, so images do not depend on threads). Adds the rays
+/// traced to *tests.
+inline SampledVisibility sample_visibility(const lights::LightSampler& sampler,
+                                           const ShadingPoint& p, uint64_t seed, int samples,
+                                           const backend::RayQueries& rays,
+                                           backend::QueryCounters& counters, uint32_t* tests) {
+  SampledVisibility sum;
+  RayBatch batch(rays, counters);
+  float chunk_geometry[16];
+  for (int chunk = 0; chunk < samples; chunk += 16) {
+    const int count = std::min(16, samples - chunk);
+    LaneMask visible = 0;
+    for (int i = 0; i < count; ++i) {
+      const uint32_t s = uint32_t(chunk + i);
+      const Sample2 u = sampler.two_dimensional() ? sobol2(s, seed) : Sample2{sobol1(s, seed), 0};
+      const lights::LightSample ls = sampler.sample(p.position, p.normal, u.u, u.v);
+      chunk_geometry[i] = ls.geometry;
+      sum.geometry += ls.geometry;
+      if (ls.geometry > 0) batch.add(p.shadow_origin, ls.point, &visible, LaneMask(1u << i), tests);
+    }
+    batch.flush();
+    for (LaneMask m = visible; m; m &= LaneMask(m - 1))
+      sum.visible += chunk_geometry[__builtin_ctz(m)];
+  }
+  return sum;
+}
+
+}  // namespace penumbra::integrator

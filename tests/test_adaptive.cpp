@@ -1,0 +1,177 @@
+// The adaptive integrator's own promises: exact where nothing occludes, switches that change
+// cost but not the answer, a noise measure with known values, and convergence to the reference
+// where its corners would miss thin occluders.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "ground_scene.h"
+#include "penumbra/irradiance.h"
+#include "penumbra/metrics.h"
+#include "penumbra/render.h"
+
+using namespace penumbra;
+
+namespace {
+
+using test::ground_point;
+constexpr float kAlbedo = test::kGroundAlbedo;
+
+Scene ground_scene(const Light& light, std::vector<TriangleMesh> occluders = {}) {
+  return test::ground_scene(light, std::move(occluders), 60, 48, 32);
+}
+
+const RectLight kRect{{-0.5f, 3, -0.5f}, {1, 0, 0}, {0, 0, 1}, {4, 4, 4}};
+const LinearLight kLine{{-0.5f, 3, 0}, {0.5f, 3, 0}, {4, 4, 4}};
+const PolygonLight kTriangle{{{-0.5f, 3, -0.5f}, {0.5f, 3, 0}, {-0.5f, 3, 0.5f}}, {4, 4, 4}};
+
+// Bars along z at height 1, `width` wide every `period`: the grille of the benchmark, smaller.
+std::vector<TriangleMesh> grille(float width, float period) {
+  std::vector<TriangleMesh> bars;
+  for (float x = -1.2f; x < 1.2f; x += period)
+    bars.push_back(make_quad_mesh({x, 1, -2}, {0, 0, 4}, {width, 0, 0}));
+  return bars;
+}
+
+RenderResult render_with(const Scene& scene, const std::function<void(IntegratorSettings&)>& edit,
+                         int threads = 0) {
+  RenderParams p;
+  p.settings.type = IntegratorType::adaptive;
+  edit(p.settings);
+  p.threads = threads;
+  return render(scene, p);
+}
+
+double rmse(const Image& a, const Image& b) {
+  return compare_images(a, b).rmse;
+}
+
+}  // namespace
+
+TEST_CASE("with nothing in the way the adaptive estimate is the closed form, exactly",
+          "[adaptive]") {
+  for (const Light& light : {Light(kRect), Light(kLine), Light(kTriangle)}) {
+    INFO(light_type_name(light));
+    const Scene scene = ground_scene(light);
+    const RenderResult r = render_with(scene, [](IntegratorSettings&) {});
+    for (int y = 0; y < scene.camera.height; y += 3)
+      for (int x = 0; x < scene.camera.width; x += 3) {
+        const Vec3 p = ground_point(scene.camera, x, y);
+        const float expected = kAlbedo / float(kPi) * unoccluded_irradiance(light, p, {0, 1, 0}).x;
+        const float got = r.image.at("R").values[size_t(y * scene.camera.width + x)];
+        CHECK(got == Approx(expected).epsilon(1e-5));
+      }
+    // Nothing was mixed: no patch was split and no fallback taken.
+    CHECK(r.stats.subdivisions == 0);
+    CHECK(r.stats.complex_points == 0);
+  }
+}
+
+TEST_CASE("the noise measure reads one discontinuity per bisection as 1/3", "[adaptive]") {
+  // A straight edge over a line light: every level's mixed segment splits in two, three samples
+  // with one change between them. One point at a time, so no other point's patches count.
+  const Scene scene = ground_scene(kLine, {test::half_plane_occluder()});
+  const RenderResult r = render_with(scene, [](IntegratorSettings& s) {
+    s.packets = false;
+    s.block_size = 0;
+    s.complex_samples = 0;
+  });
+  const auto& noise = r.image.at("visibility.noise").values;
+  const auto& fraction = r.image.at("visibility.fraction").values;
+  int penumbra = 0;
+  for (size_t i = 0; i < noise.size(); ++i) {
+    if (fraction[i] <= 0.02f || fraction[i] >= 0.98f) continue;
+    ++penumbra;
+    // The initial level has one change in ten samples (0.1); the bisections one in three.
+    CHECK(noise[i] == Approx(1.0f / 3.0f));
+  }
+  CHECK(penumbra > 10);
+  for (size_t i = 0; i < noise.size(); ++i)
+    if (fraction[i] >= 1.0f || fraction[i] <= 0.0f) CHECK(noise[i] == 0.0f);
+}
+
+TEST_CASE("packets, blocks and boundary-value illumination change the cost, not the answer",
+          "[adaptive]") {
+  for (const Light& light : {Light(kRect), Light(kLine)}) {
+    INFO(light_type_name(light));
+    const Scene scene = ground_scene(light, {test::half_plane_occluder()});
+    const RenderResult base = render_with(scene, [](IntegratorSettings&) {});
+    const float lit =
+        *std::max_element(base.image.at("R").values.begin(), base.image.at("R").values.end());
+    struct Switch {
+      const char* name;
+      std::function<void(IntegratorSettings&)> edit;
+    };
+    const Switch switches[] = {{"packets off", [](auto& s) { s.packets = false; }},
+                               {"blocks off", [](auto& s) { s.block_size = 0; }},
+                               {"blocks 16", [](auto& s) { s.block_size = 16; }},
+                               {"boundary value on", [](auto& s) { s.boundary_value = true; }}};
+    for (const Switch& sw : switches) {
+      INFO(sw.name);
+      const RenderResult other = render_with(scene, sw.edit);
+      const auto &a = base.image.at("R").values, &b = other.image.at("R").values;
+      double worst = 0, mean = 0;
+      for (size_t i = 0; i < a.size(); ++i) {
+        worst = std::max(worst, double(std::fabs(a[i] - b[i])));
+        mean += std::fabs(a[i] - b[i]) / a.size();
+      }
+      // Per pixel within the tolerance the half-plane test allows the defaults (6% of the lit
+      // value); on average within 1%.
+      CHECK(worst <= 0.06 * lit);
+      CHECK(mean <= 0.01 * lit);
+    }
+  }
+}
+
+TEST_CASE("on a grille of thin bars the adaptive estimate converges to the reference",
+          "[adaptive]") {
+  // Bars 0.04 wide every 0.12 halfway to the light: their shadows on the light are narrower
+  // than the initial patches, so corners alone miss them (a bias no threshold removes).
+  const Scene scene = ground_scene(kRect, grille(0.04f, 0.12f));
+  RenderParams ref;
+  ref.settings.type = IntegratorType::brute;
+  ref.settings.samples_per_pixel = 1024;
+  const Image reference = render(scene, ref).image;
+  ref.settings.seed = 99;
+  // The reference's own noise: two independent references differ by sqrt(2) times it. (The
+  // corner estimate's error halves every second bisection, so reaching a 4096-sample
+  // reference's floor would take depth 14; 1024 samples keep the test quick.)
+  const double floor = rmse(render(scene, ref).image, reference) / std::sqrt(2.0);
+
+  const double unguarded =
+      rmse(render_with(scene, [](auto& s) { s.complex_samples = 0; }).image, reference);
+  auto error_with = [&](int initial, int depth, double noise, int fallback) {
+    return rmse(render_with(scene,
+                            [&](IntegratorSettings& s) {
+                              s.initial_patches = initial;
+                              s.max_depth = depth;
+                              s.noise_threshold = noise;
+                              s.complex_samples = fallback;
+                            })
+                    .image,
+                reference);
+  };
+  const double defaults = error_with(9, 4, 0.5, 64);
+  const double tighter = error_with(9, 6, 0.25, 512);
+  // Initial patches finer than the bars' shadows: corners can no longer miss them.
+  const double tightest = error_with(144, 12, 0.25, 4096);
+  INFO("floor " << floor << ", unguarded " << unguarded << ", defaults " << defaults << ", tighter "
+                << tighter << ", tightest " << tightest);
+  CHECK(unguarded > 3 * defaults);  // the guard removes the missed-occluder bias
+  CHECK(tighter <= defaults * 1.05);
+  CHECK(tightest <= tighter * 1.05);
+  CHECK(tightest <= 2.0 * floor);  // down to the reference's own noise
+
+  // The fallback is seeded per pixel: threads and tiles do not change the image.
+  const RenderResult one = render_with(
+      scene, [](auto&) {}, 1);
+  RenderParams two;
+  two.settings.type = IntegratorType::adaptive;
+  two.threads = 2;
+  two.tile_size = 8;
+  const RenderResult other = render(scene, two);
+  CHECK(one.image.at("R").values == other.image.at("R").values);
+  CHECK(one.stats.complex_points > 0);
+  CHECK(one.stats.complex_points == other.stats.complex_points);
+}
