@@ -1,3 +1,5 @@
+add_subdirectory(fuzz)
+
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 

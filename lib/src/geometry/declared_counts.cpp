@@ -1,5 +1,6 @@
 #include "declared_counts.h"
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,26 @@ uint64_t file_size_of(const std::string& path) {
   if (ec) throw InputError(path, "", "cannot read: " + ec.message());
   return size;
 }
+
+// A whole token that is a number (strtod accepts "nan" and "inf"; finiteness is checked later).
+bool is_number(const std::string& token) {
+  if (token.empty()) return false;
+  char* end = nullptr;
+  std::strtod(token.c_str(), &end);
+  return end == token.c_str() + token.size();
+}
+
+bool is_index(const std::string& token, uint64_t limit, uint64_t* value = nullptr) {
+  if (token.empty() || token.size() > 19) return false;
+  for (char c : token)
+    if (c < '0' || c > '9') return false;
+  const uint64_t v = std::stoull(token);
+  if (value) *value = v;
+  return v < limit;
+}
+
+// The largest polygon an ascii body may declare: OpenMesh allocates what the count says.
+constexpr uint64_t kMaxPolygon = 1024;
 
 size_t ply_type_size(const std::string& type) {
   static const std::pair<const char*, size_t> sizes[] = {
@@ -48,6 +69,12 @@ DeclaredCounts read_ply(const std::string& path, uint64_t size) {
     else
       min_bytes += element_count * per;
   };
+  struct Element {
+    std::string name;
+    uint64_t count = 0;
+    std::vector<bool> is_list;
+  };
+  std::vector<Element> elements;
   int line_no = 1;
   bool ended = false;
   while (std::getline(in, line)) {
@@ -56,31 +83,49 @@ DeclaredCounts read_ply(const std::string& path, uint64_t size) {
     std::istringstream words(line);
     std::string keyword;
     words >> keyword;
+    // OpenMesh's PLY reader trusts its header (a bad type name crashes it): every line is
+    // checked here first.
+    const std::string where = "line " + std::to_string(line_no);
+    auto known_type = [&](const std::string& type) {
+      if (ply_type_size(type) == 0)
+        throw InputError(path, where, "unknown PLY property type '" + type.substr(0, 40) + "'");
+      return ply_type_size(type);
+    };
     if (keyword == "format") {
-      std::string f;
-      words >> f;
+      std::string f, version;
+      words >> f >> version;
+      if (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian")
+        throw InputError(path, where, "unknown PLY format '" + f.substr(0, 40) + "'");
+      if (version != "1.0") throw InputError(path, where, "unsupported PLY version");
       counts.binary = f != "ascii";
     } else if (keyword == "element") {
       if (!element.empty()) close_element();
       words >> element;
-      if (!(words >> element_count))
-        throw InputError(path, "line " + std::to_string(line_no), "element without a count");
+      if (element.empty() || !(words >> element_count))
+        throw InputError(path, where, "element without a name and a count");
       element_bytes = 0;
+      elements.push_back({element, element_count, {}});
       if (element == "vertex") counts.vertices = element_count;
       if (element == "face") counts.faces = element_count;
     } else if (keyword == "property") {
-      std::string type;
+      if (element.empty()) throw InputError(path, where, "property before any element");
+      std::string type, name;
       words >> type;
       if (type == "list") {
         std::string count_type, item_type;
         words >> count_type >> item_type;
-        element_bytes += ply_type_size(count_type) + 3 * ply_type_size(item_type);
+        element_bytes += known_type(count_type) + 3 * known_type(item_type);
+        elements.back().is_list.push_back(true);
       } else {
-        element_bytes += ply_type_size(type);
+        element_bytes += known_type(type);
+        elements.back().is_list.push_back(false);
       }
+      if (!(words >> name)) throw InputError(path, where, "property without a name");
     } else if (keyword == "end_header") {
       ended = true;
       break;
+    } else if (keyword != "comment" && keyword != "obj_info" && !keyword.empty()) {
+      throw InputError(path, where, "unknown PLY header keyword '" + keyword.substr(0, 40) + "'");
     }
     if (line_no > 10000) break;
   }
@@ -93,6 +138,26 @@ DeclaredCounts read_ply(const std::string& path, uint64_t size) {
                          std::to_string(counts.faces.value_or(0)) +
                          " faces, more than the file's " + std::to_string(size) +
                          " bytes can hold (truncated or corrupt)");
+  if (!counts.binary) {
+    // OpenMesh's ascii reader loops forever on a token that is not a number: check the body.
+    std::string token;
+    for (const Element& e : elements)
+      for (uint64_t i = 0; i < e.count; ++i)
+        for (bool list : e.is_list) {
+          const std::string where = e.name + " " + std::to_string(i + 1);
+          uint64_t items = 1;
+          if (list) {
+            if (!(in >> token)) throw InputError(path, where, "the file ends early (truncated)");
+            if (!is_index(token, kMaxPolygon + 1, &items))
+              throw InputError(path, where, "bad list count '" + token.substr(0, 40) + "'");
+          }
+          for (uint64_t k = 0; k < items; ++k) {
+            if (!(in >> token)) throw InputError(path, where, "the file ends early (truncated)");
+            if (!is_number(token))
+              throw InputError(path, where, "not a number: '" + token.substr(0, 40) + "'");
+          }
+        }
+  }
   return counts;
 }
 
@@ -119,6 +184,48 @@ DeclaredCounts read_off(const std::string& path, uint64_t size) {
                          " bytes can hold (truncated or corrupt)");
   counts.vertices = nv;
   counts.faces = nf;
+  if (!counts.binary) {
+    // OpenMesh's ascii reader loops forever on a token that is not a number: check the body,
+    // a vertex or a face per line as OFF has it.
+    std::string line, token;
+    std::getline(in, line);  // the rest of the counts line
+    int line_no = 0;
+    auto next_line = [&](const std::string& what) {
+      while (std::getline(in, line)) {
+        ++line_no;
+        const size_t first = line.find_first_not_of(" \t\r");
+        if (first != std::string::npos && line[first] != '#') return;
+      }
+      throw InputError(path, what, "the file ends early (truncated)");
+    };
+    for (uint64_t v = 0; v < nv; ++v) {
+      const std::string where = "vertex " + std::to_string(v + 1);
+      next_line(where);
+      std::istringstream words(line);
+      int numbers = 0;
+      while (words >> token) {
+        if (!is_number(token))
+          throw InputError(path, where, "not a number: '" + token.substr(0, 40) + "'");
+        ++numbers;
+      }
+      if (numbers < 3) throw InputError(path, where, "fewer than 3 coordinates");
+    }
+    for (uint64_t f = 0; f < nf; ++f) {
+      const std::string where = "face " + std::to_string(f + 1);
+      next_line(where);
+      std::istringstream words(line);
+      uint64_t n = 0;
+      if (!(words >> token) || !is_index(token, kMaxPolygon + 1, &n) || n < 3)
+        throw InputError(path, where, "bad vertex count '" + token.substr(0, 40) + "'");
+      for (uint64_t k = 0; k < n; ++k)
+        if (!(words >> token) || !is_index(token, nv))
+          throw InputError(path, where,
+                           "vertex index '" + token.substr(0, 40) + "' missing or out of range");
+      while (words >> token)  // an optional colour
+        if (!is_number(token))
+          throw InputError(path, where, "not a number: '" + token.substr(0, 40) + "'");
+    }
+  }
   return counts;
 }
 
