@@ -10,6 +10,8 @@
 #include <ImfStringAttribute.h>
 #include <half.h>
 
+#include <fstream>
+
 #include "penumbra/atomic_file.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
@@ -63,7 +65,72 @@ void write_exr(const std::string& path, const Image& image, ExrPixelType type,
   });
 }
 
+namespace {
+
+// OpenEXR trusts the sizes in a header: a string attribute claiming gigabytes is allocated and
+// filled before anything fails, and a huge data window sizes the offset tables. The header is
+// walked here first, each attribute's size checked against the bytes the file has.
+void check_exr_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open");
+  in.seekg(0, std::ios::end);
+  const int64_t size = int64_t(in.tellg());
+  in.seekg(0);
+  auto fail = [&](const std::string& what) {
+    throw InputError(path, "", "not a valid EXR: " + what);
+  };
+  auto read_int = [&]() {
+    unsigned char b[4];
+    if (!in.read(reinterpret_cast<char*>(b), 4)) fail("truncated header");
+    return int32_t(uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 |
+                   uint32_t(b[3]) << 24);
+  };
+  if (size < 8 || read_int() != 20000630) fail("no OpenEXR magic number");
+  const int32_t version = read_int();
+  const size_t max_name = (version & 0x400) ? 255 : 31;
+  const bool multipart = version & 0x1000;
+  auto read_name = [&](std::string& out) {
+    out.clear();
+    for (char c; in.get(c);) {
+      if (c == 0) return;
+      if (out.size() >= max_name) fail("attribute name too long");
+      out += c;
+    }
+    fail("truncated header");
+  };
+  for (int part = 0;; ++part) {
+    std::string name, type;
+    read_name(name);
+    if (name.empty()) {
+      if (part == 0) fail("empty header");
+      break;  // the end of a multipart file's headers
+    }
+    for (int attributes = 0; !name.empty(); ++attributes) {
+      if (attributes > 10000) fail("too many attributes");
+      read_name(type);
+      const int32_t bytes = read_int();
+      if (bytes < 0 || bytes > size - int64_t(in.tellg()))
+        fail("attribute '" + name + "' claims " + std::to_string(bytes) +
+             " bytes, more than the file has");
+      if (name == "dataWindow" && type == "box2i" && bytes == 16) {
+        const int64_t x0 = read_int(), y0 = read_int(), x1 = read_int(), y1 = read_int();
+        const int64_t w = x1 - x0 + 1, h = y1 - y0 + 1;
+        if (w <= 0 || h <= 0 || w * h > (int64_t(1) << 28))
+          throw InputError(
+              path, "", "unsupported data window " + std::to_string(w) + "x" + std::to_string(h));
+      } else {
+        in.seekg(bytes, std::ios::cur);
+      }
+      read_name(name);
+    }
+    if (!multipart) break;
+  }
+}
+
+}  // namespace
+
 Image read_exr(const std::string& path, ExrFileInfo* info) {
+  check_exr_header(path);
   try {
     Imf::InputFile file(path.c_str());
     if (info) {

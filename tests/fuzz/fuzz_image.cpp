@@ -14,8 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string extension = PENUMBRA_FUZZ_EXTENSION;
   const std::string path = penumbra::fuzz::write_scratch_file(data, size, extension.c_str());
   try {
-    const penumbra::Image image = extension == ".exr" ? penumbra::color::read_exr(path)
-                                                      : penumbra::color::read_png(path);
+    const penumbra::Image image =
+        extension == ".exr" ? penumbra::color::read_exr(path) : penumbra::color::read_png(path);
     for (const auto& c : image.channels)
       if (c.values.size() != image.pixel_count()) std::abort();
   } catch (const penumbra::InputError&) {

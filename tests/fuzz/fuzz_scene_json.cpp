@@ -12,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     // Relative mesh paths resolve against the data directory, so seeds that name the bundled
     // meshes load them.
-    penumbra::Scene scene = penumbra::parse_json_scene(text, "fuzz.json", PENUMBRA_FUZZ_DATA_DIR "/scenes");
+    penumbra::Scene scene =
+        penumbra::parse_json_scene(text, "fuzz.json", PENUMBRA_FUZZ_DATA_DIR "/scenes");
     (void)scene.triangle_count();
   } catch (const penumbra::InputError&) {
   }

@@ -169,14 +169,19 @@ DeclaredCounts read_off(const std::string& path, uint64_t size) {
     throw InputError(path, "line 1", "not an OFF file (no 'OFF' magic)");
   DeclaredCounts counts;
   std::string word;
+  // OpenMesh reads the counts from the line after the magic; counts on the magic line make it
+  // read garbage and allocate gigabytes.
+  std::getline(in, word);
+  if (word.find_first_not_of(" \t\r") != std::string::npos &&
+      word.find("BINARY") == std::string::npos)
+    throw InputError(path, "line 1", "the OFF magic must be alone on its line");
+  if (word.find("BINARY") != std::string::npos) counts.binary = true;
   // Skip comments between the magic and the counts.
   while (in >> std::ws && in.peek() == '#') std::getline(in, word);
-  if (in.peek() == 'B') {  // "OFF BINARY"
-    in >> word;
-    counts.binary = true;
-  }
   uint64_t nv = 0, nf = 0;
   if (!(in >> nv >> nf)) throw InputError(path, "header", "OFF header has no vertex/face counts");
+  if (nv == 0 || nf == 0)
+    throw InputError(path, "header", "OFF header declares no vertices or faces");
   if (nv > size / 2 || nf > size / 2 || nv + nf > size / 2)
     throw InputError(path, "header",
                      "declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
