@@ -32,7 +32,8 @@ add_library(penumbra_scene
 target_include_directories(penumbra_scene PUBLIC ${PENUMBRA_PUBLIC_INCLUDE})
 target_link_libraries(penumbra_scene PRIVATE OpenMeshCore nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # OpenMesh's headers trigger warnings of their own; they are not ours to fix.
-set_source_files_properties(src/geometry/mesh_io.cpp PROPERTIES COMPILE_OPTIONS "-Wno-deprecated-copy;-Wno-maybe-uninitialized")
+set_source_files_properties(src/geometry/mesh_io.cpp PROPERTIES COMPILE_OPTIONS
+  "-Wno-deprecated-copy;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 
 add_library(penumbra_backend src/backend/ray_queries.cpp)
 target_link_libraries(penumbra_backend PUBLIC penumbra_scene PRIVATE embree)

@@ -163,6 +163,7 @@ class PipeReader {
  public:
   explicit PipeReader(const std::string& data) : data_(data) {}
   bool bytes(void* out, size_t n) {
+    if (n == 0) return true;
     if (data_.size() - at_ < n) return false;
     std::memcpy(out, data_.data() + at_, n);
     at_ += n;
@@ -211,6 +212,13 @@ RawMesh read_isolated(const std::string& path, OpenMesh::IO::Options options) {
     throw Error(path + ": cannot start the mesh reader process");
   }
   if (child == 0) {
+    // The parent's crash handlers (a sanitizer's, a fuzzer's) must not run here: a crash of
+    // this process is the parent's answer, not the parent's crash.
+    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGILL, SIGFPE}) {
+      struct sigaction action {};
+      action.sa_handler = SIG_DFL;
+      ::sigaction(sig, &action, nullptr);
+    }
     ::close(fds[0]);
     const RawMesh raw = read_with_openmesh(path, options);
     PipeWriter out(fds[1]);

@@ -220,8 +220,7 @@ void read_integrator(const Node& node, IntegratorSettings& s) {
   if (node.has("boundary_value")) s.boundary_value = boolean("boundary_value");
   if (node.has("complex_samples"))
     s.complex_samples = int(node["complex_samples"].integer_in(0, 4096));
-  if (node.has("complex_probes"))
-    s.complex_probes = int(node["complex_probes"].integer_in(0, 16));
+  if (node.has("complex_probes")) s.complex_probes = int(node["complex_probes"].integer_in(0, 16));
   if (node.has("blocks")) {
     Node b = node["blocks"];  // 4, 8, 16 or "off"
     const std::string value =
@@ -261,6 +260,13 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
     throw InputError(
         name, line_and_column(text, e.byte),
         "malformed JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
+  } catch (const json::exception& e) {
+    // e.g. out_of_range 406: a number too large for a double
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");
+    throw InputError(
+        name, "",
+        "malformed JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
   }
   Node root(doc, name, "");
   root.expect_object(
