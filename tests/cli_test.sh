@@ -129,6 +129,26 @@ done
 "$bin" info "$work/truncated.ply" >/dev/null 2>"$work/stderr" && fail "info of a truncated file exits 0" \
   || { grep -q "truncated.ply" "$work/stderr" && pass || fail "info error does not name the file"; }
 
+# --- signals: SIGINT/SIGTERM stop a render promptly, exit 130, and leave old outputs alone ---
+for sig in INT TERM; do
+  printf 'good' >"$work/keep.exr"
+  printf 'good' >"$work/keep.png"
+  "$bin" render "$data/meshes/bunny.obj" -o "$work/keep.exr" --png "$work/keep.png" --integrator brute \
+    --spp 50000 --width 256 --height 256 -q >/dev/null 2>"$work/stderr" &
+  pid=$!
+  sleep 1.5
+  start=$(($(date +%s%N) / 1000000))
+  kill -$sig $pid
+  wait $pid
+  rc=$?
+  took=$(($(date +%s%N) / 1000000 - start))
+  [ $rc -eq 130 ] && pass || fail "SIG$sig: exit code $rc, not 130"
+  [ "$(cat "$work/keep.exr")" = good ] && [ "$(cat "$work/keep.png")" = good ] && pass \
+    || fail "SIG$sig: an existing output was touched"
+  ls -a "$work" | grep -q '\.tmp-' && fail "SIG$sig: temporary file left behind" || pass
+  [ $took -lt 5000 ] && pass || fail "SIG$sig: took ${took} ms to stop"
+done
+
 # --- plugins: a made-up format reaches render, info and convert ---------------------------
 if [ -n "$plugin" ]; then
   printf 'v 0 0 0\nv 1 0 0\nv 0 0 -1\nv 0.3 1 -0.3\nt 0 2 1\nt 0 1 3\nt 1 2 3\nt 2 0 3\n' >"$work/tet.tri"

@@ -138,7 +138,8 @@ TEST_CASE("bad mesh files give an error that names the file", "[mesh][errors]") 
   SECTION("OBJ face index out of range is not silently dropped") {
     write_text(dir.file("range.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 99\n");
     CHECK_THAT(error_of(dir.file("range.obj")),
-               Catch::Contains("range.obj") && Catch::Contains("declares 2 faces"));
+               Catch::Contains("range.obj") && Catch::Contains("declares 2 faces") &&
+                   Catch::Contains("face 2 (line 5) indexes vertex 99 of 3"));
   }
   SECTION("PLY face naming a missing vertex") {
     write_text(dir.file("range.ply"),
@@ -146,7 +147,21 @@ TEST_CASE("bad mesh files give an error that names the file", "[mesh][errors]") 
                "y\nproperty float z\n"
                "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 "
                "0\n0 1 0\n3 0 1 99\n");
-    CHECK_THAT(error_of(dir.file("range.ply")), Catch::Contains("range.ply"));
+    CHECK_THAT(error_of(dir.file("range.ply")),
+               Catch::Contains("range.ply") && Catch::Contains("face 1 indexes vertex 100 of 3"));
+  }
+  SECTION("OFF face using a vertex twice") {
+    write_text(dir.file("twice.off"), "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 1\n");
+    CHECK_THAT(error_of(dir.file("twice.off")), Catch::Contains("face 2 uses vertex 2 twice"));
+  }
+  SECTION("a reader that crashes (OpenMesh's OM reader asserts) is an error, not a crash") {
+    CHECK_THAT(error_of(PENUMBRA_TEST_DATA_DIR "/../tests/fuzz/regressions/mesh_om/"
+                                               "openmesh-assert-vertex-dimensions.om"),
+               Catch::Contains("reader crashed"));
+  }
+  SECTION("an ascii body with a token OpenMesh would hang on") {
+    write_text(dir.file("hang.off"), "OFF\n4 1 0\n0 0 0\n1 1 0\n0 0 x\n0 1 0\n3 0 1 2\n");
+    CHECK_THAT(error_of(dir.file("hang.off")), Catch::Contains("vertex 3: not a number: 'x'"));
   }
   SECTION("PLY header declaring far more than the file holds fails before allocating") {
     write_text(

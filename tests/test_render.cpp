@@ -225,7 +225,7 @@ TEST_CASE("bad render parameters are errors", "[render][errors]") {
   p.settings.samples_per_pixel = -3;
   CHECK_THROWS_AS(render(scene, p), InputError);
   p = {};
-  p.width = RenderLimits::max_resolution + 1;
+  p.width = RenderLimits::kMaxResolution + 1;
   CHECK_THROWS_WITH(render(scene, p), Catch::Contains("out of range"));
   scene.lights.clear();
   CHECK_THROWS_WITH(render(scene, {}), Catch::Contains("no lights"));

@@ -21,6 +21,22 @@
 
 namespace penumbra {
 
+/// Upper bounds that keep a bad parameter or a huge scene from exhausting the machine: a render
+/// beyond them is an InputError before anything is allocated. The k* constants are the largest
+/// values scene files may carry at all.
+struct RenderLimits {
+  static constexpr int kMaxResolution = 16384;
+  static constexpr int kMaxSamplesPerPixel = 1 << 20;
+  static constexpr int kMaxReflectionDepth = 8;
+  int max_resolution = kMaxResolution;              ///< per side
+  int max_samples_per_pixel = kMaxSamplesPerPixel;  ///< brute, ratio
+  int max_reflection_depth = kMaxReflectionDepth;
+  uint64_t max_triangles = 0;  ///< 0: no fixed limit, only the memory estimate's
+  /// The share of the machine's available memory (MemAvailable) the estimated footprint (BVH,
+  /// framebuffer) may take; 0 disables the check.
+  double max_memory_fraction = 0.8;
+};
+
 /// Render parameters. Unset integrator settings take the scene's, then the defaults.
 struct RenderParams {
   IntegratorSettings settings;
@@ -32,13 +48,7 @@ struct RenderParams {
   std::function<void(size_t, size_t)> progress;
   /// Set to true from any thread to stop; render() then throws CancelledError.
   const std::atomic<bool>* cancel = nullptr;
-};
-
-/// Upper bounds that keep a bad parameter from exhausting the machine.
-struct RenderLimits {
-  static constexpr int max_resolution = 16384;
-  static constexpr int max_samples_per_pixel = 1 << 20;
-  static constexpr int max_reflection_depth = 8;
+  RenderLimits limits;
 };
 
 /// What a render cost.

@@ -36,6 +36,20 @@ bool is_index(const std::string& token, uint64_t limit, uint64_t* value = nullpt
   return v < limit;
 }
 
+// Why a face would be dropped: an index out of range or a vertex used twice. `indices` are
+// 0-based; empty when the face is fine.
+std::string face_problem(const std::vector<int64_t>& indices, uint64_t vertex_count) {
+  for (size_t k = 0; k < indices.size(); ++k) {
+    if (indices[k] < 0 || uint64_t(indices[k]) >= vertex_count)
+      return "indexes vertex " + std::to_string(indices[k] + 1) + " of " +
+             std::to_string(vertex_count);
+    for (size_t j = 0; j < k; ++j)
+      if (indices[j] == indices[k])
+        return "uses vertex " + std::to_string(indices[k] + 1) + " twice";
+  }
+  return {};
+}
+
 // The largest polygon an ascii body may declare: OpenMesh allocates what the count says.
 constexpr uint64_t kMaxPolygon = 1024;
 
@@ -151,10 +165,17 @@ DeclaredCounts read_ply(const std::string& path, uint64_t size) {
             if (!is_index(token, kMaxPolygon + 1, &items))
               throw InputError(path, where, "bad list count '" + token.substr(0, 40) + "'");
           }
+          std::vector<int64_t> face;
           for (uint64_t k = 0; k < items; ++k) {
             if (!(in >> token)) throw InputError(path, where, "the file ends early (truncated)");
             if (!is_number(token))
               throw InputError(path, where, "not a number: '" + token.substr(0, 40) + "'");
+            if (list && e.name == "face")
+              face.push_back(int64_t(std::strtod(token.c_str(), nullptr)));
+          }
+          if (list && e.name == "face" && counts.suspect_face.empty()) {
+            const std::string problem = face_problem(face, counts.vertices.value_or(0));
+            if (!problem.empty()) counts.suspect_face = where + " " + problem;
           }
         }
   }
@@ -222,10 +243,18 @@ DeclaredCounts read_off(const std::string& path, uint64_t size) {
       uint64_t n = 0;
       if (!(words >> token) || !is_index(token, kMaxPolygon + 1, &n) || n < 3)
         throw InputError(path, where, "bad vertex count '" + token.substr(0, 40) + "'");
-      for (uint64_t k = 0; k < n; ++k)
-        if (!(words >> token) || !is_index(token, nv))
+      std::vector<int64_t> face;
+      for (uint64_t k = 0; k < n; ++k) {
+        uint64_t index = 0;
+        if (!(words >> token) || !is_index(token, nv, &index))
           throw InputError(path, where,
                            "vertex index '" + token.substr(0, 40) + "' missing or out of range");
+        face.push_back(int64_t(index));
+      }
+      if (counts.suspect_face.empty()) {
+        const std::string problem = face_problem(face, nv);
+        if (!problem.empty()) counts.suspect_face = where + " " + problem;
+      }
       while (words >> token)  // an optional colour
         if (!is_number(token))
           throw InputError(path, where, "not a number: '" + token.substr(0, 40) + "'");
@@ -235,19 +264,39 @@ DeclaredCounts read_off(const std::string& path, uint64_t size) {
 }
 
 // Counts "v " and "f " lines. OBJ has no header, so this is the only way to know what it holds.
+// Counts "v " and "f " lines. OBJ has no header, so this is the only way to know what it holds.
+// Counts "v " and "f " lines. OBJ has no header, so this is the only way to know what it holds;
+// the faces' indices are checked on the way, to name a face OpenMesh would drop.
 DeclaredCounts read_obj(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   DeclaredCounts counts;
   uint64_t v = 0, f = 0;
-  std::string line;
-  while (std::getline(in, line)) {
+  std::string line, token;
+  std::vector<int64_t> face;
+  for (uint64_t line_no = 1; std::getline(in, line); ++line_no) {
     size_t i = line.find_first_not_of(" \t");
     if (i == std::string::npos || i + 1 >= line.size()) continue;
     if ((line[i + 1] == ' ' || line[i + 1] == '\t')) {
-      if (line[i] == 'v')
+      if (line[i] == 'v') {
         ++v;
-      else if (line[i] == 'f')
+      } else if (line[i] == 'f') {
         ++f;
+        if (!counts.suspect_face.empty()) continue;
+        std::istringstream words(line.substr(i + 2));
+        face.clear();
+        while (words >> token) {
+          // "v", "v/vt", "v//vn", "v/vt/vn"; negative indices count back from the last vertex.
+          char* end = nullptr;
+          const long long index = std::strtoll(token.c_str(), &end, 10);
+          if (end == token.c_str()) break;
+          face.push_back(index < 0 ? int64_t(v) + index : index - 1);
+        }
+        // Checked against the vertices so far: OBJ faces may only use earlier vertices.
+        const std::string problem = face_problem(face, v);
+        if (!problem.empty())
+          counts.suspect_face =
+              "face " + std::to_string(f) + " (line " + std::to_string(line_no) + ") " + problem;
+      }
     }
   }
   counts.vertices = v;

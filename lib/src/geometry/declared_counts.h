@@ -14,6 +14,9 @@ struct DeclaredCounts {
   std::optional<uint64_t> vertices;  ///< unknown for STL (OpenMesh merges vertices)
   std::optional<uint64_t> faces;     ///< unknown for OM
   bool binary = false;
+  /// The first face that indexes a missing vertex or uses one twice (ascii formats), e.g.
+  /// "face 2 (line 5) indexes vertex 99 of 3": what to name when OpenMesh drops faces.
+  std::string suspect_face;
 };
 
 /// Reads the declaration of the mesh file `path` of format `format` ("obj", "ply", ...).

@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "../core/file_extension.h"
+#include "../core/system_memory.h"
 #include "declared_counts.h"
 #include "mesh_readers.h"
 #include "penumbra/atomic_file.h"
@@ -317,6 +318,16 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
                      std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
   const geometry::DeclaredCounts declared = geometry::read_declared_counts(path, format);
 
+  // What OpenMesh's half-edge mesh and our copies take for what the file declares (about 100
+  // bytes a vertex, 250 a face), against what the machine has: fail before allocating.
+  const double need = 100.0 * double(declared.vertices.value_or(3 * declared.faces.value_or(0))) +
+                      250.0 * double(declared.faces.value_or(0));
+  const double have = double(available_memory_bytes());
+  if (have > 0 && need > 0.8 * have)
+    throw InputError(path, "",
+                     "reading it needs about " + gibibytes(need) + ", more than 80% of the " +
+                         gibibytes(have) + " this machine has available");
+
   OpenMesh::IO::Options read_options = OpenMesh::IO::Options::VertexNormal;
   if (declared.binary) read_options += OpenMesh::IO::Options::Binary;
   const RawMesh raw = read_isolated(path, read_options);
@@ -334,7 +345,9 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
 
   const uint64_t faces_read = raw.face_sizes.size();
   if (declared.faces && faces_read != *declared.faces) {
-    std::string why = messages.empty() ? "" : " (" + first_line(messages) + ")";
+    std::string why = !declared.suspect_face.empty()
+                          ? ": " + declared.suspect_face
+                          : (messages.empty() ? "" : " (" + first_line(messages) + ")");
     throw InputError(path, "",
                      "the file declares " + std::to_string(*declared.faces) + " faces but only " +
                          std::to_string(faces_read) + " could be read" + why);

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "../backend/ray_queries.h"
+#include "../core/system_memory.h"
 #include "../integrator/direct_light_estimator.h"
 #include "../integrator/sampler.h"
 #include "penumbra/error.h"
@@ -56,17 +57,35 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
   auto check = [](bool ok, const std::string& what) {
     if (!ok) throw InputError(what);
   };
-  const int max_res = RenderLimits::max_resolution;
+  const RenderLimits& limits = p.limits;
+  const int max_res = limits.max_resolution;
   check(r.camera.width >= 1 && r.camera.width <= max_res && r.camera.height >= 1 &&
             r.camera.height <= max_res,
         "resolution " + std::to_string(r.camera.width) + "x" + std::to_string(r.camera.height) +
             " out of range (1.." + std::to_string(max_res) + " per side)");
-  check(r.spp >= 1 && r.spp <= RenderLimits::max_samples_per_pixel,
+  check(r.spp >= 1 && r.spp <= limits.max_samples_per_pixel,
         "samples per pixel " + std::to_string(r.spp) + " out of range (1.." +
-            std::to_string(RenderLimits::max_samples_per_pixel) + ")");
-  check(r.reflection_depth >= 0 && r.reflection_depth <= RenderLimits::max_reflection_depth,
+            std::to_string(limits.max_samples_per_pixel) + ")");
+  check(r.reflection_depth >= 0 && r.reflection_depth <= limits.max_reflection_depth,
         "reflection depth " + std::to_string(r.reflection_depth) + " out of range (0.." +
-            std::to_string(RenderLimits::max_reflection_depth) + ")");
+            std::to_string(limits.max_reflection_depth) + ")");
+  const uint64_t triangles = scene.triangle_count();
+  check(limits.max_triangles == 0 || triangles <= limits.max_triangles,
+        "the scene has " + std::to_string(triangles) + " triangles, more than the limit of " +
+            std::to_string(limits.max_triangles));
+  if (limits.max_memory_fraction > 0) {
+    // Embree's BVH and its copies of the vertices and indices take about 150 bytes a triangle;
+    // the framebuffer 7 float channels a pixel, twice while it is written out.
+    const double need =
+        150.0 * double(triangles) + 2.0 * 7 * 4 * double(r.camera.width) * double(r.camera.height);
+    const double have = double(available_memory_bytes());
+    check(have <= 0 || need <= limits.max_memory_fraction * have,
+          "the render needs about " + gibibytes(need) + " (" + std::to_string(triangles) +
+              " triangles, " + std::to_string(r.camera.width) + "x" +
+              std::to_string(r.camera.height) + " pixels), more than " +
+              std::to_string(int(limits.max_memory_fraction * 100)) + "% of the " +
+              gibibytes(have) + " this machine has available");
+  }
   check(p.tile_size >= 1 && p.tile_size <= 1024, "tile size out of range (1..1024)");
   check(p.threads >= 0 && p.threads <= 1024, "thread count out of range (0..1024)");
   check(!scene.lights.empty(), "the scene has no lights");

@@ -116,8 +116,8 @@ void read_camera(const Node& node, Camera& cam) {
   if (node.has("resolution")) {
     Node res = node["resolution"];
     if (!res.raw().is_array() || res.size() != 2) res.fail("expected [width, height]");
-    cam.width = int(res.at(0).integer_in(1, RenderLimits::max_resolution));
-    cam.height = int(res.at(1).integer_in(1, RenderLimits::max_resolution));
+    cam.width = int(res.at(0).integer_in(1, RenderLimits::kMaxResolution));
+    cam.height = int(res.at(1).integer_in(1, RenderLimits::kMaxResolution));
   }
   Vec3 forward = cam.look_at - cam.position;
   if (length(forward) <= 0) node["look_at"].fail("look_at equals position");
@@ -203,11 +203,11 @@ void read_integrator(const Node& node, IntegratorSettings& s) {
   if (node.has("patch_samples")) s.patch_samples = named("patch_samples", parse_patch_samples);
   if (node.has("split")) s.split = named("split", parse_patch_split);
   if (node.has("spp"))
-    s.samples_per_pixel = int(node["spp"].integer_in(1, RenderLimits::max_samples_per_pixel));
+    s.samples_per_pixel = int(node["spp"].integer_in(1, RenderLimits::kMaxSamplesPerPixel));
   if (node.has("seed")) s.seed = uint64_t(node["seed"].integer_in(0, INT64_MAX));
   if (node.has("reflection_depth"))
     s.reflection_depth =
-        int(node["reflection_depth"].integer_in(0, RenderLimits::max_reflection_depth));
+        int(node["reflection_depth"].integer_in(0, RenderLimits::kMaxReflectionDepth));
   if (node.has("initial_patches"))
     s.initial_patches = int(node["initial_patches"].integer_in(1, 256));
   if (node.has("illumination_threshold"))
