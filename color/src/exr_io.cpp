@@ -11,6 +11,7 @@
 #include <half.h>
 
 #include <fstream>
+#include <map>
 
 #include "penumbra/atomic_file.h"
 #include "penumbra/color/image_io.h"
@@ -112,15 +113,67 @@ void check_exr_header(const std::string& path) {
       if (bytes < 0 || bytes > size - int64_t(in.tellg()))
         fail("attribute '" + name + "' claims " + std::to_string(bytes) +
              " bytes, more than the file has");
-      if (name == "dataWindow" && type == "box2i" && bytes == 16) {
+      // OpenEXR reads the types it knows by their own layout, not by the size the file gives:
+      // a size that disagrees would leave it parsing the next attribute from the wrong place.
+      static const std::map<std::string, int32_t> fixed = {{"box2i", 16},
+                                                           {"box2f", 16},
+                                                           {"chromaticities", 32},
+                                                           {"compression", 1},
+                                                           {"envmap", 1},
+                                                           {"lineOrder", 1},
+                                                           {"deepImageState", 1},
+                                                           {"float", 4},
+                                                           {"double", 8},
+                                                           {"int", 4},
+                                                           {"v2i", 8},
+                                                           {"v2f", 8},
+                                                           {"v2d", 16},
+                                                           {"v3i", 12},
+                                                           {"v3f", 12},
+                                                           {"v3d", 24},
+                                                           {"m33f", 36},
+                                                           {"m33d", 72},
+                                                           {"m44f", 64},
+                                                           {"m44d", 128},
+                                                           {"keycode", 28},
+                                                           {"timecode", 8},
+                                                           {"rational", 8},
+                                                           {"tiledesc", 9}};
+      const auto known = fixed.find(type);
+      if (known != fixed.end() && bytes != known->second)
+        fail("attribute '" + name + "' of type " + type + " has size " + std::to_string(bytes) +
+             ", not " + std::to_string(known->second));
+      const int64_t start = int64_t(in.tellg());
+      if (name == "dataWindow" && type == "box2i") {
         const int64_t x0 = read_int(), y0 = read_int(), x1 = read_int(), y1 = read_int();
         const int64_t w = x1 - x0 + 1, h = y1 - y0 + 1;
         if (w <= 0 || h <= 0 || w * h > (int64_t(1) << 28))
           throw InputError(
               path, "", "unsupported data window " + std::to_string(w) + "x" + std::to_string(h));
-      } else {
-        in.seekg(bytes, std::ios::cur);
+      } else if (type == "chlist") {
+        // Channel entries (name, then 16 bytes) up to an empty name, exactly filling the size.
+        std::string channel;
+        for (;;) {
+          read_name(channel);
+          if (channel.empty()) break;
+          in.seekg(16, std::ios::cur);
+          if (!in || int64_t(in.tellg()) - start > bytes) fail("channel list overruns its size");
+        }
+        if (int64_t(in.tellg()) - start != bytes) fail("channel list does not fill its size");
+      } else if (type == "preview") {
+        if (bytes < 8) fail("preview too small");
+        const int64_t w = uint32_t(read_int()), h = uint32_t(read_int());
+        if (8 + 4 * w * h != bytes) fail("preview size does not match its dimensions");
+      } else if (type == "stringvector") {
+        for (int64_t used = 0; used < bytes;) {
+          const int32_t length = read_int();
+          if (length < 0 || used + 4 + length > bytes) fail("string vector overruns its size");
+          in.seekg(length, std::ios::cur);
+          used += 4 + length;
+        }
       }
+      in.seekg(start + bytes);
+      if (!in) fail("truncated header");
       read_name(name);
     }
     if (!multipart) break;
