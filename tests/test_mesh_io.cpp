@@ -133,7 +133,8 @@ TEST_CASE("bad mesh files give an error that names the file", "[mesh][errors]") 
   }
   SECTION("non-finite coordinate") {
     write_text(dir.file("nan.obj"), "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
-    CHECK_THAT(error_of(dir.file("nan.obj")), Catch::Contains("nan.obj"));
+    CHECK_THAT(error_of(dir.file("nan.obj")),
+               Catch::Contains("nan.obj: line 2: vertex coordinate is not a finite number"));
   }
   SECTION("OBJ face index out of range is not silently dropped") {
     write_text(dir.file("range.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 99\n");

@@ -93,6 +93,7 @@ struct IntegratorSettings {
   AdaptiveParams adaptive() const;
 };
 
+/// "brute", "ratio" or "adaptive".
 const char* integrator_name(IntegratorType type);
 /// Parses "brute", "ratio" or "adaptive"; throws InputError naming the choices otherwise.
 IntegratorType parse_integrator(const std::string& name);

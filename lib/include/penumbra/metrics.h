@@ -16,6 +16,7 @@
 
 namespace penumbra {
 
+/// How far a render is from a reference (see the file comment for each measure).
 struct ImageMetrics {
   double rmse = 0;
   double relmse = 0;

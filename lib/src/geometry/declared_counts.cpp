@@ -1,5 +1,6 @@
 #include "declared_counts.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -279,6 +280,14 @@ DeclaredCounts read_obj(const std::string& path) {
     if ((line[i + 1] == ' ' || line[i + 1] == '\t')) {
       if (line[i] == 'v') {
         ++v;
+        // OpenMesh drops a vertex it cannot parse and renumbers the rest: catch it here.
+        std::istringstream words(line.substr(i + 2));
+        for (int k = 0; k < 3; ++k) {
+          if (!(words >> token) || !is_number(token) ||
+              !std::isfinite(std::strtod(token.c_str(), nullptr)))
+            throw InputError(path, "line " + std::to_string(line_no),
+                             "vertex coordinate is not a finite number");
+        }
       } else if (line[i] == 'f') {
         ++f;
         if (!counts.suspect_face.empty()) continue;

@@ -8,6 +8,7 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>  // must precede the mesh kernel include
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -221,6 +222,9 @@ RawMesh read_isolated(const std::string& path, OpenMesh::IO::Options options) {
       ::sigaction(sig, &action, nullptr);
     }
     ::close(fds[0]);
+    // OpenMesh's failed asserts print to stderr; the parent's message says what happened.
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, 2);
     const RawMesh raw = read_with_openmesh(path, options);
     PipeWriter out(fds[1]);
     const uint8_t flags[3] = {raw.ok, raw.bad_alloc, raw.has_normals};

@@ -11,6 +11,7 @@
 
 namespace penumbra::color {
 
+/// How an EXR stores its channels.
 enum class ExrPixelType { half, float32 };
 
 /// Header attributes written with an EXR.

@@ -71,6 +71,8 @@ std::vector<float> color_space_chromaticities(const std::string& config, const s
 /// The bundled config: $PENUMBRA_DATA_DIR/ocio/config.ocio, else the installed or source copy.
 std::string bundled_config_path();
 
+/// One OCIO processor, built once: scene-linear (or any colour space) to a display and view, or
+/// to a colour space, optionally with looks, or the inverse.
 class OutputTransform {
  public:
   /// Throws InputError naming the config, and for an unknown display, view, colour space or
