@@ -171,8 +171,11 @@ DeclaredCounts read_ply(const std::string& path, uint64_t size) {
             if (!(in >> token)) throw InputError(path, where, "the file ends early (truncated)");
             if (!is_number(token))
               throw InputError(path, where, "not a number: '" + token.substr(0, 40) + "'");
-            if (list && e.name == "face")
-              face.push_back(int64_t(std::strtod(token.c_str(), nullptr)));
+            if (list && e.name == "face") {
+              // An index too large for int64 is simply out of range.
+              const double index = std::strtod(token.c_str(), nullptr);
+              face.push_back(index >= 0 && index < 9e18 ? int64_t(index) : -1);
+            }
           }
           if (list && e.name == "face" && counts.suspect_face.empty()) {
             const std::string problem = face_problem(face, counts.vertices.value_or(0));
