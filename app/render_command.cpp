@@ -177,6 +177,9 @@ int render_command(const std::vector<std::string>& args) {
   if (!light.empty() && light != "rect" && light != "linear")
     return usage_error("--light must be rect or linear, not '" + light + "'");
 
+  // From here on a signal asks the render to stop (it may arrive while the scene still loads).
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   try {
     RenderParams params;
     IntegratorSettings& set = params.settings;
@@ -226,8 +229,6 @@ int render_command(const std::vector<std::string>& args) {
     ProgressBar bar("rendering", !quiet && stderr_is_terminal());
     params.progress = [&bar](size_t done, size_t total) { bar.update(done, total); };
     params.cancel = &g_cancel;
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
     RenderResult result = render(scene, params);
     bar.finish();
 
