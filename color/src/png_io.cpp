@@ -95,6 +95,8 @@ bool read_png_file(FILE* fp, ReadResult& out, ErrorSink& sink, png_structp& png,
   if (!info || setjmp(png_jmpbuf(png))) return false;
   png_init_io(png, fp);
   png_set_user_limits(png, 1u << 16, 1u << 16);
+  png_set_chunk_malloc_max(png, 16u << 20);
+  png_set_chunk_cache_max(png, 1000);
   png_read_info(png, info);
   out.width = png_get_image_width(png, info);
   out.height = png_get_image_height(png, info);
@@ -147,9 +149,42 @@ void write_png(const std::string& path, int width, int height, const std::vector
   });
 }
 
+namespace {
+
+// libpng treats an oversized ancillary chunk as a benign error and allocates what its length
+// says before the read fails (found by fuzzing: 1.9 GB for a tEXt chunk of a 451-byte file).
+// The chunk lengths are checked against the file here first.
+void check_png_chunks(FILE* fp, const std::string& path) {
+  std::fseek(fp, 0, SEEK_END);
+  const long size = std::ftell(fp);
+  std::fseek(fp, 0, SEEK_SET);
+  unsigned char b[8];
+  if (size < 8 || std::fread(b, 1, 8, fp) != 8 || png_sig_cmp(b, 0, 8) != 0)
+    throw InputError(path, "", "not a PNG file (no PNG signature)");
+  long at = 8;
+  for (int chunks = 0; at + 8 <= size; ++chunks) {
+    if (std::fread(b, 1, 8, fp) != 8) break;
+    const uint32_t length =
+        uint32_t(b[0]) << 24 | uint32_t(b[1]) << 16 | uint32_t(b[2]) << 8 | b[3];
+    const std::string type(reinterpret_cast<char*>(b + 4), 4);
+    if (length > 0x7fffffffu || long(length) > size - at - 12)
+      throw InputError(path, "",
+                       "cannot read PNG: chunk " + std::to_string(chunks + 1) + " ('" + type +
+                           "') claims " + std::to_string(length) +
+                           " bytes, more than the file has");
+    if (type == "IEND") break;
+    at += 12 + long(length);
+    std::fseek(fp, at, SEEK_SET);
+  }
+  std::fseek(fp, 0, SEEK_SET);
+}
+
+}  // namespace
+
 Image read_png(const std::string& path, PngMetadata* metadata) {
   FilePtr fp(std::fopen(path.c_str(), "rb"));
   if (!fp) throw InputError(path, "", std::strerror(errno));
+  check_png_chunks(fp.get(), path);
   ErrorSink sink;
   ReadResult r;
   png_structp png = nullptr;
