@@ -147,7 +147,8 @@ void check_exr_header(const std::string& path) {
       if (name == "dataWindow" && type == "box2i") {
         const int64_t x0 = read_int(), y0 = read_int(), x1 = read_int(), y1 = read_int();
         const int64_t w = x1 - x0 + 1, h = y1 - y0 + 1;
-        if (w <= 0 || h <= 0 || w * h > (int64_t(1) << 28))
+        constexpr int64_t kMaxPixels = int64_t(1) << 28;
+        if (w <= 0 || h <= 0 || w > kMaxPixels || h > kMaxPixels || w * h > kMaxPixels)
           throw InputError(
               path, "", "unsupported data window " + std::to_string(w) + "x" + std::to_string(h));
       } else if (type == "chlist") {
@@ -163,7 +164,8 @@ void check_exr_header(const std::string& path) {
       } else if (type == "preview") {
         if (bytes < 8) fail("preview too small");
         const int64_t w = uint32_t(read_int()), h = uint32_t(read_int());
-        if (8 + 4 * w * h != bytes) fail("preview size does not match its dimensions");
+        if (w > bytes || h > bytes || 8 + 4 * w * h != bytes)
+          fail("preview size does not match its dimensions");
       } else if (type == "stringvector") {
         for (int64_t used = 0; used < bytes;) {
           const int32_t length = read_int();
