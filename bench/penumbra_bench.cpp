@@ -203,6 +203,31 @@ std::vector<uint8_t> side_by_side(const std::vector<std::vector<uint8_t>>& parts
   return out;
 }
 
+// Writes `parts` side by side as a PNG; above 512 pixels a side, at half resolution (2x2 box
+// filter), which keeps the noisy error maps of a 1024x1024 run under a few MiB. The penumbra
+// crop carries the full-resolution detail.
+void write_strip(const std::string& path, const std::vector<std::vector<uint8_t>>& parts, int w,
+                 int h) {
+  int cw = 0;
+  std::vector<uint8_t> strip = side_by_side(parts, w, h, cw);
+  if (w <= 512) {
+    color::write_png(path, cw, h, strip);
+    return;
+  }
+  const int hw = cw / 2, hh = h / 2;
+  std::vector<uint8_t> half(size_t(hw) * hh * 4);
+  for (int y = 0; y < hh; ++y)
+    for (int x = 0; x < hw; ++x)
+      for (int c = 0; c < 4; ++c) {
+        int sum = 0;
+        for (int dy = 0; dy < 2; ++dy)
+          for (int dx = 0; dx < 2; ++dx)
+            sum += strip[(size_t(2 * y + dy) * cw + size_t(2 * x + dx)) * 4 + c];
+        half[(size_t(y) * hw + x) * 4 + c] = uint8_t((sum + 2) / 4);
+      }
+  color::write_png(path, hw, hh, half);
+}
+
 // The crop window of side c with the most penumbra pixels, scaled up 2x (nearest).
 std::vector<uint8_t> crop(const std::vector<uint8_t>& rgba, int w, int x0, int y0, int c) {
   std::vector<uint8_t> out(size_t(4) * c * c * 4);
@@ -458,29 +483,24 @@ int main(int argc, char** argv) {
       const Run& adaptive = runs[2];
       const Run& paper = runs[3];
       const int w = res, h = res;
-      int cw = 0;
       auto ref8 = display(reference), brute8 = display(brute.image),
            adapt8 = display(adaptive.image), paper8 = display(paper.image);
       const std::string prefix = o.images + "/" + name + (o.quick ? "-quick" : "");
-      const auto renders = side_by_side({ref8, brute8, adapt8, paper8}, w, h, cw);
-      color::write_png(prefix + "-renders.png", cw, h, renders);
-      color::write_png(
-          prefix + "-errors.png", cw, h,
-          side_by_side(
-              {error_heatmap(reference, reference), error_heatmap(brute.image, reference),
-               error_heatmap(adaptive.image, reference), error_heatmap(paper.image, reference)},
-              w, h, cw));
+      write_strip(prefix + "-renders.png", {ref8, brute8, adapt8, paper8}, w, h);
+      write_strip(prefix + "-errors.png",
+                  {error_heatmap(reference, reference), error_heatmap(brute.image, reference),
+                   error_heatmap(adaptive.image, reference), error_heatmap(paper.image, reference)},
+                  w, h);
       float max_tests = 1;
       for (float t : adaptive.image.at("visibility.tests").values)
         max_tests = std::max(max_tests, t);
       for (float t : brute.image.at("visibility.tests").values) max_tests = std::max(max_tests, t);
-      color::write_png(
-          prefix + "-tests.png", cw, h,
-          side_by_side({false_colour(std::vector<float>(size_t(w) * h, 0.0f), max_tests),
-                        false_colour(brute.image.at("visibility.tests").values, max_tests),
-                        false_colour(adaptive.image.at("visibility.tests").values, max_tests),
-                        false_colour(paper.image.at("visibility.tests").values, max_tests)},
-                       w, h, cw));
+      write_strip(prefix + "-tests.png",
+                  {false_colour(std::vector<float>(size_t(w) * h, 0.0f), max_tests),
+                   false_colour(brute.image.at("visibility.tests").values, max_tests),
+                   false_colour(adaptive.image.at("visibility.tests").values, max_tests),
+                   false_colour(paper.image.at("visibility.tests").values, max_tests)},
+                  w, h);
       const int cs = std::max(32, res / 8);
       auto [px, py] = penumbra_window(mask, w, h, cs);
       int ccw = 0;
@@ -492,8 +512,8 @@ int main(int argc, char** argv) {
       md << "Left to right: reference, brute-100, adaptive, adaptive-paper. Renders, relative "
             "error (white = 20%), "
             "visibility tests per pixel (white = "
-         << int(max_tests) << "), and a 2x crop of the penumbra at (" << px << ", " << py
-         << "):\n\n";
+         << int(max_tests) << ")" << (res > 512 ? ", at half resolution," : "")
+         << " and a 2x crop of the penumbra at (" << px << ", " << py << "):\n\n";
       md << "![" << name << " renders](images/" << rel << "-renders.png)\n";
       md << "![" << name << " errors](images/" << rel << "-errors.png)\n";
       md << "![" << name << " tests](images/" << rel << "-tests.png)\n";
