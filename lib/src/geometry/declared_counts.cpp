@@ -1,5 +1,6 @@
 #include "declared_counts.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -275,7 +276,7 @@ DeclaredCounts read_obj(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   DeclaredCounts counts;
   uint64_t v = 0, f = 0;
-  std::string line, token;
+  std::string line;
   std::vector<int64_t> face;
   for (uint64_t line_no = 1; std::getline(in, line); ++line_no) {
     size_t i = line.find_first_not_of(" \t");
@@ -283,25 +284,30 @@ DeclaredCounts read_obj(const std::string& path) {
     if ((line[i + 1] == ' ' || line[i + 1] == '\t')) {
       if (line[i] == 'v') {
         ++v;
-        // OpenMesh drops a vertex it cannot parse and renumbers the rest: catch it here.
-        std::istringstream words(line.substr(i + 2));
+        // OpenMesh drops a vertex it cannot parse and renumbers the rest: catch it here. (strtod
+        // on the line itself: this runs for every vertex of every OBJ.)
+        const char* p = line.c_str() + i + 2;
         for (int k = 0; k < 3; ++k) {
-          if (!(words >> token) || !is_number(token) ||
-              !std::isfinite(std::strtod(token.c_str(), nullptr)))
+          char* end = nullptr;
+          const double x = std::strtod(p, &end);
+          if (end == p || !std::isfinite(x) ||
+              (*end && !std::isspace(static_cast<unsigned char>(*end))))
             throw InputError(path, "line " + std::to_string(line_no),
                              "vertex coordinate is not a finite number");
+          p = end;
         }
       } else if (line[i] == 'f') {
         ++f;
         if (!counts.suspect_face.empty()) continue;
-        std::istringstream words(line.substr(i + 2));
         face.clear();
-        while (words >> token) {
-          // "v", "v/vt", "v//vn", "v/vt/vn"; negative indices count back from the last vertex.
+        // "v", "v/vt", "v//vn", "v/vt/vn"; negative indices count back from the last vertex.
+        for (const char* p = line.c_str() + i + 2;;) {
           char* end = nullptr;
-          const long long index = std::strtoll(token.c_str(), &end, 10);
-          if (end == token.c_str()) break;
+          const long long index = std::strtoll(p, &end, 10);
+          if (end == p) break;
           face.push_back(index < 0 ? int64_t(v) + index : index - 1);
+          p = end;
+          while (*p && !std::isspace(static_cast<unsigned char>(*p))) ++p;  // the /vt/vn part
         }
         // Checked against the vertices so far: OBJ faces may only use earlier vertices.
         const std::string problem = face_problem(face, v);

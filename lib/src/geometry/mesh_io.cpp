@@ -288,6 +288,13 @@ RawMesh read_isolated(const std::string& path, OpenMesh::IO::Options options) {
   return raw;
 }
 
+void require_regular_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError(path, "",
+                     std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
+}
+
 }  // namespace
 
 const std::vector<std::string>& mesh_file_extensions() {
@@ -306,20 +313,15 @@ bool mesh_format_has_encodings(const std::string& extension) {
 }
 
 PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
-  std::error_code ec;
   if (const MeshReader reader = geometry::registered_mesh_reader(file_extension(path))) {
-    if (!std::filesystem::is_regular_file(path, ec))
-      throw InputError(path, "",
-                       std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
+    require_regular_file(path);
     PolygonMesh mesh = reader(path);
     geometry::check_polygon_mesh(mesh, path);
     if (report) *report = {file_extension(path), mesh.face_count(), !mesh.normals.empty()};
     return mesh;
   }
   const std::string format = require_mesh_format(path);
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(path, "",
-                     std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
+  require_regular_file(path);
   const geometry::DeclaredCounts declared = geometry::read_declared_counts(path, format);
 
   // What OpenMesh's half-edge mesh and our copies take for what the file declares (about 100
@@ -356,18 +358,13 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
                      "the file declares " + std::to_string(*declared.faces) + " faces but only " +
                          std::to_string(faces_read) + " could be read" + why);
   }
+  // Counts, finiteness and index ranges: the checks every reader gets.
   const size_t vertex_count = raw.positions.size() / 3;
-  if (vertex_count == 0) throw InputError(path, "", "mesh has no vertices");
-  if (faces_read == 0) throw InputError(path, "", "mesh has no faces");
-
   PolygonMesh mesh;
   mesh.positions.reserve(vertex_count);
-  for (size_t v = 0; v < vertex_count; ++v) {
-    Vec3 q{raw.positions[3 * v], raw.positions[3 * v + 1], raw.positions[3 * v + 2]};
-    if (!is_finite(q))
-      throw InputError(path, "vertex " + std::to_string(v + 1), "non-finite coordinate");
-    mesh.positions.push_back(q);
-  }
+  for (size_t v = 0; v < vertex_count; ++v)
+    mesh.positions.push_back(
+        {raw.positions[3 * v], raw.positions[3 * v + 1], raw.positions[3 * v + 2]});
   mesh.face_offsets.reserve(faces_read + 1);
   mesh.face_indices.reserve(raw.indices.size());
   for (size_t f = 0, at = 0; f < faces_read; at += raw.face_sizes[f], ++f) {
