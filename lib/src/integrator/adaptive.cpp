@@ -347,10 +347,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   // The fallback for light l at one point: the ratio estimator (analytic unoccluded factor times
   // the sampled visible fraction), seeded by the pixel so images do not depend on threads.
-  void solve_complex(Workspace& ws, int point, size_t l) const {
+  // `total` is the point's unoccluded factor when the caller already has it (< 0: compute it).
+  void solve_complex(Workspace& ws, int point, size_t l, double total = -1) const {
     const ShadingPoint& p = ws.point(point);
     LightResult& r = ws.result(point, l);
-    r.total = factor_total(l, p);
+    r.total = total >= 0 ? total : factor_total(l, p);
     r.solved = r.complex = true;
     r.status = Status::none;
     r.visible = 0;
@@ -594,7 +595,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         if (params_.complex_probes > 0 &&
             probe_disagreements(ws, packet, LaneMask(1u << pivot), light, su, tv, per_patch,
                                 packet_seed, batch)) {
-          for (int k = 0; k < n; ++k) solve_complex(ws, packet.point[k], l);
+          for (int k = 0; k < n; ++k) solve_complex(ws, packet.point[k], l, total[k]);
           return;
         }
       }
