@@ -78,9 +78,9 @@ int color_command(const std::vector<std::string>& args) {
       return kOk;
     }
     if (in_path.empty() || out_path.empty()) return usage("need an input and an output image");
-    const std::string in_ext = lower_extension(in_path), out_ext = lower_extension(out_path);
+    const std::string in_ext = file_extension(in_path), out_ext = file_extension(out_path);
     for (const auto& [path, ext] : {std::pair{in_path, in_ext}, std::pair{out_path, out_ext}})
-      if (ext != ".exr" && ext != ".png") return usage(path + ": the image must be .exr or .png");
+      if (ext != "exr" && ext != "png") return usage(path + ": the image must be .exr or .png");
     if (!to.empty() && (!display.empty() || !view.empty()))
       return usage("--to and --display/--view are alternatives: give one");
     if (half && full_float) return usage("--half and --float are alternatives");
@@ -88,9 +88,9 @@ int color_command(const std::vector<std::string>& args) {
     // The processor first: a bad name fails before any pixel is read.
     color::OutputTransformParams params;
     params.config = config;
-    params.input_space = !from.empty()      ? from
-                         : in_ext == ".png" ? color::color_space_for_file(config, in_path)
-                                            : std::string();
+    params.input_space = !from.empty()     ? from
+                         : in_ext == "png" ? color::color_space_for_file(config, in_path)
+                                           : std::string();
     params.output_space = to;
     params.display = display;
     params.view = view;
@@ -99,13 +99,13 @@ int color_command(const std::vector<std::string>& args) {
     const color::OutputTransform transform(params);
 
     color::ExrFileInfo exr_info;
-    Image image = in_ext == ".exr" ? color::read_exr(in_path, &exr_info) : color::read_png(in_path);
+    Image image = in_ext == "exr" ? color::read_exr(in_path, &exr_info) : color::read_png(in_path);
     for (const char* c : {"R", "G", "B"})
       if (!image.find(c))
         throw InputError(in_path, "", std::string("has no ") + c + " channel to transform");
     transform.apply(image);
 
-    if (out_ext == ".exr") {
+    if (out_ext == "exr") {
       color::ExrMetadata meta;
       meta.strings = exr_info.strings;
       meta.strings["software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
@@ -119,7 +119,7 @@ int color_command(const std::vector<std::string>& args) {
       } else {
         meta.strings.erase("penumbra:colorspace");
       }
-      const bool as_half = half || (!full_float && in_ext == ".exr" &&
+      const bool as_half = half || (!full_float && in_ext == "exr" &&
                                     exr_info.pixel_type == color::ExrPixelType::half);
       color::write_exr(out_path, image,
                        as_half ? color::ExrPixelType::half : color::ExrPixelType::float32, meta);

@@ -41,11 +41,10 @@ int convert_command(const std::vector<std::string>& args) {
   if (binary && ascii) return usage("--binary and --ascii are alternatives");
   if (recompute && no_normals)
     return usage("--recompute-normals and --no-normals are alternatives");
-  const std::string out_format =
-      lower_extension(out_path).substr(std::min<size_t>(1, lower_extension(out_path).size()));
+  const std::string out_format = file_extension(out_path);
   const auto& known = mesh_file_extensions();
   if (std::find(known.begin(), known.end(), out_format) == known.end())
-    return usage(out_path + ": unknown mesh format (known: obj, ply, off, stl, om)");
+    return usage(out_path + ": unknown mesh format (known: " + join(known) + ")");
   if ((binary || ascii) && !mesh_format_has_encodings(out_format))
     return usage("--binary/--ascii apply to PLY and STL only, not ." + out_format);
 

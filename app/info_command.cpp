@@ -40,28 +40,17 @@ nlohmann::json mesh_json(const MeshAnalysis& a) {
 
 nlohmann::json light_json(const Light& light) {
   nlohmann::json j = {{"type", light_type_name(light)}};
-  std::visit(
-      [&](const auto& l) {
-        using T = std::decay_t<decltype(l)>;
-        if constexpr (std::is_same_v<T, LinearLight>) {
-          j["a"] = vec(l.a);
-          j["b"] = vec(l.b);
-          j["length"] = l.length();
-          j["intensity"] = vec(l.intensity);
-        } else {
-          std::vector<nlohmann::json> vertices;
-          std::vector<Vec3> points;
-          if constexpr (std::is_same_v<T, RectLight>)
-            points = l.vertices();
-          else
-            points = l.vertices;
-          for (Vec3 v : points) vertices.push_back(vec(v));
-          j["vertices"] = vertices;
-          j["area"] = l.area();
-          j["radiance"] = vec(l.radiance);
-        }
-      },
-      light);
+  for (const LightProperty& p : describe_light(light)) {
+    if (p.is_list) {
+      std::vector<nlohmann::json> points;
+      for (Vec3 v : p.vectors) points.push_back(vec(v));
+      j[p.name] = points;
+    } else if (!p.vectors.empty()) {
+      j[p.name] = vec(p.vectors.front());
+    } else {
+      j[p.name] = p.number;
+    }
+  }
   return j;
 }
 
@@ -83,8 +72,7 @@ void print_mesh(const MeshAnalysis& a, const char* indent) {
 }
 
 bool is_mesh_file(const std::string& path) {
-  std::string ext = lower_extension(path);
-  if (!ext.empty()) ext.erase(0, 1);
+  const std::string ext = file_extension(path);
   const auto known = readable_mesh_extensions();
   return std::find(known.begin(), known.end(), ext) != known.end();
 }
@@ -125,7 +113,7 @@ int info_command(const std::vector<std::string>& args) {
       } else {
         const Scene scene = load_scene(path);
         j["kind"] = "scene";
-        j["format"] = lower_extension(path).empty() ? "" : lower_extension(path).substr(1);
+        j["format"] = file_extension(path);
         j["triangles"] = scene.triangle_count();
         const Camera& c = scene.camera;
         j["camera"] = {{"position", vec(c.position)},

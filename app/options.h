@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "penumbra/text.h"
 
 namespace penumbra::app {
 
@@ -27,13 +28,6 @@ inline int usage_error(const char* command, const std::string& what) {
   std::fprintf(stderr, "penumbra %s: %s\n(see penumbra %s --help)\n", command, what.c_str(),
                command);
   return kUsage;
-}
-
-/// A path's extension in lower case, with the dot (".exr"), or empty.
-inline std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
 }
 
 /// Parses `args` against `visible` options and `positional` arguments into `vm`. Returns the

@@ -170,9 +170,9 @@ int render_command(const std::vector<std::string>& args) {
   auto usage_error = [](const std::string& what) { return app::usage_error("render", what); };
   if (input.empty()) return usage_error("no scene or mesh file given");
   if (exr_path.empty()) return usage_error("no output given (-o OUT.exr)");
-  if (lower_extension(exr_path) != ".exr")
+  if (file_extension(exr_path) != "exr")
     return usage_error("-o must name an .exr file: " + exr_path);
-  if (!png_path.empty() && lower_extension(png_path) != ".png")
+  if (!png_path.empty() && file_extension(png_path) != "png")
     return usage_error("--png must name a .png file: " + png_path);
   if (!light.empty() && light != "rect" && light != "linear")
     return usage_error("--light must be rect or linear, not '" + light + "'");

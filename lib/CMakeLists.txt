@@ -9,12 +9,16 @@ set(PENUMBRA_PUBLIC_INCLUDE
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
+# A light type is one file of src/lights/ (docs/DESIGN.md, "How to add a light type"): the folder
+# is its registration in the build.
+file(GLOB PENUMBRA_LIGHT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/lights/*.cpp)
+
 add_library(penumbra_scene
+  ${PENUMBRA_LIGHT_SOURCES}
   src/core/atomic_file.cpp
   src/core/camera.cpp
   src/core/image.cpp
   src/core/integrator_settings.cpp
-  src/core/light.cpp
   src/core/mesh.cpp
   src/core/plugins.cpp
   src/core/scene.cpp
@@ -22,8 +26,6 @@ add_library(penumbra_scene
   src/geometry/mesh_analysis.cpp
   src/geometry/mesh_io.cpp
   src/geometry/mesh_readers.cpp
-  src/lights/irradiance.cpp
-  src/lights/patched_light.cpp
   src/metrics/metrics.cpp
   src/scene/bare_mesh_scene.cpp
   src/scene/json_scene.cpp

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "lights/light_sampling.h"
+#include "lights/light_model.h"
 #include "penumbra/irradiance.h"
 
 using namespace penumbra;
@@ -44,12 +44,11 @@ TEST_CASE("rect light form factor matches Monte Carlo, including horizon clippin
        normalize(Vec3{1, 0.05f, 0})},  // close under, light straddles the horizon
       {{0.0f, 1.0f, 0.0f}, normalize(Vec3{-1, 0.3f, 0.4f})},  // most of the light below the horizon
   };
+  const auto model = lights::make_model(light);
   for (const Case& c : cases) {
     auto [mc, se] = monte_carlo(
-        [&](float s, float t) {
-          return double(lights::sample_rect(light, c.x, c.n, s, t).geometry);
-        },
-        2000000, 7);
+        [&](float s, float t) { return double(model->sample(c.x, c.n, s, t).geometry); }, 2000000,
+        7);
     double exact = double(luminance(rect_irradiance(light, c.x, c.n)));
     INFO("x = " << c.x.x << "," << c.x.y << "," << c.x.z << "  exact " << exact << "  mc " << mc
                 << " +- " << se);
@@ -88,10 +87,11 @@ TEST_CASE("linear light closed form matches Monte Carlo, including horizon clipp
       {{0.0f, 1.0f, 0.2f}, normalize(Vec3{1, 0.1f, 0})},  // the segment crosses the horizon
       {{-3.0f, 1.4f, 0.0f}, {1, 0, 0}},                   // looking along the line
   };
+  const auto model = lights::make_model(light);
   for (const Case& c : cases) {
-    auto [mc, se] = monte_carlo(
-        [&](float u, float) { return double(lights::sample_linear(light, c.x, c.n, u).geometry); },
-        2000000, 11);
+    auto [mc, se] =
+        monte_carlo([&](float u, float) { return double(model->sample(c.x, c.n, u, 0).geometry); },
+                    2000000, 11);
     double exact = linear_light_factor(light, c.x, c.n);
     INFO("exact " << exact << "  mc " << mc << " +- " << se);
     CHECK(exact == Approx(mc).margin(4 * se + 1e-6));
@@ -166,8 +166,8 @@ TEST_CASE("polygon light form factor matches Monte Carlo, including horizon clip
 
 TEST_CASE("polygon patches tile the light and its sampler is uniform by area", "[irradiance]") {
   for (const PolygonLight& light : {triangle_light(), pentagon_light()}) {
-    const Light any = light;  // the patched light refers to it
-    const lights::PatchedLight patched(any);
+    const auto model = lights::make_model(light);  // refers to `light`
+    const lights::LightModel& patched = *model;
     for (const Case& k : kPolygonCases) {
       const double whole = patched.factor(k.x, k.n, {});
       CHECK(whole == Approx(polygon_light_form_factor(light, k.x, k.n)).epsilon(1e-6));
@@ -183,9 +183,7 @@ TEST_CASE("polygon patches tile the light and its sampler is uniform by area", "
       CHECK(area == Approx(light.area()).epsilon(1e-5));
       // The renderer's polygon sampler integrates the same value.
       auto [mc, se] = monte_carlo(
-          [&](float u, float v) {
-            return double(lights::sample_polygon(patched, light.area(), k.x, k.n, u, v).geometry);
-          },
+          [&](float u, float v) { return double(patched.sample(k.x, k.n, u, v).geometry); },
           1000000, 5);
       CHECK(luminance(polygon_irradiance(light, k.x, k.n)) == Approx(mc).margin(4 * se + 1e-6));
     }

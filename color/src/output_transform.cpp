@@ -16,18 +16,13 @@
 
 #include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
+#include "penumbra/text.h"
 
 namespace penumbra::color {
 namespace OCIO = OCIO_NAMESPACE;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
 
 std::string executable_dir() {
   char buf[PATH_MAX];
@@ -86,11 +81,6 @@ void require_color_space(const OCIO::ConstConfigRcPtr& config, const std::string
         "unknown colour space '" + name + "' (choices: " + join(color_space_names(config)) + ")");
 }
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 }  // namespace
 
 ConfigSummary describe_config(const std::string& config_arg) {
@@ -129,17 +119,17 @@ std::string color_space_for_file(const std::string& config_arg, const std::strin
     return std::string(cs ? cs->getName() : name);
   };
   if (!config->filepathOnlyMatchesDefaultRule(image_path.c_str())) return by_rules();
-  const std::string ext = lower(fs::path(image_path).extension().string());
+  const std::string ext = "." + file_extension(image_path);
   if (ext == ".png") {
     // No rule says: an 8-bit image is display-referred sRGB. Find the config's texture space.
     const char* preferred[] = {"srgb - texture", "srgb_texture", "utility - srgb - texture",
                                "srgb_tx", "srgb"};
     for (const char* want : preferred)
       for (const std::string& name : color_space_names(config))
-        if (lower(name) == want) return name;
+        if (to_lower(name) == want) return name;
     for (const std::string& name : color_space_names(config))
-      if (lower(name).find("srgb") != std::string::npos &&
-          lower(name).find("linear") == std::string::npos)
+      if (to_lower(name).find("srgb") != std::string::npos &&
+          to_lower(name).find("linear") == std::string::npos)
         return name;
   }
   return by_rules();

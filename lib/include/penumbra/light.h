@@ -1,7 +1,7 @@
 #pragma once
 // Lights are plain descriptions: where they are and how much they emit. They never trace rays;
-// the closed forms of their unoccluded illumination live in irradiance.h, their sampling in the
-// integrator.
+// the closed forms of their unoccluded illumination are in irradiance.h. Each type's behaviour
+// (checks, closed form, patches, sampling, scene-file spelling) is in one file of lib/src/lights/.
 
 #include <string>
 #include <variant>
@@ -52,7 +52,8 @@ struct PolygonLight {
   Vec3 centroid() const;
 };
 
-/// Any light Penumbra renders.
+/// Any light Penumbra renders. This list is the registration of light types: docs/DESIGN.md,
+/// "How to add a light type".
 using Light = std::variant<RectLight, LinearLight, PolygonLight>;
 
 /// "rect", "linear", "triangle" (a three-vertex polygon) or "polygon".
@@ -62,5 +63,17 @@ const char* light_type_name(const Light& light);
 /// non-finite coordinates or emission, negative emission, a polygon that is not planar, not
 /// convex, or has too few or too many vertices.
 std::string light_defect(const Light& light);
+
+/// One defining or derived value of a light, for reports: a number ("area"), a point or colour
+/// ("a", "radiance": one vector), or a list of points ("vertices").
+struct LightProperty {
+  std::string name;
+  std::vector<Vec3> vectors;
+  bool is_list = false;  ///< a list of points, however many
+  double number = 0;     ///< the value when `vectors` is empty
+};
+
+/// The values that define `light` (as the scene format names them where it can) and its size.
+std::vector<LightProperty> describe_light(const Light& light);
 
 }  // namespace penumbra

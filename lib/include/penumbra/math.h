@@ -81,6 +81,11 @@ inline float max_abs_component(Vec3 a) {
 inline bool is_finite(Vec3 a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }
+
+/// A colour (radiance, intensity) whose components are finite and >= 0.
+inline bool is_nonnegative_colour(Vec3 c) {
+  return is_finite(c) && c.x >= 0 && c.y >= 0 && c.z >= 0;
+}
 /// Rec.709 luminance of a linear RGB colour.
 constexpr float luminance(Vec3 rgb) {
   return 0.2126f * rgb.x + 0.7152f * rgb.y + 0.0722f * rgb.z;

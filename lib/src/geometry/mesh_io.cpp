@@ -26,13 +26,13 @@
 #include <optional>
 #include <sstream>
 
-#include "../core/file_extension.h"
 #include "../core/system_memory.h"
 #include "declared_counts.h"
 #include "mesh_readers.h"
 #include "penumbra/atomic_file.h"
 #include "penumbra/error.h"
 #include "penumbra/mesh_io.h"
+#include "penumbra/text.h"
 
 namespace penumbra {
 namespace {
@@ -40,9 +40,7 @@ namespace {
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
 
 std::string known_formats() {
-  std::string s;
-  for (const std::string& e : readable_mesh_extensions()) s += (s.empty() ? "" : ", ") + e;
-  return s;
+  return join(readable_mesh_extensions());
 }
 
 std::string require_mesh_format(const std::string& path) {

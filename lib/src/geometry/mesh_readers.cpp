@@ -4,9 +4,9 @@
 #include <map>
 #include <mutex>
 
-#include "../core/file_extension.h"
 #include "penumbra/error.h"
 #include "penumbra/scene_loader.h"
+#include "penumbra/text.h"
 
 namespace penumbra {
 namespace {
@@ -24,8 +24,7 @@ Readers& readers() {
 }  // namespace
 
 void register_mesh_reader(const std::string& extension, MeshReader reader) {
-  std::string ext = to_lower(extension);
-  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+  const std::string ext = normalize_extension(extension);
   if (ext.empty() || !reader) throw Error("register_mesh_reader: empty extension or reader");
   const auto& builtin = mesh_file_extensions();
   if (std::find(builtin.begin(), builtin.end(), ext) != builtin.end())

@@ -32,7 +32,7 @@
 #include <cstring>
 #include <deque>
 
-#include "../lights/patched_light.h"
+#include "../lights/light_model.h"
 #include "direct_light_estimator.h"
 #include "ray_batch.h"
 #include "sampled_visibility.h"
@@ -132,10 +132,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
  public:
   AdaptiveEstimator(const Scene& scene, const backend::RayQueries& rays, const AdaptiveParams& p)
       : rays_(rays), params_(p) {
-    for (const Light& l : scene.lights) {
-      lights_.emplace_back(l);
-      samplers_.emplace_back(l);
-    }
+    for (const Light& l : scene.lights) lights_.push_back(lights::make_light_model(l));
   }
 
   void estimate(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
@@ -153,7 +150,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       d = DirectLight{};
       for (size_t l = 0; l < L; ++l) {
         const LightResult& r = ws.result(i, l);
-        const Vec3 scale = lights_[l].irradiance_scale();
+        const Vec3 scale = lights_[l]->irradiance_scale();
         d.irradiance += scale * float(r.visible);
         d.unoccluded += luminance(scale) * float(r.total);
         d.visible += luminance(scale) * float(r.visible);
@@ -361,8 +358,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                                            uint32_t(ws.grid.bounce * 64 + l)) ^
                                 0x9e3779b97f4a7c15ull);
     const SampledVisibility v =
-        sample_visibility(samplers_[l], p, seed, params_.complex_samples, rays_,
-                          ws.counters.queries, &ws.tests[size_t(point)]);
+        sample_visibility(*lights_[l], p, seed, params_.complex_samples, rays_, ws.counters.queries,
+                          &ws.tests[size_t(point)]);
     const double f = v.fraction();
     r.visible = r.total * f;
     r.status = f >= 1 ? Status::lit : (f <= 0 ? Status::umbra : Status::mixed);
@@ -372,7 +369,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // Lanes for which a probe (a scrambled-Sobol' point of the light) disagrees with the initial
   // patch it falls in: occluded where every corner is visible, or the reverse.
   LaneMask probe_disagreements(Workspace& ws, const Packet& packet, LaneMask active,
-                               const lights::PatchedLight& light, const std::vector<double>& su,
+                               const lights::LightModel& light, const std::vector<double>& su,
                                const std::vector<double>& tv, int per_patch, uint64_t seed,
                                RayBatch& batch) const {
     const int count = params_.complex_probes;
@@ -438,7 +435,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // relative to their distance from the light.
   bool coherent(const Workspace& ws, const Packet& packet, size_t l) const {
     const ShadingPoint& ref = ws.point(packet.point[0]);
-    const Vec3 centre = lights_[l].point(0.5, 0.5);
+    const Vec3 centre = lights_[l]->point(0.5, 0.5);
     const float reach = 0.25f * length(centre - ref.position);
     for (int i = 1; i < packet.count; ++i) {
       const ShadingPoint& p = ws.point(packet.point[i]);
@@ -452,7 +449,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // A patch's unoccluded factor. Small patches with every corner above the horizon use the
   // point-to-patch approximation at their centre (relative error of order (size/distance)^2,
   // about 0.25% at the 5% size cut-off), which costs a tenth of the exact contour integral.
-  static double patch_factor(const lights::PatchedLight& light, const ShadingPoint& p,
+  static double patch_factor(const lights::LightModel& light, const ShadingPoint& p,
                              const lights::ParamRect& r) {
     if (light.is_area()) {
       const double ds = light.extent(r, 0), dt = light.extent(r, 1);
@@ -473,12 +470,12 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   }
 
   double factor_total(size_t l, const ShadingPoint& p) const {
-    return lights_[l].factor(p.position, p.normal, lights::ParamRect{});
+    return lights_[l]->factor(p.position, p.normal, lights::ParamRect{});
   }
 
   // The heart: adaptive subdivision of light l for the points of one packet.
   void solve_packet(Workspace& ws, const Packet& packet, size_t l) const {
-    const lights::PatchedLight& light = lights_[l];
+    const lights::LightModel& light = *lights_[l];
     const int n = packet.count;
     double total[kMaxLanes], deficit[kMaxLanes] = {};
     LaneMask active = 0;
@@ -702,7 +699,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   }
 
   // Cut positions of the initial grid along one axis.
-  std::vector<double> initial_cuts(const lights::PatchedLight& light, const ShadingPoint& pivot,
+  std::vector<double> initial_cuts(const lights::LightModel& light, const ShadingPoint& pivot,
                                    int count, int axis) const {
     std::vector<double> cuts(size_t(count) + 1);
     for (int i = 0; i <= count; ++i) cuts[size_t(i)] = double(i) / count;
@@ -734,7 +731,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   // Bisects a patch along its longer side (in world units), at the midpoint or evenly for the
   // pivot.
-  void split(const lights::PatchedLight& light, const ShadingPoint& pivot, const Patch& patch,
+  void split(const lights::LightModel& light, const ShadingPoint& pivot, const Patch& patch,
              uint32_t& next_id, std::vector<Patch>& out) const {
     const int axis = light.is_area() && light.extent(patch.r, 1) > light.extent(patch.r, 0) ? 1 : 0;
     const double lo = axis == 0 ? patch.r.s0 : patch.r.t0, hi = axis == 0 ? patch.r.s1 : patch.r.t1;
@@ -753,8 +750,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   const backend::RayQueries& rays_;
   AdaptiveParams params_;
-  std::vector<lights::PatchedLight> lights_;
-  std::vector<lights::LightSampler> samplers_;
+  std::vector<std::unique_ptr<lights::LightModel>> lights_;
 };
 
 }  // namespace

@@ -13,7 +13,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
  public:
   MonteCarloEstimator(const Scene& scene, const backend::RayQueries& rays, int samples, bool ratio)
       : lights_(scene.lights), rays_(rays), samples_(samples), ratio_(ratio) {
-    for (const Light& l : lights_) samplers_.emplace_back(l);
+    for (const Light& l : lights_) models_.push_back(lights::make_light_model(l));
   }
 
   void estimate(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
@@ -35,11 +35,11 @@ class MonteCarloEstimator final : public DirectLightEstimator {
     DirectLight out;
     for (size_t l = 0; l < lights_.size(); ++l) {
       const Light& light = lights_[l];
-      const lights::LightSampler& sampler = samplers_[l];
-      const Vec3 emission = sampler.emission();
+      const lights::LightModel& model = *models_[l];
+      const Vec3 emission = model.emission();
       const float weight = luminance(emission);
       const uint64_t light_seed = mix64(seed ^ (0x51ed27u + l));
-      const SampledVisibility sum = sample_visibility(sampler, p, light_seed, samples_, rays_,
+      const SampledVisibility sum = sample_visibility(model, p, light_seed, samples_, rays_,
                                                       counters.queries, &out.visibility_tests);
       const double sum_geometry = sum.geometry, sum_visible = sum.visible;
 
@@ -64,7 +64,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
   }
 
   const std::vector<Light>& lights_;
-  std::vector<lights::LightSampler> samplers_;
+  std::vector<std::unique_ptr<lights::LightModel>> models_;
   const backend::RayQueries& rays_;
   int samples_;
   bool ratio_;

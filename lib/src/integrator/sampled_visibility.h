@@ -4,7 +4,7 @@
 // brute-force and ratio estimators are built on it, and so is the adaptive estimator's fallback
 // for occluders its patch corners can miss.
 
-#include "../lights/light_sampling.h"
+#include "../lights/light_model.h"
 #include "direct_light_estimator.h"
 #include "ray_batch.h"
 #include "sampler.h"
@@ -20,11 +20,11 @@ struct SampledVisibility {
   double fraction() const { return geometry > 0 ? visible / geometry : 1.0; }
 };
 
-/// Samples `sampler`'s light from `p`; `seed` selects the scramble (the caller makes it depend
+/// Samples `light` from `p`; `seed` selects the scramble (the caller makes it depend
 /// only on the pixel, bounce and light, so images do not depend on threads). Adds the rays
 /// traced to *tests.
-inline SampledVisibility sample_visibility(const lights::LightSampler& sampler,
-                                           const ShadingPoint& p, uint64_t seed, int samples,
+inline SampledVisibility sample_visibility(const lights::LightModel& light, const ShadingPoint& p,
+                                           uint64_t seed, int samples,
                                            const backend::RayQueries& rays,
                                            backend::QueryCounters& counters, uint32_t* tests) {
   SampledVisibility sum;
@@ -35,8 +35,8 @@ inline SampledVisibility sample_visibility(const lights::LightSampler& sampler,
     LaneMask visible = 0;
     for (int i = 0; i < count; ++i) {
       const uint32_t s = uint32_t(chunk + i);
-      const Sample2 u = sampler.two_dimensional() ? sobol2(s, seed) : Sample2{sobol1(s, seed), 0};
-      const lights::LightSample ls = sampler.sample(p.position, p.normal, u.u, u.v);
+      const Sample2 u = light.is_area() ? sobol2(s, seed) : Sample2{sobol1(s, seed), 0};
+      const lights::LightSample ls = light.sample(p.position, p.normal, u.u, u.v);
       chunk_geometry[i] = ls.geometry;
       sum.geometry += ls.geometry;
       if (ls.geometry > 0) batch.add(p.shadow_origin, ls.point, &visible, LaneMask(1u << i), tests);

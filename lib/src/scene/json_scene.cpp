@@ -10,10 +10,12 @@
 #include <map>
 #include <sstream>
 
+#include "../lights/light_model.h"
 #include "penumbra/error.h"
 #include "penumbra/mesh_io.h"
 #include "penumbra/render.h"
 #include "penumbra/scene_loader.h"
+#include "penumbra/text.h"
 #include "transform.h"
 
 namespace penumbra {
@@ -47,10 +49,8 @@ class Node {
       bool ok = false;
       for (const char* k : allowed) ok = ok || it.key() == k;
       if (!ok) {
-        std::string choices;
-        for (const char* k : allowed) choices += (choices.empty() ? "" : ", ") + std::string(k);
         Node(it.value(), file_, pointer_ + "/" + it.key())
-            .fail("unknown key '" + it.key() + "' (allowed: " + choices + ")");
+            .fail("unknown key '" + it.key() + "' (allowed: " + join(allowed) + ")");
       }
     }
   }
@@ -127,35 +127,36 @@ void read_camera(const Node& node, Camera& cam) {
         : node.fail("the default up (0,1,0) is parallel to the view direction; set 'up'");
 }
 
-Light read_light(const Node& node) {
-  std::string type = node["type"].string();
-  if (type == "rect") {
-    node.expect_object({"type", "corner", "edge_u", "edge_v", "radiance"});
-    RectLight light{node["corner"].vec3(), node["edge_u"].vec3(), node["edge_v"].vec3(), {1, 1, 1}};
-    if (node.has("radiance")) light.radiance = node["radiance"].nonnegative_rgb();
-    if (std::string defect = light_defect(light); !defect.empty()) node["edge_v"].fail(defect);
-    return light;
+// A light's fields as the light types read them (lights/light_model.h).
+class JsonLightFields final : public lights::LightFields {
+ public:
+  explicit JsonLightFields(const Node& node) : node_(node) {}
+  void allow_only(std::initializer_list<const char*> keys) const override {
+    node_.expect_object(keys);
   }
-  if (type == "linear") {
-    node.expect_object({"type", "a", "b", "intensity"});
-    LinearLight light{node["a"].vec3(), node["b"].vec3(), {1, 1, 1}};
-    if (node.has("intensity")) light.intensity = node["intensity"].nonnegative_rgb();
-    if (std::string defect = light_defect(light); !defect.empty()) node["b"].fail(defect);
-    return light;
-  }
-  if (type == "triangle" || type == "polygon") {
-    node.expect_object({"type", "vertices", "radiance"});
-    Node list = node["vertices"];
+  bool has(const char* key) const override { return node_.has(key); }
+  Vec3 point(const char* key) const override { return node_[key].vec3(); }
+  Vec3 colour(const char* key) const override { return node_[key].nonnegative_rgb(); }
+  std::vector<Vec3> points(const char* key) const override {
+    Node list = node_[key];
     list.expect_array();
-    if (type == "triangle" && list.size() != 3)
-      list.fail("a triangle light needs exactly 3 vertices, not " + std::to_string(list.size()));
-    PolygonLight light;
-    for (size_t i = 0; i < list.size(); ++i) light.vertices.push_back(list.at(i).vec3());
-    if (node.has("radiance")) light.radiance = node["radiance"].nonnegative_rgb();
-    if (std::string defect = light_defect(light); !defect.empty()) list.fail(defect);
-    return light;
+    std::vector<Vec3> out;
+    for (size_t i = 0; i < list.size(); ++i) out.push_back(list.at(i).vec3());
+    return out;
   }
-  node["type"].fail("unknown light type '" + type + "' (choices: rect, linear, triangle, polygon)");
+  [[noreturn]] void fail(const char* key, const std::string& what) const override {
+    node_.has(key) ? node_[key].fail(what) : node_.fail(what);
+  }
+
+ private:
+  const Node& node_;
+};
+
+Light read_light(const Node& node) {
+  const std::string type = node["type"].string();
+  if (std::optional<Light> light = lights::read_light(type, JsonLightFields(node))) return *light;
+  node["type"].fail("unknown light type '" + type +
+                    "' (choices: " + join(lights::scene_light_types(), ", ") + ")");
 }
 
 scene::Transform read_transform(const Node& node) {
@@ -325,9 +326,9 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
       std::string mat = m["material"].string();
       auto it = material_ids.find(mat);
       if (it == material_ids.end()) {
-        std::string known;
-        for (const auto& [k, v] : material_ids) known += (known.empty() ? "" : ", ") + k;
-        m["material"].fail("unknown material '" + mat + "' (defined: " + known + ")");
+        std::vector<std::string> known;
+        for (const auto& entry : material_ids) known.push_back(entry.first);
+        m["material"].fail("unknown material '" + mat + "' (defined: " + join(known) + ")");
       }
       sm.material = it->second;
     }

@@ -4,10 +4,10 @@
 #include <map>
 #include <mutex>
 
-#include "../core/file_extension.h"
 #include "penumbra/error.h"
 #include "penumbra/mesh_io.h"
 #include "penumbra/scene_loader.h"
+#include "penumbra/text.h"
 
 namespace penumbra {
 namespace {
@@ -37,8 +37,7 @@ Registry& registry() {
 }  // namespace
 
 void register_scene_loader(const std::string& extension, SceneLoader loader) {
-  std::string ext = to_lower(extension);
-  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+  const std::string ext = normalize_extension(extension);
   if (ext.empty() || !loader) throw Error("register_scene_loader: empty extension or loader");
   Registry& r = registry();
   std::lock_guard<std::mutex> lock(r.mutex);
@@ -61,9 +60,10 @@ Scene load_scene(const std::string& path, const SceneLoadOptions& options) {
     std::lock_guard<std::mutex> lock(r.mutex);
     auto it = r.loaders.find(ext);
     if (it == r.loaders.end()) {
-      std::string known;
-      for (const auto& [e, l] : r.loaders) known += (known.empty() ? "" : ", ") + e;
-      throw InputError(path, "", "no scene loader for '." + ext + "' files (known: " + known + ")");
+      std::vector<std::string> known;
+      for (const auto& entry : r.loaders) known.push_back(entry.first);
+      throw InputError(path, "",
+                       "no scene loader for '." + ext + "' files (known: " + join(known) + ")");
     }
     loader = it->second;
   }

@@ -1,0 +1,127 @@
+#pragma once
+// A light as the integrators see it, and the list of what every light type provides.
+//
+// Each light type lives in one file (rect.cpp, linear.cpp, polygon.cpp): its defect checks, its
+// closed form, its parameterisation into patches, its sampler, its description and how a scene
+// file spells it. The Light variant in penumbra/light.h is the list of types; the operations below
+// are reached with std::visit, so a type that lacks one of them does not compile. Adding a light
+// type: docs/DESIGN.md, "How to add a light type".
+//
+// Lights never trace rays: the integrator decides visibility.
+//
+// Parameter domains of LightModel:
+//  - rect: [0,1]^2, corner + s*edge_u + t*edge_v; a patch is a parallelogram.
+//  - polygon (and triangle): [0,1]^2, radial s from the centroid c to the boundary and t around
+//    the boundary, point = c + s * (q(t) - c); a patch is exactly a polygon.
+//  - line: [0,1], a + s*(b-a) (t is ignored).
+
+#include <array>
+#include <initializer_list>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "penumbra/light.h"
+
+namespace penumbra::lights {
+
+/// A rectangle of the parameter domain (lines ignore t).
+struct ParamRect {
+  double s0 = 0, s1 = 1, t0 = 0, t1 = 1;
+};
+
+/// A point on the emitter and the geometric factor g such that emission * g is an unbiased
+/// estimate of the light's unoccluded irradiance at (x, n) when the point is visible (uniform
+/// sampling by area or length).
+struct LightSample {
+  Vec3 point;
+  float geometry = 0;  ///< 0 when the point is behind x's horizon or x is behind the light
+};
+
+/// One light, ready for the integrators: built once per render, evaluated per point and patch.
+class LightModel {
+ public:
+  virtual ~LightModel() = default;
+
+  /// Rects and polygons: two parameters; lines: one.
+  virtual bool is_area() const = 0;
+  /// The point of the light at parameters (s, t).
+  virtual Vec3 point(double s, double t) const = 0;
+  /// The same light point always has the same parameters (a polygon's centre and seam would
+  /// otherwise be sampled twice).
+  virtual std::array<double, 2> canonical(double s, double t) const { return {s, t}; }
+  /// The unoccluded factor of a patch at (x, n): form factor for areas, the line integral G for
+  /// lines. Irradiance = factor * irradiance_scale().
+  virtual double factor(Vec3 x, Vec3 n, const ParamRect& p) const = 0;
+  /// Converts a factor to RGB irradiance: pi * radiance (areas) or intensity (lines).
+  Vec3 irradiance_scale() const { return scale_; }
+  /// The emission that multiplies LightSample::geometry: radiance (areas), intensity (lines).
+  Vec3 emission() const { return emission_; }
+  /// How big the whole light looks from (x, n), dimensionless: the form factor for areas, the
+  /// subtended angle over pi for lines. Drives the illumination threshold.
+  virtual double apparent_size(Vec3 x, Vec3 n) const = 0;
+  /// World length of a patch along parameter axis 0 (s) or 1 (t), for splitting the longer way.
+  virtual double extent(const ParamRect& p, int axis) const = 0;
+  /// Area of a patch, and the light's normal (areas): for the small-patch approximation.
+  virtual double patch_area(const ParamRect&) const { return 0; }
+  virtual Vec3 normal() const { return {}; }
+  /// Where to split [lo, hi] of `patch` along s (axis 0) or t (axis 1) so that (x, n) sees the
+  /// halves evenly. Areas: equal form factor (the default); lines override it with equal angle.
+  virtual double even_split(Vec3 x, Vec3 n, const ParamRect& patch, int axis) const;
+  /// A sample of the light from a 2-D point (u, v) in [0,1)^2 (lines use only u).
+  virtual LightSample sample(Vec3 x, Vec3 n, float u, float v) const = 0;
+
+ protected:
+  LightModel(Vec3 irradiance_scale, Vec3 emission)
+      : scale_(irradiance_scale), emission_(emission) {}
+
+ private:
+  Vec3 scale_, emission_;
+};
+
+/// The fields of one light in a scene file, as that file's reader offers them. Accessors of a
+/// missing required key, or of a value of the wrong kind, fail naming the key.
+class LightFields {
+ public:
+  virtual ~LightFields() = default;
+  /// Fails on any key but these.
+  virtual void allow_only(std::initializer_list<const char*> keys) const = 0;
+  virtual bool has(const char* key) const = 0;
+  virtual Vec3 point(const char* key) const = 0;
+  /// A colour, every component finite and >= 0.
+  virtual Vec3 colour(const char* key) const = 0;
+  virtual std::vector<Vec3> points(const char* key) const = 0;
+  [[noreturn]] virtual void fail(const char* key, const std::string& what) const = 0;
+};
+
+/// Tags a light type where no light value is at hand (reading one).
+template <class L>
+struct Type {};
+
+// The operations every light type defines in its own file, declared once per type. A Light
+// alternative without this line (or without their definitions) does not build.
+#define PENUMBRA_LIGHT_TYPE(L)                                \
+  const char* type_name(const L& light);                      \
+  std::string defect(const L& light);                         \
+  Vec3 unoccluded_irradiance(const L& light, Vec3 x, Vec3 n); \
+  std::unique_ptr<LightModel> make_model(const L& light);     \
+  std::vector<LightProperty> describe(const L& light);        \
+  std::vector<const char*> scene_type_names(Type<L>);         \
+  std::optional<L> read(Type<L>, const std::string& scene_type, const LightFields& fields);
+
+PENUMBRA_LIGHT_TYPE(RectLight)
+PENUMBRA_LIGHT_TYPE(LinearLight)
+PENUMBRA_LIGHT_TYPE(PolygonLight)
+
+/// The model of any light; it refers to `light`, which must outlive it.
+std::unique_ptr<LightModel> make_light_model(const Light& light);
+
+/// Every type name scene files may use, in the order of the Light variant.
+std::vector<std::string> scene_light_types();
+
+/// The light a scene file's `scene_type` ("rect", "triangle", ...) and fields describe, checked
+/// (a defect fails naming the field at fault); nullopt when no light type has that name.
+std::optional<Light> read_light(const std::string& scene_type, const LightFields& fields);
+
+}  // namespace penumbra::lights
