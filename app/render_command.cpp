@@ -1,23 +1,24 @@
 // penumbra render: scene or mesh in, linear EXR (+ display PNG, + stats JSON) out.
-// Everything that can be checked before rendering is checked first (the OCIO config, display and
-// view, output paths), so a bad option costs no render time and no file is touched.
+// Three steps: parse the command line (integrator parameters come from the integrators' own
+// tables), check what can be checked before rendering (the OCIO config, display and view, output
+// paths), then render and write the outputs. A bad option costs no render time and touches no file.
 
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
-#include <sstream>
+#include <map>
 
 #include "commands.h"
 #include "options.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/color/output_transform.h"
 #include "penumbra/penumbra.h"
+#include "penumbra/stopwatch.h"
 #include "progress.h"
 
 namespace penumbra::app {
@@ -30,9 +31,18 @@ extern "C" void on_signal(int) {
   g_cancel = true;
 }
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
+// What the command line asks for.
+struct RenderOptions {
+  std::string input, exr_path, png_path, stats_path, integrator, config, display, view, light;
+  std::vector<std::string> looks;
+  int width = 0, height = 0, threads = 0, reflection_depth = -1;
+  uint64_t seed = 0;
+  bool half = false, quiet = false;
+  std::map<std::string, std::string> parameters;  // integrator parameter key -> text
+};
+
+nlohmann::json parameter_json(const ParameterValue& v) {
+  return std::visit([](const auto& x) { return nlohmann::json(x); }, v);
 }
 
 nlohmann::json stats_json(const RenderStats& s, double load, double output,
@@ -42,7 +52,6 @@ nlohmann::json stats_json(const RenderStats& s, double load, double output,
       {"integrator", s.integrator},
       {"width", s.width},
       {"height", s.height},
-      {"spp", s.samples_per_pixel},
       {"seed", s.seed},
       {"reflection_depth", s.reflection_depth},
       {"threads", s.threads},
@@ -57,46 +66,38 @@ nlohmann::json stats_json(const RenderStats& s, double load, double output,
         {"render", s.render_seconds},
         {"output", output}}},
       {"thread_seconds",
-       {{"tracing", s.trace_thread_seconds}, {"estimating", s.estimate_thread_seconds}}}};
-  if (s.integrator == "adaptive") {
-    const AdaptiveParams& a = s.adaptive;
-    j["adaptive"] = {
-        {"patch_samples", a.patch_samples == PatchSamples::corner ? "corner" : "jittered"},
-        {"split", a.split == PatchSplit::midpoint ? "midpoint" : "even"},
-        {"initial_patches", a.initial_patches},
-        {"illumination_threshold", a.illumination_threshold},
-        {"noise_threshold", a.noise_threshold},
-        {"max_depth", a.max_depth},
-        {"samples_per_patch", a.samples_per_patch},
-        {"packets", a.packets},
-        {"blocks", a.block_size},
-        {"boundary_value", a.boundary_value},
-        {"complex_samples", a.complex_samples},
-        {"complex_probes", a.complex_probes},
-        {"patches_visited", s.patches_visited},
-        {"subdivisions", s.subdivisions},
-        {"coherent_packets", s.coherent_packets},
-        {"split_packets", s.split_packets},
-        {"interpolated_points", s.interpolated_points},
-        {"classified_points", s.classified_points},
-        {"complex_points", s.complex_points}};
-  }
+       {{"tracing", s.trace_thread_seconds}, {"estimating", s.estimate_thread_seconds}}},
+      {"warnings", s.warnings}};
+  // The integrator's parameters and counters, under its name.
+  nlohmann::json& own = j[s.integrator] = nlohmann::json::object();
+  for (const auto& [key, value] : s.parameters) own[key] = parameter_json(value);
+  for (const auto& [name, value] : s.counters) own[name] = value;
   return j;
 }
 
-}  // namespace
+// Every integrator's parameters as options; a key several integrators share is one option.
+void add_integrator_options(po::options_description_easy_init& add, RenderOptions& o) {
+  std::vector<std::string> keys;
+  std::map<std::string, std::pair<ParameterInfo, std::vector<std::string>>> by_key;
+  for (const std::string& name : integrator_names())
+    for (const ParameterInfo& p : integrator_parameters(name)) {
+      auto [it, is_new] = by_key.try_emplace(p.key, p, std::vector<std::string>{});
+      it->second.second.push_back(name);
+      if (is_new) keys.push_back(p.key);
+    }
+  for (const std::string& key : keys) {
+    const auto& [info, users] = by_key.at(key);
+    std::string help = join(users) + ": " + info.help;
+    if (info.kind == ParameterKind::choice) help += " (" + join(info.choices, ", ") + ")";
+    if (info.kind == ParameterKind::boolean) help += " (on, off)";
+    help += " (default " + info.default_text + ")";
+    add(info.flag().c_str(), po::value(&o.parameters[key]), help.c_str());
+  }
+}
 
-int render_command(const std::vector<std::string>& args) {
-  std::string input, exr_path, png_path, stats_path, integrator, config, display, view, light;
-  std::string patch_samples, split, boundary_value, packets, blocks;
-  std::vector<std::string> looks;
-  int width = 0, height = 0, spp = 0, threads = 0, reflection_depth = -1;
-  int initial_patches = 0, max_depth = 0, samples_per_patch = 0, complex_samples = 0,
-      complex_probes = 0;
-  double illumination_threshold = 0, noise_threshold = 0;
-  uint64_t seed = 0;
-  bool half = false, quiet = false;
-
+// Parses the command line; returns the exit code when the command should stop now.
+std::optional<int> parse_render_options(const std::vector<std::string>& args, RenderOptions& o,
+                                        po::variables_map& vm) {
   po::options_description opts(
       "usage: penumbra render SCENE_OR_MESH -o OUT.exr [options]\n\n"
       "Renders a JSON scene or a bare mesh (OBJ, PLY, OFF, STL, OM: auto-framed camera, ground\n"
@@ -104,160 +105,128 @@ int render_command(const std::vector<std::string>& args) {
       "PNG.\n\noptions");
   auto add = opts.add_options();
   add("help,h", "show this help");
-  add("output,o", po::value(&exr_path), "linear OpenEXR output (R G B A + AOVs)");
-  add("png", po::value(&png_path), "display-encoded 8-bit PNG output");
-  add("stats", po::value(&stats_path), "write render statistics as JSON");
-  add("width", po::value(&width), "image width (default: the scene's)");
-  add("height", po::value(&height), "image height (default: the scene's)");
-  add("integrator", po::value(&integrator),
-      "adaptive, brute or ratio (default: the scene's, else adaptive)");
-  add("spp", po::value(&spp), "brute, ratio: light samples per pixel per light (default 100)");
-  add("patch-samples", po::value(&patch_samples), "adaptive: corner (default) or jittered");
-  add("split", po::value(&split),
-      "adaptive: midpoint (default) or even (equal angle / form factor for the pivot)");
-  // Defaults shown in the help come from the parameters themselves, so they cannot drift.
-  const AdaptiveParams defaults;
-  auto number = [](double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  };
-  add("initial-patches", po::value(&initial_patches),
-      ("adaptive: initial patches per light (default " + number(defaults.initial_patches) + ")")
+  add("output,o", po::value(&o.exr_path), "linear OpenEXR output (R G B A + AOVs)");
+  add("png", po::value(&o.png_path), "display-encoded 8-bit PNG output");
+  add("stats", po::value(&o.stats_path), "write render statistics as JSON");
+  add("width", po::value(&o.width), "image width (default: the scene's)");
+  add("height", po::value(&o.height), "image height (default: the scene's)");
+  add("integrator", po::value(&o.integrator),
+      ("integrator: " + join(integrator_names()) + " (default: the scene's, else " +
+       kDefaultIntegrator + ")")
           .c_str());
-  add("illumination-threshold", po::value(&illumination_threshold),
-      "adaptive: form factor per initial patch; > 0 replaces --initial-patches (default 0)");
-  add("max-depth", po::value(&max_depth),
-      ("adaptive: bisections of a partly visible patch below its initial size (default " +
-       number(defaults.max_depth) + ")")
-          .c_str());
-  add("noise-threshold", po::value(&noise_threshold),
-      ("adaptive: past --max-depth, up to " + number(defaults.noise_extra_depth) +
-       " more bisections while discontinuities/sample exceed this (default " +
-       number(defaults.noise_threshold) + ")")
-          .c_str());
-  add("samples-per-patch", po::value(&samples_per_patch),
-      "adaptive: samples per patch side (corner: 1 = the corners; jittered: default 2)");
-  add("packets", po::value(&packets), "adaptive: on (default) or off: 4x4 points share decisions");
-  add("blocks", po::value(&blocks),
-      ("adaptive: block classification size 4, 8, 16 or off (default " +
-       (defaults.block_size ? number(defaults.block_size) : std::string("off")) + ")")
-          .c_str());
-  add("boundary-value", po::value(&boundary_value),
-      "adaptive: on or off (default): boundary-value illumination");
-  add("complex-samples", po::value(&complex_samples),
-      ("adaptive: samples of the ratio-estimator fallback where corners can miss thin "
-       "occluders; 0 = off (default " +
-       number(defaults.complex_samples) + ")")
-          .c_str());
-  add("complex-probes", po::value(&complex_probes),
-      ("adaptive: Sobol' probes per packet (from its pivot) that check the corners' "
-       "classification (default " +
-       number(defaults.complex_probes) + ")")
-          .c_str());
-  add("reflection-depth", po::value(&reflection_depth), "mirror bounces (default 1)");
-  add("threads", po::value(&threads), "render threads (default: all cores)");
-  add("seed", po::value(&seed), "sampler seed (default: the scene's, else 0)");
-  add("light", po::value(&light), "default light of a bare mesh: rect (default) or linear");
-  add("config", po::value(&config), "OCIO config (default: $OCIO, else the bundled config)");
-  add("display", po::value(&display), "OCIO display for the PNG (default: the config's)");
-  add("view", po::value(&view), "OCIO view for the PNG (default: the display's)");
-  add("look", po::value(&looks)->composing(), "OCIO look for the PNG (repeatable, in order)");
-  add("half", po::bool_switch(&half), "write the EXR as half floats (default float)");
-  add("quiet,q", po::bool_switch(&quiet), "no progress output");
-  po::variables_map vm;
-  if (auto exit = parse_command_line("render", args, opts, {{"input", &input}}, vm)) return *exit;
+  add_integrator_options(add, o);
+  add("reflection-depth", po::value(&o.reflection_depth), "mirror bounces (default 1)");
+  add("threads", po::value(&o.threads), "render threads (default: all cores)");
+  add("seed", po::value(&o.seed), "sampler seed (default: the scene's, else 0)");
+  add("light", po::value(&o.light), "default light of a bare mesh: rect (default) or linear");
+  add("config", po::value(&o.config), "OCIO config (default: $OCIO, else the bundled config)");
+  add("display", po::value(&o.display), "OCIO display for the PNG (default: the config's)");
+  add("view", po::value(&o.view), "OCIO view for the PNG (default: the display's)");
+  add("look", po::value(&o.looks)->composing(), "OCIO look for the PNG (repeatable, in order)");
+  add("half", po::bool_switch(&o.half), "write the EXR as half floats (default float)");
+  add("quiet,q", po::bool_switch(&o.quiet), "no progress output");
+  if (auto exit = parse_command_line("render", args, opts, {{"input", &o.input}}, vm)) return exit;
   auto usage_error = [](const std::string& what) { return app::usage_error("render", what); };
-  if (input.empty()) return usage_error("no scene or mesh file given");
-  if (exr_path.empty()) return usage_error("no output given (-o OUT.exr)");
-  if (file_extension(exr_path) != "exr")
-    return usage_error("-o must name an .exr file: " + exr_path);
-  if (!png_path.empty() && file_extension(png_path) != "png")
-    return usage_error("--png must name a .png file: " + png_path);
-  if (!light.empty() && light != "rect" && light != "linear")
-    return usage_error("--light must be rect or linear, not '" + light + "'");
+  if (o.input.empty()) return usage_error("no scene or mesh file given");
+  if (o.exr_path.empty()) return usage_error("no output given (-o OUT.exr)");
+  if (file_extension(o.exr_path) != "exr")
+    return usage_error("-o must name an .exr file: " + o.exr_path);
+  if (!o.png_path.empty() && file_extension(o.png_path) != "png")
+    return usage_error("--png must name a .png file: " + o.png_path);
+  if (!o.light.empty() && o.light != "rect" && o.light != "linear")
+    return usage_error("--light must be rect or linear, not '" + o.light + "'");
+  if (o.threads < 0) return usage_error("--threads must be >= 0");
+  return std::nullopt;
+}
+
+// The render parameters the options give (values are checked when the render starts).
+RenderParams render_params(const RenderOptions& o, const po::variables_map& vm) {
+  RenderParams params;
+  IntegratorSettings& set = params.settings;
+  if (vm.count("integrator")) set.type = o.integrator, set.type_origin = "--integrator";
+  if (vm.count("seed")) set.seed = o.seed;
+  if (vm.count("reflection-depth")) set.reflection_depth = o.reflection_depth;
+  for (const auto& [key, text] : o.parameters) {
+    std::string flag = key;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    if (vm.count(flag)) set.set(key, text, "", "--" + flag);
+  }
+  if (vm.count("width")) params.width = o.width;
+  if (vm.count("height")) params.height = o.height;
+  params.threads = o.threads;
+  params.cancel = &g_cancel;
+  return params;
+}
+
+// Writes the EXR, the PNG and the stats; returns the seconds it took.
+double write_outputs(const RenderOptions& o, const RenderResult& result,
+                     const std::optional<color::OutputTransform>& display) {
+  Stopwatch clock;
+  color::ExrMetadata exr_meta;
+  exr_meta.strings["software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
+  exr_meta.strings["penumbra:integrator"] = result.stats.integrator;
+  exr_meta.strings["penumbra:colorspace"] = "Linear Rec.709 (sRGB)";
+  color::write_exr(o.exr_path, result.image,
+                   o.half ? color::ExrPixelType::half : color::ExrPixelType::float32, exr_meta);
+  std::printf("wrote %s\n", o.exr_path.c_str());
+  if (display) {
+    color::PngMetadata png_meta;
+    png_meta.srgb = display->display() == "sRGB";
+    png_meta.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
+    png_meta.text["penumbra:display"] = display->display();
+    png_meta.text["penumbra:view"] = display->view();
+    png_meta.text["penumbra:transform"] = display->description();
+    color::write_png(o.png_path, result.image.width, result.image.height,
+                     display->to_8bit(result.image), png_meta);
+    std::printf("wrote %s\n", o.png_path.c_str());
+  }
+  return clock.seconds();
+}
+
+}  // namespace
+
+int render_command(const std::vector<std::string>& args) {
+  RenderOptions o;
+  po::variables_map vm;
+  if (auto exit = parse_render_options(args, o, vm)) return *exit;
 
   // From here on a signal asks the render to stop (it may arrive while the scene still loads).
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    RenderParams params;
-    IntegratorSettings& set = params.settings;
-    auto on_off = [](const std::string& option, const std::string& value) {
-      if (value == "on") return true;
-      if (value == "off") return false;
-      throw InputError("--" + option + " must be on or off, not '" + value + "'");
-    };
-    if (vm.count("integrator")) set.type = parse_integrator(integrator);
-    if (vm.count("spp")) set.samples_per_pixel = spp;
-    if (vm.count("seed")) set.seed = seed;
-    if (vm.count("reflection-depth")) set.reflection_depth = reflection_depth;
-    if (vm.count("patch-samples")) set.patch_samples = parse_patch_samples(patch_samples);
-    if (vm.count("split")) set.split = parse_patch_split(split);
-    if (vm.count("initial-patches")) set.initial_patches = initial_patches;
-    if (vm.count("illumination-threshold")) set.illumination_threshold = illumination_threshold;
-    if (vm.count("noise-threshold")) set.noise_threshold = noise_threshold;
-    if (vm.count("max-depth")) set.max_depth = max_depth;
-    if (vm.count("samples-per-patch")) set.samples_per_patch = samples_per_patch;
-    if (vm.count("packets")) set.packets = on_off("packets", packets);
-    if (vm.count("boundary-value")) set.boundary_value = on_off("boundary-value", boundary_value);
-    if (vm.count("blocks")) set.block_size = parse_block_size(blocks);
-    if (vm.count("complex-samples")) set.complex_samples = complex_samples;
-    if (vm.count("complex-probes")) set.complex_probes = complex_probes;
-    if (vm.count("width")) params.width = width;
-    if (vm.count("height")) params.height = height;
-    params.threads = threads;
-    if (threads < 0) return usage_error("--threads must be >= 0");
-
+    RenderParams params = render_params(o, vm);
     // The display transform first: a bad config, display or view fails before any work.
-    std::optional<color::OutputTransform> display_transform;
-    if (!png_path.empty()) {
+    std::optional<color::OutputTransform> display;
+    if (!o.png_path.empty()) {
       color::OutputTransformParams display_params;
-      display_params.config = config;
-      display_params.display = display;
-      display_params.view = view;
-      display_params.looks = looks;
-      display_transform.emplace(display_params);
+      display_params.config = o.config;
+      display_params.display = o.display;
+      display_params.view = o.view;
+      display_params.looks = o.looks;
+      display.emplace(display_params);
     }
 
-    auto t0 = Clock::now();
+    Stopwatch load;
     SceneLoadOptions load_options;
-    load_options.default_light = light == "linear" ? DefaultLight::linear : DefaultLight::rect;
-    Scene scene = load_scene(input, load_options);
-    const double load_seconds = seconds_since(t0);
+    load_options.default_light = o.light == "linear" ? DefaultLight::linear : DefaultLight::rect;
+    Scene scene = load_scene(o.input, load_options);
+    const double load_seconds = load.seconds();
 
-    ProgressBar bar("rendering", !quiet && stderr_is_terminal());
+    ProgressBar bar("rendering", !o.quiet && stderr_is_terminal());
     params.progress = [&bar](size_t done, size_t total) { bar.update(done, total); };
-    params.cancel = &g_cancel;
     RenderResult result = render(scene, params);
     bar.finish();
+    for (const std::string& w : result.stats.warnings)
+      if (!o.quiet) std::fprintf(stderr, "penumbra render: warning: %s\n", w.c_str());
 
-    t0 = Clock::now();
-    color::ExrMetadata exr_meta;
-    exr_meta.strings["software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
-    exr_meta.strings["penumbra:integrator"] = result.stats.integrator;
-    exr_meta.strings["penumbra:colorspace"] = "Linear Rec.709 (sRGB)";
-    color::write_exr(exr_path, result.image,
-                     half ? color::ExrPixelType::half : color::ExrPixelType::float32, exr_meta);
-    std::printf("wrote %s\n", exr_path.c_str());
-    if (display_transform) {
-      color::PngMetadata png_meta;
-      png_meta.srgb = display_transform->display() == "sRGB";
-      png_meta.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
-      png_meta.text["penumbra:display"] = display_transform->display();
-      png_meta.text["penumbra:view"] = display_transform->view();
-      png_meta.text["penumbra:transform"] = display_transform->description();
-      color::write_png(png_path, result.image.width, result.image.height,
-                       display_transform->to_8bit(result.image), png_meta);
-      std::printf("wrote %s\n", png_path.c_str());
-    }
-    const double output_seconds = seconds_since(t0);
-    if (!stats_path.empty()) {
+    const double output_seconds = write_outputs(o, result, display);
+    if (!o.stats_path.empty()) {
       write_text_file_atomically(
-          stats_path, stats_json(result.stats, load_seconds, output_seconds, input).dump(2) + "\n");
-      std::printf("wrote %s\n", stats_path.c_str());
+          o.stats_path,
+          stats_json(result.stats, load_seconds, output_seconds, o.input).dump(2) + "\n");
+      std::printf("wrote %s\n", o.stats_path.c_str());
     }
-    if (!quiet) {
+    if (!o.quiet) {
       const RenderStats& s = result.stats;
       std::fprintf(stderr, "%dx%d, %s, %.2f visibility tests/pixel, render %.2fs on %d threads\n",
                    s.width, s.height, s.integrator.c_str(),

@@ -130,29 +130,29 @@ uint64_t fnv1a(const std::string& s) {
 std::vector<Variant> variants() {
   auto adaptive = [](std::function<void(IntegratorSettings&)> edit) {
     IntegratorSettings s;
-    s.type = IntegratorType::adaptive;
+    s.type = "adaptive";
     edit(s);
     return s;
   };
   IntegratorSettings brute, ratio;
-  brute.type = IntegratorType::brute, brute.samples_per_pixel = 100;
-  ratio.type = IntegratorType::ratio, ratio.samples_per_pixel = 100;
+  brute.type = "brute", brute.set("spp", int64_t(100));
+  ratio.type = "ratio", ratio.set("spp", int64_t(100));
   return {{"brute-100", "brute force, 100 samples per light", brute},
           {"ratio-100", "ratio estimator, 100 samples per light", ratio},
           {"adaptive", "adaptive, defaults (corner samples, packets, 8x8 blocks)",
            adaptive([](auto&) {})},
           {"adaptive-paper", "adaptive, the paper's jittered samples inside patches",
-           adaptive([](auto& s) { s.patch_samples = PatchSamples::jittered; })},
+           adaptive([](auto& s) { s.set("patch_samples", "jittered"); })},
           {"adaptive-even", "adaptive, equal-angle / equal-form-factor splits",
-           adaptive([](auto& s) { s.split = PatchSplit::even; })},
+           adaptive([](auto& s) { s.set("split", "even"); })},
           {"adaptive-no-packets", "adaptive, one point at a time",
-           adaptive([](auto& s) { s.packets = false; })},
+           adaptive([](auto& s) { s.set("packets", false); })},
           {"adaptive-no-blocks", "adaptive, no block classification",
-           adaptive([](auto& s) { s.block_size = 0; })},
+           adaptive([](auto& s) { s.set("blocks", "off"); })},
           {"adaptive-bvi", "adaptive, boundary-value illumination on",
-           adaptive([](auto& s) { s.boundary_value = true; })},
+           adaptive([](auto& s) { s.set("boundary_value", true); })},
           {"adaptive-no-guard", "adaptive, no thin-occluder guard (no probes, no fallback)",
-           adaptive([](auto& s) { s.complex_samples = 0; })}};
+           adaptive([](auto& s) { s.set("complex_samples", int64_t(0)); })}};
 }
 
 double peak_rss_mib() {
@@ -340,8 +340,7 @@ int main(int argc, char** argv) {
       } else {
         std::fprintf(stderr, "  reference (%d samples)...\n", ref_spp);
         Variant v{"reference", "", {}};
-        v.settings.type = IntegratorType::brute, v.settings.samples_per_pixel = ref_spp,
-        v.settings.seed = 4242;
+        v.settings.type = "brute", v.settings.set("spp", int64_t(ref_spp)), v.settings.seed = 4242;
         reference = render_run(scene, v, o, res).image;
         color::write_exr(ref_path, reference);
       }
@@ -353,7 +352,7 @@ int main(int argc, char** argv) {
         double err = 0, pen = 0, secs = 0, tests = 0;
         for (int s = 0; s < seeds; ++s) {
           Variant v{"curve", "", {}};
-          v.settings.type = IntegratorType::brute, v.settings.samples_per_pixel = n,
+          v.settings.type = "brute", v.settings.set("spp", int64_t(n)),
           v.settings.seed = uint64_t(100 + s);
           Run r = render_run(scene, v, o, res);
           const ImageMetrics m = compare_images(r.image, reference, &mask);
@@ -457,9 +456,9 @@ int main(int argc, char** argv) {
         for (double nt : noise)
           for (double it : illum) {
             Variant v{"sweep", "", {}};
-            v.settings.type = IntegratorType::adaptive;
-            v.settings.noise_threshold = nt;
-            v.settings.illumination_threshold = it;
+            v.settings.type = "adaptive";
+            v.settings.set("noise_threshold", nt);
+            v.settings.set("illumination_threshold", it);
             const Run r = run_variant(v);
             sweep_pts.push_back({r.tests_per_pixel, r.metrics.rmse});
             char row[256];

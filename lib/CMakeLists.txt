@@ -42,6 +42,8 @@ target_link_libraries(penumbra_backend PUBLIC penumbra_scene PRIVATE embree)
 
 add_library(penumbra_render
   src/integrator/adaptive.cpp
+  src/integrator/integrators.cpp
+  src/integrator/parameter_table.cpp
   src/integrator/monte_carlo.cpp
   src/render/renderer.cpp)
 target_link_libraries(penumbra_render PUBLIC penumbra_scene PRIVATE penumbra_backend TBB::tbb)

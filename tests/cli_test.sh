@@ -64,7 +64,7 @@ expect_failure "absurd resolution" "out of range" render "$data/meshes/bunny.obj
 expect_failure "bad view" "unknown view 'Nope'" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --view Nope
 expect_failure "bad config" "nonexistent.ocio" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --config "$work/nonexistent.ocio"
 expect_failure "bad integrator" "unknown integrator 'magic'" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --integrator magic
-expect_failure "bad spp" "samples per pixel 0 out of range" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --spp 0
+expect_failure "bad spp" "--spp: value 0 out of range [1, 1048576]" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --spp 0
 expect_failure "no output" "no output given" render "$data/meshes/bunny.obj"
 expect_failure "output not exr" "-o must name an .exr file" render "$data/meshes/bunny.obj" -o "$work/out.png"
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 99\n' >"$work/bad.obj"

@@ -37,7 +37,7 @@ std::vector<TriangleMesh> grille(float width, float period) {
 RenderResult render_with(const Scene& scene, const std::function<void(IntegratorSettings&)>& edit,
                          int threads = 0) {
   RenderParams p;
-  p.settings.type = IntegratorType::adaptive;
+  p.settings.type = "adaptive";
   edit(p.settings);
   p.threads = threads;
   return render(scene, p);
@@ -63,8 +63,8 @@ TEST_CASE("with nothing in the way the adaptive estimate is the closed form, exa
         CHECK(got == Approx(expected).epsilon(1e-5));
       }
     // Nothing was mixed: no patch was split and no fallback taken.
-    CHECK(r.stats.subdivisions == 0);
-    CHECK(r.stats.complex_points == 0);
+    CHECK(r.stats.counter("subdivisions") == 0);
+    CHECK(r.stats.counter("complex_points") == 0);
   }
 }
 
@@ -73,9 +73,9 @@ TEST_CASE("the noise measure reads one discontinuity per bisection as 1/3", "[ad
   // with one change between them. One point at a time, so no other point's patches count.
   const Scene scene = ground_scene(kLine, {test::half_plane_occluder()});
   const RenderResult r = render_with(scene, [](IntegratorSettings& s) {
-    s.packets = false;
-    s.block_size = 0;
-    s.complex_samples = 0;
+    s.set("packets", false);
+    s.set("blocks", "off");
+    s.set("complex_samples", 0);
   });
   const auto& noise = r.image.at("visibility.noise").values;
   const auto& fraction = r.image.at("visibility.fraction").values;
@@ -103,10 +103,11 @@ TEST_CASE("packets, blocks and boundary-value illumination change the cost, not 
       const char* name;
       std::function<void(IntegratorSettings&)> edit;
     };
-    const Switch switches[] = {{"packets off", [](auto& s) { s.packets = false; }},
-                               {"blocks off", [](auto& s) { s.block_size = 0; }},
-                               {"blocks 16", [](auto& s) { s.block_size = 16; }},
-                               {"boundary value on", [](auto& s) { s.boundary_value = true; }}};
+    const Switch switches[] = {
+        {"packets off", [](auto& s) { s.set("packets", false); }},
+        {"blocks off", [](auto& s) { s.set("blocks", "off"); }},
+        {"blocks 16", [](auto& s) { s.set("blocks", 16); }},
+        {"boundary value on", [](auto& s) { s.set("boundary_value", true); }}};
     for (const Switch& sw : switches) {
       INFO(sw.name);
       const RenderResult other = render_with(scene, sw.edit);
@@ -130,8 +131,8 @@ TEST_CASE("on a grille of thin bars the adaptive estimate converges to the refer
   // than the initial patches, so corners alone miss them (a bias no threshold removes).
   const Scene scene = ground_scene(kRect, grille(0.04f, 0.12f));
   RenderParams ref;
-  ref.settings.type = IntegratorType::brute;
-  ref.settings.samples_per_pixel = 1024;
+  ref.settings.type = "brute";
+  ref.settings.set("spp", 1024);
   const Image reference = render(scene, ref).image;
   ref.settings.seed = 99;
   // The reference's own noise: two independent references differ by sqrt(2) times it. (The
@@ -140,14 +141,14 @@ TEST_CASE("on a grille of thin bars the adaptive estimate converges to the refer
   const double floor = rmse(render(scene, ref).image, reference) / std::sqrt(2.0);
 
   const double unguarded =
-      rmse(render_with(scene, [](auto& s) { s.complex_samples = 0; }).image, reference);
+      rmse(render_with(scene, [](auto& s) { s.set("complex_samples", 0); }).image, reference);
   auto error_with = [&](int initial, int depth, double noise, int fallback) {
     return rmse(render_with(scene,
                             [&](IntegratorSettings& s) {
-                              s.initial_patches = initial;
-                              s.max_depth = depth;
-                              s.noise_threshold = noise;
-                              s.complex_samples = fallback;
+                              s.set("initial_patches", initial);
+                              s.set("max_depth", depth);
+                              s.set("noise_threshold", noise);
+                              s.set("complex_samples", fallback);
                             })
                     .image,
                 reference);
@@ -167,11 +168,11 @@ TEST_CASE("on a grille of thin bars the adaptive estimate converges to the refer
   const RenderResult one = render_with(
       scene, [](auto&) {}, 1);
   RenderParams two;
-  two.settings.type = IntegratorType::adaptive;
+  two.settings.type = "adaptive";
   two.threads = 2;
   two.tile_size = 8;
   const RenderResult other = render(scene, two);
   CHECK(one.image.at("R").values == other.image.at("R").values);
-  CHECK(one.stats.complex_points > 0);
-  CHECK(one.stats.complex_points == other.stats.complex_points);
+  CHECK(one.stats.counter("complex_points") > 0);
+  CHECK(one.stats.counter("complex_points") == other.stats.counter("complex_points"));
 }

@@ -79,7 +79,7 @@ float at(const Image& img, const char* channel, int x, int y) {
 }  // namespace
 
 struct IntegratorCase {
-  IntegratorType type;
+  const char* type;
   int spp;
   float tolerance;    // per pixel, of the lit radiance at x = 1
   int max_depth = 0;  // adaptive: 0 keeps the default
@@ -88,21 +88,21 @@ struct IntegratorCase {
 
 TEST_CASE("every integrator matches the exact soft shadow of a half-plane", "[render]") {
   const IntegratorCase cases[] = {
-      {IntegratorType::brute, 1024, 0.01f},
+      {"brute", 1024, 0.01f},
       // 1024: the radial parameterisation of polygons stratifies a straight edge less well than
       // a rect's grid, so 256 samples leave noise above the tolerance there.
-      {IntegratorType::ratio, 1024, 0.01f},
-      {IntegratorType::adaptive, 0, 0.06f},          // defaults: tuned for speed
-      {IntegratorType::adaptive, 0, 0.04f, 6, 16}};  // finer: tighter
+      {"ratio", 1024, 0.01f},
+      {"adaptive", 0, 0.06f},          // defaults: tuned for speed
+      {"adaptive", 0, 0.04f, 6, 16}};  // finer: tighter
   for (const IntegratorCase& ic : cases)
     for (const Light& light : {Light(kRect), Light(kLine), Light(kTriangle), Light(hexagon())}) {
-      INFO(integrator_name(ic.type) << " " << light_type_name(light));
+      INFO(ic.type << " " << light_type_name(light));
       Scene scene = half_plane_scene(light);
       RenderParams params;
       params.settings.type = ic.type;
-      if (ic.spp) params.settings.samples_per_pixel = ic.spp;
-      if (ic.max_depth) params.settings.max_depth = ic.max_depth;
-      if (ic.initial_patches) params.settings.initial_patches = ic.initial_patches;
+      if (ic.spp) params.settings.set("spp", ic.spp);
+      if (ic.max_depth) params.settings.set("max_depth", ic.max_depth);
+      if (ic.initial_patches) params.settings.set("initial_patches", ic.initial_patches);
       RenderResult r = render(scene, params);
       const Image& img = r.image;
       const int y = 8;
@@ -133,7 +133,7 @@ TEST_CASE("every integrator matches the exact soft shadow of a half-plane", "[re
         if (p.x < 0.25f)
           CHECK(got >= previous - 0.2f * ic.tolerance * exact_radiance(light, {1, 0, 0}));
         previous = std::max(previous, got);
-        if (ic.type != IntegratorType::adaptive) CHECK(at(img, "visibility.tests", x, y) > 0);
+        if (std::string(ic.type) != "adaptive") CHECK(at(img, "visibility.tests", x, y) > 0);
       }
       CHECK(lit_pixels > 5);
       CHECK(umbra_pixels > 5);
@@ -145,19 +145,21 @@ TEST_CASE("every integrator matches the exact soft shadow of a half-plane", "[re
 }
 
 TEST_CASE("the image does not depend on thread count or tile size", "[render]") {
-  for (IntegratorType type :
-       {IntegratorType::brute, IntegratorType::ratio, IntegratorType::adaptive})
-    for (PatchSamples placement : {PatchSamples::corner, PatchSamples::jittered}) {
-      if (type != IntegratorType::adaptive && placement == PatchSamples::jittered) continue;
-      INFO(integrator_name(type) << (placement == PatchSamples::jittered ? " jittered" : ""));
+  for (std::string type : {"brute", "ratio", "adaptive"})
+    for (const char* placement : {"corner", "jittered"}) {
+      const bool adaptive = type == "adaptive";
+      if (!adaptive && std::string(placement) == "jittered") continue;
+      INFO(type << " " << placement);
       Scene scene = half_plane_scene(kRect);
       scene.camera.width = 43;
       scene.camera.height = 29;
       RenderParams one;
       one.threads = 1;
       one.settings.type = type;
-      one.settings.samples_per_pixel = 37;
-      one.settings.patch_samples = placement;
+      if (adaptive)
+        one.settings.set("patch_samples", placement);
+      else
+        one.settings.set("spp", 37);
       RenderParams two = one;
       two.threads = 2;
       two.tile_size = 8;
@@ -171,8 +173,8 @@ TEST_CASE("the image does not depend on thread count or tile size", "[render]") 
   // A different seed is different noise around the same answer.
   Scene scene = half_plane_scene(kRect);
   RenderParams one;
-  one.settings.type = IntegratorType::brute;
-  one.settings.samples_per_pixel = 37;
+  one.settings.type = "brute";
+  one.settings.set("spp", 37);
   RenderParams other = one;
   other.settings.seed = 12345;
   CHECK(render(scene, other).image.at("R").values != render(scene, one).image.at("R").values);
@@ -193,8 +195,8 @@ TEST_CASE("a mirror floor shows the lit ceiling it reflects, exactly", "[render]
   s.camera = half_plane_scene(kRect).camera;
 
   RenderParams params;
-  params.settings.type = IntegratorType::brute;
-  params.settings.samples_per_pixel = 256;
+  params.settings.type = "brute";
+  params.settings.set("spp", 256);
   params.settings.reflection_depth = 0;
   RenderResult flat = render(s, params);
   float sum_flat = 0;
@@ -222,8 +224,26 @@ TEST_CASE("bad render parameters are errors", "[render][errors]") {
   p.width = 0;
   CHECK_THROWS_AS(render(scene, p), InputError);
   p = {};
-  p.settings.samples_per_pixel = -3;
-  CHECK_THROWS_AS(render(scene, p), InputError);
+  p.settings.type = "brute";
+  p.settings.set("spp", -3);
+  CHECK_THROWS_WITH(render(scene, p), Catch::Contains("spp: value -3 out of range [1, 1048576]"));
+  p = {};
+  p.settings.set("max_depth", "deep", "", "--max-depth");
+  CHECK_THROWS_WITH(render(scene, p),
+                    Catch::Contains("--max-depth: expected an integer, not 'deep'"));
+  p = {};
+  p.settings.set("blocks", 5);
+  CHECK_THROWS_WITH(render(scene, p),
+                    Catch::Contains("unknown value '5' (choices: 4, 8, 16, off)"));
+  p = {};
+  p.settings.set("noise_treshold", 0.5);  // misspelt: no integrator has it
+  CHECK_THROWS_WITH(render(scene, p),
+                    Catch::Contains("unknown integrator parameter 'noise_treshold'"));
+  p = {};
+  p.settings.type = "magic";
+  CHECK_THROWS_WITH(
+      render(scene, p),
+      Catch::Contains("unknown integrator 'magic' (choices: adaptive, brute, ratio)"));
   p = {};
   p.width = RenderLimits::kMaxResolution + 1;
   CHECK_THROWS_WITH(render(scene, p), Catch::Contains("out of range"));

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "penumbra/error.h"
+#include "penumbra/render.h"
 #include "penumbra/scene_loader.h"
 #include "test_util.h"
 
@@ -22,7 +23,8 @@ const char* kValid = R"({
 
 std::string error_of(const std::string& text) {
   try {
-    parse_json_scene(text, "bad.json", PENUMBRA_TEST_DATA_DIR);
+    // Integrator parameters are checked as a render starts checks them.
+    check_settings(parse_json_scene(text, "bad.json", PENUMBRA_TEST_DATA_DIR).integrator);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -49,7 +51,7 @@ TEST_CASE("the bundled default scene loads", "[scene]") {
   CHECK(s.camera.height == 600);
   CHECK(s.materials.size() == 4);  // default + 3 named
   REQUIRE(s.integrator.type);
-  CHECK(*s.integrator.type == IntegratorType::adaptive);
+  CHECK(*s.integrator.type == "adaptive");
 }
 
 TEST_CASE("a valid scene parses with transforms applied", "[scene]") {

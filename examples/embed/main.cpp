@@ -45,8 +45,8 @@ int main(int argc, char** argv) {
     scene.camera = penumbra::Camera::framing(b, width, height);
 
     penumbra::RenderParams params;
-    params.settings.type = penumbra::IntegratorType::adaptive;
-    params.settings.noise_threshold = 0.5;
+    params.settings.type = "adaptive";
+    params.settings.set("noise_threshold", 0.5);
     params.threads = 0;  // every core
     params.progress = [](size_t done, size_t total) {
       if (done == total) std::fprintf(stderr, "rendered %zu tiles\n", total);

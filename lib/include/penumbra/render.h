@@ -15,6 +15,8 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "penumbra/image.h"
 #include "penumbra/scene.h"
@@ -29,7 +31,7 @@ struct RenderLimits {
   static constexpr int kMaxSamplesPerPixel = 1 << 20;
   static constexpr int kMaxReflectionDepth = 8;
   int max_resolution = kMaxResolution;              ///< per side
-  int max_samples_per_pixel = kMaxSamplesPerPixel;  ///< brute, ratio
+  int max_samples_per_pixel = kMaxSamplesPerPixel;  ///< light samples (brute, ratio: spp)
   int max_reflection_depth = kMaxReflectionDepth;
   uint64_t max_triangles = 0;  ///< 0: no fixed limit, only the memory estimate's
   /// The share of the machine's available memory (MemAvailable) the estimated footprint (BVH,
@@ -55,7 +57,6 @@ struct RenderParams {
 struct RenderStats {
   std::string integrator;
   int width = 0, height = 0;
-  int samples_per_pixel = 0;
   uint64_t seed = 0;
   int reflection_depth = 0;
   int threads = 0;
@@ -65,18 +66,23 @@ struct RenderStats {
   uint64_t triangles = 0;
   double build_seconds = 0;   ///< acceleration structure
   double render_seconds = 0;  ///< tracing and shading (wall clock)
-  /// Adaptive integrator only: patches whose visibility was classified, patches split, 4x4
-  /// packets traced together / split into single points, inner points solved by boundary-value
-  /// interpolation, block-interior points decided by their block's perimeter.
-  uint64_t patches_visited = 0, subdivisions = 0, coherent_packets = 0, split_packets = 0;
-  uint64_t interpolated_points = 0, classified_points = 0;
-  /// Points (times lights) the adaptive integrator handed to its ratio-estimator fallback
-  /// because their visibility changed too often across the initial patches.
-  uint64_t complex_points = 0;
   /// Thread-seconds inside occlusion queries, and in the rest of shading (estimation): the
   /// balance between visibility cost and bookkeeping.
   double trace_thread_seconds = 0, estimate_thread_seconds = 0;
-  AdaptiveParams adaptive;  ///< the parameters used (adaptive only)
+  /// The integrator's parameters as used (defaults included), in its table's order.
+  std::vector<ParameterSetting> parameters;
+  /// The integrator's own counters by name (the adaptive one: patches visited, subdivisions,
+  /// coherent and split packets, interpolated, classified and fallback points).
+  std::vector<std::pair<std::string, uint64_t>> counters;
+  /// Settings that had no effect (a parameter of another integrator), one sentence each.
+  std::vector<std::string> warnings;
+
+  /// The counter called `name`, 0 when there is none.
+  uint64_t counter(const std::string& name) const {
+    for (const auto& c : counters)
+      if (c.first == name) return c.second;
+    return 0;
+  }
 };
 
 /// The rendered image and its statistics.
@@ -88,6 +94,11 @@ struct RenderResult {
   Image image;
   RenderStats stats;
 };
+
+/// Checks `settings` as a render would, before any work: the integrator's name and every value
+/// against its parameter table (InputError naming where a bad value was given). Returns what
+/// would have no effect (a parameter of another integrator), one sentence each.
+std::vector<std::string> check_settings(const IntegratorSettings& settings);
 
 /// Renders `scene`. Throws InputError for parameters out of range, CancelledError on cancel.
 RenderResult render(const Scene& scene, const RenderParams& params = {});

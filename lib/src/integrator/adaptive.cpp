@@ -33,6 +33,7 @@
 #include <deque>
 
 #include "../lights/light_model.h"
+#include "adaptive_params.h"
 #include "direct_light_estimator.h"
 #include "ray_batch.h"
 #include "sampled_visibility.h"
@@ -42,6 +43,22 @@ namespace penumbra::integrator {
 namespace {
 
 constexpr int kMaxLanes = 16;
+
+// What the estimator counts, reported by name in the render statistics.
+enum Counter {
+  kPatchesVisited,      // patches whose visibility was classified
+  kSubdivisions,        // patches split
+  kCoherentPackets,     // 4x4 packets traced together
+  kSplitPackets,        // packets split into single points
+  kInterpolatedPoints,  // inner points solved by boundary-value interpolation
+  kClassifiedPoints,    // block-interior points their block's perimeter decided (no rays)
+  kComplexPoints,       // points x lights solved by the ratio-estimator fallback
+  kCounterCount
+};
+const char* const kCounterNames[kCounterCount] = {
+    "patches_visited",     "subdivisions",      "coherent_packets", "split_packets",
+    "interpolated_points", "classified_points", "complex_points"};
+static_assert(kCounterCount <= EstimatorCounters::kMaxNamed);
 
 enum class Status : uint8_t { none, lit, umbra, mixed };
 
@@ -160,6 +177,14 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     }
   }
 
+  int tile_alignment() const override { return std::max(4, params_.block_size); }
+  std::vector<std::string> counter_names() const override {
+    return {std::begin(kCounterNames), std::end(kCounterNames)};
+  }
+  std::vector<ParameterSetting> parameters() const override {
+    return adaptive_parameters().values(params_);
+  }
+
  private:
   struct Workspace {
     Workspace(const PointGrid& g, size_t lights, uint64_t s, EstimatorCounters& c)
@@ -255,7 +280,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           r.status = r.total > 0 ? decided[l] : Status::none;
           r.solved = true;
         }
-        ws.counters.classified_points += all_decided;
+        ws.counters.named[kClassifiedPoints] += all_decided;
       }
     if (!any_to_solve) return;
     // The rest of the interior, as 4x4 packets.
@@ -324,7 +349,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         r.solved = true;
       }
     }
-    ws.counters.interpolated_points += any_fallback ? 0 : inner.size();
+    ws.counters.named[kInterpolatedPoints] += any_fallback ? 0 : inner.size();
     if (any_fallback) solve_points(ws, inner, fallback);
   }
 
@@ -363,7 +388,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const double f = v.fraction();
     r.visible = r.total * f;
     r.status = f >= 1 ? Status::lit : (f <= 0 ? Status::umbra : Status::mixed);
-    ++ws.counters.complex_points;
+    ++ws.counters.named[kComplexPoints];
   }
 
   // Lanes for which a probe (a scrambled-Sobol' point of the light) disagrees with the initial
@@ -416,10 +441,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
             packet.point[packet.count++] = points[i];
         if (packet.count == 0) continue;
         if (params_.packets && packet.count > 1 && coherent(ws, packet, l)) {
-          ++ws.counters.coherent_packets;
+          ++ws.counters.named[kCoherentPackets];
           solve_packet(ws, packet, l);
         } else {
-          if (packet.count > 1) ++ws.counters.split_packets;
+          if (packet.count > 1) ++ws.counters.named[kSplitPackets];
           for (int i = 0; i < packet.count; ++i) {
             Packet single;
             single.count = 1;
@@ -512,7 +537,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     if (params_.illumination_threshold > 0)
       count = std::clamp(int(std::ceil(light.apparent_size(pv.position, pv.normal) /
                                        params_.illumination_threshold)),
-                         1, params_.max_initial_patches);
+                         1, AdaptiveParams::kMaxInitialPatches);
     int nu = count, nv = 1;
     if (light.is_area()) {
       const lights::ParamRect whole;
@@ -630,7 +655,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       ws.next.clear();
       for (size_t pi = 0; pi < ws.level.size(); ++pi) {
         const Patch& patch = ws.level[pi];
-        ++ws.counters.patches_visited;
+        ++ws.counters.named[kPatchesVisited];
         const uint32_t* idx = &patch_samples[pi * size_t(per_patch)];
         LaneMask all = active, none = active;
         for (int q = 0; q < per_patch; ++q) {
@@ -664,7 +689,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                                  decision_noise > params_.noise_threshold);
         if (mixed && split_more) {
           split(light, pv, patch, next_id, ws.next);
-          ++ws.counters.subdivisions;
+          ++ws.counters.named[kSubdivisions];
           continue;
         }
         // Accept: every lane with occluded samples loses that share of the patch's factor.
@@ -755,10 +780,15 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
 }  // namespace
 
-std::unique_ptr<DirectLightEstimator> make_adaptive_estimator(const Scene& scene,
-                                                              const backend::RayQueries& rays,
-                                                              const AdaptiveParams& params) {
-  return std::make_unique<AdaptiveEstimator>(scene, rays, params);
+const Integrator& adaptive_integrator() {
+  static const Integrator i = {
+      "adaptive",
+      "adaptive patch subdivision: a few shadow rays per patch, analytic patch illumination",
+      adaptive_parameters().info(), [](const EstimatorContext& c, const GivenParameters& given) {
+        return std::make_unique<AdaptiveEstimator>(c.scene, c.rays,
+                                                   adaptive_parameters().read(given));
+      }};
+  return i;
 }
 
 }  // namespace penumbra::integrator

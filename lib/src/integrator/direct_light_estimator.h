@@ -6,7 +6,11 @@
 // numbers.
 
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "../backend/ray_queries.h"
 #include "penumbra/render.h"
@@ -42,16 +46,12 @@ struct PointGrid {
   const ShadingPoint* points = nullptr;
 };
 
-/// Counters an estimator adds to (one per thread; summed by the renderer).
+/// Counters an estimator adds to (one per thread; summed by the renderer): the backend's, and
+/// the estimator's own, which it names in counter_names().
 struct EstimatorCounters {
+  static constexpr int kMaxNamed = 16;
   backend::QueryCounters queries;
-  uint64_t patches_visited = 0;
-  uint64_t subdivisions = 0;
-  uint64_t coherent_packets = 0;
-  uint64_t split_packets = 0;
-  uint64_t interpolated_points = 0;
-  uint64_t classified_points = 0;  ///< interior points a block's perimeter decided (no rays)
-  uint64_t complex_points = 0;     ///< point-lights solved by the ratio-estimator fallback
+  uint64_t named[kMaxNamed] = {};
 };
 
 class DirectLightEstimator {
@@ -61,18 +61,37 @@ class DirectLightEstimator {
   /// seed; the result must depend only on it, the scene and the grid's pixel coordinates.
   virtual void estimate(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
                         DirectLight* out) const = 0;
+  /// Tiles start on multiples of this many pixels, so that an estimator that works on pixel
+  /// blocks sees the same blocks whatever the tile size and thread count.
+  virtual int tile_alignment() const { return 1; }
+  /// The names of EstimatorCounters::named[0 .. size), for statistics.
+  virtual std::vector<std::string> counter_names() const { return {}; }
+  /// The parameters in use, for statistics.
+  virtual std::vector<ParameterSetting> parameters() const { return {}; }
 };
 
-/// Monte Carlo baselines (DESIGN.md §2.8) with `samples` scrambled-Sobol' points per light:
-/// brute force estimates the full illumination; the ratio estimator multiplies the analytic
-/// unoccluded irradiance by the contribution-weighted visible fraction of the samples.
-std::unique_ptr<DirectLightEstimator> make_monte_carlo_estimator(const Scene& scene,
-                                                                 const backend::RayQueries& rays,
-                                                                 int samples, bool ratio);
+/// What an estimator is made from.
+struct EstimatorContext {
+  const Scene& scene;
+  const backend::RayQueries& rays;
+  const RenderLimits& limits;
+};
 
-/// The adaptive linear/area-light estimator (adaptive.cpp).
-std::unique_ptr<DirectLightEstimator> make_adaptive_estimator(const Scene& scene,
-                                                              const backend::RayQueries& rays,
-                                                              const AdaptiveParams& params);
+/// Given parameter values by key (only the integrator's own are read).
+using GivenParameters = std::map<std::string, GivenParameter>;
+
+/// An integrator: its name, its parameters, and how to make its estimator (which throws
+/// InputError for a bad value). The registry is integrators.cpp.
+struct Integrator {
+  std::string name;
+  std::string summary;
+  std::vector<ParameterInfo> parameters;
+  std::function<std::unique_ptr<DirectLightEstimator>(const EstimatorContext&,
+                                                      const GivenParameters&)>
+      make;
+};
+
+/// The integrator called `name`, or nullptr.
+const Integrator* find_integrator(const std::string& name);
 
 }  // namespace penumbra::integrator

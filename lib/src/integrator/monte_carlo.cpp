@@ -3,16 +3,34 @@
 // shading point sees (above its horizon, in front of the light) go through the same RayBatch as
 // the adaptive estimator's rays, one point x up to 16 light samples per packet.
 
+#include "parameter_table.h"
+#include "penumbra/error.h"
 #include "penumbra/irradiance.h"
 #include "sampled_visibility.h"
 
 namespace penumbra::integrator {
 namespace {
 
+struct MonteCarloParams {
+  int samples = 100;  ///< light samples per point and light
+};
+
+const ParameterTable<MonteCarloParams>& monte_carlo_parameters() {
+  static const ParameterTable<MonteCarloParams> table = ParameterTable<MonteCarloParams>().integer(
+      "spp", &MonteCarloParams::samples, 1, RenderLimits::kMaxSamplesPerPixel,
+      "light samples per point per light");
+  return table;
+}
+
 class MonteCarloEstimator final : public DirectLightEstimator {
  public:
-  MonteCarloEstimator(const Scene& scene, const backend::RayQueries& rays, int samples, bool ratio)
-      : lights_(scene.lights), rays_(rays), samples_(samples), ratio_(ratio) {
+  MonteCarloEstimator(const Scene& scene, const backend::RayQueries& rays,
+                      const MonteCarloParams& params, bool ratio)
+      : lights_(scene.lights),
+        rays_(rays),
+        params_(params),
+        samples_(params.samples),
+        ratio_(ratio) {
     for (const Light& l : lights_) models_.push_back(lights::make_light_model(l));
   }
 
@@ -27,6 +45,10 @@ class MonteCarloEstimator final : public DirectLightEstimator {
             pixel_seed(seed, uint32_t(grid.x0 + x), uint32_t(grid.y0 + y), uint32_t(grid.bounce)),
             counters);
       }
+  }
+
+  std::vector<ParameterSetting> parameters() const override {
+    return monte_carlo_parameters().values(params_);
   }
 
  private:
@@ -66,16 +88,35 @@ class MonteCarloEstimator final : public DirectLightEstimator {
   const std::vector<Light>& lights_;
   std::vector<std::unique_ptr<lights::LightModel>> models_;
   const backend::RayQueries& rays_;
+  MonteCarloParams params_;
   int samples_;
   bool ratio_;
 };
 
+Integrator monte_carlo_integrator(const char* name, const char* summary, bool ratio) {
+  return {name, summary, monte_carlo_parameters().info(),
+          [ratio](const EstimatorContext& c, const GivenParameters& given) {
+            const MonteCarloParams p = monte_carlo_parameters().read(given);
+            if (p.samples > c.limits.max_samples_per_pixel)
+              throw InputError(given.at("spp").file, given.at("spp").element,
+                               "value " + std::to_string(p.samples) + " is above the limit of " +
+                                   std::to_string(c.limits.max_samples_per_pixel));
+            return std::make_unique<MonteCarloEstimator>(c.scene, c.rays, p, ratio);
+          }};
+}
+
 }  // namespace
 
-std::unique_ptr<DirectLightEstimator> make_monte_carlo_estimator(const Scene& scene,
-                                                                 const backend::RayQueries& rays,
-                                                                 int samples, bool ratio) {
-  return std::make_unique<MonteCarloEstimator>(scene, rays, samples, ratio);
+const Integrator& brute_integrator() {
+  static const Integrator i =
+      monte_carlo_integrator("brute", "Monte Carlo: spp light samples per point and light", false);
+  return i;
+}
+
+const Integrator& ratio_integrator() {
+  static const Integrator i = monte_carlo_integrator(
+      "ratio", "analytic unoccluded light x the visible fraction of spp samples", true);
+  return i;
 }
 
 }  // namespace penumbra::integrator

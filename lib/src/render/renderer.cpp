@@ -17,55 +17,87 @@
 #include "../backend/ray_queries.h"
 #include "../core/system_memory.h"
 #include "../integrator/direct_light_estimator.h"
+#include "../integrator/parameter_table.h"
 #include "../integrator/sampler.h"
 #include "penumbra/error.h"
 #include "penumbra/render.h"
+#include "penumbra/stopwatch.h"
+#include "penumbra/text.h"
 
 namespace penumbra {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 struct Resolved {
-  IntegratorType integrator;
-  int spp;
+  const integrator::Integrator* integrator;
   uint64_t seed;
   int reflection_depth;
-  AdaptiveParams adaptive;
+  IntegratorSettings settings;  // the command line's over the scene's
   Camera camera;
   int threads;
-  int tile;
+  std::vector<std::string> warnings;
 };
 
+void check(bool ok, const std::string& what) {
+  if (!ok) throw InputError(what);
+}
+
+// The integrator named, and which given parameters it does not take: a parameter of another
+// integrator has no effect (a warning); one no integrator has is an error naming where it was.
+const integrator::Integrator& choose_integrator(const IntegratorSettings& s,
+                                                std::vector<std::string>& warnings) {
+  const std::string name = s.type.value_or(kDefaultIntegrator);
+  const integrator::Integrator* chosen = integrator::find_integrator(name);
+  if (!chosen)
+    throw InputError(
+        "", s.type_origin,
+        "unknown integrator '" + name + "' (choices: " + join(integrator_names()) + ")");
+  auto takes = [](const integrator::Integrator& i, const std::string& key) {
+    for (const ParameterInfo& p : i.parameters)
+      if (p.key == key) return true;
+    return false;
+  };
+  for (const auto& [key, given] : s.parameters) {
+    if (takes(*chosen, key)) continue;
+    std::vector<std::string> others;
+    for (const std::string& other : integrator_names()) {
+      const integrator::Integrator& i = *integrator::find_integrator(other);
+      for (const ParameterInfo& p : i.parameters)
+        if (p.key == key) integrator::check_parameter(p, given);  // bad for any integrator
+      if (takes(i, key)) others.push_back(other);
+    }
+    const std::string where =
+        given.file.empty() ? given.element : given.file + ": " + given.element;
+    if (others.empty()) {
+      std::vector<std::string> keys;
+      for (const ParameterInfo& p : chosen->parameters) keys.push_back(p.key);
+      throw InputError(given.file, given.element,
+                       "unknown integrator parameter '" + key + "' (" + name +
+                           " takes: " + (keys.empty() ? std::string("none") : join(keys)) + ")");
+    }
+    warnings.push_back(where + " has no effect with the " + name + " integrator (it is for " +
+                       join(others) + ")");
+  }
+  return *chosen;
+}
+
 Resolved resolve(const Scene& scene, const RenderParams& p) {
-  const IntegratorSettings s = p.settings.over(scene.integrator);
   Resolved r;
-  r.integrator = s.type.value_or(IntegratorType::adaptive);
-  r.spp = s.samples_per_pixel.value_or(100);
-  r.seed = s.seed.value_or(0);
-  r.reflection_depth = s.reflection_depth.value_or(1);
-  r.adaptive = s.adaptive();
+  r.settings = p.settings.over(scene.integrator);
+  r.warnings = check_settings(r.settings);
+  r.integrator = integrator::find_integrator(r.settings.type.value_or(kDefaultIntegrator));
+  r.seed = r.settings.seed.value_or(0);
+  r.reflection_depth = r.settings.reflection_depth.value_or(1);
   r.camera = scene.camera;
   if (p.width) r.camera.width = *p.width;
   if (p.height) r.camera.height = *p.height;
   r.threads = p.threads > 0 ? p.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-  r.tile = (p.tile_size + 7) / 8 * 8;
 
-  auto check = [](bool ok, const std::string& what) {
-    if (!ok) throw InputError(what);
-  };
   const RenderLimits& limits = p.limits;
   const int max_res = limits.max_resolution;
   check(r.camera.width >= 1 && r.camera.width <= max_res && r.camera.height >= 1 &&
             r.camera.height <= max_res,
         "resolution " + std::to_string(r.camera.width) + "x" + std::to_string(r.camera.height) +
             " out of range (1.." + std::to_string(max_res) + " per side)");
-  check(r.spp >= 1 && r.spp <= limits.max_samples_per_pixel,
-        "samples per pixel " + std::to_string(r.spp) + " out of range (1.." +
-            std::to_string(limits.max_samples_per_pixel) + ")");
   check(r.reflection_depth >= 0 && r.reflection_depth <= limits.max_reflection_depth,
         "reflection depth " + std::to_string(r.reflection_depth) + " out of range (0.." +
             std::to_string(limits.max_reflection_depth) + ")");
@@ -89,18 +121,16 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
   check(p.tile_size >= 1 && p.tile_size <= 1024, "tile size out of range (1..1024)");
   check(p.threads >= 0 && p.threads <= 1024, "thread count out of range (0..1024)");
   check(!scene.lights.empty(), "the scene has no lights");
-  if (r.integrator == IntegratorType::adaptive && r.adaptive.block_size > 0)
-    r.tile = (r.tile + r.adaptive.block_size - 1) / r.adaptive.block_size * r.adaptive.block_size;
   return r;
 }
 
 // TSC cycles per second, measured once, to report cycle counts as seconds.
 double tsc_per_second() {
   static const double rate = [] {
-    auto t0 = Clock::now();
+    Stopwatch clock;
     uint64_t c0 = __rdtsc();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    return double(__rdtsc() - c0) / seconds_since(t0);
+    return double(__rdtsc() - c0) / clock.seconds();
   }();
   return rate;
 }
@@ -210,34 +240,44 @@ class TileRenderer {
 
 }  // namespace
 
+std::vector<std::string> check_settings(const IntegratorSettings& settings) {
+  std::vector<std::string> warnings;
+  const integrator::Integrator& chosen = choose_integrator(settings, warnings);
+  for (const ParameterInfo& info : chosen.parameters)
+    if (auto it = settings.parameters.find(info.key); it != settings.parameters.end())
+      integrator::check_parameter(info, it->second);
+  return warnings;
+}
+
 RenderResult render(const Scene& scene, const RenderParams& params) {
   const Resolved r = resolve(scene, params);
   RenderResult result;
   RenderStats& stats = result.stats;
-  stats.integrator = integrator_name(r.integrator);
+  stats.integrator = r.integrator->name;
   stats.width = r.camera.width;
   stats.height = r.camera.height;
-  stats.samples_per_pixel = r.integrator == IntegratorType::adaptive ? 0 : r.spp;
   stats.seed = r.seed;
   stats.reflection_depth = r.reflection_depth;
   stats.threads = r.threads;
   stats.triangles = scene.triangle_count();
-  if (r.integrator == IntegratorType::adaptive) stats.adaptive = r.adaptive;
+  stats.warnings = r.warnings;
 
   tbb::task_arena arena(r.threads);
   std::unique_ptr<backend::RayQueries> rays;
-  auto t0 = Clock::now();
+  Stopwatch build;
   arena.execute([&] { rays = std::make_unique<backend::RayQueries>(scene); });
-  stats.build_seconds = seconds_since(t0);
+  stats.build_seconds = build.seconds();
 
-  std::unique_ptr<integrator::DirectLightEstimator> estimator =
-      r.integrator == IntegratorType::adaptive
-          ? integrator::make_adaptive_estimator(scene, *rays, r.adaptive)
-          : integrator::make_monte_carlo_estimator(scene, *rays, r.spp,
-                                                   r.integrator == IntegratorType::ratio);
+  const std::unique_ptr<integrator::DirectLightEstimator> estimator =
+      r.integrator->make({scene, *rays, params.limits}, r.settings.parameters);
+  stats.parameters = estimator->parameters();
+  const std::vector<std::string> counter_names = estimator->counter_names();
+  // Tiles are a multiple of 8 pixels and of the estimator's blocks.
+  const int align = estimator->tile_alignment();
+  const int tile = ((params.tile_size + 7) / 8 * 8 + align - 1) / align * align;
   TileRenderer tiles(scene, *rays, *estimator, r);
 
-  const int W = r.camera.width, H = r.camera.height, T = r.tile;
+  const int W = r.camera.width, H = r.camera.height, T = tile;
   Image& img = result.image;
   img = Image(W, H);
   TileRenderer::Output out{img.add_channel("R").values.data(),
@@ -257,12 +297,12 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   uint64_t reflection_total = 0;
   double busy_seconds = 0;
 
-  t0 = Clock::now();
+  Stopwatch rendering;
   arena.execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<size_t>(0, tile_count, 1), [&](const tbb::blocked_range<size_t>& range) {
           backend::enable_fast_float_mode();
-          auto busy0 = Clock::now();
+          Stopwatch busy;
           integrator::EstimatorCounters counters;
           uint64_t reflections = 0;
           for (size_t tile = range.begin(); tile != range.end(); ++tile) {
@@ -280,31 +320,21 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
           std::lock_guard<std::mutex> lock(totals_mutex);
           totals.queries.visibility_tests += counters.queries.visibility_tests;
           totals.queries.closest_hit_queries += counters.queries.closest_hit_queries;
-          totals.patches_visited += counters.patches_visited;
-          totals.subdivisions += counters.subdivisions;
-          totals.coherent_packets += counters.coherent_packets;
-          totals.split_packets += counters.split_packets;
-          totals.interpolated_points += counters.interpolated_points;
-          totals.classified_points += counters.classified_points;
-          totals.complex_points += counters.complex_points;
           totals.queries.occlusion_cycles += counters.queries.occlusion_cycles;
+          for (int c = 0; c < integrator::EstimatorCounters::kMaxNamed; ++c)
+            totals.named[c] += counters.named[c];
           reflection_total += reflections;
-          busy_seconds += seconds_since(busy0);
+          busy_seconds += busy.seconds();
         });
   });
-  stats.render_seconds = seconds_since(t0);
+  stats.render_seconds = rendering.seconds();
   if (cancelled) throw CancelledError();
 
   stats.visibility_tests = totals.queries.visibility_tests;
   stats.reflection_rays = reflection_total;
   stats.camera_rays = totals.queries.closest_hit_queries - reflection_total;
-  stats.patches_visited = totals.patches_visited;
-  stats.subdivisions = totals.subdivisions;
-  stats.coherent_packets = totals.coherent_packets;
-  stats.split_packets = totals.split_packets;
-  stats.interpolated_points = totals.interpolated_points;
-  stats.classified_points = totals.classified_points;
-  stats.complex_points = totals.complex_points;
+  for (size_t c = 0; c < counter_names.size(); ++c)
+    stats.counters.emplace_back(counter_names[c], totals.named[c]);
   stats.trace_thread_seconds = double(totals.queries.occlusion_cycles) / tsc_per_second();
   stats.estimate_thread_seconds = std::max(0.0, busy_seconds - stats.trace_thread_seconds);
   return result;

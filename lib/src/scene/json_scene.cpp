@@ -181,56 +181,38 @@ TriangleMesh read_quad(const Node& node) {
   return make_quad_mesh(corner, eu, ev);
 }
 
-void read_integrator(const Node& node, IntegratorSettings& s) {
-  node.expect_object({"type", "spp", "seed", "reflection_depth", "patch_samples", "split",
-                      "initial_patches", "illumination_threshold", "noise_threshold", "max_depth",
-                      "samples_per_patch", "packets", "blocks", "boundary_value", "complex_samples",
-                      "complex_probes"});
-  // Parsers that throw InputError without a location get this element's location.
-  auto named = [&](const char* key, auto parse) {
-    Node n = node[key];
-    try {
-      return parse(n.string());
-    } catch (const InputError& e) {
-      n.fail(e.what());
-    }
-  };
-  auto boolean = [&](const char* key) {
-    Node n = node[key];
-    if (!n.raw().is_boolean()) n.fail("expected true or false");
-    return n.raw().get<bool>();
-  };
-  if (node.has("type")) s.type = named("type", parse_integrator);
-  if (node.has("patch_samples")) s.patch_samples = named("patch_samples", parse_patch_samples);
-  if (node.has("split")) s.split = named("split", parse_patch_split);
-  if (node.has("spp"))
-    s.samples_per_pixel = int(node["spp"].integer_in(1, RenderLimits::kMaxSamplesPerPixel));
+// The renderer's own keys are read here; every other key is a parameter of an integrator,
+// kept with its place in the file and checked against the chosen integrator's table when a
+// render starts (penumbra/parameters.h).
+void read_integrator(const Node& node, const std::string& file, IntegratorSettings& s) {
+  if (!node.raw().is_object()) node.fail("expected an object");
+  if (node.has("type")) {
+    s.type = node["type"].string();
+    s.type_origin = file + ": " + node["type"].pointer();
+  }
   if (node.has("seed")) s.seed = uint64_t(node["seed"].integer_in(0, INT64_MAX));
   if (node.has("reflection_depth"))
     s.reflection_depth =
         int(node["reflection_depth"].integer_in(0, RenderLimits::kMaxReflectionDepth));
-  if (node.has("initial_patches"))
-    s.initial_patches = int(node["initial_patches"].integer_in(1, 256));
-  if (node.has("illumination_threshold"))
-    s.illumination_threshold = node["illumination_threshold"].number_in(0, 1);
-  if (node.has("noise_threshold")) s.noise_threshold = node["noise_threshold"].number_in(0, 4);
-  if (node.has("max_depth")) s.max_depth = int(node["max_depth"].integer_in(0, 16));
-  if (node.has("samples_per_patch"))
-    s.samples_per_patch = int(node["samples_per_patch"].integer_in(1, 4));
-  if (node.has("packets")) s.packets = boolean("packets");
-  if (node.has("boundary_value")) s.boundary_value = boolean("boundary_value");
-  if (node.has("complex_samples"))
-    s.complex_samples = int(node["complex_samples"].integer_in(0, 4096));
-  if (node.has("complex_probes")) s.complex_probes = int(node["complex_probes"].integer_in(0, 16));
-  if (node.has("blocks")) {
-    Node b = node["blocks"];  // 4, 8, 16 or "off"
-    const std::string value =
-        b.raw().is_number_integer() ? std::to_string(b.raw().get<int64_t>()) : b.string();
-    try {
-      s.block_size = parse_block_size(value);
-    } catch (const InputError& e) {
-      b.fail(e.what());
-    }
+  for (auto it = node.raw().begin(); it != node.raw().end(); ++it) {
+    const std::string& key = it.key();
+    if (key == "type" || key == "seed" || key == "reflection_depth") continue;
+    const Node value = node[key.c_str()];
+    const json& v = value.raw();
+    ParameterValue given;
+    if (v.is_boolean())
+      given = v.get<bool>();
+    else if (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(INT64_MAX))
+      given = double(v.get<uint64_t>());
+    else if (v.is_number_integer())
+      given = v.get<int64_t>();
+    else if (v.is_number())
+      given = value.number();
+    else if (v.is_string())
+      given = v.get<std::string>();
+    else
+      value.fail("expected a number, a string or true/false");
+    s.set(key, given, file, value.pointer());
   }
 }
 
@@ -340,7 +322,7 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
   if (lights.size() == 0) lights.fail("a scene needs at least one light");
   for (size_t i = 0; i < lights.size(); ++i) scene.lights.push_back(read_light(lights.at(i)));
 
-  if (root.has("integrator")) read_integrator(root["integrator"], scene.integrator);
+  if (root.has("integrator")) read_integrator(root["integrator"], name, scene.integrator);
   return scene;
 }
 

@@ -1,0 +1,99 @@
+#pragma once
+// The adaptive integrator's parameters: the typed struct its hot loop reads (member initialisers
+// are the defaults measured best, docs/BENCHMARKS.md) and the table that binds each to its key.
+// Adding a parameter is a member here and its row below (docs/DESIGN.md, "How to add an
+// integrator parameter").
+
+#include "parameter_table.h"
+
+namespace penumbra::integrator {
+
+/// Where the adaptive integrator's visibility samples sit in a patch.
+enum class PatchSamples {
+  corner,   ///< on a lattice including the patch corners, shared with neighbouring patches
+  jittered  ///< the paper's literal reading: stratified jittered samples inside each patch
+};
+
+/// How patches are split.
+enum class PatchSplit {
+  midpoint,  ///< at the parameter midpoint (samples shared exactly between neighbours)
+  even       ///< so that the pivot sees the halves evenly: equal angle (lines), equal form
+             ///< factor (areas)
+};
+
+struct AdaptiveParams {
+  static constexpr int kMaxInitialPatches = 256;
+  PatchSamples patch_samples = PatchSamples::corner;
+  PatchSplit split = PatchSplit::midpoint;
+  /// Initial patches per light: an area light gets about this many in a grid shaped like the
+  /// light, a line this many segments. Ignored when illumination_threshold > 0.
+  int initial_patches = 9;
+  /// When > 0: the initial count is the pivot's form factor of the light divided by this (a
+  /// form-factor quantum per patch), clamped to [1, kMaxInitialPatches].
+  double illumination_threshold = 0;
+  /// Partly visible patches are split down to max_depth bisections below their initial size;
+  /// past that, up to noise_extra_depth more, only while their noise measure (discontinuities
+  /// per sample) is above noise_threshold.
+  int max_depth = 4;
+  double noise_threshold = 0.5;
+  int noise_extra_depth = 4;
+  /// Visibility samples per patch side: corner mode puts (k+1) per side on the lattice (k = 1:
+  /// the corners); jittered mode puts k per side inside (default 2).
+  int samples_per_patch = 1;
+  /// Share one decision per patch among the points of a 4x4 pixel block, tracing 16-wide packets.
+  bool packets = true;
+  /// Block classification: shade an N x N block's perimeter first; where it is all lit (or all
+  /// umbra) for a light, the interior takes the analytic value (or zero). 0 = off.
+  int block_size = 8;
+  /// Boundary-value illumination: the inner 2x2 points of a 4x4 block take their visible
+  /// fraction from the 12 boundary points where those vary smoothly.
+  bool boundary_value = false;
+  /// Corner mode's guard against occluders thinner than a patch, which corners can miss: after
+  /// the initial patches are classified, `complex_probes` scrambled-Sobol' probes of the light
+  /// are traced from the packet's pivot. Where one disagrees with the patch it falls in, the
+  /// packet (and the interior of its block when it is on a block's perimeter) is estimated by
+  /// the ratio estimator with `complex_samples` samples instead. complex_samples 0 = off.
+  int complex_samples = 64;
+  int complex_probes = 16;
+};
+
+/// One row per parameter: key, member, range or choices, help.
+inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
+  using P = AdaptiveParams;
+  static const ParameterTable<P> table =
+      ParameterTable<P>()
+          .choice("patch_samples", &P::patch_samples,
+                  {{"corner", PatchSamples::corner}, {"jittered", PatchSamples::jittered}},
+                  "visibility samples on the patch lattice (corner) or jittered inside")
+          .choice("split", &P::split,
+                  {{"midpoint", PatchSplit::midpoint}, {"even", PatchSplit::even}},
+                  "split at the midpoint or evenly for the pivot (equal angle / form factor)")
+          .integer("initial_patches", &P::initial_patches, 1, P::kMaxInitialPatches,
+                   "initial patches per light")
+          .real("illumination_threshold", &P::illumination_threshold, 0, 1,
+                "form factor per initial patch; > 0 replaces initial_patches")
+          .real("noise_threshold", &P::noise_threshold, 0, 4,
+                "past max_depth, more bisections while discontinuities/sample exceed this")
+          .integer("max_depth", &P::max_depth, 0, 16,
+                   "bisections of a partly visible patch below its initial size")
+          .integer("samples_per_patch", &P::samples_per_patch, 1, 4,
+                   "samples per patch side (corner: 1 = the corners; jittered: default 2)")
+          .boolean("packets", &P::packets, "4x4 points share decisions, traced as 16-wide packets")
+          .choice("blocks", &P::block_size, {{"4", 4}, {"8", 8}, {"16", 16}, {"off", 0}},
+                  "block classification size: a block's perimeter decides its interior")
+          .boolean("boundary_value", &P::boundary_value,
+                   "boundary-value illumination of the inner 2x2 points of a 4x4 block")
+          .integer("complex_samples", &P::complex_samples, 0, 4096,
+                   "samples of the ratio-estimator fallback where corners can miss thin "
+                   "occluders; 0 = off")
+          .integer("complex_probes", &P::complex_probes, 0, 16,
+                   "Sobol' probes per packet (from its pivot) that check the corners' "
+                   "classification")
+          .derive([](P& p, const std::set<std::string>& given) {
+            if (!given.count("samples_per_patch") && p.patch_samples == PatchSamples::jittered)
+              p.samples_per_patch = 2;
+          });
+  return table;
+}
+
+}  // namespace penumbra::integrator
