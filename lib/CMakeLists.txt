@@ -23,6 +23,7 @@ add_library(penumbra_scene
   src/core/plugins.cpp
   src/core/scene.cpp
   src/geometry/declared_counts.cpp
+  src/geometry/isolated_read.cpp
   src/geometry/mesh_analysis.cpp
   src/geometry/mesh_io.cpp
   src/geometry/mesh_readers.cpp
@@ -34,8 +35,19 @@ add_library(penumbra_scene
 target_include_directories(penumbra_scene PUBLIC ${PENUMBRA_PUBLIC_INCLUDE})
 target_link_libraries(penumbra_scene PRIVATE OpenMeshCore nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # OpenMesh's headers trigger warnings of their own; they are not ours to fix.
-set_source_files_properties(src/geometry/mesh_io.cpp PROPERTIES COMPILE_OPTIONS
-  "-Wno-deprecated-copy;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+set_source_files_properties(src/geometry/mesh_io.cpp src/geometry/isolated_read.cpp PROPERTIES
+  COMPILE_OPTIONS "-Wno-deprecated-copy;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+
+# OpenMesh's readers run in this helper program (src/geometry/isolated_read.h). The library finds
+# it beside itself (../libexec/penumbra/), at the install prefix, or in the build tree.
+add_executable(penumbra_read_mesh src/geometry/mesh_reader_main.cpp)
+set_target_properties(penumbra_read_mesh PROPERTIES OUTPUT_NAME penumbra-read-mesh
+  INSTALL_RPATH "$ORIGIN/../../${CMAKE_INSTALL_LIBDIR}")
+target_link_libraries(penumbra_read_mesh PRIVATE penumbra_scene)
+target_compile_definitions(penumbra_scene PRIVATE
+  PENUMBRA_MESH_READER_INSTALLED="${CMAKE_INSTALL_FULL_LIBEXECDIR}/penumbra/penumbra-read-mesh"
+  PENUMBRA_MESH_READER_BUILT="$<TARGET_FILE:penumbra_read_mesh>")
+install(TARGETS penumbra_read_mesh RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/penumbra)
 
 add_library(penumbra_backend src/backend/ray_queries.cpp)
 target_link_libraries(penumbra_backend PUBLIC penumbra_scene PRIVATE embree)
@@ -52,6 +64,8 @@ target_link_libraries(penumbra_render PUBLIC penumbra_scene PRIVATE penumbra_bac
 add_library(penumbra INTERFACE)
 target_link_libraries(penumbra INTERFACE penumbra_render penumbra_backend penumbra_scene)
 add_library(Penumbra::penumbra ALIAS penumbra)
+# Whatever links the library reads meshes through the helper: build it first.
+add_dependencies(penumbra penumbra_read_mesh)
 
 set_target_properties(penumbra_scene PROPERTIES EXPORT_NAME scene)
 set_target_properties(penumbra_backend PROPERTIES EXPORT_NAME backend)

@@ -11,6 +11,7 @@ add_executable(penumbra_tests
   test_scene.cpp
   test_render.cpp
   test_adaptive.cpp
+  test_integrator_parts.cpp
   test_robustness.cpp
   test_color.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra penumbra_color Catch2::Catch2WithMain)

@@ -28,7 +28,9 @@
 
 #include "../core/system_memory.h"
 #include "declared_counts.h"
+#include "isolated_read.h"
 #include "mesh_readers.h"
+#include "openmesh_errors.h"
 #include "penumbra/atomic_file.h"
 #include "penumbra/error.h"
 #include "penumbra/mesh_io.h"
@@ -50,240 +52,6 @@ std::string require_mesh_format(const std::string& path) {
     throw InputError(path, "",
                      "unknown mesh format '." + ext + "' (known: " + known_formats() + ")");
   return ext;
-}
-
-// OpenMesh's error stream is global. It is redirected once, for the life of the process, into a
-// buffer that each read or write clears and then inspects (connecting per call would leak:
-// OpenMesh's multiplexer does not free disconnected targets). Mesh IO is serialised because of it;
-// it is not on any hot path.
-std::mutex omerr_mutex;
-
-class OmerrCapture {
- public:
-  OmerrCapture() {
-    buffer().str("");
-    buffer().clear();
-  }
-  std::string text() {
-    omerr().flush();
-    std::string s = buffer().str();
-    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-    return s;
-  }
-
- private:
-  static std::ostringstream& buffer() {
-    static std::ostringstream* captured = [] {
-      // OpenMesh chats on its log and output streams ("#bytes written"); a library must not.
-      omlog().disable();
-      omout().disable();
-      // Its errors become part of our exception messages instead of going to stderr.
-      omerr().disconnect(std::cerr);
-      auto* b = new std::ostringstream;  // lives as long as OpenMesh's stream refers to it
-      omerr().connect(*b);
-      return b;
-    }();
-    return *captured;
-  }
-};
-
-std::string first_line(const std::string& s) {
-  std::string line = s.substr(0, s.find('\n'));
-  return line.size() > 200 ? line.substr(0, 200) + "..." : line;
-}
-
-// What OpenMesh read, in plain arrays that cross a pipe.
-struct RawMesh {
-  bool ok = false, bad_alloc = false, has_normals = false, died = false;
-  std::string messages, error;
-  std::vector<float> positions, normals;
-  std::vector<uint32_t> face_sizes, indices;
-};
-
-// The caller holds omerr_mutex.
-RawMesh read_with_openmesh(const std::string& path, OpenMesh::IO::Options options) {
-  RawMesh raw;
-  PolyMesh poly;
-  poly.request_vertex_normals();  // asked on the mesh, and in the options (DESIGN.md §5)
-  poly.request_face_normals();
-  {
-    OmerrCapture capture;
-    try {
-      raw.ok = OpenMesh::IO::read_mesh(poly, path, options);
-    } catch (const std::bad_alloc&) {
-      raw.bad_alloc = true;
-    } catch (const std::exception& e) {
-      raw.error = e.what();
-    }
-    raw.messages = capture.text();
-  }
-  if (!raw.ok) return raw;
-  raw.has_normals = options.check(OpenMesh::IO::Options::VertexNormal);
-  for (auto v : poly.vertices()) {
-    const auto& p = poly.point(v);
-    raw.positions.insert(raw.positions.end(), {p[0], p[1], p[2]});
-    if (raw.has_normals) {
-      const auto& n = poly.normal(v);
-      raw.normals.insert(raw.normals.end(), {n[0], n[1], n[2]});
-    }
-  }
-  for (auto f : poly.faces()) {
-    uint32_t size = 0;
-    for (auto v : poly.fv_range(f)) raw.indices.push_back(uint32_t(v.idx())), ++size;
-    raw.face_sizes.push_back(size);
-  }
-  return raw;
-}
-
-// The pipe format: flags, then strings and arrays as a 64-bit count and their bytes.
-class PipeWriter {
- public:
-  explicit PipeWriter(int fd) : fd_(fd) {}
-  void bytes(const void* data, size_t n) {
-    const char* p = static_cast<const char*>(data);
-    while (n > 0) {
-      const ssize_t w = ::write(fd_, p, n);
-      if (w <= 0) ::_exit(3);
-      p += w, n -= size_t(w);
-    }
-  }
-  template <typename T>
-  void array(const std::vector<T>& v) {
-    const uint64_t n = v.size();
-    bytes(&n, 8);
-    bytes(v.data(), n * sizeof(T));
-  }
-  void text(const std::string& s) { array(std::vector<char>(s.begin(), s.end())); }
-
- private:
-  int fd_;
-};
-
-class PipeReader {
- public:
-  explicit PipeReader(const std::string& data) : data_(data) {}
-  bool bytes(void* out, size_t n) {
-    if (n == 0) return true;
-    if (data_.size() - at_ < n) return false;
-    std::memcpy(out, data_.data() + at_, n);
-    at_ += n;
-    return true;
-  }
-  template <typename T>
-  bool array(std::vector<T>& v) {
-    uint64_t n = 0;
-    if (!bytes(&n, 8) || n > (data_.size() - at_) / sizeof(T)) return false;
-    v.resize(n);
-    return bytes(v.data(), n * sizeof(T));
-  }
-  bool text(std::string& s) {
-    std::vector<char> c;
-    if (!array(c)) return false;
-    s.assign(c.begin(), c.end());
-    return true;
-  }
-
- private:
-  const std::string& data_;
-  size_t at_ = 0;
-};
-
-// OpenMesh's readers can crash (a failed assert in the OM reader), hang (ascii parsers that stop
-// advancing) or exhaust memory on malformed files, and none of that can be caught in-process. So
-// they run in a child process: its death or its time running out becomes an InputError.
-RawMesh read_isolated(const std::string& path, OpenMesh::IO::Options options) {
-  std::error_code ec;
-  const double megabytes = double(std::filesystem::file_size(path, ec)) / 1e6;
-  double timeout = 60 + 2 * megabytes;
-  if (const char* env = std::getenv("PENUMBRA_READ_TIMEOUT_SECONDS"); env && *env)
-    timeout = std::max(0.1, std::atof(env));
-
-  int fds[2];
-  if (::pipe(fds) != 0) throw Error(path + ": cannot create a pipe to read the mesh");
-  std::fflush(nullptr);
-  // Held across fork, so the child's copy of the capture is not half-way through another
-  // thread's read; the child, the one thread it has, owns it.
-  std::unique_lock<std::mutex> lock(omerr_mutex);
-  const pid_t child = ::fork();
-  if (child > 0) lock.unlock();
-  if (child < 0) {
-    lock.unlock();
-    ::close(fds[0]), ::close(fds[1]);
-    throw Error(path + ": cannot start the mesh reader process");
-  }
-  if (child == 0) {
-    // The parent's crash handlers (a sanitizer's, a fuzzer's) must not run here: a crash of
-    // this process is the parent's answer, not the parent's crash.
-    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGILL, SIGFPE}) {
-      struct sigaction action {};
-      action.sa_handler = SIG_DFL;
-      ::sigaction(sig, &action, nullptr);
-    }
-    ::close(fds[0]);
-    // OpenMesh's failed asserts print to stderr; the parent's message says what happened.
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (null >= 0) ::dup2(null, 2);
-    const RawMesh raw = read_with_openmesh(path, options);
-    PipeWriter out(fds[1]);
-    const uint8_t flags[3] = {raw.ok, raw.bad_alloc, raw.has_normals};
-    out.bytes(flags, 3);
-    out.text(raw.messages);
-    out.text(raw.error);
-    out.array(raw.positions);
-    out.array(raw.normals);
-    out.array(raw.face_sizes);
-    out.array(raw.indices);
-    ::_exit(0);  // no destructors, no atexit handlers of the parent's
-  }
-  ::close(fds[1]);
-  std::string data;
-  char buffer[1 << 16];
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
-  bool timed_out = false;
-  for (;;) {
-    const double left =
-        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    if (left <= 0) {
-      timed_out = true;
-      break;
-    }
-    pollfd p{fds[0], POLLIN, 0};
-    const int ready = ::poll(&p, 1, int(std::min(left, 1.0) * 1000) + 1);
-    if (ready < 0 && errno == EINTR) continue;
-    if (ready <= 0) continue;
-    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    data.append(buffer, size_t(n));
-  }
-  ::close(fds[0]);
-  if (timed_out) ::kill(child, SIGKILL);
-  int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-  }
-  RawMesh raw;
-  if (timed_out) {
-    raw.died = true;
-    raw.error = "did not finish within " + std::to_string(int(timeout)) + " s";
-    return raw;
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    raw.died = true;
-    raw.error = WIFSIGNALED(status) ? "crashed (" + std::string(strsignal(WTERMSIG(status))) + ")"
-                                    : "failed";
-    return raw;
-  }
-  PipeReader in(data);
-  uint8_t flags[3];
-  if (!in.bytes(flags, 3) || !in.text(raw.messages) || !in.text(raw.error) ||
-      !in.array(raw.positions) || !in.array(raw.normals) || !in.array(raw.face_sizes) ||
-      !in.array(raw.indices)) {
-    raw.died = true;
-    raw.error = "returned an incomplete mesh";
-    return raw;
-  }
-  raw.ok = flags[0], raw.bad_alloc = flags[1], raw.has_normals = flags[2];
-  return raw;
 }
 
 void require_regular_file(const std::string& path) {
@@ -332,9 +100,7 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
                      "reading it needs about " + gibibytes(need) + ", more than 80% of the " +
                          gibibytes(have) + " this machine has available");
 
-  OpenMesh::IO::Options read_options = OpenMesh::IO::Options::VertexNormal;
-  if (declared.binary) read_options += OpenMesh::IO::Options::Binary;
-  const RawMesh raw = read_isolated(path, read_options);
+  const geometry::RawMesh raw = geometry::read_isolated(path, declared.binary);
   if (raw.died)
     throw InputError(
         path, "",
@@ -343,15 +109,15 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
   if (!raw.error.empty()) throw InputError(path, "", "cannot read: " + raw.error);
   const std::string& messages = raw.messages;
   if (!raw.ok)
-    throw InputError(
-        path, "",
-        "cannot read " + format + " file" + (messages.empty() ? "" : ": " + first_line(messages)));
+    throw InputError(path, "",
+                     "cannot read " + format + " file" +
+                         (messages.empty() ? "" : ": " + geometry::first_line(messages)));
 
   const uint64_t faces_read = raw.face_sizes.size();
   if (declared.faces && faces_read != *declared.faces) {
     std::string why = !declared.suspect_face.empty()
                           ? ": " + declared.suspect_face
-                          : (messages.empty() ? "" : " (" + first_line(messages) + ")");
+                          : (messages.empty() ? "" : " (" + geometry::first_line(messages) + ")");
     throw InputError(path, "",
                      "the file declares " + std::to_string(*declared.faces) + " faces but only " +
                          std::to_string(faces_read) + " could be read" + why);
@@ -464,10 +230,11 @@ void write_mesh(const PolygonMesh& input, const std::string& path,
   if (format == "stl") write_options += OpenMesh::IO::Options::FaceNormal;
 
   write_file_atomically(path, [&](const std::string& tmp) {
-    std::lock_guard<std::mutex> lock(omerr_mutex);
-    OmerrCapture capture;
+    std::lock_guard<std::mutex> lock(geometry::omerr_mutex);
+    geometry::OmerrCapture capture;
     if (!OpenMesh::IO::write_mesh(out, tmp, write_options))
-      throw Error(path + ": cannot write " + format + " file: " + first_line(capture.text()));
+      throw Error(path + ": cannot write " + format +
+                  " file: " + geometry::first_line(capture.text()));
   });
 }
 

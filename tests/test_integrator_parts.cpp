@@ -1,0 +1,165 @@
+// The integrators' building blocks on their own: the sampler's stratification, determinism and
+// seeding, the ray batch's routing of results to masks and counters, and the sample cache's keys.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "integrator/ray_batch.h"
+#include "integrator/sample_cache.h"
+#include "integrator/sampler.h"
+
+using namespace penumbra;
+using namespace penumbra::integrator;
+
+TEST_CASE("scrambled Sobol' points are stratified in every elementary interval", "[sampler]") {
+  for (uint64_t seed : {0ull, 1ull, 0x1234567890abcdefull}) {
+    // N = 2^m points of the (0,2)-sequence: every box of 2^a x 2^b cells with a + b = m holds
+    // exactly one point, scrambled or not.
+    for (int m : {2, 4, 6, 8}) {
+      const uint32_t n = 1u << m;
+      for (int a = 0; a <= m; ++a) {
+        const int b = m - a;
+        std::vector<int> count(n, 0);
+        for (uint32_t i = 0; i < n; ++i) {
+          const Sample2 p = sobol2(i, seed);
+          REQUIRE(p.u >= 0);
+          REQUIRE(p.u < 1);
+          REQUIRE(p.v >= 0);
+          REQUIRE(p.v < 1);
+          const uint32_t cx = uint32_t(p.u * float(1u << a)), cy = uint32_t(p.v * float(1u << b));
+          ++count[cy * (1u << a) + cx];
+        }
+        INFO("seed " << seed << ", m " << m << ", a " << a);
+        for (int c : count) CHECK(c == 1);
+      }
+      // The 1-D sequence: each of the n strata holds one point.
+      std::vector<int> strata(n, 0);
+      for (uint32_t i = 0; i < n; ++i) ++strata[uint32_t(sobol1(i, seed) * float(n))];
+      for (int c : strata) CHECK(c == 1);
+    }
+  }
+}
+
+TEST_CASE("samples are a pure function of seed and index; seeds decorrelate", "[sampler]") {
+  // Determinism: the same arguments give the same point, in any order.
+  std::vector<Sample2> forward, backward(64);
+  for (uint32_t i = 0; i < 64; ++i) forward.push_back(sobol2(i, 77));
+  for (uint32_t i = 64; i-- > 0;) backward[i] = sobol2(i, 77);
+  for (uint32_t i = 0; i < 64; ++i) {
+    CHECK(forward[i].u == backward[i].u);
+    CHECK(forward[i].v == backward[i].v);
+  }
+  // Different seeds scramble differently: the first points differ and stay uniform on average.
+  std::set<float> firsts;
+  double mean = 0;
+  for (uint64_t s = 0; s < 256; ++s) {
+    firsts.insert(sobol2(0, mix64(s)).u);
+    mean += sobol2(0, mix64(s)).u / 256.0;
+  }
+  CHECK(firsts.size() > 250);
+  CHECK(mean == Approx(0.5).margin(0.06));
+  // Pixel seeds differ per pixel and purpose and depend on the render seed.
+  std::set<uint64_t> seeds;
+  for (uint32_t x = 0; x < 8; ++x)
+    for (uint32_t y = 0; y < 8; ++y)
+      for (uint32_t purpose = 0; purpose < 4; ++purpose) seeds.insert(pixel_seed(5, x, y, purpose));
+  CHECK(seeds.size() == 8 * 8 * 4);
+  CHECK(pixel_seed(5, 1, 2, 3) == pixel_seed(5, 1, 2, 3));
+  CHECK(pixel_seed(5, 1, 2, 3) != pixel_seed(6, 1, 2, 3));
+  // Unit floats stay below 1 for every input.
+  CHECK(to_unit_float(0xffffffffu) < 1.0f);
+  CHECK(to_unit_float(0) == 0.0f);
+}
+
+namespace {
+
+// A unit square at y = 1 over x, z in [0, 1]: rays from y = 0 to y = 2 through it are blocked.
+Scene square_scene() {
+  Scene s;
+  TriangleMesh q;
+  q.positions = {{0, 1, 0}, {1, 1, 0}, {1, 1, 1}, {0, 1, 1}};
+  q.triangles = {{0, 2, 1}, {0, 3, 2}};
+  q.normals = compute_vertex_normals(q);
+  s.meshes.push_back({"square", q, 0});
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the ray batch writes each ray's result to its mask bit and counts it", "[raybatch]") {
+  const Scene scene = square_scene();
+  const backend::RayQueries rays(scene);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> U(-1, 2);
+  // Batches of every size the batch treats differently: one ray, narrow packets, a full 16,
+  // and more than 16 (flushed on its own when full).
+  for (int n : {1, 3, 4, 7, 8, 13, 16, 21, 40}) {
+    backend::QueryCounters counters;
+    RayBatch batch(rays, counters);
+    std::vector<LaneMask> masks((n + 15) / 16, 0);
+    std::vector<uint32_t> tests(n, 0);
+    std::vector<bool> expect_visible(n);
+    for (int i = 0; i < n; ++i) {
+      const Vec3 origin{U(rng), 0, U(rng)}, target{U(rng), 2, U(rng)};
+      // Where the segment crosses y = 1: blocked when that point is on the square.
+      const Vec3 mid = origin + (target - origin) * 0.5f;
+      expect_visible[i] = !(mid.x > 0 && mid.x < 1 && mid.z > 0 && mid.z < 1);
+      batch.add(origin, target, &masks[i / 16], LaneMask(1u << (i % 16)), &tests[i]);
+    }
+    batch.flush();
+    batch.flush();  // a second flush traces nothing
+    INFO(n << " rays");
+    for (int i = 0; i < n; ++i) {
+      CHECK(tests[i] == 1);
+      CHECK(bool(masks[i / 16] & (1u << (i % 16))) == expect_visible[i]);
+    }
+    CHECK(counters.visibility_tests == uint64_t(n));
+  }
+  // A ray of zero length is visible without a query.
+  backend::QueryCounters counters;
+  RayBatch batch(rays, counters);
+  LaneMask mask = 0;
+  uint32_t tests = 0;
+  batch.add({0.5f, 0, 0.5f}, {0.5f, 0, 0.5f}, &mask, 4, &tests);
+  batch.flush();
+  CHECK(mask == 4);
+  CHECK(tests == 0);
+  CHECK(counters.visibility_tests == 0);
+}
+
+TEST_CASE("the sample cache finds a position by its exact key", "[samplecache]") {
+  SampleCache cache;
+  for (int round = 0; round < 2; ++round) {  // the second round reuses the grown table
+    cache.clear();
+    std::vector<uint32_t> index;
+    // Enough keys to grow the table several times.
+    for (int i = 0; i < 500; ++i) {
+      auto [k, is_new] = cache.find_or_add(i / 37.0, (i % 37) / 37.0);
+      CHECK(is_new);
+      index.push_back(k);
+    }
+    for (int i = 0; i < 500; ++i) {
+      auto [k, is_new] = cache.find_or_add(i / 37.0, (i % 37) / 37.0);
+      CHECK_FALSE(is_new);
+      CHECK(k == index[size_t(i)]);
+      CHECK(cache[k].s == i / 37.0);
+    }
+    // A key one ulp away is another sample: no merging of near keys.
+    auto [near, near_new] = cache.find_or_add(std::nextafter(1 / 37.0, 1.0), 1 / 37.0);
+    CHECK(near_new);
+    // Unshared samples never match a key.
+    const uint32_t lone = cache.add(0, 0);
+    auto [zero, zero_new] = cache.find_or_add(0, 0);
+    CHECK_FALSE(zero_new);
+    CHECK(zero != lone);
+    CHECK(near != lone);
+    // Masks stay where they are while samples are added (queued rays point at them).
+    LaneMask* first = &cache[index[0]].visible;
+    for (int i = 0; i < 300; ++i) cache.find_or_add(10 + i, 0);
+    CHECK(first == &cache[index[0]].visible);
+  }
+}
