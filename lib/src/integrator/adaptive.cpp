@@ -438,41 +438,94 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     return lights_[l]->factor(p.position, p.normal, lights::ParamRect{});
   }
 
-  // The heart: adaptive subdivision of light l for the points of one packet.
-  void solve_packet(Workspace& ws, const Packet& packet, size_t l) const {
-    const lights::LightModel& light = *lights_[l];
-    const int n = packet.count;
+  // What solving one light for one packet carries from step to step.
+  struct PacketSolve {
+    PacketSolve(const backend::RayQueries& rays, backend::QueryCounters& counters)
+        : batch(rays, counters) {}
+    const lights::LightModel* light = nullptr;
+    const Packet* packet = nullptr;
+    size_t l = 0;
+    int n = 0, pivot = 0;
     double total[kMaxLanes], deficit[kMaxLanes] = {};
-    LaneMask active = 0;
-    int pivot = 0;
-    for (int k = 0; k < n; ++k) {
-      total[k] = factor_total(l, ws.point(packet.point[k]));
-      if (total[k] > 0) active |= LaneMask(1u << k);
-      if (total[k] > total[pivot]) pivot = k;
-    }
-    auto finish = [&](const LaneMask any_occluded, const LaneMask any_visible, const float* noise) {
-      for (int k = 0; k < n; ++k) {
-        LightResult& r = ws.result(packet.point[k], l);
-        r.solved = true;
-        r.total = total[k];
-        const bool on = active & (1u << k);
-        r.visible = on ? std::clamp(total[k] - deficit[k], 0.0, total[k]) : 0.0;
-        const bool occ = any_occluded & (1u << k), vis = any_visible & (1u << k);
-        r.status =
-            !on ? Status::none : (!occ ? Status::lit : (!vis ? Status::umbra : Status::mixed));
-        // Exact where every sample agreed: the sum of deficits would leave rounding residue.
-        if (r.status == Status::umbra) r.visible = 0;
-        if (r.status == Status::lit) r.visible = total[k];
-        r.noise = noise ? noise[k] : 0.0f;
-      }
-    };
-    if (!active) {
-      finish(0, 0, nullptr);
-      return;
-    }
-    const ShadingPoint& pv = ws.point(packet.point[pivot]);
+    float noise[kMaxLanes] = {};
+    LaneMask active = 0, any_occluded = 0, any_visible = 0;
+    std::vector<double> su, tv;  // the initial grid's cuts
+    uint32_t next_id = 1;
+    uint64_t seed = 0;
+    bool corner = true;
+    int k_side = 1, lattice = 2, per_patch = 4;  // samples per patch side (k), lattice, patch
+    RayBatch batch;
+  };
 
-    // Initial patches, shaped like the light, split as the pivot sees them.
+  // The heart: adaptive subdivision of light l for the points of one packet. Each level traces
+  // the samples its patches need, checks the corners against the guard's probes (first level),
+  // measures the noise, then classifies every patch: split it, or accept its visible share.
+  void solve_packet(Workspace& ws, const Packet& packet, size_t l) const {
+    PacketSolve ps(rays_, ws.counters.queries);
+    start_packet(ws, packet, l, ps);
+    if (!ps.active) return finish_packet(ws, ps, false);
+    make_initial_patches(ws, ps);
+    for (uint32_t level = 1; !ws.level.empty(); ++level) {
+      const uint32_t distinct = trace_level_samples(ws, ps, level);
+      // Occluders thinner than the initial patches, which the corners missed: the packet takes
+      // the fallback. Probed from the pivot alone: the packet's points are coherent, so they see
+      // the same occluders, and 16 probes cost one ray per probe rather than 16.
+      if (level == 1 && ps.corner && params_.complex_samples > 0 && params_.complex_probes > 0 &&
+          probe_disagreements(ws, packet, LaneMask(1u << ps.pivot), *ps.light, ps.su, ps.tv,
+                              ps.per_patch, ps.seed, ps.batch)) {
+        for (int k = 0; k < ps.n; ++k) solve_complex(ws, packet.point[k], l, ps.total[k]);
+        return;
+      }
+      float level_noise[kMaxLanes] = {};
+      if (ps.corner) corner_noise(ws, ps, distinct, level_noise);
+      classify_level(ws, ps, level_noise);
+      std::swap(ws.level, ws.next);
+    }
+    finish_packet(ws, ps, true);
+  }
+
+  // Every lane's unoccluded factor, the active lanes (those the light reaches) and the pivot
+  // (the lane that sees most of the light), and the sampling layout.
+  void start_packet(Workspace& ws, const Packet& packet, size_t l, PacketSolve& ps) const {
+    ps.light = lights_[l].get();
+    ps.packet = &packet;
+    ps.l = l;
+    ps.n = packet.count;
+    for (int k = 0; k < ps.n; ++k) {
+      ps.total[k] = factor_total(l, ws.point(packet.point[k]));
+      if (ps.total[k] > 0) ps.active |= LaneMask(1u << k);
+      if (ps.total[k] > ps.total[ps.pivot]) ps.pivot = k;
+    }
+    ps.seed = pixel_seed(ws.seed, uint32_t(ws.grid.x0 + packet.point[0] % ws.grid.width),
+                         uint32_t(ws.grid.y0 + packet.point[0] / ws.grid.width),
+                         uint32_t(ws.grid.bounce * 64 + l));
+    ps.corner = params_.patch_samples == PatchSamples::corner;
+    ps.k_side = params_.samples_per_patch;
+    ps.lattice = ps.corner ? (ps.k_side + 1) : ps.k_side;
+    ps.per_patch = ps.light->is_area() ? ps.lattice * ps.lattice : ps.lattice;
+  }
+
+  // Writes every lane's result.
+  void finish_packet(Workspace& ws, const PacketSolve& ps, bool with_noise) const {
+    for (int k = 0; k < ps.n; ++k) {
+      LightResult& r = ws.result(ps.packet->point[k], ps.l);
+      r.solved = true;
+      r.total = ps.total[k];
+      const bool on = ps.active & (1u << k);
+      r.visible = on ? std::clamp(ps.total[k] - ps.deficit[k], 0.0, ps.total[k]) : 0.0;
+      const bool occ = ps.any_occluded & (1u << k), vis = ps.any_visible & (1u << k);
+      r.status = !on ? Status::none : (!occ ? Status::lit : (!vis ? Status::umbra : Status::mixed));
+      // Exact where every sample agreed: the sum of deficits would leave rounding residue.
+      if (r.status == Status::umbra) r.visible = 0;
+      if (r.status == Status::lit) r.visible = ps.total[k];
+      r.noise = with_noise ? ps.noise[k] : 0.0f;
+    }
+  }
+
+  // Initial patches, shaped like the light, split as the pivot sees them.
+  void make_initial_patches(Workspace& ws, PacketSolve& ps) const {
+    const lights::LightModel& light = *ps.light;
+    const ShadingPoint& pv = ws.point(ps.packet->point[ps.pivot]);
     int count = params_.initial_patches;
     if (params_.illumination_threshold > 0)
       count = std::clamp(int(std::ceil(light.apparent_size(pv.position, pv.normal) /
@@ -485,165 +538,150 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       nu = std::max(1, int(std::lround(std::sqrt(count * aspect))));
       nv = std::max(1, int(std::lround(double(count) / nu)));
     }
-    std::vector<double> su = initial_cuts(light, pv, nu, 0), tv = initial_cuts(light, pv, nv, 1);
+    ps.su = initial_cuts(light, pv, nu, 0);
+    ps.tv = initial_cuts(light, pv, nv, 1);
     ws.level.clear();
-    uint32_t next_id = 1;
     for (int j = 0; j < nv; ++j)
       for (int i = 0; i < nu; ++i)
-        ws.level.push_back({{su[i], su[i + 1], tv[j], tv[j + 1]}, 0, next_id++});
-
-    float noise[kMaxLanes] = {};
-    LaneMask any_occluded = 0, any_visible = 0;
-    RayBatch batch(rays_, ws.counters.queries);
-    const uint64_t packet_seed = pixel_seed(
-        ws.seed, uint32_t(ws.grid.x0 + packet.point[0] % ws.grid.width),
-        uint32_t(ws.grid.y0 + packet.point[0] / ws.grid.width), uint32_t(ws.grid.bounce * 64 + l));
-    const bool corner = params_.patch_samples == PatchSamples::corner;
-    const int k_side = params_.samples_per_patch;
-    const int lattice = corner ? (k_side + 1) : k_side;  // samples per patch side
-    const int per_patch = light.is_area() ? lattice * lattice : lattice;
-    std::vector<uint32_t>& patch_samples = ws.patch_samples;
+        ws.level.push_back({{ps.su[i], ps.su[i + 1], ps.tv[j], ps.tv[j + 1]}, 0, ps.next_id++});
     ws.cache.clear();
+  }
 
-    for (uint32_t level = 1; !ws.level.empty(); ++level) {
-      // 1. The samples this level's patches need, tracing the new ones in one batch.
-      patch_samples.assign(ws.level.size() * size_t(per_patch), 0);
-      uint32_t distinct = 0;
-      for (size_t pi = 0; pi < ws.level.size(); ++pi) {
-        const Patch& patch = ws.level[pi];
-        for (int b = 0; b < (light.is_area() ? lattice : 1); ++b)
-          for (int a = 0; a < lattice; ++a) {
-            double s, t;
-            if (corner) {
-              s = a == 0 ? patch.r.s0
-                         : (a == k_side ? patch.r.s1
-                                        : patch.r.s0 + (patch.r.s1 - patch.r.s0) * a / k_side);
-              t = b == 0 ? patch.r.t0
-                         : (b == k_side ? patch.r.t1
-                                        : patch.r.t0 + (patch.r.t1 - patch.r.t0) * b / k_side);
-            } else {
-              // Stratified jitter, seeded by the packet and the patch: lanes share positions.
-              const uint64_t h =
-                  mix64(packet_seed ^ (uint64_t(patch.id) << 16) ^ uint64_t(b * lattice + a));
-              s = patch.r.s0 +
-                  (patch.r.s1 - patch.r.s0) * (a + to_unit_float(uint32_t(h))) / lattice;
-              t = light.is_area()
-                      ? patch.r.t0 + (patch.r.t1 - patch.r.t0) *
-                                         (b + to_unit_float(uint32_t(h >> 32))) / lattice
-                      : 0;
-            }
-            if (!light.is_area()) t = 0;
-            const auto key = light.canonical(s, t);
-            auto [index, is_new] =
-                corner ? ws.cache.find_or_add(key[0], key[1]) : std::pair{ws.cache.add(s, t), true};
-            Sample& smp = ws.cache[index];
-            if (is_new) {
-              queue_sample(ws, packet, active, light.point(s, t), &smp.visible, batch);
-            }
-            if (smp.level_stamp != level) {
-              smp.level_stamp = level;
-              ++distinct;
-            }
-            patch_samples[pi * size_t(per_patch) + size_t(b * lattice + a)] = index;
-          }
-      }
-      batch.flush();
-
-      // Occluders thinner than the initial patches, which the corners missed: the packet takes
-      // the fallback.
-      if (level == 1 && corner && params_.complex_samples > 0) {
-        // Probed from the pivot alone: the packet's points are coherent, so they see the same
-        // occluders, and 16 probes cost one ray per probe rather than 16.
-        if (params_.complex_probes > 0 &&
-            probe_disagreements(ws, packet, LaneMask(1u << pivot), light, su, tv, per_patch,
-                                packet_seed, batch)) {
-          for (int k = 0; k < n; ++k) solve_complex(ws, packet.point[k], l, total[k]);
-          return;
-        }
-      }
-
-      // 2. Discontinuities: adjacent lattice pairs whose visibility differs, for all lanes at
-      // once (XOR of the pair's masks), counted into per-lane totals.
-      auto add_discontinuities = [&](size_t pi, int* per_lane) {
-        const uint32_t* idx = &patch_samples[pi * size_t(per_patch)];
-        auto mask = [&](int a, int b) { return ws.cache[idx[b * lattice + a]].visible; };
-        auto count = [&](LaneMask differ) {
-          for (differ &= active; differ; differ &= LaneMask(differ - 1))
-            ++per_lane[__builtin_ctz(differ)];
-        };
-        const int rows = light.is_area() ? lattice : 1;
-        for (int b = 0; b < rows; ++b)
-          for (int a = 0; a + 1 < lattice; ++a) count(LaneMask(mask(a, b) ^ mask(a + 1, b)));
-        if (light.is_area())
-          for (int b = 0; b + 1 < lattice; ++b)
-            for (int a = 0; a < lattice; ++a) count(LaneMask(mask(a, b) ^ mask(a, b + 1)));
-      };
-      // Corner mode: the measure of the whole light at this level. On an area light, interior
-      // lattice edges are shared by two patches and counted twice, hence the half (edges on
-      // the light's boundary are counted once, so the measure reads a little low there); on a
-      // line, every pair belongs to one segment.
-      float level_noise[kMaxLanes] = {};
-      if (corner) {
-        int d[kMaxLanes] = {};
-        for (size_t pi = 0; pi < ws.level.size(); ++pi) add_discontinuities(pi, d);
-        const float share = light.is_area() ? 0.5f : 1.0f;
-        for (int k = 0; k < n; ++k)
-          level_noise[k] = distinct ? share * float(d[k]) / float(distinct) : 0.0f;
-      }
-
-      // 3. Classify every patch; split the mixed ones the measure says are too noisy.
-      ws.next.clear();
-      for (size_t pi = 0; pi < ws.level.size(); ++pi) {
-        const Patch& patch = ws.level[pi];
-        ++ws.counters.named[kPatchesVisited];
-        const uint32_t* idx = &patch_samples[pi * size_t(per_patch)];
-        LaneMask all = active, none = active;
-        for (int q = 0; q < per_patch; ++q) {
-          const LaneMask v = ws.cache[idx[q]].visible;
-          all &= v;
-          none &= LaneMask(~v);
-        }
-        const LaneMask mixed = LaneMask(active & ~all & ~none);
-        any_occluded |= LaneMask(active & ~all);
-        any_visible |= LaneMask(active & ~none);
-        float decision_noise = 0;
-        if (mixed) {
-          float patch_noise[kMaxLanes];
-          if (corner) {
-            std::copy(level_noise, level_noise + n, patch_noise);
-          } else {
-            int d[kMaxLanes] = {};
-            add_discontinuities(pi, d);
-            for (int k = 0; k < n; ++k) patch_noise[k] = float(d[k]) / float(per_patch);
-          }
-          for (LaneMask m = mixed; m; m &= LaneMask(m - 1)) {
-            const int k = __builtin_ctz(m);
-            decision_noise = std::max(decision_noise, patch_noise[k]);
-            noise[k] = std::max(noise[k], patch_noise[k]);
-          }
-        }
-        // Mixed patches split down to the size floor; past it, only while the noise measure
-        // says the reconstruction is unreliable (visibility flipping from sample to sample).
-        const bool split_more = patch.depth < params_.max_depth ||
-                                (patch.depth < params_.max_depth + params_.noise_extra_depth &&
-                                 decision_noise > params_.noise_threshold);
-        if (mixed && split_more) {
-          split(light, pv, patch, next_id, ws.next);
-          ++ws.counters.named[kSubdivisions];
-          continue;
-        }
-        // Accept: every lane with occluded samples loses that share of the patch's factor.
-        for (LaneMask m = LaneMask(active & ~all); m; m &= LaneMask(m - 1)) {
-          const int k = __builtin_ctz(m);
-          int visible_count = 0;
-          for (int q = 0; q < per_patch; ++q) visible_count += (ws.cache[idx[q]].visible >> k) & 1;
-          const ShadingPoint& p = ws.point(packet.point[k]);
-          deficit[k] += patch_factor(light, p, patch.r) * (1.0 - double(visible_count) / per_patch);
-        }
-      }
-      std::swap(ws.level, ws.next);
+  // The position of lattice sample (a, b) of a patch: on the lattice through its corners, or
+  // jittered inside (seeded by the packet and the patch, so lanes share positions).
+  std::array<double, 2> sample_position(const PacketSolve& ps, const Patch& patch, int a,
+                                        int b) const {
+    double s, t;
+    if (ps.corner) {
+      s = a == 0 ? patch.r.s0
+                 : (a == ps.k_side ? patch.r.s1
+                                   : patch.r.s0 + (patch.r.s1 - patch.r.s0) * a / ps.k_side);
+      t = b == 0 ? patch.r.t0
+                 : (b == ps.k_side ? patch.r.t1
+                                   : patch.r.t0 + (patch.r.t1 - patch.r.t0) * b / ps.k_side);
+    } else {
+      const uint64_t h = mix64(ps.seed ^ (uint64_t(patch.id) << 16) ^ uint64_t(b * ps.lattice + a));
+      s = patch.r.s0 + (patch.r.s1 - patch.r.s0) * (a + to_unit_float(uint32_t(h))) / ps.lattice;
+      t = ps.light->is_area() ? patch.r.t0 + (patch.r.t1 - patch.r.t0) *
+                                                 (b + to_unit_float(uint32_t(h >> 32))) / ps.lattice
+                              : 0;
     }
-    finish(any_occluded, any_visible, noise);
+    if (!ps.light->is_area()) t = 0;
+    return {s, t};
+  }
+
+  // Step 1 of a level: the samples its patches need, tracing the new ones in one batch. Returns
+  // how many distinct samples the level has.
+  uint32_t trace_level_samples(Workspace& ws, PacketSolve& ps, uint32_t level) const {
+    const lights::LightModel& light = *ps.light;
+    ws.patch_samples.assign(ws.level.size() * size_t(ps.per_patch), 0);
+    uint32_t distinct = 0;
+    for (size_t pi = 0; pi < ws.level.size(); ++pi) {
+      const Patch& patch = ws.level[pi];
+      for (int b = 0; b < (light.is_area() ? ps.lattice : 1); ++b)
+        for (int a = 0; a < ps.lattice; ++a) {
+          const auto [s, t] = sample_position(ps, patch, a, b);
+          const auto key = light.canonical(s, t);
+          auto [index, is_new] = ps.corner ? ws.cache.find_or_add(key[0], key[1])
+                                           : std::pair{ws.cache.add(s, t), true};
+          Sample& smp = ws.cache[index];
+          if (is_new)
+            queue_sample(ws, *ps.packet, ps.active, light.point(s, t), &smp.visible, ps.batch);
+          if (smp.level_stamp != level) {
+            smp.level_stamp = level;
+            ++distinct;
+          }
+          ws.patch_samples[pi * size_t(ps.per_patch) + size_t(b * ps.lattice + a)] = index;
+        }
+    }
+    ps.batch.flush();
+    return distinct;
+  }
+
+  // Discontinuities of patch pi: adjacent lattice pairs whose visibility differs, for all lanes
+  // at once (XOR of the pair's masks), counted into per-lane totals.
+  void add_discontinuities(const Workspace& ws, const PacketSolve& ps, size_t pi,
+                           int* per_lane) const {
+    const uint32_t* idx = &ws.patch_samples[pi * size_t(ps.per_patch)];
+    auto mask = [&](int a, int b) { return ws.cache[idx[b * ps.lattice + a]].visible; };
+    auto count = [&](LaneMask differ) {
+      for (differ &= ps.active; differ; differ &= LaneMask(differ - 1))
+        ++per_lane[__builtin_ctz(differ)];
+    };
+    const int rows = ps.light->is_area() ? ps.lattice : 1;
+    for (int b = 0; b < rows; ++b)
+      for (int a = 0; a + 1 < ps.lattice; ++a) count(LaneMask(mask(a, b) ^ mask(a + 1, b)));
+    if (ps.light->is_area())
+      for (int b = 0; b + 1 < ps.lattice; ++b)
+        for (int a = 0; a < ps.lattice; ++a) count(LaneMask(mask(a, b) ^ mask(a, b + 1)));
+  }
+
+  // Step 2, corner mode: the noise measure of the whole light at this level. On an area light,
+  // interior lattice edges are shared by two patches and counted twice, hence the half (edges
+  // on the light's boundary are counted once, so the measure reads a little low there); on a
+  // line, every pair belongs to one segment.
+  void corner_noise(const Workspace& ws, const PacketSolve& ps, uint32_t distinct,
+                    float* level_noise) const {
+    int d[kMaxLanes] = {};
+    for (size_t pi = 0; pi < ws.level.size(); ++pi) add_discontinuities(ws, ps, pi, d);
+    const float share = ps.light->is_area() ? 0.5f : 1.0f;
+    for (int k = 0; k < ps.n; ++k)
+      level_noise[k] = distinct ? share * float(d[k]) / float(distinct) : 0.0f;
+  }
+
+  // Step 3: classify every patch; split the mixed ones the measure says are too noisy, and
+  // accept the others (every lane with occluded samples loses that share of the patch).
+  void classify_level(Workspace& ws, PacketSolve& ps, const float* level_noise) const {
+    const ShadingPoint& pv = ws.point(ps.packet->point[ps.pivot]);
+    ws.next.clear();
+    for (size_t pi = 0; pi < ws.level.size(); ++pi) {
+      const Patch& patch = ws.level[pi];
+      ++ws.counters.named[kPatchesVisited];
+      const uint32_t* idx = &ws.patch_samples[pi * size_t(ps.per_patch)];
+      LaneMask all = ps.active, none = ps.active;
+      for (int q = 0; q < ps.per_patch; ++q) {
+        const LaneMask v = ws.cache[idx[q]].visible;
+        all &= v;
+        none &= LaneMask(~v);
+      }
+      const LaneMask mixed = LaneMask(ps.active & ~all & ~none);
+      ps.any_occluded |= LaneMask(ps.active & ~all);
+      ps.any_visible |= LaneMask(ps.active & ~none);
+      float decision_noise = 0;
+      if (mixed) {
+        float patch_noise[kMaxLanes];
+        if (ps.corner) {
+          std::copy(level_noise, level_noise + ps.n, patch_noise);
+        } else {
+          int d[kMaxLanes] = {};
+          add_discontinuities(ws, ps, pi, d);
+          for (int k = 0; k < ps.n; ++k) patch_noise[k] = float(d[k]) / float(ps.per_patch);
+        }
+        for (LaneMask m = mixed; m; m &= LaneMask(m - 1)) {
+          const int k = __builtin_ctz(m);
+          decision_noise = std::max(decision_noise, patch_noise[k]);
+          ps.noise[k] = std::max(ps.noise[k], patch_noise[k]);
+        }
+      }
+      // Mixed patches split down to the size floor; past it, only while the noise measure says
+      // the reconstruction is unreliable (visibility flipping from sample to sample).
+      const bool split_more = patch.depth < params_.max_depth ||
+                              (patch.depth < params_.max_depth + params_.noise_extra_depth &&
+                               decision_noise > params_.noise_threshold);
+      if (mixed && split_more) {
+        split(*ps.light, pv, patch, ps.next_id, ws.next);
+        ++ws.counters.named[kSubdivisions];
+        continue;
+      }
+      for (LaneMask m = LaneMask(ps.active & ~all); m; m &= LaneMask(m - 1)) {
+        const int k = __builtin_ctz(m);
+        int visible_count = 0;
+        for (int q = 0; q < ps.per_patch; ++q) visible_count += (ws.cache[idx[q]].visible >> k) & 1;
+        const ShadingPoint& p = ws.point(ps.packet->point[k]);
+        ps.deficit[k] +=
+            patch_factor(*ps.light, p, patch.r) * (1.0 - double(visible_count) / ps.per_patch);
+      }
+    }
   }
 
   // Rays from every active lane to light point `target`. Lanes that see it below their horizon

@@ -48,6 +48,7 @@ class SampleCache {
     }
   }
   Sample& operator[](uint32_t i) { return samples_[i]; }
+  const Sample& operator[](uint32_t i) const { return samples_[i]; }
 
  private:
   static constexpr uint32_t kEmpty = ~0u;
