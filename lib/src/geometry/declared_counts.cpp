@@ -65,6 +65,46 @@ size_t ply_type_size(const std::string& type) {
   return 0;
 }
 
+// A PLY element as its header declares it: name, count, and which properties are lists.
+struct PlyElement {
+  std::string name;
+  uint64_t count = 0;
+  std::vector<bool> is_list;
+};
+
+// Every token of an ascii PLY body is a number, and lists have sane counts; the first face that
+// indexes a missing vertex or repeats one is remembered in counts.suspect_face.
+void check_ply_ascii_body(const std::string& path, std::istream& in,
+                          const std::vector<PlyElement>& elements, DeclaredCounts& counts) {
+  std::string token;
+  for (const PlyElement& e : elements)
+    for (uint64_t i = 0; i < e.count; ++i)
+      for (bool list : e.is_list) {
+        const std::string where = e.name + " " + std::to_string(i + 1);
+        uint64_t items = 1;
+        if (list) {
+          if (!(in >> token)) throw InputError(path, where, "the file ends early (truncated)");
+          if (!is_index(token, kMaxPolygon + 1, &items))
+            throw InputError(path, where, "bad list count '" + token.substr(0, 40) + "'");
+        }
+        std::vector<int64_t> face;
+        for (uint64_t k = 0; k < items; ++k) {
+          if (!(in >> token)) throw InputError(path, where, "the file ends early (truncated)");
+          if (!is_number(token))
+            throw InputError(path, where, "not a number: '" + token.substr(0, 40) + "'");
+          if (list && e.name == "face") {
+            // An index too large for int64 is simply out of range.
+            const double index = std::strtod(token.c_str(), nullptr);
+            face.push_back(index >= 0 && index < 9e18 ? int64_t(index) : -1);
+          }
+        }
+        if (list && e.name == "face" && counts.suspect_face.empty()) {
+          const std::string problem = face_problem(face, counts.vertices.value_or(0));
+          if (!problem.empty()) counts.suspect_face = where + " " + problem;
+        }
+      }
+}
+
 DeclaredCounts read_ply(const std::string& path, uint64_t size) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
@@ -85,12 +125,7 @@ DeclaredCounts read_ply(const std::string& path, uint64_t size) {
     else
       min_bytes += element_count * per;
   };
-  struct Element {
-    std::string name;
-    uint64_t count = 0;
-    std::vector<bool> is_list;
-  };
-  std::vector<Element> elements;
+  std::vector<PlyElement> elements;
   int line_no = 1;
   bool ended = false;
   while (std::getline(in, line)) {
@@ -154,36 +189,8 @@ DeclaredCounts read_ply(const std::string& path, uint64_t size) {
                          std::to_string(counts.faces.value_or(0)) +
                          " faces, more than the file's " + std::to_string(size) +
                          " bytes can hold (truncated or corrupt)");
-  if (!counts.binary) {
-    // OpenMesh's ascii reader loops forever on a token that is not a number: check the body.
-    std::string token;
-    for (const Element& e : elements)
-      for (uint64_t i = 0; i < e.count; ++i)
-        for (bool list : e.is_list) {
-          const std::string where = e.name + " " + std::to_string(i + 1);
-          uint64_t items = 1;
-          if (list) {
-            if (!(in >> token)) throw InputError(path, where, "the file ends early (truncated)");
-            if (!is_index(token, kMaxPolygon + 1, &items))
-              throw InputError(path, where, "bad list count '" + token.substr(0, 40) + "'");
-          }
-          std::vector<int64_t> face;
-          for (uint64_t k = 0; k < items; ++k) {
-            if (!(in >> token)) throw InputError(path, where, "the file ends early (truncated)");
-            if (!is_number(token))
-              throw InputError(path, where, "not a number: '" + token.substr(0, 40) + "'");
-            if (list && e.name == "face") {
-              // An index too large for int64 is simply out of range.
-              const double index = std::strtod(token.c_str(), nullptr);
-              face.push_back(index >= 0 && index < 9e18 ? int64_t(index) : -1);
-            }
-          }
-          if (list && e.name == "face" && counts.suspect_face.empty()) {
-            const std::string problem = face_problem(face, counts.vertices.value_or(0));
-            if (!problem.empty()) counts.suspect_face = where + " " + problem;
-          }
-        }
-  }
+  // OpenMesh's ascii reader loops forever on a token that is not a number: check the body.
+  if (!counts.binary) check_ply_ascii_body(path, in, elements, counts);
   return counts;
 }
 
