@@ -1,4 +1,4 @@
-// penumbra compare: quality of a render against a reference (DESIGN.md §4), as numbers and as
+// penumbra compare: quality of a render against a reference (docs/DESIGN.md §4), as numbers and as
 // a false-colour error map.
 
 #include <boost/program_options.hpp>

@@ -1,4 +1,4 @@
-// The benchmark suite (DESIGN.md §3-4): for each benchmark scene, a converged reference (brute
+// The benchmark suite (docs/DESIGN.md §3-4): for each benchmark scene, a converged reference (brute
 // force, 4096 samples, cached), brute force at 100 samples and every other integrator, all
 // compared with the reference; the equal-error brute-force sample count of each render (from
 // brute-force renders at several N and 3 seeds, fitted as a power law); visibility tests, time

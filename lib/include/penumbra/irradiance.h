@@ -1,5 +1,5 @@
 #pragma once
-// Closed forms of the unoccluded illumination of a point x with unit normal n (DESIGN.md §2.1).
+// Closed forms of the unoccluded illumination of a point x with unit normal n (docs/DESIGN.md §2.1).
 // The adaptive integrator only estimates visibility; everything else comes from these.
 //
 // Polygon lights: the polygon is clipped to the hemisphere above x, then Lambert's contour

@@ -1,5 +1,5 @@
 #pragma once
-// Image quality against a reference (DESIGN.md §4). All metrics take linear scene-referred
+// Image quality against a reference (docs/DESIGN.md §4). All metrics take linear scene-referred
 // images with R, G, B channels of the same size.
 //
 //   rmse           sqrt(mean over all pixels and R,G,B of (x - r)^2), as OpenImageIO's idiff

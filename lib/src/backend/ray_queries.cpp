@@ -1,4 +1,4 @@
-// Embree 3 behind RayQueries. Notes on Debian's Embree 3.13 (DESIGN.md §5): ray masks are
+// Embree 3 behind RayQueries. Notes on Debian's Embree 3.13 (docs/DESIGN.md §5): ray masks are
 // compiled in, so every ray sets mask = 0xFFFFFFFF or it may miss; occluded rays come back with
 // tfar = -inf; packets need alignment and an int valid mask; the device reports errors only
 // through its callback, which is turned into exceptions here.
@@ -183,7 +183,7 @@ bool RayQueries::occluded(const Ray& ray, QueryCounters& counters) const {
 
 namespace {
 // Shadow packets use the incoherent context: measured faster than the coherent one here
-// (DESIGN.md §5), since the lanes of a packet go to different points of the light.
+// (docs/DESIGN.md §5), since the lanes of a packet go to different points of the light.
 template <int N, typename RTCRayN, typename OccludedFn>
 void occluded_packet(RTCScene scene, ShadowPacket<N>& packet, QueryCounters& counters,
                      OccludedFn occluded_fn) {

@@ -370,7 +370,11 @@ DeclaredCounts read_declared_counts(const std::string& path, const std::string& 
   if (format == "off") return read_off(path, size);
   if (format == "obj") return read_obj(path);
   if (format == "stl") return read_stl(path, size);
-  return {};
+  // OM is OpenMesh's own binary format, read by the isolated helper; its counts are checked by
+  // the faces read against the vertices read (check_polygon_mesh).
+  if (format == "om") return {};
+  // A built-in format without a pre-scan would skip the memory and face-count checks.
+  throw Error(path + ": no header check for the built-in format '" + format + "'");
 }
 
 }  // namespace penumbra::geometry

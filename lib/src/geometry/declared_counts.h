@@ -1,7 +1,7 @@
 #pragma once
 // What a mesh file says it holds, read from its header (PLY, OFF, binary STL) or by counting its
 // element lines (OBJ, ascii STL), before OpenMesh reads it. OpenMesh's readers allocate whatever a
-// header declares and silently drop faces they cannot use (DESIGN.md §5), so the geometry stage
+// header declares and silently drop faces they cannot use (docs/DESIGN.md §5), so the geometry stage
 // checks the declaration against the file size first and the faces read against it afterwards.
 
 #include <cstdint>

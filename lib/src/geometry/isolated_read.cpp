@@ -36,7 +36,7 @@ RawMesh read_with_openmesh(const std::string& path, bool binary) {
   if (binary) options += OpenMesh::IO::Options::Binary;
   RawMesh raw;
   PolyMesh poly;
-  poly.request_vertex_normals();  // asked on the mesh, and in the options (DESIGN.md §5)
+  poly.request_vertex_normals();  // asked on the mesh, and in the options (docs/DESIGN.md §5)
   poly.request_face_normals();
   {
     OmerrCapture capture;

@@ -1,6 +1,6 @@
 // Mesh file IO through OpenMesh. This is the only file that includes OpenMesh.
 //
-// OpenMesh quirks handled here (DESIGN.md §5): normals are read only when requested both on the
+// OpenMesh quirks handled here (docs/DESIGN.md §5): normals are read only when requested both on the
 // mesh and in the read options; STL's vertex normals are faceted, so they are recomputed; the
 // readers report problems only on omerr() and drop faces silently, so omerr() is captured and the
 // faces read are compared with the faces the file declares.

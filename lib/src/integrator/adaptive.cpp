@@ -1,4 +1,4 @@
-// The adaptive linear/area-light estimator (DESIGN.md §2, with the changes §2.10 measured).
+// The adaptive linear/area-light estimator (docs/DESIGN.md §2, with the changes §2.10 measured).
 //
 // For each light and each set of points (a "packet": up to 16 points of a 4x4 pixel block, or
 // one point), the light's parameter domain is split into patches; a few visibility samples per
