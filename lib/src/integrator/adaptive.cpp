@@ -97,8 +97,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     Workspace ws(grid, lights_.size(), seed, counters);
     const int B = params_.block_size > 0 ? params_.block_size : 4;
     for (int by = 0; by < grid.height; by += B)
-      for (int bx = 0; bx < grid.width; bx += B)
+      for (int bx = 0; bx < grid.width; bx += B) {
+        if (grid.cancelled()) return;
         solve_block(ws, bx, by, std::min(B, grid.width - bx), std::min(B, grid.height - by));
+      }
 
     const size_t L = lights_.size();
     for (int i = 0; i < grid.width * grid.height; ++i) {

@@ -5,6 +5,7 @@
 // estimator owns the visibility loop: lights only describe themselves and samplers only make
 // numbers.
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -44,6 +45,10 @@ struct PointGrid {
   int x0 = 0, y0 = 0, width = 0, height = 0;
   int bounce = 0;
   const ShadingPoint* points = nullptr;
+  /// When set, estimators stop early (the results are then discarded): a long tile does not
+  /// delay a cancel.
+  const std::atomic<bool>* cancel = nullptr;
+  bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
 };
 
 /// Counters an estimator adds to (one per thread; summed by the renderer): the backend's, and

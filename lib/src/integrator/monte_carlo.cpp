@@ -38,6 +38,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
                 DirectLight* out) const override {
     for (int y = 0; y < grid.height; ++y)
       for (int x = 0; x < grid.width; ++x) {
+        if (grid.cancelled()) return;
         const ShadingPoint& p = grid.points[y * grid.width + x];
         if (!p.valid) continue;
         out[y * grid.width + x] = estimate_point(

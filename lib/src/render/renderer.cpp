@@ -139,8 +139,9 @@ double tsc_per_second() {
 class TileRenderer {
  public:
   TileRenderer(const Scene& scene, const backend::RayQueries& rays,
-               const integrator::DirectLightEstimator& estimator, const Resolved& r)
-      : scene_(scene), rays_(rays), estimator_(estimator), r_(r) {}
+               const integrator::DirectLightEstimator& estimator, const Resolved& r,
+               const std::atomic<bool>* cancel)
+      : scene_(scene), rays_(rays), estimator_(estimator), r_(r), cancel_(cancel) {}
 
   struct Output {
     float *R, *G, *B, *A, *tests, *fraction, *noise;
@@ -167,7 +168,7 @@ class TileRenderer {
       }
 
     for (int bounce = 0;; ++bounce) {
-      integrator::PointGrid grid{x0, y0, w, h, bounce, points.data()};
+      integrator::PointGrid grid{x0, y0, w, h, bounce, points.data(), cancel_};
       std::fill(light.begin(), light.end(), integrator::DirectLight{});
       estimator_.estimate(grid, r_.seed, counters, light.data());
       bool any_reflection = false;
@@ -236,6 +237,7 @@ class TileRenderer {
   const backend::RayQueries& rays_;
   const integrator::DirectLightEstimator& estimator_;
   const Resolved& r_;
+  const std::atomic<bool>* cancel_;
 };
 
 }  // namespace
@@ -275,7 +277,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   // Tiles are a multiple of 8 pixels and of the estimator's blocks.
   const int align = estimator->tile_alignment();
   const int tile = ((params.tile_size + 7) / 8 * 8 + align - 1) / align * align;
-  TileRenderer tiles(scene, *rays, *estimator, r);
+  TileRenderer tiles(scene, *rays, *estimator, r, params.cancel);
 
   const int W = r.camera.width, H = r.camera.height, T = tile;
   Image& img = result.image;
@@ -328,7 +330,8 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
         });
   });
   stats.render_seconds = rendering.seconds();
-  if (cancelled) throw CancelledError();
+  // A cancel during the last tiles left them unfinished: the image is not returned.
+  if (cancelled || (params.cancel && params.cancel->load())) throw CancelledError();
 
   stats.visibility_tests = totals.queries.visibility_tests;
   stats.reflection_rays = reflection_total;
