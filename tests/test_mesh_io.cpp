@@ -37,7 +37,7 @@ TEST_CASE("real meshes load with the counts OpenMesh reads", "[mesh]") {
     size_t vertices, triangles;
     bool normals;
   };
-  // From ../shared/data/meshes/README.md (counts as OpenMesh 9.0 reads them).
+  // From data/meshes/README.md (counts as OpenMesh 9.0 reads them).
   const Expect meshes[] = {{"meshes/bunny.obj", 1839, 3674, false},
                            {"meshes/teapot.obj", 3644, 6320, false},
                            {"meshes/dragon_vrip_res4.ply", 8517, 11102, false}};
