@@ -6,7 +6,6 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -38,7 +37,11 @@ struct RenderOptions {
   int width = 0, height = 0, threads = 0, reflection_depth = -1;
   uint64_t seed = 0;
   bool half = false, quiet = false;
-  std::map<std::string, std::string> parameters;  // integrator parameter key -> text
+  // Integrator parameters by key: the flag that sets one, and its text when given.
+  struct ParameterOption {
+    std::string flag, text;
+  };
+  std::map<std::string, ParameterOption> parameters;
 };
 
 nlohmann::json parameter_json(const ParameterValue& v) {
@@ -91,7 +94,9 @@ void add_integrator_options(po::options_description_easy_init& add, RenderOption
     if (info.kind == ParameterKind::choice) help += " (" + join(info.choices, ", ") + ")";
     if (info.kind == ParameterKind::boolean) help += " (on, off)";
     help += " (default " + info.default_text + ")";
-    add(info.flag().c_str(), po::value(&o.parameters[key]), help.c_str());
+    RenderOptions::ParameterOption& option = o.parameters[key];
+    option.flag = info.flag();
+    add(option.flag.c_str(), po::value(&option.text), help.c_str());
   }
 }
 
@@ -146,11 +151,8 @@ RenderParams render_params(const RenderOptions& o, const po::variables_map& vm) 
   if (vm.count("integrator")) set.type = o.integrator, set.type_origin = "--integrator";
   if (vm.count("seed")) set.seed = o.seed;
   if (vm.count("reflection-depth")) set.reflection_depth = o.reflection_depth;
-  for (const auto& [key, text] : o.parameters) {
-    std::string flag = key;
-    std::replace(flag.begin(), flag.end(), '_', '-');
-    if (vm.count(flag)) set.set(key, text, "", "--" + flag);
-  }
+  for (const auto& [key, option] : o.parameters)
+    if (vm.count(option.flag)) set.set(key, option.text, "", "--" + option.flag);
   if (vm.count("width")) params.width = o.width;
   if (vm.count("height")) params.height = o.height;
   params.threads = o.threads;

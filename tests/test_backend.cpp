@@ -6,22 +6,12 @@
 #include <random>
 
 #include "backend/ray_queries.h"
+#include "square_scene.h"
 
 using namespace penumbra;
 using namespace penumbra::backend;
 
 namespace {
-
-Scene box_scene() {
-  // A unit square at y = 1 over x, z in [0, 1].
-  Scene s;
-  TriangleMesh q;
-  q.positions = {{0, 1, 0}, {1, 1, 0}, {1, 1, 1}, {0, 1, 1}};
-  q.triangles = {{0, 2, 1}, {0, 3, 2}};
-  q.normals = compute_vertex_normals(q);
-  s.meshes.push_back({"square", q, 0});
-  return s;
-}
 
 template <int N>
 void check_packets(const RayQueries& rays, std::mt19937& rng) {
@@ -56,7 +46,7 @@ void check_packets(const RayQueries& rays, std::mt19937& rng) {
 }  // namespace
 
 TEST_CASE("closest hits report position, normals and material", "[backend]") {
-  Scene s = box_scene();
+  Scene s = test::square_scene();
   RayQueries rays(s);
   QueryCounters c;
   auto hit = rays.intersect(Ray{{0.25f, 0, 0.5f}, {0, 1, 0}, 0, INFINITY}, c);
@@ -71,7 +61,7 @@ TEST_CASE("closest hits report position, normals and material", "[backend]") {
 }
 
 TEST_CASE("occlusion queries of width 1, 4, 8 and 16 agree and count active lanes", "[backend]") {
-  Scene s = box_scene();
+  Scene s = test::square_scene();
   RayQueries rays(s);
   std::mt19937 rng(3);
   check_packets<4>(rays, rng);
@@ -80,7 +70,7 @@ TEST_CASE("occlusion queries of width 1, 4, 8 and 16 agree and count active lane
 }
 
 TEST_CASE("the origin offset scales with the position", "[backend]") {
-  Scene s = box_scene();
+  Scene s = test::square_scene();
   RayQueries rays(s);
   CHECK(rays.origin_offset({1000, 0, 0}) > 100 * rays.origin_offset({1, 0, 0}));
   CHECK(rays.origin_offset({0, 0, 0}) > 0);

@@ -11,6 +11,7 @@
 #include "integrator/ray_batch.h"
 #include "integrator/sample_cache.h"
 #include "integrator/sampler.h"
+#include "square_scene.h"
 
 using namespace penumbra;
 using namespace penumbra::integrator;
@@ -75,23 +76,8 @@ TEST_CASE("samples are a pure function of seed and index; seeds decorrelate", "[
   CHECK(to_unit_float(0) == 0.0f);
 }
 
-namespace {
-
-// A unit square at y = 1 over x, z in [0, 1]: rays from y = 0 to y = 2 through it are blocked.
-Scene square_scene() {
-  Scene s;
-  TriangleMesh q;
-  q.positions = {{0, 1, 0}, {1, 1, 0}, {1, 1, 1}, {0, 1, 1}};
-  q.triangles = {{0, 2, 1}, {0, 3, 2}};
-  q.normals = compute_vertex_normals(q);
-  s.meshes.push_back({"square", q, 0});
-  return s;
-}
-
-}  // namespace
-
 TEST_CASE("the ray batch writes each ray's result to its mask bit and counts it", "[raybatch]") {
-  const Scene scene = square_scene();
+  const Scene scene = test::square_scene();
   const backend::RayQueries rays(scene);
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> U(-1, 2);

@@ -30,7 +30,7 @@ namespace {
 
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
 
-// The caller holds omerr_mutex.
+// Runs in the helper process, which has one thread: the capture of omerr() is its own.
 RawMesh read_with_openmesh(const std::string& path, bool binary) {
   OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexNormal;
   if (binary) options += OpenMesh::IO::Options::Binary;

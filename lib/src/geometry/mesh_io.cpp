@@ -1,30 +1,17 @@
-// Mesh file IO through OpenMesh. This is the only file that includes OpenMesh.
+// Mesh file IO through OpenMesh (with isolated_read.cpp, where its readers run in a helper).
 //
-// OpenMesh quirks handled here (docs/DESIGN.md §5): normals are read only when requested both on the
-// mesh and in the read options; STL's vertex normals are faceted, so they are recomputed; the
+// OpenMesh quirks handled here (docs/DESIGN.md §5): normals are read only when requested both on
+// the mesh and in the read options; STL's vertex normals are faceted, so they are recomputed; the
 // readers report problems only on omerr() and drop faces silently, so omerr() is captured and the
 // faces read are compared with the faces the file declares.
 
 #include <OpenMesh/Core/IO/MeshIO.hh>  // must precede the mesh kernel include
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cctype>
-#include <cerrno>
-#include <chrono>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <iostream>
 #include <mutex>
 #include <optional>
-#include <sstream>
 
 #include "../core/system_memory.h"
 #include "declared_counts.h"

@@ -29,8 +29,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cstring>
-#include <deque>
 
 #include "../lights/light_model.h"
 #include "adaptive_params.h"

@@ -26,11 +26,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
  public:
   MonteCarloEstimator(const Scene& scene, const backend::RayQueries& rays,
                       const MonteCarloParams& params, bool ratio)
-      : lights_(scene.lights),
-        rays_(rays),
-        params_(params),
-        samples_(params.samples),
-        ratio_(ratio) {
+      : lights_(scene.lights), rays_(rays), params_(params), ratio_(ratio) {
     for (const Light& l : lights_) models_.push_back(lights::make_light_model(l));
   }
 
@@ -62,7 +58,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
       const Vec3 emission = model.emission();
       const float weight = luminance(emission);
       const uint64_t light_seed = mix64(seed ^ (0x51ed27u + l));
-      const SampledVisibility sum = sample_visibility(model, p, light_seed, samples_, rays_,
+      const SampledVisibility sum = sample_visibility(model, p, light_seed, params_.samples, rays_,
                                                       counters.queries, &out.visibility_tests);
       const double sum_geometry = sum.geometry, sum_visible = sum.visible;
 
@@ -76,7 +72,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
         out.unoccluded += luminance(exact);
         out.visible += float(luminance(exact) * f);
       } else {
-        const double inv_n = 1.0 / samples_;
+        const double inv_n = 1.0 / params_.samples;
         irradiance = emission * float(sum_visible * inv_n);
         out.unoccluded += float(weight * sum_geometry * inv_n);
         out.visible += float(weight * sum_visible * inv_n);
@@ -90,7 +86,6 @@ class MonteCarloEstimator final : public DirectLightEstimator {
   std::vector<std::unique_ptr<lights::LightModel>> models_;
   const backend::RayQueries& rays_;
   MonteCarloParams params_;
-  int samples_;
   bool ratio_;
 };
 
