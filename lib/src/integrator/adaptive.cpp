@@ -411,29 +411,6 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     return true;
   }
 
-  // A patch's unoccluded factor. Small patches with every corner above the horizon use the
-  // point-to-patch approximation at their centre (relative error of order (size/distance)^2,
-  // about 0.25% at the 5% size cut-off), which costs a tenth of the exact contour integral.
-  static double patch_factor(const lights::LightModel& light, const ShadingPoint& p,
-                             const lights::ParamRect& r) {
-    if (light.is_area()) {
-      const double ds = light.extent(r, 0), dt = light.extent(r, 1);
-      const Vec3 c = light.point(0.5 * (r.s0 + r.s1), 0.5 * (r.t0 + r.t1));
-      const Vec3 d = c - p.position;
-      const double d2 = dot(d, d);
-      if ((ds * ds + dt * dt) < 0.0025 * d2) {
-        const double cos_x = dot(p.normal, d), cos_l = -dot(light.normal(), d);
-        bool corners_above = true;
-        for (double s : {r.s0, r.s1})
-          for (double t : {r.t0, r.t1})
-            corners_above &= dot(p.normal, light.point(s, t) - p.position) > 0;
-        if (corners_above && cos_l > 0)
-          return cos_x * cos_l * light.patch_area(r) / (kPi * d2 * d2);
-      }
-    }
-    return light.factor(p.position, p.normal, r);
-  }
-
   double factor_total(size_t l, const ShadingPoint& p) const {
     return lights_[l]->factor(p.position, p.normal, lights::ParamRect{});
   }
@@ -678,8 +655,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         int visible_count = 0;
         for (int q = 0; q < ps.per_patch; ++q) visible_count += (ws.cache[idx[q]].visible >> k) & 1;
         const ShadingPoint& p = ws.point(ps.packet->point[k]);
-        ps.deficit[k] +=
-            patch_factor(*ps.light, p, patch.r) * (1.0 - double(visible_count) / ps.per_patch);
+        ps.deficit[k] += ps.light->approximate_factor(p.position, p.normal, patch.r) *
+                         (1.0 - double(visible_count) / ps.per_patch);
       }
     }
   }

@@ -29,21 +29,27 @@ inline SampledVisibility sample_visibility(const lights::LightModel& light, cons
                                            backend::QueryCounters& counters, uint32_t* tests) {
   SampledVisibility sum;
   RayBatch batch(rays, counters);
-  float chunk_geometry[16];
+  const bool area = light.is_area();
+  float u[16], v[16];
+  lights::LightSample ls[16];
   for (int chunk = 0; chunk < samples; chunk += 16) {
     const int count = std::min(16, samples - chunk);
-    LaneMask visible = 0;
     for (int i = 0; i < count; ++i) {
       const uint32_t s = uint32_t(chunk + i);
-      const Sample2 u = light.is_area() ? sobol2(s, seed) : Sample2{sobol1(s, seed), 0};
-      const lights::LightSample ls = light.sample(p.position, p.normal, u.u, u.v);
-      chunk_geometry[i] = ls.geometry;
-      sum.geometry += ls.geometry;
-      if (ls.geometry > 0) batch.add(p.shadow_origin, ls.point, &visible, LaneMask(1u << i), tests);
+      const Sample2 q = area ? sobol2(s, seed) : Sample2{sobol1(s, seed), 0};
+      u[i] = q.u, v[i] = q.v;
+    }
+    // One call for the chunk: the light's own loop, not a virtual call per sample.
+    light.sample(p.position, p.normal, u, v, count, ls);
+    LaneMask visible = 0;
+    for (int i = 0; i < count; ++i) {
+      sum.geometry += ls[i].geometry;
+      if (ls[i].geometry > 0)
+        batch.add(p.shadow_origin, ls[i].point, &visible, LaneMask(1u << i), tests);
     }
     batch.flush();
     for (LaneMask m = visible; m; m &= LaneMask(m - 1))
-      sum.visible += chunk_geometry[__builtin_ctz(m)];
+      sum.visible += ls[__builtin_ctz(m)].geometry;
   }
   return sum;
 }

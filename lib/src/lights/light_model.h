@@ -71,6 +71,15 @@ class LightModel {
   virtual double even_split(Vec3 x, Vec3 n, const ParamRect& patch, int axis) const;
   /// A sample of the light from a 2-D point (u, v) in [0,1)^2 (lines use only u).
   virtual LightSample sample(Vec3 x, Vec3 n, float u, float v) const = 0;
+  /// factor(), but by the point-to-patch approximation at the patch's centre where the patch is
+  /// small (diagonal under 5% of its distance) and wholly above x's horizon: relative error of
+  /// order (size/distance)^2, about 0.25% at the cut-off, for a tenth of the exact contour
+  /// integral's cost (LightModelOf implements it).
+  virtual double approximate_factor(Vec3 x, Vec3 n, const ParamRect& p) const = 0;
+  /// `count` samples at once, out[i] from (u[i], v[i]): what the Monte Carlo loops call, so that
+  /// a chunk of samples costs one virtual call (LightModelOf implements it).
+  virtual void sample(Vec3 x, Vec3 n, const float* u, const float* v, int count,
+                      LightSample* out) const = 0;
 
  protected:
   LightModel(Vec3 irradiance_scale, Vec3 emission)
@@ -78,6 +87,38 @@ class LightModel {
 
  private:
   Vec3 scale_, emission_;
+};
+
+/// The base of a light type's model: implements the batch sampler with the type's own
+/// sample(), called directly (Model is final), so the loop inlines it.
+template <class Model>
+class LightModelOf : public LightModel {
+ public:
+  using LightModel::LightModel;
+  using LightModel::sample;
+  void sample(Vec3 x, Vec3 n, const float* u, const float* v, int count,
+              LightSample* out) const final {
+    const Model& model = static_cast<const Model&>(*this);
+    for (int i = 0; i < count; ++i) out[i] = model.Model::sample(x, n, u[i], v[i]);
+  }
+  double approximate_factor(Vec3 x, Vec3 n, const ParamRect& r) const final {
+    const Model& m = static_cast<const Model&>(*this);
+    if (m.Model::is_area()) {
+      const double ds = m.Model::extent(r, 0), dt = m.Model::extent(r, 1);
+      const Vec3 c = m.Model::point(0.5 * (r.s0 + r.s1), 0.5 * (r.t0 + r.t1));
+      const Vec3 d = c - x;
+      const double d2 = dot(d, d);
+      if ((ds * ds + dt * dt) < 0.0025 * d2) {
+        const double cos_x = dot(n, d), cos_l = -dot(m.Model::normal(), d);
+        bool corners_above = true;
+        for (double s : {r.s0, r.s1})
+          for (double t : {r.t0, r.t1}) corners_above &= dot(n, m.Model::point(s, t) - x) > 0;
+        if (corners_above && cos_l > 0)
+          return cos_x * cos_l * m.Model::patch_area(r) / (kPi * d2 * d2);
+      }
+    }
+    return m.Model::factor(x, n, r);
+  }
 };
 
 /// The fields of one light in a scene file, as that file's reader offers them. Accessors of a

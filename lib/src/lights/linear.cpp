@@ -52,10 +52,11 @@ Vec3 linear_irradiance(const LinearLight& light, Vec3 x, Vec3 n) {
 namespace lights {
 namespace {
 
-class LinearModel final : public LightModel {
+class LinearModel final : public LightModelOf<LinearModel> {
  public:
+  using LightModel::sample;
   explicit LinearModel(const LinearLight& light)
-      : LightModel(light.intensity, light.intensity), light_(light), length_(light.length()) {}
+      : LightModelOf(light.intensity, light.intensity), light_(light), length_(light.length()) {}
 
   bool is_area() const override { return false; }
   Vec3 point(double s, double) const override {

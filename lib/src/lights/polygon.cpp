@@ -59,10 +59,11 @@ Vec3 polygon_irradiance(const PolygonLight& light, Vec3 x, Vec3 n) {
 namespace lights {
 namespace {
 
-class PolygonModel final : public LightModel {
+class PolygonModel final : public LightModelOf<PolygonModel> {
  public:
+  using LightModel::sample;
   explicit PolygonModel(const PolygonLight& light)
-      : LightModel(light.radiance * float(kPi), light.radiance),
+      : LightModelOf(light.radiance * float(kPi), light.radiance),
         light_(light),
         normal_(light.normal()),
         centre_(light.centroid()),

@@ -39,10 +39,11 @@ Vec3 rect_irradiance(const RectLight& light, Vec3 x, Vec3 n) {
 namespace lights {
 namespace {
 
-class RectModel final : public LightModel {
+class RectModel final : public LightModelOf<RectModel> {
  public:
+  using LightModel::sample;
   explicit RectModel(const RectLight& light)
-      : LightModel(light.radiance * float(kPi), light.radiance),
+      : LightModelOf(light.radiance * float(kPi), light.radiance),
         light_(light),
         length_u_(length(light.edge_u)),
         length_v_(length(light.edge_v)),
