@@ -2,7 +2,9 @@
 // here and one in lib/CMakeLists.txt (docs/DESIGN.md, "How to add an integrator").
 
 #include "direct_light_estimator.h"
+#include "parameter_table.h"
 #include "penumbra/error.h"
+#include "penumbra/render.h"
 #include "penumbra/text.h"
 
 namespace penumbra {
@@ -23,6 +25,12 @@ const std::vector<const Integrator*>& registry() {
 const Integrator& require(const std::string& name) {
   if (const Integrator* i = find_integrator(name)) return *i;
   throw InputError("unknown integrator '" + name + "' (choices: " + join(integrator_names()) + ")");
+}
+
+const ParameterInfo* row(const Integrator& integrator, const std::string& key) {
+  for (const ParameterInfo& p : integrator.parameters)
+    if (p.key == key) return &p;
+  return nullptr;
 }
 
 }  // namespace
@@ -47,6 +55,43 @@ const std::vector<ParameterInfo>& integrator_parameters(const std::string& name)
 
 std::string integrator_summary(const std::string& name) {
   return integrator::require(name).summary;
+}
+
+// Every given value is checked against its row. A parameter of another integrator has no effect
+// (a warning); one no integrator has is an error naming where it was given.
+std::vector<std::string> check_settings(const IntegratorSettings& settings) {
+  using integrator::row;
+  const std::string name = settings.type.value_or(kDefaultIntegrator);
+  const integrator::Integrator* chosen = integrator::find_integrator(name);
+  if (!chosen)
+    throw InputError(
+        "", settings.type_origin,
+        "unknown integrator '" + name + "' (choices: " + join(integrator_names()) + ")");
+  std::vector<std::string> warnings;
+  for (const auto& [key, given] : settings.parameters) {
+    if (const ParameterInfo* own = row(*chosen, key)) {
+      integrator::check_parameter(*own, given);
+      continue;
+    }
+    std::vector<std::string> others;
+    for (const integrator::Integrator* other : integrator::registry())
+      if (const ParameterInfo* info = row(*other, key)) {
+        integrator::check_parameter(*info, given);  // a bad value is bad for any integrator
+        others.push_back(other->name);
+      }
+    if (others.empty()) {
+      std::vector<std::string> keys;
+      for (const ParameterInfo& p : chosen->parameters) keys.push_back(p.key);
+      throw InputError(given.file, given.element,
+                       "unknown integrator parameter '" + key + "' (" + name +
+                           " takes: " + (keys.empty() ? std::string("none") : join(keys)) + ")");
+    }
+    const std::string where =
+        given.file.empty() ? given.element : given.file + ": " + given.element;
+    warnings.push_back(where + " has no effect with the " + name + " integrator (it is for " +
+                       join(others) + ")");
+  }
+  return warnings;
 }
 
 }  // namespace penumbra

@@ -17,7 +17,6 @@
 #include "../backend/ray_queries.h"
 #include "../core/system_memory.h"
 #include "../integrator/direct_light_estimator.h"
-#include "../integrator/parameter_table.h"
 #include "../integrator/sampler.h"
 #include "penumbra/error.h"
 #include "penumbra/render.h"
@@ -39,45 +38,6 @@ struct Resolved {
 
 void check(bool ok, const std::string& what) {
   if (!ok) throw InputError(what);
-}
-
-// The integrator named, and which given parameters it does not take: a parameter of another
-// integrator has no effect (a warning); one no integrator has is an error naming where it was.
-const integrator::Integrator& choose_integrator(const IntegratorSettings& s,
-                                                std::vector<std::string>& warnings) {
-  const std::string name = s.type.value_or(kDefaultIntegrator);
-  const integrator::Integrator* chosen = integrator::find_integrator(name);
-  if (!chosen)
-    throw InputError(
-        "", s.type_origin,
-        "unknown integrator '" + name + "' (choices: " + join(integrator_names()) + ")");
-  auto takes = [](const integrator::Integrator& i, const std::string& key) {
-    for (const ParameterInfo& p : i.parameters)
-      if (p.key == key) return true;
-    return false;
-  };
-  for (const auto& [key, given] : s.parameters) {
-    if (takes(*chosen, key)) continue;
-    std::vector<std::string> others;
-    for (const std::string& other : integrator_names()) {
-      const integrator::Integrator& i = *integrator::find_integrator(other);
-      for (const ParameterInfo& p : i.parameters)
-        if (p.key == key) integrator::check_parameter(p, given);  // bad for any integrator
-      if (takes(i, key)) others.push_back(other);
-    }
-    const std::string where =
-        given.file.empty() ? given.element : given.file + ": " + given.element;
-    if (others.empty()) {
-      std::vector<std::string> keys;
-      for (const ParameterInfo& p : chosen->parameters) keys.push_back(p.key);
-      throw InputError(given.file, given.element,
-                       "unknown integrator parameter '" + key + "' (" + name +
-                           " takes: " + (keys.empty() ? std::string("none") : join(keys)) + ")");
-    }
-    warnings.push_back(where + " has no effect with the " + name + " integrator (it is for " +
-                       join(others) + ")");
-  }
-  return *chosen;
 }
 
 Resolved resolve(const Scene& scene, const RenderParams& p) {
@@ -241,15 +201,6 @@ class TileRenderer {
 };
 
 }  // namespace
-
-std::vector<std::string> check_settings(const IntegratorSettings& settings) {
-  std::vector<std::string> warnings;
-  const integrator::Integrator& chosen = choose_integrator(settings, warnings);
-  for (const ParameterInfo& info : chosen.parameters)
-    if (auto it = settings.parameters.find(info.key); it != settings.parameters.end())
-      integrator::check_parameter(info, it->second);
-  return warnings;
-}
 
 RenderResult render(const Scene& scene, const RenderParams& params) {
   const Resolved r = resolve(scene, params);
