@@ -240,6 +240,14 @@ TEST_CASE("bad render parameters are errors", "[render][errors]") {
   CHECK_THROWS_WITH(render(scene, p),
                     Catch::Contains("unknown integrator parameter 'noise_treshold'"));
   p = {};
+  p.settings.type = "brute";
+  p.settings.set("spp", 4);
+  p.settings.set("max_depth", 6);  // an adaptive parameter: no effect, said so
+  const RenderResult warned = render(scene, p);
+  REQUIRE(warned.stats.warnings.size() == 1);
+  CHECK_THAT(warned.stats.warnings[0],
+             Catch::Contains("max_depth has no effect with the brute integrator"));
+  p = {};
   p.settings.type = "magic";
   CHECK_THROWS_WITH(
       render(scene, p),
