@@ -12,7 +12,9 @@
 #include "penumbra/color/image_io.h"
 #include "penumbra/color/output_transform.h"
 #include "penumbra/error.h"
+#include "penumbra/output_set.h"
 #include "penumbra/version.h"
+#include "signals.h"
 
 namespace penumbra::app {
 namespace po = boost::program_options;
@@ -85,7 +87,10 @@ int color_command(const std::vector<std::string>& args) {
       return usage("--to and --display/--view are alternatives: give one");
     if (half && full_float) return usage("--half and --float are alternatives");
 
-    // The processor first: a bad name fails before any pixel is read.
+    OutputSet outputs;  // checked first; the output may not replace the input or the config
+    outputs.add_input(in_path);
+    outputs.add(out_path);
+    // The processor next: a bad name fails before any pixel is read.
     color::OutputTransformParams params;
     params.config = config;
     params.input_space = !from.empty()     ? from
@@ -97,6 +102,7 @@ int color_command(const std::vector<std::string>& args) {
     params.looks = looks;
     params.inverse = inverse;
     const color::OutputTransform transform(params);
+    outputs.add_input(transform.config_path());
 
     color::ExrFileInfo exr_info;
     Image image = in_ext == "exr" ? color::read_exr(in_path, &exr_info) : color::read_png(in_path);
@@ -121,8 +127,10 @@ int color_command(const std::vector<std::string>& args) {
       }
       const bool as_half = half || (!full_float && in_ext == "exr" &&
                                     exr_info.pixel_type == color::ExrPixelType::half);
-      color::write_exr(out_path, image,
-                       as_half ? color::ExrPixelType::half : color::ExrPixelType::float32, meta);
+      outputs.write(out_path, [&](const std::string& file) {
+        color::write_exr(file, image,
+                         as_half ? color::ExrPixelType::half : color::ExrPixelType::float32, meta);
+      });
     } else {
       color::PngMetadata meta;
       meta.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
@@ -130,15 +138,17 @@ int color_command(const std::vector<std::string>& args) {
       meta.srgb = transform.output_space().empty() && transform.display() == "sRGB" && !inverse;
       // The pixels are already encoded for the target: quantise them as they are.
       const std::vector<uint8_t> rgba = color::to_rgba8(image, true);
-      color::write_png(out_path, image.width, image.height, rgba, meta);
+      outputs.write(out_path, [&](const std::string& file) {
+        color::write_png(file, image.width, image.height, rgba, meta);
+      });
     }
+    outputs.commit();
     if (!quiet)
       std::fprintf(stderr, "%s: %dx%d, %s -> %s\n", out_path.c_str(), image.width, image.height,
                    in_path.c_str(), transform.description().c_str());
     return kOk;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "penumbra color: %s\n", e.what());
-    return kFailure;
+    return command_failed("color", e);
   }
 }
 

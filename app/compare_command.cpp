@@ -12,6 +12,8 @@
 #include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
 #include "penumbra/metrics.h"
+#include "penumbra/output_set.h"
+#include "signals.h"
 
 namespace penumbra::app {
 namespace po = boost::program_options;
@@ -39,7 +41,14 @@ int compare_command(const std::vector<std::string>& args) {
     return *exit;
   if (test_path.empty() || reference_path.empty())
     return usage_error("compare", "needs TEST.exr and REFERENCE.exr");
+  if (!heatmap_path.empty() && heatmap_path != "-" && file_extension(heatmap_path) != "png")
+    return usage_error("compare",
+                       "--heatmap writes a PNG: the name must end in .png, not " + heatmap_path);
   try {
+    OutputSet outputs;  // checked before anything is read; the heatmap may not replace an input
+    for (const std::string* input : {&test_path, &reference_path, &penumbra_from})
+      outputs.add_input(*input);
+    if (!heatmap_path.empty()) outputs.add(heatmap_path, OutputSet::allow_stdout);
     Image test = color::read_exr(test_path);
     Image reference = color::read_exr(reference_path);
     std::optional<Image> mask_source;
@@ -57,9 +66,13 @@ int compare_command(const std::vector<std::string>& args) {
       throw InputError(test_path, "",
                        std::string(e.what()) + " (reference " + reference_path + ")");
     }
-    if (!heatmap_path.empty())
-      color::write_png(heatmap_path, test.width, test.height,
-                       error_heatmap(test, reference, heatmap_max));
+    if (!heatmap_path.empty()) {
+      const std::vector<uint8_t> heatmap = error_heatmap(test, reference, heatmap_max);
+      outputs.write(heatmap_path, [&](const std::string& file) {
+        color::write_png(file, test.width, test.height, heatmap);
+      });
+      outputs.commit();
+    }
     if (as_json) {
       nlohmann::json j = {
           {"rmse", m.rmse},
@@ -81,8 +94,7 @@ int compare_command(const std::vector<std::string>& args) {
     }
     return kOk;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "penumbra compare: %s\n", e.what());
-    return kFailure;
+    return command_failed("compare", e);
   }
 }
 

@@ -9,6 +9,8 @@
 #include "options.h"
 #include "penumbra/error.h"
 #include "penumbra/mesh_io.h"
+#include "penumbra/output_set.h"
+#include "signals.h"
 
 namespace penumbra::app {
 namespace po = boost::program_options;
@@ -49,6 +51,9 @@ int convert_command(const std::vector<std::string>& args) {
     return usage("--binary/--ascii apply to PLY and STL only, not ." + out_format);
 
   try {
+    OutputSet outputs;  // checked before the mesh is read; an output may not replace the input
+    outputs.add_input(in_path);
+    outputs.add(out_path);
     MeshFileReport report;
     PolygonMesh mesh = read_polygon_mesh(in_path, &report);
     const size_t faces_in = mesh.face_count();
@@ -79,7 +84,8 @@ int convert_command(const std::vector<std::string>& args) {
     MeshWriteOptions options;
     options.binary = !ascii;  // binary unless asked: exact floats, a quarter of the size
     options.write_normals = !mesh.normals.empty();
-    write_mesh(mesh, out_path, options);
+    outputs.write(out_path, [&](const std::string& file) { write_mesh(mesh, file, options); });
+    outputs.commit();
     if (!quiet) {
       const std::string encoding =
           mesh_format_has_encodings(out_format) ? (options.binary ? " binary" : " ascii") : "";
@@ -90,8 +96,7 @@ int convert_command(const std::vector<std::string>& args) {
     }
     return kOk;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "penumbra convert: %s\n", e.what());
-    return kFailure;
+    return command_failed("convert", e);
   }
 }
 

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "penumbra/plugin.h"
 #include "penumbra/version.h"
+#include "signals.h"
 
 namespace {
 
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
     std::printf("penumbra %s\n", PENUMBRA_VERSION_STRING);
     return kOk;
   }
+  install_signal_handlers();
   // Plugins first: their formats are then known to every command.
   try {
     penumbra::load_plugins_from_environment();

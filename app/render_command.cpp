@@ -1,34 +1,31 @@
 // penumbra render: scene or mesh in, linear EXR (+ display PNG, + stats JSON) out.
 // Three steps: parse the command line (integrator parameters come from the integrators' own
-// tables), check what can be checked before rendering (the OCIO config, display and view, output
-// paths), then render and write the outputs. A bad option costs no render time and touches no file.
+// tables), check what can be checked before rendering (the output paths, the OCIO config,
+// display and view), then render and write the outputs as one set (penumbra/output_set.h). A bad
+// option costs no render time, and a failed or cancelled run touches no file.
 
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <map>
 
 #include "commands.h"
 #include "options.h"
+#include "penumbra/cancel.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/color/output_transform.h"
+#include "penumbra/output_set.h"
 #include "penumbra/penumbra.h"
 #include "penumbra/stopwatch.h"
 #include "progress.h"
+#include "signals.h"
 
 namespace penumbra::app {
 namespace po = boost::program_options;
 
 namespace {
-
-std::atomic<bool> g_cancel{false};
-extern "C" void on_signal(int) {
-  g_cancel = true;
-}
 
 // What the command line asks for.
 struct RenderOptions {
@@ -136,8 +133,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   if (o.exr_path.empty()) return usage_error("no output given (-o OUT.exr)");
   if (file_extension(o.exr_path) != "exr")
     return usage_error("-o must name an .exr file: " + o.exr_path);
-  if (!o.png_path.empty() && file_extension(o.png_path) != "png")
-    return usage_error("--png must name a .png file: " + o.png_path);
+  if (!o.png_path.empty() && o.png_path != "-" && file_extension(o.png_path) != "png")
+    return usage_error("--png must name a .png file (or - for standard output): " + o.png_path);
   if (!o.light.empty() && o.light != "rect" && o.light != "linear")
     return usage_error("--light must be rect or linear, not '" + o.light + "'");
   if (o.threads < 0) return usage_error("--threads must be >= 0");
@@ -156,21 +153,31 @@ RenderParams render_params(const RenderOptions& o, const po::variables_map& vm) 
   if (vm.count("width")) params.width = o.width;
   if (vm.count("height")) params.height = o.height;
   params.threads = o.threads;
-  params.cancel = &g_cancel;
+  params.cancel = &cancel_flag();
   return params;
 }
 
-// Writes the EXR, the PNG and the stats; returns the seconds it took.
-double write_outputs(const RenderOptions& o, const RenderResult& result,
-                     const std::optional<color::OutputTransform>& display) {
+// Every output, checked before any work: a path that cannot be written fails now, not after the
+// render, and no output may replace an input.
+void add_outputs(const RenderOptions& o, OutputSet& outputs) {
+  outputs.add_input(o.input);
+  outputs.add(o.exr_path);
+  if (!o.png_path.empty()) outputs.add(o.png_path, OutputSet::allow_stdout);
+  if (!o.stats_path.empty()) outputs.add(o.stats_path, OutputSet::allow_stdout);
+}
+
+// Writes the EXR and the PNG to their temporaries; returns the seconds it took.
+double write_images(const RenderOptions& o, const RenderResult& result,
+                    const std::optional<color::OutputTransform>& display, OutputSet& outputs) {
   Stopwatch clock;
   color::ExrMetadata exr_meta;
   exr_meta.strings["software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
   exr_meta.strings["penumbra:integrator"] = result.stats.integrator;
   exr_meta.strings["penumbra:colorspace"] = "Linear Rec.709 (sRGB)";
-  color::write_exr(o.exr_path, result.image,
-                   o.half ? color::ExrPixelType::half : color::ExrPixelType::float32, exr_meta);
-  std::printf("wrote %s\n", o.exr_path.c_str());
+  outputs.write(o.exr_path, [&](const std::string& file) {
+    color::write_exr(file, result.image,
+                     o.half ? color::ExrPixelType::half : color::ExrPixelType::float32, exr_meta);
+  });
   if (display) {
     color::PngMetadata png_meta;
     png_meta.srgb = display->display() == "sRGB";
@@ -178,9 +185,10 @@ double write_outputs(const RenderOptions& o, const RenderResult& result,
     png_meta.text["penumbra:display"] = display->display();
     png_meta.text["penumbra:view"] = display->view();
     png_meta.text["penumbra:transform"] = display->description();
-    color::write_png(o.png_path, result.image.width, result.image.height,
-                     display->to_8bit(result.image), png_meta);
-    std::printf("wrote %s\n", o.png_path.c_str());
+    const std::vector<uint8_t> rgba = display->to_8bit(result.image);
+    outputs.write(o.png_path, [&](const std::string& file) {
+      color::write_png(file, result.image.width, result.image.height, rgba, png_meta);
+    });
   }
   return clock.seconds();
 }
@@ -191,13 +199,11 @@ int render_command(const std::vector<std::string>& args) {
   RenderOptions o;
   po::variables_map vm;
   if (auto exit = parse_render_options(args, o, vm)) return *exit;
-
-  // From here on a signal asks the render to stop (it may arrive while the scene still loads).
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   try {
     RenderParams params = render_params(o, vm);
-    // The display transform first: a bad config, display or view fails before any work.
+    OutputSet outputs;
+    add_outputs(o, outputs);
+    // The display transform next: a bad config, display or view fails before any work.
     std::optional<color::OutputTransform> display;
     if (!o.png_path.empty()) {
       color::OutputTransformParams display_params;
@@ -206,12 +212,14 @@ int render_command(const std::vector<std::string>& args) {
       display_params.view = o.view;
       display_params.looks = o.looks;
       display.emplace(display_params);
+      outputs.add_input(display->config_path());
     }
 
     Stopwatch load;
     SceneLoadOptions load_options;
     load_options.default_light = o.light == "linear" ? DefaultLight::linear : DefaultLight::rect;
     Scene scene = load_scene(o.input, load_options);
+    for (const std::string& file : scene.files) outputs.add_input(file);
     const double load_seconds = load.seconds();
 
     ProgressBar bar("rendering", !o.quiet && stderr_is_terminal());
@@ -221,13 +229,18 @@ int render_command(const std::vector<std::string>& args) {
     for (const std::string& w : result.stats.warnings)
       if (!o.quiet) std::fprintf(stderr, "penumbra render: warning: %s\n", w.c_str());
 
-    const double output_seconds = write_outputs(o, result, display);
+    const double output_seconds = write_images(o, result, display, outputs);
     if (!o.stats_path.empty()) {
-      write_text_file_atomically(
-          o.stats_path,
-          stats_json(result.stats, load_seconds, output_seconds, o.input).dump(2) + "\n");
-      std::printf("wrote %s\n", o.stats_path.c_str());
+      const std::string text =
+          stats_json(result.stats, load_seconds, output_seconds, o.input).dump(2) + "\n";
+      outputs.write(o.stats_path,
+                    [&](const std::string& file) { write_text_file_atomically(file, text); });
     }
+    outputs.commit();
+    // "wrote" goes to stdout, unless stdout is one of the outputs.
+    FILE* report = outputs.writes_stdout() ? stderr : stdout;
+    for (const std::string* path : {&o.exr_path, &o.png_path, &o.stats_path})
+      if (!path->empty() && *path != "-") std::fprintf(report, "wrote %s\n", path->c_str());
     if (!o.quiet) {
       const RenderStats& s = result.stats;
       std::fprintf(stderr, "%dx%d, %s, %.2f visibility tests/pixel, render %.2fs on %d threads\n",
@@ -236,12 +249,8 @@ int render_command(const std::vector<std::string>& args) {
                    s.threads);
     }
     return kOk;
-  } catch (const CancelledError&) {
-    std::fprintf(stderr, "\npenumbra render: cancelled; no output written\n");
-    return kCancelled;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "penumbra render: %s\n", e.what());
-    return kFailure;
+    return command_failed("render", e);
   }
 }
 

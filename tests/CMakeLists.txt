@@ -52,6 +52,10 @@ catch_discover_tests(penumbra_tests PROPERTIES ENVIRONMENT "OCIO=")
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:penumbra_app>
                                  ${PROJECT_SOURCE_DIR}/data $<TARGET_FILE:penumbra_test_plugin>)
 set_tests_properties(cli PROPERTIES ENVIRONMENT "OCIO=")
+# Files, signals and special files (docs/RELIABILITY.md), end to end.
+add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh
+                                  $<TARGET_FILE:penumbra_app> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(reliability PROPERTIES ENVIRONMENT "OCIO=")
 
 # The benchmark suite's quick mode on one scene (metrics sane, table and pictures produced).
 add_test(NAME bench_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_quick_test.sh

@@ -101,7 +101,7 @@ TEST_CASE("work beyond the limits is refused before it allocates", "[robustness]
   CHECK_THROWS_WITH(render(scene, p), Catch::Contains("more than the limit of 3"));
   p = RenderParams{};
   p.limits.max_memory_fraction = 1e-12;  // as if the machine had almost nothing free
-  CHECK_THROWS_WITH(render(scene, p), Catch::Contains("this machine has available"));
+  CHECK_THROWS_WITH(render(scene, p), Catch::Contains("this process may use"));
   p = RenderParams{};
   p.limits.max_resolution = 32;
   CHECK_THROWS_WITH(render(scene, p), Catch::Contains("resolution 40x30 out of range (1..32"));

@@ -10,12 +10,14 @@
 #include <ImfStringAttribute.h>
 #include <half.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 
 #include "penumbra/atomic_file.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
+#include "penumbra/input_file.h"
 
 namespace penumbra::color {
 
@@ -72,11 +74,9 @@ namespace {
 // filled before anything fails, and a huge data window sizes the offset tables. The header is
 // walked here first, each attribute's size checked against the bytes the file has.
 void check_exr_header(const std::string& path) {
+  const int64_t size = int64_t(require_regular_input(path));  // no FIFO, no device
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open");
-  in.seekg(0, std::ios::end);
-  const int64_t size = int64_t(in.tellg());
-  in.seekg(0);
   auto fail = [&](const std::string& what) {
     throw InputError(path, "", "not a valid EXR: " + what);
   };
@@ -99,6 +99,8 @@ void check_exr_header(const std::string& path) {
     }
     fail("truncated header");
   };
+  std::pair<int64_t, int64_t> first_window{0, 0};  // the first part's: the one read
+  int64_t first_channels = 0;
   for (int part = 0;; ++part) {
     std::string name, type;
     read_name(name);
@@ -151,12 +153,14 @@ void check_exr_header(const std::string& path) {
         if (w <= 0 || h <= 0 || w > kMaxPixels || h > kMaxPixels || w * h > kMaxPixels)
           throw InputError(
               path, "", "unsupported data window " + std::to_string(w) + "x" + std::to_string(h));
+        if (part == 0) first_window = {w, h};
       } else if (type == "chlist") {
         // Channel entries (name, then 16 bytes) up to an empty name, exactly filling the size.
         std::string channel;
         for (;;) {
           read_name(channel);
           if (channel.empty()) break;
+          if (part == 0) ++first_channels;
           in.seekg(16, std::ios::cur);
           if (!in || int64_t(in.tellg()) - start > bytes) fail("channel list overruns its size");
         }
@@ -180,6 +184,18 @@ void check_exr_header(const std::string& path) {
     }
     if (!multipart) break;
   }
+  // Pixels the file cannot hold: even deflate, the strongest of EXR's codecs, packs at most
+  // about 1032:1, and every channel takes at least 2 bytes a pixel (half).
+  const double decoded = 2.0 * double(first_window.first) * double(first_window.second) *
+                         double(std::max<int64_t>(first_channels, 1));
+  if (decoded > 1100.0 * double(size) + 65536.0)
+    throw InputError(path, "",
+                     "not a valid EXR: its " + std::to_string(first_window.first) + "x" +
+                         std::to_string(first_window.second) + " data window of " +
+                         std::to_string(first_channels) + " channels cannot be held in a file of " +
+                         std::to_string(size) + " bytes");
+  // Reading decodes every channel to float and copies it once.
+  require_memory(2.0 * decoded * 2.0, 0.8, path, "reading it");
 }
 
 }  // namespace

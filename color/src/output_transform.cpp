@@ -16,6 +16,7 @@
 
 #include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
+#include "penumbra/input_file.h"
 #include "penumbra/text.h"
 
 namespace penumbra::color {
@@ -57,6 +58,7 @@ std::string resolve_config_path(const std::string& explicit_config) {
 namespace {
 
 OCIO::ConstConfigRcPtr open_config(const std::string& path) {
+  if (path.rfind("ocio://", 0) != 0) require_regular_input(path);  // a FIFO would block OCIO
   try {
     OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(path.c_str());
     config->validate();

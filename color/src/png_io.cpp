@@ -13,6 +13,7 @@
 #include "penumbra/atomic_file.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
+#include "penumbra/input_file.h"
 
 namespace penumbra::color {
 
@@ -182,6 +183,7 @@ void check_png_chunks(FILE* fp, const std::string& path) {
 }  // namespace
 
 Image read_png(const std::string& path, PngMetadata* metadata) {
+  require_regular_input(path);  // no FIFO, no device
   FilePtr fp(std::fopen(path.c_str(), "rb"));
   if (!fp) throw InputError(path, "", std::strerror(errno));
   check_png_chunks(fp.get(), path);

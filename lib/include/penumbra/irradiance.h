@@ -1,6 +1,6 @@
 #pragma once
-// Closed forms of the unoccluded illumination of a point x with unit normal n (docs/DESIGN.md §2.1).
-// The adaptive integrator only estimates visibility; everything else comes from these.
+// Closed forms of the unoccluded illumination of a point x with unit normal n (docs/DESIGN.md
+// §2.1). The adaptive integrator only estimates visibility; everything else comes from these.
 //
 // Polygon lights: the polygon is clipped to the hemisphere above x, then Lambert's contour
 // formula gives the point-to-polygon form factor F (dimensionless); irradiance = pi * Le * F.

@@ -4,6 +4,7 @@
 // a scene with an auto-framed camera, a ground plane and a default light). Programs may register
 // their own loaders; every Penumbra entry point then uses them.
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -33,8 +34,12 @@ std::vector<std::string> scene_loader_extensions();
 /// Loads a scene with the loader registered for its extension. Throws InputError.
 Scene load_scene(const std::string& path, const SceneLoadOptions& options = {});
 
-/// Loads a JSON scene file (DESIGN: docs/SCENE_FORMAT.md). Throws InputError naming the JSON
-/// path of the bad element.
+/// The largest JSON scene file read: scenes hold names and numbers, and their meshes live in
+/// files of their own.
+constexpr uint64_t kMaxSceneFileBytes = 64ull << 20;
+
+/// Loads a JSON scene file (docs/SCENE_FORMAT.md). Throws InputError naming the JSON path of
+/// the bad element; a scene file must be a regular file of at most kMaxSceneFileBytes.
 Scene load_json_scene(const std::string& path, const SceneLoadOptions& options = {});
 
 /// Parses a JSON scene from text; relative mesh paths resolve against `base_dir`.

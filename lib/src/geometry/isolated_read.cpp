@@ -21,6 +21,7 @@
 #include <filesystem>
 
 #include "openmesh_errors.h"
+#include "penumbra/cancel.h"
 #include "penumbra/error.h"
 
 extern char** environ;
@@ -174,16 +175,17 @@ pid_t spawn_helper(const std::string& path, bool binary, int out_fd, int unused_
   return child;
 }
 
-// Reads the helper's output until it closes the pipe or `timeout` seconds pass.
+// Reads the helper's output until it closes the pipe, `timeout` seconds pass or a cancel is
+// requested (checked every 100 ms).
 bool read_until_closed(int fd, double timeout, std::string& data) {
   char buffer[1 << 16];
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
   for (;;) {
     const double left =
         std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    if (left <= 0) return false;
+    if (left <= 0 || cancel_requested()) return false;
     pollfd p{fd, POLLIN, 0};
-    const int ready = ::poll(&p, 1, int(std::min(left, 1.0) * 1000) + 1);
+    const int ready = ::poll(&p, 1, int(std::min(left, 0.1) * 1000) + 1);
     if (ready <= 0) continue;
     const ssize_t n = ::read(fd, buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
@@ -218,6 +220,7 @@ RawMesh read_isolated(const std::string& path, bool binary) {
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
+  if (!finished && cancel_requested()) throw CancelledError();
   RawMesh raw;
   if (!finished) {
     raw.died = true;

@@ -13,13 +13,13 @@
 #include <mutex>
 #include <optional>
 
-#include "../core/system_memory.h"
 #include "declared_counts.h"
 #include "isolated_read.h"
 #include "mesh_readers.h"
 #include "openmesh_errors.h"
 #include "penumbra/atomic_file.h"
 #include "penumbra/error.h"
+#include "penumbra/input_file.h"
 #include "penumbra/mesh_io.h"
 #include "penumbra/text.h"
 
@@ -41,13 +41,6 @@ std::string require_mesh_format(const std::string& path) {
   return ext;
 }
 
-void require_regular_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(path, "",
-                     std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
-}
-
 }  // namespace
 
 const std::vector<std::string>& mesh_file_extensions() {
@@ -67,25 +60,21 @@ bool mesh_format_has_encodings(const std::string& extension) {
 
 PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
   if (const MeshReader reader = geometry::registered_mesh_reader(file_extension(path))) {
-    require_regular_file(path);
+    require_regular_input(path);
     PolygonMesh mesh = reader(path);
     geometry::check_polygon_mesh(mesh, path);
     if (report) *report = {file_extension(path), mesh.face_count(), !mesh.normals.empty()};
     return mesh;
   }
   const std::string format = require_mesh_format(path);
-  require_regular_file(path);
+  require_regular_input(path);
   const geometry::DeclaredCounts declared = geometry::read_declared_counts(path, format);
 
   // What OpenMesh's half-edge mesh and our copies take for what the file declares (about 100
   // bytes a vertex, 250 a face), against what the machine has: fail before allocating.
   const double need = 100.0 * double(declared.vertices.value_or(3 * declared.faces.value_or(0))) +
                       250.0 * double(declared.faces.value_or(0));
-  const double have = double(available_memory_bytes());
-  if (have > 0 && need > 0.8 * have)
-    throw InputError(path, "",
-                     "reading it needs about " + gibibytes(need) + ", more than 80% of the " +
-                         gibibytes(have) + " this machine has available");
+  require_memory(need, 0.8, path, "reading it");
 
   const geometry::RawMesh raw = geometry::read_isolated(path, declared.binary);
   if (raw.died)

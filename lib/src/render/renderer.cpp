@@ -15,10 +15,10 @@
 #include <thread>
 
 #include "../backend/ray_queries.h"
-#include "../core/system_memory.h"
 #include "../integrator/direct_light_estimator.h"
 #include "../integrator/sampler.h"
 #include "penumbra/error.h"
+#include "penumbra/input_file.h"
 #include "penumbra/render.h"
 #include "penumbra/stopwatch.h"
 #include "penumbra/text.h"
@@ -70,13 +70,10 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
     // the framebuffer 7 float channels a pixel, twice while it is written out.
     const double need =
         150.0 * double(triangles) + 2.0 * 7 * 4 * double(r.camera.width) * double(r.camera.height);
-    const double have = double(available_memory_bytes());
-    check(have <= 0 || need <= limits.max_memory_fraction * have,
-          "the render needs about " + gibibytes(need) + " (" + std::to_string(triangles) +
-              " triangles, " + std::to_string(r.camera.width) + "x" +
-              std::to_string(r.camera.height) + " pixels), more than " +
-              std::to_string(int(limits.max_memory_fraction * 100)) + "% of the " +
-              gibibytes(have) + " this machine has available");
+    require_memory(need, limits.max_memory_fraction, "",
+                   "the render (" + std::to_string(triangles) + " triangles, " +
+                       std::to_string(r.camera.width) + "x" + std::to_string(r.camera.height) +
+                       " pixels)");
   }
   check(p.tile_size >= 1 && p.tile_size <= 1024, "tile size out of range (1..1024)");
   check(p.threads >= 0 && p.threads <= 1024, "thread count out of range (0..1024)");

@@ -12,6 +12,7 @@
 
 #include "../lights/light_model.h"
 #include "penumbra/error.h"
+#include "penumbra/input_file.h"
 #include "penumbra/mesh_io.h"
 #include "penumbra/render.h"
 #include "penumbra/scene_loader.h"
@@ -293,6 +294,7 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
       std::filesystem::path file = m["file"].string();
       if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
       sm.name = file.string();
+      scene.files.push_back(sm.name);
       try {
         sm.mesh = read_mesh(sm.name);
       } catch (const InputError& e) {
@@ -327,14 +329,9 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
 }
 
 Scene load_json_scene(const std::string& path, const SceneLoadOptions&) {
-  std::ifstream in(path, std::ios::binary);
-  std::error_code ec;
-  if (!in || std::filesystem::is_directory(path, ec))
-    throw InputError(path, "", std::filesystem::exists(path, ec) ? "cannot read" : "no such file");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = read_input_file(path, kMaxSceneFileBytes, "a scene file");
   std::string base = std::filesystem::path(path).parent_path().string();
-  return parse_json_scene(text.str(), path, base.empty() ? "." : base);
+  return parse_json_scene(text, path, base.empty() ? "." : base);
 }
 
 }  // namespace penumbra

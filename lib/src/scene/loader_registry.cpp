@@ -67,7 +67,10 @@ Scene load_scene(const std::string& path, const SceneLoadOptions& options) {
     }
     loader = it->second;
   }
-  return loader(path, options);
+  Scene scene = loader(path, options);
+  if (std::find(scene.files.begin(), scene.files.end(), path) == scene.files.end())
+    scene.files.insert(scene.files.begin(), path);
+  return scene;
 }
 
 }  // namespace penumbra

@@ -1,0 +1,157 @@
+#!/usr/bin/env bash
+# The cases of docs/RELIABILITY.md ("Files, signals and special files"), end to end: each one
+# named by its row there. A case fails when the command ends well where it must fail, fails with
+# a message that does not say what is wrong, or touches a file it must leave alone.
+# usage: reliability_test.sh PENUMBRA_BINARY DATA_DIR
+set -u
+bin=$1
+data=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+failures=0
+passes=0
+pass() { passes=$((passes + 1)); }
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+bunny=$data/meshes/bunny.obj
+small=(--width 16 --height 16 -q)
+now_ms() { echo $(($(date +%s%N) / 1000000)); }
+
+# refused NAME MESSAGE ARGS...: a non-zero exit, MESSAGE on stderr, keep.* untouched, no temporary.
+refused() {
+  local name=$1 message=$2
+  shift 2
+  printf 'good' >keep.exr
+  printf 'good' >keep.png
+  "$bin" "$@" >stdout 2>stderr
+  local rc=$?
+  [ $rc -ne 0 ] || { fail "$name: exit code 0"; return; }
+  grep -qF -- "$message" stderr || { fail "$name: stderr lacks '$message': $(cat stderr)"; return; }
+  [ "$(cat keep.exr)$(cat keep.png)" = goodgood ] || { fail "$name: an existing output was replaced"; return; }
+  ls -a | grep -q '\.tmp-' && { fail "$name: temporary file left behind"; return; }
+  pass
+}
+
+# --- outputs as one set -------------------------------------------------------------------
+refused "O1 bad PNG directory" "nodir/x.png: directory 'nodir' does not exist" \
+  render "$bunny" -o keep.exr --png nodir/x.png "${small[@]}"
+mkdir -p somedir
+refused "O2 stats is a directory" "somedir: is a directory" render "$bunny" -o keep.exr --png keep.png --stats somedir "${small[@]}"
+start=$(now_ms)
+refused "O3 output checked before rendering" "directory 'nodir' does not exist" \
+  render "$bunny" -o nodir/out.exr --integrator brute --spp 100000 -q
+[ $(($(now_ms) - start)) -lt 3000 ] && pass || fail "O3: the missing directory was found only after rendering"
+cp "$bunny" victim.obj
+refused "O4 stats over the input mesh" "victim.obj: is an input of this run" \
+  render victim.obj -o keep.exr --stats victim.obj "${small[@]}"
+cmp -s victim.obj "$bunny" && pass || fail "O4: the input mesh was changed"
+ln -sf victim.obj alias.obj
+refused "O4 an input by another name" "alias.obj: is an input of this run" render victim.obj -o keep.exr --stats alias.obj "${small[@]}"
+"$bin" render "$bunny" -o ref.exr "${small[@]}" >/dev/null || fail "O5 setup render"
+cp ref.exr ref.before
+refused "O5 heatmap must be a PNG" "--heatmap writes a PNG" compare ref.exr ref.exr --heatmap ref.exr
+cmp -s ref.exr ref.before && pass || fail "O5: the reference was changed"
+refused "O6 convert in place" "victim.obj: is an input of this run" convert victim.obj victim.obj
+refused "O7 two outputs, one file" "is also given as output" render "$bunny" -o keep.exr --stats keep.exr "${small[@]}"
+
+# --- what an output path is ---------------------------------------------------------------
+printf 'good' >private.exr && chmod 600 private.exr
+"$bin" render "$bunny" -o private.exr "${small[@]}" >/dev/null
+[ "$(stat -c %a private.exr)" = 600 ] && pass || fail "T1: mode 0600 came back $(stat -c %a private.exr)"
+ln -sf private.exr link.exr
+"$bin" render "$bunny" -o link.exr "${small[@]}" >/dev/null
+[ -L link.exr ] && [ "$(stat -c %s private.exr)" -gt 100 ] && pass || fail "T2: the symlink was replaced"
+ln -sf missing-target.exr dangling.exr
+"$bin" render "$bunny" -o dangling.exr "${small[@]}" >/dev/null
+[ -L dangling.exr ] && [ -s missing-target.exr ] && pass || fail "T2: a dangling link was not written through"
+printf 'good' >one.exr && ln -f one.exr two.exr
+"$bin" render "$bunny" -o two.exr "${small[@]}" >/dev/null
+[ "$(stat -c %h one.exr)" = 2 ] && cmp -s one.exr two.exr && [ "$(stat -c %s one.exr)" -gt 100 ] && pass \
+  || fail "T3: the hard link was broken"
+mkfifo out.json
+(head -c 40 out.json >fifo.read) &
+reader=$!
+"$bin" render "$bunny" -o keep.exr --stats out.json "${small[@]}" >/dev/null
+wait $reader
+[ -p out.json ] && grep -q '{' fifo.read && pass || fail "T4: the FIFO was replaced or not written"
+"$bin" render "$bunny" -o keep.exr --png - "${small[@]}" >stdout.png 2>stderr
+head -c 8 stdout.png | od -An -c | grep -q 'P   N   G' && pass || fail "T5: --png - did not write a PNG to stdout"
+grep -q "wrote keep.exr" stderr && pass || fail "T5: 'wrote' lines must go to stderr when stdout is an output"
+"$bin" render "$bunny" -o keep.exr --stats - "${small[@]}" 2>/dev/null | grep -q '"visibility_tests"' && pass \
+  || fail "T5: --stats - did not write the stats to stdout"
+if [ "$(id -u)" = 0 ]; then
+  mknod full c 1 7  # a private /dev/full
+  refused "T6 a full device" "full: cannot write: No space left on device" \
+    render "$bunny" -o keep.exr --stats full "${small[@]}"
+  [ -c full ] && pass || fail "T6: the character device was replaced"
+  mknod zero c 1 5  # a private /dev/zero, as a scene
+  ln -sf zero zero.json
+  refused "I3 a device as a scene" "not a regular file (a character device)" render zero.json -o keep.exr "${small[@]}"
+fi
+name=$(printf 'n%.0s' $(seq 1 251))
+"$bin" render "$bunny" -o "$name.exr" "${small[@]}" >/dev/null && [ -s "$name.exr" ] && pass \
+  || fail "T7: a 255-byte name cannot be written"
+refused "T7 a name too long" "longer than the file system allows" render "$bunny" -o "${name}xx.exr" "${small[@]}"
+ln -sf loop-b.exr loop-a.exr && ln -sf loop-a.exr loop-b.exr
+refused "T8 a symlink loop" "symbolic link loop" render "$bunny" -o loop-a.exr "${small[@]}"
+ln -sf loop-b.json loop-a.json && ln -sf loop-a.json loop-b.json
+refused "T8 a symlink loop as input" "symbolic link loop" render loop-a.json -o keep.exr "${small[@]}"
+
+# --- inputs that would block or never end -------------------------------------------------
+mkfifo scene.json image.exr config.ocio
+start=$(now_ms)
+refused "I1 a FIFO scene" "scene.json: not a regular file (a FIFO)" render scene.json -o keep.exr
+refused "I1 a FIFO image to color" "image.exr: not a regular file (a FIFO)" color image.exr keep.exr --to ACEScg
+refused "I1 a FIFO image to compare" "image.exr: not a regular file (a FIFO)" compare image.exr ref.exr
+refused "I1 a FIFO OCIO config" "config.ocio: not a regular file (a FIFO)" \
+  color ref.exr keep.exr --config config.ocio --to ACEScg
+[ $(($(now_ms) - start)) -lt 10000 ] && pass || fail "I1: the FIFO inputs took too long"
+
+# --- memory -------------------------------------------------------------------------------
+(
+  ulimit -v 3000000
+  refused "M1 a frame beyond RLIMIT_AS" "this process may use (RLIMIT_AS)" \
+    render "$bunny" -o keep.exr --width 16384 --height 16384 -q
+)
+python3 - ref.exr huge.exr <<'EOF'
+import struct, sys
+b = bytearray(open(sys.argv[1], 'rb').read())
+for key in (b'dataWindow\0box2i\0', b'displayWindow\0box2i\0'):
+    i = b.index(key) + len(key) + 4
+    b[i:i + 16] = struct.pack('<4i', 0, 0, 15999, 15999)
+open(sys.argv[2], 'wb').write(b)
+EOF
+refused "M2 an EXR claiming 16000x16000" "data window of 7 channels cannot be held in a file of" color huge.exr keep.exr --to ACEScg
+refused "M2 the same to compare" "cannot be held in a file of" compare huge.exr ref.exr
+
+# --- signals ------------------------------------------------------------------------------
+# A mesh reader that never ends stands in for a slow one: convert must kill it and exit 130.
+printf '#!/bin/sh\nexec sleep 60\n' >slow-reader && chmod +x slow-reader
+printf 'good' >keep.obj
+PENUMBRA_MESH_READER=$work/slow-reader "$bin" convert "$data/meshes/dragon_vrip_res4.ply" keep.obj -q 2>stderr &
+pid=$!
+sleep 0.5
+start=$(now_ms)
+kill -INT $pid
+wait $pid
+rc=$?
+[ $rc -eq 130 ] && pass || fail "S1: convert under SIGINT exits $rc, not 130"
+[ $(($(now_ms) - start)) -lt 1000 ] && pass || fail "S1: convert took more than a second to stop"
+sleep 0.2
+pgrep -f "$work/slow-reader" >/dev/null && fail "S1: the reader process was left running" || pass
+[ "$(cat keep.obj)" = good ] && pass || fail "S1: the output was touched"
+# Cancel inside the last tiles: one tile, a very long brute-force render.
+printf 'good' >keep.exr
+"$bin" render "$bunny" -o keep.exr --integrator brute --spp 1048576 --width 16 --height 16 -q 2>stderr &
+pid=$!
+sleep 1.5
+start=$(now_ms)
+kill -INT $pid
+wait $pid
+rc=$?
+[ $rc -eq 130 ] && pass || fail "S2: render under SIGINT in its last tile exits $rc, not 130"
+[ $(($(now_ms) - start)) -lt 1000 ] && pass || fail "S2: render took more than a second to stop"
+[ "$(cat keep.exr)" = good ] && pass || fail "S2: the output was touched"
+
+echo "$passes passed, $failures failed"
+[ $failures -eq 0 ]
