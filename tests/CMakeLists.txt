@@ -13,6 +13,7 @@ add_executable(penumbra_tests
   test_adaptive.cpp
   test_integrator_parts.cpp
   test_robustness.cpp
+  test_output_set.cpp
   test_color.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra penumbra_color Catch2::Catch2WithMain)
 # The plugin test loads a plugin that resolves Penumbra's functions against the test program.

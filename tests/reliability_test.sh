@@ -16,6 +16,17 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 bunny=$data/meshes/bunny.obj
 small=(--width 16 --height 16 -q)
 now_ms() { echo $(($(date +%s%N) / 1000000)); }
+# interrupt PID DELAY: SIGINT to PID after DELAY seconds; sets rc (its exit code) and took (ms
+# from the signal to its end).
+interrupt() {
+  sleep "$2"
+  local start
+  start=$(now_ms)
+  kill -INT "$1"
+  wait "$1"
+  rc=$?
+  took=$(($(now_ms) - start))
+}
 
 # refused NAME MESSAGE ARGS...: a non-zero exit, MESSAGE on stderr, keep.* untouched, no temporary.
 refused() {
@@ -129,28 +140,18 @@ refused "M2 the same to compare" "cannot be held in a file of" compare huge.exr 
 printf '#!/bin/sh\nexec sleep 60\n' >slow-reader && chmod +x slow-reader
 printf 'good' >keep.obj
 PENUMBRA_MESH_READER=$work/slow-reader "$bin" convert "$data/meshes/dragon_vrip_res4.ply" keep.obj -q 2>stderr &
-pid=$!
-sleep 0.5
-start=$(now_ms)
-kill -INT $pid
-wait $pid
-rc=$?
+interrupt $! 0.5
 [ $rc -eq 130 ] && pass || fail "S1: convert under SIGINT exits $rc, not 130"
-[ $(($(now_ms) - start)) -lt 1000 ] && pass || fail "S1: convert took more than a second to stop"
+[ $took -lt 1000 ] && pass || fail "S1: convert took $took ms to stop"
 sleep 0.2
 pgrep -f "$work/slow-reader" >/dev/null && fail "S1: the reader process was left running" || pass
 [ "$(cat keep.obj)" = good ] && pass || fail "S1: the output was touched"
 # Cancel inside the last tiles: one tile, a very long brute-force render.
 printf 'good' >keep.exr
 "$bin" render "$bunny" -o keep.exr --integrator brute --spp 1048576 --width 16 --height 16 -q 2>stderr &
-pid=$!
-sleep 1.5
-start=$(now_ms)
-kill -INT $pid
-wait $pid
-rc=$?
+interrupt $! 1.5
 [ $rc -eq 130 ] && pass || fail "S2: render under SIGINT in its last tile exits $rc, not 130"
-[ $(($(now_ms) - start)) -lt 1000 ] && pass || fail "S2: render took more than a second to stop"
+[ $took -lt 1000 ] && pass || fail "S2: render took $took ms to stop"
 [ "$(cat keep.exr)" = good ] && pass || fail "S2: the output was touched"
 
 echo "$passes passed, $failures failed"
