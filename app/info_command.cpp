@@ -102,13 +102,18 @@ int info_command(const std::vector<std::string>& args) {
       if (is_mesh_file(path)) {
         MeshFileReport report;
         const PolygonMesh mesh = read_polygon_mesh(path, &report);
-        const MeshAnalysis a = analyze_mesh(mesh);
+        MeshAnalysis a = analyze_mesh(mesh);
+        // The file's degenerate faces: those the reader left out and those with no area.
+        a.degenerate_faces += report.skipped_faces;
+        a.faces += report.skipped_faces;
         j["kind"] = "mesh";
         j["format"] = report.format;
         j.update(mesh_json(a));
+        j["skipped_faces"] = report.skipped_faces;
         if (!as_json) {
           std::printf("%s: %s mesh\n", path.c_str(), report.format.c_str());
           print_mesh(a, "  ");
+          for (const std::string& w : report.warnings) std::printf("  note: %s\n", w.c_str());
         }
       } else {
         const Scene scene = load_scene(path);

@@ -32,7 +32,7 @@ struct RenderOptions {
   std::string input, exr_path, png_path, stats_path, integrator, config, display, view, light;
   std::vector<std::string> looks;
   int width = 0, height = 0, threads = 0, reflection_depth = -1;
-  uint64_t seed = 0;
+  std::string seed;
   bool half = false, quiet = false;
   // Integrator parameters by key: the flag that sets one, and its text when given.
   struct ParameterOption {
@@ -73,6 +73,13 @@ nlohmann::json stats_json(const RenderStats& s, double load, double output,
   for (const auto& [key, value] : s.parameters) own[key] = parameter_json(value);
   for (const auto& [name, value] : s.counters) own[name] = value;
   return j;
+}
+
+// Digits only, and at most 2^64 - 1 (std::stoull alone takes "-1" and wraps it).
+bool is_unsigned_integer(const std::string& text) {
+  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos)
+    return false;
+  return text.size() < 20 || text <= "18446744073709551615";
 }
 
 // Every integrator's parameters as options; a key several integrators share is one option.
@@ -137,7 +144,18 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
     return usage_error("--png must name a .png file (or - for standard output): " + o.png_path);
   if (!o.light.empty() && o.light != "rect" && o.light != "linear")
     return usage_error("--light must be rect or linear, not '" + o.light + "'");
-  if (o.threads < 0) return usage_error("--threads must be >= 0");
+  // Every value is checked here, so that a bad one is a usage error (exit 2) before any work.
+  const int max_side = RenderLimits::kMaxResolution;
+  for (auto [flag, value, lo, hi] :
+       {std::tuple{"--width", o.width, 1, max_side}, std::tuple{"--height", o.height, 1, max_side},
+        std::tuple{"--threads", o.threads, 0, RenderParams::kMaxThreads},
+        std::tuple{"--reflection-depth", o.reflection_depth, 0, RenderLimits::kMaxReflectionDepth}})
+    if (vm.count(flag + 2) && (value < lo || value > hi))
+      return usage_error(std::string(flag) + " must be in [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "], not " + std::to_string(value));
+  if (vm.count("seed") && !is_unsigned_integer(o.seed))
+    return usage_error("--seed must be an integer in [0, 18446744073709551615], not '" + o.seed +
+                       "'");
   return std::nullopt;
 }
 
@@ -146,7 +164,7 @@ RenderParams render_params(const RenderOptions& o, const po::variables_map& vm) 
   RenderParams params;
   IntegratorSettings& set = params.settings;
   if (vm.count("integrator")) set.type = o.integrator, set.type_origin = "--integrator";
-  if (vm.count("seed")) set.seed = o.seed;
+  if (vm.count("seed")) set.seed = std::stoull(o.seed);  // checked by parse_render_options
   if (vm.count("reflection-depth")) set.reflection_depth = o.reflection_depth;
   for (const auto& [key, option] : o.parameters)
     if (vm.count(option.flag)) set.set(key, option.text, "", "--" + option.flag);
@@ -199,8 +217,13 @@ int render_command(const std::vector<std::string>& args) {
   RenderOptions o;
   po::variables_map vm;
   if (auto exit = parse_render_options(args, o, vm)) return *exit;
+  RenderParams params = render_params(o, vm);
   try {
-    RenderParams params = render_params(o, vm);
+    check_settings(params.settings);  // the values given as options; the scene's come later
+  } catch (const InputError& e) {
+    return usage_error("render", e.what());
+  }
+  try {
     OutputSet outputs;
     add_outputs(o, outputs);
     // The display transform next: a bad config, display or view fails before any work.
@@ -226,6 +249,8 @@ int render_command(const std::vector<std::string>& args) {
     params.progress = [&bar](size_t done, size_t total) { bar.update(done, total); };
     RenderResult result = render(scene, params);
     bar.finish();
+    result.stats.warnings.insert(result.stats.warnings.begin(), scene.warnings.begin(),
+                                 scene.warnings.end());
     for (const std::string& w : result.stats.warnings)
       if (!o.quiet) std::fprintf(stderr, "penumbra render: warning: %s\n", w.c_str());
 

@@ -59,8 +59,8 @@ expect_failure "malformed JSON" "broken.json: line 1" render "$work/broken.json"
 sed 's/"rect"/"sphere"/' "$data/scenes/default.json" >"$work/sphere.json"
 sed -i "s#\.\./meshes/#$data/meshes/#g" "$work/sphere.json"
 expect_failure "unknown light type" "/lights/0/type: unknown light type 'sphere'" render "$work/sphere.json" -o "$work/out.exr" --png "$work/out.png"
-expect_failure "zero resolution" "resolution 0x48 out of range" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --width 0 --height 48
-expect_failure "absurd resolution" "out of range" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --width 100000
+expect_failure "zero resolution" "--width must be in [1, 16384], not 0" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --width 0 --height 48
+expect_failure "absurd resolution" "--width must be in [1, 16384], not 100000" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --width 100000
 expect_failure "bad view" "unknown view 'Nope'" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --view Nope
 expect_failure "bad config" "nonexistent.ocio" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --config "$work/nonexistent.ocio"
 expect_failure "bad integrator" "unknown integrator 'magic'" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --integrator magic

@@ -34,7 +34,7 @@ refused() {
   shift 2
   printf 'good' >keep.exr
   printf 'good' >keep.png
-  "$bin" "$@" >stdout 2>stderr
+  timeout 20 "$bin" "$@" >stdout 2>stderr  # a hang is a failure, not a stuck test
   local rc=$?
   [ $rc -ne 0 ] || { fail "$name: exit code 0"; return; }
   grep -qF -- "$message" stderr || { fail "$name: stderr lacks '$message': $(cat stderr)"; return; }
@@ -80,7 +80,7 @@ printf 'good' >one.exr && ln -f one.exr two.exr
 [ "$(stat -c %h one.exr)" = 2 ] && cmp -s one.exr two.exr && [ "$(stat -c %s one.exr)" -gt 100 ] && pass \
   || fail "T3: the hard link was broken"
 mkfifo out.json
-(head -c 40 out.json >fifo.read) &
+(timeout 10 head -c 40 out.json >fifo.read) &
 reader=$!
 "$bin" render "$bunny" -o keep.exr --stats out.json "${small[@]}" >/dev/null
 wait $reader
@@ -134,6 +134,22 @@ open(sys.argv[2], 'wb').write(b)
 EOF
 refused "M2 an EXR claiming 16000x16000" "data window of 7 channels cannot be held in a file of" color huge.exr keep.exr --to ACEScg
 refused "M2 the same to compare" "cannot be held in a file of" compare huge.exr ref.exr
+
+# --- numbers -----------------------------------------------------------------------------
+printf 'solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1e39 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n' >big.stl
+refused "N1 an ascii STL vertex beyond float" "beyond +-1e18" render big.stl -o keep.exr "${small[@]}"
+printf 'v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n' >big.obj
+refused "N2 an OBJ vertex beyond float" "big.obj: line 2: vertex coordinate 1e+39 is beyond" render big.obj -o keep.exr "${small[@]}"
+sed "s#\.\./meshes/#$data/meshes/#g" "$data/scenes/default.json" >scene-ok.json
+sed 's/"position": \[6, 12, 30\]/"position": [1e39, 12, 30]/' scene-ok.json >camera.json
+refused "N3 a camera beyond float" "camera.json: /camera/position/0: value 1e+39 does not fit" render camera.json -o keep.exr "${small[@]}"
+sed 's/"fov": 35,/"fov": 35, "fov": 170,/' scene-ok.json >dup.json
+refused "N4 a duplicate key" "dup.json: /camera/fov: duplicate key 'fov'" render dup.json -o keep.exr "${small[@]}"
+for bad in "--seed=-1" "--threads=-1" "--threads=10000" "--width=0" "--spp=0"; do
+  "$bin" render "$bunny" -o keep.exr --height 16 -q "$bad" >/dev/null 2>stderr
+  rc=$?
+  [ $rc -eq 2 ] && pass || fail "N5 $bad exits $rc, not 2 (a bad option value): $(cat stderr)"
+done
 
 # --- signals ------------------------------------------------------------------------------
 # A mesh reader that never ends stands in for a slow one: convert must kill it and exit 130.

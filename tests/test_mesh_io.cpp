@@ -151,9 +151,15 @@ TEST_CASE("bad mesh files give an error that names the file", "[mesh][errors]") 
     CHECK_THAT(error_of(dir.file("range.ply")),
                Catch::Contains("range.ply") && Catch::Contains("face 1 indexes vertex 100 of 3"));
   }
-  SECTION("OFF face using a vertex twice") {
+  SECTION("a degenerate face (a vertex used twice) is skipped and said, not an error") {
     write_text(dir.file("twice.off"), "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 1\n");
-    CHECK_THAT(error_of(dir.file("twice.off")), Catch::Contains("face 2 uses vertex 2 twice"));
+    MeshFileReport report;
+    const PolygonMesh mesh = read_polygon_mesh(dir.file("twice.off"), &report);
+    CHECK(mesh.face_count() == 1);
+    CHECK(report.skipped_faces == 1);
+    REQUIRE(report.warnings.size() == 1);
+    CHECK_THAT(report.warnings[0],
+               Catch::Contains("twice.off") && Catch::Contains("face 2 uses vertex 2 twice"));
   }
   SECTION("a reader that crashes (OpenMesh's OM reader asserts) is an error, not a crash") {
     CHECK_THAT(error_of(PENUMBRA_TEST_DATA_DIR "/../tests/fuzz/regressions/mesh_om/"

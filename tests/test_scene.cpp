@@ -120,6 +120,54 @@ TEST_CASE("scene errors name the file and the JSON element", "[scene][errors]") 
              Catch::Contains("missing.obj: no such file"));
 }
 
+// Numbers that are finite doubles but not floats, or that put geometry where products of
+// coordinates overflow, used to reach Embree as infinities (an assertion, or a black image).
+TEST_CASE("every number is checked after conversion to float, with the pointer of its key",
+          "[scene][errors]") {
+  struct Bad {
+    std::string text, expect;
+  };
+  const Bad cases[] = {
+      {edit(R"("position": [0, 2, 6])", R"("position": [1e39, 2, 6])"),
+       "/camera/position/0: value 1e+39 does not fit in a 32-bit float"},
+      {edit(R"("look_at": [0, 0, 0])", R"("look_at": [0, 1e39, 0])"),
+       "/camera/look_at/1: value 1e+39 does not fit"},
+      {edit(R"("corner": [-5, 0, -5])", R"("corner": [1e39, 0, -5])"),
+       "/meshes/0/quad/corner/0: value 1e+39 does not fit"},
+      {edit(R"("corner": [-5, 0, -5])", R"("corner": [-5, 0, 1e20])"),
+       "/meshes/0/quad/corner/2: coordinate 1e+20 is beyond +-1e18"},
+      {edit(R"("material": "white")", R"("material": "white", "transform": {"scale": 1e300})"),
+       "/meshes/0/transform/scale: value 1e+300 does not fit"},
+      {edit(R"("material": "white")", R"("material": "white", "transform": {"scale": 1e30})"),
+       "/meshes/0/transform: moves vertex 1 beyond +-1e18"},
+      {edit(R"("material": "white")",
+            R"("material": "white", "transform": {"translate": [0, 2e18, 0]})"),
+       "/meshes/0/transform/translate/1: coordinate 2e+18 is beyond"},
+      {edit(R"("lights": [)", R"("background": [1e39, 0, 0], "lights": [)"),
+       "/background/0: value 1e+39 does not fit"},
+      {edit(R"("radiance": [5, 5, 5])", R"("radiance": [1e39, 5, 5])"),
+       "/lights/0/radiance/0: value 1e+39 does not fit"},
+      {edit(R"("corner": [-0.5, 3, -0.5])", R"("corner": [-0.5, 3e19, -0.5])"),
+       "/lights/0/corner/1: coordinate 3e+19 is beyond"},
+      {edit(R"("fov": 40)", R"("fov": 40, "fov": 170)"), "/camera/fov: duplicate key 'fov'"},
+      {edit(R"("albedo": [0.8, 0.8, 0.8])", R"("albedo": [0.8, 0.8, 0.8], "albedo": [1, 1, 1])"),
+       "/materials/white/albedo: duplicate key"},
+      {edit(R"("edge_v": [0, 0, 1],)", R"("edge_v": [0, 0, 1], "edge_v": [0, 0, 1],)"),
+       "/lights/0/edge_v: duplicate key"},
+      {edit(R"("lights": [)", R"("integrator": {"seed": -1}, "lights": [)"),
+       "/integrator/seed: value -1 out of range [0, 18446744073709551615]"},
+  };
+  for (const Bad& b : cases) {
+    INFO(b.text);
+    CHECK_THAT(error_of(b.text), Catch::Contains(b.expect));
+  }
+  // The largest seed is a seed, not -1.
+  const Scene s = parse_json_scene(
+      edit(R"("lights": [)", R"("integrator": {"seed": 18446744073709551615}, "lights": [)"),
+      "seed.json", ".");
+  CHECK(s.integrator.seed == UINT64_MAX);
+}
+
 TEST_CASE("triangle and polygon lights parse, and their defects name the element", "[scene]") {
   const std::string rect =
       R"({"type": "rect", "corner": [-0.5, 3, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": [5, 5, 5]})";

@@ -82,6 +82,17 @@ inline bool is_finite(Vec3 a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }
 
+/// The largest coordinate a scene may have. Products of two coordinates then stay finite in
+/// float (1e18 squared is 1e36, below float's 3.4e38), so every distance, normal and ray the
+/// renderer forms from them is finite; Embree refuses rays that are not.
+constexpr float kMaxCoordinate = 1e18f;
+
+/// A position with every component within +-kMaxCoordinate (false for NaN and infinities).
+inline bool is_valid_point(Vec3 a) {
+  return std::fabs(a.x) <= kMaxCoordinate && std::fabs(a.y) <= kMaxCoordinate &&
+         std::fabs(a.z) <= kMaxCoordinate;
+}
+
 /// A colour (radiance, intensity) whose components are finite and >= 0.
 inline bool is_nonnegative_colour(Vec3 c) {
   return is_finite(c) && c.x >= 0 && c.y >= 0 && c.z >= 0;

@@ -16,8 +16,10 @@ namespace penumbra {
 /// What was read from a mesh file, besides the mesh itself.
 struct MeshFileReport {
   std::string format;     ///< "obj", "ply", "off", "stl" or "om"
-  size_t file_faces = 0;  ///< polygons the file holds (before triangulation)
+  size_t file_faces = 0;  ///< polygons read (before triangulation)
   bool normals_from_file = false;
+  size_t skipped_faces = 0;           ///< degenerate faces (a vertex used twice) left out
+  std::vector<std::string> warnings;  ///< what was left out, one sentence each, naming the file
 };
 
 /// Options for read_mesh.

@@ -44,7 +44,8 @@ struct RenderParams {
   IntegratorSettings settings;
   std::optional<int> width;  ///< override the camera's resolution
   std::optional<int> height;
-  int threads = 0;     ///< 0: all hardware threads
+  static constexpr int kMaxThreads = 1024;
+  int threads = 0;     ///< 0: all hardware threads; at most kMaxThreads
   int tile_size = 16;  ///< pixels per tile side
   /// Called from the render threads with (tiles done, tiles total); keep it cheap.
   std::function<void(size_t, size_t)> progress;

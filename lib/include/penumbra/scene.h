@@ -36,8 +36,9 @@ struct Scene {
   std::vector<Light> lights;
   IntegratorSettings integrator;
   Vec3 background{0, 0, 0};
-  std::string source;              ///< the file the scene was loaded from
-  std::vector<std::string> files;  ///< every file it was read from: the scene file, its meshes
+  std::string source;                 ///< the file the scene was loaded from
+  std::vector<std::string> files;     ///< every file it was read from: the scene file, its meshes
+  std::vector<std::string> warnings;  ///< what loading left out (degenerate faces), to be said
 
   size_t triangle_count() const;
   Bounds3 bounds() const;

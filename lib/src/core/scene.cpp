@@ -33,8 +33,9 @@ SceneMesh& Scene::add_mesh(TriangleMesh mesh, uint32_t material, const std::stri
     throw InputError(name, "", "material index " + std::to_string(material) + " out of range");
   if (mesh.triangles.empty()) throw InputError(name, "", "mesh has no triangles");
   for (size_t i = 0; i < mesh.positions.size(); ++i)
-    if (!is_finite(mesh.positions[i]))
-      throw InputError(name, "vertex " + std::to_string(i), "non-finite position");
+    if (!is_valid_point(mesh.positions[i]))
+      throw InputError(name, "vertex " + std::to_string(i),
+                       "position not finite or beyond +-1e18 (the range a scene may use)");
   for (size_t t = 0; t < mesh.triangles.size(); ++t)
     for (uint32_t v : mesh.triangles[t])
       if (v >= mesh.positions.size())

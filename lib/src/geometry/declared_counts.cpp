@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "penumbra/error.h"
+#include "penumbra/math.h"
 
 namespace penumbra::geometry {
 namespace {
@@ -19,6 +21,12 @@ uint64_t file_size_of(const std::string& path) {
   auto size = std::filesystem::file_size(path, ec);
   if (ec) throw InputError(path, "", "cannot read: " + ec.message());
   return size;
+}
+
+std::string shortest_text(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
 }
 
 // A whole token that is a number (strtod accepts "nan" and "inf"; finiteness is checked later).
@@ -38,18 +46,25 @@ bool is_index(const std::string& token, uint64_t limit, uint64_t* value = nullpt
   return v < limit;
 }
 
-// Why a face would be dropped: an index out of range or a vertex used twice. `indices` are
-// 0-based; empty when the face is fine.
-std::string face_problem(const std::vector<int64_t>& indices, uint64_t vertex_count) {
-  for (size_t k = 0; k < indices.size(); ++k) {
-    if (indices[k] < 0 || uint64_t(indices[k]) >= vertex_count)
-      return "indexes vertex " + std::to_string(indices[k] + 1) + " of " +
-             std::to_string(vertex_count);
+// Notes why OpenMesh would drop a face: a vertex used twice (degenerate: skipped with a
+// warning) or an index out of range (an error, the first one named). `face` is 0-based.
+void note_face(DeclaredCounts& counts, const std::vector<int64_t>& face, uint64_t vertex_count,
+               const std::string& where) {
+  for (size_t k = 0; k < face.size(); ++k)
+    if (face[k] < 0 || uint64_t(face[k]) >= vertex_count) {
+      if (counts.suspect_face.empty())
+        counts.suspect_face = where + " indexes vertex " + std::to_string(face[k] + 1) + " of " +
+                              std::to_string(vertex_count);
+      return;
+    }
+  for (size_t k = 0; k < face.size(); ++k)
     for (size_t j = 0; j < k; ++j)
-      if (indices[j] == indices[k])
-        return "uses vertex " + std::to_string(indices[k] + 1) + " twice";
-  }
-  return {};
+      if (face[j] == face[k]) {
+        if (counts.degenerate_faces++ == 0)
+          counts.first_degenerate_face =
+              where + " uses vertex " + std::to_string(face[k] + 1) + " twice";
+        return;
+      }
 }
 
 // The largest polygon an ascii body may declare: OpenMesh allocates what the count says.
@@ -65,11 +80,13 @@ size_t ply_type_size(const std::string& type) {
   return 0;
 }
 
-// A PLY element as its header declares it: name, count, and which properties are lists.
+// A PLY element as its header declares it: name, count, and which properties are lists and
+// which list holds a face's vertices (other lists, such as MeshLab's per-face texcoord, are data).
 struct PlyElement {
   std::string name;
   uint64_t count = 0;
   std::vector<bool> is_list;
+  std::vector<bool> is_face_indices;
 };
 
 // Every token of an ascii PLY body is a number, and lists have sane counts; the first face that
@@ -79,7 +96,9 @@ void check_ply_ascii_body(const std::string& path, std::istream& in,
   std::string token;
   for (const PlyElement& e : elements)
     for (uint64_t i = 0; i < e.count; ++i)
-      for (bool list : e.is_list) {
+      for (size_t property = 0; property < e.is_list.size(); ++property) {
+        const bool list = e.is_list[property];
+        const bool indices = e.name == "face" && e.is_face_indices[property];
         const std::string where = e.name + " " + std::to_string(i + 1);
         uint64_t items = 1;
         if (list) {
@@ -92,16 +111,13 @@ void check_ply_ascii_body(const std::string& path, std::istream& in,
           if (!(in >> token)) throw InputError(path, where, "the file ends early (truncated)");
           if (!is_number(token))
             throw InputError(path, where, "not a number: '" + token.substr(0, 40) + "'");
-          if (list && e.name == "face") {
+          if (indices) {
             // An index too large for int64 is simply out of range.
             const double index = std::strtod(token.c_str(), nullptr);
             face.push_back(index >= 0 && index < 9e18 ? int64_t(index) : -1);
           }
         }
-        if (list && e.name == "face" && counts.suspect_face.empty()) {
-          const std::string problem = face_problem(face, counts.vertices.value_or(0));
-          if (!problem.empty()) counts.suspect_face = where + " " + problem;
-        }
+        if (indices) note_face(counts, face, counts.vertices.value_or(0), where);
       }
 }
 
@@ -155,7 +171,7 @@ DeclaredCounts read_ply(const std::string& path, uint64_t size) {
       if (element.empty() || !(words >> element_count))
         throw InputError(path, where, "element without a name and a count");
       element_bytes = 0;
-      elements.push_back({element, element_count, {}});
+      elements.push_back({element, element_count, {}, {}});
       if (element == "vertex") counts.vertices = element_count;
       if (element == "face") counts.faces = element_count;
     } else if (keyword == "property") {
@@ -172,6 +188,8 @@ DeclaredCounts read_ply(const std::string& path, uint64_t size) {
         elements.back().is_list.push_back(false);
       }
       if (!(words >> name)) throw InputError(path, where, "property without a name");
+      elements.back().is_face_indices.push_back(
+          type == "list" && (name == "vertex_indices" || name == "vertex_index"));
     } else if (keyword == "end_header") {
       ended = true;
       break;
@@ -231,8 +249,8 @@ DeclaredCounts read_off(const std::string& path, uint64_t size) {
     auto next_line = [&](const std::string& what) {
       while (std::getline(in, line)) {
         ++line_no;
-        const size_t first = line.find_first_not_of(" \t\r");
-        if (first != std::string::npos && line[first] != '#') return;
+        line = line.substr(0, line.find('#'));  // a comment runs to the end of its line
+        if (line.find_first_not_of(" \t\r") != std::string::npos) return;
       }
       throw InputError(path, what, "the file ends early (truncated)");
     };
@@ -263,10 +281,7 @@ DeclaredCounts read_off(const std::string& path, uint64_t size) {
                            "vertex index '" + token.substr(0, 40) + "' missing or out of range");
         face.push_back(int64_t(index));
       }
-      if (counts.suspect_face.empty()) {
-        const std::string problem = face_problem(face, nv);
-        if (!problem.empty()) counts.suspect_face = where + " " + problem;
-      }
+      note_face(counts, face, nv, where);
       while (words >> token)  // an optional colour
         if (!is_number(token))
           throw InputError(path, where, "not a number: '" + token.substr(0, 40) + "'");
@@ -301,6 +316,10 @@ DeclaredCounts read_obj(const std::string& path) {
               (*end && !std::isspace(static_cast<unsigned char>(*end))))
             throw InputError(path, "line " + std::to_string(line_no),
                              "vertex coordinate is not a finite number");
+          if (!(std::fabs(x) <= kMaxCoordinate))
+            throw InputError(path, "line " + std::to_string(line_no),
+                             "vertex coordinate " + shortest_text(x) +
+                                 " is beyond +-1e18, the range a scene may use");
           p = end;
         }
       } else if (line[i] == 'f') {
@@ -317,10 +336,8 @@ DeclaredCounts read_obj(const std::string& path) {
           while (*p && !std::isspace(static_cast<unsigned char>(*p))) ++p;  // the /vt/vn part
         }
         // Checked against the vertices so far: OBJ faces may only use earlier vertices.
-        const std::string problem = face_problem(face, v);
-        if (!problem.empty())
-          counts.suspect_face =
-              "face " + std::to_string(f) + " (line " + std::to_string(line_no) + ") " + problem;
+        note_face(counts, face, v,
+                  "face " + std::to_string(f) + " (line " + std::to_string(line_no) + ")");
       }
     }
   }

@@ -22,6 +22,7 @@
 #include "penumbra/input_file.h"
 #include "penumbra/mesh_io.h"
 #include "penumbra/text.h"
+#include "readable_copy.h"
 
 namespace penumbra {
 namespace {
@@ -63,7 +64,7 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
     require_regular_input(path);
     PolygonMesh mesh = reader(path);
     geometry::check_polygon_mesh(mesh, path);
-    if (report) *report = {file_extension(path), mesh.face_count(), !mesh.normals.empty()};
+    if (report) *report = {file_extension(path), mesh.face_count(), !mesh.normals.empty(), 0, {}};
     return mesh;
   }
   const std::string format = require_mesh_format(path);
@@ -76,7 +77,17 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
                       250.0 * double(declared.faces.value_or(0));
   require_memory(need, 0.8, path, "reading it");
 
-  const geometry::RawMesh raw = geometry::read_isolated(path, declared.binary);
+  // A file OpenMesh misreads goes to it as a copy without what trips it (readable_copy.h).
+  struct RemovedAfter {
+    std::string path;
+    ~RemovedAfter() {
+      if (!path.empty()) std::remove(path.c_str());
+    }
+  } copy{format == "ply"   ? geometry::ply_without_face_data_lists(path)
+         : format == "off" ? geometry::off_without_comments(path)
+                           : std::string()};
+  const geometry::RawMesh raw =
+      geometry::read_isolated(copy.path.empty() ? path : copy.path, declared.binary);
   if (raw.died)
     throw InputError(
         path, "",
@@ -90,7 +101,10 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
                          (messages.empty() ? "" : ": " + geometry::first_line(messages)));
 
   const uint64_t faces_read = raw.face_sizes.size();
-  if (declared.faces && faces_read != *declared.faces) {
+  // Degenerate faces (a vertex used twice) are what OpenMesh drops by design: skipped, said.
+  const bool only_degenerate_dropped = declared.faces && declared.degenerate_faces > 0 &&
+                                       faces_read + declared.degenerate_faces == *declared.faces;
+  if (declared.faces && faces_read != *declared.faces && !only_degenerate_dropped) {
     std::string why = !declared.suspect_face.empty()
                           ? ": " + declared.suspect_face
                           : (messages.empty() ? "" : " (" + geometry::first_line(messages) + ")");
@@ -134,6 +148,12 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
     report->format = format;
     report->file_faces = faces_read;
     report->normals_from_file = normals_ok;
+    report->skipped_faces = only_degenerate_dropped ? declared.degenerate_faces : 0;
+    report->warnings.clear();
+    if (only_degenerate_dropped)
+      report->warnings.push_back(
+          path + ": skipped " + std::to_string(declared.degenerate_faces) +
+          " degenerate face(s) (the first: " + declared.first_degenerate_face + ")");
   }
   return mesh;
 }

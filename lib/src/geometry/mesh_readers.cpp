@@ -67,8 +67,9 @@ void check_polygon_mesh(const PolygonMesh& mesh, const std::string& path) {
     throw InputError(path, "", "inconsistent face offsets");
   if (mesh.face_count() == 0) throw InputError(path, "", "mesh has no faces");
   for (size_t i = 0; i < mesh.positions.size(); ++i)
-    if (!is_finite(mesh.positions[i]))
-      throw InputError(path, "vertex " + std::to_string(i + 1), "non-finite coordinate");
+    if (!is_valid_point(mesh.positions[i]))
+      throw InputError(path, "vertex " + std::to_string(i + 1),
+                       "coordinate not finite or beyond +-1e18 (the range a scene may use)");
   for (size_t f = 0; f < mesh.face_count(); ++f) {
     if (mesh.face_offsets[f + 1] < mesh.face_offsets[f] || mesh.face_size(f) < 3)
       throw InputError(path, "face " + std::to_string(f + 1), "fewer than 3 vertices");

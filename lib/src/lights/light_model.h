@@ -136,6 +136,9 @@ class LightFields {
   [[noreturn]] virtual void fail(const char* key, const std::string& what) const = 0;
 };
 
+/// The defect of a light with a coordinate that is not a valid point (is_valid_point).
+constexpr const char* kBadCoordinates = "coordinates must be finite and within +-1e18";
+
 /// Tags a light type where no light value is at hand (reading one).
 template <class L>
 struct Type {};

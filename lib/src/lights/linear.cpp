@@ -113,7 +113,7 @@ const char* type_name(const LinearLight&) {
 }
 
 std::string defect(const LinearLight& l) {
-  if (!is_finite(l.a) || !is_finite(l.b)) return "non-finite coordinates";
+  if (!is_valid_point(l.a) || !is_valid_point(l.b)) return kBadCoordinates;
   if (!is_nonnegative_colour(l.intensity)) return "intensity must be finite and non-negative";
   if (!(l.length() > 0)) return "zero-length linear light (a equals b)";
   return {};

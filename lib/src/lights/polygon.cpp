@@ -175,7 +175,7 @@ std::string defect(const PolygonLight& p) {
     return "a polygon light needs 3 to " + std::to_string(PolygonLight::kMaxVertices) +
            " vertices, not " + std::to_string(n);
   for (Vec3 v : p.vertices)
-    if (!is_finite(v)) return "non-finite coordinates";
+    if (!is_valid_point(v)) return kBadCoordinates;
   if (!is_nonnegative_colour(p.radiance)) return "radiance must be finite and non-negative";
   float size = 0;
   for (Vec3 v : p.vertices) size = std::max(size, length(v - p.vertices[0]));

@@ -91,8 +91,8 @@ const char* type_name(const RectLight&) {
 }
 
 std::string defect(const RectLight& r) {
-  if (!is_finite(r.corner) || !is_finite(r.edge_u) || !is_finite(r.edge_v))
-    return "non-finite coordinates";
+  if (!is_valid_point(r.corner) || !is_valid_point(r.edge_u) || !is_valid_point(r.edge_v))
+    return kBadCoordinates;
   if (!is_nonnegative_colour(r.radiance)) return "radiance must be finite and non-negative";
   const float scale = std::max(length(r.edge_u), length(r.edge_v));
   if (!(scale > 0) || !(r.area() > 1e-10f * scale * scale))

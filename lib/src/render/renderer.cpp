@@ -76,7 +76,8 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
                        " pixels)");
   }
   check(p.tile_size >= 1 && p.tile_size <= 1024, "tile size out of range (1..1024)");
-  check(p.threads >= 0 && p.threads <= 1024, "thread count out of range (0..1024)");
+  check(p.threads >= 0 && p.threads <= RenderParams::kMaxThreads,
+        "thread count out of range (0.." + std::to_string(RenderParams::kMaxThreads) + ")");
   check(!scene.lights.empty(), "the scene has no lights");
   return r;
 }

@@ -4,10 +4,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "../lights/light_model.h"
@@ -78,13 +81,35 @@ class Node {
            std::to_string(hi) + "]");
     return v;
   }
+  /// Any integer in [0, 2^64 - 1] (a seed).
+  uint64_t unsigned_integer() const {
+    if (value_.is_number_unsigned()) return value_.get<uint64_t>();
+    if (!value_.is_number_integer()) fail("expected an integer");
+    fail("value " + value_.dump() + " out of range [0, 18446744073709551615]");
+  }
   std::string string() const {
     if (!value_.is_string()) fail("expected a string");
     return value_.get<std::string>();
   }
+  /// A number that fits in a float (the renderer's type): 1e39 is a finite double, not a float.
+  float float_number() const {
+    const double v = number();
+    if (std::fabs(v) > double(std::numeric_limits<float>::max()))
+      fail("value " + value_.dump() + " does not fit in a 32-bit float (at most 3.4e38)");
+    return float(v);
+  }
   Vec3 vec3() const {
     if (!value_.is_array() || value_.size() != 3) fail("expected an array of 3 numbers");
-    return {float(at(0).number()), float(at(1).number()), float(at(2).number())};
+    return {at(0).float_number(), at(1).float_number(), at(2).float_number()};
+  }
+  /// A position: every coordinate within +-kMaxCoordinate, so that distances stay finite.
+  Vec3 point() const {
+    const Vec3 p = vec3();
+    for (size_t i = 0; i < 3; ++i)
+      if (!(std::fabs((&p.x)[i]) <= kMaxCoordinate))
+        at(i).fail("coordinate " + at(i).raw().dump() +
+                   " is beyond +-1e18, the range a scene may use");
+    return p;
   }
   Vec3 nonnegative_rgb() const {
     Vec3 c = vec3();
@@ -110,8 +135,8 @@ class Node {
 
 void read_camera(const Node& node, Camera& cam) {
   node.expect_object({"position", "look_at", "up", "fov", "resolution"});
-  cam.position = node["position"].vec3();
-  cam.look_at = node["look_at"].vec3();
+  cam.position = node["position"].point();
+  cam.look_at = node["look_at"].point();
   if (node.has("up")) cam.up = node["up"].vec3();
   if (node.has("fov")) cam.vertical_fov_degrees = float(node["fov"].number_in(0.1, 179));
   if (node.has("resolution")) {
@@ -136,13 +161,13 @@ class JsonLightFields final : public lights::LightFields {
     node_.expect_object(keys);
   }
   bool has(const char* key) const override { return node_.has(key); }
-  Vec3 point(const char* key) const override { return node_[key].vec3(); }
+  Vec3 point(const char* key) const override { return node_[key].point(); }
   Vec3 colour(const char* key) const override { return node_[key].nonnegative_rgb(); }
   std::vector<Vec3> points(const char* key) const override {
     Node list = node_[key];
     list.expect_array();
     std::vector<Vec3> out;
-    for (size_t i = 0; i < list.size(); ++i) out.push_back(list.at(i).vec3());
+    for (size_t i = 0; i < list.size(); ++i) out.push_back(list.at(i).point());
     return out;
   }
   [[noreturn]] void fail(const char* key, const std::string& what) const override {
@@ -165,17 +190,17 @@ scene::Transform read_transform(const Node& node) {
   scene::Transform t;
   if (node.has("scale")) {
     Node s = node["scale"];
-    t.scale = s.raw().is_array() ? s.vec3() : Vec3{1, 1, 1} * float(s.number());
+    t.scale = s.raw().is_array() ? s.vec3() : Vec3{1, 1, 1} * s.float_number();
     if (t.scale.x == 0 || t.scale.y == 0 || t.scale.z == 0) s.fail("scale must not be zero");
   }
   if (node.has("rotate")) t.rotate_degrees = node["rotate"].vec3();
-  if (node.has("translate")) t.translate = node["translate"].vec3();
+  if (node.has("translate")) t.translate = node["translate"].point();
   return t;
 }
 
 TriangleMesh read_quad(const Node& node) {
   node.expect_object({"corner", "edge_u", "edge_v"});
-  Vec3 corner = node["corner"].vec3(), eu = node["edge_u"].vec3(), ev = node["edge_v"].vec3();
+  Vec3 corner = node["corner"].point(), eu = node["edge_u"].point(), ev = node["edge_v"].point();
   Vec3 n = cross(eu, ev);
   if (!(length(n) > 0))
     node["edge_v"].fail("zero-area quad (edge_u and edge_v are zero or parallel)");
@@ -191,7 +216,7 @@ void read_integrator(const Node& node, const std::string& file, IntegratorSettin
     s.type = node["type"].string();
     s.type_origin = file + ": " + node["type"].pointer();
   }
-  if (node.has("seed")) s.seed = uint64_t(node["seed"].integer_in(0, INT64_MAX));
+  if (node.has("seed")) s.seed = node["seed"].unsigned_integer();
   if (node.has("reflection_depth"))
     s.reflection_depth =
         int(node["reflection_depth"].integer_in(0, RenderLimits::kMaxReflectionDepth));
@@ -217,6 +242,49 @@ void read_integrator(const Node& node, const std::string& file, IntegratorSettin
   }
 }
 
+// nlohmann keeps the last of two equal keys silently ("fov": 35, "fov": 170): a mistake in a
+// scene file. The parser's callback follows the containers it opens, to name the key's place.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
+  bool operator()(int, json::parse_event_t event, json& parsed) {
+    using E = json::parse_event_t;
+    if (event == E::key) {
+      Frame& top = stack_.back();
+      const std::string key = parsed.get<std::string>();
+      if (!top.keys.insert(key).second)
+        throw InputError(file_, pointer() + "/" + key,
+                         "duplicate key '" + key + "' (the object already has one)");
+      top.child = key;
+      return true;
+    }
+    if (event == E::object_end || event == E::array_end) {
+      stack_.pop_back();
+      return true;
+    }
+    if (!stack_.empty() && stack_.back().array)  // a value, object or array in an array
+      stack_.back().child = std::to_string(stack_.back().count++);
+    if (event == E::object_start || event == E::array_start)
+      stack_.push_back(Frame{event == E::array_start, 0, {}, {}});
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array = false;
+    size_t count = 0;
+    std::set<std::string> keys;
+    std::string child;  // the key or index of the value being read
+  };
+  std::string pointer() const {  // of the innermost open container
+    std::string p;
+    for (size_t i = 0; i + 1 < stack_.size(); ++i) p += "/" + stack_[i].child;
+    return p;
+  }
+  const std::string& file_;
+  std::vector<Frame> stack_;
+};
+
 std::string line_and_column(const std::string& text, size_t byte) {
   size_t line = 1, col = 1;
   for (size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
@@ -236,7 +304,7 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
                        const std::string& base_dir) {
   json doc;
   try {
-    doc = json::parse(text);
+    doc = json::parse(text, DuplicateKeyCheck(name));
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     // nlohmann's text is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
@@ -296,7 +364,9 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
       sm.name = file.string();
       scene.files.push_back(sm.name);
       try {
-        sm.mesh = read_mesh(sm.name);
+        MeshFileReport report;
+        sm.mesh = read_mesh(sm.name, {}, &report);
+        for (const std::string& w : report.warnings) scene.warnings.push_back(w);
       } catch (const InputError& e) {
         m["file"].fail(e.what());
       }
@@ -305,7 +375,13 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
       sm.name = "quad";
     }
     if (m.has("name")) sm.name = m["name"].string();
-    if (m.has("transform")) scene::apply_transform(read_transform(m["transform"]), sm.mesh);
+    if (m.has("transform")) {
+      scene::apply_transform(read_transform(m["transform"]), sm.mesh);
+      for (size_t v = 0; v < sm.mesh.positions.size(); ++v)
+        if (!is_valid_point(sm.mesh.positions[v]))
+          m["transform"].fail("moves vertex " + std::to_string(v + 1) +
+                              " beyond +-1e18, the range a scene may use");
+    }
     if (m.has("material")) {
       std::string mat = m["material"].string();
       auto it = material_ids.find(mat);

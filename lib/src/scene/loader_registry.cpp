@@ -13,7 +13,9 @@ namespace penumbra {
 namespace {
 
 Scene load_bare_mesh(const std::string& path, const SceneLoadOptions& options) {
-  Scene scene = make_bare_mesh_scene(read_mesh(path), path, options);
+  MeshFileReport report;
+  Scene scene = make_bare_mesh_scene(read_mesh(path, {}, &report), path, options);
+  scene.warnings = report.warnings;
   scene.source = path;
   return scene;
 }

@@ -1,0 +1,22 @@
+#pragma once
+// Valid files OpenMesh's readers misread are given to them as a temporary copy without what
+// trips them:
+// - PLY (ascii and binary): a face element with list properties besides vertex_indices (MeshLab
+//   writes a per-face `texcoord` list) makes every face after the first fail;
+// - ascii OFF: `#` comments (allowed by the format anywhere) make the reader stop.
+// Each function returns the copy's path, which the caller removes, or an empty string when the
+// file can be read as it is.
+
+#include <string>
+
+namespace penumbra::geometry {
+
+/// A temporary copy of the PLY file `path` without its face lists other than vertex_indices,
+/// which the caller removes; empty when the file has none (it is read as it is). Throws
+/// InputError naming `path` when the body ends early.
+std::string ply_without_face_data_lists(const std::string& path);
+
+/// A temporary copy of the ascii OFF file `path` without comments; empty when it has none.
+std::string off_without_comments(const std::string& path);
+
+}  // namespace penumbra::geometry
