@@ -39,6 +39,17 @@ std::string edit(const std::string& from, const std::string& to) {
   return s.replace(at, from.size(), to);
 }
 
+// A scene text and what its error must say.
+struct Bad {
+  std::string text, expect;
+};
+void check_errors(const std::vector<Bad>& cases) {
+  for (const Bad& b : cases) {
+    INFO(b.text);
+    CHECK_THAT(error_of(b.text), Catch::Contains(b.expect));
+  }
+}
+
 }  // namespace
 
 TEST_CASE("the bundled default scene loads", "[scene]") {
@@ -66,11 +77,7 @@ TEST_CASE("a valid scene parses with transforms applied", "[scene]") {
 }
 
 TEST_CASE("scene errors name the file and the JSON element", "[scene][errors]") {
-  struct Bad {
-    std::string text;
-    std::string expect;
-  };
-  const Bad cases[] = {
+  check_errors({
       {"{ \"camera\": ", "bad.json: line 1"},
       {"[1, 2]", "bad.json: /: expected an object"},
       {edit(R"("fov": 40)", R"("fov": 40, "fvo": 3)"), "/camera/fvo: unknown key 'fvo'"},
@@ -103,11 +110,7 @@ TEST_CASE("scene errors name the file and the JSON element", "[scene][errors]") 
        "/integrator/type: unknown integrator 'magic'"},
       {edit(R"("lights": [)", R"("integrator": {"spp": 0}, "lights": [)"),
        "/integrator/spp: value 0 out of range"},
-  };
-  for (const Bad& b : cases) {
-    INFO(b.text);
-    CHECK_THAT(error_of(b.text), Catch::Contains(b.expect));
-  }
+  });
   // A linear light of zero length.
   std::string linear = edit(
       R"({"type": "rect", "corner": [-0.5, 3, -0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": [5, 5, 5]})",
@@ -124,10 +127,7 @@ TEST_CASE("scene errors name the file and the JSON element", "[scene][errors]") 
 // coordinates overflow, used to reach Embree as infinities (an assertion, or a black image).
 TEST_CASE("every number is checked after conversion to float, with the pointer of its key",
           "[scene][errors]") {
-  struct Bad {
-    std::string text, expect;
-  };
-  const Bad cases[] = {
+  check_errors({
       {edit(R"("position": [0, 2, 6])", R"("position": [1e39, 2, 6])"),
        "/camera/position/0: value 1e+39 does not fit in a 32-bit float"},
       {edit(R"("look_at": [0, 0, 0])", R"("look_at": [0, 1e39, 0])"),
@@ -156,11 +156,7 @@ TEST_CASE("every number is checked after conversion to float, with the pointer o
        "/lights/0/edge_v: duplicate key"},
       {edit(R"("lights": [)", R"("integrator": {"seed": -1}, "lights": [)"),
        "/integrator/seed: value -1 out of range [0, 18446744073709551615]"},
-  };
-  for (const Bad& b : cases) {
-    INFO(b.text);
-    CHECK_THAT(error_of(b.text), Catch::Contains(b.expect));
-  }
+  });
   // The largest seed is a seed, not -1.
   const Scene s = parse_json_scene(
       edit(R"("lights": [)", R"("integrator": {"seed": 18446744073709551615}, "lights": [)"),

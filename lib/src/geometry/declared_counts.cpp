@@ -70,16 +70,6 @@ void note_face(DeclaredCounts& counts, const std::vector<int64_t>& face, uint64_
 // The largest polygon an ascii body may declare: OpenMesh allocates what the count says.
 constexpr uint64_t kMaxPolygon = 1024;
 
-size_t ply_type_size(const std::string& type) {
-  static const std::pair<const char*, size_t> sizes[] = {
-      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
-      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
-      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
-  for (auto& [name, size] : sizes)
-    if (type == name) return size;
-  return 0;
-}
-
 // A PLY element as its header declares it: name, count, and which properties are lists and
 // which list holds a face's vertices (other lists, such as MeshLab's per-face texcoord, are data).
 struct PlyElement {
@@ -379,6 +369,16 @@ DeclaredCounts read_stl(const std::string& path, uint64_t size) {
 }
 
 }  // namespace
+
+size_t ply_type_size(const std::string& type) {
+  static const std::pair<const char*, size_t> sizes[] = {
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  for (auto& [name, size] : sizes)
+    if (type == name) return size;
+  return 0;
+}
 
 DeclaredCounts read_declared_counts(const std::string& path, const std::string& format) {
   uint64_t size = file_size_of(path);

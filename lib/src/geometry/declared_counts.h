@@ -24,6 +24,9 @@ struct DeclaredCounts {
   std::string first_degenerate_face;
 };
 
+/// The size in bytes of a PLY scalar type ("uchar", "float32", ...); 0 for an unknown name.
+size_t ply_type_size(const std::string& type);
+
 /// Reads the declaration of the mesh file `path` of format `format` ("obj", "ply", ...).
 /// Throws InputError when the header is malformed or declares more than the file can hold.
 DeclaredCounts read_declared_counts(const std::string& path, const std::string& format);

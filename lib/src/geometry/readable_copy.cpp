@@ -11,6 +11,7 @@
 #include <sstream>
 #include <vector>
 
+#include "declared_counts.h"
 #include "penumbra/error.h"
 
 namespace penumbra::geometry {
@@ -26,16 +27,6 @@ struct Element {
   uint64_t count = 0;
   std::vector<Property> properties;
 };
-
-size_t type_size(const std::string& type) {
-  static const std::pair<const char*, size_t> sizes[] = {
-      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
-      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
-      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
-  for (auto& [name, size] : sizes)
-    if (type == name) return size;
-  return 0;
-}
 
 // An unsigned list count of `size` bytes in the file's byte order.
 uint64_t read_count(const unsigned char* p, size_t size, bool big_endian) {
@@ -74,12 +65,12 @@ std::string ply_without_face_data_lists(const std::string& path) {
       words >> a;
       if (a == "list") {
         words >> b >> c >> name;
-        p.list = true, p.count_size = type_size(b), p.item_size = type_size(c);
+        p.list = true, p.count_size = ply_type_size(b), p.item_size = ply_type_size(c);
         p.keep =
             elements.back().name != "face" || name == "vertex_indices" || name == "vertex_index";
         strip = strip || !p.keep;
       } else {
-        p.item_size = type_size(a);
+        p.item_size = ply_type_size(a);
       }
       elements.back().properties.push_back(p);
       if (!p.keep) continue;  // the line is left out of the copy
