@@ -151,6 +151,25 @@ for bad in "--seed=-1" "--threads=-1" "--threads=10000" "--width=0" "--spp=0"; d
   [ $rc -eq 2 ] && pass || fail "N5 $bad exits $rc, not 2 (a bad option value): $(cat stderr)"
 done
 
+# --- valid files read --------------------------------------------------------------------
+printf 'ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\nproperty list uchar float texcoord\nend_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2 6 0 0 1 0 0 1\n3 1 3 2 6 1 0 1 1 0 1\n' >texcoord.ply
+"$bin" info texcoord.ply 2>stderr | grep -q "faces 2 (2 triangles)" && pass || fail "V1: a PLY with per-face texcoord lists: $(cat stderr)"
+python3 - <<'EOF2'
+import struct
+b = b'ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\nproperty list uchar float texcoord\nend_header\n'
+for v in [(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0)]: b += struct.pack('<3f', *v)
+for f, t in [((0, 1, 2), (0, 0, 1, 0, 0, 1)), ((1, 3, 2), (1, 0, 1, 1, 0, 1))]:
+    b += struct.pack('<B3i', 3, *f) + struct.pack('<B6f', 6, *t)
+open('texcoord-binary.ply', 'wb').write(b)
+EOF2
+"$bin" info texcoord-binary.ply 2>stderr | grep -q "faces 2 (2 triangles)" && pass || fail "V1: the same, binary: $(cat stderr)"
+printf 'OFF\n# made by hand\n4 2 0 # counts\n# the vertices\n0 0 0\n1 0 0 # inline\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n' >comments.off
+"$bin" info comments.off 2>stderr | grep -q "faces 2 (2 triangles)" && pass || fail "V2: an OFF with comments: $(cat stderr)"
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 4\nf 2 4 3\n' >degenerate.obj
+"$bin" info degenerate.obj 2>stderr | grep -q "degenerate faces 1" && pass || fail "V3: info of a file with a degenerate face: $(cat stderr)"
+"$bin" render degenerate.obj -o keep.exr --width 16 --height 16 2>stderr >/dev/null && grep -q "warning: .*skipped 1 degenerate face" stderr \
+  && pass || fail "V3: render of a file with a degenerate face: $(cat stderr)"
+
 # --- signals ------------------------------------------------------------------------------
 # A mesh reader that never ends stands in for a slow one: convert must kill it and exit 130.
 printf '#!/bin/sh\nexec sleep 60\n' >slow-reader && chmod +x slow-reader
