@@ -6,6 +6,7 @@
 set -u
 bin=$1
 data=$2
+here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
@@ -169,6 +170,33 @@ printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 4\nf 2 4 3\n' >degene
 "$bin" info degenerate.obj 2>stderr | grep -q "degenerate faces 1" && pass || fail "V3: info of a file with a degenerate face: $(cat stderr)"
 "$bin" render degenerate.obj -o keep.exr --width 16 --height 16 2>stderr >/dev/null && grep -q "warning: .*skipped 1 degenerate face" stderr \
   && pass || fail "V3: render of a file with a degenerate face: $(cat stderr)"
+
+# --- compare: a verdict, with idiff's exit codes ------------------------------------------
+make_exr() { python3 "$here/make_exr.py" "$@"; }
+make_exr nan.exr 8 8 nan nan nan && make_exr grey.exr 8 8 0.5 0.5 0.5 && make_exr lighter.exr 8 8 0.6 0.5 0.5
+compare_exit() {  # compare_exit NAME CODE ARGS...
+  local name=$1 code=$2
+  shift 2
+  "$bin" compare "$@" >stdout 2>stderr
+  local rc=$?
+  [ $rc -eq "$code" ] && pass || fail "$name: compare exits $rc, not $code: $(cat stdout stderr)"
+}
+compare_exit "C1 an all-NaN test fails" 2 nan.exr grey.exr
+grep -q "64 pixels of the test are NaN or infinite" stdout && pass || fail "C1: the NaN pixels are not reported"
+compare_exit "C1 an all-NaN reference fails" 2 grey.exr nan.exr
+grep -q "no pixel is finite in both images" stdout && pass || fail "C1: 'no pixel' is not said"
+compare_exit "C2 within --fail" 0 lighter.exr grey.exr --fail 0.1
+compare_exit "C2 above --warn" 1 lighter.exr grey.exr --warn 0.01 --fail 0.1
+compare_exit "C2 above --fail" 2 lighter.exr grey.exr --fail 0.01
+compare_exit "C2 --metric max" 2 lighter.exr grey.exr --metric max --fail 0.09
+compare_exit "C3 different sizes" 3 lighter.exr ref.exr
+compare_exit "C4 a missing file" 4 lighter.exr missing.exr
+for bad in 0 -1 nan; do compare_exit "C5 --heatmap-max $bad" 4 lighter.exr grey.exr --heatmap-max=$bad; done
+compare_exit "C5 --heatmap x.jpg" 4 lighter.exr grey.exr --heatmap x.jpg
+"$bin" render "$bunny" -o ref8.exr --width 8 --height 8 -q >/dev/null
+compare_exit "C6 a mask of the wrong size" 4 ref8.exr ref8.exr --penumbra-from ref.exr
+grep -q "penumbra compare: ref.exr: is 16x16, but the images are 8x8" stderr && pass \
+  || fail "C6: the message does not name the mask's file: $(cat stderr)"
 
 # --- signals ------------------------------------------------------------------------------
 # A mesh reader that never ends stands in for a slow one: convert must kill it and exit 130.

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "penumbra/error.h"
@@ -89,4 +91,28 @@ TEST_CASE("the heat map is black where images agree and bright where they do not
   REQUIRE(map.size() == 8);
   CHECK(map[0] + map[1] + map[2] == 0);
   CHECK(map[4] + map[5] + map[6] == 3 * 255);
+}
+
+TEST_CASE("NaN and infinite pixels are counted and left out, never averaged", "[metrics]") {
+  Image test = constant(8, 8, 0.6f), reference = constant(8, 8, 0.5f);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  test.find("R")->values[3] = nan;
+  test.find("G")->values[5] = std::numeric_limits<float>::infinity();
+  reference.find("B")->values[7] = nan;
+  const ImageMetrics m = compare_images(test, reference);
+  CHECK(m.test_nonfinite_pixels == 2);
+  CHECK(m.reference_nonfinite_pixels == 1);
+  CHECK(m.compared_pixels == 61);
+  CHECK(m.rmse == Approx(0.1).epsilon(1e-5));  // the other pixels differ by exactly 0.1
+  CHECK(m.max_error == Approx(0.1).epsilon(1e-5));
+  CHECK(std::isfinite(m.ssim));
+  // Nothing left to compare: every measure is undefined, not 0.
+  const ImageMetrics none = compare_images(constant(4, 4, nan), constant(4, 4, 0.5f));
+  CHECK(none.compared_pixels == 0);
+  CHECK(none.test_nonfinite_pixels == 16);
+  CHECK(std::isnan(none.rmse));
+  CHECK(std::isnan(none.ssim));
+  // The heatmap shows them in cyan.
+  const std::vector<uint8_t> map = error_heatmap(test, reference);
+  CHECK((map[4 * 3] == 0 && map[4 * 3 + 1] == 255 && map[4 * 3 + 2] == 255));
 }

@@ -6,8 +6,12 @@
 //   relmse         mean over pixels and R,G,B of (x - r)^2 / (r^2 + 0.01)
 //   ssim           mean SSIM (11x11 Gaussian window, sigma 1.5) of the display-encoded luminance
 //                  (sRGB curve of the clamped Rec.709 luminance)
+//   max_error      the largest absolute difference of one channel of one pixel, as idiff's
 //   penumbra_rmse  rmse over penumbra pixels: those whose reference visible fraction is in
 //                  (0.01, 0.99); penumbra_relative_rmse divides it by the reference's RMS there
+//
+// A pixel with a NaN or an infinity in R, G or B of either image is counted and left out of
+// every measure; when no pixel is left, every measure is NaN.
 
 #include <optional>
 #include <vector>
@@ -21,6 +25,10 @@ struct ImageMetrics {
   double rmse = 0;
   double relmse = 0;
   double ssim = 1;
+  double max_error = 0;
+  size_t compared_pixels = 0;             ///< pixels finite in both images
+  size_t test_nonfinite_pixels = 0;       ///< pixels of the test with a NaN or an infinity
+  size_t reference_nonfinite_pixels = 0;  ///< the same in the reference
   std::optional<double> penumbra_rmse;  ///< when a visible-fraction mask was given
   std::optional<double> penumbra_relative_rmse;
   size_t penumbra_pixels = 0;
@@ -33,11 +41,13 @@ ImageMetrics compare_images(const Image& test, const Image& reference,
                             const std::vector<float>* visible_fraction = nullptr);
 
 /// A false-colour map of the per-pixel relative error |L(x) - L(r)| / (L(r) + 0.01) of luminance,
-/// black (0) through purple, red and yellow to white (>= max_error), as 8-bit RGBA.
+/// black (0) through purple, red and yellow to white (>= max_error), as 8-bit RGBA; a pixel that
+/// is NaN or infinite in either image is cyan.
 std::vector<uint8_t> error_heatmap(const Image& test, const Image& reference,
                                    double max_error = 0.2);
 
-/// The same colour scale for any per-pixel values in [0, max_value] (e.g. visibility tests).
+/// The same colour scale for any per-pixel values in [0, max_value] (e.g. visibility tests); NaN
+/// is cyan.
 std::vector<uint8_t> false_colour(const std::vector<float>& values, double max_value);
 
 }  // namespace penumbra

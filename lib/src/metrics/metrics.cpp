@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "penumbra/error.h"
 
@@ -76,6 +77,10 @@ double ssim(const std::vector<double>& x, const std::vector<double>& y, int w, i
 }
 
 void colour_at(double t, uint8_t* out) {
+  if (std::isnan(t)) {  // a NaN stands out in cyan, off the scale
+    out[0] = 0, out[1] = out[2] = out[3] = 255;
+    return;
+  }
   // black -> purple -> red -> yellow -> white
   static const double stops[5][3] = {
       {0, 0, 0}, {0.45, 0.05, 0.55}, {0.9, 0.15, 0.1}, {1, 0.85, 0.1}, {1, 1, 1}};
@@ -101,21 +106,41 @@ ImageMetrics compare_images(const Image& test, const Image& reference,
     throw Error("the penumbra mask does not match the image size");
   Rgb t = channels_of(test, "test"), r = channels_of(reference, "reference");
   ImageMetrics m;
+  // A pixel with a NaN or an infinity in either image is counted and left out of every measure:
+  // averaged in, one NaN makes every number NaN.
+  std::vector<bool> used(n);
   double se = 0, rel = 0, pen_se = 0, pen_ref = 0;
   for (size_t i = 0; i < n; ++i) {
     const float tv[3] = {t.r[i], t.g[i], t.b[i]}, rv[3] = {r.r[i], r.g[i], r.b[i]};
+    const bool test_ok = std::isfinite(tv[0]) && std::isfinite(tv[1]) && std::isfinite(tv[2]);
+    const bool ref_ok = std::isfinite(rv[0]) && std::isfinite(rv[1]) && std::isfinite(rv[2]);
+    m.test_nonfinite_pixels += !test_ok;
+    m.reference_nonfinite_pixels += !ref_ok;
+    if (!test_ok || !ref_ok) continue;
+    used[i] = true;
+    ++m.compared_pixels;
     const bool penumbra = fraction && (*fraction)[i] > 0.01f && (*fraction)[i] < 0.99f;
     m.penumbra_pixels += penumbra;
     for (int c = 0; c < 3; ++c) {
       const double d = double(tv[c]) - double(rv[c]);
       se += d * d;
       rel += d * d / (double(rv[c]) * rv[c] + 0.01);
+      m.max_error = std::max(m.max_error, std::fabs(d));
       if (penumbra) pen_se += d * d, pen_ref += double(rv[c]) * rv[c];
     }
   }
-  m.rmse = std::sqrt(se / (3.0 * n));
-  m.relmse = rel / (3.0 * n);
-  m.ssim = ssim(display_luminance(t, n), display_luminance(r, n), test.width, test.height);
+  if (m.compared_pixels == 0) {  // nothing to measure: every measure is undefined
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    m.rmse = m.relmse = m.ssim = m.max_error = nan;
+    if (fraction) m.penumbra_rmse = m.penumbra_relative_rmse = nan;
+    return m;
+  }
+  m.rmse = std::sqrt(se / (3.0 * double(m.compared_pixels)));
+  m.relmse = rel / (3.0 * double(m.compared_pixels));
+  std::vector<double> lt = display_luminance(t, n), lr = display_luminance(r, n);
+  for (size_t i = 0; i < n; ++i)
+    if (!used[i]) lt[i] = lr[i] = 0;  // the same value in both: no structure, no error
+  m.ssim = ssim(lt, lr, test.width, test.height);
   if (fraction) {
     m.penumbra_rmse = m.penumbra_pixels ? std::sqrt(pen_se / (3.0 * m.penumbra_pixels)) : 0.0;
     m.penumbra_relative_rmse = pen_ref > 0 ? std::sqrt(pen_se / pen_ref) : 0.0;
@@ -138,7 +163,8 @@ std::vector<uint8_t> error_heatmap(const Image& test, const Image& reference, do
   for (size_t i = 0; i < err.size(); ++i) {
     double lt = 0.2126 * t.r[i] + 0.7152 * t.g[i] + 0.0722 * t.b[i];
     double lr = 0.2126 * r.r[i] + 0.7152 * r.g[i] + 0.0722 * r.b[i];
-    err[i] = float(std::fabs(lt - lr) / (lr + 0.01));
+    err[i] = std::isfinite(lt) && std::isfinite(lr) ? float(std::fabs(lt - lr) / (lr + 0.01))
+                                                    : std::numeric_limits<float>::quiet_NaN();
   }
   return false_colour(err, max_error);
 }
