@@ -60,7 +60,7 @@ int convert_command(const std::vector<std::string>& args) {
 
     std::string polygons = mesh.is_triangles() ? "triangles" : "polygons kept";
     if (!mesh.is_triangles() && (triangulate_faces || !mesh_format_has_polygons(out_format))) {
-      mesh = to_polygon_mesh(triangulate(mesh));
+      mesh = triangulated(mesh);
       polygons = "triangulated (" + std::to_string(faces_in) + " polygons -> " +
                  std::to_string(mesh.face_count()) + " triangles)";
       if (!triangulate_faces) polygons += ", as STL holds only triangles";
@@ -84,15 +84,33 @@ int convert_command(const std::vector<std::string>& args) {
     MeshWriteOptions options;
     options.binary = !ascii;  // binary unless asked: exact floats, a quarter of the size
     options.write_normals = !mesh.normals.empty();
-    outputs.write(out_path, [&](const std::string& file) { write_mesh(mesh, file, options); });
+    MeshWriteReport written;
+    outputs.write(out_path,
+                  [&](const std::string& file) { write_mesh(mesh, file, options, &written); });
     outputs.commit();
     if (!quiet) {
+      // The counts the output file holds, and a line for everything it does not.
       const std::string encoding =
           mesh_format_has_encodings(out_format) ? (options.binary ? " binary" : " ascii") : "";
       std::printf("%s (%s) -> %s (%s%s): %zu vertices, %zu faces; %s; normals %s\n",
                   in_path.c_str(), report.format.c_str(), out_path.c_str(), out_format.c_str(),
-                  encoding.c_str(), mesh.vertex_count(), mesh.face_count(), polygons.c_str(),
+                  encoding.c_str(), written.vertices, written.faces, polygons.c_str(),
                   normals.c_str());
+      std::vector<std::string> kept;
+      if (!mesh.texcoords.empty() && mesh_format_has_texcoords(out_format))
+        kept.push_back("texture coordinates");
+      if (!mesh.colors.empty() && mesh_format_has_colors(out_format))
+        kept.push_back("vertex colours");
+      if (!kept.empty()) std::printf("  kept: %s\n", join(kept).c_str());
+      std::vector<std::string> lost = report.not_read;
+      lost.insert(lost.end(), written.lost.begin(), written.lost.end());
+      if (!lost.empty()) std::printf("  not kept: %s\n", join(lost).c_str());
+      if (out_format == "stl")
+        std::printf("  STL shares no vertices: each triangle stores its own three\n");
+      if (written.split_vertices)
+        std::printf("  %zu vertices copied so that non-manifold faces could be written\n",
+                    written.split_vertices);
+      for (const std::string& w : report.warnings) std::printf("  note: %s\n", w.c_str());
     }
     return kOk;
   } catch (const std::exception& e) {

@@ -171,6 +171,19 @@ printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 4\nf 2 4 3\n' >degene
 "$bin" render degenerate.obj -o keep.exr --width 16 --height 16 2>stderr >/dev/null && grep -q "warning: .*skipped 1 degenerate face" stderr \
   && pass || fail "V3: render of a file with a degenerate face: $(cat stderr)"
 
+# --- faithful conversion -----------------------------------------------------------------
+awk '/^v /{printf "v %.9g %.9g %.9g\n", $2*1e-6, $3*1e-6, $4*1e-6; next} {print}' "$bunny" >tiny.obj
+"$bin" convert tiny.obj tiny-out.obj -q && "$bin" info tiny-out.obj 2>stderr | grep -q "faces 3674 .*" \
+  && "$bin" info tiny-out.obj | grep -q "degenerate faces 0" && pass || fail "F1: a 1e-6 bunny loses faces through OBJ: $("$bin" info tiny-out.obj 2>&1 | head -3)"
+printf 'mtllib x.mtl\no thing\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl red\nf 1/1 2/2 3/3\n' >uv.obj
+"$bin" convert uv.obj uv.ply >stdout 2>&1 && grep -q "kept: texture coordinates" stdout \
+  && grep -q "not kept: groups and objects (g, o), materials (mtllib, usemtl)" stdout && pass \
+  || fail "F2: convert does not say what it kept and lost: $(cat stdout)"
+"$bin" convert uv.obj uv.stl >stdout 2>&1 && grep -q "texture coordinates (.stl has none)" stdout && pass \
+  || fail "F2: convert to STL does not say texture coordinates are lost: $(cat stdout)"
+"$bin" convert "$data/meshes/teapot.obj" teapot.stl >stdout 2>&1 && faces=$("$bin" info teapot.stl | sed -n 's/.*faces \([0-9]*\).*/\1/p' | head -1) \
+  && grep -q "$((faces * 3)) vertices, $faces faces" stdout && pass || fail "F3: convert's counts are not the file's: $(cat stdout)"
+
 # --- compare: a verdict, with idiff's exit codes ------------------------------------------
 make_exr() { python3 "$here/make_exr.py" "$@"; }
 make_exr nan.exr 8 8 nan nan nan && make_exr grey.exr 8 8 0.5 0.5 0.5 && make_exr lighter.exr 8 8 0.6 0.5 0.5

@@ -8,6 +8,7 @@
 #include "penumbra/error.h"
 #include "penumbra/mesh_analysis.h"
 #include "penumbra/mesh_io.h"
+#include "penumbra/text.h"
 #include "test_util.h"
 
 using namespace penumbra;
@@ -349,5 +350,45 @@ TEST_CASE("mesh analysis counts boundaries, non-manifold parts and degenerate fa
     CHECK(a.non_manifold_vertices >= 3);  // 0 and 1 on the fin, 5 the bow tie's knot
     CHECK(a.degenerate_faces == 1);
     CHECK(a.unused_vertices == 1);
+  }
+}
+
+TEST_CASE("texture coordinates and colours survive every format that holds them", "[mesh][io]") {
+  penumbra::test::ScratchDir dir;
+  PolygonMesh quad;
+  quad.positions = {{0, 0, 0}, {1.000001f, 0, 0}, {1, 1e-7f, 0}, {0, 1, 0.333333343f}};
+  quad.texcoords = {{0, 0}, {1, 0}, {1, 1}, {0.123456791f, 1}};
+  quad.colors = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+  const uint32_t face[4] = {0, 1, 2, 3};
+  quad.add_face(face, 4);
+  for (const char* name : {"q.obj", "q.ply", "q-ascii.ply", "q.off", "q.om", "q.stl"}) {
+    INFO(name);
+    const std::string path = dir.file(name), format = file_extension(path);
+    MeshWriteOptions options;
+    options.binary = std::string(name) != "q-ascii.ply";
+    MeshWriteReport written;
+    write_mesh(quad, path, options, &written);
+    const PolygonMesh back = read_polygon_mesh(path);
+    // Coordinates round-trip exactly, ascii included (9 significant digits).
+    if (format != "stl")
+      for (size_t v = 0; v < 4; ++v) CHECK(back.positions[v] == quad.positions[v]);
+    if (mesh_format_has_texcoords(format)) {
+      REQUIRE(back.texcoords.size() == 4);
+      for (size_t v = 0; v < 4; ++v) {
+        CHECK(back.texcoords[v].u == quad.texcoords[v].u);
+        CHECK(back.texcoords[v].v == quad.texcoords[v].v);
+      }
+    } else {
+      CHECK(back.texcoords.empty());
+    }
+    if (mesh_format_has_colors(format)) {
+      REQUIRE(back.colors.size() == 4);
+      for (size_t v = 0; v < 4; ++v) CHECK(back.colors[v] == quad.colors[v]);
+    }
+    const size_t lost = size_t(!mesh_format_has_texcoords(format)) +
+                        size_t(!mesh_format_has_colors(format));
+    CHECK(written.lost.size() == lost);
+    CHECK(written.faces == (format == "stl" ? 2u : 1u));
+    CHECK(written.vertices == (format == "stl" ? 6u : 4u));
   }
 }

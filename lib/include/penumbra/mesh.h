@@ -21,11 +21,18 @@ struct TriangleMesh {
   Bounds3 bounds() const;
 };
 
+/// A texture coordinate.
+struct TexCoord {
+  float u = 0, v = 0;
+};
+
 /// A polygon mesh as a file holds it (for conversion): faces of any size, in the file's order
 /// and winding. Face f has indices face_indices[face_offsets[f] .. face_offsets[f+1]).
 struct PolygonMesh {
   std::vector<Vec3> positions;
-  std::vector<Vec3> normals;  ///< empty or one per position
+  std::vector<Vec3> normals;        ///< empty or one per position
+  std::vector<TexCoord> texcoords;  ///< empty or one per position
+  std::vector<Vec3> colors;         ///< vertex colours in [0, 1]: empty or one per position
   std::vector<uint32_t> face_offsets{0};
   std::vector<uint32_t> face_indices;
 
@@ -41,6 +48,9 @@ struct PolygonMesh {
 
 /// Fan-triangulates every face, keeping its winding; normals are kept.
 TriangleMesh triangulate(const PolygonMesh& mesh);
+/// Fan-triangulates every face, keeping the polygon mesh's vertices and all their data
+/// (normals, texture coordinates, colours).
+PolygonMesh triangulated(const PolygonMesh& mesh);
 /// The triangles as faces of a polygon mesh.
 PolygonMesh to_polygon_mesh(const TriangleMesh& mesh);
 

@@ -20,6 +20,7 @@ struct MeshFileReport {
   bool normals_from_file = false;
   size_t skipped_faces = 0;           ///< degenerate faces (a vertex used twice) left out
   std::vector<std::string> warnings;  ///< what was left out, one sentence each, naming the file
+  std::vector<std::string> not_read;  ///< what the file holds that the mesh does not (OBJ groups)
 };
 
 /// Options for read_mesh.
@@ -41,13 +42,23 @@ struct MeshWriteOptions {
   bool write_normals = true;  ///< write vertex normals where the format carries them
 };
 
+/// What write_mesh wrote: the counts the file holds, and what the format could not keep.
+struct MeshWriteReport {
+  size_t vertices = 0;  ///< vertices in the file (STL: 3 per triangle, it shares none)
+  size_t faces = 0;
+  size_t split_vertices = 0;      ///< copies made so that non-manifold faces can be written
+  std::vector<std::string> lost;  ///< "texture coordinates (.stl has none)", ...
+};
+
 /// Writes a mesh; the format comes from the extension. The file is written to a temporary
 /// name beside it and renamed, so a failure never leaves a partial file. Throws Error.
 void write_mesh(const TriangleMesh& mesh, const std::string& path,
                 const MeshWriteOptions& options = {});
-/// Writes a polygon mesh the same way. STL holds only triangles: its faces are fan-triangulated.
+/// Writes a polygon mesh the same way, with its texture coordinates and vertex colours where the
+/// format holds them; ascii coordinates with 9 significant digits (a float's round trip). STL
+/// holds only triangles: its faces are fan-triangulated.
 void write_mesh(const PolygonMesh& mesh, const std::string& path,
-                const MeshWriteOptions& options = {});
+                const MeshWriteOptions& options = {}, MeshWriteReport* report = nullptr);
 
 /// Whether a format stores vertex normals (OBJ, PLY, OFF, OM; not STL).
 bool mesh_format_has_normals(const std::string& extension);
@@ -55,6 +66,10 @@ bool mesh_format_has_normals(const std::string& extension);
 bool mesh_format_has_polygons(const std::string& extension);
 /// Whether a format has a binary and an ascii encoding (PLY, STL).
 bool mesh_format_has_encodings(const std::string& extension);
+/// Whether a format stores per-vertex texture coordinates (OBJ, PLY, OFF, OM).
+bool mesh_format_has_texcoords(const std::string& extension);
+/// Whether a format stores per-vertex colours (PLY, OFF, OM).
+bool mesh_format_has_colors(const std::string& extension);
 
 /// File extensions (lower case, without the dot) of the built-in formats, which read_mesh and
 /// write_mesh both understand.

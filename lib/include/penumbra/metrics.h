@@ -29,7 +29,7 @@ struct ImageMetrics {
   size_t compared_pixels = 0;             ///< pixels finite in both images
   size_t test_nonfinite_pixels = 0;       ///< pixels of the test with a NaN or an infinity
   size_t reference_nonfinite_pixels = 0;  ///< the same in the reference
-  std::optional<double> penumbra_rmse;  ///< when a visible-fraction mask was given
+  std::optional<double> penumbra_rmse;    ///< when a visible-fraction mask was given
   std::optional<double> penumbra_relative_rmse;
   size_t penumbra_pixels = 0;
 };

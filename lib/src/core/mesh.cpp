@@ -41,6 +41,13 @@ TriangleMesh triangulate(const PolygonMesh& mesh) {
   return tri;
 }
 
+PolygonMesh triangulated(const PolygonMesh& mesh) {
+  PolygonMesh out = to_polygon_mesh(triangulate(mesh));
+  out.texcoords = mesh.texcoords;
+  out.colors = mesh.colors;
+  return out;
+}
+
 PolygonMesh to_polygon_mesh(const TriangleMesh& mesh) {
   PolygonMesh poly;
   poly.positions = mesh.positions;

@@ -288,6 +288,7 @@ DeclaredCounts read_obj(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   DeclaredCounts counts;
   uint64_t v = 0, f = 0;
+  bool groups = false, materials = false, smoothing = false;
   std::string line;
   std::vector<int64_t> face;
   for (uint64_t line_no = 1; std::getline(in, line); ++line_no) {
@@ -328,9 +329,20 @@ DeclaredCounts read_obj(const std::string& path) {
         // Checked against the vertices so far: OBJ faces may only use earlier vertices.
         note_face(counts, face, v,
                   "face " + std::to_string(f) + " (line " + std::to_string(line_no) + ")");
+      } else if (line[i] == 'g' || line[i] == 'o') {
+        groups = true;
+      } else if (line[i] == 's') {
+        smoothing = true;
       }
+    } else if (line.compare(i, 7, "usemtl ") == 0 || line.compare(i, 7, "mtllib ") == 0) {
+      materials = true;
     }
   }
+  // What OpenMesh's mesh does not hold (its OBJ reader turns materials into face colours at
+  // most), for a converter to say it was not kept.
+  if (groups) counts.not_read.push_back("groups and objects (g, o)");
+  if (materials) counts.not_read.push_back("materials (mtllib, usemtl)");
+  if (smoothing) counts.not_read.push_back("smoothing groups (s)");
   counts.vertices = v;
   counts.faces = f;
   return counts;

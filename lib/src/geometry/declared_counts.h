@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace penumbra::geometry {
 
@@ -22,6 +23,8 @@ struct DeclaredCounts {
   /// first of them named as suspect_face is.
   uint64_t degenerate_faces = 0;
   std::string first_degenerate_face;
+  /// What the file holds that a mesh read from it will not ("materials (mtllib, usemtl)").
+  std::vector<std::string> not_read;
 };
 
 /// The size in bytes of a PLY scalar type ("uchar", "float32", ...); 0 for an unknown name.

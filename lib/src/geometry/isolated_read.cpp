@@ -33,12 +33,18 @@ using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
 
 // Runs in the helper process, which has one thread: the capture of omerr() is its own.
 RawMesh read_with_openmesh(const std::string& path, bool binary) {
-  OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexNormal;
-  if (binary) options += OpenMesh::IO::Options::Binary;
+  using Options = OpenMesh::IO::Options;
+  Options options = Options::VertexNormal;
+  options += Options::VertexTexCoord;
+  options += Options::VertexColor;
+  if (binary) options += Options::Binary;
   RawMesh raw;
   PolyMesh poly;
-  poly.request_vertex_normals();  // asked on the mesh, and in the options (docs/DESIGN.md §5)
+  // Asked on the mesh, and in the options (docs/DESIGN.md §5).
+  poly.request_vertex_normals();
   poly.request_face_normals();
+  poly.request_vertex_texcoords2D();
+  poly.request_vertex_colors();
   {
     OmerrCapture capture;
     try {
@@ -51,13 +57,23 @@ RawMesh read_with_openmesh(const std::string& path, bool binary) {
     raw.messages = capture.text();
   }
   if (!raw.ok) return raw;
-  raw.has_normals = options.check(OpenMesh::IO::Options::VertexNormal);
+  raw.has_normals = options.check(Options::VertexNormal);
+  const bool texcoords = options.check(Options::VertexTexCoord);
+  const bool colors = options.check(Options::VertexColor);
   for (auto v : poly.vertices()) {
     const auto& p = poly.point(v);
     raw.positions.insert(raw.positions.end(), {p[0], p[1], p[2]});
     if (raw.has_normals) {
       const auto& n = poly.normal(v);
       raw.normals.insert(raw.normals.end(), {n[0], n[1], n[2]});
+    }
+    if (texcoords) {
+      const auto& t = poly.texcoord2D(v);
+      raw.texcoords.insert(raw.texcoords.end(), {t[0], t[1]});
+    }
+    if (colors) {
+      const auto& c = poly.color(v);  // 8 bits a channel in OpenMesh's default traits
+      raw.colors.insert(raw.colors.end(), {c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f});
     }
   }
   for (auto f : poly.faces()) {
@@ -237,7 +253,7 @@ RawMesh read_isolated(const std::string& path, bool binary) {
   uint8_t flags[3];
   if (!in.bytes(flags, 3) || !in.text(raw.messages) || !in.text(raw.error) ||
       !in.array(raw.positions) || !in.array(raw.normals) || !in.array(raw.face_sizes) ||
-      !in.array(raw.indices)) {
+      !in.array(raw.indices) || !in.array(raw.texcoords) || !in.array(raw.colors)) {
     raw.died = true;
     raw.error = "returned an incomplete mesh";
     return raw;
@@ -258,6 +274,8 @@ int mesh_reader_main(int argc, char** argv) {
   out.array(raw.normals);
   out.array(raw.face_sizes);
   out.array(raw.indices);
+  out.array(raw.texcoords);
+  out.array(raw.colors);
   ::_exit(0);  // no destructors: OpenMesh's globals need no tidying in a process about to end
 }
 

@@ -17,6 +17,7 @@ struct RawMesh {
   bool ok = false, bad_alloc = false, has_normals = false, died = false;
   std::string messages, error;
   std::vector<float> positions, normals;
+  std::vector<float> texcoords, colors;  ///< uv and rgb in [0, 1] per vertex, or empty
   std::vector<uint32_t> face_sizes, indices;
 };
 

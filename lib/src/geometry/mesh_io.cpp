@@ -58,13 +58,20 @@ bool mesh_format_has_polygons(const std::string& extension) {
 bool mesh_format_has_encodings(const std::string& extension) {
   return extension == "ply" || extension == "stl";
 }
+bool mesh_format_has_texcoords(const std::string& extension) {
+  return extension != "stl";
+}
+bool mesh_format_has_colors(const std::string& extension) {
+  return extension == "ply" || extension == "off" || extension == "om";
+}
 
 PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
   if (const MeshReader reader = geometry::registered_mesh_reader(file_extension(path))) {
     require_regular_input(path);
     PolygonMesh mesh = reader(path);
     geometry::check_polygon_mesh(mesh, path);
-    if (report) *report = {file_extension(path), mesh.face_count(), !mesh.normals.empty(), 0, {}};
+    if (report)
+      *report = {file_extension(path), mesh.face_count(), !mesh.normals.empty(), 0, {}, {}};
     return mesh;
   }
   const std::string format = require_mesh_format(path);
@@ -144,11 +151,27 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
     }
   }
 
+  // Texture coordinates and colours, where the file has them (one per vertex, finite).
+  auto finite_all = [](const std::vector<float>& v) {
+    for (float x : v)
+      if (!std::isfinite(x)) return false;
+    return true;
+  };
+  if (mesh_format_has_texcoords(format) && raw.texcoords.size() == 2 * vertex_count &&
+      finite_all(raw.texcoords))
+    for (size_t v = 0; v < vertex_count; ++v)
+      mesh.texcoords.push_back({raw.texcoords[2 * v], raw.texcoords[2 * v + 1]});
+  if (mesh_format_has_colors(format) && raw.colors.size() == 3 * vertex_count &&
+      finite_all(raw.colors))
+    for (size_t v = 0; v < vertex_count; ++v)
+      mesh.colors.push_back({raw.colors[3 * v], raw.colors[3 * v + 1], raw.colors[3 * v + 2]});
+
   if (report) {
     report->format = format;
     report->file_faces = faces_read;
     report->normals_from_file = normals_ok;
     report->skipped_faces = only_degenerate_dropped ? declared.degenerate_faces : 0;
+    report->not_read = declared.not_read;
     report->warnings.clear();
     if (only_degenerate_dropped)
       report->warnings.push_back(
@@ -173,25 +196,37 @@ void write_mesh(const TriangleMesh& mesh, const std::string& path,
   write_mesh(to_polygon_mesh(mesh), path, options);
 }
 
-void write_mesh(const PolygonMesh& input, const std::string& path,
-                const MeshWriteOptions& options) {
+void write_mesh(const PolygonMesh& input, const std::string& path, const MeshWriteOptions& options,
+                MeshWriteReport* report) {
   const std::string format = require_mesh_format(path);
   // STL holds triangles only; OpenMesh's STL writer would skip the other faces.
-  std::optional<PolygonMesh> triangulated;
-  if (!mesh_format_has_polygons(format) && !input.is_triangles())
-    triangulated = to_polygon_mesh(triangulate(input));
-  const PolygonMesh& mesh = triangulated ? *triangulated : input;
+  std::optional<PolygonMesh> triangles;
+  if (!mesh_format_has_polygons(format) && !input.is_triangles()) triangles = triangulated(input);
+  const PolygonMesh& mesh = triangles ? *triangles : input;
 
   PolyMesh out;
   out.request_vertex_normals();
   out.request_face_normals();
+  out.request_vertex_texcoords2D();
+  out.request_vertex_colors();
   std::vector<PolyMesh::VertexHandle> handles;
   handles.reserve(mesh.positions.size());
   for (Vec3 p : mesh.positions) handles.push_back(out.add_vertex({p.x, p.y, p.z}));
   const bool have_normals = mesh.normals.size() == mesh.positions.size();
-  if (have_normals)
-    for (size_t i = 0; i < handles.size(); ++i)
+  const bool have_texcoords = mesh.texcoords.size() == mesh.positions.size();
+  const bool have_colors = mesh.colors.size() == mesh.positions.size();
+  for (size_t i = 0; i < handles.size(); ++i) {
+    if (have_normals)
       out.set_normal(handles[i], {mesh.normals[i].x, mesh.normals[i].y, mesh.normals[i].z});
+    if (have_texcoords) out.set_texcoord2D(handles[i], {mesh.texcoords[i].u, mesh.texcoords[i].v});
+    if (have_colors) {
+      auto byte = [](float c) {
+        return (unsigned char)(std::clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f);
+      };
+      out.set_color(handles[i],
+                    {byte(mesh.colors[i].x), byte(mesh.colors[i].y), byte(mesh.colors[i].z)});
+    }
+  }
   size_t rejected = 0;
   std::vector<PolyMesh::VertexHandle> face;
   for (size_t f = 0; f < mesh.face_count(); ++f) {
@@ -208,7 +243,9 @@ void write_mesh(const PolygonMesh& input, const std::string& path,
     for (auto& h : face) {
       const auto original = h;
       h = out.add_vertex(out.point(original));
-      if (have_normals) out.set_normal(h, out.normal(original));
+      out.set_normal(h, out.normal(original));
+      out.set_texcoord2D(h, out.texcoord2D(original));
+      out.set_color(h, out.color(original));
     }
     if (!out.add_face(face).is_valid()) ++rejected;
   }
@@ -224,14 +261,31 @@ void write_mesh(const PolygonMesh& input, const std::string& path,
   if (options.write_normals && have_normals && mesh_format_has_normals(format))
     write_options += OpenMesh::IO::Options::VertexNormal;
   if (format == "stl") write_options += OpenMesh::IO::Options::FaceNormal;
+  MeshWriteReport written;
+  if (have_texcoords && mesh_format_has_texcoords(format))
+    write_options += OpenMesh::IO::Options::VertexTexCoord;
+  else if (have_texcoords)
+    written.lost.push_back("texture coordinates (." + format + " has none)");
+  if (have_colors && mesh_format_has_colors(format))
+    write_options += OpenMesh::IO::Options::VertexColor;
+  else if (have_colors)
+    written.lost.push_back("vertex colours (." + format + " has none)");
 
   write_file_atomically(path, [&](const std::string& tmp) {
     std::lock_guard<std::mutex> lock(geometry::omerr_mutex);
     geometry::OmerrCapture capture;
-    if (!OpenMesh::IO::write_mesh(out, tmp, write_options))
+    // 9 significant digits: every float survives an ascii round trip (6 lose small meshes).
+    if (!OpenMesh::IO::write_mesh(out, tmp, write_options, 9))
       throw Error(path + ": cannot write " + format +
                   " file: " + geometry::first_line(capture.text()));
   });
+  if (report) {
+    written.faces = out.n_faces();
+    written.split_vertices = out.n_vertices() - mesh.positions.size();
+    // STL shares no vertex: each triangle stores its three.
+    written.vertices = format == "stl" ? 3 * out.n_faces() : out.n_vertices();
+    *report = std::move(written);
+  }
 }
 
 }  // namespace penumbra
