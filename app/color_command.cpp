@@ -91,11 +91,21 @@ int color_command(const std::vector<std::string>& args) {
     outputs.add_input(in_path);
     outputs.add(out_path);
     // The processor next: a bad name fails before any pixel is read.
+    // The input's colour space: --from, else what an EXR declares (penumbra:colorspace or
+    // chromaticities a config space has), else the file rules.
+    color::ExrFileInfo exr_info;
+    if (in_ext == "exr") exr_info = color::read_exr_info(in_path);
+    std::string space_source = "--from";
+    std::string input_space = from;
+    if (input_space.empty() && in_ext == "exr")
+      input_space = color::color_space_of_exr(config, exr_info, &space_source);
+    if (input_space.empty()) {
+      space_source = in_ext == "png" ? "the file rules" : "scene_linear, the default for EXR";
+      if (in_ext == "png") input_space = color::color_space_for_file(config, in_path);
+    }
     color::OutputTransformParams params;
     params.config = config;
-    params.input_space = !from.empty()     ? from
-                         : in_ext == "png" ? color::color_space_for_file(config, in_path)
-                                           : std::string();
+    params.input_space = input_space;
     params.output_space = to;
     params.display = display;
     params.view = view;
@@ -104,7 +114,6 @@ int color_command(const std::vector<std::string>& args) {
     const color::OutputTransform transform(params);
     outputs.add_input(transform.config_path());
 
-    color::ExrFileInfo exr_info;
     Image image = in_ext == "exr" ? color::read_exr(in_path, &exr_info) : color::read_png(in_path);
     for (const char* c : {"R", "G", "B"})
       if (!image.find(c))
@@ -125,6 +134,12 @@ int color_command(const std::vector<std::string>& args) {
       } else {
         meta.strings.erase("penumbra:colorspace");
       }
+      // The input's windows stay: where its pixels sit and the frame they belong to.
+      if (in_ext == "exr") {
+        meta.data_x = exr_info.data_window.x0, meta.data_y = exr_info.data_window.y0;
+        meta.display_window = exr_info.display_window;
+        if (exr_info.parts > 1) meta.other_parts_from = in_path;  // kept as they are
+      }
       const bool as_half = half || (!full_float && in_ext == "exr" &&
                                     exr_info.pixel_type == color::ExrPixelType::half);
       outputs.write(out_path, [&](const std::string& file) {
@@ -136,6 +151,7 @@ int color_command(const std::vector<std::string>& args) {
       meta.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
       meta.text["penumbra:transform"] = transform.description();
       meta.srgb = transform.output_space().empty() && transform.display() == "sRGB" && !inverse;
+      meta.alpha = image.find("A") != nullptr;  // an RGB input stays RGB
       // The pixels are already encoded for the target: quantise them as they are.
       const std::vector<uint8_t> rgba = color::to_rgba8(image, true);
       outputs.write(out_path, [&](const std::string& file) {
@@ -143,9 +159,16 @@ int color_command(const std::vector<std::string>& args) {
       });
     }
     outputs.commit();
-    if (!quiet)
-      std::fprintf(stderr, "%s: %dx%d, %s -> %s\n", out_path.c_str(), image.width, image.height,
-                   in_path.c_str(), transform.description().c_str());
+    if (!quiet) {
+      std::fprintf(stderr, "%s: %dx%d, %s -> %s (input space from %s)\n", out_path.c_str(),
+                   image.width, image.height, in_path.c_str(), transform.description().c_str(),
+                   space_source.c_str());
+      if (exr_info.parts > 1)
+        std::fprintf(
+            stderr, "penumbra color: %s has %d parts: the first transformed, %s\n", in_path.c_str(),
+            exr_info.parts,
+            out_ext == "exr" ? "the others copied unchanged" : "the others not in the PNG");
+    }
     return kOk;
   } catch (const std::exception& e) {
     return command_failed("color", e);

@@ -211,6 +211,46 @@ compare_exit "C6 a mask of the wrong size" 4 ref8.exr ref8.exr --penumbra-from r
 grep -q "penumbra compare: ref.exr: is 16x16, but the images are 8x8" stderr && pass \
   || fail "C6: the message does not name the mask's file: $(cat stderr)"
 
+# --- colour metadata ---------------------------------------------------------------------
+"$bin" render "$bunny" -o lin.exr --width 32 --height 24 -q >/dev/null
+"$bin" color lin.exr aces.exr --to ACEScg 2>/dev/null && "$bin" color aces.exr back.exr --to "Linear Rec.709 (sRGB)" 2>stderr \
+  && grep -q "input space from its penumbra:colorspace attribute" stderr && pass || fail "K1: color ignores penumbra:colorspace: $(cat stderr)"
+"$bin" compare back.exr lin.exr --fail 1e-5 >/dev/null && pass || fail "K1: ACEScg and back is not the identity"
+python3 - aces.exr <<'EOF2' && pass || fail "K2: ACEScg is not written with the ACES white"
+import struct, sys
+b = open(sys.argv[1], 'rb').read()
+key = b'chromaticities\0chromaticities\0'
+xy = struct.unpack('<8f', b[b.index(key) + len(key) + 4:][:32])
+sys.exit(0 if abs(xy[6] - 0.32168) < 1e-4 and abs(xy[7] - 0.33767) < 1e-4 else 1)
+EOF2
+make_exr rgb3.exr 4 4 0.5 0.2 0.1
+"$bin" color rgb3.exr rgb3.png --display sRGB 2>/dev/null && [ "$(od -An -tu1 -j25 -N1 rgb3.png | tr -d ' ')" = 2 ] && pass \
+  || fail "K3: a 3-channel EXR gets an alpha channel in its PNG"
+python3 - rgb3.exr framed.exr <<'EOF2'
+import struct, sys
+b = bytearray(open(sys.argv[1], 'rb').read())
+key = b'displayWindow\0box2i\0'
+i = b.index(key) + len(key) + 4
+b[i:i + 16] = struct.pack('<4i', -2, -3, 9, 10)
+open(sys.argv[2], 'wb').write(b)
+EOF2
+"$bin" color framed.exr framed-out.exr --to ACEScg 2>/dev/null
+python3 - framed-out.exr <<'EOF2' && pass || fail "K5: the display window was not kept"
+import struct, sys
+b = open(sys.argv[1], 'rb').read()
+key = b'displayWindow\0box2i\0'
+i = b.index(key) + len(key) + 4
+sys.exit(0 if struct.unpack('<4i', b[i:i + 16]) == (-2, -3, 9, 10) else 1)
+EOF2
+make_exr parts.exr 4 4 0.1 0.2 0.3 3
+"$bin" color parts.exr parts-out.exr --to ACEScg 2>/dev/null
+python3 - parts-out.exr <<'EOF2' && pass || fail "K4: the other parts of a multi-part EXR were dropped or changed"
+import struct, sys
+b = open(sys.argv[1], 'rb').read()
+third = struct.pack('<f', 0.3 * 3) * 4 + struct.pack('<f', 0.2 * 3) * 4 + struct.pack('<f', 0.1 * 3) * 4
+sys.exit(0 if b.count(b'chunkCount') == 3 and third in b else 1)
+EOF2
+
 # --- signals ------------------------------------------------------------------------------
 # A mesh reader that never ends stands in for a slow one: convert must kill it and exit 130.
 printf '#!/bin/sh\nexec sleep 60\n' >slow-reader && chmod +x slow-reader

@@ -273,3 +273,71 @@ TEST_CASE("image IO errors name the file and never clobber a good file", "[color
   CHECK(read_all(dir.file("keep.png")) == "original");
   CHECK_THROWS(write_exr(dir.file("missing-dir/x.exr"), gradient(2, 2)));
 }
+
+TEST_CASE("ACES spaces carry the ACES white, Rec.709 the D65 white", "[color]") {
+  const std::string cfg = bundled_config_path();
+  const std::vector<float> aces = color_space_chromaticities(cfg, "ACEScg");
+  REQUIRE(aces.size() == 8);
+  CHECK(aces[0] == Approx(0.713f).margin(1e-4));  // AP1 red
+  CHECK(aces[6] == Approx(0.32168f).margin(1e-4));
+  CHECK(aces[7] == Approx(0.33767f).margin(1e-4));
+  const std::vector<float> rec709 = color_space_chromaticities(cfg, "Linear Rec.709 (sRGB)");
+  REQUIRE(rec709.size() == 8);
+  CHECK(rec709[0] == Approx(0.64f).margin(1e-4));
+  CHECK(rec709[6] == Approx(0.3127f).margin(1e-4));
+  CHECK(rec709[7] == Approx(0.3290f).margin(1e-4));
+}
+
+TEST_CASE("an EXR's colour space is read from its tag, else from its chromaticities", "[color]") {
+  ScratchDir dir;
+  const std::string cfg = bundled_config_path();
+  Image img(4, 4);
+  for (const char* c : {"R", "G", "B"}) img.add_channel(c);
+  ExrMetadata tagged;
+  tagged.strings["penumbra:colorspace"] = "ACEScg";
+  write_exr(dir.file("tagged.exr"), img, ExrPixelType::float32, tagged);
+  std::string why;
+  CHECK(color_space_of_exr(cfg, read_exr_info(dir.file("tagged.exr")), &why) == "ACEScg");
+  CHECK(why == "its penumbra:colorspace attribute");
+  ExrMetadata by_primaries;
+  by_primaries.chromaticities = color_space_chromaticities(cfg, "ACEScg");
+  write_exr(dir.file("primaries.exr"), img, ExrPixelType::float32, by_primaries);
+  CHECK(color_space_of_exr(cfg, read_exr_info(dir.file("primaries.exr")), &why) == "ACEScg");
+  CHECK(why == "its chromaticities");
+  ExrMetadata unknown;
+  unknown.rec709_chromaticities = false;
+  unknown.strings["penumbra:colorspace"] = "no such space";
+  write_exr(dir.file("unknown.exr"), img, ExrPixelType::float32, unknown);
+  CHECK(color_space_of_exr(cfg, read_exr_info(dir.file("unknown.exr"))).empty());
+}
+
+TEST_CASE("EXR data and display windows survive a write and a read", "[color]") {
+  ScratchDir dir;
+  Image img(3, 2);
+  img.add_channel("R").values = {1, 2, 3, 4, 5, 6};
+  ExrMetadata meta;
+  meta.data_x = 10, meta.data_y = -4;
+  meta.display_window = ExrWindow{0, -8, 31, 23};
+  write_exr(dir.file("w.exr"), img, ExrPixelType::float32, meta);
+  ExrFileInfo info;
+  const Image back = read_exr(dir.file("w.exr"), &info);
+  CHECK((info.data_window.x0 == 10 && info.data_window.y0 == -4 && info.data_window.x1 == 12 &&
+         info.data_window.y1 == -3));
+  CHECK((info.display_window.x0 == 0 && info.display_window.y0 == -8 &&
+         info.display_window.x1 == 31 && info.display_window.y1 == 23));
+  CHECK(back.at("R").values == img.at("R").values);
+}
+
+TEST_CASE("a PNG without alpha is written as RGB", "[color]") {
+  ScratchDir dir;
+  std::vector<uint8_t> rgba(4 * 4 * 4, 200);
+  PngMetadata meta;
+  meta.alpha = false;
+  write_png(dir.file("rgb.png"), 4, 4, rgba, meta);
+  std::ifstream in(dir.file("rgb.png"), std::ios::binary);
+  char header[26];
+  in.read(header, 26);
+  CHECK(int(header[25]) == 2);  // IHDR colour type 2: RGB
+  const Image back = read_png(dir.file("rgb.png"));
+  CHECK(back.at("G").values[5] == Approx(200 / 255.0f));
+}

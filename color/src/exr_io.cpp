@@ -2,12 +2,23 @@
 
 #include <ImfChannelList.h>
 #include <ImfChromaticities.h>
+#include <ImfDeepScanLineInputPart.h>
+#include <ImfDeepScanLineOutputPart.h>
+#include <ImfDeepTiledInputPart.h>
+#include <ImfDeepTiledOutputPart.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
+#include <ImfInputPart.h>
+#include <ImfMultiPartInputFile.h>
+#include <ImfMultiPartOutputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfOutputPart.h>
+#include <ImfPartType.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
+#include <ImfTiledInputPart.h>
+#include <ImfTiledOutputPart.h>
 #include <half.h>
 
 #include <algorithm>
@@ -21,6 +32,38 @@
 
 namespace penumbra::color {
 
+namespace {
+
+// A multi-part file: `first` (the image written) and every further part of `source`, copied
+// as it is, whatever its kind (scanline, tiled, deep).
+void write_with_other_parts(const std::string& tmp, Imf::Header first,
+                            const Imf::FrameBuffer& frame, int height, const std::string& source) {
+  Imf::MultiPartInputFile in(source.c_str());
+  std::vector<Imf::Header> headers;
+  first.setName(in.header(0).hasName() ? in.header(0).name() : std::string("rgba"));
+  first.setType(Imf::SCANLINEIMAGE);
+  headers.push_back(first);
+  for (int k = 1; k < in.parts(); ++k) headers.push_back(in.header(k));
+  Imf::MultiPartOutputFile out(tmp.c_str(), headers.data(), int(headers.size()));
+  Imf::OutputPart part0(out, 0);
+  part0.setFrameBuffer(frame);
+  part0.writePixels(height);
+  for (int k = 1; k < in.parts(); ++k) {
+    const std::string type = in.header(k).hasType() ? in.header(k).type() : Imf::SCANLINEIMAGE;
+    auto copy = [&](auto output, auto input) { output.copyPixels(input); };
+    if (type == Imf::TILEDIMAGE)
+      copy(Imf::TiledOutputPart(out, k), Imf::TiledInputPart(in, k));
+    else if (type == Imf::DEEPSCANLINE)
+      copy(Imf::DeepScanLineOutputPart(out, k), Imf::DeepScanLineInputPart(in, k));
+    else if (type == Imf::DEEPTILE)
+      copy(Imf::DeepTiledOutputPart(out, k), Imf::DeepTiledInputPart(in, k));
+    else
+      copy(Imf::OutputPart(out, k), Imf::InputPart(in, k));
+  }
+}
+
+}  // namespace
+
 void write_exr(const std::string& path, const Image& image, ExrPixelType type,
                const ExrMetadata& metadata) {
   if (image.width <= 0 || image.height <= 0) throw Error(path + ": cannot write an empty image");
@@ -28,7 +71,14 @@ void write_exr(const std::string& path, const Image& image, ExrPixelType type,
     if (c.values.size() != image.pixel_count())
       throw Error(path + ": channel '" + c.name + "' has the wrong number of values");
 
-  Imf::Header header(image.width, image.height);
+  const Imath::Box2i data({metadata.data_x, metadata.data_y},
+                          {metadata.data_x + image.width - 1, metadata.data_y + image.height - 1});
+  const Imath::Box2i display =
+      metadata.display_window
+          ? Imath::Box2i({metadata.display_window->x0, metadata.display_window->y0},
+                         {metadata.display_window->x1, metadata.display_window->y1})
+          : data;
+  Imf::Header header(display, data);
   header.compression() = Imf::ZIP_COMPRESSION;
   if (metadata.chromaticities.size() == 8) {
     const std::vector<float>& c = metadata.chromaticities;
@@ -55,10 +105,16 @@ void write_exr(const std::string& path, const Image& image, ExrPixelType type,
                      ? reinterpret_cast<char*>(halves[k].data())
                      : reinterpret_cast<char*>(const_cast<float*>(c.values.data()));
     const size_t elem = type == ExrPixelType::half ? sizeof(half) : sizeof(float);
+    // The base is offset so that data-window coordinates index the buffer from 0.
+    base -= (int64_t(data.min.x) + int64_t(data.min.y) * image.width) * int64_t(elem);
     frame.insert(c.name, Imf::Slice(pixel_type, base, elem, elem * size_t(image.width)));
   }
   write_file_atomically(path, [&](const std::string& tmp) {
     try {
+      if (!metadata.other_parts_from.empty()) {
+        write_with_other_parts(tmp, header, frame, image.height, metadata.other_parts_from);
+        return;
+      }
       Imf::OutputFile file(tmp.c_str(), header);
       file.setFrameBuffer(frame);
       file.writePixels(image.height);
@@ -73,7 +129,8 @@ namespace {
 // OpenEXR trusts the sizes in a header: a string attribute claiming gigabytes is allocated and
 // filled before anything fails, and a huge data window sizes the offset tables. The header is
 // walked here first, each attribute's size checked against the bytes the file has.
-void check_exr_header(const std::string& path) {
+// Returns the number of parts.
+int check_exr_header(const std::string& path) {
   const int64_t size = int64_t(require_regular_input(path));  // no FIFO, no device
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open");
@@ -101,6 +158,7 @@ void check_exr_header(const std::string& path) {
   };
   std::pair<int64_t, int64_t> first_window{0, 0};  // the first part's: the one read
   int64_t first_channels = 0;
+  int parts = 0;
   for (int part = 0;; ++part) {
     std::string name, type;
     read_name(name);
@@ -108,6 +166,7 @@ void check_exr_header(const std::string& path) {
       if (part == 0) fail("empty header");
       break;  // the end of a multipart file's headers
     }
+    parts = part + 1;
     for (int attributes = 0; !name.empty(); ++attributes) {
       if (attributes > 10000) fail("too many attributes");
       read_name(type);
@@ -196,29 +255,53 @@ void check_exr_header(const std::string& path) {
                          std::to_string(size) + " bytes");
   // Reading decodes every channel to float and copies it once.
   require_memory(2.0 * decoded * 2.0, 0.8, path, "reading it");
+  return parts;
 }
 
 }  // namespace
 
-Image read_exr(const std::string& path, ExrFileInfo* info) {
-  check_exr_header(path);
+namespace {
+
+ExrFileInfo info_of(const Imf::InputFile& file, int parts) {
+  ExrFileInfo info;
+  const Imf::Header& header = file.header();
+  bool all_half = header.channels().begin() != header.channels().end();
+  for (auto it = header.channels().begin(); it != header.channels().end(); ++it)
+    all_half &= it.channel().type == Imf::HALF;
+  info.pixel_type = all_half ? ExrPixelType::half : ExrPixelType::float32;
+  for (auto it = header.begin(); it != header.end(); ++it)
+    if (auto* text = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+      info.strings[it.name()] = text->value();
+  if (Imf::hasChromaticities(header)) {
+    const Imf::Chromaticities& c = Imf::chromaticities(header);
+    info.chromaticities = {c.red.x,  c.red.y,  c.green.x, c.green.y,
+                           c.blue.x, c.blue.y, c.white.x, c.white.y};
+  }
+  const Imath::Box2i& dw = header.dataWindow();
+  const Imath::Box2i& sw = header.displayWindow();
+  info.data_window = {dw.min.x, dw.min.y, dw.max.x, dw.max.y};
+  info.display_window = {sw.min.x, sw.min.y, sw.max.x, sw.max.y};
+  info.parts = parts;
+  return info;
+}
+
+}  // namespace
+
+ExrFileInfo read_exr_info(const std::string& path) {
+  const int parts = check_exr_header(path);
   try {
     Imf::InputFile file(path.c_str());
-    if (info) {
-      *info = ExrFileInfo{};
-      bool all_half = file.header().channels().begin() != file.header().channels().end();
-      for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it)
-        all_half &= it.channel().type == Imf::HALF;
-      info->pixel_type = all_half ? ExrPixelType::half : ExrPixelType::float32;
-      for (auto it = file.header().begin(); it != file.header().end(); ++it)
-        if (auto* text = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
-          info->strings[it.name()] = text->value();
-      if (Imf::hasChromaticities(file.header())) {
-        const Imf::Chromaticities& c = Imf::chromaticities(file.header());
-        info->chromaticities = {c.red.x,  c.red.y,  c.green.x, c.green.y,
-                                c.blue.x, c.blue.y, c.white.x, c.white.y};
-      }
-    }
+    return info_of(file, parts);
+  } catch (const std::exception& e) {
+    throw InputError(path, "", std::string("cannot read EXR: ") + e.what());
+  }
+}
+
+Image read_exr(const std::string& path, ExrFileInfo* info) {
+  const int parts = check_exr_header(path);
+  try {
+    Imf::InputFile file(path.c_str());
+    if (info) *info = info_of(file, parts);
     const Imath::Box2i dw = file.header().dataWindow();
     const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
     if (w <= 0 || h <= 0 || w * h > (int64_t(1) << 28))

@@ -137,24 +137,28 @@ std::string color_space_for_file(const std::string& config_arg, const std::strin
   return by_rules();
 }
 
-std::vector<float> color_space_chromaticities(const std::string& config_arg,
-                                              const std::string& space) {
-  const std::string path = resolve_config_path(config_arg);
-  OCIO::ConstConfigRcPtr config = open_config(path);
-  require_color_space(config, path, space);
-  if (!config->hasRole("cie_xyz_d65_interchange")) return {};
-  OCIO::ConstColorSpaceRcPtr xyz_space = config->getColorSpace("cie_xyz_d65_interchange");
-  if (!xyz_space) return {};
-  const char* xyz = xyz_space->getName();
+namespace {
+
+// The xy chromaticities of red, green, blue and white of a linear colour space, through a
+// processor to an XYZ space; empty when the space is not linear.
+std::vector<float> chromaticities_via(const OCIO::ConstConfigRcPtr& config, const char* space,
+                                      const char* target, const float to_xyz[9]) {
   OCIO::ConstCPUProcessorRcPtr cpu;
   try {
-    cpu = config->getProcessor(space.c_str(), xyz)->getDefaultCPUProcessor();
+    cpu = config->getProcessor(space, target)->getDefaultCPUProcessor();
   } catch (const OCIO::Exception&) {
     return {};
   }
   // Primaries, white, and a scaled white to check linearity.
   float rgb[5][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}, {0.25f, 0.25f, 0.25f}};
-  for (auto& p : rgb) cpu->applyRGB(p);
+  for (auto& p : rgb) {
+    cpu->applyRGB(p);
+    if (to_xyz) {
+      const float x = p[0], y = p[1], z = p[2];
+      for (int r = 0; r < 3; ++r)
+        p[r] = to_xyz[3 * r] * x + to_xyz[3 * r + 1] * y + to_xyz[3 * r + 2] * z;
+    }
+  }
   for (int c = 0; c < 3; ++c) {
     const float white = rgb[3][c], quarter = rgb[4][c];
     const float sum = rgb[0][c] + rgb[1][c] + rgb[2][c];
@@ -170,6 +174,67 @@ std::vector<float> color_space_chromaticities(const std::string& config_arg,
     xy.push_back(Y / sum);
   }
   return xy;
+}
+
+bool primaries_match(const std::vector<float>& xy, const float (&want)[6]) {
+  for (int i = 0; i < 6; ++i)
+    if (std::fabs(xy[size_t(i)] - want[i]) > 2e-3f) return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<float> color_space_chromaticities(const std::string& config_arg,
+                                              const std::string& space) {
+  const std::string path = resolve_config_path(config_arg);
+  OCIO::ConstConfigRcPtr config = open_config(path);
+  require_color_space(config, path, space);
+  // ACES spaces are defined with the ACES white (0.32168, 0.33767): measured through the D65
+  // interchange they would come out adapted to D65. So a space is first measured against the
+  // aces_interchange space (ACES2065-1, whose own primaries and white are fixed by SMPTE ST
+  // 2065-1); when its primaries are AP0's or AP1's, that measure is its own.
+  if (config->hasRole("aces_interchange")) {
+    // ACES2065-1 (AP0, ACES white) to XYZ.
+    static const float ap0_to_xyz[9] = {0.9525523959f, 0.0f,          0.0000936786f,
+                                        0.3439664498f, 0.7281660966f, -0.0721325464f,
+                                        0.0f,          0.0f,          1.0088251844f};
+    static const float ap0[6] = {0.7347f, 0.2653f, 0.0f, 1.0f, 0.0001f, -0.0770f};
+    static const float ap1[6] = {0.713f, 0.293f, 0.165f, 0.830f, 0.128f, 0.044f};
+    const char* aces = config->getColorSpace("aces_interchange")
+                           ? config->getColorSpace("aces_interchange")->getName()
+                           : nullptr;
+    if (aces) {
+      const std::vector<float> xy = chromaticities_via(config, space.c_str(), aces, ap0_to_xyz);
+      if (xy.size() == 8 && (primaries_match(xy, ap0) || primaries_match(xy, ap1))) return xy;
+    }
+  }
+  if (!config->hasRole("cie_xyz_d65_interchange")) return {};
+  OCIO::ConstColorSpaceRcPtr xyz_space = config->getColorSpace("cie_xyz_d65_interchange");
+  if (!xyz_space) return {};
+  return chromaticities_via(config, space.c_str(), xyz_space->getName(), nullptr);
+}
+
+std::string color_space_of_exr(const std::string& config_arg, const ExrFileInfo& info,
+                               std::string* why) {
+  const std::string path = resolve_config_path(config_arg);
+  OCIO::ConstConfigRcPtr config = open_config(path);
+  const auto tagged = info.strings.find("penumbra:colorspace");
+  if (tagged != info.strings.end() && config->getColorSpace(tagged->second.c_str())) {
+    if (why) *why = "its penumbra:colorspace attribute";
+    return config->getColorSpace(tagged->second.c_str())->getName();
+  }
+  if (info.chromaticities.size() == 8)
+    for (const std::string& name : color_space_names(config)) {
+      const std::vector<float> xy = color_space_chromaticities(path, name);
+      bool same = xy.size() == 8;
+      for (size_t i = 0; same && i < 8; ++i)
+        same = std::fabs(xy[i] - info.chromaticities[i]) < 1e-3f;
+      if (same) {
+        if (why) *why = "its chromaticities";
+        return name;
+      }
+    }
+  return {};
 }
 
 struct OutputTransform::Impl {

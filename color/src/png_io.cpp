@@ -59,7 +59,7 @@ using FilePtr = std::unique_ptr<FILE, FileCloser>;
 
 // Returns false with sink.message set when libpng failed.
 bool write_png_file(FILE* fp, int width, int height, const uint8_t* rgba, png_text* texts,
-                    int text_count, bool srgb, ErrorSink& sink) {
+                    int text_count, const PngMetadata& metadata, ErrorSink& sink) {
   png_structp png =
       png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, on_png_error, on_png_warning);
   if (!png) return false;
@@ -69,11 +69,13 @@ bool write_png_file(FILE* fp, int width, int height, const uint8_t* rgba, png_te
     return false;
   }
   png_init_io(png, fp);
-  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB_ALPHA,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  if (srgb) png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8,
+               metadata.alpha ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (metadata.srgb) png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
   if (text_count) png_set_text(png, info, texts, text_count);
   png_write_info(png, info);
+  if (!metadata.alpha) png_set_filler(png, 0, PNG_FILLER_AFTER);  // drops the A bytes
   for (int y = 0; y < height; ++y)
     png_write_row(png, const_cast<png_bytep>(rgba + size_t(y) * size_t(width) * 4));
   png_write_end(png, info);
@@ -144,7 +146,7 @@ void write_png(const std::string& path, int width, int height, const std::vector
     if (!fp) throw Error(path + ": cannot write: " + std::strerror(errno));
     ErrorSink sink;
     if (!write_png_file(fp.get(), width, height, rgba.data(), texts.data(), int(texts.size()),
-                        metadata.srgb, sink))
+                        metadata, sink))
       throw Error(path + ": cannot write PNG: " + sink.message);
     if (std::fflush(fp.get()) != 0) throw Error(path + ": cannot write: " + std::strerror(errno));
   });

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,12 +15,22 @@ namespace penumbra::color {
 /// How an EXR stores its channels.
 enum class ExrPixelType { half, float32 };
 
+/// A pixel rectangle, inclusive corners, as EXR's box2i.
+struct ExrWindow {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+};
+
 /// Header attributes written with an EXR.
 struct ExrMetadata {
   std::map<std::string, std::string> strings;  ///< string attributes, e.g. "software"
   bool rec709_chromaticities = true;           ///< write the chromaticities of linear Rec.709
   /// When 8 values (red, green, blue, white xy): these chromaticities instead of Rec.709's.
   std::vector<float> chromaticities;
+  int data_x = 0, data_y = 0;               ///< where the pixels start (the data window's origin)
+  std::optional<ExrWindow> display_window;  ///< default: the data window
+  /// An EXR whose parts after the first are copied unchanged after the image (a multi-part
+  /// file transformed part by part keeps the parts it does not transform).
+  std::string other_parts_from;
 };
 
 /// What read_exr found besides the pixels.
@@ -27,26 +38,34 @@ struct ExrFileInfo {
   ExrPixelType pixel_type = ExrPixelType::float32;  ///< half when every channel is half
   std::map<std::string, std::string> strings;       ///< the header's string attributes
   std::vector<float> chromaticities;                ///< 8 values, or empty when absent
+  ExrWindow data_window, display_window;
+  int parts = 1;  ///< parts of a multi-part file; read_exr reads the first
 };
 
 /// Writes every channel of `image` (ZIP compressed). Throws Error.
 void write_exr(const std::string& path, const Image& image,
                ExrPixelType type = ExrPixelType::float32, const ExrMetadata& metadata = {});
 
-/// Reads every channel of an EXR as float. Throws InputError naming the file.
+/// Reads every channel of an EXR as float (of a multi-part file, the first part). Throws
+/// InputError naming the file.
 Image read_exr(const std::string& path, ExrFileInfo* info = nullptr);
+
+/// Reads an EXR's header only (the checks read_exr makes, no pixels). Throws InputError.
+ExrFileInfo read_exr_info(const std::string& path);
 
 /// PNG text chunks and colour tags.
 struct PngMetadata {
   std::map<std::string, std::string> text;  ///< tEXt chunks, e.g. "penumbra:view"
   bool srgb = true;                         ///< write an sRGB chunk (display-encoded sRGB pixels)
+  bool alpha = true;  ///< false: an RGB PNG (the buffer's A bytes are left out)
 };
 
 /// The image's R, G, B (and A when `keep_alpha` and it has one, else opaque) quantised as they
 /// are to 8-bit RGBA: values clamp to [0, 1], NaN becomes 0.
 std::vector<uint8_t> to_rgba8(const Image& image, bool keep_alpha);
 
-/// Writes 8-bit RGBA pixels (width*height*4 bytes) as RGBA PNG. Throws Error.
+/// Writes 8-bit RGBA pixels (width*height*4 bytes) as an RGBA PNG, or an RGB one without
+/// metadata.alpha. Throws Error.
 void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba,
                const PngMetadata& metadata = {});
 

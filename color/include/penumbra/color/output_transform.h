@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "penumbra/color/image_io.h"
 #include "penumbra/image.h"
 
 namespace penumbra::color {
@@ -64,9 +65,18 @@ ConfigSummary describe_config(const std::string& config);
 std::string color_space_for_file(const std::string& config, const std::string& image_path);
 
 /// The CIE xy chromaticities of a linear colour space's primaries and white (red x, y, green x,
-/// y, blue x, y, white x, y), measured through the config's cie_xyz_d65_interchange role; empty
-/// when the config has no such role or the space is not linear (nothing honest to write).
+/// y, blue x, y, white x, y), measured through the config's cie_xyz_d65_interchange role, or for
+/// the ACES spaces (AP0, AP1 primaries) through its aces_interchange role so that their white is
+/// ACES's own (0.32168, 0.33767); empty when the config has no such role or the space is not
+/// linear (nothing honest to write).
 std::vector<float> color_space_chromaticities(const std::string& config, const std::string& space);
+
+/// The colour space an EXR declares, as a name of the config: its penumbra:colorspace attribute
+/// when the config has that space, else the linear space whose chromaticities match the file's;
+/// empty when it declares none the config knows (the caller then takes scene_linear). `why`
+/// (optional) receives which of the two said so.
+std::string color_space_of_exr(const std::string& config, const ExrFileInfo& info,
+                               std::string* why = nullptr);
 
 /// The bundled config: $PENUMBRA_DATA_DIR/ocio/config.ocio, else the installed or source copy.
 std::string bundled_config_path();
