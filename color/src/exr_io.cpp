@@ -27,6 +27,7 @@
 
 #include "penumbra/atomic_file.h"
 #include "penumbra/color/image_io.h"
+#include "penumbra/cancel.h"
 #include "penumbra/error.h"
 #include "penumbra/input_file.h"
 
@@ -117,7 +118,13 @@ void write_exr(const std::string& path, const Image& image, ExrPixelType type,
       }
       Imf::OutputFile file(tmp.c_str(), header);
       file.setFrameBuffer(frame);
-      file.writePixels(image.height);
+      // In bands, so that a cancel stops a large frame within a fraction of a second.
+      for (int done = 0; done < image.height; done += 64) {
+        if (cancel_requested()) throw CancelledError();
+        file.writePixels(std::min(64, image.height - done));
+      }
+    } catch (const CancelledError&) {
+      throw;
     } catch (const std::exception& e) {
       throw Error(path + ": cannot write EXR: " + e.what());
     }

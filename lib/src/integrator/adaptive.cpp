@@ -92,6 +92,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   void estimate(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
                 DirectLight* out) const override {
+    if (grid.cancelled()) return;  // the workspace is large with many lights: not for nothing
     Workspace ws(grid, lights_.size(), seed, counters);
     const int B = params_.block_size > 0 ? params_.block_size : 4;
     for (int by = 0; by < grid.height; by += B)
@@ -103,6 +104,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const size_t L = lights_.size();
     for (int i = 0; i < grid.width * grid.height; ++i) {
       if (!grid.points[i].valid) continue;
+      if (L > 1024 && grid.cancelled()) return;
       DirectLight& d = out[i];
       d = DirectLight{};
       for (size_t l = 0; l < L; ++l) {
@@ -373,6 +375,9 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   void solve_points(Workspace& ws, const std::vector<int>& points,
                     const std::vector<bool>& lights) const {
     for (size_t l = 0; l < lights_.size(); ++l) {
+      // Every 64 lights a cancel is looked for: with thousands of lights a block takes seconds
+      // (the tile is then discarded, so stopping half way is harmless).
+      if (l % 64 == 0 && ws.grid.cancelled()) return;
       if (!lights[l]) continue;
       for (size_t start = 0; start < points.size(); start += kMaxLanes) {
         Packet packet;

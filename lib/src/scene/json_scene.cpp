@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "../lights/light_model.h"
+#include "penumbra/cancel.h"
 #include "penumbra/error.h"
 #include "penumbra/input_file.h"
 #include "penumbra/mesh_io.h"
@@ -243,30 +244,35 @@ void read_integrator(const Node& node, const std::string& file, IntegratorSettin
 }
 
 // nlohmann keeps the last of two equal keys silently ("fov": 35, "fov": 170): a mistake in a
-// scene file. The parser's callback follows the containers it opens, to name the key's place.
-class DuplicateKeyCheck {
+// scene file. A SAX pass over the text follows the containers it opens, to name the key's place.
+// (Not the DOM parser's callback: it rescans the parent at every object's end, quadratic in a
+// list of 100,000 lights.)
+class DuplicateKeyCheck final : public nlohmann::json_sax<json> {
  public:
   explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
-  bool operator()(int, json::parse_event_t event, json& parsed) {
-    using E = json::parse_event_t;
-    if (event == E::key) {
-      Frame& top = stack_.back();
-      const std::string key = parsed.get<std::string>();
-      if (!top.keys.insert(key).second)
-        throw InputError(file_, pointer() + "/" + key,
-                         "duplicate key '" + key + "' (the object already has one)");
-      top.child = key;
-      return true;
-    }
-    if (event == E::object_end || event == E::array_end) {
-      stack_.pop_back();
-      return true;
-    }
-    if (!stack_.empty() && stack_.back().array)  // a value, object or array in an array
-      stack_.back().child = std::to_string(stack_.back().count++);
-    if (event == E::object_start || event == E::array_start)
-      stack_.push_back(Frame{event == E::array_start, 0, {}, {}});
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool key(string_t& key) override {
+    Frame& top = stack_.back();
+    if (!top.keys.insert(key).second)
+      throw InputError(file_, pointer() + "/" + key,
+                       "duplicate key '" + key + "' (the object already has one)");
+    top.child = key;
     return true;
+  }
+  // Syntax errors are the DOM parser's to report, with their line.
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
   }
 
  private:
@@ -276,6 +282,21 @@ class DuplicateKeyCheck {
     std::set<std::string> keys;
     std::string child;  // the key or index of the value being read
   };
+  bool value() {
+    if (++values_ % 65536 == 0 && cancel_requested()) throw CancelledError();  // large scenes
+    if (!stack_.empty() && stack_.back().array)
+      stack_.back().child = std::to_string(stack_.back().count++);
+    return true;
+  }
+  bool open(bool array) {
+    value();
+    stack_.push_back(Frame{array, 0, {}, {}});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
   std::string pointer() const {  // of the innermost open container
     std::string p;
     for (size_t i = 0; i + 1 < stack_.size(); ++i) p += "/" + stack_[i].child;
@@ -283,6 +304,7 @@ class DuplicateKeyCheck {
   }
   const std::string& file_;
   std::vector<Frame> stack_;
+  size_t values_ = 0;
 };
 
 std::string line_and_column(const std::string& text, size_t byte) {
@@ -304,7 +326,9 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
                        const std::string& base_dir) {
   json doc;
   try {
-    doc = json::parse(text, DuplicateKeyCheck(name));
+    doc = json::parse(text);
+    DuplicateKeyCheck duplicates(name);
+    json::sax_parse(text, &duplicates);
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     // nlohmann's text is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
@@ -398,7 +422,10 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
   Node lights = root["lights"];
   lights.expect_array();
   if (lights.size() == 0) lights.fail("a scene needs at least one light");
-  for (size_t i = 0; i < lights.size(); ++i) scene.lights.push_back(read_light(lights.at(i)));
+  for (size_t i = 0; i < lights.size(); ++i) {
+    if (i % 1024 == 1023 && cancel_requested()) throw CancelledError();
+    scene.lights.push_back(read_light(lights.at(i)));
+  }
 
   if (root.has("integrator")) read_integrator(root["integrator"], name, scene.integrator);
   return scene;
