@@ -42,6 +42,8 @@ namespace penumbra::integrator {
 namespace {
 
 constexpr int kMaxLanes = 16;
+// Lights solved together (the workspace holds a result per point and light of a chunk).
+constexpr size_t kLightChunk = 64;
 
 // What the estimator counts, reported by name in the render statistics.
 enum Counter {
@@ -92,30 +94,34 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   void estimate(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
                 DirectLight* out) const override {
-    if (grid.cancelled()) return;  // the workspace is large with many lights: not for nothing
-    Workspace ws(grid, lights_.size(), seed, counters);
-    const int B = params_.block_size > 0 ? params_.block_size : 4;
-    for (int by = 0; by < grid.height; by += B)
-      for (int bx = 0; bx < grid.width; bx += B) {
-        if (grid.cancelled()) return;
-        solve_block(ws, bx, by, std::min(B, grid.width - bx), std::min(B, grid.height - by));
-      }
-
     const size_t L = lights_.size();
-    for (int i = 0; i < grid.width * grid.height; ++i) {
-      if (!grid.points[i].valid) continue;
-      if (L > 1024 && grid.cancelled()) return;
-      DirectLight& d = out[i];
-      d = DirectLight{};
-      for (size_t l = 0; l < L; ++l) {
-        const LightResult& r = ws.result(i, l);
-        const Vec3 scale = lights_[l]->irradiance_scale();
-        d.irradiance += scale * float(r.visible);
-        d.unoccluded += luminance(scale) * float(r.total);
-        d.visible += luminance(scale) * float(r.visible);
-        d.noise = std::max(d.noise, r.noise);
+    const int points = grid.width * grid.height;
+    for (int i = 0; i < points; ++i) out[i] = DirectLight{};
+    // Lights are solved a chunk at a time: the workspace holds a result per point and light,
+    // which with thousands of lights would take gigabytes a tile. Each light's result does
+    // not depend on the others', and the sums run in light order: chunks change nothing.
+    for (size_t first = 0; first < L; first += kLightChunk) {
+      if (grid.cancelled()) return;
+      Workspace ws(grid, first, std::min(kLightChunk, L - first), seed, counters);
+      const int B = params_.block_size > 0 ? params_.block_size : 4;
+      for (int by = 0; by < grid.height; by += B)
+        for (int bx = 0; bx < grid.width; bx += B) {
+          if (grid.cancelled()) return;
+          solve_block(ws, bx, by, std::min(B, grid.width - bx), std::min(B, grid.height - by));
+        }
+      for (int i = 0; i < points; ++i) {
+        if (!grid.points[i].valid) continue;
+        DirectLight& d = out[i];
+        for (size_t l = ws.first; l < ws.end; ++l) {
+          const LightResult& r = ws.result(i, l);
+          const Vec3 scale = lights_[l]->irradiance_scale();
+          d.irradiance += scale * float(r.visible);
+          d.unoccluded += luminance(scale) * float(r.total);
+          d.visible += luminance(scale) * float(r.visible);
+          d.noise = std::max(d.noise, r.noise);
+        }
+        d.visibility_tests += ws.tests[size_t(i)];
       }
-      d.visibility_tests = ws.tests[size_t(i)];
     }
   }
 
@@ -128,21 +134,26 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   }
 
  private:
+  // The lights first .. end - 1 of a tile's points: their results and the scratch space.
   struct Workspace {
-    Workspace(const PointGrid& g, size_t lights, uint64_t s, EstimatorCounters& c)
+    Workspace(const PointGrid& g, size_t first_light, size_t lights, uint64_t s,
+              EstimatorCounters& c)
         : grid(g),
+          first(first_light),
+          end(first_light + lights),
           light_count(lights),
           seed(s),
           counters(c),
           results(size_t(g.width) * size_t(g.height) * lights),
           tests(size_t(g.width) * size_t(g.height), 0) {}
     LightResult& result(int point, size_t light) {
-      return results[size_t(point) * light_count + light];
+      return results[size_t(point) * light_count + (light - first)];
     }
     const ShadingPoint& point(int i) const { return grid.points[i]; }
     int index(int x, int y) const { return y * grid.width + x; }
 
     const PointGrid& grid;
+    size_t first, end;  // the lights, by their index in the scene
     size_t light_count;
     uint64_t seed;
     EstimatorCounters& counters;
@@ -178,7 +189,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     std::vector<bool> interior_lights(L, true);
     std::vector<Status> decided(L, Status::none);
     bool any_to_solve = false;
-    for (size_t l = 0; l < L; ++l) {
+    for (size_t l = ws.first; l < ws.end; ++l) {
       bool all_lit = true, all_dark = true, any_umbra = false;
       for (int p : perimeter) {
         if (!ws.point(p).valid) continue;
@@ -211,7 +222,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         const int p = ws.index(x, y);
         if (!ws.point(p).valid) continue;
         bool all_decided = true;
-        for (size_t l = 0; l < L; ++l) {
+        for (size_t l = ws.first; l < ws.end; ++l) {
           if (decided[l] == Status::none) {
             all_decided &= !interior_lights[l];
             continue;
@@ -238,7 +249,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     // Points a block's perimeter pass already solved for these lights are skipped.
     auto unsolved = [&](int p) {
       if (!ws.point(p).valid) return false;
-      for (size_t l = 0; l < lights.size(); ++l)
+      for (size_t l = ws.first; l < ws.end; ++l)
         if (lights[l] && !ws.result(p, l).solved) return true;
       return false;
     };
@@ -263,7 +274,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     bool ring_valid = block_is_one_smooth_surface(ws, x0, y0, 4, 4);
     std::vector<bool> fallback(lights.size(), false);
     bool any_fallback = false;
-    for (size_t l = 0; l < lights.size(); ++l) {
+    for (size_t l = ws.first; l < ws.end; ++l) {
       if (!lights[l]) continue;
       // Smooth: visible fractions around the ring change by at most kMaxStep between neighbours.
       constexpr double kMaxStep = 0.15;
@@ -374,10 +385,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // (or one point each when packets are off or the points are not coherent).
   void solve_points(Workspace& ws, const std::vector<int>& points,
                     const std::vector<bool>& lights) const {
-    for (size_t l = 0; l < lights_.size(); ++l) {
-      // Every 64 lights a cancel is looked for: with thousands of lights a block takes seconds
-      // (the tile is then discarded, so stopping half way is harmless).
-      if (l % 64 == 0 && ws.grid.cancelled()) return;
+    for (size_t l = ws.first; l < ws.end; ++l) {
       if (!lights[l]) continue;
       for (size_t start = 0; start < points.size(); start += kMaxLanes) {
         Packet packet;
