@@ -270,5 +270,22 @@ interrupt $! 1.5
 [ $took -lt 1000 ] && pass || fail "S2: render took $took ms to stop"
 [ "$(cat keep.exr)" = good ] && pass || fail "S2: the output was touched"
 
+# Many lights: the estimator must look for the cancel inside a tile, not after it.
+python3 - "$data" <<'EOF2'
+import json, random, sys
+random.seed(1)
+lights = [{"type": "rect", "corner": [random.uniform(-20, 20), 20, random.uniform(-20, 20)],
+           "edge_u": [0.1, 0, 0], "edge_v": [0, 0, 0.1], "radiance": [1, 1, 1]} for _ in range(50000)]
+scene = {"camera": {"position": [6, 12, 30], "look_at": [0, 3.5, 0]},
+         "meshes": [{"file": sys.argv[1] + "/meshes/bunny.obj"},
+                    {"quad": {"corner": [-40, 0, -40], "edge_u": [0, 0, 80], "edge_v": [80, 0, 0]}}],
+         "lights": lights}
+json.dump(scene, open("lights.json", "w"))
+EOF2
+"$bin" render lights.json -o keep.exr --width 48 --height 48 -q 2>stderr &
+interrupt $! 3
+[ $rc -eq 130 ] && pass || fail "S3: a render with 50,000 lights under SIGINT exits $rc, not 130"
+[ $took -lt 1000 ] && pass || fail "S3: a render with 50,000 lights took $took ms to stop"
+
 echo "$passes passed, $failures failed"
 [ $failures -eq 0 ]

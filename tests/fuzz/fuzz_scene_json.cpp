@@ -1,10 +1,13 @@
-// Fuzz target: the JSON scene loader (parse_json_scene, as `penumbra render scene.json` uses it).
-// Any input must give a Scene or an InputError: no crash, no hang, no other exception.
+// Fuzz target: the JSON scene loader (parse_json_scene, as `penumbra render scene.json` uses it),
+// and a tiny render of what it accepts: any number a scene may hold must reach Embree as a
+// finite ray (a float overflow once aborted in Embree's ray.valid() assertion). Any input must
+// give an image or an InputError: no crash, no hang, no other exception.
 
 #include <cstdint>
 #include <string>
 
 #include "penumbra/error.h"
+#include "penumbra/render.h"
 #include "penumbra/scene_loader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -14,7 +17,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // meshes load them.
     penumbra::Scene scene =
         penumbra::parse_json_scene(text, "fuzz.json", PENUMBRA_FUZZ_DATA_DIR "/scenes");
-    (void)scene.triangle_count();
+    penumbra::RenderParams params;
+    params.width = 4, params.height = 3, params.threads = 1;
+    params.settings.type = "brute";
+    params.settings.set("spp", int64_t(1));
+    (void)penumbra::render(scene, params);
   } catch (const penumbra::InputError&) {
   }
   return 0;

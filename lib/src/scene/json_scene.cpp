@@ -138,7 +138,12 @@ void read_camera(const Node& node, Camera& cam) {
   node.expect_object({"position", "look_at", "up", "fov", "resolution"});
   cam.position = node["position"].point();
   cam.look_at = node["look_at"].point();
-  if (node.has("up")) cam.up = node["up"].vec3();
+  if (node.has("up")) {
+    // A direction: only its way matters, so it is scaled first (3.4e38 squared is no float).
+    const Vec3 up = node["up"].vec3();
+    const float scale = max_abs_component(up);
+    cam.up = scale > 0 ? normalize(up / scale) : up;
+  }
   if (node.has("fov")) cam.vertical_fov_degrees = float(node["fov"].number_in(0.1, 179));
   if (node.has("resolution")) {
     Node res = node["resolution"];
