@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "options.h"
+#include "signals.h"
 #include "penumbra/error.h"
 #include "penumbra/irradiance.h"
 #include "penumbra/mesh_analysis.h"
@@ -156,8 +157,8 @@ int info_command(const std::vector<std::string>& args) {
       }
       out.push_back(j);
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "penumbra info: %s\n", e.what());
-      status = kFailure;
+      status = command_failed("info", e);
+      if (status == kCancelled) return status;
     }
   }
   if (as_json) std::printf("%s\n", out.dump(2).c_str());

@@ -135,6 +135,15 @@ open(sys.argv[2], 'wb').write(b)
 EOF
 refused "M2 an EXR claiming 16000x16000" "data window of 7 channels cannot be held in a file of" color huge.exr keep.exr --to ACEScg
 refused "M2 the same to compare" "cannot be held in a file of" compare huge.exr ref.exr
+python3 - <<'EOF2'
+import struct, zlib
+def chunk(kind, data):
+    return struct.pack('>I', len(data)) + kind + data + struct.pack('>I', zlib.crc32(kind + data) & 0xffffffff)
+png = (b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', 60000, 60000, 8, 6, 0, 0, 0)) +
+       chunk(b'IDAT', zlib.compress(b'\0' * 100)) + chunk(b'IEND', b''))
+open('huge.png', 'wb').write(png)
+EOF2
+refused "M3 a PNG claiming 60000x60000" "60000x60000 pixels cannot be held in a file of" color huge.png keep.png --display sRGB
 
 # --- numbers -----------------------------------------------------------------------------
 printf 'solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1e39 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n' >big.stl

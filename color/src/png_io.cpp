@@ -185,10 +185,26 @@ void check_png_chunks(FILE* fp, const std::string& path) {
 }  // namespace
 
 Image read_png(const std::string& path, PngMetadata* metadata) {
-  require_regular_input(path);  // no FIFO, no device
+  const uint64_t size = require_regular_input(path);  // no FIFO, no device
   FilePtr fp(std::fopen(path.c_str(), "rb"));
   if (!fp) throw InputError(path, "", std::strerror(errno));
   check_png_chunks(fp.get(), path);
+  // The pixels IHDR claims, against what the file can hold (deflate packs at most about 1032:1)
+  // and what the process may allocate: libpng would allocate them first.
+  unsigned char ihdr[8];
+  if (std::fseek(fp.get(), 16, SEEK_SET) == 0 && std::fread(ihdr, 1, 8, fp.get()) == 8) {
+    auto be32 = [](const unsigned char* b) {
+      return uint32_t(b[0]) << 24 | uint32_t(b[1]) << 16 | uint32_t(b[2]) << 8 | b[3];
+    };
+    const double w = be32(ihdr), h = be32(ihdr + 4), decoded = w * h * 4;
+    if (w * h / 8 > 1100.0 * double(size) + 65536.0)  // at least a bit a pixel in the stream
+      throw InputError(path, "",
+                       "cannot read PNG: its " + std::to_string(uint64_t(w)) + "x" +
+                           std::to_string(uint64_t(h)) + " pixels cannot be held in a file of " +
+                           std::to_string(size) + " bytes");
+    require_memory(decoded, 0.8, path, "reading it");
+  }
+  std::fseek(fp.get(), 0, SEEK_SET);
   ErrorSink sink;
   ReadResult r;
   png_structp png = nullptr;
