@@ -35,7 +35,7 @@ refused() {
   shift 2
   printf 'good' >keep.exr
   printf 'good' >keep.png
-  timeout 20 "$bin" "$@" >stdout 2>stderr  # a hang is a failure, not a stuck test
+  timeout -k 5 20 "$bin" "$@" >stdout 2>stderr  # a hang is a failure, not a stuck test
   local rc=$?
   [ $rc -ne 0 ] || { fail "$name: exit code 0"; return; }
   grep -qF -- "$message" stderr || { fail "$name: stderr lacks '$message': $(cat stderr)"; return; }

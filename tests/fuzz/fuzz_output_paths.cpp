@@ -7,6 +7,7 @@
 // The input, line by line: "f NAME", "d NAME", "l NAME TARGET" build the tree (in a scratch
 // directory; names are made of [a-z0-9._/-], never absolute, never ".."); "i NAME" marks an
 // input; "o NAME" adds an output; "x NAME" adds an output whose write fails; "c" ends the list.
+// (Names never start a component with a dot: those are the temporaries looked for.)
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -35,9 +36,15 @@ std::string clean_name(const std::string& raw) {
         c == '/')
       name += c;
   while (!name.empty() && name.front() == '/') name.erase(0, 1);
-  for (const auto& part : fs::path(name))
-    if (part == "..") return {};
-  return name;
+  // No component starts with a dot: those are the output set's temporaries (".NAME.tmp-PID-N").
+  std::string out;
+  for (const auto& part : fs::path(name)) {
+    std::string p = part.string();
+    if (p.empty()) continue;
+    if (p[0] == '.') p[0] = '_';
+    out += (out.empty() ? "" : "/") + p;
+  }
+  return out;
 }
 
 // Everything below `root`: type, link target or file contents.
@@ -126,8 +133,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
   }
   const std::map<std::string, std::string> after = snapshot(root);
-  for (const auto& [name, what] : after)
-    if (name.find(".tmp-") != std::string::npos) std::abort();  // a temporary left behind
+  for (const auto& [name, what] : after)  // a temporary left behind
+    if (fs::path(name).filename().string().rfind(".", 0) == 0) std::abort();
   if (!committed) {
     if (after != before) std::abort();  // a failed set touched the tree
   } else {
