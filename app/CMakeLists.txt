@@ -1,7 +1,7 @@
 add_executable(penumbra_app main.cpp render_command.cpp compare_command.cpp color_command.cpp
   convert_command.cpp info_command.cpp progress.cpp signals.cpp)
 set_target_properties(penumbra_app PROPERTIES OUTPUT_NAME penumbra)
-target_link_libraries(penumbra_app PRIVATE penumbra penumbra_color Boost::program_options
+target_link_libraries(penumbra_app PRIVATE penumbra penumbra_color Boost::program_options TBB::tbb
                       nlohmann_json::nlohmann_json)
 # Plugins (PENUMBRA_PLUGIN_PATH) resolve Penumbra's functions against the program itself.
 set_target_properties(penumbra_app PROPERTIES ENABLE_EXPORTS ON)

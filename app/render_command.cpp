@@ -4,6 +4,7 @@
 // display and view), then render and write the outputs as one set (penumbra/output_set.h). A bad
 // option costs no render time, and a failed or cancelled run touches no file.
 
+#include <tbb/parallel_invoke.h>
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
@@ -30,6 +31,7 @@ namespace {
 // What the command line asks for.
 struct RenderOptions {
   std::string input, exr_path, png_path, stats_path, integrator, config, display, view, light;
+  std::string exr_compression = "zip";
   std::vector<std::string> looks;
   int width = 0, height = 0, threads = 0, reflection_depth = -1;
   std::string seed;
@@ -45,7 +47,13 @@ nlohmann::json parameter_json(const ParameterValue& v) {
   return std::visit([](const auto& x) { return nlohmann::json(x); }, v);
 }
 
-nlohmann::json stats_json(const RenderStats& s, double load, double output,
+// Where the output time went: the display transform, and encoding and writing each file.
+struct OutputTimes {
+  double transform = 0, exr = 0, png = 0;  // each part's own time
+  double wall = 0;                         // all of them, side by side
+};
+
+nlohmann::json stats_json(const RenderStats& s, double load, const OutputTimes& output,
                           const std::string& scene) {
   nlohmann::json j = {
       {"scene", scene},
@@ -64,7 +72,9 @@ nlohmann::json stats_json(const RenderStats& s, double load, double output,
        {{"load", load},
         {"build", s.build_seconds},
         {"render", s.render_seconds},
-        {"output", output}}},
+        {"output", output.wall},
+        {"output_parts",
+         {{"display_transform", output.transform}, {"exr", output.exr}, {"png", output.png}}}}},
       {"thread_seconds",
        {{"tracing", s.trace_thread_seconds}, {"estimating", s.estimate_thread_seconds}}},
       {"warnings", s.warnings}};
@@ -133,6 +143,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   add("view", po::value(&o.view), "OCIO view for the PNG (default: the display's)");
   add("look", po::value(&o.looks)->composing(), "OCIO look for the PNG (repeatable, in order)");
   add("half", po::bool_switch(&o.half), "write the EXR as half floats (default float)");
+  add("exr-compression", po::value(&o.exr_compression),
+      "EXR compression: none, zip (default), piz, dwaa (lossy)");
   add("quiet,q", po::bool_switch(&o.quiet), "no progress output");
   if (auto exit = parse_command_line("render", args, opts, {{"input", &o.input}}, vm)) return exit;
   auto usage_error = [](const std::string& what) { return app::usage_error("render", what); };
@@ -142,6 +154,9 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
     return usage_error("-o must name an .exr file: " + o.exr_path);
   if (!o.png_path.empty() && o.png_path != "-" && file_extension(o.png_path) != "png")
     return usage_error("--png must name a .png file (or - for standard output): " + o.png_path);
+  if (!color::exr_compression_named(o.exr_compression))
+    return usage_error("--exr-compression must be none, zip, piz or dwaa, not '" +
+                       o.exr_compression + "'");
   if (!o.light.empty() && o.light != "rect" && o.light != "linear")
     return usage_error("--light must be rect or linear, not '" + o.light + "'");
   // Every value is checked here, so that a bad one is a usage error (exit 2) before any work.
@@ -184,31 +199,45 @@ void add_outputs(const RenderOptions& o, OutputSet& outputs) {
   if (!o.stats_path.empty()) outputs.add(o.stats_path, OutputSet::allow_stdout);
 }
 
-// Writes the EXR and the PNG to their temporaries; returns the seconds it took.
-double write_images(const RenderOptions& o, const RenderResult& result,
-                    const std::optional<color::OutputTransform>& display, OutputSet& outputs) {
-  Stopwatch clock;
-  color::ExrMetadata exr_meta;
-  exr_meta.strings["software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
-  exr_meta.strings["penumbra:integrator"] = result.stats.integrator;
-  exr_meta.strings["penumbra:colorspace"] = "Linear Rec.709 (sRGB)";
-  outputs.write(o.exr_path, [&](const std::string& file) {
-    color::write_exr(file, result.image,
-                     o.half ? color::ExrPixelType::half : color::ExrPixelType::float32, exr_meta);
-  });
-  if (display) {
-    color::PngMetadata png_meta;
-    png_meta.srgb = display->display() == "sRGB";
-    png_meta.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
-    png_meta.text["penumbra:display"] = display->display();
-    png_meta.text["penumbra:view"] = display->view();
-    png_meta.text["penumbra:transform"] = display->description();
-    const std::vector<uint8_t> rgba = display->to_8bit(result.image);
-    outputs.write(o.png_path, [&](const std::string& file) {
-      color::write_png(file, result.image.width, result.image.height, rgba, png_meta);
+// Writes the EXR and the PNG to their temporaries, at the same time (each is compressed on its
+// own: the PNG by zlib on one thread, the EXR by OpenEXR's pool); returns what each part took.
+OutputTimes write_images(const RenderOptions& o, const RenderResult& result,
+                         const std::optional<color::OutputTransform>& display, OutputSet& outputs) {
+  OutputTimes times;
+  auto write_exr = [&] {
+    const Stopwatch clock;
+    color::ExrMetadata meta;
+    meta.strings["software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
+    meta.strings["penumbra:integrator"] = result.stats.integrator;
+    meta.strings["penumbra:colorspace"] = "Linear Rec.709 (sRGB)";
+    meta.compression = *color::exr_compression_named(o.exr_compression);
+    outputs.write(o.exr_path, [&](const std::string& file) {
+      color::write_exr(file, result.image,
+                       o.half ? color::ExrPixelType::half : color::ExrPixelType::float32, meta);
     });
-  }
-  return clock.seconds();
+    times.exr = clock.seconds();
+  };
+  auto write_png = [&] {
+    if (!display) return;
+    Stopwatch clock;
+    const std::vector<uint8_t> rgba = display->to_8bit(result.image);
+    times.transform = clock.seconds();
+    clock.restart();
+    color::PngMetadata meta;
+    meta.srgb = display->display() == "sRGB";
+    meta.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
+    meta.text["penumbra:display"] = display->display();
+    meta.text["penumbra:view"] = display->view();
+    meta.text["penumbra:transform"] = display->description();
+    outputs.write(o.png_path, [&](const std::string& file) {
+      color::write_png(file, result.image.width, result.image.height, rgba, meta);
+    });
+    times.png = clock.seconds();
+  };
+  const Stopwatch wall;
+  tbb::parallel_invoke(write_exr, write_png);
+  times.wall = wall.seconds();
+  return times;
 }
 
 }  // namespace
@@ -254,10 +283,10 @@ int render_command(const std::vector<std::string>& args) {
     for (const std::string& w : result.stats.warnings)
       if (!o.quiet) std::fprintf(stderr, "penumbra render: warning: %s\n", w.c_str());
 
-    const double output_seconds = write_images(o, result, display, outputs);
+    const OutputTimes output_times = write_images(o, result, display, outputs);
     if (!o.stats_path.empty()) {
       const std::string text =
-          stats_json(result.stats, load_seconds, output_seconds, o.input).dump(2) + "\n";
+          stats_json(result.stats, load_seconds, output_times, o.input).dump(2) + "\n";
       outputs.write(o.stats_path,
                     [&](const std::string& file) { write_text_file_atomically(file, text); });
     }

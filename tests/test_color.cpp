@@ -341,3 +341,28 @@ TEST_CASE("a PNG without alpha is written as RGB", "[color]") {
   const Image back = read_png(dir.file("rgb.png"));
   CHECK(back.at("G").values[5] == Approx(200 / 255.0f));
 }
+
+TEST_CASE("EXR compressions: none, zip and piz are lossless, dwaa is close", "[color]") {
+  ScratchDir dir;
+  Image img(37, 21);  // not a multiple of any block height
+  for (const char* c : {"R", "G", "B", "visibility.tests"}) {
+    std::vector<float>& v = img.add_channel(c).values;
+    for (size_t i = 0; i < v.size(); ++i) v[i] = float(std::sin(0.1 * double(i)) + 1.5);
+  }
+  for (const char* name : {"none", "zip", "piz", "dwaa"}) {
+    INFO(name);
+    REQUIRE(exr_compression_named(name));
+    ExrMetadata meta;
+    meta.compression = *exr_compression_named(name);
+    write_exr(dir.file(std::string(name) + ".exr"), img, ExrPixelType::float32, meta);
+    const Image back = read_exr(dir.file(std::string(name) + ".exr"));
+    for (const char* c : {"R", "visibility.tests"})
+      for (size_t i = 0; i < img.pixel_count(); ++i) {
+        if (std::string(name) == "dwaa")
+          CHECK(back.at(c).values[i] == Approx(img.at(c).values[i]).epsilon(0.05));
+        else
+          CHECK(back.at(c).values[i] == img.at(c).values[i]);
+      }
+  }
+  CHECK_FALSE(exr_compression_named("lzma"));
+}

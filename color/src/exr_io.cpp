@@ -17,6 +17,7 @@
 #include <ImfPartType.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
+#include <ImfThreading.h>
 #include <ImfTiledInputPart.h>
 #include <ImfTiledOutputPart.h>
 #include <half.h>
@@ -24,10 +25,11 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <thread>
 
 #include "penumbra/atomic_file.h"
-#include "penumbra/color/image_io.h"
 #include "penumbra/cancel.h"
+#include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
 #include "penumbra/input_file.h"
 
@@ -65,8 +67,23 @@ void write_with_other_parts(const std::string& tmp, Imf::Header first,
 
 }  // namespace
 
+std::optional<ExrCompression> exr_compression_named(const std::string& name) {
+  if (name == "none") return ExrCompression::none;
+  if (name == "zip") return ExrCompression::zip;
+  if (name == "piz") return ExrCompression::piz;
+  if (name == "dwaa") return ExrCompression::dwaa;
+  return std::nullopt;
+}
+
 void write_exr(const std::string& path, const Image& image, ExrPixelType type,
                const ExrMetadata& metadata) {
+  // OpenEXR compresses blocks on its own thread pool: one thread per core, set once. Without
+  // it, compression runs on one thread and serialises the end of every render.
+  static const bool threads_set = [] {
+    Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency())));
+    return true;
+  }();
+  (void)threads_set;
   if (image.width <= 0 || image.height <= 0) throw Error(path + ": cannot write an empty image");
   for (const ImageChannel& c : image.channels)
     if (c.values.size() != image.pixel_count())
@@ -80,7 +97,21 @@ void write_exr(const std::string& path, const Image& image, ExrPixelType type,
                          {metadata.display_window->x1, metadata.display_window->y1})
           : data;
   Imf::Header header(display, data);
-  header.compression() = Imf::ZIP_COMPRESSION;
+  switch (metadata.compression) {
+    case ExrCompression::none:
+      header.compression() = Imf::NO_COMPRESSION;
+      break;
+    case ExrCompression::zip:
+      header.compression() = Imf::ZIP_COMPRESSION;
+      header.zipCompressionLevel() = 1;  // 30% faster than 4, files 2% larger
+      break;
+    case ExrCompression::piz:
+      header.compression() = Imf::PIZ_COMPRESSION;
+      break;
+    case ExrCompression::dwaa:
+      header.compression() = Imf::DWAA_COMPRESSION;
+      break;
+  }
   if (metadata.chromaticities.size() == 8) {
     const std::vector<float>& c = metadata.chromaticities;
     Imf::addChromaticities(
@@ -118,10 +149,11 @@ void write_exr(const std::string& path, const Image& image, ExrPixelType type,
       }
       Imf::OutputFile file(tmp.c_str(), header);
       file.setFrameBuffer(frame);
-      // In bands, so that a cancel stops a large frame within a fraction of a second.
-      for (int done = 0; done < image.height; done += 64) {
+      // In bands, so that a cancel stops a large frame within a fraction of a second; 256
+      // lines are 16 ZIP blocks, enough to keep the thread pool busy.
+      for (int done = 0; done < image.height; done += 256) {
         if (cancel_requested()) throw CancelledError();
-        file.writePixels(std::min(64, image.height - done));
+        file.writePixels(std::min(256, image.height - done));
       }
     } catch (const CancelledError&) {
       throw;

@@ -385,11 +385,33 @@ void OutputTransform::apply(Image& image) const {
 }
 
 std::vector<uint8_t> OutputTransform::to_8bit(const Image& image, bool keep_alpha) const {
-  Image display(image.width, image.height);
-  for (const char* name : {"R", "G", "B", "A"})
-    if (const ImageChannel* c = image.find(name)) display.add_channel(name).values = c->values;
-  apply(display);
-  return to_rgba8(display, keep_alpha);
+  // In one parallel pass over chunks of pixels: interleave, transform, quantise (a copy of the
+  // image and two serial passes took a fifth of a default render's time).
+  const char* names[3] = {"R", "G", "B"};
+  const std::vector<float>* channels[3];
+  for (int c = 0; c < 3; ++c) {
+    const ImageChannel* channel = image.find(names[c]);
+    if (!channel) throw Error(std::string("image has no ") + names[c] + " channel to transform");
+    channels[c] = &channel->values;
+  }
+  const ImageChannel* alpha = keep_alpha ? image.find("A") : nullptr;
+  const size_t n = image.pixel_count();
+  std::vector<uint8_t> out(4 * n);
+  constexpr size_t kChunk = 4096;
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, n, kChunk), [&](const tbb::blocked_range<size_t>& r) {
+        std::vector<float> rgb(3 * r.size());
+        for (size_t i = r.begin(); i < r.end(); ++i)
+          for (int c = 0; c < 3; ++c) rgb[3 * (i - r.begin()) + size_t(c)] = (*channels[c])[i];
+        OCIO::PackedImageDesc desc(rgb.data(), long(r.size()), 1, 3);
+        impl_->cpu->apply(desc);
+        for (size_t i = r.begin(); i < r.end(); ++i) {
+          for (int c = 0; c < 3; ++c)
+            out[4 * i + size_t(c)] = quantise_to_8bit(rgb[3 * (i - r.begin()) + size_t(c)]);
+          out[4 * i + 3] = alpha ? quantise_to_8bit(alpha->values[i]) : 255;
+        }
+      });
+  return out;
 }
 
 }  // namespace penumbra::color

@@ -20,6 +20,13 @@ struct ExrWindow {
   int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
 };
 
+/// How an EXR's pixels are compressed: none; zip (lossless, 16 lines a block, the default);
+/// piz (lossless wavelet, good on noisy renders); dwaa (lossy, for previews: small files).
+enum class ExrCompression { none, zip, piz, dwaa };
+
+/// "none", "zip", "piz", "dwaa" to an ExrCompression; nullopt for another name.
+std::optional<ExrCompression> exr_compression_named(const std::string& name);
+
 /// Header attributes written with an EXR.
 struct ExrMetadata {
   std::map<std::string, std::string> strings;  ///< string attributes, e.g. "software"
@@ -31,6 +38,7 @@ struct ExrMetadata {
   /// An EXR whose parts after the first are copied unchanged after the image (a multi-part
   /// file transformed part by part keeps the parts it does not transform).
   std::string other_parts_from;
+  ExrCompression compression = ExrCompression::zip;
 };
 
 /// What read_exr found besides the pixels.
@@ -60,8 +68,15 @@ struct PngMetadata {
   bool alpha = true;  ///< false: an RGB PNG (the buffer's A bytes are left out)
 };
 
+/// A value in [0, 1] to 8 bits, rounded: values clamp to [0, 1], NaN becomes 0.
+inline uint8_t quantise_to_8bit(float v) {
+  if (!(v > 0)) return 0;  // also NaN
+  if (v >= 1) return 255;
+  return uint8_t(v * 255.0f + 0.5f);
+}
+
 /// The image's R, G, B (and A when `keep_alpha` and it has one, else opaque) quantised as they
-/// are to 8-bit RGBA: values clamp to [0, 1], NaN becomes 0.
+/// are to 8-bit RGBA (quantise_to_8bit).
 std::vector<uint8_t> to_rgba8(const Image& image, bool keep_alpha);
 
 /// Writes 8-bit RGBA pixels (width*height*4 bytes) as an RGBA PNG, or an RGB one without
