@@ -41,6 +41,50 @@ void print_config(const color::ConfigSummary& c) {
     std::printf("  %s  (process space %s)\n", l.name.c_str(), l.process_space.c_str());
 }
 
+// The input's colour space: --from, else what an EXR declares (penumbra:colorspace or
+// chromaticities a config space has), else the file rules. `source` says which.
+std::string input_space_of(const std::string& config, const std::string& from,
+                           const std::string& in_path, const color::ExrFileInfo* exr,
+                           std::string& source) {
+  source = "--from";
+  if (!from.empty()) return from;
+  if (exr)
+    if (std::string space = color::color_space_of_exr(config, *exr, &source); !space.empty())
+      return space;
+  if (exr) {
+    source = "scene_linear, the default for EXR";
+    return {};
+  }
+  source = "the file rules";
+  return color::color_space_for_file(config, in_path);
+}
+
+// The EXR output's header: the input's attributes and windows, what was done, the space now.
+color::ExrMetadata exr_output_metadata(const color::OutputTransform& transform, bool inverse,
+                                       const std::string& in_path, const std::string& in_ext,
+                                       const color::ExrFileInfo& exr_info) {
+  color::ExrMetadata meta;
+  meta.strings = exr_info.strings;
+  meta.strings["software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
+  meta.strings["penumbra:transform"] = transform.description();
+  // Chromaticities only where they are true: a linear output space the config can measure.
+  meta.rec709_chromaticities = false;
+  const std::string target = inverse ? transform.input_space() : transform.output_space();
+  if (!target.empty()) {
+    meta.strings["penumbra:colorspace"] = target;
+    meta.chromaticities = color::color_space_chromaticities(transform.config_path(), target);
+  } else {
+    meta.strings.erase("penumbra:colorspace");
+  }
+  // The input's windows stay: where its pixels sit and the frame they belong to.
+  if (in_ext == "exr") {
+    meta.data_x = exr_info.data_window.x0, meta.data_y = exr_info.data_window.y0;
+    meta.display_window = exr_info.display_window;
+    if (exr_info.parts > 1) meta.other_parts_from = in_path;  // kept as they are
+  }
+  return meta;
+}
+
 }  // namespace
 
 int color_command(const std::vector<std::string>& args) {
@@ -91,21 +135,13 @@ int color_command(const std::vector<std::string>& args) {
     outputs.add_input(in_path);
     outputs.add(out_path);
     // The processor next: a bad name fails before any pixel is read.
-    // The input's colour space: --from, else what an EXR declares (penumbra:colorspace or
-    // chromaticities a config space has), else the file rules.
     color::ExrFileInfo exr_info;
     if (in_ext == "exr") exr_info = color::read_exr_info(in_path);
-    std::string space_source = "--from";
-    std::string input_space = from;
-    if (input_space.empty() && in_ext == "exr")
-      input_space = color::color_space_of_exr(config, exr_info, &space_source);
-    if (input_space.empty()) {
-      space_source = in_ext == "png" ? "the file rules" : "scene_linear, the default for EXR";
-      if (in_ext == "png") input_space = color::color_space_for_file(config, in_path);
-    }
+    std::string space_source;
     color::OutputTransformParams params;
     params.config = config;
-    params.input_space = input_space;
+    params.input_space =
+        input_space_of(config, from, in_path, in_ext == "exr" ? &exr_info : nullptr, space_source);
     params.output_space = to;
     params.display = display;
     params.view = view;
@@ -121,25 +157,8 @@ int color_command(const std::vector<std::string>& args) {
     transform.apply(image);
 
     if (out_ext == "exr") {
-      color::ExrMetadata meta;
-      meta.strings = exr_info.strings;
-      meta.strings["software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
-      meta.strings["penumbra:transform"] = transform.description();
-      // Chromaticities only where they are true: a linear output space the config can measure.
-      meta.rec709_chromaticities = false;
-      const std::string target = inverse ? transform.input_space() : transform.output_space();
-      if (!target.empty()) {
-        meta.strings["penumbra:colorspace"] = target;
-        meta.chromaticities = color::color_space_chromaticities(transform.config_path(), target);
-      } else {
-        meta.strings.erase("penumbra:colorspace");
-      }
-      // The input's windows stay: where its pixels sit and the frame they belong to.
-      if (in_ext == "exr") {
-        meta.data_x = exr_info.data_window.x0, meta.data_y = exr_info.data_window.y0;
-        meta.display_window = exr_info.display_window;
-        if (exr_info.parts > 1) meta.other_parts_from = in_path;  // kept as they are
-      }
+      const color::ExrMetadata meta =
+          exr_output_metadata(transform, inverse, in_path, in_ext, exr_info);
       const bool as_half = half || (!full_float && in_ext == "exr" &&
                                     exr_info.pixel_type == color::ExrPixelType::half);
       outputs.write(out_path, [&](const std::string& file) {

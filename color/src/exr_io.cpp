@@ -168,133 +168,158 @@ namespace {
 // OpenEXR trusts the sizes in a header: a string attribute claiming gigabytes is allocated and
 // filled before anything fails, and a huge data window sizes the offset tables. The header is
 // walked here first, each attribute's size checked against the bytes the file has.
-// Returns the number of parts.
-int check_exr_header(const std::string& path) {
-  const int64_t size = int64_t(require_regular_input(path));  // no FIFO, no device
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open");
-  auto fail = [&](const std::string& what) {
-    throw InputError(path, "", "not a valid EXR: " + what);
-  };
-  auto read_int = [&]() {
+class ExrHeaderCheck {
+ public:
+  explicit ExrHeaderCheck(const std::string& path)
+      : path_(path), size_(int64_t(require_regular_input(path))), in_(path, std::ios::binary) {
+    if (!in_) throw InputError(path, "", "cannot open");
+  }
+
+  // Returns the number of parts.
+  int run() {
+    if (size_ < 8 || read_int() != 20000630) fail("no OpenEXR magic number");
+    const int32_t version = read_int();
+    max_name_ = (version & 0x400) ? 255 : 31;
+    const bool multipart = version & 0x1000;
+    int parts = 0;
+    for (int part = 0;; ++part) {
+      std::string name;
+      read_name(name);
+      if (name.empty()) {
+        if (part == 0) fail("empty header");
+        break;  // the end of a multipart file's headers
+      }
+      parts = part + 1;
+      for (int attributes = 0; !name.empty(); ++attributes) {
+        if (attributes > 10000) fail("too many attributes");
+        check_attribute(name, part);
+        read_name(name);
+      }
+      if (!multipart) break;
+    }
+    check_pixels_fit();
+    return parts;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(path_, "", "not a valid EXR: " + what);
+  }
+  int32_t read_int() {
     unsigned char b[4];
-    if (!in.read(reinterpret_cast<char*>(b), 4)) fail("truncated header");
+    if (!in_.read(reinterpret_cast<char*>(b), 4)) fail("truncated header");
     return int32_t(uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 |
                    uint32_t(b[3]) << 24);
-  };
-  if (size < 8 || read_int() != 20000630) fail("no OpenEXR magic number");
-  const int32_t version = read_int();
-  const size_t max_name = (version & 0x400) ? 255 : 31;
-  const bool multipart = version & 0x1000;
-  auto read_name = [&](std::string& out) {
+  }
+  void read_name(std::string& out) {
     out.clear();
-    for (char c; in.get(c);) {
+    for (char c; in_.get(c);) {
       if (c == 0) return;
-      if (out.size() >= max_name) fail("attribute name too long");
+      if (out.size() >= max_name_) fail("attribute name too long");
       out += c;
     }
     fail("truncated header");
-  };
-  std::pair<int64_t, int64_t> first_window{0, 0};  // the first part's: the one read
-  int64_t first_channels = 0;
-  int parts = 0;
-  for (int part = 0;; ++part) {
-    std::string name, type;
-    read_name(name);
-    if (name.empty()) {
-      if (part == 0) fail("empty header");
-      break;  // the end of a multipart file's headers
-    }
-    parts = part + 1;
-    for (int attributes = 0; !name.empty(); ++attributes) {
-      if (attributes > 10000) fail("too many attributes");
-      read_name(type);
-      const int32_t bytes = read_int();
-      if (bytes < 0 || bytes > size - int64_t(in.tellg()))
-        fail("attribute '" + name + "' claims " + std::to_string(bytes) +
-             " bytes, more than the file has");
-      // OpenEXR reads the types it knows by their own layout, not by the size the file gives:
-      // a size that disagrees would leave it parsing the next attribute from the wrong place.
-      static const std::map<std::string, int32_t> fixed = {{"box2i", 16},
-                                                           {"box2f", 16},
-                                                           {"chromaticities", 32},
-                                                           {"compression", 1},
-                                                           {"envmap", 1},
-                                                           {"lineOrder", 1},
-                                                           {"deepImageState", 1},
-                                                           {"float", 4},
-                                                           {"double", 8},
-                                                           {"int", 4},
-                                                           {"v2i", 8},
-                                                           {"v2f", 8},
-                                                           {"v2d", 16},
-                                                           {"v3i", 12},
-                                                           {"v3f", 12},
-                                                           {"v3d", 24},
-                                                           {"m33f", 36},
-                                                           {"m33d", 72},
-                                                           {"m44f", 64},
-                                                           {"m44d", 128},
-                                                           {"keycode", 28},
-                                                           {"timecode", 8},
-                                                           {"rational", 8},
-                                                           {"tiledesc", 9}};
-      const auto known = fixed.find(type);
-      if (known != fixed.end() && bytes != known->second)
-        fail("attribute '" + name + "' of type " + type + " has size " + std::to_string(bytes) +
-             ", not " + std::to_string(known->second));
-      const int64_t start = int64_t(in.tellg());
-      if (name == "dataWindow" && type == "box2i") {
-        const int64_t x0 = read_int(), y0 = read_int(), x1 = read_int(), y1 = read_int();
-        const int64_t w = x1 - x0 + 1, h = y1 - y0 + 1;
-        constexpr int64_t kMaxPixels = int64_t(1) << 28;
-        if (w <= 0 || h <= 0 || w > kMaxPixels || h > kMaxPixels || w * h > kMaxPixels)
-          throw InputError(
-              path, "", "unsupported data window " + std::to_string(w) + "x" + std::to_string(h));
-        if (part == 0) first_window = {w, h};
-      } else if (type == "chlist") {
-        // Channel entries (name, then 16 bytes) up to an empty name, exactly filling the size.
-        std::string channel;
-        for (;;) {
-          read_name(channel);
-          if (channel.empty()) break;
-          if (part == 0) ++first_channels;
-          in.seekg(16, std::ios::cur);
-          if (!in || int64_t(in.tellg()) - start > bytes) fail("channel list overruns its size");
-        }
-        if (int64_t(in.tellg()) - start != bytes) fail("channel list does not fill its size");
-      } else if (type == "preview") {
-        if (bytes < 8) fail("preview too small");
-        const int64_t w = uint32_t(read_int()), h = uint32_t(read_int());
-        if (w > bytes || h > bytes || 8 + 4 * w * h != bytes)
-          fail("preview size does not match its dimensions");
-      } else if (type == "stringvector") {
-        for (int64_t used = 0; used < bytes;) {
-          const int32_t length = read_int();
-          if (length < 0 || used + 4 + length > bytes) fail("string vector overruns its size");
-          in.seekg(length, std::ios::cur);
-          used += 4 + length;
-        }
-      }
-      in.seekg(start + bytes);
-      if (!in) fail("truncated header");
-      read_name(name);
-    }
-    if (!multipart) break;
   }
+
+  // One attribute after its name: type, size, and the contents of the types OpenEXR sizes
+  // things by.
+  void check_attribute(const std::string& name, int part) {
+    std::string type;
+    read_name(type);
+    const int32_t bytes = read_int();
+    if (bytes < 0 || bytes > size_ - int64_t(in_.tellg()))
+      fail("attribute '" + name + "' claims " + std::to_string(bytes) +
+           " bytes, more than the file has");
+    // OpenEXR reads the types it knows by their own layout, not by the size the file gives: a
+    // size that disagrees would leave it parsing the next attribute from the wrong place.
+    static const std::map<std::string, int32_t> fixed = {{"box2i", 16},
+                                                         {"box2f", 16},
+                                                         {"chromaticities", 32},
+                                                         {"compression", 1},
+                                                         {"envmap", 1},
+                                                         {"lineOrder", 1},
+                                                         {"deepImageState", 1},
+                                                         {"float", 4},
+                                                         {"double", 8},
+                                                         {"int", 4},
+                                                         {"v2i", 8},
+                                                         {"v2f", 8},
+                                                         {"v2d", 16},
+                                                         {"v3i", 12},
+                                                         {"v3f", 12},
+                                                         {"v3d", 24},
+                                                         {"m33f", 36},
+                                                         {"m33d", 72},
+                                                         {"m44f", 64},
+                                                         {"m44d", 128},
+                                                         {"keycode", 28},
+                                                         {"timecode", 8},
+                                                         {"rational", 8},
+                                                         {"tiledesc", 9}};
+    const auto known = fixed.find(type);
+    if (known != fixed.end() && bytes != known->second)
+      fail("attribute '" + name + "' of type " + type + " has size " + std::to_string(bytes) +
+           ", not " + std::to_string(known->second));
+    const int64_t start = int64_t(in_.tellg());
+    if (name == "dataWindow" && type == "box2i") {
+      const int64_t x0 = read_int(), y0 = read_int(), x1 = read_int(), y1 = read_int();
+      const int64_t w = x1 - x0 + 1, h = y1 - y0 + 1;
+      constexpr int64_t kMaxPixels = int64_t(1) << 28;
+      if (w <= 0 || h <= 0 || w > kMaxPixels || h > kMaxPixels || w * h > kMaxPixels)
+        throw InputError(path_, "",
+                         "unsupported data window " + std::to_string(w) + "x" + std::to_string(h));
+      if (part == 0) window_ = {w, h};
+    } else if (type == "chlist") {
+      // Channel entries (name, then 16 bytes) up to an empty name, exactly filling the size.
+      std::string channel;
+      for (;;) {
+        read_name(channel);
+        if (channel.empty()) break;
+        if (part == 0) ++channels_;
+        in_.seekg(16, std::ios::cur);
+        if (!in_ || int64_t(in_.tellg()) - start > bytes) fail("channel list overruns its size");
+      }
+      if (int64_t(in_.tellg()) - start != bytes) fail("channel list does not fill its size");
+    } else if (type == "preview") {
+      if (bytes < 8) fail("preview too small");
+      const int64_t w = uint32_t(read_int()), h = uint32_t(read_int());
+      if (w > bytes || h > bytes || 8 + 4 * w * h != bytes)
+        fail("preview size does not match its dimensions");
+    } else if (type == "stringvector") {
+      for (int64_t used = 0; used < bytes;) {
+        const int32_t length = read_int();
+        if (length < 0 || used + 4 + length > bytes) fail("string vector overruns its size");
+        in_.seekg(length, std::ios::cur);
+        used += 4 + length;
+      }
+    }
+    in_.seekg(start + bytes);
+    if (!in_) fail("truncated header");
+  }
+
   // Pixels the file cannot hold: even deflate, the strongest of EXR's codecs, packs at most
-  // about 1032:1, and every channel takes at least 2 bytes a pixel (half).
-  const double decoded = 2.0 * double(first_window.first) * double(first_window.second) *
-                         double(std::max<int64_t>(first_channels, 1));
-  if (decoded > 1100.0 * double(size) + 65536.0)
-    throw InputError(path, "",
-                     "not a valid EXR: its " + std::to_string(first_window.first) + "x" +
-                         std::to_string(first_window.second) + " data window of " +
-                         std::to_string(first_channels) + " channels cannot be held in a file of " +
-                         std::to_string(size) + " bytes");
-  // Reading decodes every channel to float and copies it once.
-  require_memory(2.0 * decoded * 2.0, 0.8, path, "reading it");
-  return parts;
+  // about 1032:1, and every channel takes at least 2 bytes a pixel (half). Then the memory that
+  // reading takes: every channel decoded to float and copied once.
+  void check_pixels_fit() const {
+    const double decoded = 2.0 * double(window_.first) * double(window_.second) *
+                           double(std::max<int64_t>(channels_, 1));
+    if (decoded > 1100.0 * double(size_) + 65536.0)
+      fail("its " + std::to_string(window_.first) + "x" + std::to_string(window_.second) +
+           " data window of " + std::to_string(channels_) +
+           " channels cannot be held in a file of " + std::to_string(size_) + " bytes");
+    require_memory(2.0 * decoded * 2.0, 0.8, path_, "reading it");
+  }
+
+  const std::string& path_;
+  const int64_t size_;
+  std::ifstream in_;
+  size_t max_name_ = 31;
+  std::pair<int64_t, int64_t> window_{0, 0};  // the first part's: the one read
+  int64_t channels_ = 0;
+};
+
+int check_exr_header(const std::string& path) {
+  return ExrHeaderCheck(path).run();
 }
 
 }  // namespace
