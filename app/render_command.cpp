@@ -77,7 +77,15 @@ nlohmann::json stats_json(const RenderStats& s, double load, const OutputTimes& 
          {{"display_transform", output.transform}, {"exr", output.exr}, {"png", output.png}}}}},
       {"thread_seconds",
        {{"tracing", s.trace_thread_seconds}, {"estimating", s.estimate_thread_seconds}}},
+      {"ns_per_visibility_test", s.ns_per_visibility_test()},
       {"warnings", s.warnings}};
+  // Occlusion queries by width, and how full they went out.
+  nlohmann::json& widths = j["occlusion_queries"] = nlohmann::json::array();
+  for (const QueryWidthStats& w : s.query_widths)
+    widths.push_back({{"width", w.width},
+                      {"queries", w.queries},
+                      {"active_lanes", w.active_lanes},
+                      {"lane_occupancy", w.occupancy()}});
   // The integrator's parameters and counters, under its name.
   nlohmann::json& own = j[s.integrator] = nlohmann::json::object();
   for (const auto& [key, value] : s.parameters) own[key] = parameter_json(value);

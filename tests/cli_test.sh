@@ -41,7 +41,8 @@ if "$bin" render "$data/meshes/bunny.obj" -o "$work/bunny.exr" --png "$work/bunn
      --width 64 --height 48 --spp 8 --quiet >"$work/stdout" 2>"$work/stderr"; then
   pass
   for f in bunny.exr bunny.png stats.json; do [ -s "$work/$f" ] && pass || fail "render did not write $f"; done
-  for key in visibility_tests camera_rays triangles width height integrator seconds load build render output; do
+  for key in visibility_tests camera_rays triangles width height integrator seconds load build render output \
+             output_parts ns_per_visibility_test occlusion_queries lane_occupancy; do
     grep -q "\"$key\"" "$work/stats.json" && pass || fail "stats.json lacks $key"
   done
   grep -q '"camera_rays": 3072' "$work/stats.json" && pass || fail "stats.json camera_rays is not 64*48"

@@ -180,6 +180,31 @@ TEST_CASE("the image does not depend on thread count or tile size", "[render]") 
   CHECK(render(scene, other).image.at("R").values != render(scene, one).image.at("R").values);
 }
 
+TEST_CASE("occlusion queries are counted by width with their lane occupancy", "[render]") {
+  for (std::string type : {"brute", "adaptive"}) {
+    INFO(type);
+    Scene scene = half_plane_scene(kRect);
+    scene.camera.width = 32, scene.camera.height = 24;
+    RenderParams p;
+    p.settings.type = type;
+    const RenderStats s = render(scene, p).stats;
+    REQUIRE_FALSE(s.query_widths.empty());
+    uint64_t active = 0;
+    bool sixteen = false;
+    for (const QueryWidthStats& w : s.query_widths) {
+      CHECK(w.queries > 0);
+      CHECK(w.occupancy() > 0);
+      CHECK(w.occupancy() <= 1);
+      CHECK(w.active_lanes <= w.queries * uint64_t(w.width));
+      active += w.active_lanes;
+      sixteen |= w.width == 16;
+    }
+    CHECK(active == s.visibility_tests);  // every test is one active lane of some query
+    CHECK(sixteen);                       // both integrators trace 16-wide packets
+    CHECK(s.ns_per_visibility_test() > 0);
+  }
+}
+
 TEST_CASE("a mirror floor shows the lit ceiling it reflects, exactly", "[render]") {
   // A black perfect mirror on the ground, a diffuse ceiling at y = 2 facing down, lit by a light
   // at y = 0.2 facing up. The camera (at y = 0.5, looking down) sees the ceiling only through

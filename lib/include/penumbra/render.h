@@ -55,6 +55,15 @@ struct RenderParams {
 };
 
 /// What a render cost.
+/// Occlusion queries of one width: how many were issued and how full they were.
+struct QueryWidthStats {
+  int width = 1;              ///< lanes per query: 1, 4, 8 or 16
+  uint64_t queries = 0;       ///< queries issued
+  uint64_t active_lanes = 0;  ///< lanes that carried a ray (visibility tests)
+  /// Active lanes over lanes issued: 1 when every query is full.
+  double occupancy() const { return queries ? double(active_lanes) / double(queries * width) : 0; }
+};
+
 struct RenderStats {
   std::string integrator;
   int width = 0, height = 0;
@@ -70,6 +79,12 @@ struct RenderStats {
   /// Thread-seconds inside occlusion queries, and in the rest of shading (estimation): the
   /// balance between visibility cost and bookkeeping.
   double trace_thread_seconds = 0, estimate_thread_seconds = 0;
+  /// The occlusion queries by width (1, 4, 8, 16), those that were issued.
+  std::vector<QueryWidthStats> query_widths;
+  /// Tracing thread-seconds per visibility test, in nanoseconds: what a test costs.
+  double ns_per_visibility_test() const {
+    return visibility_tests ? 1e9 * trace_thread_seconds / double(visibility_tests) : 0;
+  }
   /// The integrator's parameters as used (defaults included), in its table's order.
   std::vector<ParameterSetting> parameters;
   /// The integrator's own counters by name (the adaptive one: patches visited, subdivisions,

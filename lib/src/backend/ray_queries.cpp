@@ -52,6 +52,9 @@ void read_packet(ShadowPacket<N>& p, const RTCRayN& r, QueryCounters& counters) 
     p.occluded[i] = p.valid[i] != 0 && r.tfar[i] == -INFINITY;
   }
   counters.visibility_tests += active;
+  constexpr int w = QueryCounters::width_index(N);
+  counters.queries_by_width[w] += 1;
+  counters.active_by_width[w] += active;
 }
 
 }  // namespace
@@ -178,6 +181,8 @@ bool RayQueries::occluded(const Ray& ray, QueryCounters& counters) const {
   r.flags = 0;
   rtcOccluded1(impl_->scene, &context, &r);
   counters.occlusion_cycles += __rdtsc() - c0;
+  counters.queries_by_width[0] += 1;
+  counters.active_by_width[0] += 1;
   return r.tfar == -INFINITY;
 }
 

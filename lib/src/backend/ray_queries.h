@@ -57,6 +57,20 @@ struct QueryCounters {
   uint64_t visibility_tests = 0;
   uint64_t closest_hit_queries = 0;
   uint64_t occlusion_cycles = 0;  ///< TSC cycles spent inside occlusion queries
+  /// Occlusion queries issued, and their active lanes, by width: 1, 4, 8, 16.
+  static constexpr int kWidths[4] = {1, 4, 8, 16};
+  uint64_t queries_by_width[4] = {};
+  uint64_t active_by_width[4] = {};
+  static constexpr int width_index(int width) {
+    return width == 1 ? 0 : width == 4 ? 1 : width == 8 ? 2 : 3;
+  }
+  void add(const QueryCounters& o) {
+    visibility_tests += o.visibility_tests;
+    closest_hit_queries += o.closest_hit_queries;
+    occlusion_cycles += o.occlusion_cycles;
+    for (int w = 0; w < 4; ++w)
+      queries_by_width[w] += o.queries_by_width[w], active_by_width[w] += o.active_by_width[w];
+  }
 };
 
 /// An acceleration structure over a scene's meshes.

@@ -269,9 +269,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
             if (params.progress) params.progress(done, tile_count);
           }
           std::lock_guard<std::mutex> lock(totals_mutex);
-          totals.queries.visibility_tests += counters.queries.visibility_tests;
-          totals.queries.closest_hit_queries += counters.queries.closest_hit_queries;
-          totals.queries.occlusion_cycles += counters.queries.occlusion_cycles;
+          totals.queries.add(counters.queries);
           for (int c = 0; c < integrator::EstimatorCounters::kMaxNamed; ++c)
             totals.named[c] += counters.named[c];
           reflection_total += reflections;
@@ -288,6 +286,11 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   for (size_t c = 0; c < counter_names.size(); ++c)
     stats.counters.emplace_back(counter_names[c], totals.named[c]);
   stats.trace_thread_seconds = double(totals.queries.occlusion_cycles) / tsc_per_second();
+  for (int w = 0; w < 4; ++w)
+    if (totals.queries.queries_by_width[w])
+      stats.query_widths.push_back({backend::QueryCounters::kWidths[w],
+                                    totals.queries.queries_by_width[w],
+                                    totals.queries.active_by_width[w]});
   stats.estimate_thread_seconds = std::max(0.0, busy_seconds - stats.trace_thread_seconds);
   return result;
 }
