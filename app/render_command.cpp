@@ -53,8 +53,8 @@ struct OutputTimes {
   double wall = 0;                         // all of them, side by side
 };
 
-nlohmann::json stats_json(const RenderStats& s, double load, const OutputTimes& output,
-                          const std::string& scene) {
+nlohmann::json stats_json(const RenderStats& s, double load, const LoadTimes& load_parts,
+                          const OutputTimes& output, const std::string& scene) {
   nlohmann::json j = {
       {"scene", scene},
       {"integrator", s.integrator},
@@ -64,12 +64,18 @@ nlohmann::json stats_json(const RenderStats& s, double load, const OutputTimes& 
       {"reflection_depth", s.reflection_depth},
       {"threads", s.threads},
       {"triangles", s.triangles},
+      {"bvh_quality", s.bvh_quality},
       {"visibility_tests", s.visibility_tests},
       {"visibility_tests_per_pixel", double(s.visibility_tests) / (double(s.width) * s.height)},
       {"camera_rays", s.camera_rays},
       {"reflection_rays", s.reflection_rays},
       {"seconds",
        {{"load", load},
+        {"load_parts",
+         {{"parse", load_parts.parse},
+          {"checks", load_parts.checks},
+          {"transfer", load_parts.transfer},
+          {"prepare", load_parts.prepare}}},
         {"build", s.build_seconds},
         {"render", s.render_seconds},
         {"output", output.wall},
@@ -294,7 +300,8 @@ int render_command(const std::vector<std::string>& args) {
     const OutputTimes output_times = write_images(o, result, display, outputs);
     if (!o.stats_path.empty()) {
       const std::string text =
-          stats_json(result.stats, load_seconds, output_times, o.input).dump(2) + "\n";
+          stats_json(result.stats, load_seconds, scene.load_times, output_times, o.input).dump(2) +
+          "\n";
       outputs.write(o.stats_path,
                     [&](const std::string& file) { write_text_file_atomically(file, text); });
     }

@@ -7,3 +7,8 @@ target_compile_definitions(penumbra_bench PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT
 add_executable(ray_throughput ray_throughput.cpp)
 target_link_libraries(ray_throughput PRIVATE penumbra penumbra_backend embree TBB::tbb)
 target_include_directories(ray_throughput PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+
+# The 2-3M-triangle mesh of the load and build benchmarks (bench/fetch-assets runs it).
+add_executable(make_big_mesh make_big_mesh.cpp)
+target_link_libraries(make_big_mesh PRIVATE OpenMeshCore OpenMeshTools)
+target_compile_options(make_big_mesh PRIVATE -w)

@@ -26,6 +26,7 @@ add_library(penumbra_scene
   src/core/plugins.cpp
   src/core/scene.cpp
   src/geometry/declared_counts.cpp
+  src/geometry/flat_importer.cpp
   src/geometry/isolated_read.cpp
   src/geometry/mesh_analysis.cpp
   src/geometry/mesh_io.cpp
@@ -39,7 +40,8 @@ add_library(penumbra_scene
 target_include_directories(penumbra_scene PUBLIC ${PENUMBRA_PUBLIC_INCLUDE})
 target_link_libraries(penumbra_scene PRIVATE OpenMeshCore nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # OpenMesh's headers trigger warnings of their own; they are not ours to fix.
-set_source_files_properties(src/geometry/mesh_io.cpp src/geometry/isolated_read.cpp PROPERTIES
+set_source_files_properties(src/geometry/mesh_io.cpp src/geometry/isolated_read.cpp
+  src/geometry/flat_importer.cpp PROPERTIES
   COMPILE_OPTIONS "-Wno-deprecated-copy;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 
 # OpenMesh's readers run in this helper program (src/geometry/isolated_read.h). The library finds

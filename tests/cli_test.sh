@@ -42,7 +42,8 @@ if "$bin" render "$data/meshes/bunny.obj" -o "$work/bunny.exr" --png "$work/bunn
   pass
   for f in bunny.exr bunny.png stats.json; do [ -s "$work/$f" ] && pass || fail "render did not write $f"; done
   for key in visibility_tests camera_rays triangles width height integrator seconds load build render output \
-             output_parts ns_per_visibility_test occlusion_queries lane_occupancy; do
+             output_parts load_parts parse checks transfer prepare bvh_quality \
+             ns_per_visibility_test occlusion_queries lane_occupancy; do
     grep -q "\"$key\"" "$work/stats.json" && pass || fail "stats.json lacks $key"
   done
   grep -q '"camera_rays": 3072' "$work/stats.json" && pass || fail "stats.json camera_rays is not 64*48"

@@ -38,10 +38,12 @@ TEST_CASE("real meshes load with the counts OpenMesh reads", "[mesh]") {
     size_t vertices, triangles;
     bool normals;
   };
-  // From data/meshes/README.md (counts as OpenMesh 9.0 reads them).
+  // The files' own counts: the dragon's PLY header declares 5205 vertices. (OpenMesh's half-edge
+  // mesh makes it 8517: it gives each non-manifold face vertices of its own. The renderer reads
+  // through flat arrays, which keep the file's.)
   const Expect meshes[] = {{"meshes/bunny.obj", 1839, 3674, false},
                            {"meshes/teapot.obj", 3644, 6320, false},
-                           {"meshes/dragon_vrip_res4.ply", 8517, 11102, false}};
+                           {"meshes/dragon_vrip_res4.ply", 5205, 11102, false}};
   for (const Expect& e : meshes) {
     MeshFileReport report;
     TriangleMesh m = read_mesh(data_path(e.file), {}, &report);
@@ -49,6 +51,9 @@ TEST_CASE("real meshes load with the counts OpenMesh reads", "[mesh]") {
     CHECK(m.vertex_count() == e.vertices);
     CHECK(m.triangle_count() == e.triangles);
     CHECK(report.normals_from_file == e.normals);
+    // Where the time went: the helper's parse, and its start and arrays coming back.
+    CHECK(report.times.parse > 0);
+    CHECK(report.times.transfer > 0);
     REQUIRE(m.normals.size() == m.vertex_count());
     for (Vec3 n : m.normals) REQUIRE(length(n) == Approx(1).margin(1e-4));
     for (const auto& t : m.triangles)
@@ -385,8 +390,8 @@ TEST_CASE("texture coordinates and colours survive every format that holds them"
       REQUIRE(back.colors.size() == 4);
       for (size_t v = 0; v < 4; ++v) CHECK(back.colors[v] == quad.colors[v]);
     }
-    const size_t lost = size_t(!mesh_format_has_texcoords(format)) +
-                        size_t(!mesh_format_has_colors(format));
+    const size_t lost =
+        size_t(!mesh_format_has_texcoords(format)) + size_t(!mesh_format_has_colors(format));
     CHECK(written.lost.size() == lost);
     CHECK(written.faces == (format == "stl" ? 2u : 1u));
     CHECK(written.vertices == (format == "stl" ? 6u : 4u));

@@ -180,6 +180,36 @@ TEST_CASE("the image does not depend on thread count or tile size", "[render]") 
   CHECK(render(scene, other).image.at("R").values != render(scene, one).image.at("R").values);
 }
 
+TEST_CASE("every BVH build quality gives the same image, vertices shared or copied", "[render]") {
+  // The bunny on its ground plane: real geometry, with grazing shadow rays along its silhouette.
+  Scene shared = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj");
+  const Scene copied = shared;  // a copy has no room past its positions: Embree gets copies
+  REQUIRE(shared.meshes.back().mesh.positions.capacity() >
+          shared.meshes.back().mesh.positions.size());
+  RenderParams p;
+  p.width = 48, p.height = 36;
+  p.bvh_quality = BvhQuality::medium;
+  const RenderResult reference = render(shared, p);
+  CHECK(reference.stats.bvh_quality == "medium");
+  CHECK(render(copied, p).image.at("R").values == reference.image.at("R").values);
+  for (BvhQuality q : {BvhQuality::low, BvhQuality::high, BvhQuality::automatic}) {
+    p.bvh_quality = q;
+    const RenderResult r = render(shared, p);
+    INFO(r.stats.bvh_quality);
+    // Another tree tests the same triangles; only rays exactly on an edge may go the other way.
+    const auto& a = r.image.at("R").values;
+    const auto& b = reference.image.at("R").values;
+    size_t differ = 0;
+    for (size_t i = 0; i < a.size(); ++i) differ += std::abs(a[i] - b[i]) > 1e-4f;
+    CHECK(differ <= a.size() / 100);
+  }
+  // The automatic choice: the cheap build where the build outweighs the rays.
+  CHECK(choose_bvh_quality(2'600'000, 384 * 384, 1) == BvhQuality::low);
+  CHECK(choose_bvh_quality(70'000, 1024 * 1024, 1) == BvhQuality::medium);
+  CHECK(choose_bvh_quality(2'600'000, 1024 * 1024, 8) == BvhQuality::medium);
+  CHECK(std::string(bvh_quality_name(BvhQuality::low)) == "low");
+}
+
 TEST_CASE("occlusion queries are counted by width with their lane occupancy", "[render]") {
   for (std::string type : {"brute", "adaptive"}) {
     INFO(type);

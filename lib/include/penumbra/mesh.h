@@ -48,6 +48,8 @@ struct PolygonMesh {
 
 /// Fan-triangulates every face, keeping its winding; normals are kept.
 TriangleMesh triangulate(const PolygonMesh& mesh);
+/// The same, moving the positions and normals out of `mesh` instead of copying them.
+TriangleMesh triangulate(PolygonMesh&& mesh);
 /// Fan-triangulates every face, keeping the polygon mesh's vertices and all their data
 /// (normals, texture coordinates, colours).
 PolygonMesh triangulated(const PolygonMesh& mesh);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "penumbra/load_times.h"
 #include "penumbra/mesh.h"
 
 namespace penumbra {
@@ -21,6 +22,7 @@ struct MeshFileReport {
   size_t skipped_faces = 0;           ///< degenerate faces (a vertex used twice) left out
   std::vector<std::string> warnings;  ///< what was left out, one sentence each, naming the file
   std::vector<std::string> not_read;  ///< what the file holds that the mesh does not (OBJ groups)
+  LoadTimes times;                    ///< where reading it took its time
 };
 
 /// Options for read_mesh.

@@ -39,6 +39,17 @@ struct RenderLimits {
   double max_memory_fraction = 0.8;
 };
 
+/// How much time the acceleration structure's build spends to make rays cheaper. `automatic`
+/// chooses `low` (a Morton build: about 2.5x faster to build, rays about 12% dearer) when the
+/// scene has more triangles than half its pixels times its lights, where the build is the
+/// larger part of the time (docs/BENCHMARKS.md measured the crossover), else `medium`.
+enum class BvhQuality { automatic, low, medium, high };
+
+/// "auto", "low", "medium", "high".
+const char* bvh_quality_name(BvhQuality quality);
+/// The quality `automatic` resolves to for a scene of `triangles` seen at `pixels` by `lights`.
+BvhQuality choose_bvh_quality(uint64_t triangles, uint64_t pixels, size_t lights);
+
 /// Render parameters. Unset integrator settings take the scene's, then the defaults.
 struct RenderParams {
   IntegratorSettings settings;
@@ -47,6 +58,7 @@ struct RenderParams {
   static constexpr int kMaxThreads = 1024;
   int threads = 0;     ///< 0: all hardware threads; at most kMaxThreads
   int tile_size = 16;  ///< pixels per tile side
+  BvhQuality bvh_quality = BvhQuality::automatic;
   /// Called from the render threads with (tiles done, tiles total); keep it cheap.
   std::function<void(size_t, size_t)> progress;
   /// Set to true from any thread to stop; render() then throws CancelledError.
@@ -75,6 +87,7 @@ struct RenderStats {
   uint64_t reflection_rays = 0;
   uint64_t triangles = 0;
   double build_seconds = 0;   ///< acceleration structure
+  std::string bvh_quality;    ///< the build quality used: "low", "medium" or "high"
   double render_seconds = 0;  ///< tracing and shading (wall clock)
   /// Thread-seconds inside occlusion queries, and in the rest of shading (estimation): the
   /// balance between visibility cost and bookkeeping.

@@ -10,6 +10,7 @@
 #include "penumbra/camera.h"
 #include "penumbra/integrator_settings.h"
 #include "penumbra/light.h"
+#include "penumbra/load_times.h"
 #include "penumbra/mesh.h"
 
 namespace penumbra {
@@ -39,6 +40,7 @@ struct Scene {
   std::string source;                 ///< the file the scene was loaded from
   std::vector<std::string> files;     ///< every file it was read from: the scene file, its meshes
   std::vector<std::string> warnings;  ///< what loading left out (degenerate faces), to be said
+  LoadTimes load_times;               ///< where loading it took its time (loaders fill it in)
 
   size_t triangle_count() const;
   Bounds3 bounds() const;

@@ -84,13 +84,44 @@ struct RayQueries::Impl {
   }
 };
 
-RayQueries::RayQueries(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+namespace {
+
+RTCBuildQuality embree_quality(BvhQuality quality) {
+  switch (quality) {
+    case BvhQuality::low:
+      return RTC_BUILD_QUALITY_LOW;
+    case BvhQuality::high:
+      return RTC_BUILD_QUALITY_HIGH;
+    default:
+      return RTC_BUILD_QUALITY_MEDIUM;
+  }
+}
+
+// The mesh's vertices for Embree: shared when the vector has room past its end for the 16-byte
+// load Embree does at the last vertex, else copied into a buffer Embree pads.
+void set_vertices(RTCGeometry geom, const std::vector<Vec3>& positions) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(float));
+  if (positions.capacity() > positions.size()) {
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, positions.data(),
+                               0, sizeof(Vec3), positions.size());
+    return;
+  }
+  auto* vertices = static_cast<Vec3*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, sizeof(Vec3), positions.size()));
+  std::copy(positions.begin(), positions.end(), vertices);
+}
+
+}  // namespace
+
+RayQueries::RayQueries(const Scene& scene, BvhQuality quality) : impl_(std::make_unique<Impl>()) {
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device)
     throw Error("cannot create Embree device: " + std::to_string(int(rtcGetDeviceError(nullptr))));
   rtcSetDeviceErrorFunction(impl_->device, record_device_error, &impl_->last_error);
   impl_->scene = rtcNewScene(impl_->device);
-  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  // No RTC_SCENE_FLAG_ROBUST: it made shadow rays 14% dearer, and the origin offsets and the
+  // watertightness tests (tests/test_backend.cpp) hold without it.
+  rtcSetSceneBuildQuality(impl_->scene, embree_quality(quality));
 
   Bounds3 bounds = scene.bounds();
   impl_->scene_scale =
@@ -99,20 +130,13 @@ RayQueries::RayQueries(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const TriangleMesh& mesh = scene.meshes[m].mesh;
     RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    // New buffers (not shared ones): Embree pads them past the last element as its SIMD loads need.
-    auto* vertices = static_cast<float*>(
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                3 * sizeof(float), mesh.positions.size()));
-    for (size_t i = 0; i < mesh.positions.size(); ++i) {
-      vertices[3 * i + 0] = mesh.positions[i].x;
-      vertices[3 * i + 1] = mesh.positions[i].y;
-      vertices[3 * i + 2] = mesh.positions[i].z;
-    }
-    auto* indices = static_cast<uint32_t*>(
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                3 * sizeof(uint32_t), mesh.triangles.size()));
-    for (size_t i = 0; i < mesh.triangles.size(); ++i)
-      for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
+    set_vertices(geom, mesh.positions);
+    // Index buffers need no padding: always shared.
+    static_assert(sizeof(mesh.triangles[0]) == 3 * sizeof(uint32_t));
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                               mesh.triangles.data(), 0, 3 * sizeof(uint32_t),
+                               mesh.triangles.size());
+    rtcSetGeometryBuildQuality(geom, embree_quality(quality));
     rtcCommitGeometry(geom);
     unsigned id = rtcAttachGeometry(impl_->scene, geom);
     rtcReleaseGeometry(geom);

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "penumbra/math.h"
+#include "penumbra/render.h"
 #include "penumbra/scene.h"
 
 namespace penumbra::backend {
@@ -76,8 +77,10 @@ struct QueryCounters {
 /// An acceleration structure over a scene's meshes.
 class RayQueries {
  public:
-  /// Builds the BVH. Throws Error on a device or build error.
-  explicit RayQueries(const Scene& scene);
+  /// Builds the BVH at `quality` (not automatic). Meshes whose positions have room for one more
+  /// element (Embree's SIMD loads read past the last vertex) are shared with Embree, not
+  /// copied: the scene must outlive this. Throws Error on a device or build error.
+  explicit RayQueries(const Scene& scene, BvhQuality quality = BvhQuality::medium);
   ~RayQueries();
   RayQueries(const RayQueries&) = delete;
   RayQueries& operator=(const RayQueries&) = delete;

@@ -29,15 +29,37 @@ Bounds3 PolygonMesh::bounds() const {
   return b;
 }
 
+namespace {
+
+// Fan triangles of every face, in order.
+std::vector<std::array<uint32_t, 3>> fan_triangles(const PolygonMesh& mesh) {
+  size_t count = 0;
+  for (size_t f = 0; f < mesh.face_count(); ++f)
+    if (mesh.face_size(f) >= 3) count += mesh.face_size(f) - 2;
+  std::vector<std::array<uint32_t, 3>> triangles(count);
+  auto* out = triangles.data();
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    const uint32_t* v = mesh.face(f);
+    for (size_t k = 2; k < mesh.face_size(f); ++k) *out++ = {v[0], v[k - 1], v[k]};
+  }
+  return triangles;
+}
+
+}  // namespace
+
 TriangleMesh triangulate(const PolygonMesh& mesh) {
   TriangleMesh tri;
   tri.positions = mesh.positions;
   tri.normals = mesh.normals;
-  tri.triangles.reserve(mesh.face_indices.size());
-  for (size_t f = 0; f < mesh.face_count(); ++f) {
-    const uint32_t* v = mesh.face(f);
-    for (size_t k = 2; k < mesh.face_size(f); ++k) tri.triangles.push_back({v[0], v[k - 1], v[k]});
-  }
+  tri.triangles = fan_triangles(mesh);
+  return tri;
+}
+
+TriangleMesh triangulate(PolygonMesh&& mesh) {
+  TriangleMesh tri;
+  tri.triangles = fan_triangles(mesh);
+  tri.positions = std::move(mesh.positions);
+  tri.normals = std::move(mesh.normals);
   return tri;
 }
 

@@ -10,86 +10,129 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <type_traits>
 
+#include "flat_importer.h"
 #include "openmesh_errors.h"
 #include "penumbra/cancel.h"
 #include "penumbra/error.h"
+#include "penumbra/stopwatch.h"
 
 extern char** environ;
 
 namespace penumbra::geometry {
 namespace {
 
-using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
+// The helper's file descriptor for the mesh it read (a memory file of its caller's).
+constexpr int kMeshFd = 3;
 
-// Runs in the helper process, which has one thread: the capture of omerr() is its own.
-RawMesh read_with_openmesh(const std::string& path, bool binary) {
+// What the helper found: OpenMesh's verdict and messages, and the arrays.
+struct HelperResult {
+  bool ok = false, bad_alloc = false, has_normals = false;
+  std::string messages, error;
+  FlatMesh mesh;
+};
+
+// The OM reader reads into a mesh kernel, which FlatImporter has not: OM files are read into
+// OpenMesh's own mesh and copied out (it is their native form, topology included).
+bool read_through_polymesh(const std::string& path, OpenMesh::IO::Options& options,
+                           FlatMesh& flat) {
+  using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
   using Options = OpenMesh::IO::Options;
-  Options options = Options::VertexNormal;
-  options += Options::VertexTexCoord;
-  options += Options::VertexColor;
-  if (binary) options += Options::Binary;
-  RawMesh raw;
   PolyMesh poly;
   // Asked on the mesh, and in the options (docs/DESIGN.md §5).
   poly.request_vertex_normals();
   poly.request_face_normals();
   poly.request_vertex_texcoords2D();
   poly.request_vertex_colors();
-  {
-    OmerrCapture capture;
-    try {
-      raw.ok = OpenMesh::IO::read_mesh(poly, path, options);
-    } catch (const std::bad_alloc&) {
-      raw.bad_alloc = true;
-    } catch (const std::exception& e) {
-      raw.error = e.what();
-    }
-    raw.messages = capture.text();
-  }
-  if (!raw.ok) return raw;
-  raw.has_normals = options.check(Options::VertexNormal);
+  if (!OpenMesh::IO::read_mesh(poly, path, options)) return false;
+  const bool normals = options.check(Options::VertexNormal);
   const bool texcoords = options.check(Options::VertexTexCoord);
   const bool colors = options.check(Options::VertexColor);
   for (auto v : poly.vertices()) {
     const auto& p = poly.point(v);
-    raw.positions.insert(raw.positions.end(), {p[0], p[1], p[2]});
-    if (raw.has_normals) {
+    flat.positions.insert(flat.positions.end(), {p[0], p[1], p[2]});
+    if (normals) {
       const auto& n = poly.normal(v);
-      raw.normals.insert(raw.normals.end(), {n[0], n[1], n[2]});
+      flat.normals.insert(flat.normals.end(), {n[0], n[1], n[2]});
     }
     if (texcoords) {
       const auto& t = poly.texcoord2D(v);
-      raw.texcoords.insert(raw.texcoords.end(), {t[0], t[1]});
+      flat.texcoords.insert(flat.texcoords.end(), {t[0], t[1]});
     }
     if (colors) {
       const auto& c = poly.color(v);  // 8 bits a channel in OpenMesh's default traits
-      raw.colors.insert(raw.colors.end(), {c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f});
+      flat.colors.insert(flat.colors.end(), {c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f});
     }
   }
   for (auto f : poly.faces()) {
     uint32_t size = 0;
-    for (auto v : poly.fv_range(f)) raw.indices.push_back(uint32_t(v.idx())), ++size;
-    raw.face_sizes.push_back(size);
+    for (auto v : poly.fv_range(f)) flat.indices.push_back(uint32_t(v.idx())), ++size;
+    flat.face_sizes.push_back(size);
   }
-  return raw;
+  return true;
 }
 
-// The pipe format: flags, then strings and arrays as a 64-bit count and their bytes.
+// Runs in the helper process, which has one thread: the capture of omerr() is its own.
+HelperResult read_with_openmesh(const std::string& path, bool binary, uint64_t vertices,
+                                uint64_t faces) {
+  using Options = OpenMesh::IO::Options;
+  Options options = Options::VertexNormal;
+  options += Options::VertexTexCoord;
+  options += Options::VertexColor;
+  if (binary) options += Options::Binary;
+  HelperResult result;
+  FlatImporter importer(result.mesh);
+  importer.reserve(unsigned(std::min<uint64_t>(vertices, ~0u)), 0,
+                   unsigned(std::min<uint64_t>(faces, ~0u)));
+  {
+    OmerrCapture capture;
+    try {
+      const std::string ext = std::filesystem::path(path).extension().string();
+      const bool om = ext.size() == 3 && ext[0] == '.' && std::tolower(ext[1]) == 'o' &&
+                      std::tolower(ext[2]) == 'm';
+      result.ok = om ? read_through_polymesh(path, options, result.mesh)
+                     : OpenMesh::IO::IOManager().read(path, importer, options);
+    } catch (const std::bad_alloc&) {
+      result.bad_alloc = true;
+    } catch (const std::exception& e) {
+      result.error = e.what();
+    }
+    result.messages = capture.text();
+  }
+  FlatMesh& mesh = result.mesh;
+  result.has_normals = options.check(Options::VertexNormal) && !mesh.normals.empty();
+  // What the file did not have (the reader reports it by clearing the option) is sent empty.
+  if (!result.has_normals) mesh.normals.clear();
+  if (!options.check(Options::VertexTexCoord)) mesh.texcoords.clear();
+  if (!options.check(Options::VertexColor)) mesh.colors.clear();
+  return result;
+}
+
+// The mesh file's format: flags, then strings and arrays as a 64-bit count and their bytes (the
+// face sizes empty when every face is a triangle: 4 bytes a face that need not be touched).
+// Each array's data starts at a multiple of kAlign bytes, so the reader can copy it as elements.
+constexpr size_t kAlign = 16;
+
 class PipeWriter {
  public:
   explicit PipeWriter(int fd) : fd_(fd) {}
   void bytes(const void* data, size_t n) {
     const char* p = static_cast<const char*>(data);
+    at_ += n;
     while (n > 0) {
       const ssize_t w = ::write(fd_, p, n);
       if (w <= 0) ::_exit(3);
@@ -100,30 +143,49 @@ class PipeWriter {
   void array(const std::vector<T>& v) {
     const uint64_t n = v.size();
     bytes(&n, 8);
+    static const char zeros[kAlign] = {};
+    bytes(zeros, (kAlign - at_ % kAlign) % kAlign);
     bytes(v.data(), n * sizeof(T));
   }
   void text(const std::string& s) { array(std::vector<char>(s.begin(), s.end())); }
 
  private:
   int fd_;
+  size_t at_ = 0;
 };
 
 class PipeReader {
  public:
-  explicit PipeReader(const std::string& data) : data_(data) {}
+  PipeReader(const char* data, size_t size) : data_(data), size_(size) {}
   bool bytes(void* out, size_t n) {
     if (n == 0) return true;
-    if (data_.size() - at_ < n) return false;
-    std::memcpy(out, data_.data() + at_, n);
+    if (size_ - at_ < n) return false;
+    std::memcpy(out, data_ + at_, n);
     at_ += n;
     return true;
   }
-  template <typename T>
+  // An array of T written as an array of its scalars (float xyz as Vec3, uv as TexCoord).
+  template <typename T, size_t kScalar = sizeof(T)>
   bool array(std::vector<T>& v) {
+    static_assert(std::is_trivially_copyable_v<T> && sizeof(T) % kScalar == 0);
+    static_assert(alignof(T) <= kAlign);
     uint64_t n = 0;
-    if (!bytes(&n, 8) || n > (data_.size() - at_) / sizeof(T)) return false;
-    v.resize(n);
-    return bytes(v.data(), n * sizeof(T));
+    if (!bytes(&n, 8)) return false;
+    at_ += std::min(size_ - at_, (kAlign - at_ % kAlign) % kAlign);
+    if (n > (size_ - at_) / kScalar || n % (sizeof(T) / kScalar) != 0) return false;
+    // Copied as elements (the mapping is page-aligned, the array kAlign-aligned in it), which
+    // spares the zeroing a resize would do. One element to spare: Embree can then share the
+    // positions (ray_queries.h).
+    const T* first = reinterpret_cast<const T*>(data_ + at_);
+    const size_t count = n / (sizeof(T) / kScalar);
+    v.reserve(count + 1);
+    v.assign(first, first + count);
+    at_ += n * kScalar;
+    return true;
+  }
+  /// An array of indices as triangles (every face a triangle).
+  bool triangles(std::vector<std::array<uint32_t, 3>>& t) {
+    return array<std::array<uint32_t, 3>, 4>(t);
   }
   bool text(std::string& s) {
     std::vector<char> c;
@@ -133,9 +195,46 @@ class PipeReader {
   }
 
  private:
-  const std::string& data_;
+  const char* data_;
+  size_t size_;
   size_t at_ = 0;
 };
+
+// A memory file the helper writes the mesh into: one copy, where a pipe cost three (the
+// kernel's buffer, a growing string, the arrays).
+class SharedBuffer {
+ public:
+  explicit SharedBuffer(const std::string& path)
+      : fd_(::memfd_create("penumbra-mesh", MFD_CLOEXEC)) {
+    if (fd_ < 0) throw Error(path + ": cannot create a memory file to read the mesh into");
+  }
+  ~SharedBuffer() {
+    if (data_ != MAP_FAILED) ::munmap(data_, size_);
+    ::close(fd_);
+  }
+  SharedBuffer(const SharedBuffer&) = delete;
+  SharedBuffer& operator=(const SharedBuffer&) = delete;
+  int fd() const { return fd_; }
+  /// Maps what was written; false when it cannot be.
+  bool map() {
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || st.st_size <= 0) return false;
+    size_ = size_t(st.st_size);
+    data_ = ::mmap(nullptr, size_, PROT_READ, MAP_SHARED | MAP_POPULATE, fd_, 0);
+    return data_ != MAP_FAILED;
+  }
+  const char* data() const { return static_cast<const char*>(data_); }
+  size_t size() const { return size_; }
+
+ private:
+  int fd_;
+  void* data_ = MAP_FAILED;
+  size_t size_ = 0;
+};
+
+bool all_triangles(const std::vector<uint32_t>& face_sizes) {
+  return std::all_of(face_sizes.begin(), face_sizes.end(), [](uint32_t n) { return n == 3; });
+}
 
 // Where the helper program is: $PENUMBRA_MESH_READER, else beside the library or program
 // (../libexec/penumbra/ of its directory, or the directory itself), else the build tree's.
@@ -161,13 +260,16 @@ std::string helper_path() {
       "PENUMBRA_MESH_READER to its path)");
 }
 
-// Starts the helper on `path` with its stdout on `out_fd` and its stderr on /dev/null
-// (OpenMesh's failed asserts print there; the caller's message says what happened).
-pid_t spawn_helper(const std::string& path, bool binary, int out_fd, int unused_fd) {
+// Starts the helper on `path` with its stdout on `out_fd` (closed when it ends), the mesh file
+// `data_fd` as its fd 3 and its stderr on /dev/null (OpenMesh's failed asserts print there; the
+// caller's message says what happened).
+pid_t spawn_helper(const std::string& path, const ReadHints& hints, int out_fd, int unused_fd,
+                   int data_fd) {
   const std::string program = helper_path();
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, out_fd, 1);
+  posix_spawn_file_actions_adddup2(&actions, data_fd, kMeshFd);
   posix_spawn_file_actions_addclose(&actions, unused_fd);
   posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
   // The caller's handlers and masks (a sanitizer's, a fuzzer's) must not reach the helper.
@@ -179,9 +281,15 @@ pid_t spawn_helper(const std::string& path, bool binary, int out_fd, int unused_
   posix_spawnattr_setsigmask(&attributes, &none);
   posix_spawnattr_setsigdefault(&attributes, &all);
   posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-  std::string mode = binary ? "binary" : "ascii";
+  std::string mode = hints.binary ? "binary" : "ascii";
   std::string file = path;
-  char* argv[] = {const_cast<char*>(program.c_str()), file.data(), mode.data(), nullptr};
+  std::string vertices = std::to_string(hints.vertices), faces = std::to_string(hints.faces);
+  char* argv[] = {const_cast<char*>(program.c_str()),
+                  file.data(),
+                  mode.data(),
+                  vertices.data(),
+                  faces.data(),
+                  nullptr};
   pid_t child = -1;
   const int rc = ::posix_spawn(&child, program.c_str(), &actions, &attributes, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
@@ -191,9 +299,9 @@ pid_t spawn_helper(const std::string& path, bool binary, int out_fd, int unused_
   return child;
 }
 
-// Reads the helper's output until it closes the pipe, `timeout` seconds pass or a cancel is
-// requested (checked every 100 ms).
-bool read_until_closed(int fd, double timeout, std::string& data) {
+// Waits until the helper closes the pipe (it writes nothing there: it ends), `timeout` seconds
+// pass or a cancel is requested (checked every 100 ms).
+bool wait_until_closed(int fd, double timeout) {
   char buffer[1 << 16];
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
   for (;;) {
@@ -206,38 +314,48 @@ bool read_until_closed(int fd, double timeout, std::string& data) {
     const ssize_t n = ::read(fd, buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) return true;
-    data.append(buffer, size_t(n));
   }
 }
 
 }  // namespace
 
-RawMesh read_isolated(const std::string& path, bool binary) {
+RawMesh read_isolated(const std::string& path, const ReadHints& given) {
   std::error_code ec;
-  const double megabytes = double(std::filesystem::file_size(path, ec)) / 1e6;
+  const uintmax_t bytes = std::filesystem::file_size(path, ec);
+  const double megabytes = ec ? 0 : double(bytes) / 1e6;
+  // No vertex takes less than 6 bytes of a file ("0 0 0\n"), no face less than 8 ("3 0 1 2\n"):
+  // a count beyond what the file's size can hold is not believed.
+  ReadHints hints = given;
+  hints.vertices = std::min<uint64_t>(hints.vertices, ec ? 0 : bytes / 6);
+  hints.faces = std::min<uint64_t>(hints.faces, ec ? 0 : bytes / 8);
   double timeout = 60 + 2 * megabytes;
   if (const char* env = std::getenv("PENUMBRA_READ_TIMEOUT_SECONDS"); env && *env)
     timeout = std::max(0.1, std::atof(env));
 
+  SharedBuffer shared(path);
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(path + ": cannot create a pipe to read the mesh");
   pid_t child = -1;
   try {
-    child = spawn_helper(path, binary, fds[1], fds[0]);
+    child = spawn_helper(path, hints, fds[1], fds[0], shared.fd());
   } catch (...) {
     ::close(fds[0]), ::close(fds[1]);
     throw;
   }
   ::close(fds[1]);
-  std::string data;
-  const bool finished = read_until_closed(fds[0], timeout, data);
+  RawMesh raw;
+  // While the helper reads, this process touches the memory its arrays will take: first touches
+  // are what copying costs on a fresh page (a 2-3x slower copy, measured), so they run beside
+  // the helper's parse instead of after it. Sized by the counts the file declares.
+  raw.positions.resize(hints.vertices + 1);
+  raw.triangles.resize(hints.faces + 1);
+  const bool finished = wait_until_closed(fds[0], timeout);
   ::close(fds[0]);
   if (!finished) ::kill(child, SIGKILL);
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
   if (!finished && cancel_requested()) throw CancelledError();
-  RawMesh raw;
   if (!finished) {
     raw.died = true;
     raw.error = "did not finish within " + std::to_string(int(timeout)) + " s";
@@ -249,33 +367,51 @@ RawMesh read_isolated(const std::string& path, bool binary) {
                                     : "failed";
     return raw;
   }
-  PipeReader in(data);
-  uint8_t flags[3];
-  if (!in.bytes(flags, 3) || !in.text(raw.messages) || !in.text(raw.error) ||
-      !in.array(raw.positions) || !in.array(raw.normals) || !in.array(raw.face_sizes) ||
-      !in.array(raw.indices) || !in.array(raw.texcoords) || !in.array(raw.colors)) {
+  if (!shared.map()) {
+    raw.died = true;
+    raw.error = "returned no mesh";
+    return raw;
+  }
+  PipeReader in(shared.data(), shared.size());
+  uint8_t flags[4];
+  if (!in.bytes(flags, 4) || !in.text(raw.messages) || !in.text(raw.error) ||
+      !in.array<Vec3, 4>(raw.positions) || !in.array<Vec3, 4>(raw.normals) ||
+      !in.array(raw.face_sizes) ||
+      !(flags[3] ? in.triangles(raw.triangles) : in.array(raw.indices)) ||
+      !in.array<TexCoord, 4>(raw.texcoords) || !in.array<Vec3, 4>(raw.colors) ||
+      !in.bytes(&raw.parse_seconds, 8)) {
     raw.died = true;
     raw.error = "returned an incomplete mesh";
     return raw;
   }
   raw.ok = flags[0], raw.bad_alloc = flags[1], raw.has_normals = flags[2];
+  if (!flags[3]) std::vector<std::array<uint32_t, 3>>().swap(raw.triangles);  // not triangles
   return raw;
 }
 
 int mesh_reader_main(int argc, char** argv) {
-  if (argc != 3) return 2;
-  const RawMesh raw = read_with_openmesh(argv[1], std::string(argv[2]) == "binary");
-  PipeWriter out(1);
-  const uint8_t flags[3] = {raw.ok, raw.bad_alloc, raw.has_normals};
-  out.bytes(flags, 3);
-  out.text(raw.messages);
-  out.text(raw.error);
-  out.array(raw.positions);
-  out.array(raw.normals);
-  out.array(raw.face_sizes);
-  out.array(raw.indices);
-  out.array(raw.texcoords);
-  out.array(raw.colors);
+  if (argc != 3 && argc != 5) return 2;
+  Stopwatch parse;
+  // The declared counts, when given, size the arrays once (the OBJ reader gives none).
+  const uint64_t vertices = argc == 5 ? std::strtoull(argv[3], nullptr, 10) : 0;
+  const uint64_t faces = argc == 5 ? std::strtoull(argv[4], nullptr, 10) : 0;
+  const HelperResult result =
+      read_with_openmesh(argv[1], std::string(argv[2]) == "binary", vertices, faces);
+  const double parse_seconds = parse.seconds();
+  const FlatMesh& mesh = result.mesh;
+  PipeWriter out(kMeshFd);
+  const bool triangles = all_triangles(mesh.face_sizes);
+  const uint8_t flags[4] = {result.ok, result.bad_alloc, result.has_normals, triangles};
+  out.bytes(flags, 4);
+  out.text(result.messages);
+  out.text(result.error);
+  out.array(mesh.positions);
+  out.array(mesh.normals);
+  out.array(triangles ? std::vector<uint32_t>() : mesh.face_sizes);
+  out.array(mesh.indices);
+  out.array(mesh.texcoords);
+  out.array(mesh.colors);
+  out.bytes(&parse_seconds, 8);
   ::_exit(0);  // no destructors: OpenMesh's globals need no tidying in a process about to end
 }
 

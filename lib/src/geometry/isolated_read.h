@@ -3,12 +3,16 @@
 // assert in the OM reader), hang (ascii parsers that stop advancing) or exhaust memory on
 // malformed files, and none of that can be caught in-process. So they run in
 // penumbra-read-mesh, started with posix_spawn (no fork of a process whose other threads may
-// hold locks), which sends back plain arrays through a pipe: its death or its time running out
-// becomes an InputError.
+// hold locks), which reads through FlatImporter (flat_importer.h) and writes plain arrays into a
+// memory file of its caller's; a pipe's end tells when it is done. Its death or its time running
+// out becomes an InputError.
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "penumbra/mesh.h"
 
 namespace penumbra::geometry {
 
@@ -16,16 +20,30 @@ namespace penumbra::geometry {
 struct RawMesh {
   bool ok = false, bad_alloc = false, has_normals = false, died = false;
   std::string messages, error;
-  std::vector<float> positions, normals;
-  std::vector<float> texcoords, colors;  ///< uv and rgb in [0, 1] per vertex, or empty
+  std::vector<Vec3> positions, normals;
+  std::vector<TexCoord> texcoords;  ///< per vertex, or empty
+  std::vector<Vec3> colors;         ///< rgb in [0, 1] per vertex, or empty
+  /// The faces: in `triangles` when every face is a triangle (a renderer takes them as they
+  /// are), else as `face_sizes` and their vertex `indices`, face after face.
+  std::vector<std::array<uint32_t, 3>> triangles;
   std::vector<uint32_t> face_sizes, indices;
+  double parse_seconds = 0;  ///< the helper's time in OpenMesh's reader
+
+  size_t face_count() const { return triangles.empty() ? face_sizes.size() : triangles.size(); }
 };
 
-/// Reads `path` in the helper process, with vertex normals, binary when `binary`. Fills `died`
-/// and `error` when the helper crashed, hung past its time limit or could not start.
-RawMesh read_isolated(const std::string& path, bool binary);
+/// How to read a file: its encoding, and the counts it declares (0: unknown), which size the
+/// helper's arrays once instead of growing them.
+struct ReadHints {
+  bool binary = false;
+  uint64_t vertices = 0, faces = 0;
+};
 
-/// The helper's main: `penumbra-read-mesh PATH ascii|binary` writes the RawMesh to stdout.
+/// Reads `path` in the helper process, with vertex normals. Fills `died` and `error` when the
+/// helper crashed, hung past its time limit or could not start.
+RawMesh read_isolated(const std::string& path, const ReadHints& hints);
+
+/// The helper's main: `penumbra-read-mesh PATH ascii|binary` writes the mesh to its fd 3.
 int mesh_reader_main(int argc, char** argv);
 
 }  // namespace penumbra::geometry

@@ -21,6 +21,7 @@
 #include "penumbra/error.h"
 #include "penumbra/input_file.h"
 #include "penumbra/mesh_io.h"
+#include "penumbra/stopwatch.h"
 #include "penumbra/text.h"
 #include "readable_copy.h"
 
@@ -65,23 +66,38 @@ bool mesh_format_has_colors(const std::string& extension) {
   return extension == "ply" || extension == "off" || extension == "om";
 }
 
-PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
-  if (const MeshReader reader = geometry::registered_mesh_reader(file_extension(path))) {
-    require_regular_input(path);
-    PolygonMesh mesh = reader(path);
-    geometry::check_polygon_mesh(mesh, path);
-    if (report)
-      *report = {file_extension(path), mesh.face_count(), !mesh.normals.empty(), 0, {}, {}};
-    return mesh;
+namespace {
+
+// The file's normals, unit length, when there is one per vertex and every one is usable (a zero
+// or broken normal means the file's normals are not); else none.
+std::vector<Vec3> usable_normals(geometry::RawMesh& raw, const std::string& format) {
+  // STL's vertex normals are faceted.
+  if (!raw.has_normals || raw.normals.size() != raw.positions.size() ||
+      !mesh_format_has_normals(format))
+    return {};
+  for (Vec3& n : raw.normals) {
+    const float l = length(n);
+    if (!std::isfinite(l) || l < 1e-6f) return {};
+    n = n / l;
   }
+  return std::move(raw.normals);
+}
+
+// Reads `path` in the helper process with every check a file gets before and after (declared
+// counts, memory, faces lost, vertex and index ranges); fills `report`, times included.
+geometry::RawMesh read_checked(const std::string& path, MeshFileReport& report) {
+  LoadTimes& times = report.times;
+  times = {};
+  Stopwatch checks;
   const std::string format = require_mesh_format(path);
   require_regular_input(path);
   const geometry::DeclaredCounts declared = geometry::read_declared_counts(path, format);
 
-  // What OpenMesh's half-edge mesh and our copies take for what the file declares (about 100
-  // bytes a vertex, 250 a face), against what the machine has: fail before allocating.
+  // What the reader's arrays, the memory file they come back in and the mesh made of them take
+  // for what the file declares (up to 100 bytes a vertex with every attribute, 64 a face),
+  // against what the machine has: fail before allocating.
   const double need = 100.0 * double(declared.vertices.value_or(3 * declared.faces.value_or(0))) +
-                      250.0 * double(declared.faces.value_or(0));
+                      64.0 * double(declared.faces.value_or(0));
   require_memory(need, 0.8, path, "reading it");
 
   // A file OpenMesh misreads goes to it as a copy without what trips it (readable_copy.h).
@@ -93,8 +109,15 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
   } copy{format == "ply"   ? geometry::ply_without_face_data_lists(path)
          : format == "off" ? geometry::off_without_comments(path)
                            : std::string()};
-  const geometry::RawMesh raw =
-      geometry::read_isolated(copy.path.empty() ? path : copy.path, declared.binary);
+  times.checks += checks.seconds();
+
+  Stopwatch transfer;
+  geometry::RawMesh raw = geometry::read_isolated(
+      copy.path.empty() ? path : copy.path,
+      {declared.binary, declared.vertices.value_or(0), declared.faces.value_or(0)});
+  times.parse = raw.parse_seconds;
+  times.transfer = std::max(0.0, transfer.seconds() - raw.parse_seconds);
+  checks.restart();
   if (raw.died)
     throw InputError(
         path, "",
@@ -107,7 +130,7 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
                      "cannot read " + format + " file" +
                          (messages.empty() ? "" : ": " + geometry::first_line(messages)));
 
-  const uint64_t faces_read = raw.face_sizes.size();
+  const uint64_t faces_read = raw.face_count();
   // Degenerate faces (a vertex used twice) are what OpenMesh drops by design: skipped, said.
   const bool only_degenerate_dropped = declared.faces && declared.degenerate_faces > 0 &&
                                        faces_read + declared.degenerate_faces == *declared.faces;
@@ -120,74 +143,118 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
                          std::to_string(faces_read) + " could be read" + why);
   }
   // Counts, finiteness and index ranges: the checks every reader gets.
-  const size_t vertex_count = raw.positions.size() / 3;
-  PolygonMesh mesh;
-  mesh.positions.reserve(vertex_count);
-  for (size_t v = 0; v < vertex_count; ++v)
-    mesh.positions.push_back(
-        {raw.positions[3 * v], raw.positions[3 * v + 1], raw.positions[3 * v + 2]});
-  mesh.face_offsets.reserve(faces_read + 1);
-  mesh.face_indices.reserve(raw.indices.size());
-  for (size_t f = 0, at = 0; f < faces_read; at += raw.face_sizes[f], ++f) {
-    if (at + raw.face_sizes[f] > raw.indices.size())
-      throw InputError(path, "", "inconsistent faces");
-    mesh.add_face(raw.indices.data() + at, raw.face_sizes[f]);
-  }
-  geometry::check_polygon_mesh(mesh, path);
-
-  bool normals_ok = raw.has_normals && raw.normals.size() == raw.positions.size() &&
-                    mesh_format_has_normals(format);  // STL's vertex normals are faceted
-  if (normals_ok) {
-    mesh.normals.reserve(vertex_count);
-    for (size_t v = 0; v < vertex_count; ++v) {
-      Vec3 m{raw.normals[3 * v], raw.normals[3 * v + 1], raw.normals[3 * v + 2]};
-      float l = length(m);
-      if (!std::isfinite(l) || l < 1e-6f) {
-        normals_ok = false;  // a zero or broken normal: the file's normals are not usable
-        mesh.normals.clear();
-        break;
-      }
-      mesh.normals.push_back(m / l);
+  if (raw.positions.empty()) throw InputError(path, "", "mesh has no vertices");
+  if (faces_read == 0) throw InputError(path, "", "mesh has no faces");
+  geometry::check_vertices(raw.positions, path);
+  if (!raw.triangles.empty()) {
+    for (size_t f = 0; f < faces_read; ++f)
+      geometry::check_face(f, raw.triangles[f].data(), 3, raw.positions.size(), path);
+  } else {
+    uint64_t at = 0;
+    for (size_t f = 0; f < faces_read; at += raw.face_sizes[f], ++f) {
+      if (at + raw.face_sizes[f] > raw.indices.size())
+        throw InputError(path, "", "inconsistent faces");
+      geometry::check_face(f, raw.indices.data() + at, raw.face_sizes[f], raw.positions.size(),
+                           path);
     }
+    if (at != raw.indices.size()) throw InputError(path, "", "inconsistent faces");
   }
 
-  // Texture coordinates and colours, where the file has them (one per vertex, finite).
-  auto finite_all = [](const std::vector<float>& v) {
-    for (float x : v)
-      if (!std::isfinite(x)) return false;
-    return true;
-  };
-  if (mesh_format_has_texcoords(format) && raw.texcoords.size() == 2 * vertex_count &&
-      finite_all(raw.texcoords))
-    for (size_t v = 0; v < vertex_count; ++v)
-      mesh.texcoords.push_back({raw.texcoords[2 * v], raw.texcoords[2 * v + 1]});
-  if (mesh_format_has_colors(format) && raw.colors.size() == 3 * vertex_count &&
-      finite_all(raw.colors))
-    for (size_t v = 0; v < vertex_count; ++v)
-      mesh.colors.push_back({raw.colors[3 * v], raw.colors[3 * v + 1], raw.colors[3 * v + 2]});
+  report.format = format;
+  report.file_faces = faces_read;
+  report.skipped_faces = only_degenerate_dropped ? declared.degenerate_faces : 0;
+  report.not_read = declared.not_read;
+  report.warnings.clear();
+  if (only_degenerate_dropped)
+    report.warnings.push_back(path + ": skipped " + std::to_string(declared.degenerate_faces) +
+                              " degenerate face(s) (the first: " + declared.first_degenerate_face +
+                              ")");
+  times.checks += checks.seconds();
+  return raw;
+}
 
-  if (report) {
-    report->format = format;
-    report->file_faces = faces_read;
-    report->normals_from_file = normals_ok;
-    report->skipped_faces = only_degenerate_dropped ? declared.degenerate_faces : 0;
-    report->not_read = declared.not_read;
-    report->warnings.clear();
-    if (only_degenerate_dropped)
-      report->warnings.push_back(
-          path + ": skipped " + std::to_string(declared.degenerate_faces) +
-          " degenerate face(s) (the first: " + declared.first_degenerate_face + ")");
+// The helper's arrays as a polygon mesh; texture coordinates and colours kept when finite and
+// one per vertex.
+PolygonMesh polygon_mesh_from(geometry::RawMesh& raw, const std::string& format) {
+  PolygonMesh mesh;
+  const size_t vertex_count = raw.positions.size();
+  mesh.normals = usable_normals(raw, format);
+  mesh.positions = std::move(raw.positions);
+  const size_t faces = raw.face_count();
+  mesh.face_offsets.resize(faces + 1);
+  for (size_t f = 0; f < faces; ++f)
+    mesh.face_offsets[f + 1] =
+        mesh.face_offsets[f] + (raw.triangles.empty() ? raw.face_sizes[f] : 3);
+  if (raw.triangles.empty()) {
+    mesh.face_indices = std::move(raw.indices);
+  } else {
+    mesh.face_indices.reserve(3 * raw.triangles.size());
+    for (const auto& t : raw.triangles)
+      mesh.face_indices.insert(mesh.face_indices.end(), t.begin(), t.end());
   }
+  if (mesh_format_has_texcoords(format) && raw.texcoords.size() == vertex_count &&
+      std::all_of(raw.texcoords.begin(), raw.texcoords.end(),
+                  [](TexCoord t) { return std::isfinite(t.u) && std::isfinite(t.v); }))
+    mesh.texcoords = std::move(raw.texcoords);
+  if (mesh_format_has_colors(format) && raw.colors.size() == vertex_count &&
+      std::all_of(raw.colors.begin(), raw.colors.end(), [](Vec3 c) { return is_finite(c); }))
+    mesh.colors = std::move(raw.colors);
+  return mesh;
+}
+
+}  // namespace
+
+PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
+  if (const MeshReader reader = geometry::registered_mesh_reader(file_extension(path))) {
+    require_regular_input(path);
+    Stopwatch parse;
+    PolygonMesh mesh = reader(path);
+    LoadTimes times;
+    times.parse = parse.seconds();
+    Stopwatch checks;
+    geometry::check_polygon_mesh(mesh, path);
+    times.checks = checks.seconds();
+    if (report)
+      *report = {file_extension(path), mesh.face_count(), !mesh.normals.empty(), 0, {}, {}, times};
+    return mesh;
+  }
+  MeshFileReport checked;
+  geometry::RawMesh raw = read_checked(path, checked);
+  Stopwatch prepare;
+  PolygonMesh mesh = polygon_mesh_from(raw, checked.format);
+  checked.normals_from_file = !mesh.normals.empty();
+  checked.times.prepare += prepare.seconds();
+  if (report) *report = std::move(checked);
   return mesh;
 }
 
 TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
                        MeshFileReport* report) {
-  TriangleMesh mesh = triangulate(read_polygon_mesh(path, report));
-  if (!options.use_file_normals || mesh.normals.empty()) {
-    mesh.normals = compute_vertex_normals(mesh);
-    if (report) report->normals_from_file = false;
+  MeshFileReport checked;
+  TriangleMesh mesh;
+  if (geometry::registered_mesh_reader(file_extension(path))) {
+    PolygonMesh polygons = read_polygon_mesh(path, &checked);
+    Stopwatch prepare;
+    mesh = triangulate(std::move(polygons));
+    checked.times.prepare += prepare.seconds();
+  } else {
+    // The renderer's path: the helper's triangles as they came, when the file has only those.
+    geometry::RawMesh raw = read_checked(path, checked);
+    Stopwatch prepare;
+    if (!raw.triangles.empty()) {
+      mesh.normals = usable_normals(raw, checked.format);
+      mesh.positions = std::move(raw.positions);
+      mesh.triangles = std::move(raw.triangles);
+    } else {
+      mesh = triangulate(polygon_mesh_from(raw, checked.format));
+    }
+    checked.times.prepare += prepare.seconds();
   }
+  Stopwatch prepare;
+  checked.normals_from_file = options.use_file_normals && !mesh.normals.empty();
+  if (!checked.normals_from_file) mesh.normals = compute_vertex_normals(mesh);
+  checked.times.prepare += prepare.seconds();
+  if (report) *report = std::move(checked);
   return mesh;
 }
 

@@ -60,23 +60,33 @@ MeshReader registered_mesh_reader(const std::string& extension) {
   return it == r.by_extension.end() ? MeshReader() : it->second;
 }
 
+void check_vertices(const std::vector<Vec3>& positions, const std::string& path) {
+  for (size_t i = 0; i < positions.size(); ++i)
+    if (!is_valid_point(positions[i]))
+      throw InputError(path, "vertex " + std::to_string(i + 1),
+                       "coordinate not finite or beyond +-1e18 (the range a scene may use)");
+}
+
+void check_face(size_t f, const uint32_t* indices, size_t count, size_t vertex_count,
+                const std::string& path) {
+  if (count < 3) throw InputError(path, "face " + std::to_string(f + 1), "fewer than 3 vertices");
+  for (size_t k = 0; k < count; ++k)
+    if (indices[k] >= vertex_count)
+      throw InputError(path, "face " + std::to_string(f + 1),
+                       "vertex index " + std::to_string(indices[k] + 1) + " out of range");
+}
+
 void check_polygon_mesh(const PolygonMesh& mesh, const std::string& path) {
   if (mesh.positions.empty()) throw InputError(path, "", "mesh has no vertices");
   if (mesh.face_offsets.empty() || mesh.face_offsets.front() != 0 ||
       mesh.face_offsets.back() != mesh.face_indices.size())
     throw InputError(path, "", "inconsistent face offsets");
   if (mesh.face_count() == 0) throw InputError(path, "", "mesh has no faces");
-  for (size_t i = 0; i < mesh.positions.size(); ++i)
-    if (!is_valid_point(mesh.positions[i]))
-      throw InputError(path, "vertex " + std::to_string(i + 1),
-                       "coordinate not finite or beyond +-1e18 (the range a scene may use)");
+  check_vertices(mesh.positions, path);
   for (size_t f = 0; f < mesh.face_count(); ++f) {
-    if (mesh.face_offsets[f + 1] < mesh.face_offsets[f] || mesh.face_size(f) < 3)
+    if (mesh.face_offsets[f + 1] < mesh.face_offsets[f])
       throw InputError(path, "face " + std::to_string(f + 1), "fewer than 3 vertices");
-    for (size_t k = 0; k < mesh.face_size(f); ++k)
-      if (mesh.face(f)[k] >= mesh.positions.size())
-        throw InputError(path, "face " + std::to_string(f + 1),
-                         "vertex index " + std::to_string(mesh.face(f)[k] + 1) + " out of range");
+    check_face(f, mesh.face(f), mesh.face_size(f), mesh.positions.size(), path);
   }
   if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
     throw InputError(path, "", "normals do not match the vertices one to one");

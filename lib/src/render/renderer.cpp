@@ -200,6 +200,24 @@ class TileRenderer {
 
 }  // namespace
 
+const char* bvh_quality_name(BvhQuality quality) {
+  switch (quality) {
+    case BvhQuality::low:
+      return "low";
+    case BvhQuality::medium:
+      return "medium";
+    case BvhQuality::high:
+      return "high";
+    default:
+      return "auto";
+  }
+}
+
+BvhQuality choose_bvh_quality(uint64_t triangles, uint64_t pixels, size_t lights) {
+  return 2 * triangles > pixels * std::max<uint64_t>(1, lights) ? BvhQuality::low
+                                                                : BvhQuality::medium;
+}
+
 RenderResult render(const Scene& scene, const RenderParams& params) {
   const Resolved r = resolve(scene, params);
   RenderResult result;
@@ -216,7 +234,13 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   tbb::task_arena arena(r.threads);
   std::unique_ptr<backend::RayQueries> rays;
   Stopwatch build;
-  arena.execute([&] { rays = std::make_unique<backend::RayQueries>(scene); });
+  const BvhQuality quality =
+      params.bvh_quality != BvhQuality::automatic
+          ? params.bvh_quality
+          : choose_bvh_quality(stats.triangles, uint64_t(stats.width) * uint64_t(stats.height),
+                               scene.lights.size());
+  stats.bvh_quality = bvh_quality_name(quality);
+  arena.execute([&] { rays = std::make_unique<backend::RayQueries>(scene, quality); });
   stats.build_seconds = build.seconds();
 
   const std::unique_ptr<integrator::DirectLightEstimator> estimator =

@@ -20,6 +20,7 @@
 #include "penumbra/mesh_io.h"
 #include "penumbra/render.h"
 #include "penumbra/scene_loader.h"
+#include "penumbra/stopwatch.h"
 #include "penumbra/text.h"
 #include "transform.h"
 
@@ -329,11 +330,17 @@ std::string line_and_column(const std::string& text, size_t byte) {
 
 Scene parse_json_scene(const std::string& text, const std::string& name,
                        const std::string& base_dir) {
+  Stopwatch total;
+  LoadTimes times;
   json doc;
   try {
+    Stopwatch parse;
     doc = json::parse(text);
+    times.parse = parse.seconds();
+    Stopwatch checks;
     DuplicateKeyCheck duplicates(name);
     json::sax_parse(text, &duplicates);
+    times.checks = checks.seconds();
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     // nlohmann's text is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
@@ -396,6 +403,7 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
         MeshFileReport report;
         sm.mesh = read_mesh(sm.name, {}, &report);
         for (const std::string& w : report.warnings) scene.warnings.push_back(w);
+        times += report.times;
       } catch (const InputError& e) {
         m["file"].fail(e.what());
       }
@@ -433,6 +441,10 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
   }
 
   if (root.has("integrator")) read_integrator(root["integrator"], name, scene.integrator);
+  // The rest of the loader's time went into making the scene of what was read.
+  times.prepare += std::max(
+      0.0, total.seconds() - (times.parse + times.checks + times.transfer + times.prepare));
+  scene.load_times = times;
   return scene;
 }
 

@@ -7,6 +7,7 @@
 #include "penumbra/error.h"
 #include "penumbra/mesh_io.h"
 #include "penumbra/scene_loader.h"
+#include "penumbra/stopwatch.h"
 #include "penumbra/text.h"
 
 namespace penumbra {
@@ -14,8 +15,12 @@ namespace {
 
 Scene load_bare_mesh(const std::string& path, const SceneLoadOptions& options) {
   MeshFileReport report;
-  Scene scene = make_bare_mesh_scene(read_mesh(path, {}, &report), path, options);
+  TriangleMesh mesh = read_mesh(path, {}, &report);
+  Stopwatch prepare;
+  Scene scene = make_bare_mesh_scene(std::move(mesh), path, options);
   scene.warnings = report.warnings;
+  scene.load_times = report.times;
+  scene.load_times.prepare += prepare.seconds();
   scene.source = path;
   return scene;
 }
