@@ -32,6 +32,7 @@ namespace {
 struct RenderOptions {
   std::string input, exr_path, png_path, stats_path, integrator, config, display, view, light;
   std::string exr_compression = "zip";
+  std::string bvh_quality = "auto";
   std::vector<std::string> looks;
   int width = 0, height = 0, threads = 0, reflection_depth = -1;
   std::string seed;
@@ -82,7 +83,9 @@ nlohmann::json stats_json(const RenderStats& s, double load, const LoadTimes& lo
         {"output_parts",
          {{"display_transform", output.transform}, {"exr", output.exr}, {"png", output.png}}}}},
       {"thread_seconds",
-       {{"tracing", s.trace_thread_seconds}, {"estimating", s.estimate_thread_seconds}}},
+       {{"tracing", s.trace_thread_seconds},
+        {"shadow_rays", s.shadow_thread_seconds},
+        {"estimating", s.estimate_thread_seconds}}},
       {"ns_per_visibility_test", s.ns_per_visibility_test()},
       {"warnings", s.warnings}};
   // Occlusion queries by width, and how full they went out.
@@ -159,6 +162,9 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   add("half", po::bool_switch(&o.half), "write the EXR as half floats (default float)");
   add("exr-compression", po::value(&o.exr_compression),
       "EXR compression: none, zip (default), piz, dwaa (lossy)");
+  add("bvh-quality", po::value(&o.bvh_quality),
+      "BVH build: auto (default: low when the triangles outnumber half the pixels times the "
+      "lights, else medium), low, medium, high");
   add("quiet,q", po::bool_switch(&o.quiet), "no progress output");
   if (auto exit = parse_command_line("render", args, opts, {{"input", &o.input}}, vm)) return exit;
   auto usage_error = [](const std::string& what) { return app::usage_error("render", what); };
@@ -171,6 +177,9 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   if (!color::exr_compression_named(o.exr_compression))
     return usage_error("--exr-compression must be none, zip, piz or dwaa, not '" +
                        o.exr_compression + "'");
+  if (!bvh_quality_named(o.bvh_quality))
+    return usage_error("--bvh-quality must be auto, low, medium or high, not '" + o.bvh_quality +
+                       "'");
   if (!o.light.empty() && o.light != "rect" && o.light != "linear")
     return usage_error("--light must be rect or linear, not '" + o.light + "'");
   // Every value is checked here, so that a bad one is a usage error (exit 2) before any work.
@@ -198,6 +207,7 @@ RenderParams render_params(const RenderOptions& o, const po::variables_map& vm) 
   for (const auto& [key, option] : o.parameters)
     if (vm.count(option.flag)) set.set(key, option.text, "", "--" + option.flag);
   if (vm.count("width")) params.width = o.width;
+  params.bvh_quality = *bvh_quality_named(o.bvh_quality);  // checked by parse_render_options
   if (vm.count("height")) params.height = o.height;
   params.threads = o.threads;
   params.cancel = &cancel_flag();

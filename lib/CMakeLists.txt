@@ -29,6 +29,7 @@ add_library(penumbra_scene
   src/geometry/flat_importer.cpp
   src/geometry/isolated_read.cpp
   src/geometry/mesh_analysis.cpp
+  src/geometry/mesh_transfer.cpp
   src/geometry/mesh_io.cpp
   src/geometry/readable_copy.cpp
   src/geometry/mesh_readers.cpp

@@ -2,9 +2,16 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstddef>
 #include <cstring>
 #include <fstream>
+#include <memory_resource>
 
+#include "geometry/mesh_transfer.h"
 #include "penumbra/error.h"
 #include "penumbra/mesh_analysis.h"
 #include "penumbra/mesh_io.h"
@@ -396,4 +403,78 @@ TEST_CASE("texture coordinates and colours survive every format that holds them"
     CHECK(written.faces == (format == "stl" ? 2u : 1u));
     CHECK(written.vertices == (format == "stl" ? 6u : 4u));
   }
+}
+
+TEST_CASE("the reader's memory file carries arrays whole, and a damaged one is refused",
+          "[mesh][io]") {
+  using namespace penumbra::geometry;
+  const int fd = ::memfd_create("penumbra-test", MFD_CLOEXEC);
+  REQUIRE(fd >= 0);
+  std::string file;  // the memory file's bytes, once written
+  {
+    SharedArena arena(fd, 1 << 20);
+    std::pmr::vector<float> inside(&arena);  // built in the file
+    for (int i = 0; i < 3000; ++i) inside.push_back(float(i) * 0.5f);
+    std::pmr::vector<uint32_t> outside;  // on the heap: appended
+    for (uint32_t i = 0; i < 999; ++i) outside.push_back(i * 7);
+    TransferHeader header(arena);
+    const uint8_t flags[2] = {1, 0};
+    header.bytes(flags, 2);
+    header.text("what the reader said");
+    header.array(inside);
+    header.array(outside);
+    header.array(std::pmr::vector<float>());
+    REQUIRE(header.finish());
+    struct stat st {};
+    REQUIRE(::fstat(fd, &st) == 0);
+    file.resize(size_t(st.st_size));
+    REQUIRE(::pread(fd, file.data(), file.size(), 0) == ssize_t(file.size()));
+  }
+  ::close(fd);
+  // Read from an aligned copy, as the caller reads its mapping.
+  std::vector<std::max_align_t> storage(file.size() / sizeof(std::max_align_t) + 1);
+  char* data = reinterpret_cast<char*>(storage.data());
+  std::memcpy(data, file.data(), file.size());
+
+  TransferReader in(data, file.size());
+  REQUIRE(in.valid());
+  uint8_t flags[2];
+  std::string text;
+  std::vector<Vec3> points;  // 3000 floats: 1000 points
+  std::vector<uint32_t> indices;
+  std::vector<float> empty{1.0f};
+  REQUIRE(in.bytes(flags, 2));
+  REQUIRE(in.text(text));
+  REQUIRE(in.array(points));
+  REQUIRE(in.array(indices));
+  REQUIRE(in.array(empty));
+  CHECK(flags[0] == 1);
+  CHECK(text == "what the reader said");
+  REQUIRE(points.size() == 1000);
+  CHECK(points[999].z == 2999 * 0.5f);
+  CHECK(points.capacity() > points.size());  // room for Embree's last load
+  REQUIRE(indices.size() == 999);
+  CHECK(indices[998] == 998 * 7);
+  CHECK(empty.empty());
+  CHECK_FALSE(in.bytes(flags, 1));  // nothing past the header
+
+  // Damage: the header's offset past the end, an array's offset past the header, a cut file.
+  {
+    std::vector<char> bad(data, data + file.size());
+    const uint64_t beyond = bad.size();
+    std::memcpy(bad.data() + bad.size() - 8, &beyond, 8);
+    CHECK_FALSE(TransferReader(bad.data(), bad.size()).valid());
+  }
+  {
+    uint64_t header = 0;
+    std::memcpy(&header, data + file.size() - 8, 8);
+    const size_t first_array = size_t(header) + 2 + 8 + text.size();  // flags, text
+    const uint64_t far = header + 64;
+    std::memcpy(data + first_array, &far, 8);
+    TransferReader damaged(data, file.size());
+    REQUIRE(damaged.bytes(flags, 2));
+    REQUIRE(damaged.text(text));
+    CHECK_FALSE(damaged.array(points));
+  }
+  CHECK_FALSE(TransferReader(data, 5).valid());
 }

@@ -47,6 +47,8 @@ enum class BvhQuality { automatic, low, medium, high };
 
 /// "auto", "low", "medium", "high".
 const char* bvh_quality_name(BvhQuality quality);
+/// The quality of that name, or none.
+std::optional<BvhQuality> bvh_quality_named(const std::string& name);
 /// The quality `automatic` resolves to for a scene of `triangles` seen at `pixels` by `lights`.
 BvhQuality choose_bvh_quality(uint64_t triangles, uint64_t pixels, size_t lights);
 
@@ -89,14 +91,17 @@ struct RenderStats {
   double build_seconds = 0;   ///< acceleration structure
   std::string bvh_quality;    ///< the build quality used: "low", "medium" or "high"
   double render_seconds = 0;  ///< tracing and shading (wall clock)
-  /// Thread-seconds inside occlusion queries, and in the rest of shading (estimation): the
-  /// balance between visibility cost and bookkeeping.
+  /// Thread-seconds inside Embree (tracing: the shadow rays' occlusion queries and the camera
+  /// and mirror rays' closest hits), and in the rest of the render (estimating: the
+  /// integrator's bookkeeping and closed forms, shading): the balance between the rays and
+  /// what decides them.
   double trace_thread_seconds = 0, estimate_thread_seconds = 0;
+  double shadow_thread_seconds = 0;  ///< the occlusion queries' part of tracing
   /// The occlusion queries by width (1, 4, 8, 16), those that were issued.
   std::vector<QueryWidthStats> query_widths;
-  /// Tracing thread-seconds per visibility test, in nanoseconds: what a test costs.
+  /// Occlusion-query thread-seconds per visibility test, in nanoseconds: what a test costs.
   double ns_per_visibility_test() const {
-    return visibility_tests ? 1e9 * trace_thread_seconds / double(visibility_tests) : 0;
+    return visibility_tests ? 1e9 * shadow_thread_seconds / double(visibility_tests) : 0;
   }
   /// The integrator's parameters as used (defaults included), in its table's order.
   std::vector<ParameterSetting> parameters;

@@ -152,6 +152,7 @@ RayQueries::~RayQueries() = default;
 
 std::optional<SurfaceHit> RayQueries::intersect(const Ray& ray, QueryCounters& counters) const {
   ++counters.closest_hit_queries;
+  const uint64_t c0 = __rdtsc();
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh;
@@ -166,6 +167,7 @@ std::optional<SurfaceHit> RayQueries::intersect(const Ray& ray, QueryCounters& c
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &context, &rh);
+  counters.intersect_cycles += __rdtsc() - c0;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
 
   const Impl::MeshData& md = impl_->meshes[rh.hit.geomID];
@@ -212,7 +214,9 @@ bool RayQueries::occluded(const Ray& ray, QueryCounters& counters) const {
 
 namespace {
 // Shadow packets use the incoherent context: measured faster than the coherent one here
-// (docs/DESIGN.md §5), since the lanes of a packet go to different points of the light.
+// (docs/DESIGN.md §5), for brute force's packets (one point to 16 light points) and for the
+// adaptive integrator's (16 points of a block to one light point) alike: the coherent context
+// made them 20-35% dearer (docs/BENCHMARKS.md, "where the time goes").
 template <int N, typename RTCRayN, typename OccludedFn>
 void occluded_packet(RTCScene scene, ShadowPacket<N>& packet, QueryCounters& counters,
                      OccludedFn occluded_fn) {

@@ -58,6 +58,7 @@ struct QueryCounters {
   uint64_t visibility_tests = 0;
   uint64_t closest_hit_queries = 0;
   uint64_t occlusion_cycles = 0;  ///< TSC cycles spent inside occlusion queries
+  uint64_t intersect_cycles = 0;  ///< TSC cycles spent inside closest-hit queries
   /// Occlusion queries issued, and their active lanes, by width: 1, 4, 8, 16.
   static constexpr int kWidths[4] = {1, 4, 8, 16};
   uint64_t queries_by_width[4] = {};
@@ -69,6 +70,7 @@ struct QueryCounters {
     visibility_tests += o.visibility_tests;
     closest_hit_queries += o.closest_hit_queries;
     occlusion_cycles += o.occlusion_cycles;
+    intersect_cycles += o.intersect_cycles;
     for (int w = 0; w < 4; ++w)
       queries_by_width[w] += o.queries_by_width[w], active_by_width[w] += o.active_by_width[w];
   }

@@ -44,7 +44,7 @@ void FlatImporter::set_point(VertexHandle v, const Vec3f& p) {
   for (int k = 0; k < 3; ++k) mesh_.positions[3 * size_t(v.idx()) + k] = p[k];
 }
 
-void FlatImporter::set_attribute(std::vector<float>& values, size_t width, VertexHandle v,
+void FlatImporter::set_attribute(std::pmr::vector<float>& values, size_t width, VertexHandle v,
                                  const float* x) {
   if (!v.is_valid() || size_t(v.idx()) >= n_vertices()) return;
   if (values.empty()) values.resize(width * n_vertices());

@@ -13,15 +13,24 @@
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 
 #include <cstdint>
+#include <memory_resource>
 #include <vector>
 
 namespace penumbra::geometry {
 
-/// What FlatImporter collects. Vertex v's position is positions[3v .. 3v+2]; normals, texcoords
+/// What FlatImporter collects, in memory from `memory` (the helper's is a memory file its caller
+/// reads: mesh_transfer.h). Vertex v's position is positions[3v .. 3v+2]; normals, texcoords
 /// (uv) and colours (rgb in [0, 1]) are empty, or one per vertex once the reader set any.
 struct FlatMesh {
-  std::vector<float> positions, normals, texcoords, colors;
-  std::vector<uint32_t> face_sizes, indices;
+  explicit FlatMesh(std::pmr::memory_resource* memory = std::pmr::get_default_resource())
+      : positions(memory),
+        normals(memory),
+        texcoords(memory),
+        colors(memory),
+        face_sizes(memory),
+        indices(memory) {}
+  std::pmr::vector<float> positions, normals, texcoords, colors;
+  std::pmr::vector<uint32_t> face_sizes, indices;
 };
 
 class FlatImporter final : public OpenMesh::IO::BaseImporter {
@@ -93,7 +102,7 @@ class FlatImporter final : public OpenMesh::IO::BaseImporter {
 
  private:
   // A per-vertex array that appears when a reader first sets it (zeros for earlier vertices).
-  void set_attribute(std::vector<float>& values, size_t width, VertexHandle v, const float* x);
+  void set_attribute(std::pmr::vector<float>& values, size_t width, VertexHandle v, const float* x);
 
   FlatMesh& mesh_;
 };

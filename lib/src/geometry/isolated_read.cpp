@@ -26,6 +26,7 @@
 #include <type_traits>
 
 #include "flat_importer.h"
+#include "mesh_transfer.h"
 #include "openmesh_errors.h"
 #include "penumbra/cancel.h"
 #include "penumbra/error.h"
@@ -41,6 +42,7 @@ constexpr int kMeshFd = 3;
 
 // What the helper found: OpenMesh's verdict and messages, and the arrays.
 struct HelperResult {
+  explicit HelperResult(std::pmr::memory_resource* memory) : mesh(memory) {}
   bool ok = false, bad_alloc = false, has_normals = false;
   std::string messages, error;
   FlatMesh mesh;
@@ -88,13 +90,13 @@ bool read_through_polymesh(const std::string& path, OpenMesh::IO::Options& optio
 
 // Runs in the helper process, which has one thread: the capture of omerr() is its own.
 HelperResult read_with_openmesh(const std::string& path, bool binary, uint64_t vertices,
-                                uint64_t faces) {
+                                uint64_t faces, std::pmr::memory_resource* memory) {
   using Options = OpenMesh::IO::Options;
   Options options = Options::VertexNormal;
   options += Options::VertexTexCoord;
   options += Options::VertexColor;
   if (binary) options += Options::Binary;
-  HelperResult result;
+  HelperResult result(memory);
   FlatImporter importer(result.mesh);
   importer.reserve(unsigned(std::min<uint64_t>(vertices, ~0u)), 0,
                    unsigned(std::min<uint64_t>(faces, ~0u)));
@@ -122,86 +124,7 @@ HelperResult read_with_openmesh(const std::string& path, bool binary, uint64_t v
   return result;
 }
 
-// The mesh file's format: flags, then strings and arrays as a 64-bit count and their bytes (the
-// face sizes empty when every face is a triangle: 4 bytes a face that need not be touched).
-// Each array's data starts at a multiple of kAlign bytes, so the reader can copy it as elements.
-constexpr size_t kAlign = 16;
-
-class PipeWriter {
- public:
-  explicit PipeWriter(int fd) : fd_(fd) {}
-  void bytes(const void* data, size_t n) {
-    const char* p = static_cast<const char*>(data);
-    at_ += n;
-    while (n > 0) {
-      const ssize_t w = ::write(fd_, p, n);
-      if (w <= 0) ::_exit(3);
-      p += w, n -= size_t(w);
-    }
-  }
-  template <typename T>
-  void array(const std::vector<T>& v) {
-    const uint64_t n = v.size();
-    bytes(&n, 8);
-    static const char zeros[kAlign] = {};
-    bytes(zeros, (kAlign - at_ % kAlign) % kAlign);
-    bytes(v.data(), n * sizeof(T));
-  }
-  void text(const std::string& s) { array(std::vector<char>(s.begin(), s.end())); }
-
- private:
-  int fd_;
-  size_t at_ = 0;
-};
-
-class PipeReader {
- public:
-  PipeReader(const char* data, size_t size) : data_(data), size_(size) {}
-  bool bytes(void* out, size_t n) {
-    if (n == 0) return true;
-    if (size_ - at_ < n) return false;
-    std::memcpy(out, data_ + at_, n);
-    at_ += n;
-    return true;
-  }
-  // An array of T written as an array of its scalars (float xyz as Vec3, uv as TexCoord).
-  template <typename T, size_t kScalar = sizeof(T)>
-  bool array(std::vector<T>& v) {
-    static_assert(std::is_trivially_copyable_v<T> && sizeof(T) % kScalar == 0);
-    static_assert(alignof(T) <= kAlign);
-    uint64_t n = 0;
-    if (!bytes(&n, 8)) return false;
-    at_ += std::min(size_ - at_, (kAlign - at_ % kAlign) % kAlign);
-    if (n > (size_ - at_) / kScalar || n % (sizeof(T) / kScalar) != 0) return false;
-    // Copied as elements (the mapping is page-aligned, the array kAlign-aligned in it), which
-    // spares the zeroing a resize would do. One element to spare: Embree can then share the
-    // positions (ray_queries.h).
-    const T* first = reinterpret_cast<const T*>(data_ + at_);
-    const size_t count = n / (sizeof(T) / kScalar);
-    v.reserve(count + 1);
-    v.assign(first, first + count);
-    at_ += n * kScalar;
-    return true;
-  }
-  /// An array of indices as triangles (every face a triangle).
-  bool triangles(std::vector<std::array<uint32_t, 3>>& t) {
-    return array<std::array<uint32_t, 3>, 4>(t);
-  }
-  bool text(std::string& s) {
-    std::vector<char> c;
-    if (!array(c)) return false;
-    s.assign(c.begin(), c.end());
-    return true;
-  }
-
- private:
-  const char* data_;
-  size_t size_;
-  size_t at_ = 0;
-};
-
-// A memory file the helper writes the mesh into: one copy, where a pipe cost three (the
-// kernel's buffer, a growing string, the arrays).
+// The memory file the helper builds the mesh in (mesh_transfer.h), mapped here once it ended.
 class SharedBuffer {
  public:
   explicit SharedBuffer(const std::string& path)
@@ -232,7 +155,7 @@ class SharedBuffer {
   size_t size_ = 0;
 };
 
-bool all_triangles(const std::vector<uint32_t>& face_sizes) {
+bool all_triangles(const std::pmr::vector<uint32_t>& face_sizes) {
   return std::all_of(face_sizes.begin(), face_sizes.end(), [](uint32_t n) { return n == 3; });
 }
 
@@ -372,14 +295,12 @@ RawMesh read_isolated(const std::string& path, const ReadHints& given) {
     raw.error = "returned no mesh";
     return raw;
   }
-  PipeReader in(shared.data(), shared.size());
+  TransferReader in(shared.data(), shared.size());
   uint8_t flags[4];
-  if (!in.bytes(flags, 4) || !in.text(raw.messages) || !in.text(raw.error) ||
-      !in.array<Vec3, 4>(raw.positions) || !in.array<Vec3, 4>(raw.normals) ||
-      !in.array(raw.face_sizes) ||
-      !(flags[3] ? in.triangles(raw.triangles) : in.array(raw.indices)) ||
-      !in.array<TexCoord, 4>(raw.texcoords) || !in.array<Vec3, 4>(raw.colors) ||
-      !in.bytes(&raw.parse_seconds, 8)) {
+  if (!in.valid() || !in.bytes(flags, 4) || !in.text(raw.messages) || !in.text(raw.error) ||
+      !in.array(raw.positions) || !in.array(raw.normals) || !in.array(raw.face_sizes) ||
+      !(flags[3] ? in.array(raw.triangles) : in.array(raw.indices)) || !in.array(raw.texcoords) ||
+      !in.array(raw.colors) || !in.bytes(&raw.parse_seconds, 8)) {
     raw.died = true;
     raw.error = "returned an incomplete mesh";
     return raw;
@@ -392,27 +313,35 @@ RawMesh read_isolated(const std::string& path, const ReadHints& given) {
 int mesh_reader_main(int argc, char** argv) {
   if (argc != 3 && argc != 5) return 2;
   Stopwatch parse;
-  // The declared counts, when given, size the arrays once (the OBJ reader gives none).
+  // The declared counts, when given, size the arrays once (the OBJ reader gives none), and the
+  // memory file for every attribute a vertex and a face can have, with room to grow.
   const uint64_t vertices = argc == 5 ? std::strtoull(argv[3], nullptr, 10) : 0;
   const uint64_t faces = argc == 5 ? std::strtoull(argv[4], nullptr, 10) : 0;
+  std::error_code ec;
+  const uint64_t file_bytes = std::filesystem::file_size(argv[1], ec);
+  const uint64_t capacity =
+      std::max<uint64_t>(64 * vertices + 32 * faces, ec ? 0 : 8 * file_bytes) + (16u << 20);
+  SharedArena arena(kMeshFd, size_t(std::min<uint64_t>(capacity, uint64_t(1) << 40)));
   const HelperResult result =
-      read_with_openmesh(argv[1], std::string(argv[2]) == "binary", vertices, faces);
+      read_with_openmesh(argv[1], std::string(argv[2]) == "binary", vertices, faces, &arena);
   const double parse_seconds = parse.seconds();
   const FlatMesh& mesh = result.mesh;
-  PipeWriter out(kMeshFd);
   const bool triangles = all_triangles(mesh.face_sizes);
+  TransferHeader out(arena);
   const uint8_t flags[4] = {result.ok, result.bad_alloc, result.has_normals, triangles};
   out.bytes(flags, 4);
   out.text(result.messages);
   out.text(result.error);
   out.array(mesh.positions);
   out.array(mesh.normals);
-  out.array(triangles ? std::vector<uint32_t>() : mesh.face_sizes);
+  // No face sizes when every face is a triangle: 4 bytes a face that need not be touched.
+  out.array(triangles ? std::pmr::vector<uint32_t>() : mesh.face_sizes);
   out.array(mesh.indices);
   out.array(mesh.texcoords);
   out.array(mesh.colors);
   out.bytes(&parse_seconds, 8);
-  ::_exit(0);  // no destructors: OpenMesh's globals need no tidying in a process about to end
+  // No destructors: OpenMesh's globals need no tidying in a process about to end.
+  ::_exit(out.finish() ? 0 : 3);
 }
 
 }  // namespace penumbra::geometry

@@ -213,6 +213,13 @@ const char* bvh_quality_name(BvhQuality quality) {
   }
 }
 
+std::optional<BvhQuality> bvh_quality_named(const std::string& name) {
+  for (BvhQuality q :
+       {BvhQuality::automatic, BvhQuality::low, BvhQuality::medium, BvhQuality::high})
+    if (name == bvh_quality_name(q)) return q;
+  return std::nullopt;
+}
+
 BvhQuality choose_bvh_quality(uint64_t triangles, uint64_t pixels, size_t lights) {
   return 2 * triangles > pixels * std::max<uint64_t>(1, lights) ? BvhQuality::low
                                                                 : BvhQuality::medium;
@@ -309,7 +316,9 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   stats.camera_rays = totals.queries.closest_hit_queries - reflection_total;
   for (size_t c = 0; c < counter_names.size(); ++c)
     stats.counters.emplace_back(counter_names[c], totals.named[c]);
-  stats.trace_thread_seconds = double(totals.queries.occlusion_cycles) / tsc_per_second();
+  stats.shadow_thread_seconds = double(totals.queries.occlusion_cycles) / tsc_per_second();
+  stats.trace_thread_seconds =
+      stats.shadow_thread_seconds + double(totals.queries.intersect_cycles) / tsc_per_second();
   for (int w = 0; w < 4; ++w)
     if (totals.queries.queries_by_width[w])
       stats.query_widths.push_back({backend::QueryCounters::kWidths[w],
