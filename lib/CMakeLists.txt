@@ -56,11 +56,12 @@ target_compile_definitions(penumbra_scene PRIVATE
   PENUMBRA_MESH_READER_BUILT="$<TARGET_FILE:penumbra_read_mesh>")
 install(TARGETS penumbra_read_mesh RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/penumbra)
 
-add_library(penumbra_backend src/backend/ray_queries.cpp)
+add_library(penumbra_backend src/backend/ray_queries.cpp src/backend/occluder_tree.cpp)
 target_link_libraries(penumbra_backend PUBLIC penumbra_scene PRIVATE embree)
 
 add_library(penumbra_render
   src/integrator/adaptive.cpp
+  src/integrator/shaft.cpp
   src/integrator/integrators.cpp
   src/integrator/parameter_table.cpp
   src/integrator/monte_carlo.cpp

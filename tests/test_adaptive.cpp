@@ -10,6 +10,7 @@
 #include "penumbra/irradiance.h"
 #include "penumbra/metrics.h"
 #include "penumbra/render.h"
+#include "penumbra/scene_loader.h"
 
 using namespace penumbra;
 
@@ -123,6 +124,30 @@ TEST_CASE("packets, blocks and boundary-value illumination change the cost, not 
       CHECK(mean <= 0.01 * lit);
     }
   }
+}
+
+TEST_CASE("shaft culling proves lit blocks without rays and changes no pixel",
+          "[adaptive][shaft]") {
+  // The bunny on its ground plane: most of the ground is lit, some of it by shafts that graze
+  // the bunny; the bunny shadows itself.
+  const Scene scene = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj");
+  RenderParams p;
+  p.width = 96, p.height = 72;
+  const RenderResult off = render(scene, p);
+  p.settings.set("shaft_culling", true);
+  const RenderResult on = render(scene, p);
+  CHECK(on.stats.counter("shaft_tests") > 0);
+  CHECK(on.stats.counter("proven_lit_points") > uint64_t(p.width.value() * *p.height) / 4);
+  CHECK(on.stats.visibility_tests < off.stats.visibility_tests);
+  // A proof gives what tracing gives where every ray is unblocked: the same closed form.
+  for (const char* c : {"R", "G", "B", "A", "visibility.fraction"}) {
+    INFO(c);
+    CHECK(on.image.at(c).values == off.image.at(c).values);
+  }
+  // And where geometry is in the way, nothing is proven: a tile-size change changes nothing.
+  p.tile_size = 32;
+  const RenderResult big_tiles = render(scene, p);
+  CHECK(big_tiles.image.at("visibility.tests").values == on.image.at("visibility.tests").values);
 }
 
 TEST_CASE("on a grille of thin bars the adaptive estimate converges to the reference",

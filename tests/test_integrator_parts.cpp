@@ -11,6 +11,7 @@
 #include "integrator/ray_batch.h"
 #include "integrator/sample_cache.h"
 #include "integrator/sampler.h"
+#include "integrator/shaft.h"
 #include "square_scene.h"
 
 using namespace penumbra;
@@ -148,4 +149,101 @@ TEST_CASE("the sample cache finds a position by its exact key", "[samplecache]")
     for (int i = 0; i < 300; ++i) cache.find_or_add(10 + i, 0);
     CHECK(first == &cache[index[0]].visible);
   }
+}
+
+namespace {
+
+ShadingPoint receiver(Vec3 p, Vec3 g) {
+  ShadingPoint s;
+  s.valid = true;
+  s.position = p;
+  s.normal = s.geometric_normal = g;
+  s.shadow_origin = p + g * 1e-4f;
+  return s;
+}
+
+Vec3 lerp(Vec3 a, Vec3 b, float t) {
+  return a + (b - a) * t;
+}
+
+}  // namespace
+
+TEST_CASE("a shaft holds every ray from its receivers to its light, and culls what is outside",
+          "[shaft]") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1, 1), t01(0, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    // Receivers scattered in a small box, a quad light somewhere else.
+    const Vec3 c{u(rng) * 3, u(rng) * 3, u(rng) * 3};
+    std::vector<ShadingPoint> pts;
+    for (int i = 0; i < 6; ++i)
+      pts.push_back(
+          receiver(c + Vec3{u(rng), u(rng), u(rng)} * 0.3f, normalize(Vec3{u(rng), 1, u(rng)})));
+    std::vector<const ShadingPoint*> refs;
+    for (const ShadingPoint& p : pts) refs.push_back(&p);
+    const Vec3 corner{u(rng) * 4, 4 + u(rng), u(rng) * 4};
+    const Vec3 eu{1 + t01(rng), u(rng) * 0.2f, 0}, ev{0, u(rng) * 0.2f, 1 + t01(rng)};
+    const std::vector<Vec3> hull = {corner, corner + eu, corner + eu + ev, corner + ev};
+    const Shaft shaft(refs, hull);
+    INFO("trial " << trial);
+    // Monte Carlo: points on segments from a shadow origin to a point of the light are inside.
+    for (int k = 0; k < 200; ++k) {
+      const ShadingPoint& p = pts[size_t(rng() % pts.size())];
+      const Vec3 l = corner + eu * t01(rng) + ev * t01(rng);
+      const Vec3 x = lerp(p.shadow_origin, l, t01(rng));
+      Bounds3 b;
+      b.extend(x);
+      REQUIRE(shaft.may_overlap(b));
+      // A tiny triangle around the point may block.
+      REQUIRE(shaft.may_block(x, x + Vec3{1e-4f, 0, 0}, x + Vec3{0, 0, 1e-4f}));
+    }
+    // Far away from both: culled.
+    Bounds3 far;
+    far.extend(Vec3{50, 50, 50}), far.extend(Vec3{51, 51, 51});
+    CHECK_FALSE(shaft.may_overlap(far));
+  }
+}
+
+TEST_CASE("the shaft's planes cut what its box alone would keep", "[shaft]") {
+  // Receivers near the origin, a light high up and to the side: the box corner opposite the
+  // diagonal between them is outside the shaft.
+  std::vector<ShadingPoint> pts = {receiver({0, 0, 0}, {0, 1, 0}),
+                                   receiver({0.1f, 0, 0.1f}, {0, 1, 0})};
+  std::vector<const ShadingPoint*> refs = {&pts[0], &pts[1]};
+  const std::vector<Vec3> hull = {{5, 5, 0}, {5.1f, 5, 0}, {5.1f, 5, 0.1f}, {5, 5, 0.1f}};
+  const Shaft shaft(refs, hull);
+  CHECK(shaft.plane_count() > 0);
+  Bounds3 corner;  // inside the box around both, far from the diagonal
+  corner.extend(Vec3{4.5f, 0.2f, 0}), corner.extend(Vec3{4.9f, 0.5f, 0.05f});
+  CHECK_FALSE(shaft.may_overlap(corner));
+  // The ground under the receivers is below their tangent plane: receiver culling.
+  CHECK(shaft.culls_receivers());
+  CHECK_FALSE(shaft.may_block({-1, 0, -1}, {1, 0, -1}, {0, 0, 1}));
+  // A blocker on the diagonal is kept.
+  CHECK(shaft.may_block({2.4f, 2.5f, 0}, {2.6f, 2.5f, 0}, {2.5f, 2.5f, 0.1f}));
+}
+
+TEST_CASE("the occluder tree finds a triangle in a region, and only there", "[shaft]") {
+  const Scene scene = test::square_scene();  // the unit square at y = 1
+  backend::OccluderTree tree(scene);
+  struct BoxQuery final : backend::RegionQuery {
+    Bounds3 region;
+    bool may_overlap(const Bounds3& b) const override {
+      for (int k = 0; k < 3; ++k)
+        if (b.hi[k] < region.lo[k] || b.lo[k] > region.hi[k]) return false;
+      return true;
+    }
+    bool may_block(Vec3 a, Vec3 b, Vec3 c) const override {
+      Bounds3 t;
+      t.extend(a), t.extend(b), t.extend(c);
+      return may_overlap(t);
+    }
+  };
+  BoxQuery hit, miss;
+  hit.region.extend(Vec3{0.4f, 0.9f, 0.4f}), hit.region.extend(Vec3{0.6f, 1.1f, 0.6f});
+  miss.region.extend(Vec3{0.4f, 1.5f, 0.4f}), miss.region.extend(Vec3{0.6f, 2, 0.6f});
+  uint64_t visited = 0;
+  CHECK(tree.any(hit, &visited));
+  CHECK_FALSE(tree.any(miss));
+  CHECK(visited > 0);
 }

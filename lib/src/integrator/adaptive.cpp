@@ -37,6 +37,7 @@
 #include "sample_cache.h"
 #include "sampled_visibility.h"
 #include "sampler.h"
+#include "shaft.h"
 
 namespace penumbra::integrator {
 namespace {
@@ -54,11 +55,15 @@ enum Counter {
   kInterpolatedPoints,  // inner points solved by boundary-value interpolation
   kClassifiedPoints,    // block-interior points their block's perimeter decided (no rays)
   kComplexPoints,       // points x lights solved by the ratio-estimator fallback
+  kShaftTests,          // shafts tested (regions x lights)
+  kProvenLitPoints,     // points x lights an empty shaft proved lit (no rays)
+  kShaftNodes,          // occluder-tree nodes the shaft tests visited
   kCounterCount
 };
 const char* const kCounterNames[kCounterCount] = {
     "patches_visited",     "subdivisions",      "coherent_packets", "split_packets",
-    "interpolated_points", "classified_points", "complex_points"};
+    "interpolated_points", "classified_points", "complex_points",   "shaft_tests",
+    "proven_lit_points",   "shaft_nodes"};
 static_assert(kCounterCount <= EstimatorCounters::kMaxNamed);
 
 enum class Status : uint8_t { none, lit, umbra, mixed };
@@ -90,6 +95,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   AdaptiveEstimator(const Scene& scene, const backend::RayQueries& rays, const AdaptiveParams& p)
       : rays_(rays), params_(p) {
     for (const Light& l : scene.lights) lights_.push_back(lights::make_light_model(l));
+    if (params_.shaft_culling) {
+      occluders_ = std::make_unique<backend::OccluderTree>(scene);
+      for (const auto& light : lights_) hulls_.push_back(light->hull());
+    }
   }
 
   void estimate(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
@@ -103,6 +112,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     for (size_t first = 0; first < L; first += kLightChunk) {
       if (grid.cancelled()) return;
       Workspace ws(grid, first, std::min(kLightChunk, L - first), seed, counters);
+      // Reflected points scatter: their shafts are wide and rarely empty, so only camera hits.
+      if (occluders_ && grid.bounce == 0) prove_lit_regions(ws);
       const int B = params_.block_size > 0 ? params_.block_size : 4;
       for (int by = 0; by < grid.height; by += B)
         for (int bx = 0; bx < grid.width; bx += B) {
@@ -125,7 +136,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     }
   }
 
-  int tile_alignment() const override { return std::max(4, params_.block_size); }
+  // Shaft culling's regions are 16x16 in image coordinates: tiles hold them whole.
+  int tile_alignment() const override {
+    return std::max({4, params_.block_size, occluders_ ? kShaftRegion : 0});
+  }
   std::vector<std::string> counter_names() const override {
     return {std::begin(kCounterNames), std::end(kCounterNames)};
   }
@@ -163,6 +177,56 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     std::vector<Patch> level, next;
     std::vector<uint32_t> patch_samples;  // per patch of the level: its sample indices
   };
+
+  // ---- shafts -------------------------------------------------------------------------------
+
+  static constexpr int kShaftRegion = 16, kShaftSmallest = 8;
+
+  // Every 16x16 region of the tile, for every light: proven lit as a whole, else by 8x8
+  // quarters (a smaller block's shaft is thinner, so it misses more of the geometry near it;
+  // 4x4 quarters measured 3% fewer tests for 5x the tree nodes visited).
+  void prove_lit_regions(Workspace& ws) const {
+    for (size_t l = ws.first; l < ws.end; ++l)
+      for (int y = 0; y < ws.grid.height; y += kShaftRegion)
+        for (int x = 0; x < ws.grid.width; x += kShaftRegion)
+          prove_lit_down(ws, x, y, std::min(kShaftRegion, ws.grid.width - x),
+                         std::min(kShaftRegion, ws.grid.height - y), kShaftRegion, l);
+  }
+
+  void prove_lit_down(Workspace& ws, int x0, int y0, int w, int h, int size, size_t l) const {
+    if (prove_lit(ws, x0, y0, w, h, l) || size <= kShaftSmallest) return;
+    const int half = size / 2;
+    for (int y = y0; y < y0 + h; y += half)
+      for (int x = x0; x < x0 + w; x += half)
+        prove_lit_down(ws, x, y, std::min(half, x0 + w - x), std::min(half, y0 + h - y), half, l);
+  }
+
+  // When nothing in the shaft from the region's points to light l can block a ray, they are lit
+  // by all of it: the closed form, solved, with no ray. Exactly what tracing would give (every
+  // ray would be unblocked), so proofs change no pixel, only what it cost.
+  bool prove_lit(Workspace& ws, int x0, int y0, int w, int h, size_t l) const {
+    std::vector<const ShadingPoint*> points;
+    for (int y = y0; y < y0 + h; ++y)
+      for (int x = x0; x < x0 + w; ++x)
+        if (ws.point(ws.index(x, y)).valid && !ws.result(ws.index(x, y), l).solved)
+          points.push_back(&ws.point(ws.index(x, y)));
+    if (points.empty()) return true;
+    ++ws.counters.named[kShaftTests];
+    const Shaft shaft(points, hulls_[l]);
+    if (occluders_->any(shaft, &ws.counters.named[kShaftNodes])) return false;
+    for (int y = y0; y < y0 + h; ++y)
+      for (int x = x0; x < x0 + w; ++x) {
+        const int p = ws.index(x, y);
+        LightResult& r = ws.result(p, l);
+        if (!ws.point(p).valid || r.solved) continue;
+        r.total = factor_total(l, ws.point(p));
+        r.visible = r.total;
+        r.status = r.total > 0 ? Status::lit : Status::none;
+        r.solved = true;
+        ++ws.counters.named[kProvenLitPoints];
+      }
+    return true;
+  }
 
   // ---- blocks -------------------------------------------------------------------------------
 
@@ -744,6 +808,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   const backend::RayQueries& rays_;
   AdaptiveParams params_;
   std::vector<std::unique_ptr<lights::LightModel>> lights_;
+  std::unique_ptr<backend::OccluderTree> occluders_;  // when shaft culling is on
+  std::vector<std::vector<Vec3>> hulls_;              // each light's hull, for its shafts
 };
 
 }  // namespace

@@ -55,6 +55,11 @@ struct AdaptiveParams {
   /// the ratio estimator with `complex_samples` samples instead. complex_samples 0 = off.
   int complex_samples = 64;
   int complex_probes = 16;
+  /// Shaft culling: a 16x16 region, else each 8x8 block, whose shaft to a light holds no
+  /// triangle is lit by all of it, proven without a ray (shaft.h). Off by default: it saves
+  /// 20-25% of the tests on the bench scenes, but the rays it saves are the cheap ones and the
+  /// shaft tests cost more time than they save (docs/BENCHMARKS.md).
+  bool shaft_culling = false;
 };
 
 /// One row per parameter: key, member, range or choices, help.
@@ -89,6 +94,8 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
           .integer("complex_probes", &P::complex_probes, 0, 16,
                    "Sobol' probes per packet (from its pivot) that check the corners' "
                    "classification")
+          .boolean("shaft_culling", &P::shaft_culling,
+                   "prove blocks lit without rays where their shaft to a light is empty")
           .derive([](P& p, const std::set<std::string>& given) {
             if (!given.count("samples_per_patch") && p.patch_samples == PatchSamples::jittered)
               p.samples_per_patch = 2;

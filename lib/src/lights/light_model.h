@@ -48,6 +48,9 @@ class LightModel {
   virtual bool is_area() const = 0;
   /// The point of the light at parameters (s, t).
   virtual Vec3 point(double s, double t) const = 0;
+  /// Points whose convex hull holds the whole light (its corners, ends or vertices): what a
+  /// shaft from a receiver to the light is built on.
+  virtual std::vector<Vec3> hull() const = 0;
   /// The same light point always has the same parameters (a polygon's centre and seam would
   /// otherwise be sampled twice).
   virtual std::array<double, 2> canonical(double s, double t) const { return {s, t}; }

@@ -62,6 +62,7 @@ class LinearModel final : public LightModelOf<LinearModel> {
   Vec3 point(double s, double) const override {
     return light_.a + (light_.b - light_.a) * float(s);
   }
+  std::vector<Vec3> hull() const override { return {light_.a, light_.b}; }
   double factor(Vec3 x, Vec3 n, const ParamRect& p) const override {
     return linear_light_factor(light_, x, n, p.s0, p.s1);
   }

@@ -90,6 +90,7 @@ class PolygonModel final : public LightModelOf<PolygonModel> {
   Vec3 point(double s, double t) const override {
     return centre_ + (boundary(t) - centre_) * float(s);
   }
+  std::vector<Vec3> hull() const override { return light_.vertices; }
   std::array<double, 2> canonical(double s, double t) const override {
     if (s == 0) return {0, 0};
     if (t == 1) return {s, 0};

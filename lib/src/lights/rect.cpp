@@ -54,6 +54,9 @@ class RectModel final : public LightModelOf<RectModel> {
   Vec3 point(double s, double t) const override {
     return light_.corner + light_.edge_u * float(s) + light_.edge_v * float(t);
   }
+  std::vector<Vec3> hull() const override {
+    return {point(0, 0), point(1, 0), point(1, 1), point(0, 1)};
+  }
   double factor(Vec3 x, Vec3 n, const ParamRect& p) const override {
     return rect_patch_form_factor(light_, x, n, p.s0, p.s1, p.t0, p.t1);
   }

@@ -248,10 +248,10 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
                                scene.lights.size());
   stats.bvh_quality = bvh_quality_name(quality);
   arena.execute([&] { rays = std::make_unique<backend::RayQueries>(scene, quality); });
-  stats.build_seconds = build.seconds();
-
+  // The estimator's own structures (the adaptive one's occluder tree) count as build time.
   const std::unique_ptr<integrator::DirectLightEstimator> estimator =
       r.integrator->make({scene, *rays, params.limits}, r.settings.parameters);
+  stats.build_seconds = build.seconds();
   stats.parameters = estimator->parameters();
   const std::vector<std::string> counter_names = estimator->counter_names();
   // Tiles are a multiple of 8 pixels and of the estimator's blocks.

@@ -1,0 +1,177 @@
+// The occluder hierarchy (occluder_tree.h), built by Embree's BVH builder into our nodes.
+
+#include "occluder_tree.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "penumbra/error.h"
+
+namespace penumbra::backend {
+namespace {
+
+struct Node {
+  bool leaf = false;
+};
+
+struct Inner : Node {
+  Bounds3 bounds[2];
+  const Node* child[2] = {nullptr, nullptr};
+  int children = 0;
+};
+
+// Clusters of kClusterTriangles consecutive triangles of one mesh.
+struct Leaf : Node {
+  static constexpr int kMax = 8;
+  int count = 0;
+  uint32_t mesh[kMax], first[kMax];
+};
+
+Bounds3 to_bounds(const RTCBounds& b) {
+  Bounds3 out;
+  out.lo = {b.lower_x, b.lower_y, b.lower_z};
+  out.hi = {b.upper_x, b.upper_y, b.upper_z};
+  return out;
+}
+
+void* create_node(RTCThreadLocalAllocator alloc, unsigned int children, void*) {
+  void* p = rtcThreadLocalAlloc(alloc, sizeof(Inner), 16);
+  auto* node = new (p) Inner;
+  node->children = int(std::min(children, 2u));
+  return node;
+}
+
+void set_children(void* node, void** children, unsigned int count, void*) {
+  auto* inner = static_cast<Inner*>(node);
+  for (unsigned i = 0; i < count && i < 2; ++i)
+    inner->child[i] = static_cast<const Node*>(children[i]);
+}
+
+void set_bounds(void* node, const RTCBounds** bounds, unsigned int count, void*) {
+  auto* inner = static_cast<Inner*>(node);
+  for (unsigned i = 0; i < count && i < 2; ++i) inner->bounds[i] = to_bounds(*bounds[i]);
+}
+
+void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims, size_t count,
+                  void*) {
+  void* p = rtcThreadLocalAlloc(alloc, sizeof(Leaf), 16);
+  auto* leaf = new (p) Leaf;
+  leaf->leaf = true;
+  leaf->count = int(std::min<size_t>(count, Leaf::kMax));
+  for (int i = 0; i < leaf->count; ++i)
+    leaf->mesh[i] = prims[i].geomID, leaf->first[i] = prims[i].primID;
+  return leaf;
+}
+
+}  // namespace
+
+struct OccluderTree::Impl {
+  const Scene& scene;
+  RTCDevice device = nullptr;
+  RTCBVH bvh = nullptr;
+  const Node* root = nullptr;
+  Bounds3 bounds;
+  std::string error;
+
+  explicit Impl(const Scene& s) : scene(s) {}
+  ~Impl() {
+    if (bvh) rtcReleaseBVH(bvh);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+OccluderTree::OccluderTree(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {
+  size_t clusters = 0;
+  for (const SceneMesh& m : scene.meshes)
+    clusters += (m.mesh.triangle_count() + kClusterTriangles - 1) / kClusterTriangles;
+  if (clusters == 0) return;
+  impl_->device = rtcNewDevice(nullptr);
+  if (!impl_->device) throw Error("cannot create an Embree device for the occluder tree");
+  impl_->bvh = rtcNewBVH(impl_->device);
+
+  // Embree wants its build primitives 32-byte aligned.
+  struct Free {
+    void operator()(void* p) const { std::free(p); }
+  };
+  const size_t bytes = (clusters * sizeof(RTCBuildPrimitive) + 31) / 32 * 32;
+  std::unique_ptr<RTCBuildPrimitive[], Free> prims(
+      static_cast<RTCBuildPrimitive*>(std::aligned_alloc(32, bytes)));
+  if (!prims) throw Error("not enough memory for the occluder tree");
+  size_t n = 0;
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const TriangleMesh& mesh = scene.meshes[m].mesh;
+    for (size_t t = 0; t < mesh.triangle_count(); t += kClusterTriangles) {
+      Bounds3 b;
+      for (size_t k = t; k < std::min(mesh.triangle_count(), t + kClusterTriangles); ++k)
+        for (uint32_t v : mesh.triangles[k]) b.extend(mesh.positions[v]);
+      RTCBuildPrimitive& p = prims[n++];
+      p.lower_x = b.lo.x, p.lower_y = b.lo.y, p.lower_z = b.lo.z;
+      p.upper_x = b.hi.x, p.upper_y = b.hi.y, p.upper_z = b.hi.z;
+      p.geomID = unsigned(m);
+      p.primID = unsigned(t);
+      impl_->bounds.extend(b);
+    }
+  }
+  RTCBuildArguments args = rtcDefaultBuildArguments();
+  args.byteSize = sizeof(args);
+  args.buildQuality = RTC_BUILD_QUALITY_LOW;  // Morton: boxes good enough for culling, fast
+  args.maxBranchingFactor = 2;
+  args.maxDepth = 64;
+  args.minLeafSize = 1;
+  args.maxLeafSize = Leaf::kMax;
+  args.bvh = impl_->bvh;
+  args.primitives = prims.get();
+  args.primitiveCount = n;
+  args.primitiveArrayCapacity = n;
+  args.createNode = create_node;
+  args.setNodeChildren = set_children;
+  args.setNodeBounds = set_bounds;
+  args.createLeaf = create_leaf;
+  impl_->root = static_cast<const Node*>(rtcBuildBVH(&args));
+  if (!impl_->root || rtcGetDeviceError(impl_->device) != RTC_ERROR_NONE)
+    throw Error("Embree could not build the occluder tree");
+}
+
+OccluderTree::~OccluderTree() = default;
+
+bool OccluderTree::any(const RegionQuery& query, uint64_t* visited) const {
+  const Node* root = impl_->root;
+  if (!root || !query.may_overlap(impl_->bounds)) return false;
+  const Node* stack[128];
+  int top = 0;
+  stack[top++] = root;
+  uint64_t nodes = 0;
+  bool found = false;
+  while (top > 0 && !found) {
+    const Node* node = stack[--top];
+    ++nodes;
+    if (node->leaf) {
+      const auto* leaf = static_cast<const Leaf*>(node);
+      for (int i = 0; i < leaf->count && !found; ++i) {
+        const TriangleMesh& mesh = impl_->scene.meshes[leaf->mesh[i]].mesh;
+        const size_t end =
+            std::min(mesh.triangle_count(), size_t(leaf->first[i]) + kClusterTriangles);
+        for (size_t t = leaf->first[i]; t < end && !found; ++t) {
+          const auto& tri = mesh.triangles[t];
+          found = query.may_block(mesh.positions[tri[0]], mesh.positions[tri[1]],
+                                  mesh.positions[tri[2]]);
+        }
+      }
+      continue;
+    }
+    const auto* inner = static_cast<const Inner*>(node);
+    for (int i = 0; i < inner->children; ++i)
+      if (inner->child[i] && query.may_overlap(inner->bounds[i])) {
+        if (top == 128) return true;  // deeper than expected: say "maybe", never miss
+        stack[top++] = inner->child[i];
+      }
+  }
+  if (visited) *visited += nodes;
+  return found;
+}
+
+}  // namespace penumbra::backend

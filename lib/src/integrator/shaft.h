@@ -1,0 +1,52 @@
+#pragma once
+// The shaft from a block of receivers to a light (Haines & Wallace, "Shaft culling for efficient
+// ray-cast radiosity", 1994): the box around both the receivers and the light, cut by the planes
+// that join the two boxes' edges where each box sticks out on a different side. It holds every
+// shadow ray from the receivers to the light, so a block whose shaft holds no triangle is lit by
+// the whole light: proven, with no ray.
+//
+// With receiver culling: when the whole light is above every receiver's tangent plane, geometry
+// below all those planes cannot block any of their rays (the ground a block lies on, the surface
+// around a point). Both tests only ever err towards "may block".
+//
+// It is the integrator's: the backend answers where triangles are (occluder_tree.h), the lights
+// say where they are (LightModel::hull), and the integrator, which owns the visibility loop,
+// decides what a proof is worth.
+
+#include <vector>
+
+#include "../backend/occluder_tree.h"
+#include "direct_light_estimator.h"
+
+namespace penumbra::integrator {
+
+class Shaft final : public backend::RegionQuery {
+ public:
+  /// The shaft from `points` (their surface positions and shadow-ray origins) to the convex hull
+  /// of `light_hull`.
+  Shaft(const std::vector<const ShadingPoint*>& points, const std::vector<Vec3>& light_hull);
+
+  bool may_overlap(const Bounds3& box) const override;
+  bool may_block(Vec3 a, Vec3 b, Vec3 c) const override;
+
+  int plane_count() const { return int(planes_.size()); }
+  bool culls_receivers() const { return !receivers_.empty(); }
+
+ private:
+  struct Plane {
+    Vec3 n;
+    float d;  // inside: dot(n, x) <= d
+  };
+  // Receivers sharing a geometric normal share one plane: below it is below all of theirs.
+  struct Receiver {
+    Vec3 n;
+    float below;  // culled: dot(n, x) < below for every vertex
+  };
+  bool below_receivers(const Vec3* corners, int count) const;
+
+  Bounds3 box_;
+  std::vector<Plane> planes_;
+  std::vector<Receiver> receivers_;
+};
+
+}  // namespace penumbra::integrator
