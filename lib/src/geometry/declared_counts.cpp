@@ -47,13 +47,15 @@ bool is_index(const std::string& token, uint64_t limit, uint64_t* value = nullpt
 }
 
 // Notes why OpenMesh would drop a face: a vertex used twice (degenerate: skipped with a
-// warning) or an index out of range (an error, the first one named). `face` is 0-based.
+// warning) or an index out of range (an error, the first one named). `face` is 0-based;
+// `where()` names it, called only when there is something to say (it runs for every face).
+template <typename Where>
 void note_face(DeclaredCounts& counts, const std::vector<int64_t>& face, uint64_t vertex_count,
-               const std::string& where) {
+               const Where& where) {
   for (size_t k = 0; k < face.size(); ++k)
     if (face[k] < 0 || uint64_t(face[k]) >= vertex_count) {
       if (counts.suspect_face.empty())
-        counts.suspect_face = where + " indexes vertex " + std::to_string(face[k] + 1) + " of " +
+        counts.suspect_face = where() + " indexes vertex " + std::to_string(face[k] + 1) + " of " +
                               std::to_string(vertex_count);
       return;
     }
@@ -62,7 +64,7 @@ void note_face(DeclaredCounts& counts, const std::vector<int64_t>& face, uint64_
       if (face[j] == face[k]) {
         if (counts.degenerate_faces++ == 0)
           counts.first_degenerate_face =
-              where + " uses vertex " + std::to_string(face[k] + 1) + " twice";
+              where() + " uses vertex " + std::to_string(face[k] + 1) + " twice";
         return;
       }
 }
@@ -107,7 +109,7 @@ void check_ply_ascii_body(const std::string& path, std::istream& in,
             face.push_back(index >= 0 && index < 9e18 ? int64_t(index) : -1);
           }
         }
-        if (indices) note_face(counts, face, counts.vertices.value_or(0), where);
+        if (indices) note_face(counts, face, counts.vertices.value_or(0), [&] { return where; });
       }
 }
 
@@ -271,7 +273,7 @@ DeclaredCounts read_off(const std::string& path, uint64_t size) {
                            "vertex index '" + token.substr(0, 40) + "' missing or out of range");
         face.push_back(int64_t(index));
       }
-      note_face(counts, face, nv, where);
+      note_face(counts, face, nv, [&] { return where; });
       while (words >> token)  // an optional colour
         if (!is_number(token))
           throw InputError(path, where, "not a number: '" + token.substr(0, 40) + "'");
@@ -327,8 +329,9 @@ DeclaredCounts read_obj(const std::string& path) {
           while (*p && !std::isspace(static_cast<unsigned char>(*p))) ++p;  // the /vt/vn part
         }
         // Checked against the vertices so far: OBJ faces may only use earlier vertices.
-        note_face(counts, face, v,
-                  "face " + std::to_string(f) + " (line " + std::to_string(line_no) + ")");
+        note_face(counts, face, v, [&] {
+          return "face " + std::to_string(f) + " (line " + std::to_string(line_no) + ")";
+        });
       } else if (line[i] == 'g' || line[i] == 'o') {
         groups = true;
       } else if (line[i] == 's') {
