@@ -478,3 +478,26 @@ TEST_CASE("the reader's memory file carries arrays whole, and a damaged one is r
   }
   CHECK_FALSE(TransferReader(data, 5).valid());
 }
+
+TEST_CASE("the ascii PLY check reads tokens across its chunks", "[mesh][io]") {
+  // 20000 vertices (about 400 KB: many 64 KB chunks), then a face whose last token is not a
+  // number: the check must see every token whole, wherever a chunk ends.
+  penumbra::test::ScratchDir dir;
+  for (const char* last : {"2", "2x"}) {
+    INFO(last);
+    const std::string path = dir.file("long.ply");
+    {
+      std::ofstream out(path);
+      out << "ply\nformat ascii 1.0\nelement vertex 20000\nproperty float x\nproperty float y\n"
+             "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+             "end_header\n";
+      for (int v = 0; v < 20000; ++v) out << v * 0.001 << " " << -v * 0.0025 << " 1.2345678\n";
+      out << "3 0 1 " << last << "\n";
+    }
+    const std::string error = error_of(path);
+    if (std::string(last) == "2x")
+      CHECK_THAT(error, Catch::Contains("face 1") && Catch::Contains("not a number: '2x'"));
+    else
+      CHECK(error.empty());
+  }
+}

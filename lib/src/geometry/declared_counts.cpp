@@ -1,6 +1,7 @@
 #include "declared_counts.h"
 
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "penumbra/error.h"
@@ -27,14 +29,6 @@ std::string shortest_text(double x) {
   char text[32];
   std::snprintf(text, sizeof text, "%g", x);
   return text;
-}
-
-// A whole token that is a number (strtod accepts "nan" and "inf"; finiteness is checked later).
-bool is_number(const std::string& token) {
-  if (token.empty()) return false;
-  char* end = nullptr;
-  std::strtod(token.c_str(), &end);
-  return end == token.c_str() + token.size();
 }
 
 bool is_index(const std::string& token, uint64_t limit, uint64_t* value = nullptr) {
@@ -83,33 +77,137 @@ struct PlyElement {
 
 // Every token of an ascii PLY body is a number, and lists have sane counts; the first face that
 // indexes a missing vertex or repeats one is remembered in counts.suspect_face.
+// The whitespace-separated tokens of a stream, read in large chunks: `in >> token` into a
+// string cost 0.6 s on an 871k-triangle ascii PLY, this a fifth of it.
+class Tokens {
+ public:
+  explicit Tokens(std::istream& in) : in_(in), buffer_(1 << 16) {}
+  /// The next token, or false at the end. Valid until the next call.
+  bool next(std::string_view& token) {
+    spill_.clear();
+    for (;;) {
+      if (at_ == end_ && !fill()) {
+        token = spill_;
+        return !spill_.empty();
+      }
+      const char* data = buffer_.data();
+      if (spill_.empty())
+        while (at_ < end_ && is_space(data[at_])) ++at_;
+      const size_t start = at_;
+      while (at_ < end_ && !is_space(data[at_])) ++at_;
+      if (at_ < end_) {  // the token ends in this chunk
+        if (spill_.empty() && at_ > start) {
+          token = std::string_view(data + start, at_ - start);
+          return true;
+        }
+        spill_.append(data + start, at_ - start);
+        if (!spill_.empty()) {
+          token = spill_;
+          return true;
+        }
+        continue;
+      }
+      spill_.append(data + start, at_ - start);  // it goes on in the next chunk
+    }
+  }
+
+ private:
+  static bool is_space(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
+  bool fill() {
+    in_.read(buffer_.data(), std::streamsize(buffer_.size()));
+    end_ = size_t(in_.gcount());
+    at_ = 0;
+    return end_ > 0;
+  }
+  std::istream& in_;
+  std::vector<char> buffer_;
+  size_t at_ = 0, end_ = 0;
+  std::string spill_;
+};
+
+// A whole token that is a number as strtod reads it ("nan" and "inf" pass: finiteness is
+// checked later).
+bool is_number(std::string_view token, double* value = nullptr) {
+  if (token.empty()) return false;
+  // from_chars is several times faster and agrees wherever it reads the whole token; strtod
+  // decides the rest (a leading '+', hexadecimal).
+  double fast = 0;
+  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), fast);
+  if (ec == std::errc() && ptr == token.data() + token.size()) {
+    if (value) *value = fast;
+    return true;
+  }
+  char small[128];
+  std::string large;
+  char* text = small;
+  if (token.size() < sizeof small) {
+    std::memcpy(small, token.data(), token.size());
+    small[token.size()] = 0;
+  } else {
+    large.assign(token);
+    text = large.data();
+  }
+  char* end = nullptr;
+  const double x = std::strtod(text, &end);
+  if (value) *value = x;
+  return end == text + token.size();
+}
+
+// strtod and strtoll on [p, end) (NUL-terminated at end), by from_chars where it reads the
+// number (several times faster), else by the C functions: the end of the number, or p.
+const char* parse_double(const char* p, const char* end, double& x) {
+  const char* q = p;
+  while (q < end && (*q == ' ' || *q == '\t')) ++q;
+  const auto [ptr, ec] = std::from_chars(q, end, x);
+  if (ec == std::errc() && ptr != q) return ptr;
+  char* c_end = nullptr;
+  x = std::strtod(p, &c_end);
+  return c_end;
+}
+
+const char* parse_integer(const char* p, const char* end, long long& x) {
+  const char* q = p;
+  while (q < end && (*q == ' ' || *q == '\t')) ++q;
+  const auto [ptr, ec] = std::from_chars(q, end, x);
+  if (ec == std::errc() && ptr != q) return ptr;
+  char* c_end = nullptr;
+  x = std::strtoll(p, &c_end, 10);
+  return c_end;
+}
+
+std::string first_chars(std::string_view token) {
+  return std::string(token.substr(0, 40));
+}
+
 void check_ply_ascii_body(const std::string& path, std::istream& in,
                           const std::vector<PlyElement>& elements, DeclaredCounts& counts) {
-  std::string token;
+  Tokens tokens(in);
+  std::string_view token;
+  std::vector<int64_t> face;
   for (const PlyElement& e : elements)
     for (uint64_t i = 0; i < e.count; ++i)
       for (size_t property = 0; property < e.is_list.size(); ++property) {
         const bool list = e.is_list[property];
         const bool indices = e.name == "face" && e.is_face_indices[property];
-        const std::string where = e.name + " " + std::to_string(i + 1);
+        auto where = [&] { return e.name + " " + std::to_string(i + 1); };
         uint64_t items = 1;
         if (list) {
-          if (!(in >> token)) throw InputError(path, where, "the file ends early (truncated)");
-          if (!is_index(token, kMaxPolygon + 1, &items))
-            throw InputError(path, where, "bad list count '" + token.substr(0, 40) + "'");
+          if (!tokens.next(token))
+            throw InputError(path, where(), "the file ends early (truncated)");
+          if (!is_index(std::string(token), kMaxPolygon + 1, &items))
+            throw InputError(path, where(), "bad list count '" + first_chars(token) + "'");
         }
-        std::vector<int64_t> face;
+        face.clear();
         for (uint64_t k = 0; k < items; ++k) {
-          if (!(in >> token)) throw InputError(path, where, "the file ends early (truncated)");
-          if (!is_number(token))
-            throw InputError(path, where, "not a number: '" + token.substr(0, 40) + "'");
-          if (indices) {
-            // An index too large for int64 is simply out of range.
-            const double index = std::strtod(token.c_str(), nullptr);
-            face.push_back(index >= 0 && index < 9e18 ? int64_t(index) : -1);
-          }
+          double x = 0;
+          if (!tokens.next(token))
+            throw InputError(path, where(), "the file ends early (truncated)");
+          if (!is_number(token, &x))
+            throw InputError(path, where(), "not a number: '" + first_chars(token) + "'");
+          // An index too large for int64 is simply out of range.
+          if (indices) face.push_back(x >= 0 && x < 9e18 ? int64_t(x) : -1);
         }
-        if (indices) note_face(counts, face, counts.vertices.value_or(0), [&] { return where; });
+        if (indices) note_face(counts, face, counts.vertices.value_or(0), where);
       }
 }
 
@@ -303,8 +401,8 @@ DeclaredCounts read_obj(const std::string& path) {
         // on the line itself: this runs for every vertex of every OBJ.)
         const char* p = line.c_str() + i + 2;
         for (int k = 0; k < 3; ++k) {
-          char* end = nullptr;
-          const double x = std::strtod(p, &end);
+          double x = 0;
+          const char* end = parse_double(p, line.c_str() + line.size(), x);
           if (end == p || !std::isfinite(x) ||
               (*end && !std::isspace(static_cast<unsigned char>(*end))))
             throw InputError(path, "line " + std::to_string(line_no),
@@ -321,8 +419,8 @@ DeclaredCounts read_obj(const std::string& path) {
         face.clear();
         // "v", "v/vt", "v//vn", "v/vt/vn"; negative indices count back from the last vertex.
         for (const char* p = line.c_str() + i + 2;;) {
-          char* end = nullptr;
-          const long long index = std::strtoll(p, &end, 10);
+          long long index = 0;
+          const char* end = parse_integer(p, line.c_str() + line.size(), index);
           if (end == p) break;
           face.push_back(index < 0 ? int64_t(v) + index : index - 1);
           p = end;
