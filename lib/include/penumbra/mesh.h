@@ -69,5 +69,7 @@ TriangleMesh make_quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v);
 
 /// Area-weighted smooth vertex normals (degenerate triangles contribute nothing).
 std::vector<Vec3> compute_vertex_normals(const TriangleMesh& mesh);
+/// The same into `out`, reusing its memory (which may be mesh.normals).
+void compute_vertex_normals(const TriangleMesh& mesh, std::vector<Vec3>& out);
 
 }  // namespace penumbra

@@ -119,7 +119,13 @@ TriangleMesh make_quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v) {
 }
 
 std::vector<Vec3> compute_vertex_normals(const TriangleMesh& mesh) {
-  std::vector<Vec3> normals(mesh.positions.size());
+  std::vector<Vec3> normals;
+  compute_vertex_normals(mesh, normals);
+  return normals;
+}
+
+void compute_vertex_normals(const TriangleMesh& mesh, std::vector<Vec3>& normals) {
+  normals.assign(mesh.positions.size(), Vec3{});
   for (const auto& t : mesh.triangles) {
     Vec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
     Vec3 area_weighted = cross(b - a, c - a);  // length = 2 * area
@@ -129,7 +135,6 @@ std::vector<Vec3> compute_vertex_normals(const TriangleMesh& mesh) {
     n = normalize(n);
     if (n == Vec3{}) n = Vec3{0, 1, 0};  // isolated or degenerate-only vertex: any unit vector
   }
-  return normals;
 }
 
 }  // namespace penumbra

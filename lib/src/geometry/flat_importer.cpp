@@ -35,8 +35,8 @@ FlatImporter::FaceHandle FlatImporter::add_face(const VHandles& vertices) {
       }
   }
   mesh_.indices.insert(mesh_.indices.end(), v, v + n);
-  mesh_.face_sizes.push_back(uint32_t(n));
-  return FaceHandle(int(mesh_.face_sizes.size() - 1));
+  mesh_.add_face_size(uint32_t(n));
+  return FaceHandle(int(mesh_.faces - 1));
 }
 
 void FlatImporter::set_point(VertexHandle v, const Vec3f& p) {
@@ -71,7 +71,6 @@ void FlatImporter::reserve(unsigned int vertices, unsigned int, unsigned int fac
   // Bounded, so that a corrupt header cannot reserve the machine away.
   constexpr unsigned kMaxReserve = 1u << 26;
   mesh_.positions.reserve(3 * size_t(std::min(vertices, kMaxReserve)));
-  mesh_.face_sizes.reserve(std::min(faces, kMaxReserve));
   mesh_.indices.reserve(3 * size_t(std::min(faces, kMaxReserve)));
 }
 

@@ -30,7 +30,19 @@ struct FlatMesh {
         face_sizes(memory),
         indices(memory) {}
   std::pmr::vector<float> positions, normals, texcoords, colors;
-  std::pmr::vector<uint32_t> face_sizes, indices;
+  /// Each face's vertex count, face after face; empty while every face is a triangle (4 bytes
+  /// a face that need not be touched).
+  std::pmr::vector<uint32_t> face_sizes;
+  std::pmr::vector<uint32_t> indices;
+  size_t faces = 0;
+
+  bool all_triangles() const { return face_sizes.empty(); }
+  /// Records a face of `size` vertices (after its indices).
+  void add_face_size(uint32_t size) {
+    if (size != 3 && face_sizes.empty()) face_sizes.assign(faces, 3);
+    if (!face_sizes.empty()) face_sizes.push_back(size);
+    ++faces;
+  }
 };
 
 class FlatImporter final : public OpenMesh::IO::BaseImporter {
@@ -97,7 +109,7 @@ class FlatImporter final : public OpenMesh::IO::BaseImporter {
 
   void reserve(unsigned int vertices, unsigned int edges, unsigned int faces) override;
   size_t n_vertices() const override { return mesh_.positions.size() / 3; }
-  size_t n_faces() const override { return mesh_.face_sizes.size(); }
+  size_t n_faces() const override { return mesh_.faces; }
   size_t n_edges() const override { return 0; }
 
  private:

@@ -83,7 +83,7 @@ bool read_through_polymesh(const std::string& path, OpenMesh::IO::Options& optio
   for (auto f : poly.faces()) {
     uint32_t size = 0;
     for (auto v : poly.fv_range(f)) flat.indices.push_back(uint32_t(v.idx())), ++size;
-    flat.face_sizes.push_back(size);
+    flat.add_face_size(size);
   }
   return true;
 }
@@ -154,10 +154,6 @@ class SharedBuffer {
   void* data_ = MAP_FAILED;
   size_t size_ = 0;
 };
-
-bool all_triangles(const std::pmr::vector<uint32_t>& face_sizes) {
-  return std::all_of(face_sizes.begin(), face_sizes.end(), [](uint32_t n) { return n == 3; });
-}
 
 // Where the helper program is: $PENUMBRA_MESH_READER, else beside the library or program
 // (../libexec/penumbra/ of its directory, or the directory itself), else the build tree's.
@@ -271,6 +267,7 @@ RawMesh read_isolated(const std::string& path, const ReadHints& given) {
   // are what copying costs on a fresh page (a 2-3x slower copy, measured), so they run beside
   // the helper's parse instead of after it. Sized by the counts the file declares.
   raw.positions.resize(hints.vertices + 1);
+  raw.normals.resize(hints.vertices + 1);  // the file's, or room for the computed ones
   raw.triangles.resize(hints.faces + 1);
   const bool finished = wait_until_closed(fds[0], timeout);
   ::close(fds[0]);
@@ -326,7 +323,7 @@ int mesh_reader_main(int argc, char** argv) {
       read_with_openmesh(argv[1], std::string(argv[2]) == "binary", vertices, faces, &arena);
   const double parse_seconds = parse.seconds();
   const FlatMesh& mesh = result.mesh;
-  const bool triangles = all_triangles(mesh.face_sizes);
+  const bool triangles = mesh.all_triangles();
   TransferHeader out(arena);
   const uint8_t flags[4] = {result.ok, result.bad_alloc, result.has_normals, triangles};
   out.bytes(flags, 4);
@@ -335,7 +332,7 @@ int mesh_reader_main(int argc, char** argv) {
   out.array(mesh.positions);
   out.array(mesh.normals);
   // No face sizes when every face is a triangle: 4 bytes a face that need not be touched.
-  out.array(triangles ? std::pmr::vector<uint32_t>() : mesh.face_sizes);
+  out.array(mesh.face_sizes);  // empty when every face is a triangle
   out.array(mesh.indices);
   out.array(mesh.texcoords);
   out.array(mesh.colors);

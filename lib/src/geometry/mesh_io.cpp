@@ -243,6 +243,8 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
     Stopwatch prepare;
     if (!raw.triangles.empty()) {
       mesh.normals = usable_normals(raw, checked.format);
+      // Without usable ones, the memory the reader touched for them takes the computed ones.
+      if (mesh.normals.empty()) mesh.normals = std::move(raw.normals);
       mesh.positions = std::move(raw.positions);
       mesh.triangles = std::move(raw.triangles);
     } else {
@@ -252,7 +254,7 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
   }
   Stopwatch prepare;
   checked.normals_from_file = options.use_file_normals && !mesh.normals.empty();
-  if (!checked.normals_from_file) mesh.normals = compute_vertex_normals(mesh);
+  if (!checked.normals_from_file) compute_vertex_normals(mesh, mesh.normals);
   checked.times.prepare += prepare.seconds();
   if (report) *report = std::move(checked);
   return mesh;
