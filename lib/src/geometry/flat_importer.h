@@ -30,17 +30,18 @@ struct FlatMesh {
         face_sizes(memory),
         indices(memory) {}
   std::pmr::vector<float> positions, normals, texcoords, colors;
-  /// Each face's vertex count, face after face; empty while every face is a triangle (4 bytes
-  /// a face that need not be touched).
+  /// Each face's vertex count, face after face, once a face is not a triangle (until then
+  /// empty: 4 bytes a face that need not be touched).
   std::pmr::vector<uint32_t> face_sizes;
   std::pmr::vector<uint32_t> indices;
   size_t faces = 0;
+  bool triangles_only = true;
 
-  bool all_triangles() const { return face_sizes.empty(); }
+  bool all_triangles() const { return triangles_only; }
   /// Records a face of `size` vertices (after its indices).
   void add_face_size(uint32_t size) {
-    if (size != 3 && face_sizes.empty()) face_sizes.assign(faces, 3);
-    if (!face_sizes.empty()) face_sizes.push_back(size);
+    if (size != 3 && triangles_only) face_sizes.assign(faces, 3), triangles_only = false;
+    if (!triangles_only) face_sizes.push_back(size);
     ++faces;
   }
 };
