@@ -4,6 +4,7 @@
 
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstddef>
@@ -500,4 +501,20 @@ TEST_CASE("the ascii PLY check reads tokens across its chunks", "[mesh][io]") {
     else
       CHECK(error.empty());
   }
+}
+
+TEST_CASE("an OBJ whose check fails while the reader runs leaves no process behind", "[mesh][io]") {
+  // The OBJ check runs beside the reader process: when it fails, the reader is killed and
+  // reaped before the error reaches the caller.
+  penumbra::test::ScratchDir dir;
+  const std::string path = dir.file("far.obj");
+  {
+    std::ofstream out(path);
+    for (int v = 0; v < 50000; ++v) out << "v " << v << " 0 1\n";
+    out << "v 1e39 0 0\nf 1 2 3\n";
+  }
+  CHECK_THAT(error_of(path), Catch::Contains("far.obj: line 50001") && Catch::Contains("beyond"));
+  int status = 0;
+  CHECK(::waitpid(-1, &status, WNOHANG) == -1);  // no child, running or finished
+  CHECK(errno == ECHILD);
 }

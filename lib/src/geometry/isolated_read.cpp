@@ -238,47 +238,80 @@ bool wait_until_closed(int fd, double timeout) {
 
 }  // namespace
 
-RawMesh read_isolated(const std::string& path, const ReadHints& given) {
+struct IsolatedRead::State {
+  std::string path;
+  double timeout = 60;
+  SharedBuffer shared;
+  int pipe = -1;
+  pid_t child = -1;
+  RawMesh raw;
+  explicit State(const std::string& p) : path(p), shared(p) {}
+};
+
+IsolatedRead::IsolatedRead(const std::string& path, const ReadHints& given)
+    : state_(std::make_unique<State>(path)) {
   std::error_code ec;
   const uintmax_t bytes = std::filesystem::file_size(path, ec);
   const double megabytes = ec ? 0 : double(bytes) / 1e6;
-  // No vertex takes less than 6 bytes of a file ("0 0 0\n"), no face less than 8 ("3 0 1 2\n"):
-  // a count beyond what the file's size can hold is not believed.
-  ReadHints hints = given;
-  hints.vertices = std::min<uint64_t>(hints.vertices, ec ? 0 : bytes / 6);
-  hints.faces = std::min<uint64_t>(hints.faces, ec ? 0 : bytes / 8);
-  double timeout = 60 + 2 * megabytes;
+  bytes_ = ec ? 0 : uint64_t(bytes);
+  const ReadHints hints = believable(given);
+  state_->timeout = 60 + 2 * megabytes;
   if (const char* env = std::getenv("PENUMBRA_READ_TIMEOUT_SECONDS"); env && *env)
-    timeout = std::max(0.1, std::atof(env));
-
-  SharedBuffer shared(path);
+    state_->timeout = std::max(0.1, std::atof(env));
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) throw Error(path + ": cannot create a pipe to read the mesh");
-  pid_t child = -1;
   try {
-    child = spawn_helper(path, hints, fds[1], fds[0], shared.fd());
+    state_->child = spawn_helper(path, hints, fds[1], fds[0], state_->shared.fd());
   } catch (...) {
     ::close(fds[0]), ::close(fds[1]);
     throw;
   }
   ::close(fds[1]);
-  RawMesh raw;
+  state_->pipe = fds[0];
+}
+
+IsolatedRead::~IsolatedRead() {
+  if (!state_ || state_->child < 0) return;
+  ::kill(state_->child, SIGKILL);  // abandoned (the caller threw): no process is left behind
+  int status = 0;
+  while (::waitpid(state_->child, &status, 0) < 0 && errno == EINTR) {
+  }
+  ::close(state_->pipe);
+}
+
+ReadHints IsolatedRead::believable(ReadHints hints) const {
+  // No vertex takes less than 6 bytes of a file ("0 0 0\n"), no face less than 8 ("3 0 1 2\n"):
+  // a count beyond what the file's size can hold is not believed.
+  hints.vertices = std::min<uint64_t>(hints.vertices, bytes_ / 6);
+  hints.faces = std::min<uint64_t>(hints.faces, bytes_ / 8);
+  return hints;
+}
+
+void IsolatedRead::prepare(uint64_t vertices, uint64_t faces) {
   // While the helper reads, this process touches the memory its arrays will take: first touches
   // are what copying costs on a fresh page (a 2-3x slower copy, measured), so they run beside
   // the helper's parse instead of after it. Sized by the counts the file declares.
+  const ReadHints hints = believable({false, vertices, faces});
+  RawMesh& raw = state_->raw;
   raw.positions.resize(hints.vertices + 1);
   raw.normals.resize(hints.vertices + 1);  // the file's, or room for the computed ones
   raw.triangles.resize(hints.faces + 1);
-  const bool finished = wait_until_closed(fds[0], timeout);
-  ::close(fds[0]);
-  if (!finished) ::kill(child, SIGKILL);
+}
+
+RawMesh IsolatedRead::finish() {
+  State& st = *state_;
+  const bool finished = wait_until_closed(st.pipe, st.timeout);
+  ::close(st.pipe);
+  if (!finished) ::kill(st.child, SIGKILL);
   int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  while (::waitpid(st.child, &status, 0) < 0 && errno == EINTR) {
   }
+  st.child = -1;
   if (!finished && cancel_requested()) throw CancelledError();
+  RawMesh raw = std::move(st.raw);
   if (!finished) {
     raw.died = true;
-    raw.error = "did not finish within " + std::to_string(int(timeout)) + " s";
+    raw.error = "did not finish within " + std::to_string(int(st.timeout)) + " s";
     return raw;
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
@@ -287,6 +320,7 @@ RawMesh read_isolated(const std::string& path, const ReadHints& given) {
                                     : "failed";
     return raw;
   }
+  SharedBuffer& shared = st.shared;
   if (!shared.map()) {
     raw.died = true;
     raw.error = "returned no mesh";
@@ -305,6 +339,12 @@ RawMesh read_isolated(const std::string& path, const ReadHints& given) {
   raw.ok = flags[0], raw.bad_alloc = flags[1], raw.has_normals = flags[2];
   if (!flags[3]) std::vector<std::array<uint32_t, 3>>().swap(raw.triangles);  // not triangles
   return raw;
+}
+
+RawMesh read_isolated(const std::string& path, const ReadHints& hints) {
+  IsolatedRead read(path, hints);
+  read.prepare(hints.vertices, hints.faces);
+  return read.finish();
 }
 
 int mesh_reader_main(int argc, char** argv) {

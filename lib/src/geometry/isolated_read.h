@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,8 +40,29 @@ struct ReadHints {
   uint64_t vertices = 0, faces = 0;
 };
 
-/// Reads `path` in the helper process, with vertex normals. Fills `died` and `error` when the
-/// helper crashed, hung past its time limit or could not start.
+/// A read of `path` in the helper process, started on construction, with vertex normals, so
+/// that the caller can work beside it (check the file) until finish(). Destroying an unfinished
+/// read kills and reaps the helper: a caller that throws leaves no process behind.
+class IsolatedRead {
+ public:
+  IsolatedRead(const std::string& path, const ReadHints& hints);
+  ~IsolatedRead();
+  IsolatedRead(const IsolatedRead&) = delete;
+  IsolatedRead& operator=(const IsolatedRead&) = delete;
+  /// Readies this process's memory for the counts the file declares, while the helper reads.
+  void prepare(uint64_t vertices, uint64_t faces);
+  /// Waits for the helper; fills `died` and `error` when it crashed, hung past its time limit
+  /// or could not start.
+  RawMesh finish();
+
+ private:
+  ReadHints believable(ReadHints hints) const;
+  struct State;
+  std::unique_ptr<State> state_;
+  uint64_t bytes_ = 0;  // the file's size
+};
+
+/// Starts, prepares for `hints` and finishes a read.
 RawMesh read_isolated(const std::string& path, const ReadHints& hints);
 
 /// The helper's main: `penumbra-read-mesh PATH ascii|binary` writes the mesh to its fd 3.

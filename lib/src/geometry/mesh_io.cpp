@@ -91,6 +91,13 @@ geometry::RawMesh read_checked(const std::string& path, MeshFileReport& report) 
   Stopwatch checks;
   const std::string format = require_mesh_format(path);
   require_regular_input(path);
+  // OpenMesh's OBJ reader allocates nothing by what a file declares (OBJ declares nothing), so
+  // it can start before the file is checked, and the check runs beside it (on a 2.6M-triangle
+  // OBJ: 0.4 s of the check hidden behind the reader's 2.5 s). PLY and OFF readers allocate by
+  // their headers' counts: they start only once those are checked.
+  Stopwatch helper_life;
+  std::optional<geometry::IsolatedRead> early;
+  if (format == "obj") early.emplace(path, geometry::ReadHints{});
   const geometry::DeclaredCounts declared = geometry::read_declared_counts(path, format);
 
   // What the reader's arrays, the memory file they come back in and the mesh made of them take
@@ -111,12 +118,21 @@ geometry::RawMesh read_checked(const std::string& path, MeshFileReport& report) 
                            : std::string()};
   times.checks += checks.seconds();
 
-  Stopwatch transfer;
-  geometry::RawMesh raw = geometry::read_isolated(
-      copy.path.empty() ? path : copy.path,
-      {declared.binary, declared.vertices.value_or(0), declared.faces.value_or(0)});
+  if (!early) helper_life.restart();
+  const geometry::ReadHints hints{declared.binary, declared.vertices.value_or(0),
+                                  declared.faces.value_or(0)};
+  geometry::RawMesh raw;
+  if (early) {
+    early->prepare(hints.vertices, hints.faces);
+    raw = early->finish();
+  } else {
+    raw = geometry::read_isolated(copy.path.empty() ? path : copy.path, hints);
+  }
+  // Transfer: what the helper's life took besides its parse (start, arrays back, end).
   times.parse = raw.parse_seconds;
-  times.transfer = std::max(0.0, transfer.seconds() - raw.parse_seconds);
+  // (Beside the checks, the helper's life went to whichever of its parse and them was longer.)
+  const double beside = early ? std::max(raw.parse_seconds, times.checks) : raw.parse_seconds;
+  times.transfer = std::max(0.0, helper_life.seconds() - beside);
   checks.restart();
   if (raw.died)
     throw InputError(
