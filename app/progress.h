@@ -1,5 +1,6 @@
 #pragma once
-// A progress bar with ETA on stderr, drawn only when stderr is a terminal and not --quiet.
+// Progress on stderr: a bar with ETA on a terminal, a line every 5 s elsewhere (a log, a pipe;
+// $PENUMBRA_PROGRESS_INTERVAL sets the seconds), nothing with --quiet.
 
 #include <atomic>
 #include <chrono>
@@ -11,20 +12,28 @@ namespace penumbra::app {
 
 class ProgressBar {
  public:
-  ProgressBar(std::string label, bool enabled);
+  /// How progress shows: not at all (--quiet), as a bar redrawn in place (a terminal), or as a
+  /// line every few seconds (a log file or a pipe, where a redrawn bar is garbage).
+  enum class Style { off, bar, lines };
+  ProgressBar(std::string label, Style style);
   ~ProgressBar();
-  /// Thread-safe; redraws at most ten times a second.
+  /// Thread-safe; redraws a bar at most ten times a second, writes a line every 5 s.
   void update(size_t done, size_t total);
   /// Clears the bar's line.
   void finish();
 
  private:
   std::string label_;
-  bool enabled_;
+  Style style_;
   bool drawn_ = false;
+  double eta_ = -1;  // smoothed, so that it does not jump with each tile's cost
   std::mutex mutex_;
   std::chrono::steady_clock::time_point start_, last_draw_;
+  std::chrono::duration<double> line_interval_{5.0};
 };
+
+/// The style for stderr: off when quiet, a bar on a terminal, else lines.
+ProgressBar::Style progress_style(bool quiet);
 
 /// Whether stderr is a terminal.
 bool stderr_is_terminal();

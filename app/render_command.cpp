@@ -144,8 +144,9 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   add("output,o", po::value(&o.exr_path), "linear OpenEXR output (R G B A + AOVs)");
   add("png", po::value(&o.png_path), "display-encoded 8-bit PNG output");
   add("stats", po::value(&o.stats_path), "write render statistics as JSON");
-  add("width", po::value(&o.width), "image width (default: the scene's)");
-  add("height", po::value(&o.height), "image height (default: the scene's)");
+  add("width", po::value(&o.width),
+      "image width (default: the scene's; given alone, the height keeps the aspect ratio)");
+  add("height", po::value(&o.height), "image height (default: the scene's; alone, likewise)");
   add("integrator", po::value(&o.integrator),
       ("integrator: " + join(integrator_names()) + " (default: the scene's, else " +
        kDefaultIntegrator + ")")
@@ -298,7 +299,7 @@ int render_command(const std::vector<std::string>& args) {
     for (const std::string& file : scene.files) outputs.add_input(file);
     const double load_seconds = load.seconds();
 
-    ProgressBar bar("rendering", !o.quiet && stderr_is_terminal());
+    ProgressBar bar("rendering", progress_style(o.quiet));
     params.progress = [&bar](size_t done, size_t total) { bar.update(done, total); };
     RenderResult result = render(scene, params);
     bar.finish();
@@ -316,10 +317,11 @@ int render_command(const std::vector<std::string>& args) {
                     [&](const std::string& file) { write_text_file_atomically(file, text); });
     }
     outputs.commit();
-    // "wrote" goes to stdout, unless stdout is one of the outputs.
+    // "wrote" goes to stdout, unless stdout is one of the outputs; --quiet drops it.
     FILE* report = outputs.writes_stdout() ? stderr : stdout;
     for (const std::string* path : {&o.exr_path, &o.png_path, &o.stats_path})
-      if (!path->empty() && *path != "-") std::fprintf(report, "wrote %s\n", path->c_str());
+      if (!o.quiet && !path->empty() && *path != "-")
+        std::fprintf(report, "wrote %s\n", path->c_str());
     if (!o.quiet) {
       const RenderStats& s = result.stats;
       std::fprintf(stderr, "%dx%d, %s, %.2f visibility tests/pixel, render %.2fs on %d threads\n",

@@ -36,6 +36,14 @@ expect_failure() {
 "$bin" render --help | grep -q -- "--spp" && pass || fail "penumbra render --help"
 "$bin" bogus >/dev/null 2>&1 && fail "unknown command exits 0" || pass
 
+# Without --quiet: where the files went (stdout), and progress as lines (stderr is not a terminal).
+PENUMBRA_PROGRESS_INTERVAL=0.001 "$bin" render "$data/meshes/bunny.obj" -o "$work/loud.exr" --png "$work/loud.png" \
+  --width 96 --height 72 >"$work/stdout" 2>"$work/stderr"
+grep -q "wrote $work/loud.png" "$work/stdout" && pass || fail "render does not say where the PNG is"
+grep -Eq "^rendering: +[0-9]+%, [0-9.]+ s elapsed, about [0-9.]+ s left$" "$work/stderr" && pass \
+  || fail "no progress lines on a non-terminal stderr: $(head -c 300 "$work/stderr")"
+grep -q $'\r' "$work/stderr" && fail "a redrawn bar went to a non-terminal stderr" || pass
+
 # A real render of a bare mesh: EXR, PNG and stats appear; stats have the documented keys.
 if "$bin" render "$data/meshes/bunny.obj" -o "$work/bunny.exr" --png "$work/bunny.png" --stats "$work/stats.json" \
      --width 64 --height 48 --spp 8 --quiet >"$work/stdout" 2>"$work/stderr"; then
@@ -47,7 +55,7 @@ if "$bin" render "$data/meshes/bunny.obj" -o "$work/bunny.exr" --png "$work/bunn
     grep -q "\"$key\"" "$work/stats.json" && pass || fail "stats.json lacks $key"
   done
   grep -q '"camera_rays": 3072' "$work/stats.json" && pass || fail "stats.json camera_rays is not 64*48"
-  grep -q "wrote $work/bunny.png" "$work/stdout" && pass || fail "render does not say where the PNG is"
+  [ ! -s "$work/stdout" ] && pass || fail "render --quiet printed: $(cat "$work/stdout")"
 else
   fail "render of bunny.obj failed: $(cat "$work/stderr")"
 fi

@@ -86,7 +86,7 @@ reader=$!
 "$bin" render "$bunny" -o keep.exr --stats out.json "${small[@]}" >/dev/null
 wait $reader
 [ -p out.json ] && grep -q '{' fifo.read && pass || fail "T4: the FIFO was replaced or not written"
-"$bin" render "$bunny" -o keep.exr --png - "${small[@]}" >stdout.png 2>stderr
+"$bin" render "$bunny" -o keep.exr --png - --width 16 --height 16 >stdout.png 2>stderr
 head -c 8 stdout.png | od -An -c | grep -q 'P   N   G' && pass || fail "T5: --png - did not write a PNG to stdout"
 grep -q "wrote keep.exr" stderr && pass || fail "T5: 'wrote' lines must go to stderr when stdout is an output"
 "$bin" render "$bunny" -o keep.exr --stats - "${small[@]}" 2>/dev/null | grep -q '"visibility_tests"' && pass \

@@ -273,6 +273,25 @@ TEST_CASE("a mirror floor shows the lit ceiling it reflects, exactly", "[render]
   }
 }
 
+TEST_CASE("one side of the resolution alone keeps the camera's aspect ratio", "[render]") {
+  Scene scene = half_plane_scene(kRect);
+  scene.camera.width = 64, scene.camera.height = 48;
+  RenderParams p;
+  p.width = 32;
+  RenderResult r = render(scene, p);
+  CHECK(r.image.width == 32);
+  CHECK(r.image.height == 24);
+  p = {};
+  p.height = 12;
+  r = render(scene, p);
+  CHECK(r.image.width == 16);
+  CHECK(r.image.height == 12);
+  p.width = 20;  // both given: as given
+  r = render(scene, p);
+  CHECK(r.image.width == 20);
+  CHECK(r.image.height == 12);
+}
+
 TEST_CASE("bad render parameters are errors", "[render][errors]") {
   Scene scene = half_plane_scene(kRect);
   RenderParams p;

@@ -55,7 +55,8 @@ BvhQuality choose_bvh_quality(uint64_t triangles, uint64_t pixels, size_t lights
 /// Render parameters. Unset integrator settings take the scene's, then the defaults.
 struct RenderParams {
   IntegratorSettings settings;
-  std::optional<int> width;  ///< override the camera's resolution
+  /// Override the camera's resolution; one side alone keeps the camera's aspect ratio.
+  std::optional<int> width;
   std::optional<int> height;
   static constexpr int kMaxThreads = 1024;
   int threads = 0;     ///< 0: all hardware threads; at most kMaxThreads

@@ -9,8 +9,10 @@
 #include <tbb/task_arena.h>
 #include <x86intrin.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <thread>
 
@@ -48,8 +50,12 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
   r.seed = r.settings.seed.value_or(0);
   r.reflection_depth = r.settings.reflection_depth.value_or(1);
   r.camera = scene.camera;
+  // One side given: the other keeps the camera's aspect ratio (as pbrt and Cycles scale).
+  const double aspect = double(scene.camera.width) / double(std::max(1, scene.camera.height));
   if (p.width) r.camera.width = *p.width;
   if (p.height) r.camera.height = *p.height;
+  if (p.width && !p.height) r.camera.height = std::max(1, int(std::lround(*p.width / aspect)));
+  if (p.height && !p.width) r.camera.width = std::max(1, int(std::lround(*p.height * aspect)));
   r.threads = p.threads > 0 ? p.threads : int(std::max(1u, std::thread::hardware_concurrency()));
 
   const RenderLimits& limits = p.limits;
