@@ -44,7 +44,8 @@ void* SharedArena::do_allocate(size_t bytes, size_t alignment) {
 
 void SharedArena::do_deallocate(void* p, size_t bytes, size_t alignment) {
   if (!contains(p)) {
-    ::operator delete(p, bytes, std::align_val_t(std::max(alignment, alignof(std::max_align_t))));
+    // The unsized form: clang leaves sized deallocation off by default.
+    ::operator delete(p, std::align_val_t(std::max(alignment, alignof(std::max_align_t))));
     return;
   }
   // A bump allocator: only the last block can be given back (a vector that grew last).
