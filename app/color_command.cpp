@@ -4,6 +4,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -90,6 +91,7 @@ color::ExrMetadata exr_output_metadata(const color::OutputTransform& transform, 
 int color_command(const std::vector<std::string>& args) {
   std::string in_path, out_path, config, from, to, display, view;
   std::vector<std::string> looks;
+  double exposure = 0;
   bool list = false, half = false, full_float = false, inverse = false, quiet = false;
   po::options_description opts(
       "usage: penumbra color IN OUT [--from CS] (--to CS | --display D --view V) [--look L]...\n"
@@ -107,6 +109,8 @@ int color_command(const std::vector<std::string>& args) {
   add("display", po::value(&display), "output display (default: the config's)");
   add("view", po::value(&view), "output view (default: the display's)");
   add("look", po::value(&looks)->composing(), "look to apply (repeatable, in order)");
+  add("exposure", po::value(&exposure),
+      "exposure in stops, in scene-linear before the view or --to space (default 0)");
   add("inverse", po::bool_switch(&inverse), "apply the inverse: from the target to --from");
   add("half", po::bool_switch(&half), "EXR output as half floats (default: as the input)");
   add("float", po::bool_switch(&full_float), "EXR output as 32-bit floats");
@@ -130,6 +134,8 @@ int color_command(const std::vector<std::string>& args) {
     if (!to.empty() && (!display.empty() || !view.empty()))
       return usage("--to and --display/--view are alternatives: give one");
     if (half && full_float) return usage("--half and --float are alternatives");
+    if (!std::isfinite(exposure) || std::fabs(exposure) > 64)
+      return usage("--exposure must be a finite number of stops within +-64");
 
     OutputSet outputs;  // checked first; the output may not replace the input or the config
     outputs.add_input(in_path);
@@ -147,6 +153,7 @@ int color_command(const std::vector<std::string>& args) {
     params.view = view;
     params.looks = looks;
     params.inverse = inverse;
+    params.exposure = exposure;
     const color::OutputTransform transform(params);
     outputs.add_input(transform.config_path());
 

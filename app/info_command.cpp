@@ -8,12 +8,12 @@
 
 #include "commands.h"
 #include "options.h"
-#include "signals.h"
 #include "penumbra/error.h"
 #include "penumbra/irradiance.h"
 #include "penumbra/mesh_analysis.h"
 #include "penumbra/mesh_io.h"
 #include "penumbra/scene_loader.h"
+#include "signals.h"
 
 namespace penumbra::app {
 namespace po = boost::program_options;

@@ -8,6 +8,7 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -34,6 +35,7 @@ struct RenderOptions {
   std::string exr_compression = "zip";
   std::string bvh_quality = "auto";
   std::vector<std::string> looks;
+  double exposure = 0;
   int width = 0, height = 0, threads = 0, reflection_depth = -1;
   std::string seed;
   bool half = false, quiet = false;
@@ -160,6 +162,9 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   add("display", po::value(&o.display), "OCIO display for the PNG (default: the config's)");
   add("view", po::value(&o.view), "OCIO view for the PNG (default: the display's)");
   add("look", po::value(&o.looks)->composing(), "OCIO look for the PNG (repeatable, in order)");
+  add("exposure", po::value(&o.exposure),
+      "exposure of the PNG in stops, in scene-linear before the view (the EXR stays as "
+      "rendered; default 0)");
   add("half", po::bool_switch(&o.half), "write the EXR as half floats (default float)");
   add("exr-compression", po::value(&o.exr_compression),
       "EXR compression: none, zip (default), piz, dwaa (lossy)");
@@ -178,6 +183,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   if (!color::exr_compression_named(o.exr_compression))
     return usage_error("--exr-compression must be none, zip, piz or dwaa, not '" +
                        o.exr_compression + "'");
+  if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 64)
+    return usage_error("--exposure must be a finite number of stops within +-64");
   if (!bvh_quality_named(o.bvh_quality))
     return usage_error("--bvh-quality must be auto, low, medium or high, not '" + o.bvh_quality +
                        "'");
@@ -288,6 +295,7 @@ int render_command(const std::vector<std::string>& args) {
       display_params.display = o.display;
       display_params.view = o.view;
       display_params.looks = o.looks;
+      display_params.exposure = o.exposure;
       display.emplace(display_params);
       outputs.add_input(display->config_path());
     }

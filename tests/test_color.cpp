@@ -148,6 +148,33 @@ TEST_CASE("colour space and display transforms invert within 1e-5", "[color]") {
   }
 }
 
+TEST_CASE("exposure scales scene-linear light before the view or the target space", "[color]") {
+  // To a linear space: +1 stop doubles, -2 quarters, exactly where the spaces are the same.
+  float rgb[3] = {0.18f, 0.25f, 1.0f};
+  OutputTransformParams p = space_params("", "Linear Rec.709 (sRGB)");
+  p.exposure = 1;
+  OutputTransform(p).apply_rgb(rgb, 1);
+  CHECK(rgb[0] == Approx(0.36f).margin(1e-6));
+  CHECK(rgb[2] == Approx(2.0f).margin(1e-6));
+  p.exposure = -2;
+  OutputTransform(p).apply_rgb(rgb, 1);
+  CHECK(rgb[0] == Approx(0.09f).margin(1e-6));
+  // Through a display: 0.09 one stop up is 0.18 -> 0.4614, as the "Plus One Stop" look gives.
+  OutputTransformParams d = display_params(bundled_config_path(), "sRGB", "Standard");
+  d.exposure = 1;
+  float grey[3] = {0.09f, 0.09f, 0.09f};
+  const OutputTransform exposed(d);
+  exposed.apply_rgb(grey, 1);
+  CHECK(grey[0] == Approx(0.4614f).margin(2e-4));
+  CHECK_THAT(exposed.description(), Catch::Contains("exposure +1 stops"));
+  // Its inverse undoes it.
+  d.inverse = true;
+  OutputTransform(d).apply_rgb(grey, 1);
+  CHECK(grey[0] == Approx(0.09f).margin(1e-5));
+  d.exposure = std::nan("");
+  CHECK_THROWS_AS(OutputTransform(d), InputError);
+}
+
 TEST_CASE("a look is applied in its process space", "[color]") {
   // "Plus One Stop" doubles scene-linear values.
   float rgb[3] = {0.18f, 0.25f, 1.0f};

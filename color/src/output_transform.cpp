@@ -237,10 +237,20 @@ std::string color_space_of_exr(const std::string& config_arg, const ExrFileInfo&
   return {};
 }
 
+// A scale of 2^stops on every channel, in whatever space it is applied in.
+OCIO::TransformRcPtr exposure_transform(double stops) {
+  const double k = std::exp2(stops);
+  const double m44[16] = {k, 0, 0, 0, 0, k, 0, 0, 0, 0, k, 0, 0, 0, 0, 1};
+  auto t = OCIO::MatrixTransform::Create();
+  t->setMatrix(m44);
+  return t;
+}
+
 struct OutputTransform::Impl {
   std::string config_path, input_space, display, view, output_space;
   std::vector<std::string> looks;
   bool inverse = false;
+  double exposure = 0;
   OCIO::ConstCPUProcessorRcPtr cpu;
 };
 
@@ -250,6 +260,10 @@ OutputTransform::OutputTransform(const OutputTransformParams& params)
   m.config_path = resolve_config_path(params.config);
   m.looks = params.looks;
   m.inverse = params.inverse;
+  m.exposure = params.exposure;
+  if (!std::isfinite(params.exposure) || std::fabs(params.exposure) > 64)
+    throw InputError("exposure " + std::to_string(params.exposure) +
+                     " stops: must be finite and within +-64");
   OCIO::ConstConfigRcPtr config = open_config(m.config_path);
 
   // Names are checked here, not left to OCIO, so the error lists the choices.
@@ -268,18 +282,33 @@ OutputTransform::OutputTransform(const OutputTransformParams& params)
     m.output_space = params.output_space;
     require_color_space(config, m.config_path, m.output_space);
     try {
-      OCIO::ConstProcessorRcPtr processor;
+      // With an exposure: to scene-linear, scaled there, then on to the target.
+      const std::string from = params.exposure != 0 ? OCIO::ROLE_SCENE_LINEAR : m.input_space;
+      OCIO::TransformRcPtr to_target;
       if (params.looks.empty()) {
         auto t = OCIO::ColorSpaceTransform::Create();
-        t->setSrc(m.input_space.c_str());
+        t->setSrc(from.c_str());
         t->setDst(m.output_space.c_str());
-        processor = config->getProcessor(t, direction);
+        to_target = t;
       } else {
         auto t = OCIO::LookTransform::Create();
-        t->setSrc(m.input_space.c_str());
+        t->setSrc(from.c_str());
         t->setDst(m.output_space.c_str());
         t->setLooks(join(params.looks).c_str());
-        processor = config->getProcessor(t, direction);
+        to_target = t;
+      }
+      OCIO::ConstProcessorRcPtr processor;
+      if (params.exposure == 0) {
+        processor = config->getProcessor(to_target, direction);
+      } else {
+        auto to_linear = OCIO::ColorSpaceTransform::Create();
+        to_linear->setSrc(m.input_space.c_str());
+        to_linear->setDst(OCIO::ROLE_SCENE_LINEAR);
+        auto group = OCIO::GroupTransform::Create();
+        group->appendTransform(to_linear);
+        group->appendTransform(exposure_transform(params.exposure));
+        group->appendTransform(to_target);
+        processor = config->getProcessor(group, direction);
       }
       m.cpu = processor->getDefaultCPUProcessor();
     } catch (const OCIO::Exception& e) {
@@ -311,13 +340,17 @@ OutputTransform::OutputTransform(const OutputTransformParams& params)
     dvt->setDisplay(m.display.c_str());
     dvt->setView(m.view.c_str());
     OCIO::ConstProcessorRcPtr processor;
-    if (params.looks.empty()) {
+    if (params.looks.empty() && params.exposure == 0) {
       processor = config->getProcessor(dvt, direction);
     } else {
+      // OCIO's viewing pipeline: looks, and the exposure as its scene-linear correction.
       auto pipeline = OCIO::LegacyViewingPipeline::Create();
       pipeline->setDisplayViewTransform(dvt);
-      pipeline->setLooksOverrideEnabled(true);
-      pipeline->setLooksOverride(join(params.looks).c_str());
+      if (!params.looks.empty()) {
+        pipeline->setLooksOverrideEnabled(true);
+        pipeline->setLooksOverride(join(params.looks).c_str());
+      }
+      if (params.exposure != 0) pipeline->setLinearCC(exposure_transform(params.exposure));
       processor = pipeline->getProcessor(config, config->getCurrentContext());
       // The legacy pipeline has no direction of its own: invert the transforms it built.
       if (params.inverse)
@@ -355,6 +388,11 @@ std::string OutputTransform::description() const {
   std::string target = m.output_space.empty() ? m.display + " / " + m.view : m.output_space;
   std::string s = m.inverse ? target + " -> " + m.input_space : m.input_space + " -> " + target;
   if (!m.looks.empty()) s += " (looks: " + join(m.looks) + ")";
+  if (m.exposure != 0) {
+    char stops[32];
+    std::snprintf(stops, sizeof stops, "%+g", m.exposure);
+    s += std::string(" (exposure ") + stops + " stops)";
+  }
   return s;
 }
 

@@ -27,6 +27,9 @@ struct OutputTransformParams {
   std::vector<std::string> looks;  ///< applied in order, in their process spaces
   std::string output_space;        ///< non-empty: to this colour space instead of a display
   bool inverse = false;            ///< the inverse: from the target back to input_space
+  /// Exposure in stops, applied in scene-linear (the config's scene_linear role) before the
+  /// view or the target space: +1 doubles the light. 0 adds nothing to the transform.
+  double exposure = 0;
 };
 
 /// The config path OutputTransform would use for `explicit_config` (see above).
