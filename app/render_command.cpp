@@ -36,6 +36,7 @@ struct RenderOptions {
   std::string bvh_quality = "auto";
   std::vector<std::string> looks;
   double exposure = 0;
+  bool strict = false;
   int width = 0, height = 0, threads = 0, reflection_depth = -1;
   std::string seed;
   bool half = false, quiet = false;
@@ -102,6 +103,23 @@ nlohmann::json stats_json(const RenderStats& s, double load, const LoadTimes& lo
   for (const auto& [key, value] : s.parameters) own[key] = parameter_json(value);
   for (const auto& [name, value] : s.counters) own[name] = value;
   return j;
+}
+
+// Options given that do nothing for this input and these outputs: said, since a user who gives
+// one expects it to matter.
+std::vector<std::string> options_without_effect(const RenderOptions& o, const po::variables_map& vm,
+                                                const Scene& scene) {
+  std::vector<std::string> out;
+  if (vm.count("light") && file_extension(o.input) == "json")
+    out.push_back("--light has no effect on a JSON scene (it picks a bare mesh's default light)");
+  if (o.png_path.empty())
+    for (const char* flag : {"display", "view", "look", "exposure", "config"})
+      if (vm.count(flag))
+        out.push_back(std::string("--") + flag +
+                      " has no effect without --png (the EXR is "
+                      "scene-linear)");
+  if (scene.lights.empty()) out.push_back("the scene has no lights: only the background shows");
+  return out;
 }
 
 // Digits only, and at most 2^64 - 1 (std::stoull alone takes "-1" and wraps it).
@@ -171,7 +189,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   add("bvh-quality", po::value(&o.bvh_quality),
       "BVH build: auto (default: low when the triangles outnumber half the pixels times the "
       "lights, else medium), low, medium, high");
-  add("quiet,q", po::bool_switch(&o.quiet), "no progress output");
+  add("strict", po::bool_switch(&o.strict), "treat warnings as errors (no output is written)");
+  add("quiet,q", po::bool_switch(&o.quiet), "no progress output, no \"wrote\" lines");
   if (auto exit = parse_command_line("render", args, opts, {{"input", &o.input}}, vm)) return exit;
   auto usage_error = [](const std::string& what) { return app::usage_error("render", what); };
   if (o.input.empty()) return usage_error("no scene or mesh file given");
@@ -311,10 +330,16 @@ int render_command(const std::vector<std::string>& args) {
     params.progress = [&bar](size_t done, size_t total) { bar.update(done, total); };
     RenderResult result = render(scene, params);
     bar.finish();
-    result.stats.warnings.insert(result.stats.warnings.begin(), scene.warnings.begin(),
-                                 scene.warnings.end());
-    for (const std::string& w : result.stats.warnings)
+    std::vector<std::string>& warnings = result.stats.warnings;
+    warnings.insert(warnings.begin(), scene.warnings.begin(), scene.warnings.end());
+    const std::vector<std::string> unused = options_without_effect(o, vm, scene);
+    warnings.insert(warnings.begin(), unused.begin(), unused.end());
+    for (const std::string& w : warnings)
       if (!o.quiet) std::fprintf(stderr, "penumbra render: warning: %s\n", w.c_str());
+    // --strict: a warning fails the run, before any output is written.
+    if (o.strict && !warnings.empty())
+      throw Error("--strict: " + std::to_string(warnings.size()) +
+                  " warning(s), the first: " + warnings.front());
 
     const OutputTimes output_times = write_images(o, result, display, outputs);
     if (!o.stats_path.empty()) {

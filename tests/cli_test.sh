@@ -44,6 +44,16 @@ grep -Eq "^rendering: +[0-9]+%, [0-9.]+ s elapsed, about [0-9.]+ s left$" "$work
   || fail "no progress lines on a non-terminal stderr: $(head -c 300 "$work/stderr")"
 grep -q $'\r' "$work/stderr" && fail "a redrawn bar went to a non-terminal stderr" || pass
 
+# Options that do nothing here are said; --strict makes that an error and writes nothing.
+"$bin" render "$data/meshes/bunny.obj" -o "$work/plain.exr" --look "Plus One Stop" --width 32 >/dev/null 2>"$work/stderr"
+grep -q "warning: --look has no effect without --png" "$work/stderr" && pass || fail "--look without --png is not said: $(cat "$work/stderr")"
+if "$bin" render "$data/meshes/bunny.obj" -o "$work/strict.exr" --exposure 1 --width 32 -q --strict 2>"$work/stderr"; then
+  fail "--strict with a warning succeeded"
+else
+  grep -q "strict: 1 warning(s), the first: --exposure has no effect" "$work/stderr" && pass || fail "--strict said: $(cat "$work/stderr")"
+  [ ! -e "$work/strict.exr" ] && pass || fail "--strict wrote its output anyway"
+fi
+
 # A real render of a bare mesh: EXR, PNG and stats appear; stats have the documented keys.
 if "$bin" render "$data/meshes/bunny.obj" -o "$work/bunny.exr" --png "$work/bunny.png" --stats "$work/stats.json" \
      --width 64 --height 48 --spp 8 --quiet >"$work/stdout" 2>"$work/stderr"; then

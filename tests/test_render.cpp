@@ -292,6 +292,27 @@ TEST_CASE("one side of the resolution alone keeps the camera's aspect ratio", "[
   CHECK(r.image.height == 12);
 }
 
+TEST_CASE("a light that faces away from everything, and a black image, are said", "[render]") {
+  // The rect light above the ground with its edges swapped: it shines up, at nothing.
+  RectLight away = kRect;
+  std::swap(away.edge_u, away.edge_v);
+  Scene scene = half_plane_scene(away);
+  scene.camera.width = 16, scene.camera.height = 12;
+  const RenderStats s = render(scene, RenderParams{}).stats;
+  auto said = [&](const char* what) {
+    return std::any_of(s.warnings.begin(), s.warnings.end(),
+                       [&](const std::string& w) { return w.find(what) != std::string::npos; });
+  };
+  CHECK(said("rect light 1 faces away from the whole scene"));
+  CHECK(said("the image is black"));
+  // The right way round: neither.
+  const RenderStats good = render(half_plane_scene(kRect), RenderParams{}).stats;
+  for (const std::string& w : good.warnings) {
+    CHECK(w.find("faces away") == std::string::npos);
+    CHECK(w.find("black") == std::string::npos);
+  }
+}
+
 TEST_CASE("bad render parameters are errors", "[render][errors]") {
   Scene scene = half_plane_scene(kRect);
   RenderParams p;

@@ -143,7 +143,9 @@ class SharedBuffer {
     struct stat st {};
     if (::fstat(fd_, &st) != 0 || st.st_size <= 0) return false;
     size_ = size_t(st.st_size);
-    data_ = ::mmap(nullptr, size_, PROT_READ, MAP_SHARED | MAP_POPULATE, fd_, 0);
+    // No MAP_POPULATE: the file has holes where the helper reserved more than it wrote, and
+    // populating those would allocate them.
+    data_ = ::mmap(nullptr, size_, PROT_READ, MAP_SHARED, fd_, 0);
     return data_ != MAP_FAILED;
   }
   const char* data() const { return static_cast<const char*>(data_); }

@@ -93,11 +93,17 @@ geometry::RawMesh read_checked(const std::string& path, MeshFileReport& report) 
   require_regular_input(path);
   // OpenMesh's OBJ reader allocates nothing by what a file declares (OBJ declares nothing), so
   // it can start before the file is checked, and the check runs beside it (on a 2.6M-triangle
-  // OBJ: 0.4 s of the check hidden behind the reader's 2.5 s). PLY and OFF readers allocate by
+  // OBJ: 0.25-0.4 s of the check hidden behind the reader's 2.5 s). PLY and OFF readers allocate by
   // their headers' counts: they start only once those are checked.
   Stopwatch helper_life;
   std::optional<geometry::IsolatedRead> early;
-  if (format == "obj") early.emplace(path, geometry::ReadHints{});
+  if (format == "obj") {
+    // Room for as many vertices and faces as the file could hold (a line is 8 bytes or more),
+    // reserved in the helper's memory file, whose pages exist only once written: no growing.
+    std::error_code ec;
+    const uint64_t most = uint64_t(std::filesystem::file_size(path, ec)) / 8;
+    early.emplace(path, geometry::ReadHints{false, ec ? 0 : most, ec ? 0 : most});
+  }
   const geometry::DeclaredCounts declared = geometry::read_declared_counts(path, format);
 
   // What the reader's arrays, the memory file they come back in and the mesh made of them take

@@ -14,7 +14,9 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <thread>
+#include <variant>
 
 #include "../backend/ray_queries.h"
 #include "../integrator/direct_light_estimator.h"
@@ -206,6 +208,34 @@ class TileRenderer {
 
 }  // namespace
 
+namespace {
+
+// Area lights that face away from every corner of the scene's bounds light nothing the camera
+// can see: almost always edges given in the wrong order. Said, not silently rendered black.
+void warn_lights_facing_away(const Scene& scene, std::vector<std::string>& warnings) {
+  const Bounds3 b = scene.bounds();
+  if (b.empty()) return;
+  for (size_t l = 0; l < scene.lights.size(); ++l) {
+    std::optional<std::pair<Vec3, Vec3>> plane;  // a point of the light and its front normal
+    if (const auto* r = std::get_if<RectLight>(&scene.lights[l])) plane = {{r->corner, r->normal()}};
+    if (const auto* p = std::get_if<PolygonLight>(&scene.lights[l]))
+      plane = {{p->centroid(), p->normal()}};
+    if (!plane) continue;  // lines shine all around
+    bool any_in_front = false;
+    for (int c = 0; c < 8 && !any_in_front; ++c) {
+      const Vec3 corner{c & 1 ? b.hi.x : b.lo.x, c & 2 ? b.hi.y : b.lo.y, c & 4 ? b.hi.z : b.lo.z};
+      any_in_front = dot(plane->second, corner - plane->first) > 0;
+    }
+    if (!any_in_front)
+      warnings.push_back(std::string(light_type_name(scene.lights[l])) + " light " +
+                         std::to_string(l + 1) +
+                         " faces away from the whole scene, so it lights nothing (are its "
+                         "edges or vertices in the opposite order?)");
+  }
+}
+
+}  // namespace
+
 const char* bvh_quality_name(BvhQuality quality) {
   switch (quality) {
     case BvhQuality::low:
@@ -243,6 +273,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   stats.threads = r.threads;
   stats.triangles = scene.triangle_count();
   stats.warnings = r.warnings;
+  warn_lights_facing_away(scene, stats.warnings);
 
   tbb::task_arena arena(r.threads);
   std::unique_ptr<backend::RayQueries> rays;
@@ -331,6 +362,14 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
                                     totals.queries.queries_by_width[w],
                                     totals.queries.active_by_width[w]});
   stats.estimate_thread_seconds = std::max(0.0, busy_seconds - stats.trace_thread_seconds);
+  // An all-black picture is never what was meant: say so (lights, camera, materials).
+  bool black = true;
+  for (const char* c : {"R", "G", "B"})
+    for (float v : img.at(c).values) black = black && v == 0;
+  if (black)
+    stats.warnings.push_back(
+        "the image is black: no light reaches what the camera sees (check the lights' "
+        "positions and facing, the camera, and the materials' albedo)");
   return result;
 }
 
