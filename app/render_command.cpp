@@ -32,6 +32,7 @@ namespace {
 // What the command line asks for.
 struct RenderOptions {
   std::string input, exr_path, png_path, stats_path, integrator, config, display, view, light;
+  std::string up = "y";
   std::string exr_compression = "zip";
   std::string bvh_quality = "auto";
   std::vector<std::string> looks;
@@ -112,6 +113,8 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
   std::vector<std::string> out;
   if (vm.count("light") && file_extension(o.input) == "json")
     out.push_back("--light has no effect on a JSON scene (it picks a bare mesh's default light)");
+  if (vm.count("up") && file_extension(o.input) == "json")
+    out.push_back("--up has no effect on a JSON scene (it turns a bare mesh)");
   if (o.png_path.empty())
     for (const char* flag : {"display", "view", "look", "exposure", "config"})
       if (vm.count(flag))
@@ -176,6 +179,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   add("threads", po::value(&o.threads), "render threads (default: all cores)");
   add("seed", po::value(&o.seed), "sampler seed (default: the scene's, else 0)");
   add("light", po::value(&o.light), "default light of a bare mesh: rect (default) or linear");
+  add("up", po::value(&o.up),
+      "a bare mesh's up axis: x, y (default), z (Blender's: -y faces the viewer), -x, -y, -z");
   add("config", po::value(&o.config), "OCIO config (default: $OCIO, else the bundled config)");
   add("display", po::value(&o.display), "OCIO display for the PNG (default: the config's)");
   add("view", po::value(&o.view), "OCIO view for the PNG (default: the display's)");
@@ -207,6 +212,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   if (!bvh_quality_named(o.bvh_quality))
     return usage_error("--bvh-quality must be auto, low, medium or high, not '" + o.bvh_quality +
                        "'");
+  if (!up_axis_named(o.up))
+    return usage_error("--up must be x, y, z, -x, -y or -z, not '" + o.up + "'");
   if (!o.light.empty() && o.light != "rect" && o.light != "linear")
     return usage_error("--light must be rect or linear, not '" + o.light + "'");
   // Every value is checked here, so that a bad one is a usage error (exit 2) before any work.
@@ -322,6 +329,7 @@ int render_command(const std::vector<std::string>& args) {
     Stopwatch load;
     SceneLoadOptions load_options;
     load_options.default_light = o.light == "linear" ? DefaultLight::linear : DefaultLight::rect;
+    load_options.up = *up_axis_named(o.up);  // checked by parse_render_options
     Scene scene = load_scene(o.input, load_options);
     for (const std::string& file : scene.files) outputs.add_input(file);
     const double load_seconds = load.seconds();

@@ -156,7 +156,7 @@ refused "N3 a camera beyond float" "camera.json: /camera/position/0: value 1e+39
 sed 's/"fov": 35,/"fov": 35, "fov": 170,/' scene-ok.json >dup.json
 refused "N4 a duplicate key" "dup.json: /camera/fov: duplicate key 'fov'" render dup.json -o keep.exr "${small[@]}"
 for bad in "--seed=-1" "--threads=-1" "--threads=10000" "--width=0" "--spp=0" "--exr-compression=lzma" \
-           "--bvh-quality=best" "--exposure=nan" "--exposure=100"; do
+           "--bvh-quality=best" "--exposure=nan" "--exposure=100" "--up=w"; do
   "$bin" render "$bunny" -o keep.exr --height 16 -q "$bad" >/dev/null 2>stderr
   rc=$?
   [ $rc -eq 2 ] && pass || fail "N5 $bad exits $rc, not 2 (a bad option value): $(cat stderr)"

@@ -237,3 +237,30 @@ TEST_CASE("programs can register their own scene loaders", "[scene]") {
   Scene s = load_scene("anything.TESTFMT");
   CHECK(s.triangle_count() == 3);
 }
+
+TEST_CASE("a bare mesh's up axis is turned to y by an exact rotation (--up)", "[scene]") {
+  // Each axis goes to +y, and the turn is a rotation (right-handed frames stay right-handed).
+  const std::pair<UpAxis, Vec3> axes[] = {
+      {UpAxis::x, {1, 0, 0}},        {UpAxis::y, {0, 1, 0}},        {UpAxis::z, {0, 0, 1}},
+      {UpAxis::minus_x, {-1, 0, 0}}, {UpAxis::minus_y, {0, -1, 0}}, {UpAxis::minus_z, {0, 0, -1}}};
+  for (const auto& [axis, direction] : axes) {
+    CHECK(turn_up_to_y(direction, axis) == Vec3{0, 1, 0});
+    const Vec3 x = turn_up_to_y({1, 0, 0}, axis), y = turn_up_to_y({0, 1, 0}, axis);
+    CHECK(cross(x, y) == turn_up_to_y({0, 0, 1}, axis));
+  }
+  CHECK(up_axis_named("-z") == UpAxis::minus_z);
+  CHECK_FALSE(up_axis_named("up"));
+  // Blender's convention: a z-up mesh with --up z is the y-up mesh, vertex for vertex, so it
+  // renders the same picture.
+  const Scene y_up = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj");
+  TriangleMesh z_up = y_up.meshes.back().mesh;
+  for (Vec3& p : z_up.positions) p = {p.x, -p.z, p.y};  // what Blender's exporter writes
+  for (Vec3& n : z_up.normals) n = {n.x, -n.z, n.y};
+  SceneLoadOptions options;
+  options.up = UpAxis::z;
+  const Scene turned = make_bare_mesh_scene(z_up, "bunny-z", options);
+  CHECK(turned.meshes.back().mesh.positions == y_up.meshes.back().mesh.positions);
+  RenderParams p;
+  p.width = 40, p.height = 30;
+  CHECK(render(turned, p).image.at("R").values == render(y_up, p).image.at("R").values);
+}

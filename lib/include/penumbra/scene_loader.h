@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,8 +18,20 @@ namespace penumbra {
 enum class DefaultLight { rect, linear };
 
 /// Options for loading a scene.
+/// Which way is up in a mesh file: the bare-mesh rig turns that axis to +y (the ground goes
+/// under the mesh along it). `z` follows Blender's convention, z up and -y towards the viewer
+/// of a front view: the mesh is seen as if turned by (x, y, z) -> (x, z, -y).
+enum class UpAxis { x, y, z, minus_x, minus_y, minus_z };
+
+/// "x", "y", "z", "-x", "-y", "-z", or none.
+std::optional<UpAxis> up_axis_named(const std::string& name);
+/// The rotation that turns `up` to +y (exact: a permutation with signs), applied to a point or
+/// a normal.
+Vec3 turn_up_to_y(Vec3 v, UpAxis up);
+
 struct SceneLoadOptions {
   DefaultLight default_light = DefaultLight::rect;  ///< bare meshes only
+  UpAxis up = UpAxis::y;                            ///< bare meshes only
 };
 
 /// A loader: reads `path` into a Scene or throws InputError.
@@ -47,8 +60,9 @@ Scene load_json_scene(const std::string& path, const SceneLoadOptions& options =
 Scene parse_json_scene(const std::string& text, const std::string& name,
                        const std::string& base_dir);
 
-/// Wraps a mesh into a scene: camera framing its bounds (y up), a ground plane under it and a
-/// default light that casts a visible soft shadow on the ground.
+/// Wraps a mesh into a scene: the mesh turned so that options.up is +y, a camera framing its
+/// bounds, a ground plane under it and a default light that casts a visible soft shadow on the
+/// ground.
 Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
                            const SceneLoadOptions& options = {});
 

@@ -6,8 +6,40 @@
 #include "penumbra/scene_loader.h"
 
 namespace penumbra {
+
+std::optional<UpAxis> up_axis_named(const std::string& name) {
+  static const std::pair<const char*, UpAxis> names[] = {
+      {"x", UpAxis::x},        {"y", UpAxis::y},        {"z", UpAxis::z},
+      {"-x", UpAxis::minus_x}, {"-y", UpAxis::minus_y}, {"-z", UpAxis::minus_z}};
+  for (const auto& [text, axis] : names)
+    if (name == text) return axis;
+  return std::nullopt;
+}
+
+Vec3 turn_up_to_y(Vec3 v, UpAxis up) {
+  // Rotations (determinant +1), so windings and normals stay as they were.
+  switch (up) {
+    case UpAxis::x:
+      return {-v.y, v.x, v.z};  // about z by +90 degrees
+    case UpAxis::minus_x:
+      return {v.y, -v.x, v.z};  // about z by -90 degrees
+    case UpAxis::z:
+      return {v.x, v.z, -v.y};  // Blender's: about x by -90 degrees
+    case UpAxis::minus_z:
+      return {v.x, -v.z, v.y};  // about x by +90 degrees
+    case UpAxis::minus_y:
+      return {v.x, -v.y, -v.z};  // about x by 180 degrees
+    default:
+      return v;
+  }
+}
+
 Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
                            const SceneLoadOptions& options) {
+  if (options.up != UpAxis::y) {
+    for (Vec3& p : mesh.positions) p = turn_up_to_y(p, options.up);
+    for (Vec3& n : mesh.normals) n = turn_up_to_y(n, options.up);
+  }
   Bounds3 b = mesh.bounds();
   if (b.empty() || !(b.radius() > 0)) throw InputError(name, "", "mesh has no extent to frame");
   const Vec3 c = b.center();
