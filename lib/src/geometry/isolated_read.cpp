@@ -361,8 +361,12 @@ int mesh_reader_main(int argc, char** argv) {
   const uint64_t capacity =
       std::max<uint64_t>(64 * vertices + 32 * faces, ec ? 0 : 8 * file_bytes) + (16u << 20);
   SharedArena arena(kMeshFd, size_t(std::min<uint64_t>(capacity, uint64_t(1) << 40)));
+  // Reserving is free in the mapped memory file (its pages exist once written); on the heap it
+  // is not, and a hint may be far above what the file holds: then the arrays grow instead.
+  const bool reserve = arena.mapped();
   const HelperResult result =
-      read_with_openmesh(argv[1], std::string(argv[2]) == "binary", vertices, faces, &arena);
+      read_with_openmesh(argv[1], std::string(argv[2]) == "binary", reserve ? vertices : 0,
+                         reserve ? faces : 0, &arena);
   const double parse_seconds = parse.seconds();
   const FlatMesh& mesh = result.mesh;
   const bool triangles = mesh.all_triangles();

@@ -36,6 +36,8 @@ class SharedArena final : public std::pmr::memory_resource {
   /// The file offset of `bytes` at `data`: where it is, when it lies in the file; else it is
   /// appended. False when the file cannot be written.
   bool place(const void* data, size_t bytes, uint64_t& offset);
+  /// Whether the memory file is mapped (else allocations come from the heap).
+  bool mapped() const { return base_ != nullptr; }
   /// Writes the header and its offset after everything placed, and trims the file.
   bool finish(const std::string& header);
 
