@@ -315,8 +315,8 @@ int render_command(const std::vector<std::string>& args) {
     add_outputs(o, outputs);
     // The display transform next: a bad config, display or view fails before any work.
     std::optional<color::OutputTransform> display;
+    color::OutputTransformParams display_params;
     if (!o.png_path.empty()) {
-      color::OutputTransformParams display_params;
       display_params.config = o.config;
       display_params.display = o.display;
       display_params.view = o.view;
@@ -332,6 +332,13 @@ int render_command(const std::vector<std::string>& args) {
     load_options.up = *up_axis_named(o.up);  // checked by parse_render_options
     Scene scene = load_scene(o.input, load_options);
     for (const std::string& file : scene.files) outputs.add_input(file);
+    // The scene's own exposure (the bare-mesh rig's), unless --exposure says otherwise: the
+    // display is built again, which costs milliseconds.
+    if (display && !vm.count("exposure") && scene.exposure != 0) {
+      color::OutputTransformParams exposed = display_params;
+      exposed.exposure = scene.exposure;
+      display.emplace(exposed);
+    }
     const double load_seconds = load.seconds();
 
     ProgressBar bar("rendering", progress_style(o.quiet));

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "ground_scene.h"
+#include "penumbra/color/output_transform.h"
 #include "penumbra/error.h"
 #include "penumbra/irradiance.h"
 #include "penumbra/mesh_io.h"
@@ -311,6 +312,26 @@ TEST_CASE("a light that faces away from everything, and a black image, are said"
     CHECK(w.find("faces away") == std::string::npos);
     CHECK(w.find("black") == std::string::npos);
   }
+}
+
+TEST_CASE("the bare-mesh rig is exposed so that its brightest surfaces do not clip", "[render]") {
+  const Scene scene = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj");
+  CHECK(scene.exposure < 0);
+  CHECK(scene.exposure >= -2);
+  RenderParams p;
+  p.width = 96, p.height = 72;
+  const Image image = render(scene, p).image;
+  auto clipped = [&](double exposure) {
+    color::OutputTransformParams params;
+    params.exposure = exposure;
+    const std::vector<uint8_t> rgba = color::OutputTransform(params).to_8bit(image);
+    size_t n = 0;
+    for (size_t i = 0; i < rgba.size(); i += 4)
+      n += rgba[i] == 255 || rgba[i + 1] == 255 || rgba[i + 2] == 255;
+    return double(n) / double(rgba.size() / 4);
+  };
+  CHECK(clipped(0) > 0.001);                // unexposed, the lit side of the bunny clips
+  CHECK(clipped(scene.exposure) <= 0.001);  // exposed, (almost) nothing does
 }
 
 TEST_CASE("bad render parameters are errors", "[render][errors]") {

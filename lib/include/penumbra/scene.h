@@ -41,6 +41,9 @@ struct Scene {
   std::vector<std::string> files;     ///< every file it was read from: the scene file, its meshes
   std::vector<std::string> warnings;  ///< what loading left out (degenerate faces), to be said
   LoadTimes load_times;               ///< where loading it took its time (loaders fill it in)
+  /// The display exposure in stops the scene asks for (the PNG's; the EXR stays as rendered):
+  /// the bare-mesh rig's keeps its brightest surfaces from clipping.
+  double exposure = 0;
 
   size_t triangle_count() const;
   Bounds3 bounds() const;

@@ -1,6 +1,8 @@
 // A bare mesh file is a scene too: frame it, put it on a ground plane, light it so a soft
 // shadow falls where the camera sees it.
 
+#include <cmath>
+
 #include "penumbra/error.h"
 #include "penumbra/irradiance.h"
 #include "penumbra/scene_loader.h"
@@ -66,6 +68,8 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
   const Vec3 centre{c.x - 1.3f * r, b.hi.y + 2.2f * r, c.z + 0.4f * r};
   const Vec3 ground_point{c.x, b.lo.y, c.z};
   const Vec3 up{0, 1, 0};
+  const Vec3 top{c.x, b.hi.y, c.z};
+  float peak_irradiance = 0;
   if (options.default_light == DefaultLight::rect) {
     // cross(edge_u, edge_v) = (1,0,0) x (0,0,1) = -y: it shines down.
     RectLight light{centre - Vec3{size / 2, 0, size / 2}, {size, 0, 0}, {0, 0, size}, {1, 1, 1}};
@@ -74,6 +78,7 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
     float e = luminance(rect_irradiance(light, ground_point, up));
     light.radiance = Vec3{1.0f, 0.96f, 0.9f} * float(kPi / e);
     scene.lights.push_back(light);
+    peak_irradiance = luminance(rect_irradiance(light, top, normalize(centre - top)));
   } else {
     // A tube of about the rect's diagonal, along x, scaled to the same irradiance.
     const float len = 1.4f * size;
@@ -81,7 +86,12 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
     float e = luminance(linear_irradiance(light, ground_point, up));
     light.intensity = Vec3{1.0f, 0.96f, 0.9f} * float(kPi / e);
     scene.lights.push_back(light);
+    peak_irradiance = luminance(linear_irradiance(light, top, normalize(centre - top)));
   }
+  // Exposure: the brightest the mesh gets is about a surface at its top facing the light; the
+  // display is exposed (in quarter stops) so that it stays below 1.0 instead of clipping.
+  const double peak_radiance = 0.8 * double(peak_irradiance) / kPi;  // the mesh's albedo
+  if (peak_radiance > 1) scene.exposure = -std::ceil(4 * std::log2(peak_radiance)) / 4;
   return scene;
 }
 
