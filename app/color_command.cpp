@@ -4,7 +4,6 @@
 
 #include <boost/program_options.hpp>
 
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -134,7 +133,7 @@ int color_command(const std::vector<std::string>& args) {
     if (!to.empty() && (!display.empty() || !view.empty()))
       return usage("--to and --display/--view are alternatives: give one");
     if (half && full_float) return usage("--half and --float are alternatives");
-    if (!std::isfinite(exposure) || std::fabs(exposure) > 64)
+    if (!color::is_valid_exposure(exposure))
       return usage("--exposure must be a finite number of stops within +-64");
 
     OutputSet outputs;  // checked first; the output may not replace the input or the config

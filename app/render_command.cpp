@@ -8,7 +8,6 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -119,8 +118,7 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
     for (const char* flag : {"display", "view", "look", "exposure", "config"})
       if (vm.count(flag))
         out.push_back(std::string("--") + flag +
-                      " has no effect without --png (the EXR is "
-                      "scene-linear)");
+                      " has no effect without --png (the EXR is scene-linear)");
   if (scene.lights.empty()) out.push_back("the scene has no lights: only the background shows");
   return out;
 }
@@ -207,7 +205,7 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   if (!color::exr_compression_named(o.exr_compression))
     return usage_error("--exr-compression must be none, zip, piz or dwaa, not '" +
                        o.exr_compression + "'");
-  if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 64)
+  if (!color::is_valid_exposure(o.exposure))
     return usage_error("--exposure must be a finite number of stops within +-64");
   if (!bvh_quality_named(o.bvh_quality))
     return usage_error("--bvh-quality must be auto, low, medium or high, not '" + o.bvh_quality +

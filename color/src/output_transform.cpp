@@ -237,6 +237,12 @@ std::string color_space_of_exr(const std::string& config_arg, const ExrFileInfo&
   return {};
 }
 
+bool is_valid_exposure(double stops) {
+  return std::isfinite(stops) && std::fabs(stops) <= 64;
+}
+
+namespace {
+
 // A scale of 2^stops on every channel, in whatever space it is applied in.
 OCIO::TransformRcPtr exposure_transform(double stops) {
   const double k = std::exp2(stops);
@@ -245,6 +251,8 @@ OCIO::TransformRcPtr exposure_transform(double stops) {
   t->setMatrix(m44);
   return t;
 }
+
+}  // namespace
 
 struct OutputTransform::Impl {
   std::string config_path, input_space, display, view, output_space;
@@ -261,7 +269,7 @@ OutputTransform::OutputTransform(const OutputTransformParams& params)
   m.looks = params.looks;
   m.inverse = params.inverse;
   m.exposure = params.exposure;
-  if (!std::isfinite(params.exposure) || std::fabs(params.exposure) > 64)
+  if (!is_valid_exposure(params.exposure))
     throw InputError("exposure " + std::to_string(params.exposure) +
                      " stops: must be finite and within +-64");
   OCIO::ConstConfigRcPtr config = open_config(m.config_path);

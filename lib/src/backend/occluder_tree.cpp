@@ -75,7 +75,6 @@ struct OccluderTree::Impl {
   RTCBVH bvh = nullptr;
   const Node* root = nullptr;
   Bounds3 bounds;
-  std::string error;
 
   explicit Impl(const Scene& s) : scene(s) {}
   ~Impl() {

@@ -31,11 +31,12 @@ std::string shortest_text(double x) {
   return text;
 }
 
-bool is_index(const std::string& token, uint64_t limit, uint64_t* value = nullptr) {
+bool is_index(std::string_view token, uint64_t limit, uint64_t* value = nullptr) {
   if (token.empty() || token.size() > 19) return false;
   for (char c : token)
     if (c < '0' || c > '9') return false;
-  const uint64_t v = std::stoull(token);
+  uint64_t v = 0;
+  std::from_chars(token.data(), token.data() + token.size(), v);  // 19 digits always fit
   if (value) *value = v;
   return v < limit;
 }
@@ -75,8 +76,6 @@ struct PlyElement {
   std::vector<bool> is_face_indices;
 };
 
-// Every token of an ascii PLY body is a number, and lists have sane counts; the first face that
-// indexes a missing vertex or repeats one is remembered in counts.suspect_face.
 // The whitespace-separated tokens of a stream, read in large chunks: `in >> token` into a
 // string cost 0.6 s on an 871k-triangle ascii PLY, this a fifth of it.
 class Tokens {
@@ -153,32 +152,33 @@ bool is_number(std::string_view token, double* value = nullptr) {
   return end == text + token.size();
 }
 
-// strtod and strtoll on [p, end) (NUL-terminated at end), by from_chars where it reads the
-// number (several times faster), else by the C functions: the end of the number, or p.
-const char* parse_double(const char* p, const char* end, double& x) {
+// strtod or strtoll (`c_parse`) on [p, end), NUL-terminated at end, by from_chars where it
+// reads the number (several times faster), else by the C function: the end of the number, or p.
+template <typename T, typename CParse>
+const char* parse_number(const char* p, const char* end, T& x, CParse c_parse) {
   const char* q = p;
   while (q < end && (*q == ' ' || *q == '\t')) ++q;
   const auto [ptr, ec] = std::from_chars(q, end, x);
   if (ec == std::errc() && ptr != q) return ptr;
   char* c_end = nullptr;
-  x = std::strtod(p, &c_end);
+  x = c_parse(p, &c_end);
   return c_end;
 }
 
+const char* parse_double(const char* p, const char* end, double& x) {
+  return parse_number(p, end, x, [](const char* s, char** e) { return std::strtod(s, e); });
+}
+
 const char* parse_integer(const char* p, const char* end, long long& x) {
-  const char* q = p;
-  while (q < end && (*q == ' ' || *q == '\t')) ++q;
-  const auto [ptr, ec] = std::from_chars(q, end, x);
-  if (ec == std::errc() && ptr != q) return ptr;
-  char* c_end = nullptr;
-  x = std::strtoll(p, &c_end, 10);
-  return c_end;
+  return parse_number(p, end, x, [](const char* s, char** e) { return std::strtoll(s, e, 10); });
 }
 
 std::string first_chars(std::string_view token) {
   return std::string(token.substr(0, 40));
 }
 
+// Every token of an ascii PLY body is a number, and lists have sane counts; the first face that
+// indexes a missing vertex or repeats one is remembered in counts.suspect_face.
 void check_ply_ascii_body(const std::string& path, std::istream& in,
                           const std::vector<PlyElement>& elements, DeclaredCounts& counts) {
   Tokens tokens(in);
@@ -194,7 +194,7 @@ void check_ply_ascii_body(const std::string& path, std::istream& in,
         if (list) {
           if (!tokens.next(token))
             throw InputError(path, where(), "the file ends early (truncated)");
-          if (!is_index(std::string(token), kMaxPolygon + 1, &items))
+          if (!is_index(token, kMaxPolygon + 1, &items))
             throw InputError(path, where(), "bad list count '" + first_chars(token) + "'");
         }
         face.clear();

@@ -35,9 +35,8 @@ struct FlatMesh {
   std::pmr::vector<uint32_t> face_sizes;
   std::pmr::vector<uint32_t> indices;
   size_t faces = 0;
-  bool triangles_only = true;
+  bool triangles_only = true;  ///< every face so far is a triangle
 
-  bool all_triangles() const { return triangles_only; }
   /// Records a face of `size` vertices (after its indices).
   void add_face_size(uint32_t size) {
     if (size != 3 && triangles_only) face_sizes.assign(faces, 3), triangles_only = false;

@@ -17,7 +17,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -31,6 +30,7 @@
 #include "penumbra/cancel.h"
 #include "penumbra/error.h"
 #include "penumbra/stopwatch.h"
+#include "penumbra/text.h"
 
 extern char** environ;
 
@@ -103,11 +103,9 @@ HelperResult read_with_openmesh(const std::string& path, bool binary, uint64_t v
   {
     OmerrCapture capture;
     try {
-      const std::string ext = std::filesystem::path(path).extension().string();
-      const bool om = ext.size() == 3 && ext[0] == '.' && std::tolower(ext[1]) == 'o' &&
-                      std::tolower(ext[2]) == 'm';
-      result.ok = om ? read_through_polymesh(path, options, result.mesh)
-                     : OpenMesh::IO::IOManager().read(path, importer, options);
+      result.ok = file_extension(path) == "om"
+                      ? read_through_polymesh(path, options, result.mesh)
+                      : OpenMesh::IO::IOManager().read(path, importer, options);
     } catch (const std::bad_alloc&) {
       result.bad_alloc = true;
     } catch (const std::exception& e) {
@@ -241,13 +239,12 @@ bool wait_until_closed(int fd, double timeout) {
 }  // namespace
 
 struct IsolatedRead::State {
-  std::string path;
   double timeout = 60;
   SharedBuffer shared;
   int pipe = -1;
   pid_t child = -1;
   RawMesh raw;
-  explicit State(const std::string& p) : path(p), shared(p) {}
+  explicit State(const std::string& path) : shared(path) {}
 };
 
 IsolatedRead::IsolatedRead(const std::string& path, const ReadHints& given)
@@ -369,7 +366,7 @@ int mesh_reader_main(int argc, char** argv) {
                          reserve ? faces : 0, &arena);
   const double parse_seconds = parse.seconds();
   const FlatMesh& mesh = result.mesh;
-  const bool triangles = mesh.all_triangles();
+  const bool triangles = mesh.triangles_only;
   TransferHeader out(arena);
   const uint8_t flags[4] = {result.ok, result.bad_alloc, result.has_normals, triangles};
   out.bytes(flags, 4);
@@ -377,7 +374,6 @@ int mesh_reader_main(int argc, char** argv) {
   out.text(result.error);
   out.array(mesh.positions);
   out.array(mesh.normals);
-  // No face sizes when every face is a triangle: 4 bytes a face that need not be touched.
   out.array(mesh.face_sizes);  // empty when every face is a triangle
   out.array(mesh.indices);
   out.array(mesh.texcoords);

@@ -175,7 +175,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     std::vector<uint32_t> tests;
     SampleCache cache;
     std::vector<Patch> level, next;
-    std::vector<uint32_t> patch_samples;  // per patch of the level: its sample indices
+    std::vector<uint32_t> patch_samples;            // per patch of the level: its sample indices
+    std::vector<const ShadingPoint*> shaft_points;  // a region's unsolved points, for its shaft
   };
 
   // ---- shafts -------------------------------------------------------------------------------
@@ -205,7 +206,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // by all of it: the closed form, solved, with no ray. Exactly what tracing would give (every
   // ray would be unblocked), so proofs change no pixel, only what it cost.
   bool prove_lit(Workspace& ws, int x0, int y0, int w, int h, size_t l) const {
-    std::vector<const ShadingPoint*> points;
+    std::vector<const ShadingPoint*>& points = ws.shaft_points;
+    points.clear();
     for (int y = y0; y < y0 + h; ++y)
       for (int x = x0; x < x0 + w; ++x)
         if (ws.point(ws.index(x, y)).valid && !ws.result(ws.index(x, y), l).solved)

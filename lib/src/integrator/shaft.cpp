@@ -12,10 +12,6 @@ namespace {
 // planes never pulls the shaft inside a ray.
 constexpr float kPad = 1e-5f;
 
-float axis(Vec3 v, int a) {
-  return v[a];
-}
-
 }  // namespace
 
 Shaft::Shaft(const std::vector<const ShadingPoint*>& points, const std::vector<Vec3>& light_hull) {
@@ -40,7 +36,7 @@ Shaft::Shaft(const std::vector<const ShadingPoint*>& points, const std::vector<V
       for (int sa = 0; sa < 2; ++sa)
         for (int sb = 0; sb < 2; ++sb) {
           auto corner = [&](const Bounds3& box) {
-            return std::pair{axis(sa ? box.hi : box.lo, a), axis(sb ? box.hi : box.lo, b)};
+            return std::pair{(sa ? box.hi : box.lo)[a], (sb ? box.hi : box.lo)[b]};
           };
           const auto [la, lb] = corner(light);
           const auto [ra, rb] = corner(receivers);

@@ -206,10 +206,6 @@ class TileRenderer {
   const std::atomic<bool>* cancel_;
 };
 
-}  // namespace
-
-namespace {
-
 // Area lights that face away from every corner of the scene's bounds light nothing the camera
 // can see: almost always edges given in the wrong order. Said, not silently rendered black.
 void warn_lights_facing_away(const Scene& scene, std::vector<std::string>& warnings) {
@@ -217,7 +213,8 @@ void warn_lights_facing_away(const Scene& scene, std::vector<std::string>& warni
   if (b.empty()) return;
   for (size_t l = 0; l < scene.lights.size(); ++l) {
     std::optional<std::pair<Vec3, Vec3>> plane;  // a point of the light and its front normal
-    if (const auto* r = std::get_if<RectLight>(&scene.lights[l])) plane = {{r->corner, r->normal()}};
+    if (const auto* r = std::get_if<RectLight>(&scene.lights[l]))
+      plane = {{r->corner, r->normal()}};
     if (const auto* p = std::get_if<PolygonLight>(&scene.lights[l]))
       plane = {{p->centroid(), p->normal()}};
     if (!plane) continue;  // lines shine all around

@@ -32,6 +32,9 @@ struct OutputTransformParams {
   double exposure = 0;
 };
 
+/// Whether OutputTransform takes `stops` as an exposure: finite, within +-64.
+bool is_valid_exposure(double stops);
+
 /// The config path OutputTransform would use for `explicit_config` (see above).
 std::string resolve_config_path(const std::string& explicit_config);
 
