@@ -38,6 +38,7 @@ struct RenderOptions {
   double exposure = 0;
   bool strict = false;
   int width = 0, height = 0, threads = 0, reflection_depth = -1;
+  int pixel_samples = RenderParams::kDefaultPixelSamples;
   std::string seed;
   bool half = false, quiet = false;
   // Integrator parameters by key: the flag that sets one, and its text when given.
@@ -73,6 +74,9 @@ nlohmann::json stats_json(const RenderStats& s, double load, const LoadTimes& lo
       {"visibility_tests_per_pixel", double(s.visibility_tests) / (double(s.width) * s.height)},
       {"camera_rays", s.camera_rays},
       {"reflection_rays", s.reflection_rays},
+      {"pixel_samples", s.pixel_samples},
+      {"supersampled_pixels", s.supersampled_pixels},
+      {"extra_shaded_points", s.extra_shaded_points},
       {"seconds",
        {{"load", load},
         {"load_parts",
@@ -150,6 +154,14 @@ void add_integrator_options(po::options_description_easy_init& add, RenderOption
     option.flag = info.flag();
     add(option.flag.c_str(), po::value(&option.text), help.c_str());
   }
+  // Old names still work, and warn (the render's warnings say the new name).
+  for (const auto& [old_key, new_key] : renamed_parameters()) {
+    if (!by_key.count(new_key)) continue;
+    RenderOptions::ParameterOption& option = o.parameters[old_key];
+    option.flag = parameter_flag(old_key);
+    const std::string help = "old name of --" + parameter_flag(new_key) + " (warns)";
+    add(option.flag.c_str(), po::value(&option.text), help.c_str());
+  }
 }
 
 // Parses the command line; returns the exit code when the command should stop now.
@@ -168,6 +180,11 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   add("width", po::value(&o.width),
       "image width (default: the scene's; given alone, the height keeps the aspect ratio)");
   add("height", po::value(&o.height), "image height (default: the scene's; alone, likewise)");
+  add("pixel-samples", po::value(&o.pixel_samples),
+      ("camera samples in a pixel on an edge (adaptive anti-aliasing, box filter; 1: off; "
+       "default " +
+       std::to_string(RenderParams::kDefaultPixelSamples) + ")")
+          .c_str());
   add("integrator", po::value(&o.integrator),
       ("integrator: " + join(integrator_names()) + " (default: the scene's, else " +
        kDefaultIntegrator + ")")
@@ -219,6 +236,7 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   for (auto [flag, value, lo, hi] :
        {std::tuple{"--width", o.width, 1, max_side}, std::tuple{"--height", o.height, 1, max_side},
         std::tuple{"--threads", o.threads, 0, RenderParams::kMaxThreads},
+        std::tuple{"--pixel-samples", o.pixel_samples, 1, RenderParams::kMaxPixelSamples},
         std::tuple{"--reflection-depth", o.reflection_depth, 0, RenderLimits::kMaxReflectionDepth}})
     if (vm.count(flag + 2) && (value < lo || value > hi))
       return usage_error(std::string(flag) + " must be in [" + std::to_string(lo) + ", " +
@@ -242,6 +260,7 @@ RenderParams render_params(const RenderOptions& o, const po::variables_map& vm) 
   params.bvh_quality = *bvh_quality_named(o.bvh_quality);  // checked by parse_render_options
   if (vm.count("height")) params.height = o.height;
   params.threads = o.threads;
+  params.pixel_samples = o.pixel_samples;
   params.cancel = &cancel_flag();
   return params;
 }

@@ -12,3 +12,9 @@ target_include_directories(ray_throughput PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 add_executable(make_big_mesh make_big_mesh.cpp)
 target_link_libraries(make_big_mesh PRIVATE OpenMeshCore OpenMeshTools)
 target_compile_options(make_big_mesh PRIVATE -w)
+
+# Adaptive anti-aliasing against a supersampled reference: quality, time and tests.
+add_executable(antialiasing antialiasing.cpp)
+target_link_libraries(antialiasing PRIVATE penumbra penumbra_render)
+target_include_directories(antialiasing PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+target_compile_definitions(antialiasing PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -136,8 +136,8 @@ std::vector<Variant> variants() {
     return s;
   };
   IntegratorSettings brute, ratio;
-  brute.type = "brute", brute.set("spp", int64_t(100));
-  ratio.type = "ratio", ratio.set("spp", int64_t(100));
+  brute.type = "brute", brute.set("light_samples", int64_t(100));
+  ratio.type = "ratio", ratio.set("light_samples", int64_t(100));
   return {{"brute-100", "brute force, 100 samples per light", brute},
           {"ratio-100", "ratio estimator, 100 samples per light", ratio},
           {"adaptive", "adaptive, defaults (corner samples, packets, 8x8 blocks)",
@@ -167,6 +167,8 @@ Run render_run(const Scene& scene, const Variant& v, const Options& o, int res) 
   p.settings = v.settings;
   p.width = res, p.height = res;
   p.threads = o.threads;
+  // The integrators compared as such: one camera ray a pixel (bench/antialiasing measures AA).
+  p.pixel_samples = 1;
   const Stopwatch clock;
   RenderResult r = render(scene, p);
   Run run;
@@ -374,7 +376,7 @@ Image reference_image(const SceneBench& b, const std::string& text, const Option
   if (fs::exists(ref_path)) return color::read_exr(ref_path);
   std::fprintf(stderr, "  reference (%d samples)...\n", plan.ref_spp);
   Variant v{"reference", "", {}};
-  v.settings.type = "brute", v.settings.set("spp", int64_t(plan.ref_spp)), v.settings.seed = 4242;
+  v.settings.type = "brute", v.settings.set("light_samples", int64_t(plan.ref_spp)), v.settings.seed = 4242;
   Image reference = render_run(b.scene, v, o, plan.res).image;
   color::write_exr(ref_path, reference);
   return reference;
@@ -387,7 +389,7 @@ BruteCurve brute_curve(const SceneBench& b, const Options& o, const Plan& plan) 
     double err = 0, pen = 0, secs = 0, tests = 0;
     for (int s = 0; s < plan.seeds; ++s) {
       Variant v{"curve", "", {}};
-      v.settings.type = "brute", v.settings.set("spp", int64_t(n)),
+      v.settings.type = "brute", v.settings.set("light_samples", int64_t(n)),
       v.settings.seed = uint64_t(100 + s);
       Run r = render_run(b.scene, v, o, plan.res);
       const ImageMetrics m = compare_images(r.image, b.reference, b.mask);

@@ -65,7 +65,9 @@ add_library(penumbra_render
   src/integrator/integrators.cpp
   src/integrator/parameter_table.cpp
   src/integrator/monte_carlo.cpp
-  src/render/renderer.cpp)
+  src/render/renderer.cpp
+  src/render/tile_renderer.cpp
+  src/render/supersampled_reference.cpp)
 target_link_libraries(penumbra_render PUBLIC penumbra_scene PRIVATE penumbra_backend TBB::tbb)
 
 # The whole library for consumers.

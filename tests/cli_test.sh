@@ -33,7 +33,11 @@ expect_failure() {
 
 # --help on every command
 "$bin" --help | grep -q "render" && pass || fail "penumbra --help"
-"$bin" render --help | grep -q -- "--spp" && pass || fail "penumbra render --help"
+"$bin" render --help | grep -q -- "--light-samples" && pass || fail "penumbra render --help"
+# --spp is the old name of --light-samples: it still works, and says so.
+"$bin" render "$data/meshes/bunny.obj" -o "$work/spp.exr" --integrator brute --spp 2 --width 16 >/dev/null 2>"$work/stderr" \
+  && grep -q "warning: --spp is the old name of --light-samples" "$work/stderr" && pass \
+  || fail "--spp does not warn: $(cat "$work/stderr")"
 "$bin" bogus >/dev/null 2>&1 && fail "unknown command exits 0" || pass
 
 # Without --quiet: where the files went (stdout), and progress as lines (stderr is not a terminal).
@@ -56,12 +60,13 @@ fi
 
 # A real render of a bare mesh: EXR, PNG and stats appear; stats have the documented keys.
 if "$bin" render "$data/meshes/bunny.obj" -o "$work/bunny.exr" --png "$work/bunny.png" --stats "$work/stats.json" \
-     --width 64 --height 48 --spp 8 --quiet >"$work/stdout" 2>"$work/stderr"; then
+     --width 64 --height 48 --pixel-samples 1 --quiet >"$work/stdout" 2>"$work/stderr"; then
   pass
   for f in bunny.exr bunny.png stats.json; do [ -s "$work/$f" ] && pass || fail "render did not write $f"; done
   for key in visibility_tests camera_rays triangles width height integrator seconds load build render output \
              output_parts load_parts parse checks transfer prepare bvh_quality \
-             ns_per_visibility_test occlusion_queries lane_occupancy; do
+             ns_per_visibility_test occlusion_queries lane_occupancy pixel_samples supersampled_pixels \
+             extra_shaded_points; do
     grep -q "\"$key\"" "$work/stats.json" && pass || fail "stats.json lacks $key"
   done
   grep -q '"camera_rays": 3072' "$work/stats.json" && pass || fail "stats.json camera_rays is not 64*48"
@@ -69,7 +74,7 @@ if "$bin" render "$data/meshes/bunny.obj" -o "$work/bunny.exr" --png "$work/bunn
 else
   fail "render of bunny.obj failed: $(cat "$work/stderr")"
 fi
-"$bin" render "$data/meshes/bunny.obj" -o "$work/line.exr" --light linear --width 32 --height 24 --spp 4 -q \
+"$bin" render "$data/meshes/bunny.obj" -o "$work/line.exr" --light linear --width 32 --height 24 --light-samples 4 -q \
   && pass || fail "render --light linear"
 
 # Bad input

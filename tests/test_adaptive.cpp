@@ -157,7 +157,7 @@ TEST_CASE("on a grille of thin bars the adaptive estimate converges to the refer
   const Scene scene = ground_scene(kRect, grille(0.04f, 0.12f));
   RenderParams ref;
   ref.settings.type = "brute";
-  ref.settings.set("spp", 1024);
+  ref.settings.set("light_samples", 1024);
   const Image reference = render(scene, ref).image;
   ref.settings.seed = 99;
   // The reference's own noise: two independent references differ by sqrt(2) times it. (The

@@ -100,8 +100,9 @@ TEST_CASE("every integrator matches the exact soft shadow of a half-plane", "[re
       INFO(ic.type << " " << light_type_name(light));
       Scene scene = half_plane_scene(light);
       RenderParams params;
+      params.pixel_samples = 1;  // one camera ray a pixel: camera_rays counts pixels
       params.settings.type = ic.type;
-      if (ic.spp) params.settings.set("spp", ic.spp);
+      if (ic.spp) params.settings.set("light_samples", ic.spp);
       if (ic.max_depth) params.settings.set("max_depth", ic.max_depth);
       if (ic.initial_patches) params.settings.set("initial_patches", ic.initial_patches);
       RenderResult r = render(scene, params);
@@ -160,7 +161,7 @@ TEST_CASE("the image does not depend on thread count or tile size", "[render]") 
       if (adaptive)
         one.settings.set("patch_samples", placement);
       else
-        one.settings.set("spp", 37);
+        one.settings.set("light_samples", 37);
       RenderParams two = one;
       two.threads = 2;
       two.tile_size = 8;
@@ -175,7 +176,7 @@ TEST_CASE("the image does not depend on thread count or tile size", "[render]") 
   Scene scene = half_plane_scene(kRect);
   RenderParams one;
   one.settings.type = "brute";
-  one.settings.set("spp", 37);
+  one.settings.set("light_samples", 37);
   RenderParams other = one;
   other.settings.seed = 12345;
   CHECK(render(scene, other).image.at("R").values != render(scene, one).image.at("R").values);
@@ -251,8 +252,9 @@ TEST_CASE("a mirror floor shows the lit ceiling it reflects, exactly", "[render]
   s.camera = half_plane_scene(kRect).camera;
 
   RenderParams params;
+  params.pixel_samples = 1;  // one reflection a pixel
   params.settings.type = "brute";
-  params.settings.set("spp", 256);
+  params.settings.set("light_samples", 256);
   params.settings.reflection_depth = 0;
   RenderResult flat = render(s, params);
   float sum_flat = 0;
@@ -341,8 +343,8 @@ TEST_CASE("bad render parameters are errors", "[render][errors]") {
   CHECK_THROWS_AS(render(scene, p), InputError);
   p = {};
   p.settings.type = "brute";
-  p.settings.set("spp", -3);
-  CHECK_THROWS_WITH(render(scene, p), Catch::Contains("spp: value -3 out of range [1, 1048576]"));
+  p.settings.set("light_samples", -3);
+  CHECK_THROWS_WITH(render(scene, p), Catch::Contains("light_samples: value -3 out of range [1, 1048576]"));
   p = {};
   p.settings.set("max_depth", "deep", "", "--max-depth");
   CHECK_THROWS_WITH(render(scene, p),
@@ -357,7 +359,7 @@ TEST_CASE("bad render parameters are errors", "[render][errors]") {
                     Catch::Contains("unknown integrator parameter 'noise_treshold'"));
   p = {};
   p.settings.type = "brute";
-  p.settings.set("spp", 4);
+  p.settings.set("light_samples", 4);
   p.settings.set("max_depth", 6);  // an adaptive parameter: no effect, said so
   const RenderResult warned = render(scene, p);
   REQUIRE(warned.stats.warnings.size() == 1);

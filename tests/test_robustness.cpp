@@ -56,7 +56,7 @@ TEST_CASE("no pixel is NaN or Inf at any scale, for any integrator", "[robustnes
       INFO("scale " << scale << ", " << type);
       RenderParams p;
       p.settings.type = type;
-      if (type != "adaptive") p.settings.set("spp", 16);
+      if (type != "adaptive") p.settings.set("light_samples", 16);
       const RenderResult r = render(awkward_scene(scale), p);
       size_t bad = 0, lit = 0;
       for (const ImageChannel& c : r.image.channels)
@@ -74,7 +74,7 @@ TEST_CASE("the same scene at 1e-3 and 1e4 units gives the same image", "[robustn
   // Radiance does not depend on scale (no acne, no leaks, no offsets that stop scaling).
   RenderParams p;
   p.settings.type = "brute";
-  p.settings.set("spp", 64);
+  p.settings.set("light_samples", 64);
   const RenderResult small = render(awkward_scene(1e-3f), p), big = render(awkward_scene(1e4f), p),
                      unit = render(awkward_scene(1.0f), p);
   double worst_small = 0, worst_big = 0;
@@ -107,7 +107,7 @@ TEST_CASE("work beyond the limits is refused before it allocates", "[robustness]
   CHECK_THROWS_WITH(render(scene, p), Catch::Contains("resolution 40x30 out of range (1..32"));
   p = RenderParams{};
   p.settings.type = "brute";
-  p.settings.set("spp", 1000);
+  p.settings.set("light_samples", 1000);
   p.limits.max_samples_per_pixel = 999;
-  CHECK_THROWS_WITH(render(scene, p), Catch::Contains("spp: value 1000 is above the limit of 999"));
+  CHECK_THROWS_WITH(render(scene, p), Catch::Contains("light_samples: value 1000 is above the limit of 999"));
 }

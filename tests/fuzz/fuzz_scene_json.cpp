@@ -20,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     penumbra::RenderParams params;
     params.width = 4, params.height = 3, params.threads = 1;
     params.settings.type = "brute";
-    params.settings.set("spp", int64_t(1));
+    params.settings.set("light_samples", int64_t(1));
     (void)penumbra::render(scene, params);
   } catch (const penumbra::InputError&) {
   }

@@ -42,12 +42,21 @@ struct ParameterInfo {
   std::string flag() const;
 };
 
+/// The command-line flag of parameter `key`: the key with dashes ("noise-threshold").
+std::string parameter_flag(const std::string& key);
+
 /// A value given for a parameter, with where it was given (for the error that names it).
 struct GivenParameter {
   ParameterValue value;
   std::string file;     ///< the scene file, or empty for the command line
-  std::string element;  ///< the JSON pointer, or the flag ("--spp")
+  std::string element;  ///< the JSON pointer, or the flag ("--light-samples")
+  /// The old name the value was given under ("spp"), when it was: the render warns.
+  std::string old_key;
 };
+
+/// Parameter keys that were renamed, old to new: still read, with a warning.
+/// "spp" is "light_samples" since pbrt, Mitsuba and Cycles count camera samples per pixel by it.
+const std::vector<std::pair<std::string, std::string>>& renamed_parameters();
 
 /// A parameter and the value a render used, for statistics.
 using ParameterSetting = std::pair<std::string, ParameterValue>;

@@ -1,6 +1,7 @@
 #pragma once
-// Rendering a scene: one camera ray through each pixel centre, direct illumination of the hit
-// point by every light with soft shadows, optionally one mirror reflection.
+// Rendering a scene: a camera ray through each pixel centre, more inside the pixels on an edge
+// (adaptive anti-aliasing), direct illumination of the hit points by every light with soft
+// shadows, optionally mirror reflections.
 //
 //   penumbra::Scene scene = penumbra::load_scene("data/scenes/default.json");
 //   penumbra::RenderParams params;          // the adaptive integrator, default settings
@@ -58,6 +59,12 @@ struct RenderParams {
   /// Override the camera's resolution; one side alone keeps the camera's aspect ratio.
   std::optional<int> width;
   std::optional<int> height;
+  /// Camera samples in a pixel on an edge (a silhouette, a crease, a depth step): adaptive
+  /// anti-aliasing with a box filter; a surface the samples share is shaded once. 1 turns it
+  /// off: one ray through each pixel centre.
+  static constexpr int kDefaultPixelSamples = 16;
+  static constexpr int kMaxPixelSamples = 256;
+  int pixel_samples = kDefaultPixelSamples;
   static constexpr int kMaxThreads = 1024;
   int threads = 0;     ///< 0: all hardware threads; at most kMaxThreads
   int tile_size = 16;  ///< pixels per tile side
@@ -88,6 +95,9 @@ struct RenderStats {
   uint64_t visibility_tests = 0;  ///< active lanes of every occlusion query
   uint64_t camera_rays = 0;
   uint64_t reflection_rays = 0;
+  int pixel_samples = 1;                 ///< the most camera samples a pixel took
+  uint64_t supersampled_pixels = 0;      ///< pixels on an edge, which took pixel_samples
+  uint64_t extra_shaded_points = 0;      ///< their surfaces shaded beyond the pixel centres
   uint64_t triangles = 0;
   double build_seconds = 0;   ///< acceleration structure
   std::string bvh_quality;    ///< the build quality used: "low", "medium" or "high"

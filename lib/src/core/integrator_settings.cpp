@@ -4,9 +4,22 @@
 
 namespace penumbra {
 
+const std::vector<std::pair<std::string, std::string>>& renamed_parameters() {
+  static const std::vector<std::pair<std::string, std::string>> renamed = {
+      {"spp", "light_samples"}};
+  return renamed;
+}
+
 void IntegratorSettings::set(const std::string& key, ParameterValue value, const std::string& file,
                              const std::string& element) {
-  parameters[key] = GivenParameter{std::move(value), file, element.empty() ? key : element};
+  GivenParameter given{std::move(value), file, element.empty() ? key : element, ""};
+  for (const auto& [old_key, new_key] : renamed_parameters())
+    if (key == old_key) {
+      given.old_key = old_key;
+      parameters[new_key] = std::move(given);
+      return;
+    }
+  parameters[key] = std::move(given);
 }
 
 IntegratorSettings IntegratorSettings::over(const IntegratorSettings& f) const {
@@ -19,6 +32,10 @@ IntegratorSettings IntegratorSettings::over(const IntegratorSettings& f) const {
 }
 
 std::string ParameterInfo::flag() const {
+  return parameter_flag(key);
+}
+
+std::string parameter_flag(const std::string& key) {
   std::string f = key;
   for (char& c : f)
     if (c == '_') c = '-';

@@ -399,7 +399,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     if (!(r.total > 0)) return;
     const uint64_t seed = mix64(pixel_seed(ws.seed, uint32_t(ws.grid.x0 + point % ws.grid.width),
                                            uint32_t(ws.grid.y0 + point / ws.grid.width),
-                                           uint32_t(ws.grid.bounce * 64 + l)) ^
+                                           uint32_t(ws.grid.seed_stream() * 64 + l)) ^
                                 0x9e3779b97f4a7c15ull);
     const SampledVisibility v =
         sample_visibility(*lights_[l], p, seed, params_.complex_samples, rays_, ws.counters.queries,
@@ -554,7 +554,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     }
     ps.seed = pixel_seed(ws.seed, uint32_t(ws.grid.x0 + packet.point[0] % ws.grid.width),
                          uint32_t(ws.grid.y0 + packet.point[0] / ws.grid.width),
-                         uint32_t(ws.grid.bounce * 64 + l));
+                         uint32_t(ws.grid.seed_stream() * 64 + l));
     ps.corner = params_.patch_samples == PatchSamples::corner;
     ps.k_side = params_.samples_per_patch;
     ps.lattice = ps.corner ? (ps.k_side + 1) : ps.k_side;

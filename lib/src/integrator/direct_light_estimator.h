@@ -44,11 +44,19 @@ struct DirectLight {
 struct PointGrid {
   int x0 = 0, y0 = 0, width = 0, height = 0;
   int bounce = 0;
+  /// Which shading of the pixels this is: 0 for their centres, 1.. for the other surfaces an
+  /// anti-aliased pixel sees (render/tile_renderer.h). Estimators draw independent numbers for
+  /// each (bounce, layer): seed_stream().
+  int layer = 0;
   const ShadingPoint* points = nullptr;
   /// When set, estimators stop early (the results are then discarded): a long tile does not
   /// delay a cancel.
   const std::atomic<bool>* cancel = nullptr;
   bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
+  /// A number for (bounce, layer), the bounce itself on layer 0.
+  uint32_t seed_stream() const {
+    return uint32_t(bounce + layer * (RenderLimits::kMaxReflectionDepth + 1));
+  }
 };
 
 /// Counters an estimator adds to (one per thread; summed by the renderer): the backend's, and

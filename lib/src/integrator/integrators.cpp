@@ -69,6 +69,14 @@ std::vector<std::string> check_settings(const IntegratorSettings& settings) {
         "unknown integrator '" + name + "' (choices: " + join(integrator_names()) + ")");
   std::vector<std::string> warnings;
   for (const auto& [key, given] : settings.parameters) {
+    if (!given.old_key.empty()) {
+      const std::string where =
+          given.file.empty() ? given.element : given.file + ": " + given.element;
+      warnings.push_back(where + " is the old name of " +
+                         (given.file.empty() ? "--" + parameter_flag(key) : key) +
+                         " (light samples per light; in pbrt, Mitsuba and Cycles spp counts "
+                         "camera samples per pixel: --pixel-samples)");
+    }
     if (const ParameterInfo* own = row(*chosen, key)) {
       integrator::check_parameter(*own, given);
       continue;

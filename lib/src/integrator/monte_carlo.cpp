@@ -17,7 +17,7 @@ struct MonteCarloParams {
 
 const ParameterTable<MonteCarloParams>& monte_carlo_parameters() {
   static const ParameterTable<MonteCarloParams> table = ParameterTable<MonteCarloParams>().integer(
-      "spp", &MonteCarloParams::samples, 1, RenderLimits::kMaxSamplesPerPixel,
+      "light_samples", &MonteCarloParams::samples, 1, RenderLimits::kMaxSamplesPerPixel,
       "light samples per point per light");
   return table;
 }
@@ -39,7 +39,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
         if (!p.valid) continue;
         out[y * grid.width + x] = estimate_point(
             p,
-            pixel_seed(seed, uint32_t(grid.x0 + x), uint32_t(grid.y0 + y), uint32_t(grid.bounce)),
+            pixel_seed(seed, uint32_t(grid.x0 + x), uint32_t(grid.y0 + y), grid.seed_stream()),
             counters);
       }
   }
@@ -94,7 +94,8 @@ Integrator monte_carlo_integrator(const char* name, const char* summary, bool ra
           [ratio](const EstimatorContext& c, const GivenParameters& given) {
             const MonteCarloParams p = monte_carlo_parameters().read(given);
             if (p.samples > c.limits.max_samples_per_pixel)
-              throw InputError(given.at("spp").file, given.at("spp").element,
+              throw InputError(given.at("light_samples").file,
+                             given.at("light_samples").element,
                                "value " + std::to_string(p.samples) + " is above the limit of " +
                                    std::to_string(c.limits.max_samples_per_pixel));
             return std::make_unique<MonteCarloEstimator>(c.scene, c.rays, p, ratio);
@@ -105,13 +106,13 @@ Integrator monte_carlo_integrator(const char* name, const char* summary, bool ra
 
 const Integrator& brute_integrator() {
   static const Integrator i =
-      monte_carlo_integrator("brute", "Monte Carlo: spp light samples per point and light", false);
+      monte_carlo_integrator("brute", "Monte Carlo: light_samples samples per point and light", false);
   return i;
 }
 
 const Integrator& ratio_integrator() {
   static const Integrator i = monte_carlo_integrator(
-      "ratio", "analytic unoccluded light x the visible fraction of spp samples", true);
+      "ratio", "analytic unoccluded light x the visible fraction of light_samples samples", true);
   return i;
 }
 

@@ -1,0 +1,264 @@
+#include "tile_renderer.h"
+
+#include <algorithm>
+#include <optional>
+
+#include "../integrator/sampler.h"
+
+namespace penumbra::renderer {
+namespace {
+
+// Surfaces shaded per pixel beyond its centre's: a pixel corner where more meet is rare, and its
+// remaining samples take the nearest shaded surface.
+constexpr int kMaxExtraLayers = 3;
+// The sub-pixel positions' own seed purpose, apart from the estimators' (light and bounce).
+constexpr uint32_t kPixelSamplePurpose = 0xaa5a0000u;
+
+SurfaceKey::Hit key_hit(const integrator::ShadingPoint& p) {
+  return p.valid ? SurfaceKey::Hit{true, p.mesh, p.position, p.geometric_normal}
+                 : SurfaceKey::Hit{};
+}
+
+}  // namespace
+
+TileRenderer::TileRenderer(const Scene& scene, const backend::RayQueries& rays,
+                           const integrator::DirectLightEstimator& estimator,
+                           const TileSettings& settings, const std::atomic<bool>* cancel)
+    : scene_(scene), rays_(rays), estimator_(estimator), settings_(settings), cancel_(cancel) {}
+
+void TileRenderer::render(int x0, int y0, int w, int h, const Output& out,
+                          TileCounters& counters) const {
+  const size_t n = size_t(w) * size_t(h);
+  const Camera& camera = settings_.camera;
+  std::vector<Vec3> centres(n);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      centres[size_t(y) * size_t(w) + size_t(x)] =
+          camera.ray_direction(float(x0 + x) + 0.5f, float(y0 + y) + 0.5f);
+  Layer layer;
+  shade(x0, y0, w, h, centres, nullptr, 0, layer, counters);
+  if (settings_.pixel_samples > 1) antialias(x0, y0, w, h, layer, counters);
+
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const size_t i = size_t(y) * size_t(w) + size_t(x);
+      const size_t o = size_t(y0 + y) * size_t(camera.width) + size_t(x0 + x);
+      out.R[o] = layer.radiance[i].x, out.G[o] = layer.radiance[i].y,
+      out.B[o] = layer.radiance[i].z;
+      out.A[o] = layer.alpha[i];
+      out.tests[o] = float(layer.tests[i]);
+      out.fraction[o] = layer.fraction[i];
+      out.noise[o] = layer.noise[i];
+    }
+}
+
+void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& directions,
+                         const std::vector<uint8_t>* active, int layer, Layer& out,
+                         TileCounters& counters) const {
+  const size_t n = size_t(w) * size_t(h);
+  std::vector<integrator::ShadingPoint> points(n);
+  std::vector<integrator::DirectLight> light(n);
+  std::vector<Vec3> throughput(n, Vec3{1, 1, 1}), direction = directions;
+  std::vector<uint32_t> material(n);
+  out.radiance.assign(n, Vec3{});
+  out.alpha.assign(n, 0);
+  out.fraction.assign(n, 1);
+  out.noise.assign(n, 0);
+  out.tests.assign(n, 0);
+  out.key.assign(n, SurfaceKey{});
+
+  for (size_t i = 0; i < n; ++i) {
+    if (active && !(*active)[i]) continue;
+    if (trace(backend::Ray{settings_.camera.position, direction[i], 0, INFINITY}, points[i],
+              material[i], counters))
+      out.alpha[i] = 1;
+    else
+      out.radiance[i] = scene_.background;
+    out.key[i].primary = key_hit(points[i]);
+  }
+
+  for (int bounce = 0;; ++bounce) {
+    integrator::PointGrid grid{x0, y0, w, h, bounce, layer, points.data(), cancel_};
+    std::fill(light.begin(), light.end(), integrator::DirectLight{});
+    estimator_.estimate(grid, settings_.seed, counters.estimator, light.data());
+    bool any_reflection = false;
+    for (size_t i = 0; i < n; ++i) {
+      if (!points[i].valid) continue;
+      const Material& mat = scene_.materials[material[i]];
+      out.radiance[i] += throughput[i] * mat.albedo * light[i].irradiance * float(1.0 / kPi);
+      out.tests[i] += light[i].visibility_tests;
+      if (bounce == 0) {
+        out.fraction[i] = light[i].unoccluded > 0 ? light[i].visible / light[i].unoccluded : 1.0f;
+        out.noise[i] = light[i].noise;
+      }
+      any_reflection |= bounce < settings_.reflection_depth && is_mirror(material[i]);
+    }
+    if (!any_reflection) break;
+
+    for (size_t i = 0; i < n; ++i) {
+      integrator::ShadingPoint& p = points[i];
+      if (!p.valid) continue;
+      p.valid = false;
+      Vec3 reflected;
+      if (bounce >= settings_.reflection_depth || !is_mirror(material[i]) ||
+          !reflect(p, direction[i], reflected))
+        continue;
+      ++counters.reflection_rays;
+      throughput[i] = throughput[i] * scene_.materials[material[i]].mirror;
+      direction[i] = reflected;
+      if (!trace(backend::Ray{p.shadow_origin, reflected, 0, INFINITY}, p, material[i], counters))
+        out.radiance[i] += throughput[i] * scene_.background;
+      if (bounce == 0) out.key[i].reflected = key_hit(p);
+    }
+  }
+}
+
+void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
+                             TileCounters& counters) const {
+  const Camera& camera = settings_.camera;
+  const size_t n = size_t(w) * size_t(h);
+  // The centre keys of the tile and of the ring of pixels around it (traced here, unshaded), so
+  // that a pixel on the tile's edge compares with all its neighbours, as anywhere else.
+  const int rw = w + 2;
+  std::vector<std::optional<SurfaceKey>> ring(size_t(rw) * size_t(h + 2));
+  for (int y = -1; y <= h; ++y)
+    for (int x = -1; x <= w; ++x) {
+      const int px = x0 + x, py = y0 + y;
+      if (px < 0 || py < 0 || px >= camera.width || py >= camera.height) continue;
+      std::optional<SurfaceKey>& k = ring[size_t(y + 1) * size_t(rw) + size_t(x + 1)];
+      if (x >= 0 && y >= 0 && x < w && y < h)
+        k = centre.key[size_t(y) * size_t(w) + size_t(x)];
+      else
+        k = trace_key(camera.ray_direction(float(px) + 0.5f, float(py) + 0.5f), counters);
+    }
+
+  // Each edge pixel's samples: their directions, keys, and the layer that shades each.
+  const int N = settings_.pixel_samples;
+  struct EdgePixel {
+    size_t index;
+    std::vector<Vec3> direction;
+    std::vector<SurfaceKey> key;
+    std::vector<int> layer;  // -1 until a shaded surface matches
+  };
+  std::vector<EdgePixel> edges;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const SurfaceKey& here = *ring[size_t(y + 1) * size_t(rw) + size_t(x + 1)];
+      bool edge = false;
+      for (int dy = -1; dy <= 1 && !edge; ++dy)
+        for (int dx = -1; dx <= 1 && !edge; ++dx) {
+          const auto& there = ring[size_t(y + 1 + dy) * size_t(rw) + size_t(x + 1 + dx)];
+          edge = there && !same_surface(here, *there);
+        }
+      if (!edge) continue;
+      const int px = x0 + x, py = y0 + y;
+      EdgePixel e{size_t(y) * size_t(w) + size_t(x), {}, {}, {}};
+      const uint64_t seed =
+          integrator::pixel_seed(settings_.seed, uint32_t(px), uint32_t(py), kPixelSamplePurpose);
+      for (int s = 0; s < N; ++s) {
+        const integrator::Sample2 u = integrator::sobol2(uint32_t(s), seed);
+        e.direction.push_back(camera.ray_direction(float(px) + u.u, float(py) + u.v));
+        e.key.push_back(trace_key(e.direction.back(), counters));
+        e.layer.push_back(same_surface(e.key.back(), here) ? 0 : -1);
+      }
+      edges.push_back(std::move(e));
+    }
+  counters.supersampled_pixels += edges.size();
+  if (edges.empty()) return;
+
+  // Layers: each pixel's first sample on a surface not yet shaded, all shaded at once.
+  std::vector<Layer> layers(1 + kMaxExtraLayers);
+  for (int l = 1; l <= kMaxExtraLayers; ++l) {
+    std::vector<uint8_t> active(n, 0);
+    std::vector<Vec3> directions(n);
+    bool any = false;
+    for (const EdgePixel& e : edges)
+      for (int s = 0; s < N; ++s)
+        if (e.layer[size_t(s)] < 0) {
+          active[e.index] = 1, directions[e.index] = e.direction[size_t(s)], any = true;
+          ++counters.extra_shaded_points;
+          break;
+        }
+    if (!any) break;
+    shade(x0, y0, w, h, directions, &active, l, layers[size_t(l)], counters);
+    for (EdgePixel& e : edges) {
+      if (!active[e.index]) continue;
+      for (int s = 0; s < N; ++s)
+        if (e.layer[size_t(s)] < 0 &&
+            same_surface(e.key[size_t(s)], layers[size_t(l)].key[e.index]))
+          e.layer[size_t(s)] = l;
+    }
+  }
+
+  // The box filter: the mean of the samples' surfaces' shading.
+  for (EdgePixel& e : edges) {
+    const size_t i = e.index;
+    const Layer* shaded[1 + kMaxExtraLayers] = {&centre};
+    int count = 1;
+    for (int l = 1; l <= kMaxExtraLayers && !layers[size_t(l)].key.empty(); ++l) {
+      centre.tests[i] += layers[size_t(l)].tests[i];
+      shaded[count++] = &layers[size_t(l)];
+    }
+    Vec3 sum;
+    float alpha = 0;
+    for (int s = 0; s < N; ++s) {
+      int l = e.layer[size_t(s)];
+      if (l < 0) {  // nearest shaded surface
+        float best = INFINITY;
+        for (int c = 0; c < count; ++c) {
+          const float d = surface_distance(e.key[size_t(s)], shaded[c]->key[i]);
+          if (d < best) best = d, l = c;
+        }
+        if (l < 0) l = 0;
+      }
+      sum += l == 0 ? centre.radiance[i] : shaded[l]->radiance[i];
+      alpha += l == 0 ? centre.alpha[i] : shaded[l]->alpha[i];
+    }
+    centre.radiance[i] = sum * (1.0f / float(N));
+    centre.alpha[i] = alpha / float(N);
+  }
+}
+
+SurfaceKey TileRenderer::trace_key(Vec3 direction, TileCounters& counters) const {
+  SurfaceKey key;
+  integrator::ShadingPoint p;
+  uint32_t material = 0;
+  trace(backend::Ray{settings_.camera.position, direction, 0, INFINITY}, p, material, counters);
+  key.primary = key_hit(p);
+  Vec3 reflected;
+  if (p.valid && settings_.reflection_depth > 0 && is_mirror(material) &&
+      reflect(p, direction, reflected)) {
+    ++counters.reflection_rays;
+    trace(backend::Ray{p.shadow_origin, reflected, 0, INFINITY}, p, material, counters);
+    key.reflected = key_hit(p);
+  }
+  return key;
+}
+
+bool TileRenderer::trace(const backend::Ray& ray, integrator::ShadingPoint& sp, uint32_t& material,
+                         TileCounters& counters) const {
+  std::optional<backend::SurfaceHit> hit = rays_.intersect(ray, counters.estimator.queries);
+  sp.valid = bool(hit);
+  if (!hit) return false;
+  sp.position = hit->position;
+  // Two-sided surfaces: shade the side the ray sees.
+  sp.geometric_normal = dot(hit->geometric_normal, ray.direction) > 0 ? -hit->geometric_normal
+                                                                      : hit->geometric_normal;
+  sp.normal = dot(hit->shading_normal, sp.geometric_normal) < 0 ? -hit->shading_normal
+                                                                : hit->shading_normal;
+  sp.shadow_origin = sp.position + sp.geometric_normal * rays_.origin_offset(sp.position);
+  sp.mesh = hit->mesh;
+  material = hit->material;
+  return true;
+}
+
+bool TileRenderer::reflect(const integrator::ShadingPoint& p, Vec3 d, Vec3& reflected) const {
+  reflected = normalize(d - p.normal * (2 * dot(d, p.normal)));
+  return dot(reflected, p.geometric_normal) > 0;  // else the shading normal bent too far
+}
+
+bool TileRenderer::is_mirror(uint32_t material) const {
+  return max_component(scene_.materials[material].mirror) > 0;
+}
+
+}  // namespace penumbra::renderer

@@ -1,0 +1,88 @@
+#pragma once
+// One tile of the image: camera rays, the estimator on their hits, mirror bounces, and adaptive
+// anti-aliasing.
+//
+// Anti-aliasing supersamples only the pixels whose centre sees another surface than one of its
+// eight neighbours' (surface_key.h: the mesh, the normal, a depth step, or what a mirror
+// shows). Such a pixel gets `pixel_samples` camera rays at scrambled-Sobol' positions inside it
+// (a box filter: the pixel's own area, so tiles stay independent and the result is exactly the
+// mean a converged supersampled render converges to). The samples are grouped by the surface
+// they see: those on the centre's surface take the centre's shading, and each other surface is
+// shaded once, through the estimator like any point ("layers": a grid of the tile's shape whose
+// points are the pixels' first sample on a surface not yet shaded). The lights are thus solved
+// once per surface a pixel sees, not once per sample, and shadow edges stay the estimator's
+// business. Everything depends only on the pixel, its neighbours and the seed, so images do not
+// depend on the tile size or the thread count.
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "../backend/ray_queries.h"
+#include "../integrator/direct_light_estimator.h"
+#include "penumbra/camera.h"
+#include "penumbra/scene.h"
+#include "surface_key.h"
+
+namespace penumbra::renderer {
+
+/// What the tiles of one render share.
+struct TileSettings {
+  Camera camera;
+  uint64_t seed = 0;
+  int reflection_depth = 1;
+  int pixel_samples = 1;  ///< 1: one ray through each pixel centre
+};
+
+/// What a thread's tiles cost, summed by the renderer.
+struct TileCounters {
+  integrator::EstimatorCounters estimator;
+  uint64_t reflection_rays = 0;
+  uint64_t supersampled_pixels = 0;  ///< pixels that took pixel_samples camera rays
+  uint64_t extra_shaded_points = 0;  ///< surfaces shaded beyond each pixel's centre
+};
+
+class TileRenderer {
+ public:
+  TileRenderer(const Scene& scene, const backend::RayQueries& rays,
+               const integrator::DirectLightEstimator& estimator, const TileSettings& settings,
+               const std::atomic<bool>* cancel);
+
+  /// The image's channels, width x height floats each.
+  struct Output {
+    float *R, *G, *B, *A, *tests, *fraction, *noise;
+  };
+
+  /// Renders the tile at (x0, y0) of size w x h into `out`.
+  void render(int x0, int y0, int w, int h, const Output& out, TileCounters& counters) const;
+
+ private:
+  // One shading of the tile: a camera ray per active pixel, through the bounces.
+  struct Layer {
+    std::vector<Vec3> radiance;
+    std::vector<float> alpha, fraction, noise;
+    std::vector<uint32_t> tests;
+    std::vector<SurfaceKey> key;
+  };
+  void shade(int x0, int y0, int w, int h, const std::vector<Vec3>& directions,
+             const std::vector<uint8_t>* active, int layer, Layer& out,
+             TileCounters& counters) const;
+  // Supersamples the pixels on edges; replaces their radiance, alpha and tests in `centre`.
+  void antialias(int x0, int y0, int w, int h, Layer& centre, TileCounters& counters) const;
+  // The key of a camera ray, tracing exactly what shade() traces for it (no shading).
+  SurfaceKey trace_key(Vec3 direction, TileCounters& counters) const;
+  bool trace(const backend::Ray& ray, integrator::ShadingPoint& sp, uint32_t& material,
+             TileCounters& counters) const;
+  // The mirror direction at `p` for a ray along `d`, or none when the shading normal bends it
+  // below the surface.
+  bool reflect(const integrator::ShadingPoint& p, Vec3 d, Vec3& reflected) const;
+  bool is_mirror(uint32_t material) const;
+
+  const Scene& scene_;
+  const backend::RayQueries& rays_;
+  const integrator::DirectLightEstimator& estimator_;
+  const TileSettings& settings_;
+  const std::atomic<bool>* cancel_;
+};
+
+}  // namespace penumbra::renderer
