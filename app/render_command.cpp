@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <sstream>
+#include <tuple>
 
 #include "commands.h"
 #include "options.h"
@@ -32,6 +34,8 @@ namespace {
 struct RenderOptions {
   std::string input, exr_path, png_path, stats_path, integrator, config, display, view, light;
   std::string up = "y";
+  std::string orbit;  // "AZIMUTH,ELEVATION"
+  double fov = 0, fit = 0, distance = 0;
   std::string exr_compression = "zip";
   std::string bvh_quality = "auto";
   std::vector<std::string> looks;
@@ -118,6 +122,8 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
     out.push_back("--light has no effect on a JSON scene (it picks a bare mesh's default light)");
   if (vm.count("up") && file_extension(o.input) == "json")
     out.push_back("--up has no effect on a JSON scene (it turns a bare mesh)");
+  if (vm.count("fit") && vm.count("distance"))
+    out.push_back("--fit has no effect with --distance (the distance places the camera)");
   if (o.png_path.empty())
     for (const char* flag : {"display", "view", "look", "exposure", "config"})
       if (vm.count(flag))
@@ -125,6 +131,28 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
                       " has no effect without --png (the EXR is scene-linear)");
   if (scene.lights.empty()) out.push_back("the scene has no lights: only the background shows");
   return out;
+}
+
+// "AZIMUTH,ELEVATION" in degrees, each in range.
+std::optional<std::pair<float, float>> parse_orbit(const std::string& text) {
+  const size_t comma = text.find(',');
+  if (comma == std::string::npos) return std::nullopt;
+  try {
+    size_t used_a = 0, used_e = 0;
+    const std::string a = text.substr(0, comma), e = text.substr(comma + 1);
+    const double az = std::stod(a, &used_a), el = std::stod(e, &used_e);
+    if (used_a != a.size() || used_e != e.size()) return std::nullopt;
+    if (!(std::abs(az) <= 360) || !(std::abs(el) <= 89)) return std::nullopt;
+    return std::pair{float(az), float(el)};
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::string text_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
 }
 
 // Digits only, and at most 2^64 - 1 (std::stoull alone takes "-1" and wraps it).
@@ -196,6 +224,15 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   add("light", po::value(&o.light), "default light of a bare mesh: rect (default) or linear");
   add("up", po::value(&o.up),
       "a bare mesh's up axis: x, y (default), z (Blender's: -y faces the viewer), -x, -y, -z");
+  add("orbit", po::value(&o.orbit),
+      "frame the camera from AZIMUTH,ELEVATION in degrees around the up axis (0: the front, "
+      "positive to the right; default for a bare mesh -30,20: front-left, above); on a JSON "
+      "scene this frames its camera too");
+  add("fov", po::value(&o.fov), "vertical field of view in degrees (default: the scene's; 35)");
+  add("fit", po::value(&o.fit),
+      "framing margin: the bounding sphere times this fits the image (default 1)");
+  add("distance", po::value(&o.distance),
+      "framing distance from the bounds' centre (default: as --fit makes it)");
   add("config", po::value(&o.config), "OCIO config (default: $OCIO, else the bundled config)");
   add("display", po::value(&o.display), "OCIO display for the PNG (default: the config's)");
   add("view", po::value(&o.view), "OCIO view for the PNG (default: the display's)");
@@ -229,6 +266,17 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
                        "'");
   if (!up_axis_named(o.up))
     return usage_error("--up must be x, y, z, -x, -y or -z, not '" + o.up + "'");
+  if (vm.count("orbit") && !parse_orbit(o.orbit))
+    return usage_error(
+        "--orbit must be AZIMUTH,ELEVATION in degrees (azimuth within +-360, "
+        "elevation within +-89), not '" +
+        o.orbit + "'");
+  for (auto [flag, value, lo, hi] :
+       {std::tuple{"--fov", o.fov, 0.1, 179.0}, std::tuple{"--fit", o.fit, 0.01, 100.0},
+        std::tuple{"--distance", o.distance, 1e-6, 1e18}})
+    if (vm.count(flag + 2) && !(value >= lo && value <= hi))
+      return usage_error(std::string(flag) + " must be in [" + text_number(lo) + ", " +
+                         text_number(hi) + "], not " + text_number(value));
   if (!o.light.empty() && o.light != "rect" && o.light != "linear")
     return usage_error("--light must be rect or linear, not '" + o.light + "'");
   // Every value is checked here, so that a bad one is a usage error (exit 2) before any work.
@@ -347,6 +395,12 @@ int render_command(const std::vector<std::string>& args) {
     SceneLoadOptions load_options;
     load_options.default_light = o.light == "linear" ? DefaultLight::linear : DefaultLight::rect;
     load_options.up = *up_axis_named(o.up);  // checked by parse_render_options
+    FramingOptions& framing = load_options.framing;
+    if (vm.count("orbit"))
+      std::tie(framing.azimuth_degrees, framing.elevation_degrees) = *parse_orbit(o.orbit);
+    if (vm.count("fov")) framing.vertical_fov_degrees = float(o.fov);
+    if (vm.count("fit")) framing.margin = float(o.fit);
+    if (vm.count("distance")) framing.distance = float(o.distance);
     Scene scene = load_scene(o.input, load_options);
     for (const std::string& file : scene.files) outputs.add_input(file);
     // The scene's own exposure (the bare-mesh rig's), unless --exposure says otherwise: the

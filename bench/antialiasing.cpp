@@ -4,7 +4,8 @@
 // tests, for --pixel-samples 1 and N, run alternately in one process so the ratios compare like
 // with like on a noisy machine. Prints a Markdown table.
 //
-//   build/bench/antialiasing [--width 320] [--samples 16] [--repeat 3] [SCENE_OR_MESH...]
+//   build/bench/antialiasing [--width W (default: the scene's)] [--samples 16] [--repeat 3]
+//                            [SCENE_OR_MESH...]
 
 #include <algorithm>
 #include <cstdio>
@@ -18,7 +19,7 @@
 using namespace penumbra;
 
 int main(int argc, char** argv) {
-  int width = 320, samples = RenderParams::kDefaultPixelSamples, repeat = 3;
+  int width = 0, samples = RenderParams::kDefaultPixelSamples, repeat = 3;
   std::vector<std::string> inputs;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -46,7 +47,7 @@ int main(int argc, char** argv) {
     for (const std::string& input : inputs) {
       const Scene scene = load_scene(input);
       RenderParams params;
-      params.width = width;
+      if (width > 0) params.width = width;  // else the scene's own resolution
       std::fprintf(stderr, "%s: reference...\n", input.c_str());
       const renderer::SupersampledReference ref = renderer::supersampled_reference(scene, params);
       RenderResult results[2];

@@ -77,6 +77,16 @@ fi
 "$bin" render "$data/meshes/bunny.obj" -o "$work/line.exr" --light linear --width 32 --height 24 --light-samples 4 -q \
   && pass || fail "render --light linear"
 
+# Camera options: each changes the picture of a bare mesh and of a JSON scene.
+for input in "$data/meshes/bunny.obj" "$data/scenes/default.json"; do
+  "$bin" render "$input" -o "$work/cam0.exr" --width 48 --pixel-samples 1 -q
+  for opt in "--orbit 120,30" "--fov 20" "--fit 2" "--distance 3"; do
+    # shellcheck disable=SC2086
+    "$bin" render "$input" -o "$work/cam1.exr" --width 48 --pixel-samples 1 -q $opt \
+      && ! cmp -s "$work/cam0.exr" "$work/cam1.exr" && pass || fail "render $(basename "$input") $opt made the same picture"
+  done
+done
+
 # Bad input
 expect_failure "missing scene" "no such file" render "$work/none.json" -o "$work/out.exr" --png "$work/out.png"
 printf '{ "camera": ' >"$work/broken.json"
@@ -88,6 +98,9 @@ expect_failure "zero resolution" "--width must be in [1, 16384], not 0" render "
 expect_failure "absurd resolution" "--width must be in [1, 16384], not 100000" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --width 100000
 expect_failure "bad view" "unknown view 'Nope'" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --view Nope
 expect_failure "bad config" "nonexistent.ocio" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --config "$work/nonexistent.ocio"
+expect_failure "bad orbit" "--orbit must be AZIMUTH,ELEVATION" render "$data/meshes/bunny.obj" -o "$work/out.exr" --orbit 30
+expect_failure "orbit overhead" "--orbit must be AZIMUTH,ELEVATION" render "$data/meshes/bunny.obj" -o "$work/out.exr" --orbit 0,90
+expect_failure "bad fov" "--fov must be in [0.1, 179], not 180" render "$data/meshes/bunny.obj" -o "$work/out.exr" --fov 180
 expect_failure "bad integrator" "unknown integrator 'magic'" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --integrator magic
 expect_failure "bad spp" "--spp: value 0 out of range [1, 1048576]" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --spp 0
 expect_failure "no output" "no output given" render "$data/meshes/bunny.obj"

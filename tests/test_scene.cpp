@@ -264,3 +264,103 @@ TEST_CASE("a bare mesh's up axis is turned to y by an exact rotation (--up)", "[
   p.width = 40, p.height = 30;
   CHECK(render(turned, p).image.at("R").values == render(y_up, p).image.at("R").values);
 }
+
+namespace {
+
+// Where a world point lands in the image, in pixels (the inverse of Camera::ray_direction).
+std::pair<float, float> project(const Camera& cam, Vec3 p) {
+  const Vec3 forward = normalize(cam.look_at - cam.position);
+  const Vec3 right = normalize(cross(forward, cam.up));
+  const Vec3 up = cross(right, forward);
+  const Vec3 d = p - cam.position;
+  const float tan_half = std::tan(float(kPi / 360) * cam.vertical_fov_degrees);
+  const float aspect = float(cam.width) / float(cam.height);
+  const float sx = dot(d, right) / dot(d, forward) / (tan_half * aspect);
+  const float sy = dot(d, up) / dot(d, forward) / tan_half;
+  return {(sx + 1) * 0.5f * float(cam.width), (1 - sy) * 0.5f * float(cam.height)};
+}
+
+}  // namespace
+
+TEST_CASE("a framing camera orbits the bounds and fits them in the image", "[scene][camera]") {
+  const Bounds3 b{{-1, 0, -0.5f}, {3, 1, 0.5f}};
+  for (float az : {-30.0f, 0.0f, 90.0f, 180.0f})
+    for (float el : {-20.0f, 20.0f, 60.0f})
+      for (auto [w, h] : {std::pair{64, 48}, std::pair{48, 64}})
+        for (float fov : {20.0f, 35.0f, 70.0f}) {
+          INFO(az << " " << el << " " << w << "x" << h << " fov " << fov);
+          CameraFraming how;
+          how.azimuth_degrees = az, how.elevation_degrees = el, how.vertical_fov_degrees = fov;
+          const Camera cam = Camera::framing(b, w, h, how);
+          // The camera's direction from the centre is the orbit's: azimuth from +z towards +x.
+          const Vec3 d = normalize(cam.position - b.center());
+          const float rad = float(kPi / 180);
+          CHECK(d.y == Approx(std::sin(el * rad)).margin(1e-5));
+          CHECK(d.x == Approx(std::cos(el * rad) * std::sin(az * rad)).margin(1e-5));
+          CHECK(d.z == Approx(std::cos(el * rad) * std::cos(az * rad)).margin(1e-5));
+          CHECK(cam.vertical_fov_degrees == fov);
+          // Every corner of the bounds is inside the image.
+          for (int c = 0; c < 8; ++c) {
+            const auto [px, py] = project(
+                cam, {c & 1 ? b.hi.x : b.lo.x, c & 2 ? b.hi.y : b.lo.y, c & 4 ? b.hi.z : b.lo.z});
+            CHECK(px >= 0);
+            CHECK(px <= float(w));
+            CHECK(py >= 0);
+            CHECK(py <= float(h));
+          }
+          // The bounding sphere just fits the narrower side: a point on it at the centre's
+          // depth, off along that side, lands on the image's edge.
+          how.margin = 2;
+          CHECK(length(Camera::framing(b, w, h, how).position - b.center()) ==
+                Approx(2 * length(cam.position - b.center())));
+        }
+  // z up: the front is -y (Blender's front view), and up stays z.
+  CameraFraming z_up;
+  z_up.up = {0, 0, 1}, z_up.azimuth_degrees = 0, z_up.elevation_degrees = 0;
+  const Camera cam = Camera::framing(b, 64, 48, z_up);
+  CHECK(normalize(cam.position - b.center()).y == Approx(-1));
+  CHECK(cam.up.z == Approx(1));
+  // A distance replaces the margin.
+  z_up.distance = 7;
+  CHECK(length(Camera::framing(b, 64, 48, z_up).position - b.center()) == Approx(7));
+}
+
+TEST_CASE("a JSON camera without a position frames the named meshes from its orbit",
+          "[scene][camera]") {
+  const std::string framed =
+      edit(R"("position": [0, 2, 6], "look_at": [0, 0, 0], "fov": 40,)",
+           R"("orbit": [90, 10], "fit": 1.5, "frame": ["floor"], "fov": 40,)");
+  std::string text = framed;
+  text.replace(text.find(R"("material": "white")"), 19, R"("material": "white", "name": "floor")");
+  const Scene scene = parse_json_scene(text, "framed.json", PENUMBRA_TEST_DATA_DIR);
+  CameraFraming how;
+  how.azimuth_degrees = 90, how.elevation_degrees = 10, how.margin = 1.5f,
+  how.vertical_fov_degrees = 40;
+  const Camera expected = Camera::framing(scene.meshes[0].mesh.bounds(), 64, 48, how);
+  CHECK(scene.camera.position.x == Approx(expected.position.x));
+  CHECK(scene.camera.position.y == Approx(expected.position.y));
+  CHECK(scene.camera.position.z == Approx(expected.position.z).margin(1e-4));
+  CHECK(scene.camera.width == 64);
+
+  // The command line's orbit and field of view over the file's, even where it places the camera.
+  SceneLoadOptions options;
+  options.framing.azimuth_degrees = -90;
+  options.framing.vertical_fov_degrees = 25;
+  const Scene turned = parse_json_scene(kValid, "valid.json", PENUMBRA_TEST_DATA_DIR, options);
+  CHECK(turned.camera.position.x < -1);
+  CHECK(turned.camera.vertical_fov_degrees == 25);
+
+  std::string unknown = text;
+  unknown.replace(unknown.find(R"(["floor"])"), 9, R"(["nothing"])");
+  CHECK_THAT(
+      error_of(unknown),
+      Catch::Contains("bad.json: /camera/frame/0: no mesh is named 'nothing' (meshes: floor)"));
+  CHECK_THAT(
+      error_of(edit(R"("position": [0, 2, 6],)", R"("position": [0, 2, 6], "orbit": [0, 0],)")),
+      Catch::Contains("/camera: give either position and look_at, or a framing"));
+  CHECK_THAT(error_of(edit(R"("position": [0, 2, 6], )", "")),
+             Catch::Contains("/camera: missing required key 'position' (look_at needs it)"));
+  CHECK_THAT(
+      error_of(edit(R"("position": [0, 2, 6], "look_at": [0, 0, 0],)", R"("orbit": [0, 95],)")),
+      Catch::Contains("/camera/orbit/1"));
+}

@@ -5,6 +5,22 @@
 
 namespace penumbra {
 
+/// How a camera frames a scene's bounds: from where, how wide, how close.
+struct CameraFraming {
+  /// Degrees around the up axis from the front (+z when y is up; -y when z is up, Blender's
+  /// front view), positive towards the viewer's right (+x). The default, -30 above 20, is a
+  /// three-quarter view from the front-left and above: both the front and a side show and the
+  /// ground recedes; the bare-mesh rig's light, above, right and front, casts the shadow to
+  /// the back-left, beside the mesh rather than behind it.
+  float azimuth_degrees = -30;
+  float elevation_degrees = 20;  ///< above the horizon, in (-90, 90)
+  float vertical_fov_degrees = 35;
+  /// The bounds' sphere, its radius times this, just fits the narrower side of the image.
+  float margin = 1.0f;
+  float distance = 0;  ///< from the bounds' centre; 0: as `margin` makes it
+  Vec3 up{0, 1, 0};
+};
+
 /// Pinhole perspective camera. Pixel (0,0) is the top-left corner of the image.
 struct Camera {
   Vec3 position{0, 0, 5};
@@ -14,9 +30,9 @@ struct Camera {
   int width = 512;
   int height = 512;
 
-  /// A camera that frames `bounds` from the front (+z), a little right and above, y up.
+  /// A camera that looks at the centre of `bounds` as `how` says.
   static Camera framing(const Bounds3& bounds, int width = 640, int height = 480,
-                        float vertical_fov_degrees = 35);
+                        const CameraFraming& how = {});
 
   /// Unit direction of the ray through image position (px, py) in pixels (pixel centres at +0.5).
   Vec3 ray_direction(float px, float py) const;

@@ -29,9 +29,23 @@ std::optional<UpAxis> up_axis_named(const std::string& name);
 /// a normal.
 Vec3 turn_up_to_y(Vec3 v, UpAxis up);
 
+/// Framing asked for by the caller (the command line), over the scene's own: any of the
+/// placement fields frames the camera on the scene's bounds (a JSON scene's camera too, then
+/// framed on its "frame" meshes, else all); the field of view applies to any camera.
+struct FramingOptions {
+  std::optional<float> azimuth_degrees, elevation_degrees;  ///< --orbit AZ,EL
+  std::optional<float> vertical_fov_degrees;                ///< --fov
+  std::optional<float> margin;                              ///< --fit
+  std::optional<float> distance;                            ///< --distance
+  bool places_camera() const { return azimuth_degrees || elevation_degrees || margin || distance; }
+  /// `how` with the fields given here replaced.
+  CameraFraming over(CameraFraming how) const;
+};
+
 struct SceneLoadOptions {
   DefaultLight default_light = DefaultLight::rect;  ///< bare meshes only
   UpAxis up = UpAxis::y;                            ///< bare meshes only
+  FramingOptions framing;
 };
 
 /// A loader: reads `path` into a Scene or throws InputError.
@@ -58,7 +72,7 @@ Scene load_json_scene(const std::string& path, const SceneLoadOptions& options =
 /// Parses a JSON scene from text; relative mesh paths resolve against `base_dir`.
 /// `name` is used in error messages.
 Scene parse_json_scene(const std::string& text, const std::string& name,
-                       const std::string& base_dir);
+                       const std::string& base_dir, const SceneLoadOptions& options = {});
 
 /// Wraps a mesh into a scene: the mesh turned so that options.up is +y, a camera framing its
 /// bounds, a ground plane under it and a default light that casts a visible soft shadow on the

@@ -1,5 +1,7 @@
 #include "penumbra/camera.h"
 
+#include <algorithm>
+
 namespace penumbra {
 
 Vec3 Camera::ray_direction(float px, float py) const {
@@ -13,17 +15,31 @@ Vec3 Camera::ray_direction(float px, float py) const {
   return normalize(forward + right * sx + true_up * sy);
 }
 
-Camera Camera::framing(const Bounds3& bounds, int width, int height, float vertical_fov_degrees) {
-  const Vec3 c = bounds.center();
-  const float r = bounds.radius();
+Camera Camera::framing(const Bounds3& bounds, int width, int height, const CameraFraming& how) {
+  const Vec3 up = normalize(how.up);
+  // The front: +z made perpendicular to up, or -y where up is (nearly) z.
+  Vec3 front = Vec3{0, 0, 1} - up * up.z;
+  if (length(front) < 0.3f) front = Vec3{0, -1, 0} - up * -up.y;
+  front = normalize(front);
+  const Vec3 right = cross(up, front);
+  const float az = float(kPi / 180) * how.azimuth_degrees;
+  const float el = float(kPi / 180) * how.elevation_degrees;
+  const Vec3 towards_camera = front * (std::cos(el) * std::cos(az)) +
+                              right * (std::cos(el) * std::sin(az)) + up * std::sin(el);
+
   Camera cam;
   cam.width = width;
   cam.height = height;
-  cam.vertical_fov_degrees = vertical_fov_degrees;
-  cam.look_at = {c.x, c.y - 0.15f * r, c.z};
-  const float distance = r / std::sin(float(kPi / 180.0) * vertical_fov_degrees / 2) * 1.35f;
-  cam.position = c + normalize(Vec3{0.35f, 0.45f, 1.0f}) * distance;
-  cam.up = {0, 1, 0};
+  cam.vertical_fov_degrees = how.vertical_fov_degrees;
+  cam.up = up;
+  cam.look_at = bounds.center();
+  // The narrower of the two fields of view holds the bounding sphere.
+  const float half_v = float(kPi / 360) * how.vertical_fov_degrees;
+  const float half_h = std::atan(std::tan(half_v) * float(width) / float(height));
+  const float distance = how.distance > 0
+                             ? how.distance
+                             : bounds.radius() * how.margin / std::sin(std::min(half_v, half_h));
+  cam.position = cam.look_at + towards_camera * distance;
   return cam;
 }
 

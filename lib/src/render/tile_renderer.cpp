@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "../integrator/sampler.h"
+#include "penumbra/irradiance.h"
 
 namespace penumbra::renderer {
 namespace {
@@ -13,6 +14,8 @@ namespace {
 constexpr int kMaxExtraLayers = 3;
 // The sub-pixel positions' own seed purpose, apart from the estimators' (light and bounce).
 constexpr uint32_t kPixelSamplePurpose = 0xaa5a0000u;
+// How far (in pixels) a centre looks for another surface: 1 compares with the 8 neighbours.
+constexpr int kEdgeReach = 1;
 
 SurfaceKey::Hit key_hit(const integrator::ShadingPoint& p) {
   return p.valid ? SurfaceKey::Hit{true, p.mesh, p.position, p.geometric_normal}
@@ -61,6 +64,7 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
   std::vector<Vec3> throughput(n, Vec3{1, 1, 1}), direction = directions;
   std::vector<uint32_t> material(n);
   out.radiance.assign(n, Vec3{});
+  out.direct.assign(n, Vec3{});
   out.alpha.assign(n, 0);
   out.fraction.assign(n, 1);
   out.noise.assign(n, 0);
@@ -88,6 +92,7 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
       out.radiance[i] += throughput[i] * mat.albedo * light[i].irradiance * float(1.0 / kPi);
       out.tests[i] += light[i].visibility_tests;
       if (bounce == 0) {
+        out.direct[i] = mat.albedo * light[i].irradiance * float(1.0 / kPi);
         out.fraction[i] = light[i].unoccluded > 0 ? light[i].visible / light[i].unoccluded : 1.0f;
         out.noise[i] = light[i].noise;
       }
@@ -119,47 +124,57 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
   const size_t n = size_t(w) * size_t(h);
   // The centre keys of the tile and of the ring of pixels around it (traced here, unshaded), so
   // that a pixel on the tile's edge compares with all its neighbours, as anywhere else.
-  const int rw = w + 2;
-  std::vector<std::optional<SurfaceKey>> ring(size_t(rw) * size_t(h + 2));
-  for (int y = -1; y <= h; ++y)
-    for (int x = -1; x <= w; ++x) {
+  const int R = kEdgeReach, rw = w + 2 * R;
+  std::vector<std::optional<SurfaceKey>> ring(size_t(rw) * size_t(h + 2 * R));
+  auto at = [&](int x, int y) -> std::optional<SurfaceKey>& {
+    return ring[size_t(y + R) * size_t(rw) + size_t(x + R)];
+  };
+  for (int y = -R; y < h + R; ++y)
+    for (int x = -R; x < w + R; ++x) {
       const int px = x0 + x, py = y0 + y;
       if (px < 0 || py < 0 || px >= camera.width || py >= camera.height) continue;
-      std::optional<SurfaceKey>& k = ring[size_t(y + 1) * size_t(rw) + size_t(x + 1)];
+      std::optional<SurfaceKey>& k = at(x, y);
       if (x >= 0 && y >= 0 && x < w && y < h)
         k = centre.key[size_t(y) * size_t(w) + size_t(x)];
       else
         k = trace_key(camera.ray_direction(float(px) + 0.5f, float(py) + 0.5f), counters);
     }
 
-  // Each edge pixel's samples: their directions, keys, and the layer that shades each.
+  // Each edge pixel's samples: where they look, what they hit, and the layer that shades each.
   const int N = settings_.pixel_samples;
+  struct Sample {
+    Vec3 direction;
+    SurfaceKey key;
+    integrator::ShadingPoint point;  // the camera ray's hit
+    uint32_t material = 0;
+    int layer = -1;  // -1 until a shaded surface matches
+  };
   struct EdgePixel {
     size_t index;
-    std::vector<Vec3> direction;
-    std::vector<SurfaceKey> key;
-    std::vector<int> layer;  // -1 until a shaded surface matches
+    std::vector<Sample> samples;
   };
   std::vector<EdgePixel> edges;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const SurfaceKey& here = *ring[size_t(y + 1) * size_t(rw) + size_t(x + 1)];
+      const SurfaceKey& here = *at(x, y);
       bool edge = false;
-      for (int dy = -1; dy <= 1 && !edge; ++dy)
-        for (int dx = -1; dx <= 1 && !edge; ++dx) {
-          const auto& there = ring[size_t(y + 1 + dy) * size_t(rw) + size_t(x + 1 + dx)];
+      for (int dy = -R; dy <= R && !edge; ++dy)
+        for (int dx = -R; dx <= R && !edge; ++dx) {
+          const auto& there = at(x + dx, y + dy);
           edge = there && !same_surface(here, *there);
         }
       if (!edge) continue;
+      if (cancelled()) return;
       const int px = x0 + x, py = y0 + y;
-      EdgePixel e{size_t(y) * size_t(w) + size_t(x), {}, {}, {}};
+      EdgePixel e{size_t(y) * size_t(w) + size_t(x), std::vector<Sample>(size_t(N))};
       const uint64_t seed =
           integrator::pixel_seed(settings_.seed, uint32_t(px), uint32_t(py), kPixelSamplePurpose);
       for (int s = 0; s < N; ++s) {
+        Sample& sample = e.samples[size_t(s)];
         const integrator::Sample2 u = integrator::sobol2(uint32_t(s), seed);
-        e.direction.push_back(camera.ray_direction(float(px) + u.u, float(py) + u.v));
-        e.key.push_back(trace_key(e.direction.back(), counters));
-        e.layer.push_back(same_surface(e.key.back(), here) ? 0 : -1);
+        sample.direction = camera.ray_direction(float(px) + u.u, float(py) + u.v);
+        sample.key = trace_key(sample.direction, counters, &sample.point, &sample.material);
+        if (same_surface(sample.key, here)) sample.layer = 0;
       }
       edges.push_back(std::move(e));
     }
@@ -173,58 +188,77 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
     std::vector<Vec3> directions(n);
     bool any = false;
     for (const EdgePixel& e : edges)
-      for (int s = 0; s < N; ++s)
-        if (e.layer[size_t(s)] < 0) {
-          active[e.index] = 1, directions[e.index] = e.direction[size_t(s)], any = true;
+      for (const Sample& sample : e.samples)
+        if (sample.layer < 0) {
+          active[e.index] = 1, directions[e.index] = sample.direction, any = true;
           ++counters.extra_shaded_points;
           break;
         }
-    if (!any) break;
+    if (!any || cancelled()) break;
     shade(x0, y0, w, h, directions, &active, l, layers[size_t(l)], counters);
     for (EdgePixel& e : edges) {
       if (!active[e.index]) continue;
-      for (int s = 0; s < N; ++s)
-        if (e.layer[size_t(s)] < 0 &&
-            same_surface(e.key[size_t(s)], layers[size_t(l)].key[e.index]))
-          e.layer[size_t(s)] = l;
+      for (Sample& sample : e.samples)
+        if (sample.layer < 0 && same_surface(sample.key, layers[size_t(l)].key[e.index]))
+          sample.layer = l;
     }
   }
 
-  // The box filter: the mean of the samples' surfaces' shading.
+  // The box filter: the mean of the samples' shading. A sample on a shaded surface takes that
+  // shading with its own unoccluded direct light (the closed forms, no rays) times the shaded
+  // point's visible fraction: the visibility estimate is shared, the light's falloff and the
+  // surface's curvature across the pixel are not lost.
+  const Layer* shaded[1 + kMaxExtraLayers] = {&centre};
+  int count = 1;
+  for (int l = 1; l <= kMaxExtraLayers && !layers[size_t(l)].key.empty(); ++l)
+    shaded[count++] = &layers[size_t(l)];
   for (EdgePixel& e : edges) {
+    if (cancelled()) return;  // the tile is thrown away
     const size_t i = e.index;
-    const Layer* shaded[1 + kMaxExtraLayers] = {&centre};
-    int count = 1;
-    for (int l = 1; l <= kMaxExtraLayers && !layers[size_t(l)].key.empty(); ++l) {
-      centre.tests[i] += layers[size_t(l)].tests[i];
-      shaded[count++] = &layers[size_t(l)];
-    }
+    for (int l = 1; l < count; ++l) centre.tests[i] += shaded[l]->tests[i];
     Vec3 sum;
     float alpha = 0;
-    for (int s = 0; s < N; ++s) {
-      int l = e.layer[size_t(s)];
-      if (l < 0) {  // nearest shaded surface
+    for (const Sample& sample : e.samples) {
+      int l = sample.layer;
+      const bool matched = l >= 0;
+      if (!matched) {  // nearest shaded surface
         float best = INFINITY;
         for (int c = 0; c < count; ++c) {
-          const float d = surface_distance(e.key[size_t(s)], shaded[c]->key[i]);
+          const float d = surface_distance(sample.key, shaded[c]->key[i]);
           if (d < best) best = d, l = c;
         }
         if (l < 0) l = 0;
       }
-      sum += l == 0 ? centre.radiance[i] : shaded[l]->radiance[i];
-      alpha += l == 0 ? centre.alpha[i] : shaded[l]->alpha[i];
+      const Layer& from = *shaded[l];
+      Vec3 radiance = from.radiance[i];
+      if (matched && sample.point.valid)
+        radiance += scene_.materials[sample.material].albedo * unoccluded_light(sample.point) *
+                        (from.fraction[i] * float(1.0 / kPi)) -
+                    from.direct[i];
+      sum += radiance;
+      alpha += from.alpha[i];
     }
     centre.radiance[i] = sum * (1.0f / float(N));
     centre.alpha[i] = alpha / float(N);
   }
 }
 
-SurfaceKey TileRenderer::trace_key(Vec3 direction, TileCounters& counters) const {
+Vec3 TileRenderer::unoccluded_light(const integrator::ShadingPoint& p) const {
+  Vec3 sum;
+  for (const Light& light : scene_.lights)
+    sum += unoccluded_irradiance(light, p.position, p.normal);
+  return sum;
+}
+
+SurfaceKey TileRenderer::trace_key(Vec3 direction, TileCounters& counters,
+                                   integrator::ShadingPoint* primary,
+                                   uint32_t* primary_material) const {
   SurfaceKey key;
   integrator::ShadingPoint p;
   uint32_t material = 0;
   trace(backend::Ray{settings_.camera.position, direction, 0, INFINITY}, p, material, counters);
   key.primary = key_hit(p);
+  if (primary) *primary = p, *primary_material = material;
   Vec3 reflected;
   if (p.valid && settings_.reflection_depth > 0 && is_mirror(material) &&
       reflect(p, direction, reflected)) {

@@ -60,6 +60,7 @@ class TileRenderer {
   // One shading of the tile: a camera ray per active pixel, through the bounces.
   struct Layer {
     std::vector<Vec3> radiance;
+    std::vector<Vec3> direct;  // the first hit's direct light, a part of radiance
     std::vector<float> alpha, fraction, noise;
     std::vector<uint32_t> tests;
     std::vector<SurfaceKey> key;
@@ -69,14 +70,20 @@ class TileRenderer {
              TileCounters& counters) const;
   // Supersamples the pixels on edges; replaces their radiance, alpha and tests in `centre`.
   void antialias(int x0, int y0, int w, int h, Layer& centre, TileCounters& counters) const;
-  // The key of a camera ray, tracing exactly what shade() traces for it (no shading).
-  SurfaceKey trace_key(Vec3 direction, TileCounters& counters) const;
+  // The key of a camera ray, tracing exactly what shade() traces for it (no shading); the
+  // camera ray's hit in `primary` when asked.
+  SurfaceKey trace_key(Vec3 direction, TileCounters& counters,
+                       integrator::ShadingPoint* primary = nullptr,
+                       uint32_t* primary_material = nullptr) const;
+  // Every light's irradiance at `p` as if nothing stood between (the closed forms).
+  Vec3 unoccluded_light(const integrator::ShadingPoint& p) const;
   bool trace(const backend::Ray& ray, integrator::ShadingPoint& sp, uint32_t& material,
              TileCounters& counters) const;
   // The mirror direction at `p` for a ray along `d`, or none when the shading normal bends it
   // below the surface.
   bool reflect(const integrator::ShadingPoint& p, Vec3 d, Vec3& reflected) const;
   bool is_mirror(uint32_t material) const;
+  bool cancelled() const { return cancel_ && cancel_->load(std::memory_order_relaxed); }
 
   const Scene& scene_;
   const backend::RayQueries& rays_;

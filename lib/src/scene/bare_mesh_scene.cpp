@@ -36,6 +36,15 @@ Vec3 turn_up_to_y(Vec3 v, UpAxis up) {
   }
 }
 
+CameraFraming FramingOptions::over(CameraFraming how) const {
+  if (azimuth_degrees) how.azimuth_degrees = *azimuth_degrees;
+  if (elevation_degrees) how.elevation_degrees = *elevation_degrees;
+  if (vertical_fov_degrees) how.vertical_fov_degrees = *vertical_fov_degrees;
+  if (margin) how.margin = *margin;
+  if (distance) how.distance = *distance;
+  return how;
+}
+
 Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
                            const SceneLoadOptions& options) {
   if (options.up != UpAxis::y) {
@@ -59,13 +68,15 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
       {"ground", make_quad_mesh(ground_corner, {0, 0, 2 * half}, {2 * half, 0, 0}), 1});
   scene.meshes.push_back({name, std::move(mesh), 0});
 
-  // Camera: in front (+z), a little to the right and above, the whole mesh in view.
-  scene.camera = Camera::framing(b, 640, 480, 35);
+  // Camera: a three-quarter view from the front-left and above (CameraFraming's defaults),
+  // unless the caller says otherwise.
+  scene.camera = Camera::framing(b, 640, 480, options.framing.over({}));
 
-  // Light: above, to the left and slightly in front, so the shadow falls right and back, on
-  // ground the camera sees. Its size makes a penumbra about as wide as the mesh is thin.
+  // Light: above, in front and to the right, so the shadow falls left and back, on
+  // ground the default camera (front-left) sees beside the mesh, and the mesh's lit and shaded
+  // sides both face the camera. Its size makes a penumbra about as wide as the mesh is thin.
   const float size = 0.9f * r;
-  const Vec3 centre{c.x - 1.3f * r, b.hi.y + 2.2f * r, c.z + 0.4f * r};
+  const Vec3 centre{c.x + 0.9f * r, b.hi.y + 2.2f * r, c.z + 1.1f * r};
   const Vec3 ground_point{c.x, b.lo.y, c.z};
   const Vec3 up{0, 1, 0};
   const Vec3 top{c.x, b.hi.y, c.z};

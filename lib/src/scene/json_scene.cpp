@@ -135,29 +135,94 @@ class Node {
   std::string pointer_;
 };
 
-void read_camera(const Node& node, Camera& cam) {
-  node.expect_object({"position", "look_at", "up", "fov", "resolution"});
-  cam.position = node["position"].point();
-  cam.look_at = node["look_at"].point();
+// A camera with "position" and "look_at", or one framed on the scene's bounds: "orbit"
+// [azimuth, elevation], "fit" or "distance", and "frame" (the meshes to frame by name). A framed
+// camera is placed once the meshes are read (frame_camera).
+struct CameraNode {
+  bool framed = false;
+  CameraFraming how;
+  std::vector<std::pair<std::string, std::string>> frame;  // mesh name, its JSON pointer
+};
+
+CameraNode read_camera(const Node& node, Camera& cam, const FramingOptions& given) {
+  node.expect_object(
+      {"position", "look_at", "up", "fov", "resolution", "orbit", "fit", "distance", "frame"});
+  CameraNode out;
   if (node.has("up")) {
     // A direction: only its way matters, so it is scaled first (3.4e38 squared is no float).
     const Vec3 up = node["up"].vec3();
     const float scale = max_abs_component(up);
     cam.up = scale > 0 ? normalize(up / scale) : up;
+    if (!(scale > 0)) node["up"].fail("up is the zero vector");
   }
   if (node.has("fov")) cam.vertical_fov_degrees = float(node["fov"].number_in(0.1, 179));
+  if (given.vertical_fov_degrees) cam.vertical_fov_degrees = *given.vertical_fov_degrees;
   if (node.has("resolution")) {
     Node res = node["resolution"];
     if (!res.raw().is_array() || res.size() != 2) res.fail("expected [width, height]");
     cam.width = int(res.at(0).integer_in(1, RenderLimits::kMaxResolution));
     cam.height = int(res.at(1).integer_in(1, RenderLimits::kMaxResolution));
   }
+  const bool placed = node.has("position") || node.has("look_at");
+  const bool framing =
+      node.has("orbit") || node.has("fit") || node.has("distance") || node.has("frame");
+  if (placed && framing)
+    node.fail("give either position and look_at, or a framing (orbit, fit, distance, frame)");
+  if (!placed || given.places_camera()) {
+    out.framed = true;
+    out.how.up = cam.up;
+    out.how.vertical_fov_degrees = cam.vertical_fov_degrees;
+    if (node.has("orbit")) {
+      Node orbit = node["orbit"];
+      if (!orbit.raw().is_array() || orbit.size() != 2)
+        orbit.fail("expected [azimuth, elevation] in degrees");
+      out.how.azimuth_degrees = float(orbit.at(0).number_in(-360, 360));
+      out.how.elevation_degrees = float(orbit.at(1).number_in(-89, 89));
+    }
+    if (node.has("fit")) out.how.margin = float(node["fit"].number_in(0.01, 100));
+    if (node.has("distance")) out.how.distance = float(node["distance"].number_in(1e-6, 1e18));
+    if (node.has("frame")) {
+      Node frame = node["frame"];
+      frame.expect_array();
+      if (frame.size() == 0) frame.fail("expected the names of the meshes to frame");
+      for (size_t i = 0; i < frame.size(); ++i)
+        out.frame.emplace_back(frame.at(i).string(), frame.at(i).pointer());
+    }
+    out.how = given.over(out.how);
+    return out;
+  }
+  if (!node.has("look_at")) node.fail("missing required key 'look_at' (position needs it)");
+  if (!node.has("position")) node.fail("missing required key 'position' (look_at needs it)");
+  cam.position = node["position"].point();
+  cam.look_at = node["look_at"].point();
   Vec3 forward = cam.look_at - cam.position;
   if (length(forward) <= 0) node["look_at"].fail("look_at equals position");
   if (length(cross(normalize(forward), normalize(cam.up))) < 1e-4f)
     node.has("up")
         ? node["up"].fail("up is parallel to the view direction")
         : node.fail("the default up (0,1,0) is parallel to the view direction; set 'up'");
+  return out;
+}
+
+// Places a framed camera on the bounds of the meshes it names (all when it names none).
+void frame_camera(const CameraNode& node, const Scene& scene, const std::string& file,
+                  Camera& cam) {
+  Bounds3 bounds;
+  if (node.frame.empty()) bounds = scene.bounds();
+  for (const auto& [name, pointer] : node.frame) {
+    bool found = false;
+    for (const SceneMesh& m : scene.meshes)
+      if (m.name == name) bounds.extend(m.mesh.bounds()), found = true;
+    if (!found) {
+      std::vector<std::string> names;
+      for (const SceneMesh& m : scene.meshes) names.push_back(m.name);
+      throw InputError(file, pointer,
+                       "no mesh is named '" + name + "' (meshes: " + join(names) + ")");
+    }
+  }
+  if (bounds.empty() || !(bounds.radius() > 0))
+    throw InputError(file, "/camera", "the framed meshes have no extent to frame");
+  cam = Camera::framing(bounds, cam.width, cam.height, node.how);
 }
 
 // A light's fields as the light types read them (lights/light_model.h).
@@ -329,7 +394,7 @@ std::string line_and_column(const std::string& text, size_t byte) {
 }  // namespace
 
 Scene parse_json_scene(const std::string& text, const std::string& name,
-                       const std::string& base_dir) {
+                       const std::string& base_dir, const SceneLoadOptions& options) {
   Stopwatch total;
   LoadTimes times;
   json doc;
@@ -362,7 +427,7 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
 
   Scene scene;
   scene.source = name;
-  read_camera(root["camera"], scene.camera);
+  const CameraNode camera = read_camera(root["camera"], scene.camera, options.framing);
   if (root.has("background")) scene.background = root["background"].nonnegative_rgb();
 
   std::map<std::string, uint32_t> material_ids{{"default", 0}};
@@ -440,6 +505,7 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
     scene.lights.push_back(read_light(lights.at(i)));
   }
 
+  if (camera.framed) frame_camera(camera, scene, name, scene.camera);
   if (root.has("integrator")) read_integrator(root["integrator"], name, scene.integrator);
   // The rest of the loader's time went into making the scene of what was read.
   times.prepare += std::max(
@@ -448,10 +514,10 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
   return scene;
 }
 
-Scene load_json_scene(const std::string& path, const SceneLoadOptions&) {
+Scene load_json_scene(const std::string& path, const SceneLoadOptions& options) {
   const std::string text = read_input_file(path, kMaxSceneFileBytes, "a scene file");
   std::string base = std::filesystem::path(path).parent_path().string();
-  return parse_json_scene(text, path, base.empty() ? "." : base);
+  return parse_json_scene(text, path, base.empty() ? "." : base, options);
 }
 
 }  // namespace penumbra
