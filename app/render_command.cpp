@@ -35,6 +35,7 @@ struct RenderOptions {
   std::string input, exr_path, png_path, stats_path, integrator, config, display, view, light;
   std::string up = "y";
   std::string orbit;  // "AZIMUTH,ELEVATION"
+  std::string sky;    // "L" or "R,G,B"
   double fov = 0, fit = 0, distance = 0;
   std::string exr_compression = "zip";
   std::string bvh_quality = "auto";
@@ -129,7 +130,12 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
       if (vm.count(flag))
         out.push_back(std::string("--") + flag +
                       " has no effect without --png (the EXR is scene-linear)");
-  if (scene.lights.empty()) out.push_back("the scene has no lights: only the background shows");
+  if (scene.lights.empty() && !scene.has_sky())
+    out.push_back("the scene has no lights: only the background shows");
+  if (!scene.has_sky())
+    for (const auto& [key, option] : o.parameters)
+      if (key.rfind("sky_", 0) == 0 && vm.count(option.flag))
+        out.push_back("--" + option.flag + " has no effect: the scene has no sky (--sky)");
   return out;
 }
 
@@ -147,6 +153,28 @@ std::optional<std::pair<float, float>> parse_orbit(const std::string& text) {
   } catch (const std::exception&) {
     return std::nullopt;
   }
+}
+
+// "L" or "R,G,B": finite, non-negative.
+std::optional<Vec3> parse_sky(const std::string& text) {
+  std::vector<float> v;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    const std::string part = text.substr(start, comma - start);
+    try {
+      size_t used = 0;
+      const double x = std::stod(part, &used);
+      if (used != part.size() || !(x >= 0) || !(x <= 1e30)) return std::nullopt;
+      v.push_back(float(x));
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+    start = comma + 1;
+  }
+  if (v.size() == 1) return Vec3{v[0], v[0], v[0]};
+  if (v.size() == 3) return Vec3{v[0], v[1], v[2]};
+  return std::nullopt;
 }
 
 std::string text_number(double v) {
@@ -233,6 +261,11 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
       "framing margin: the bounding sphere times this fits the image (default 1)");
   add("distance", po::value(&o.distance),
       "framing distance from the bounds' centre (default: as --fit makes it)");
+  add("sky", po::value(&o.sky),
+      ("uniform sky radiance L or R,G,B lighting the scene and seen behind it (0: none; "
+       "default: the scene's, for a bare mesh " +
+       text_number(kBareMeshSky) + ")")
+          .c_str());
   add("config", po::value(&o.config), "OCIO config (default: $OCIO, else the bundled config)");
   add("display", po::value(&o.display), "OCIO display for the PNG (default: the config's)");
   add("view", po::value(&o.view), "OCIO view for the PNG (default: the display's)");
@@ -266,6 +299,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
                        "'");
   if (!up_axis_named(o.up))
     return usage_error("--up must be x, y, z, -x, -y or -z, not '" + o.up + "'");
+  if (vm.count("sky") && !parse_sky(o.sky))
+    return usage_error("--sky must be a radiance L or R,G,B (finite, >= 0), not '" + o.sky + "'");
   if (vm.count("orbit") && !parse_orbit(o.orbit))
     return usage_error(
         "--orbit must be AZIMUTH,ELEVATION in degrees (azimuth within +-360, "
@@ -401,6 +436,7 @@ int render_command(const std::vector<std::string>& args) {
     if (vm.count("fov")) framing.vertical_fov_degrees = float(o.fov);
     if (vm.count("fit")) framing.margin = float(o.fit);
     if (vm.count("distance")) framing.distance = float(o.distance);
+    if (vm.count("sky")) load_options.sky = *parse_sky(o.sky);
     Scene scene = load_scene(o.input, load_options);
     for (const std::string& file : scene.files) outputs.add_input(file);
     // The scene's own exposure (the bare-mesh rig's), unless --exposure says otherwise: the

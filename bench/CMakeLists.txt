@@ -18,3 +18,9 @@ add_executable(antialiasing antialiasing.cpp)
 target_link_libraries(antialiasing PRIVATE penumbra penumbra_render)
 target_include_directories(antialiasing PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_definitions(antialiasing PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The sky's adaptive estimate against cosine-weighted Monte Carlo at equal error.
+add_executable(sky_bench sky.cpp)
+set_target_properties(sky_bench PROPERTIES OUTPUT_NAME sky)
+target_link_libraries(sky_bench PRIVATE penumbra)
+target_compile_definitions(sky_bench PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -11,6 +11,7 @@ add_executable(penumbra_tests
   test_scene.cpp
   test_render.cpp
   test_antialiasing.cpp
+  test_sky.cpp
   test_adaptive.cpp
   test_integrator_parts.cpp
   test_robustness.cpp

@@ -87,6 +87,19 @@ for input in "$data/meshes/bunny.obj" "$data/scenes/default.json"; do
   done
 done
 
+# The sky: the bare-mesh rig's is dim and on, --sky 0 turns it off, --sky lights a JSON scene.
+"$bin" render "$data/meshes/bunny.obj" -o "$work/sky.exr" --width 32 -q --stats "$work/sky.json"
+"$bin" render "$data/meshes/bunny.obj" -o "$work/nosky.exr" --width 32 -q --sky 0 --stats "$work/nosky.json"
+sky_tests=$(grep -o '"visibility_tests": [0-9]*' "$work/sky.json" | grep -o '[0-9]*$')
+nosky_tests=$(grep -o '"visibility_tests": [0-9]*' "$work/nosky.json" | grep -o '[0-9]*$')
+[ "$nosky_tests" -lt "$sky_tests" ] && pass || fail "--sky 0 did not turn the rig's sky off ($nosky_tests vs $sky_tests tests)"
+"$bin" render "$data/scenes/default.json" -o "$work/noskyjson.exr" --width 32 -q
+"$bin" render "$data/scenes/default.json" -o "$work/skyjson.exr" --width 32 -q --sky 0.5,0.6,0.7 \
+  && ! cmp -s "$work/skyjson.exr" "$work/noskyjson.exr" && pass || fail "--sky on a JSON scene"
+"$bin" render "$data/scenes/default.json" -o "$work/rings.exr" --width 32 --sky-rings 4 >/dev/null 2>"$work/stderr"
+grep -q "warning: --sky-rings has no effect: the scene has no sky" "$work/stderr" && pass \
+  || fail "--sky-rings without a sky is not said: $(cat "$work/stderr")"
+
 # Bad input
 expect_failure "missing scene" "no such file" render "$work/none.json" -o "$work/out.exr" --png "$work/out.png"
 printf '{ "camera": ' >"$work/broken.json"
@@ -100,6 +113,7 @@ expect_failure "bad view" "unknown view 'Nope'" render "$data/meshes/bunny.obj" 
 expect_failure "bad config" "nonexistent.ocio" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --config "$work/nonexistent.ocio"
 expect_failure "bad orbit" "--orbit must be AZIMUTH,ELEVATION" render "$data/meshes/bunny.obj" -o "$work/out.exr" --orbit 30
 expect_failure "orbit overhead" "--orbit must be AZIMUTH,ELEVATION" render "$data/meshes/bunny.obj" -o "$work/out.exr" --orbit 0,90
+expect_failure "bad sky" "--sky must be a radiance L or R,G,B" render "$data/meshes/bunny.obj" -o "$work/out.exr" --sky -1
 expect_failure "bad fov" "--fov must be in [0.1, 179], not 180" render "$data/meshes/bunny.obj" -o "$work/out.exr" --fov 180
 expect_failure "bad integrator" "unknown integrator 'magic'" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --integrator magic
 expect_failure "bad spp" "--spp: value 0 out of range [1, 1048576]" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --spp 0

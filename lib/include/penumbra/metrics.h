@@ -14,6 +14,7 @@
 // every measure; when no pixel is left, every measure is NaN.
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "penumbra/image.h"
@@ -39,6 +40,22 @@ struct ImageMetrics {
 /// do not match.
 ImageMetrics compare_images(const Image& test, const Image& reference,
                             const std::vector<float>* visible_fraction = nullptr);
+
+/// Monte Carlo's error at equal error, from a ladder of renders at n samples each compared with
+/// a reference of the same estimator at `reference_samples`: the reference's own noise is in
+/// every error, so e_n^2 = c^2 / n + c^2 / reference_samples is fitted (least squares over
+/// the ladder's c^2), and another estimator's error is taken less that noise.
+struct MonteCarloFit {
+  double c2 = 0;  ///< per-sample variance: the error at n samples is sqrt(c2 / n)
+  int reference_samples = 1;
+  /// `rmse` measured against the reference, less the reference's noise (never below 1e-6).
+  double without_reference_noise(double rmse) const;
+  /// The samples Monte Carlo needs for `rmse` (already without the reference's noise).
+  double samples_for(double rmse) const { return c2 / (rmse * rmse); }
+};
+/// Fits (samples, rmse) pairs measured against a reference of `reference_samples`.
+MonteCarloFit fit_monte_carlo(const std::vector<std::pair<int, double>>& ladder,
+                              int reference_samples);
 
 /// A false-colour map of the per-pixel relative error |L(x) - L(r)| / (L(r) + 0.01) of luminance,
 /// black (0) through purple, red and yellow to white (>= max_error), as 8-bit RGBA; a pixel that

@@ -95,9 +95,9 @@ struct RenderStats {
   uint64_t visibility_tests = 0;  ///< active lanes of every occlusion query
   uint64_t camera_rays = 0;
   uint64_t reflection_rays = 0;
-  int pixel_samples = 1;                 ///< the most camera samples a pixel took
-  uint64_t supersampled_pixels = 0;      ///< pixels on an edge, which took pixel_samples
-  uint64_t extra_shaded_points = 0;      ///< their surfaces shaded beyond the pixel centres
+  int pixel_samples = 1;             ///< the most camera samples a pixel took
+  uint64_t supersampled_pixels = 0;  ///< pixels on an edge, which took pixel_samples
+  uint64_t extra_shaded_points = 0;  ///< their surfaces shaded beyond the pixel centres
   uint64_t triangles = 0;
   double build_seconds = 0;   ///< acceleration structure
   std::string bvh_quality;    ///< the build quality used: "low", "medium" or "high"

@@ -36,7 +36,11 @@ struct Scene {
   std::vector<SceneMesh> meshes;
   std::vector<Light> lights;
   IntegratorSettings integrator;
-  Vec3 background{0, 0, 0};
+  Vec3 background{0, 0, 0};  ///< what camera and mirror rays that leave the scene see
+  /// A uniform sky's radiance lighting the scene from every direction nothing blocks; zero: no
+  /// sky. Loaders make it the background too, unless a background is given.
+  Vec3 sky{0, 0, 0};
+  bool has_sky() const { return max_component(sky) > 0; }
   std::string source;                 ///< the file the scene was loaded from
   std::vector<std::string> files;     ///< every file it was read from: the scene file, its meshes
   std::vector<std::string> warnings;  ///< what loading left out (degenerate faces), to be said

@@ -46,7 +46,13 @@ struct SceneLoadOptions {
   DefaultLight default_light = DefaultLight::rect;  ///< bare meshes only
   UpAxis up = UpAxis::y;                            ///< bare meshes only
   FramingOptions framing;
+  /// The sky's radiance over the scene's (zero turns it off); a bare mesh's default is dim.
+  std::optional<Vec3> sky;
 };
+
+/// The bare-mesh rig's sky: a tenth of the key light's irradiance under the mesh, so that the
+/// umbra reads as a shape, not a hole.
+inline constexpr float kBareMeshSky = 0.1f;
 
 /// A loader: reads `path` into a Scene or throws InputError.
 using SceneLoader = std::function<Scene(const std::string& path, const SceneLoadOptions&)>;

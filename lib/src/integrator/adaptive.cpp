@@ -93,7 +93,7 @@ struct Packet {
 class AdaptiveEstimator final : public DirectLightEstimator {
  public:
   AdaptiveEstimator(const Scene& scene, const backend::RayQueries& rays, const AdaptiveParams& p)
-      : rays_(rays), params_(p) {
+      : rays_(rays), params_(p), sky_(scene.sky) {
     for (const Light& l : scene.lights) lights_.push_back(lights::make_light_model(l));
     if (params_.shaft_culling) {
       occluders_ = std::make_unique<backend::OccluderTree>(scene);
@@ -113,7 +113,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       if (grid.cancelled()) return;
       Workspace ws(grid, first, std::min(kLightChunk, L - first), seed, counters);
       // Reflected points scatter: their shafts are wide and rarely empty, so only camera hits.
-      if (occluders_ && grid.bounce == 0) prove_lit_regions(ws);
+      if (params_.shaft_culling && grid.bounce == 0) prove_lit_regions(ws);
       const int B = params_.block_size > 0 ? params_.block_size : 4;
       for (int by = 0; by < grid.height; by += B)
         for (int bx = 0; bx < grid.width; bx += B) {
@@ -134,11 +134,33 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         d.visibility_tests += ws.tests[size_t(i)];
       }
     }
+    if (max_component(sky_) > 0) solve_sky(grid, counters, out);
+  }
+
+  // The sky at every point, after the lights: where they outshine it, its error weighs less in
+  // the pixel, so the point gets fewer patches (sky_scaling): rings and sectors by the square
+  // root of the sky's share of what reaches the point. A ratio of two estimates, so it does not
+  // depend on absolute intensity.
+  void solve_sky(const PointGrid& grid, EstimatorCounters& counters, DirectLight* out) const {
+    const SkyPatches full = params_.sky();
+    const double sky = kPi * luminance(sky_);
+    for (int i = 0; i < grid.width * grid.height; ++i) {
+      if (grid.cancelled()) return;
+      if (!grid.points[i].valid) continue;
+      SkyPatches patches = full;
+      if (params_.sky_scaling) {
+        const double share = sky / (sky + std::max(0.0f, out[i].visible));
+        const double scale = std::sqrt(share);
+        patches.rings = std::max(2, int(std::lround(full.rings * scale)));
+        patches.sectors = std::max(4, int(std::lround(full.sectors * scale)));
+      }
+      adaptive_sky(grid.points[i], sky_, patches, rays_, counters.queries, out[i]);
+    }
   }
 
   // Shaft culling's regions are 16x16 in image coordinates: tiles hold them whole.
   int tile_alignment() const override {
-    return std::max({4, params_.block_size, occluders_ ? kShaftRegion : 0});
+    return std::max({4, params_.block_size, params_.shaft_culling ? kShaftRegion : 0});
   }
   std::vector<std::string> counter_names() const override {
     return {std::begin(kCounterNames), std::end(kCounterNames)};
@@ -809,6 +831,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   const backend::RayQueries& rays_;
   AdaptiveParams params_;
+  Vec3 sky_;
   std::vector<std::unique_ptr<lights::LightModel>> lights_;
   std::unique_ptr<backend::OccluderTree> occluders_;  // when shaft culling is on
   std::vector<std::vector<Vec3>> hulls_;              // each light's hull, for its shafts

@@ -5,6 +5,7 @@
 // integrator parameter").
 
 #include "parameter_table.h"
+#include "sky.h"
 
 namespace penumbra::integrator {
 
@@ -60,6 +61,12 @@ struct AdaptiveParams {
   /// 20-25% of the tests on the bench scenes, but the rays it saves are the cheap ones and the
   /// shaft tests cost more time than they save (docs/BENCHMARKS.md).
   bool shaft_culling = false;
+  /// The sky's patches (sky.h), where the scene has a sky.
+  int sky_rings = SkyPatches{}.rings, sky_sectors = SkyPatches{}.sectors,
+      sky_depth = SkyPatches{}.depth;
+  SkyPatches sky() const { return {sky_rings, sky_sectors, sky_depth}; }
+  /// Fewer sky patches where the lights outshine the sky (adaptive.cpp, solve_sky).
+  bool sky_scaling = true;
 };
 
 /// One row per parameter: key, member, range or choices, help.
@@ -96,6 +103,12 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
                    "classification")
           .boolean("shaft_culling", &P::shaft_culling,
                    "prove blocks lit without rays where their shaft to a light is empty")
+          .integer("sky_rings", &P::sky_rings, 1, 8, "sky: initial patches from zenith to horizon")
+          .integer("sky_sectors", &P::sky_sectors, 1, 32, "sky: initial patches around the normal")
+          .integer("sky_depth", &P::sky_depth, 0, 5, "sky: 2x2 splits of a partly open patch")
+          .boolean("sky_scaling", &P::sky_scaling,
+                   "sky: fewer patches where the lights outshine the sky")
+
           .derive([](P& p, const std::set<std::string>& given) {
             if (!given.count("samples_per_patch") && p.patch_samples == PatchSamples::jittered)
               p.samples_per_patch = 2;

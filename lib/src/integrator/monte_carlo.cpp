@@ -7,18 +7,23 @@
 #include "penumbra/error.h"
 #include "penumbra/irradiance.h"
 #include "sampled_visibility.h"
+#include "sky.h"
 
 namespace penumbra::integrator {
 namespace {
 
 struct MonteCarloParams {
-  int samples = 100;  ///< light samples per point and light
+  int samples = 100;     ///< light samples per point and light
+  int sky_samples = 64;  ///< cosine-weighted sky directions per point, where there is a sky
 };
 
 const ParameterTable<MonteCarloParams>& monte_carlo_parameters() {
-  static const ParameterTable<MonteCarloParams> table = ParameterTable<MonteCarloParams>().integer(
-      "light_samples", &MonteCarloParams::samples, 1, RenderLimits::kMaxSamplesPerPixel,
-      "light samples per point per light");
+  static const ParameterTable<MonteCarloParams> table =
+      ParameterTable<MonteCarloParams>()
+          .integer("light_samples", &MonteCarloParams::samples, 1,
+                   RenderLimits::kMaxSamplesPerPixel, "light samples per point per light")
+          .integer("sky_samples", &MonteCarloParams::sky_samples, 1,
+                   RenderLimits::kMaxSamplesPerPixel, "sky: cosine-weighted directions per point");
   return table;
 }
 
@@ -26,7 +31,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
  public:
   MonteCarloEstimator(const Scene& scene, const backend::RayQueries& rays,
                       const MonteCarloParams& params, bool ratio)
-      : lights_(scene.lights), rays_(rays), params_(params), ratio_(ratio) {
+      : lights_(scene.lights), rays_(rays), params_(params), ratio_(ratio), sky_(scene.sky) {
     for (const Light& l : lights_) models_.push_back(lights::make_light_model(l));
   }
 
@@ -38,8 +43,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
         const ShadingPoint& p = grid.points[y * grid.width + x];
         if (!p.valid) continue;
         out[y * grid.width + x] = estimate_point(
-            p,
-            pixel_seed(seed, uint32_t(grid.x0 + x), uint32_t(grid.y0 + y), grid.seed_stream()),
+            p, pixel_seed(seed, uint32_t(grid.x0 + x), uint32_t(grid.y0 + y), grid.seed_stream()),
             counters);
       }
   }
@@ -79,6 +83,11 @@ class MonteCarloEstimator final : public DirectLightEstimator {
       }
       out.irradiance += irradiance;
     }
+    // The ratio estimator's sky is the same: its unoccluded part, pi times the radiance, is
+    // exact for both.
+    if (max_component(sky_) > 0)
+      sampled_sky(p, sky_, params_.sky_samples, mix64(seed ^ 0x5c1e5c1eu), rays_, counters.queries,
+                  out);
     return out;
   }
 
@@ -87,6 +96,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
   const backend::RayQueries& rays_;
   MonteCarloParams params_;
   bool ratio_;
+  Vec3 sky_;
 };
 
 Integrator monte_carlo_integrator(const char* name, const char* summary, bool ratio) {
@@ -94,8 +104,7 @@ Integrator monte_carlo_integrator(const char* name, const char* summary, bool ra
           [ratio](const EstimatorContext& c, const GivenParameters& given) {
             const MonteCarloParams p = monte_carlo_parameters().read(given);
             if (p.samples > c.limits.max_samples_per_pixel)
-              throw InputError(given.at("light_samples").file,
-                             given.at("light_samples").element,
+              throw InputError(given.at("light_samples").file, given.at("light_samples").element,
                                "value " + std::to_string(p.samples) + " is above the limit of " +
                                    std::to_string(c.limits.max_samples_per_pixel));
             return std::make_unique<MonteCarloEstimator>(c.scene, c.rays, p, ratio);
@@ -105,8 +114,8 @@ Integrator monte_carlo_integrator(const char* name, const char* summary, bool ra
 }  // namespace
 
 const Integrator& brute_integrator() {
-  static const Integrator i =
-      monte_carlo_integrator("brute", "Monte Carlo: light_samples samples per point and light", false);
+  static const Integrator i = monte_carlo_integrator(
+      "brute", "Monte Carlo: light_samples samples per point and light", false);
   return i;
 }
 

@@ -36,6 +36,16 @@ class RayBatch {
     if (++count_ == 16) flush();
   }
 
+  /// Queues a ray from `origin` along the unit direction `dir` to infinity (a sky direction).
+  void add_direction(Vec3 origin, Vec3 dir, LaneMask* mask, LaneMask bit, uint32_t* tests) {
+    if (count_ == 0) packet_.clear();
+    packet_.set(count_, origin, dir, INFINITY);
+    slot_[count_] = mask;
+    bit_[count_] = bit;
+    tests_[count_] = tests;
+    if (++count_ == 16) flush();
+  }
+
   void flush() {
     if (count_ == 0) return;
     if (count_ == 1) {

@@ -169,4 +169,17 @@ std::vector<uint8_t> error_heatmap(const Image& test, const Image& reference, do
   return false_colour(err, max_error);
 }
 
+double MonteCarloFit::without_reference_noise(double rmse) const {
+  return std::sqrt(std::max(rmse * rmse - c2 / reference_samples, 1e-12));
+}
+
+MonteCarloFit fit_monte_carlo(const std::vector<std::pair<int, double>>& ladder,
+                              int reference_samples) {
+  MonteCarloFit fit;
+  fit.reference_samples = std::max(1, reference_samples);
+  for (const auto& [n, e] : ladder)
+    fit.c2 += e * e / (1.0 / n + 1.0 / fit.reference_samples) / double(ladder.size());
+  return fit;
+}
+
 }  // namespace penumbra

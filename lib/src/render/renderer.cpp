@@ -92,7 +92,7 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
   check(p.tile_size >= 1 && p.tile_size <= 1024, "tile size out of range (1..1024)");
   check(p.threads >= 0 && p.threads <= RenderParams::kMaxThreads,
         "thread count out of range (0.." + std::to_string(RenderParams::kMaxThreads) + ")");
-  check(!scene.lights.empty(), "the scene has no lights");
+  check(!scene.lights.empty() || scene.has_sky(), "the scene has no lights and no sky");
   return r;
 }
 

@@ -244,7 +244,7 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
 }
 
 Vec3 TileRenderer::unoccluded_light(const integrator::ShadingPoint& p) const {
-  Vec3 sum;
+  Vec3 sum = scene_.sky * float(kPi);  // a uniform sky's, on any surface
   for (const Light& light : scene_.lights)
     sum += unoccluded_irradiance(light, p.position, p.normal);
   return sum;

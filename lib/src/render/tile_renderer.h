@@ -75,7 +75,7 @@ class TileRenderer {
   SurfaceKey trace_key(Vec3 direction, TileCounters& counters,
                        integrator::ShadingPoint* primary = nullptr,
                        uint32_t* primary_material = nullptr) const;
-  // Every light's irradiance at `p` as if nothing stood between (the closed forms).
+  // Every light's and the sky's irradiance at `p` as if nothing stood between (closed forms).
   Vec3 unoccluded_light(const integrator::ShadingPoint& p) const;
   bool trace(const backend::Ray& ray, integrator::ShadingPoint& sp, uint32_t& material,
              TileCounters& counters) const;

@@ -99,8 +99,13 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
     scene.lights.push_back(light);
     peak_irradiance = luminance(linear_irradiance(light, top, normalize(centre - top)));
   }
-  // Exposure: the brightest the mesh gets is about a surface at its top facing the light; the
-  // display is exposed (in quarter stops) so that it stays below 1.0 instead of clipping.
+  // A dim sky: the umbra shows the ground and the mesh's underside. It is the background too.
+  scene.sky = options.sky.value_or(Vec3{kBareMeshSky, kBareMeshSky, kBareMeshSky});
+  scene.background = scene.sky;
+  // Exposure: the brightest the mesh gets is about a surface at its top facing the light (and
+  // the open sky); the display is exposed (in quarter stops) so that it stays below 1.0
+  // instead of clipping.
+  peak_irradiance += float(kPi) * luminance(scene.sky);
   const double peak_radiance = 0.8 * double(peak_irradiance) / kPi;  // the mesh's albedo
   if (peak_radiance > 1) scene.exposure = -std::ceil(4 * std::log2(peak_radiance)) / 4;
   return scene;

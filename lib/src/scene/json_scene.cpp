@@ -423,11 +423,19 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
   }
   Node root(doc, name, "");
   root.expect_object(
-      {"camera", "materials", "meshes", "lights", "integrator", "background", "comment"});
+      {"camera", "materials", "meshes", "lights", "integrator", "background", "sky", "comment"});
 
   Scene scene;
   scene.source = name;
   const CameraNode camera = read_camera(root["camera"], scene.camera, options.framing);
+  // The sky lights the scene, and is what rays that leave it see unless a background is given.
+  if (root.has("sky")) {
+    const Node sky = root["sky"];
+    if (sky.raw().is_object()) sky.expect_object({"radiance"});
+    scene.sky = sky.raw().is_object() ? sky["radiance"].nonnegative_rgb() : sky.nonnegative_rgb();
+  }
+  if (options.sky) scene.sky = *options.sky;
+  scene.background = scene.sky;
   if (root.has("background")) scene.background = root["background"].nonnegative_rgb();
 
   std::map<std::string, uint32_t> material_ids{{"default", 0}};
@@ -497,12 +505,16 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
     scene.meshes.push_back(std::move(sm));
   }
 
-  Node lights = root["lights"];
-  lights.expect_array();
-  if (lights.size() == 0) lights.fail("a scene needs at least one light");
-  for (size_t i = 0; i < lights.size(); ++i) {
-    if (i % 1024 == 1023 && cancel_requested()) throw CancelledError();
-    scene.lights.push_back(read_light(lights.at(i)));
+  // A sky alone lights a scene too.
+  if (root.has("lights") || !scene.has_sky()) {
+    Node lights = root["lights"];
+    lights.expect_array();
+    if (lights.size() == 0 && !scene.has_sky())
+      lights.fail("a scene needs at least one light, or a sky");
+    for (size_t i = 0; i < lights.size(); ++i) {
+      if (i % 1024 == 1023 && cancel_requested()) throw CancelledError();
+      scene.lights.push_back(read_light(lights.at(i)));
+    }
   }
 
   if (camera.framed) frame_camera(camera, scene, name, scene.camera);

@@ -1,0 +1,117 @@
+#include "sky.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "ray_batch.h"
+#include "sampler.h"
+
+namespace penumbra::integrator {
+namespace {
+
+// An orthonormal frame around n (Duff et al. 2017, "Building an orthonormal basis, revisited").
+void frame(Vec3 n, Vec3& t, Vec3& b) {
+  const float sign = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (sign + n.z);
+  const float c = n.x * n.y * a;
+  t = {1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x};
+  b = {c, sign + n.y * n.y * a, -n.y};
+}
+
+// Adds the sky's share `open` (of the hemisphere's projected solid angle) to `out`.
+void add_open_share(Vec3 radiance, double open, DirectLight& out) {
+  const Vec3 full = radiance * float(kPi);
+  out.irradiance += full * float(open);
+  out.unoccluded += luminance(full);
+  out.visible += float(luminance(full) * open);
+}
+
+}  // namespace
+
+Vec3 sky_direction(Vec3 n, double u, double v) {
+  Vec3 t, b;
+  frame(n, t, b);
+  // Just above the horizon at u = 1: a ray along the tangent plane would graze the surface.
+  u = std::min(u, 1.0 - 1e-4);
+  const double r = std::sqrt(u), phi = 2 * kPi * v;
+  return normalize(t * float(r * std::cos(phi)) + b * float(r * std::sin(phi)) +
+                   n * float(std::sqrt(1 - u)));
+}
+
+void adaptive_sky(const ShadingPoint& p, Vec3 radiance, const SkyPatches& patches,
+                  const backend::RayQueries& rays, backend::QueryCounters& counters,
+                  DirectLight& out) {
+  const int step0 = 1 << patches.depth;
+  const int Nu = patches.rings * step0, Nv = patches.sectors * step0;
+  // Corner states on the finest lattice, u in [0, Nu], v in [0, Nv) (v wraps); every u = 0
+  // corner is the zenith, kept at (0, 0).
+  enum : uint16_t { unknown = 0, queued = 1, open = 2 };  // traced corners: queued, then | open
+  thread_local std::vector<uint16_t> state;
+  state.assign(size_t(Nu + 1) * size_t(Nv), unknown);
+  auto corner = [&](int iu, int iv) -> uint16_t& {
+    if (iu == 0) iv = 0;
+    return state[size_t(iu) * size_t(Nv) + size_t(iv % Nv)];
+  };
+  RayBatch batch(rays, counters);
+  auto request = [&](int iu, int iv) {
+    uint16_t& c = corner(iu, iv);
+    if (c != unknown) return;
+    c = queued;
+    const Vec3 d = sky_direction(p.normal, double(iu) / Nu, double(iv % Nv) / Nv);
+    if (dot(d, p.geometric_normal) > 0)  // below the facet: blocked by the surface itself
+      batch.add_direction(p.shadow_origin, d, &c, open, &out.visibility_tests);
+  };
+
+  struct Patch {
+    int u0, v0, step;
+  };
+  std::vector<Patch> level, next;
+  double open_share = 0;
+  const double cell = 1.0 / (double(Nu) * double(Nv));  // a lattice cell's share
+  for (int i = 0; i < patches.rings; ++i)
+    for (int j = 0; j < patches.sectors; ++j) level.push_back({i * step0, j * step0, step0});
+  while (!level.empty()) {
+    for (const Patch& q : level)
+      for (int du : {0, q.step})
+        for (int dv : {0, q.step}) request(q.u0 + du, q.v0 + dv);
+    batch.flush();
+    next.clear();
+    for (const Patch& q : level) {
+      int seen = 0;
+      for (int du : {0, q.step})
+        for (int dv : {0, q.step}) seen += (corner(q.u0 + du, q.v0 + dv) & open) != 0;
+      const double share = double(q.step) * double(q.step) * cell;
+      if (seen == 4)
+        open_share += share;
+      else if (seen > 0 && q.step > 1) {
+        const int h = q.step / 2;
+        for (int du : {0, h})
+          for (int dv : {0, h}) next.push_back({q.u0 + du, q.v0 + dv, h});
+      } else
+        open_share += share * seen / 4.0;
+    }
+    level.swap(next);
+  }
+  add_open_share(radiance, open_share, out);
+}
+
+void sampled_sky(const ShadingPoint& p, Vec3 radiance, int samples, uint64_t seed,
+                 const backend::RayQueries& rays, backend::QueryCounters& counters,
+                 DirectLight& out) {
+  thread_local std::vector<LaneMask> seen;
+  seen.assign(size_t(samples), 0);
+  RayBatch batch(rays, counters);
+  for (int s = 0; s < samples; ++s) {
+    const Sample2 uv = sobol2(uint32_t(s), seed);
+    const Vec3 d = sky_direction(p.normal, uv.u, uv.v);
+    if (dot(d, p.geometric_normal) > 0)
+      batch.add_direction(p.shadow_origin, d, &seen[size_t(s)], 1, &out.visibility_tests);
+  }
+  batch.flush();
+  int open = 0;
+  for (LaneMask m : seen) open += m != 0;
+  add_open_share(radiance, double(open) / samples, out);
+}
+
+}  // namespace penumbra::integrator
