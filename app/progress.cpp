@@ -21,6 +21,7 @@ ProgressBar::ProgressBar(std::string label, Style style)
     : label_(std::move(label)),
       style_(style),
       start_(std::chrono::steady_clock::now()),
+      work_start_(start_),
       last_draw_(start_) {
   if (const char* env = std::getenv("PENUMBRA_PROGRESS_INTERVAL"); env && *env)
     line_interval_ = std::chrono::duration<double>(std::max(0.0, std::atof(env)));
@@ -33,6 +34,11 @@ ProgressBar::~ProgressBar() {
 void ProgressBar::update(size_t done, size_t total) {
   if (style_ == Style::off || total == 0) return;
   auto now = std::chrono::steady_clock::now();
+  if (done == 0) {  // the work starts now: what came before (loading, building) is not its pace
+    std::lock_guard<std::mutex> lock(mutex_);
+    work_start_ = now;
+    return;
+  }
   std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
   if (!lock.owns_lock()) return;  // another thread is drawing; skip rather than wait
   const auto since = now - last_draw_;
@@ -44,7 +50,8 @@ void ProgressBar::update(size_t done, size_t total) {
   drawn_ = true;
   const double fraction = double(done) / double(total);
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+  const double working = std::chrono::duration<double>(now - work_start_).count();
+  const double eta = fraction > 0 ? working * (1 - fraction) / fraction : 0;
   // A bar redraws ten times a second: its estimate moves a fifth of the way to each new one, so
   // that it does not jump with each tile's cost. Lines, seconds apart, take the new one.
   const double carried = eta_ - std::chrono::duration<double>(since).count();

@@ -17,7 +17,8 @@ class ProgressBar {
   enum class Style { off, bar, lines };
   ProgressBar(std::string label, Style style);
   ~ProgressBar();
-  /// Thread-safe; redraws a bar at most ten times a second, writes a line every 5 s.
+  /// Thread-safe; redraws a bar at most ten times a second, writes a line every 5 s. The ETA
+  /// is the time since update(0, total), the work's start, scaled by what is left.
   void update(size_t done, size_t total);
   /// Clears the bar's line.
   void finish();
@@ -28,7 +29,7 @@ class ProgressBar {
   bool drawn_ = false;
   double eta_ = -1;  // smoothed, so that it does not jump with each tile's cost
   std::mutex mutex_;
-  std::chrono::steady_clock::time_point start_, last_draw_;
+  std::chrono::steady_clock::time_point start_, work_start_, last_draw_;
   std::chrono::duration<double> line_interval_{5.0};
 };
 

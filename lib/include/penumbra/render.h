@@ -69,7 +69,8 @@ struct RenderParams {
   int threads = 0;     ///< 0: all hardware threads; at most kMaxThreads
   int tile_size = 16;  ///< pixels per tile side
   BvhQuality bvh_quality = BvhQuality::automatic;
-  /// Called from the render threads with (tiles done, tiles total); keep it cheap.
+  /// Called with (0, tiles total) when the tiles start (after the build), then from the render
+  /// threads with (tiles done, tiles total) as each ends; keep it cheap.
   std::function<void(size_t, size_t)> progress;
   /// Set to true from any thread to stop; render() then throws CancelledError.
   const std::atomic<bool>* cancel = nullptr;

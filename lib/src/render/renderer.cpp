@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <numeric>
 #include <optional>
 #include <thread>
 #include <variant>
@@ -94,6 +95,15 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
         "thread count out of range (0.." + std::to_string(RenderParams::kMaxThreads) + ")");
   check(!scene.lights.empty() || scene.has_sky(), "the scene has no lights and no sky");
   return r;
+}
+
+// A stride near count / golden ratio that is coprime to count: i -> i * stride mod count visits
+// every tile once, each next one far from the last.
+uint64_t coprime_stride(uint64_t count) {
+  if (count < 3) return 1;
+  uint64_t stride = std::max<uint64_t>(1, uint64_t(double(count) * 0.6180339887));
+  while (std::gcd(stride, count) != 1) ++stride;
+  return stride;
 }
 
 // TSC cycles per second, measured once, to report cycle counts as seconds.
@@ -208,6 +218,11 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
 
   const int tiles_x = (W + T - 1) / T, tiles_y = (H + T - 1) / T;
   const size_t tile_count = size_t(tiles_x) * size_t(tiles_y);
+  // Tiles go in a golden-ratio stride over the image, not in rows: the tiles done at any moment
+  // are spread over all of it, so that the share done is the share of the work done (a sky
+  // of cheap tiles first would make the ETA a fraction of the truth). Images do not depend on
+  // the order.
+  const uint64_t stride = coprime_stride(tile_count);
   std::atomic<size_t> tiles_done{0};
   std::atomic<bool> cancelled{false};
   std::mutex totals_mutex;
@@ -215,6 +230,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   double busy_seconds = 0;
 
   Stopwatch rendering;
+  if (params.progress) params.progress(0, tile_count);  // the tiles start: what ETAs time
   arena.execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<size_t>(0, tile_count, 1), [&](const tbb::blocked_range<size_t>& range) {
@@ -227,7 +243,8 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
               cancelled = true;
               break;
             }
-            const int x0 = int(tile % size_t(tiles_x)) * T, y0 = int(tile / size_t(tiles_x)) * T;
+            const size_t at = size_t((uint64_t(tile) * stride) % tile_count);
+            const int x0 = int(at % size_t(tiles_x)) * T, y0 = int(at / size_t(tiles_x)) * T;
             tiles.render(x0, y0, std::min(T, W - x0), std::min(T, H - y0), out, counters);
             size_t done = ++tiles_done;
             if (params.progress) params.progress(done, tile_count);
