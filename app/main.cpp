@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "penumbra/color/image_io.h"
 #include "penumbra/plugin.h"
 #include "penumbra/version.h"
 #include "signals.h"
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
     return kOk;
   }
   install_signal_handlers();
+  penumbra::color::register_image_readers();  // sky maps
   // Plugins first: their formats are then known to every command.
   try {
     penumbra::load_plugins_from_environment();

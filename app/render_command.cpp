@@ -36,6 +36,7 @@ struct RenderOptions {
   std::string up = "y";
   std::string orbit;  // "AZIMUTH,ELEVATION"
   std::string sky;    // "L" or "R,G,B"
+  std::string sky_map;
   double fov = 0, fit = 0, distance = 0;
   std::string exr_compression = "zip";
   std::string bvh_quality = "auto";
@@ -266,6 +267,9 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
        "default: the scene's, for a bare mesh " +
        text_number(kBareMeshSky) + ")")
           .c_str());
+  add("sky-map", po::value(&o.sky_map),
+      "latitude-longitude EXR of the sky's radiance (top row up, centre column -z), scaled by "
+      "--sky (default 1); lights the scene and is seen behind it");
   add("config", po::value(&o.config), "OCIO config (default: $OCIO, else the bundled config)");
   add("display", po::value(&o.display), "OCIO display for the PNG (default: the config's)");
   add("view", po::value(&o.view), "OCIO view for the PNG (default: the display's)");
@@ -437,6 +441,11 @@ int render_command(const std::vector<std::string>& args) {
     if (vm.count("fit")) framing.margin = float(o.fit);
     if (vm.count("distance")) framing.distance = float(o.distance);
     if (vm.count("sky")) load_options.sky = *parse_sky(o.sky);
+    if (vm.count("sky-map")) {
+      load_options.sky_map = o.sky_map;
+      if (!vm.count("sky")) load_options.sky = Vec3{1, 1, 1};
+      outputs.add_input(o.sky_map);
+    }
     Scene scene = load_scene(o.input, load_options);
     for (const std::string& file : scene.files) outputs.add_input(file);
     // The scene's own exposure (the bare-mesh rig's), unless --exposure says otherwise: the

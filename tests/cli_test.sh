@@ -96,6 +96,10 @@ nosky_tests=$(grep -o '"visibility_tests": [0-9]*' "$work/nosky.json" | grep -o 
 "$bin" render "$data/scenes/default.json" -o "$work/noskyjson.exr" --width 32 -q
 "$bin" render "$data/scenes/default.json" -o "$work/skyjson.exr" --width 32 -q --sky 0.5,0.6,0.7 \
   && ! cmp -s "$work/skyjson.exr" "$work/noskyjson.exr" && pass || fail "--sky on a JSON scene"
+python3 "$(dirname "$0")/make_exr.py" "$work/skymap.exr" 32 16 0.2 0.4 1.0
+"$bin" render "$data/meshes/bunny.obj" -o "$work/mapped.exr" --width 32 -q --sky-map "$work/skymap.exr" \
+  && ! cmp -s "$work/mapped.exr" "$work/sky.exr" && pass || fail "--sky-map"
+expect_failure "missing sky map" "nomap.exr" render "$data/meshes/bunny.obj" -o "$work/out.exr" --sky-map "$work/nomap.exr"
 "$bin" render "$data/scenes/default.json" -o "$work/rings.exr" --width 32 --sky-rings 4 >/dev/null 2>"$work/stderr"
 grep -q "warning: --sky-rings has no effect: the scene has no sky" "$work/stderr" && pass \
   || fail "--sky-rings without a sky is not said: $(cat "$work/stderr")"

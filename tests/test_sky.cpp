@@ -157,3 +157,155 @@ TEST_CASE("scene files and the bare-mesh rig give a sky", "[sky][scene]") {
   CHECK(black_unlit > surface / 20);
   CHECK(black_lit <= surface / 200);
 }
+
+// ---- Sky maps --------------------------------------------------------------------------------
+
+#include "lights/environment.h"
+#include "penumbra/color/image_io.h"
+
+namespace {
+
+// A latitude-longitude map of `width` x `width / 2` whose texel at direction d is f(d).
+template <class F>
+Image latlong(int width, F f) {
+  Image map(width, width / 2);
+  auto &R = map.add_channel("R").values, &G = map.add_channel("G").values,
+       &B = map.add_channel("B").values;
+  for (int j = 0; j < map.height; ++j)
+    for (int i = 0; i < map.width; ++i) {
+      const double theta = kPi * (j + 0.5) / map.height,
+                   phi = 2 * kPi * ((i + 0.5) / map.width - 0.5);
+      const Vec3 d{float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)),
+                   float(-std::sin(theta) * std::cos(phi))};
+      const Vec3 c = f(d);
+      const size_t k = size_t(j) * size_t(map.width) + size_t(i);
+      R[k] = c.x, G[k] = c.y, B[k] = c.z;
+    }
+  return map;
+}
+
+// The irradiance a map gives normal n, by summing its texels (the quadrature the harmonics
+// approximate).
+Vec3 summed_irradiance(const Image& map, Vec3 n) {
+  Vec3 sum;
+  for (int j = 0; j < map.height; ++j) {
+    const double theta = kPi * (j + 0.5) / map.height;
+    const double solid_angle = (2 * kPi / map.width) * (kPi / map.height) * std::sin(theta);
+    for (int i = 0; i < map.width; ++i) {
+      const double phi = 2 * kPi * ((i + 0.5) / map.width - 0.5);
+      const Vec3 d{float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)),
+                   float(-std::sin(theta) * std::cos(phi))};
+      const size_t k = size_t(j) * size_t(map.width) + size_t(i);
+      const float c = std::max(0.0f, dot(d, n));
+      sum += Vec3{map.at("R").values[k], map.at("G").values[k], map.at("B").values[k]} *
+             float(c * solid_angle);
+    }
+  }
+  return sum;
+}
+
+// Bright above a soft horizon, a warm glow towards +x, dark below.
+Vec3 gradient_sky(Vec3 d) {
+  const float up = std::max(0.0f, d.y);
+  return Vec3{0.2f, 0.4f, 1.0f} * (0.2f + up) + Vec3{2, 1, 0.2f} * std::pow(std::max(0.0f, d.x), 8);
+}
+
+}  // namespace
+
+TEST_CASE("a sky map: its directions, averages and irradiance", "[sky][map]") {
+  // Directions: the centre column looks along -z, the top row up, +x to the right of centre.
+  const Image marks = latlong(64, [](Vec3 d) {
+    return Vec3{float(d.x > 0.9f), float(d.y > 0.9f), float(d.z < -0.9f)};
+  });
+  const lights::Environment env(Vec3{1, 1, 1}, marks);
+  CHECK(env.radiance({0, 0, -1}).z == Approx(1));
+  CHECK(env.radiance({0, 0, 1}).z == Approx(0));
+  CHECK(env.radiance({0, 1, 0}).y == Approx(1));
+  CHECK(env.radiance({1, 0, 0}).x == Approx(1));
+  CHECK(env.radiance({-1, 0, 0}).x == Approx(0));
+
+  // A constant map is the uniform sky: radiance, averages and irradiance alike.
+  const lights::Environment flat(Vec3{2, 2, 2}, latlong(32, [](Vec3) {
+                                   return Vec3{0.5f, 1, 1.5f};
+                                 }));
+  for (Vec3 n : {Vec3{0, 1, 0}, normalize(Vec3{1, -2, 3})}) {
+    CHECK(flat.irradiance(n).y == Approx(2 * kPi).epsilon(5e-3));  // the quadrature's
+    CHECK(flat.average(n, 0.3f).x == Approx(1).epsilon(1e-4));
+  }
+
+  // The harmonics' irradiance against the texels' sum, within 3% of the largest.
+  const Image map = latlong(128, gradient_sky);
+  const lights::Environment sky(Vec3{1, 1, 1}, map);
+  float largest = 0;
+  for (Vec3 n : {Vec3{0, 1, 0}, Vec3{1, 0, 0}})
+    largest = std::max(largest, summed_irradiance(map, n).x);
+  for (Vec3 n : {Vec3{0, 1, 0}, Vec3{1, 0, 0}, Vec3{0, -1, 0}, normalize(Vec3{1, 1, -1}),
+                 normalize(Vec3{-2, 1, 0.5f})}) {
+    INFO(n.x << " " << n.y << " " << n.z);
+    const Vec3 exact = summed_irradiance(map, n), got = sky.irradiance(n);
+    CHECK(got.x == Approx(exact.x).margin(0.03 * largest));
+    CHECK(got.z == Approx(exact.z).margin(0.03 * largest));
+  }
+  // Bad maps are errors.
+  Image bad = latlong(8, [](Vec3) { return Vec3{1, 1, 1}; });
+  bad.at("G");
+  bad.find("G")->values[3] = -1;
+  CHECK_THROWS_WITH(lights::Environment(Vec3{1, 1, 1}, bad), Catch::Contains("pixel (3, 0)"));
+}
+
+TEST_CASE("a sky map lights an open plane by its closed form, by every estimator", "[sky][map]") {
+  Scene scene = sky_scene({});
+  scene.sky = Vec3{1, 1, 1};
+  scene.sky_map = latlong(128, gradient_sky);
+  // Open everywhere: the estimators' open share is 1, so the plane shows the closed form (the
+  // harmonics'), which is within 3% of the texels' sum.
+  const Vec3 closed = lights::Environment(scene.sky, scene.sky_map).irradiance({0, 1, 0});
+  const Vec3 summed = summed_irradiance(scene.sky_map, {0, 1, 0});
+  CHECK(closed.x == Approx(summed.x).epsilon(0.03));
+  for (const auto& [type, samples] : {std::pair{"adaptive", 0}, std::pair{"brute", 64}}) {
+    INFO(type);
+    const Image img = render(scene, sky_params(type, samples)).image;
+    for (float v : img.at("R").values)
+      CHECK(v == Approx(closed.x * test::kGroundAlbedo / kPi).epsilon(1e-4));
+  }
+  // A constant map renders as the uniform sky of that radiance.
+  Scene flat = sky_scene({test::half_plane_occluder()});
+  const Image uniform = render(flat, sky_params("adaptive")).image;
+  flat.sky = Vec3{1, 1, 1};
+  flat.sky_map = latlong(64, [](Vec3) { return kSky; });
+  const Image mapped = render(flat, sky_params("adaptive")).image;
+  CHECK(compare_images(mapped, uniform).max_error < 2e-3);
+}
+
+TEST_CASE("scene files read sky maps through the registered image readers", "[sky][map][scene]") {
+  color::register_image_readers();
+  test::ScratchDir dir;
+  color::write_exr(dir.file("sky.exr"), latlong(32, gradient_sky));
+  const std::string text = R"({
+  "camera": {"position": [0, 2, 6], "look_at": [0, 0, 0]},
+  "meshes": [{"quad": {"corner": [-5, 0, -5], "edge_u": [0, 0, 10], "edge_v": [10, 0, 0]}}],
+  "sky": {"map": "MAP", "radiance": [2, 2, 2]}})";
+  auto with = [&](const std::string& map) {
+    std::string t = text;
+    return t.replace(t.find("MAP"), 3, map);
+  };
+  const Scene s = parse_json_scene(with("sky.exr"), "scene.json", dir.path().string());
+  CHECK(s.sky_map.width == 32);
+  CHECK(s.sky.x == 2.0f);
+  CHECK(s.background_is_sky);
+  CHECK(std::count(s.files.begin(), s.files.end(), dir.file("sky.exr")) == 1);
+  CHECK_THROWS_WITH(parse_json_scene(with("none.exr"), "scene.json", dir.path().string()),
+                    Catch::Contains("scene.json: /sky/map:") && Catch::Contains("none.exr"));
+  CHECK_THROWS_WITH(parse_json_scene(with("sky.hdr"), "scene.json", dir.path().string()),
+                    Catch::Contains("unknown image format '.hdr'"));
+  // Rays that leave the scene see the map.
+  RenderParams p;
+  p.width = 16;
+  p.pixel_samples = 1;
+  const Image img = render(s, p).image;
+  CHECK(*std::max_element(img.at("A").values.begin(), img.at("A").values.end()) == 1.0f);
+  float sky_pixels = 0;
+  for (size_t i = 0; i < img.pixel_count(); ++i)
+    if (img.at("A").values[i] == 0) sky_pixels += img.at("B").values[i] > 0;
+  CHECK(sky_pixels > 0);
+}

@@ -32,6 +32,7 @@
 #include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
 #include "penumbra/input_file.h"
+#include "penumbra/scene_loader.h"
 
 namespace penumbra::color {
 
@@ -389,6 +390,10 @@ Image read_exr(const std::string& path, ExrFileInfo* info) {
   } catch (const std::exception& e) {
     throw InputError(path, "", std::string("cannot read EXR: ") + e.what());
   }
+}
+
+void register_image_readers() {
+  register_image_reader("exr", [](const std::string& path) { return read_exr(path); });
 }
 
 }  // namespace penumbra::color

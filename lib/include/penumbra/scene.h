@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "penumbra/camera.h"
+#include "penumbra/image.h"
 #include "penumbra/integrator_settings.h"
 #include "penumbra/light.h"
 #include "penumbra/load_times.h"
@@ -37,9 +38,15 @@ struct Scene {
   std::vector<Light> lights;
   IntegratorSettings integrator;
   Vec3 background{0, 0, 0};  ///< what camera and mirror rays that leave the scene see
-  /// A uniform sky's radiance lighting the scene from every direction nothing blocks; zero: no
-  /// sky. Loaders make it the background too, unless a background is given.
+  /// The sky's radiance lighting the scene from every direction nothing blocks (zero: no sky):
+  /// uniform, or `sky_map` times it.
   Vec3 sky{0, 0, 0};
+  /// A latitude-longitude map of the sky's radiance (R, G, B; empty: uniform). Its top row
+  /// looks up (+y), its centre column along -z, its columns increasing towards +x.
+  Image sky_map;
+  /// Rays that leave the scene see the sky (its map), not `background`: loaders set it when a
+  /// sky is given without a background.
+  bool background_is_sky = false;
   bool has_sky() const { return max_component(sky) > 0; }
   std::string source;                 ///< the file the scene was loaded from
   std::vector<std::string> files;     ///< every file it was read from: the scene file, its meshes

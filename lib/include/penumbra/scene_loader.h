@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "penumbra/image.h"
 #include "penumbra/scene.h"
 
 namespace penumbra {
@@ -48,7 +49,13 @@ struct SceneLoadOptions {
   FramingOptions framing;
   /// The sky's radiance over the scene's (zero turns it off); a bare mesh's default is dim.
   std::optional<Vec3> sky;
+  /// A latitude-longitude image of the sky (read_scene_image), over the scene's; `sky` scales it.
+  std::string sky_map;
 };
+
+/// Reads the latitude-longitude sky map at `path` into `scene` (a sky of radiance 1 when it has
+/// none). Throws InputError naming the file.
+void read_sky_map(const std::string& path, Scene& scene);
 
 /// The bare-mesh rig's sky: a tenth of the key light's irradiance under the mesh, so that the
 /// umbra reads as a shape, not a hole.
@@ -60,6 +67,15 @@ using SceneLoader = std::function<Scene(const std::string& path, const SceneLoad
 /// Registers `loader` for files ending in `.extension` (case-insensitive, no dot), replacing any
 /// earlier loader for it. Thread-safe.
 void register_scene_loader(const std::string& extension, SceneLoader loader);
+
+/// Reads an image a scene file refers to (a sky map) into linear float channels R, G, B.
+using ImageReader = std::function<Image(const std::string& path)>;
+/// Registers `reader` for images ending in `.extension`; Penumbra::color registers OpenEXR's
+/// (penumbra::color::register_image_readers(), which the command line calls). Thread-safe.
+void register_image_reader(const std::string& extension, ImageReader reader);
+/// Reads `path` with the reader registered for its extension. Throws InputError naming the
+/// file when there is none.
+Image read_scene_image(const std::string& path);
 
 /// The extensions that have a loader, sorted.
 std::vector<std::string> scene_loader_extensions();

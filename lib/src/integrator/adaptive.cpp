@@ -92,8 +92,9 @@ struct Packet {
 
 class AdaptiveEstimator final : public DirectLightEstimator {
  public:
-  AdaptiveEstimator(const Scene& scene, const backend::RayQueries& rays, const AdaptiveParams& p)
-      : rays_(rays), params_(p), sky_(scene.sky) {
+  AdaptiveEstimator(const Scene& scene, const backend::RayQueries& rays, const AdaptiveParams& p,
+                    const lights::Environment* sky)
+      : rays_(rays), params_(p), sky_(sky) {
     for (const Light& l : scene.lights) lights_.push_back(lights::make_light_model(l));
     if (params_.shaft_culling) {
       occluders_ = std::make_unique<backend::OccluderTree>(scene);
@@ -134,7 +135,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         d.visibility_tests += ws.tests[size_t(i)];
       }
     }
-    if (max_component(sky_) > 0) solve_sky(grid, counters, out);
+    if (sky_) solve_sky(grid, counters, out);
   }
 
   // The sky at every point, after the lights: where they outshine it, its error weighs less in
@@ -143,18 +144,18 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // depend on absolute intensity.
   void solve_sky(const PointGrid& grid, EstimatorCounters& counters, DirectLight* out) const {
     const SkyPatches full = params_.sky();
-    const double sky = kPi * luminance(sky_);
     for (int i = 0; i < grid.width * grid.height; ++i) {
       if (grid.cancelled()) return;
       if (!grid.points[i].valid) continue;
       SkyPatches patches = full;
       if (params_.sky_scaling) {
+        const double sky = luminance(sky_->irradiance(grid.points[i].normal));
         const double share = sky / (sky + std::max(0.0f, out[i].visible));
         const double scale = std::sqrt(share);
         patches.rings = std::max(2, int(std::lround(full.rings * scale)));
         patches.sectors = std::max(4, int(std::lround(full.sectors * scale)));
       }
-      adaptive_sky(grid.points[i], sky_, patches, rays_, counters.queries, out[i]);
+      adaptive_sky(grid.points[i], *sky_, patches, rays_, counters.queries, out[i]);
     }
   }
 
@@ -831,7 +832,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   const backend::RayQueries& rays_;
   AdaptiveParams params_;
-  Vec3 sky_;
+  const lights::Environment* sky_;
   std::vector<std::unique_ptr<lights::LightModel>> lights_;
   std::unique_ptr<backend::OccluderTree> occluders_;  // when shaft culling is on
   std::vector<std::vector<Vec3>> hulls_;              // each light's hull, for its shafts
@@ -845,7 +846,7 @@ const Integrator& adaptive_integrator() {
       "adaptive patch subdivision: a few shadow rays per patch, analytic patch illumination",
       adaptive_parameters().info(), [](const EstimatorContext& c, const GivenParameters& given) {
         return std::make_unique<AdaptiveEstimator>(c.scene, c.rays,
-                                                   adaptive_parameters().read(given));
+                                                   adaptive_parameters().read(given), c.sky);
       }};
   return i;
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../backend/ray_queries.h"
+#include "../lights/environment.h"
 #include "penumbra/render.h"
 #include "penumbra/scene.h"
 
@@ -88,6 +89,7 @@ struct EstimatorContext {
   const Scene& scene;
   const backend::RayQueries& rays;
   const RenderLimits& limits;
+  const lights::Environment* sky = nullptr;  ///< the scene's sky, when it has one
 };
 
 /// Given parameter values by key (only the integrator's own are read).

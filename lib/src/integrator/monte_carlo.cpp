@@ -30,8 +30,8 @@ const ParameterTable<MonteCarloParams>& monte_carlo_parameters() {
 class MonteCarloEstimator final : public DirectLightEstimator {
  public:
   MonteCarloEstimator(const Scene& scene, const backend::RayQueries& rays,
-                      const MonteCarloParams& params, bool ratio)
-      : lights_(scene.lights), rays_(rays), params_(params), ratio_(ratio), sky_(scene.sky) {
+                      const MonteCarloParams& params, bool ratio, const lights::Environment* sky)
+      : lights_(scene.lights), rays_(rays), params_(params), ratio_(ratio), sky_(sky) {
     for (const Light& l : lights_) models_.push_back(lights::make_light_model(l));
   }
 
@@ -85,8 +85,8 @@ class MonteCarloEstimator final : public DirectLightEstimator {
     }
     // The ratio estimator's sky is the same: its unoccluded part, pi times the radiance, is
     // exact for both.
-    if (max_component(sky_) > 0)
-      sampled_sky(p, sky_, params_.sky_samples, mix64(seed ^ 0x5c1e5c1eu), rays_, counters.queries,
+    if (sky_)
+      sampled_sky(p, *sky_, params_.sky_samples, mix64(seed ^ 0x5c1e5c1eu), rays_, counters.queries,
                   out);
     return out;
   }
@@ -96,7 +96,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
   const backend::RayQueries& rays_;
   MonteCarloParams params_;
   bool ratio_;
-  Vec3 sky_;
+  const lights::Environment* sky_;
 };
 
 Integrator monte_carlo_integrator(const char* name, const char* summary, bool ratio) {
@@ -107,7 +107,7 @@ Integrator monte_carlo_integrator(const char* name, const char* summary, bool ra
               throw InputError(given.at("light_samples").file, given.at("light_samples").element,
                                "value " + std::to_string(p.samples) + " is above the limit of " +
                                    std::to_string(c.limits.max_samples_per_pixel));
-            return std::make_unique<MonteCarloEstimator>(c.scene, c.rays, p, ratio);
+            return std::make_unique<MonteCarloEstimator>(c.scene, c.rays, p, ratio, c.sky);
           }};
 }
 

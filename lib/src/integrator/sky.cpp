@@ -19,12 +19,20 @@ void frame(Vec3 n, Vec3& t, Vec3& b) {
   b = {c, sign + n.y * n.y * a, -n.y};
 }
 
-// Adds the sky's share `open` (of the hemisphere's projected solid angle) to `out`.
-void add_open_share(Vec3 radiance, double open, DirectLight& out) {
-  const Vec3 full = radiance * float(kPi);
-  out.irradiance += full * float(open);
-  out.unoccluded += luminance(full);
-  out.visible += float(luminance(full) * open);
+// Adds the sky's light at p to `out`: its unoccluded irradiance (the closed form) times the
+// open part's share of it, `open` over `all` (sums over the hemisphere's parts of their share
+// of the projected solid angle times their mean radiance, open ones and all). A ratio, as the
+// ratio estimator's: an open point gets the closed form exactly, and a map's texels only
+// weigh the shadowed part.
+void add_sky(const lights::Environment& sky, const ShadingPoint& p, Vec3 open, Vec3 all,
+             DirectLight& out) {
+  const Vec3 unoccluded = sky.irradiance(p.normal);
+  auto ratio = [](float o, float a) { return a > 0 ? std::min(1.0f, o / a) : 0.0f; };
+  const Vec3 irradiance =
+      unoccluded * Vec3{ratio(open.x, all.x), ratio(open.y, all.y), ratio(open.z, all.z)};
+  out.irradiance += irradiance;
+  out.unoccluded += luminance(unoccluded);
+  out.visible += luminance(irradiance);
 }
 
 }  // namespace
@@ -39,7 +47,7 @@ Vec3 sky_direction(Vec3 n, double u, double v) {
                    n * float(std::sqrt(1 - u)));
 }
 
-void adaptive_sky(const ShadingPoint& p, Vec3 radiance, const SkyPatches& patches,
+void adaptive_sky(const ShadingPoint& p, const lights::Environment& sky, const SkyPatches& patches,
                   const backend::RayQueries& rays, backend::QueryCounters& counters,
                   DirectLight& out) {
   const int step0 = 1 << patches.depth;
@@ -67,7 +75,29 @@ void adaptive_sky(const ShadingPoint& p, Vec3 radiance, const SkyPatches& patche
     int u0, v0, step;
   };
   std::vector<Patch> level, next;
-  double open_share = 0;
+  Vec3 open_part, all_part;
+  const bool uniform = sky.uniform();
+  // The map's mean over a patch: at its centre, from the pyramid level of its size (one
+  // lookup: the level's box is the average), or over its open corners for a mixed one.
+  auto mean = [&](const Patch& q, bool open_corners_only) {
+    const double du = double(q.step) / Nu, dv = double(q.step) / Nv;
+    const double u0 = double(q.u0) / Nu, v0 = double(q.v0) / Nv;
+    // The patch's angular size: its span in elevation or around, whichever is larger.
+    const float radius = float(
+        0.5 * std::max(std::asin(std::sqrt(std::min(1.0, u0 + du))) - std::asin(std::sqrt(u0)),
+                       2 * kPi * dv * std::sqrt(u0 + du)));
+    if (!open_corners_only)
+      return sky.average(sky_direction(p.normal, u0 + 0.5 * du, v0 + 0.5 * dv), radius);
+    Vec3 sum;
+    int count = 0;
+    for (int a : {0, 1})
+      for (int b : {0, 1})
+        if (corner(q.u0 + a * q.step, q.v0 + b * q.step) & open) {
+          sum += sky.average(sky_direction(p.normal, u0 + a * du, v0 + b * dv), radius);
+          ++count;
+        }
+    return count ? sum * (1.0f / float(count)) : Vec3{};
+  };
   const double cell = 1.0 / (double(Nu) * double(Nv));  // a lattice cell's share
   for (int i = 0; i < patches.rings; ++i)
     for (int j = 0; j < patches.sectors; ++j) level.push_back({i * step0, j * step0, step0});
@@ -82,36 +112,46 @@ void adaptive_sky(const ShadingPoint& p, Vec3 radiance, const SkyPatches& patche
       for (int du : {0, q.step})
         for (int dv : {0, q.step}) seen += (corner(q.u0 + du, q.v0 + dv) & open) != 0;
       const double share = double(q.step) * double(q.step) * cell;
-      if (seen == 4)
-        open_share += share;
-      else if (seen > 0 && q.step > 1) {
+      if (seen > 0 && seen < 4 && q.step > 1) {
         const int h = q.step / 2;
         for (int du : {0, h})
           for (int dv : {0, h}) next.push_back({q.u0 + du, q.v0 + dv, h});
-      } else
-        open_share += share * seen / 4.0;
+        continue;
+      }
+      const Vec3 whole = uniform ? sky.radiance(p.normal) : mean(q, false);
+      all_part += whole * float(share);
+      if (seen == 4)
+        open_part += whole * float(share);
+      else if (seen > 0)
+        open_part += (uniform ? whole : mean(q, true)) * float(share * seen / 4.0);
     }
     level.swap(next);
   }
-  add_open_share(radiance, open_share, out);
+  add_sky(sky, p, open_part, all_part, out);
 }
 
-void sampled_sky(const ShadingPoint& p, Vec3 radiance, int samples, uint64_t seed,
+void sampled_sky(const ShadingPoint& p, const lights::Environment& sky, int samples, uint64_t seed,
                  const backend::RayQueries& rays, backend::QueryCounters& counters,
                  DirectLight& out) {
   thread_local std::vector<LaneMask> seen;
+  thread_local std::vector<Vec3> along;
   seen.assign(size_t(samples), 0);
+  along.resize(size_t(samples));
   RayBatch batch(rays, counters);
   for (int s = 0; s < samples; ++s) {
     const Sample2 uv = sobol2(uint32_t(s), seed);
-    const Vec3 d = sky_direction(p.normal, uv.u, uv.v);
+    const Vec3 d = along[size_t(s)] = sky_direction(p.normal, uv.u, uv.v);
     if (dot(d, p.geometric_normal) > 0)
       batch.add_direction(p.shadow_origin, d, &seen[size_t(s)], 1, &out.visibility_tests);
   }
   batch.flush();
-  int open = 0;
-  for (LaneMask m : seen) open += m != 0;
-  add_open_share(radiance, double(open) / samples, out);
+  Vec3 open, all;
+  for (int s = 0; s < samples; ++s) {
+    const Vec3 L = sky.radiance(along[size_t(s)]);
+    all += L;
+    if (seen[size_t(s)]) open += L;
+  }
+  add_sky(sky, p, open, all, out);
 }
 
 }  // namespace penumbra::integrator

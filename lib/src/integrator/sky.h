@@ -15,11 +15,19 @@
 // counts the share of its corners that see the sky). Corners are shared between neighbouring
 // patches and levels. The Monte Carlo estimate takes cosine-weighted scrambled-Sobol'
 // directions, the estimator the adaptive one is measured against.
+//
+// Both estimate the open share of the sky's light and multiply the unoccluded irradiance (the
+// closed form) by it, as the ratio estimator does. A sky map (lights/environment.h) makes the
+// share weigh each part of the hemisphere by its radiance: a patch by the map's mean over it
+// (one lookup in the pyramid level of its size; a mixed patch at the last level, over its open
+// corners), a Monte Carlo direction by the map's radiance along it. An open point gets the
+// closed form exactly, so the map's texels show only in the shadows.
 
 #include <cstdint>
 #include <vector>
 
 #include "../backend/ray_queries.h"
+#include "../lights/environment.h"
 #include "direct_light_estimator.h"
 
 namespace penumbra::integrator {
@@ -34,12 +42,12 @@ struct SkyPatches {
 
 /// The sky's irradiance at `p` by adaptive patches, added to `out` (irradiance, unoccluded and
 /// visible luminance, tests).
-void adaptive_sky(const ShadingPoint& p, Vec3 radiance, const SkyPatches& patches,
+void adaptive_sky(const ShadingPoint& p, const lights::Environment& sky, const SkyPatches& patches,
                   const backend::RayQueries& rays, backend::QueryCounters& counters,
                   DirectLight& out);
 
 /// The sky's irradiance at `p` by `samples` cosine-weighted directions, added to `out`.
-void sampled_sky(const ShadingPoint& p, Vec3 radiance, int samples, uint64_t seed,
+void sampled_sky(const ShadingPoint& p, const lights::Environment& sky, int samples, uint64_t seed,
                  const backend::RayQueries& rays, backend::QueryCounters& counters,
                  DirectLight& out);
 

@@ -194,16 +194,21 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
                                scene.lights.size());
   stats.bvh_quality = bvh_quality_name(quality);
   arena.execute([&] { rays = std::make_unique<backend::RayQueries>(scene, quality); });
+  // The sky's model (a map's pyramid and harmonics), once for the estimator and the tiles.
+  std::optional<lights::Environment> sky;
+  if (scene.has_sky()) sky.emplace(scene.sky, scene.sky_map);
   // The estimator's own structures (the adaptive one's occluder tree) count as build time.
-  const std::unique_ptr<integrator::DirectLightEstimator> estimator =
-      r.integrator->make({scene, *rays, params.limits}, r.settings.parameters);
+  const std::unique_ptr<integrator::DirectLightEstimator> estimator = r.integrator->make(
+      {scene, *rays, params.limits, sky ? &*sky : nullptr}, r.settings.parameters);
   stats.build_seconds = build.seconds();
   stats.parameters = estimator->parameters();
   const std::vector<std::string> counter_names = estimator->counter_names();
   // Tiles are a multiple of 8 pixels and of the estimator's blocks.
   const int align = estimator->tile_alignment();
   const int tile = ((params.tile_size + 7) / 8 * 8 + align - 1) / align * align;
-  const renderer::TileRenderer tiles(scene, *rays, *estimator, r.tile, params.cancel);
+  renderer::TileSettings tile_settings = r.tile;
+  tile_settings.sky = sky ? &*sky : nullptr;
+  const renderer::TileRenderer tiles(scene, *rays, *estimator, tile_settings, params.cancel);
 
   const int W = r.tile.camera.width, H = r.tile.camera.height, T = tile;
   Image& img = result.image;

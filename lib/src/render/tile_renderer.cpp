@@ -77,7 +77,7 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
               material[i], counters))
       out.alpha[i] = 1;
     else
-      out.radiance[i] = scene_.background;
+      out.radiance[i] = escaped(direction[i]);
     out.key[i].primary = key_hit(points[i]);
   }
 
@@ -112,7 +112,7 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
       throughput[i] = throughput[i] * scene_.materials[material[i]].mirror;
       direction[i] = reflected;
       if (!trace(backend::Ray{p.shadow_origin, reflected, 0, INFINITY}, p, material[i], counters))
-        out.radiance[i] += throughput[i] * scene_.background;
+        out.radiance[i] += throughput[i] * escaped(reflected);
       if (bounce == 0) out.key[i].reflected = key_hit(p);
     }
   }
@@ -243,8 +243,12 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
   }
 }
 
+Vec3 TileRenderer::escaped(Vec3 d) const {
+  return scene_.background_is_sky && settings_.sky ? settings_.sky->radiance(d) : scene_.background;
+}
+
 Vec3 TileRenderer::unoccluded_light(const integrator::ShadingPoint& p) const {
-  Vec3 sum = scene_.sky * float(kPi);  // a uniform sky's, on any surface
+  Vec3 sum = settings_.sky ? settings_.sky->irradiance(p.normal) : Vec3{};
   for (const Light& light : scene_.lights)
     sum += unoccluded_irradiance(light, p.position, p.normal);
   return sum;

@@ -20,6 +20,7 @@
 
 #include "../backend/ray_queries.h"
 #include "../integrator/direct_light_estimator.h"
+#include "../lights/environment.h"
 #include "penumbra/camera.h"
 #include "penumbra/scene.h"
 #include "surface_key.h"
@@ -31,7 +32,8 @@ struct TileSettings {
   Camera camera;
   uint64_t seed = 0;
   int reflection_depth = 1;
-  int pixel_samples = 1;  ///< 1: one ray through each pixel centre
+  int pixel_samples = 1;                     ///< 1: one ray through each pixel centre
+  const lights::Environment* sky = nullptr;  ///< the scene's sky, when it has one
 };
 
 /// What a thread's tiles cost, summed by the renderer.
@@ -83,6 +85,8 @@ class TileRenderer {
   // below the surface.
   bool reflect(const integrator::ShadingPoint& p, Vec3 d, Vec3& reflected) const;
   bool is_mirror(uint32_t material) const;
+  // What a ray that leaves the scene along `d` sees: the background, or the sky.
+  Vec3 escaped(Vec3 d) const;
   bool cancelled() const { return cancel_ && cancel_->load(std::memory_order_relaxed); }
 
   const Scene& scene_;

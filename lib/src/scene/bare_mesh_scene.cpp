@@ -101,7 +101,12 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
   }
   // A dim sky: the umbra shows the ground and the mesh's underside. It is the background too.
   scene.sky = options.sky.value_or(Vec3{kBareMeshSky, kBareMeshSky, kBareMeshSky});
+  if (!options.sky_map.empty()) {
+    read_sky_map(options.sky_map, scene);
+    scene.files.push_back(options.sky_map);
+  }
   scene.background = scene.sky;
+  scene.background_is_sky = scene.has_sky();
   // Exposure: the brightest the mesh gets is about a surface at its top facing the light (and
   // the open sky); the display is exposed (in quarter stops) so that it stays below 1.0
   // instead of clipping.

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "../lights/environment.h"
 #include "../lights/light_model.h"
 #include "penumbra/cancel.h"
 #include "penumbra/error.h"
@@ -225,6 +226,20 @@ void frame_camera(const CameraNode& node, const Scene& scene, const std::string&
   cam = Camera::framing(bounds, cam.width, cam.height, node.how);
 }
 
+}  // namespace
+
+void read_sky_map(const std::string& path, Scene& scene) {
+  scene.sky_map = read_scene_image(path);
+  try {
+    lights::Environment(Vec3{1, 1, 1}, scene.sky_map);  // its checks
+  } catch (const InputError& e) {
+    throw InputError(path, "", e.what());
+  }
+  if (!scene.has_sky()) scene.sky = Vec3{1, 1, 1};
+}
+
+namespace {
+
 // A light's fields as the light types read them (lights/light_model.h).
 class JsonLightFields final : public lights::LightFields {
  public:
@@ -431,11 +446,27 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
   // The sky lights the scene, and is what rays that leave it see unless a background is given.
   if (root.has("sky")) {
     const Node sky = root["sky"];
-    if (sky.raw().is_object()) sky.expect_object({"radiance"});
-    scene.sky = sky.raw().is_object() ? sky["radiance"].nonnegative_rgb() : sky.nonnegative_rgb();
+    if (sky.raw().is_object()) {
+      sky.expect_object({"radiance", "map"});
+      scene.sky = sky.has("radiance") ? sky["radiance"].nonnegative_rgb() : Vec3{1, 1, 1};
+      if (sky.has("map")) {
+        std::filesystem::path file = sky["map"].string();
+        if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
+        scene.files.push_back(file.string());
+        try {
+          read_sky_map(file.string(), scene);
+        } catch (const InputError& e) {
+          sky["map"].fail(e.what());
+        }
+      }
+    } else {
+      scene.sky = sky.nonnegative_rgb();
+    }
   }
   if (options.sky) scene.sky = *options.sky;
+  if (!options.sky_map.empty()) read_sky_map(options.sky_map, scene);
   scene.background = scene.sky;
+  scene.background_is_sky = scene.has_sky() && !root.has("background");
   if (root.has("background")) scene.background = root["background"].nonnegative_rgb();
 
   std::map<std::string, uint32_t> material_ids{{"default", 0}};

@@ -30,6 +30,7 @@ Scene load_bare_mesh(const std::string& path, const SceneLoadOptions& options) {
 struct Registry {
   std::mutex mutex;
   std::map<std::string, SceneLoader> loaders;
+  std::map<std::string, ImageReader> image_readers;
   Registry() {
     loaders["json"] = load_json_scene;
     for (const std::string& ext : mesh_file_extensions()) loaders[ext] = load_bare_mesh;
@@ -49,6 +50,40 @@ void register_scene_loader(const std::string& extension, SceneLoader loader) {
   Registry& r = registry();
   std::lock_guard<std::mutex> lock(r.mutex);
   r.loaders[ext] = std::move(loader);
+}
+
+void register_image_reader(const std::string& extension, ImageReader reader) {
+  const std::string ext = normalize_extension(extension);
+  if (ext.empty() || !reader) throw Error("register_image_reader: empty extension or reader");
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  r.image_readers[ext] = std::move(reader);
+}
+
+Image read_scene_image(const std::string& path) {
+  const std::string ext = file_extension(path);
+  ImageReader reader;
+  {
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    auto it = r.image_readers.find(ext);
+    if (it == r.image_readers.end())
+      throw InputError(
+          path, "",
+          r.image_readers.empty() ? std::string("no image reader is registered (a program links "
+                                                "Penumbra::color and calls "
+                                                "color::register_image_readers())")
+                                  : "unknown image format '." + ext + "' (readable: " +
+                                        [&] {
+                                          std::vector<std::string> names;
+                                          for (const auto& e : r.image_readers)
+                                            names.push_back(e.first);
+                                          return join(names);
+                                        }() +
+                                        ")");
+    reader = it->second;
+  }
+  return reader(path);
 }
 
 std::vector<std::string> scene_loader_extensions() {
