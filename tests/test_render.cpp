@@ -312,8 +312,23 @@ TEST_CASE("a light that faces away from everything, and a black image, are said"
   const RenderStats good = render(half_plane_scene(kRect), RenderParams{}).stats;
   for (const std::string& w : good.warnings) {
     CHECK(w.find("faces away") == std::string::npos);
+    CHECK(w.find("reaches none") == std::string::npos);
     CHECK(w.find("black") == std::string::npos);
   }
+  // A second light under the ground, shining up at its unseen side: it faces the scene, but
+  // reaches nothing the camera sees.
+  Scene two = half_plane_scene(kRect);
+  RectLight under = kRect;
+  under.corner.y = -1;
+  std::swap(under.edge_u, under.edge_v);  // facing up
+  two.lights.push_back(under);
+  const RenderStats s2 = render(two, RenderParams{}).stats;
+  CHECK(std::count_if(s2.warnings.begin(), s2.warnings.end(), [](const std::string& w) {
+          return w.find("rect light 2 reaches none of the surfaces the camera sees") !=
+                 std::string::npos;
+        }) == 1);
+  CHECK(std::none_of(s2.warnings.begin(), s2.warnings.end(),
+                     [](const std::string& w) { return w.find("light 1") != std::string::npos; }));
 }
 
 TEST_CASE("the bare-mesh rig is exposed so that its brightest surfaces do not clip", "[render]") {
@@ -344,7 +359,8 @@ TEST_CASE("bad render parameters are errors", "[render][errors]") {
   p = {};
   p.settings.type = "brute";
   p.settings.set("light_samples", -3);
-  CHECK_THROWS_WITH(render(scene, p), Catch::Contains("light_samples: value -3 out of range [1, 1048576]"));
+  CHECK_THROWS_WITH(render(scene, p),
+                    Catch::Contains("light_samples: value -3 out of range [1, 1048576]"));
   p = {};
   p.settings.set("max_depth", "deep", "", "--max-depth");
   CHECK_THROWS_WITH(render(scene, p),

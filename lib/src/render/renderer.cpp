@@ -22,6 +22,7 @@
 #include "../integrator/direct_light_estimator.h"
 #include "penumbra/error.h"
 #include "penumbra/input_file.h"
+#include "penumbra/irradiance.h"
 #include "penumbra/render.h"
 #include "penumbra/stopwatch.h"
 #include "penumbra/text.h"
@@ -119,9 +120,10 @@ double tsc_per_second() {
 
 // Area lights that face away from every corner of the scene's bounds light nothing the camera
 // can see: almost always edges given in the wrong order. Said, not silently rendered black.
-void warn_lights_facing_away(const Scene& scene, std::vector<std::string>& warnings) {
+std::vector<bool> warn_lights_facing_away(const Scene& scene, std::vector<std::string>& warnings) {
+  std::vector<bool> said(scene.lights.size(), false);
   const Bounds3 b = scene.bounds();
-  if (b.empty()) return;
+  if (b.empty()) return said;
   for (size_t l = 0; l < scene.lights.size(); ++l) {
     std::optional<std::pair<Vec3, Vec3>> plane;  // a point of the light and its front normal
     if (const auto* r = std::get_if<RectLight>(&scene.lights[l]))
@@ -134,11 +136,49 @@ void warn_lights_facing_away(const Scene& scene, std::vector<std::string>& warni
       const Vec3 corner{c & 1 ? b.hi.x : b.lo.x, c & 2 ? b.hi.y : b.lo.y, c & 4 ? b.hi.z : b.lo.z};
       any_in_front = dot(plane->second, corner - plane->first) > 0;
     }
-    if (!any_in_front)
+    if (!any_in_front) {
       warnings.push_back(std::string(light_type_name(scene.lights[l])) + " light " +
                          std::to_string(l + 1) +
                          " faces away from the whole scene, so it lights nothing (are its "
                          "edges or vertices in the opposite order?)");
+      said[l] = true;
+    }
+  }
+  return said;
+}
+
+// Lights that reach none of the surfaces the camera sees (a 32 x 32 grid of its rays): behind
+// them, below their horizon, or shining at their unseen side. Unoccluded light only, so a light
+// that is merely shadowed everywhere is not said; scenes of more than 64 lights are not checked
+// (the check is to cost milliseconds).
+void warn_lights_reaching_nothing_seen(const Scene& scene, const backend::RayQueries& rays,
+                                       const Camera& camera, std::vector<std::string>& warnings,
+                                       const std::vector<bool>& said) {
+  if (scene.lights.empty() || scene.lights.size() > 64) return;
+  constexpr int kGrid = 32;
+  std::vector<std::pair<Vec3, Vec3>> seen;  // points and their normals, facing the camera
+  backend::QueryCounters counters;
+  for (int j = 0; j < kGrid; ++j)
+    for (int i = 0; i < kGrid; ++i) {
+      const Vec3 d = camera.ray_direction((i + 0.5f) * float(camera.width) / kGrid,
+                                          (j + 0.5f) * float(camera.height) / kGrid);
+      const auto hit = rays.intersect(backend::Ray{camera.position, d, 0, INFINITY}, counters);
+      if (!hit) continue;
+      const Vec3 n = dot(hit->shading_normal, d) > 0 ? -hit->shading_normal : hit->shading_normal;
+      seen.emplace_back(hit->position, n);
+    }
+  if (seen.empty()) return;
+  for (size_t l = 0; l < scene.lights.size(); ++l) {
+    if (said[l]) continue;
+    bool reaches = false;
+    for (size_t k = 0; k < seen.size() && !reaches; ++k)
+      reaches =
+          max_component(unoccluded_irradiance(scene.lights[l], seen[k].first, seen[k].second)) > 0;
+    if (!reaches)
+      warnings.push_back(std::string(light_type_name(scene.lights[l])) + " light " +
+                         std::to_string(l + 1) +
+                         " reaches none of the surfaces the camera sees (it is behind or below "
+                         "them, or shines at their far side)");
   }
 }
 
@@ -182,7 +222,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   stats.threads = r.threads;
   stats.triangles = scene.triangle_count();
   stats.warnings = r.warnings;
-  warn_lights_facing_away(scene, stats.warnings);
+  const std::vector<bool> facing_away = warn_lights_facing_away(scene, stats.warnings);
 
   tbb::task_arena arena(r.threads);
   std::unique_ptr<backend::RayQueries> rays;
@@ -201,6 +241,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   const std::unique_ptr<integrator::DirectLightEstimator> estimator = r.integrator->make(
       {scene, *rays, params.limits, sky ? &*sky : nullptr}, r.settings.parameters);
   stats.build_seconds = build.seconds();
+  warn_lights_reaching_nothing_seen(scene, *rays, r.tile.camera, stats.warnings, facing_away);
   stats.parameters = estimator->parameters();
   const std::vector<std::string> counter_names = estimator->counter_names();
   // Tiles are a multiple of 8 pixels and of the estimator's blocks.
