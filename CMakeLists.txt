@@ -47,6 +47,13 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenEXR 3 REQUIRED)         # OpenEXR::OpenEXR
 find_package(PNG REQUIRED)               # PNG::PNG
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+# MPI (Open MPI from Debian) renders one frame across processes; on when found.
+find_package(MPI COMPONENTS CXX QUIET)
+option(PENUMBRA_MPI "Render across processes with MPI (mpirun)" ${MPI_CXX_FOUND})
+if(PENUMBRA_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "PENUMBRA_MPI is on but no MPI was found (scripts/install-deps installs Open MPI)")
+endif()
+message(STATUS "Penumbra: MPI ${PENUMBRA_MPI}")
 # OpenColorIO's CMake config is broken on Debian 12 (include path "/include"): use pkg-config.
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
 

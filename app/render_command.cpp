@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "commands.h"
+#include "distributed/world.h"
 #include "options.h"
 #include "penumbra/cancel.h"
 #include "penumbra/color/image_io.h"
@@ -65,7 +66,8 @@ struct OutputTimes {
 };
 
 nlohmann::json stats_json(const RenderStats& s, double load, const LoadTimes& load_parts,
-                          const OutputTimes& output, const std::string& scene) {
+                          const OutputTimes& output, const std::string& scene,
+                          const std::vector<RankStats>& ranks) {
   nlohmann::json j = {
       {"scene", scene},
       {"integrator", s.integrator},
@@ -108,6 +110,18 @@ nlohmann::json stats_json(const RenderStats& s, double load, const LoadTimes& lo
                       {"queries", w.queries},
                       {"active_lanes", w.active_lanes},
                       {"lane_occupancy", w.occupancy()}});
+  // A distributed render's ranks: what each did, waited and sent.
+  if (!ranks.empty()) {
+    nlohmann::json& list = j["ranks"] = nlohmann::json::array();
+    for (const RankStats& r : ranks)
+      list.push_back({{"rank", r.rank},
+                      {"tiles", r.tiles},
+                      {"busy_seconds", r.busy_seconds},
+                      {"waiting_seconds", r.waiting_seconds},
+                      {"starting_seconds", r.starting_seconds},
+                      {"bytes_sent", r.bytes_sent},
+                      {"messages_sent", r.messages_sent}});
+  }
   // The integrator's parameters and counters, under its name.
   nlohmann::json& own = j[s.integrator] = nlohmann::json::object();
   for (const auto& [key, value] : s.parameters) own[key] = parameter_json(value);
@@ -334,6 +348,39 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   return std::nullopt;
 }
 
+// How the options say to load the scene (every rank loads it the same way).
+SceneLoadOptions scene_load_options(const RenderOptions& o, const po::variables_map& vm) {
+  SceneLoadOptions load_options;
+  load_options.default_light = o.light == "linear" ? DefaultLight::linear : DefaultLight::rect;
+  load_options.up = *up_axis_named(o.up);  // checked by parse_render_options
+  FramingOptions& framing = load_options.framing;
+  if (vm.count("orbit"))
+    std::tie(framing.azimuth_degrees, framing.elevation_degrees) = *parse_orbit(o.orbit);
+  if (vm.count("fov")) framing.vertical_fov_degrees = float(o.fov);
+  if (vm.count("fit")) framing.margin = float(o.fit);
+  if (vm.count("distance")) framing.distance = float(o.distance);
+  if (vm.count("sky")) load_options.sky = *parse_sky(o.sky);
+  if (vm.count("sky-map")) {
+    load_options.sky_map = o.sky_map;
+    if (!vm.count("sky")) load_options.sky = Vec3{1, 1, 1};
+  }
+  return load_options;
+}
+
+// A rank other than 0 of a distributed render: load, render the tiles it is given, send them;
+// rank 0 writes. An error ends the whole job, naming the rank.
+int render_as_rank(const RenderOptions& o, const po::variables_map& vm, RenderParams params,
+                   World& world) {
+  try {
+    const Scene scene = load_scene(o.input, scene_load_options(o, vm));
+    world.render(scene, params, nullptr);
+    return kOk;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra render: rank %d: %s\n", world.rank(), e.what());
+    return world.abort(kFailure);
+  }
+}
+
 // The render parameters the options give (values are checked when the render starts).
 RenderParams render_params(const RenderOptions& o, const po::variables_map& vm) {
   RenderParams params;
@@ -414,6 +461,14 @@ int render_command(const std::vector<std::string>& args) {
   } catch (const InputError& e) {
     return usage_error("render", e.what());
   }
+  std::optional<World> joined;
+  try {
+    joined.emplace();  // under mpirun: this process's rank
+  } catch (const std::exception& e) {
+    return command_failed("render", e);
+  }
+  World& world = *joined;
+  if (world.rank() != 0) return render_as_rank(o, vm, params, world);
   try {
     OutputSet outputs;
     add_outputs(o, outputs);
@@ -431,21 +486,8 @@ int render_command(const std::vector<std::string>& args) {
     }
 
     Stopwatch load;
-    SceneLoadOptions load_options;
-    load_options.default_light = o.light == "linear" ? DefaultLight::linear : DefaultLight::rect;
-    load_options.up = *up_axis_named(o.up);  // checked by parse_render_options
-    FramingOptions& framing = load_options.framing;
-    if (vm.count("orbit"))
-      std::tie(framing.azimuth_degrees, framing.elevation_degrees) = *parse_orbit(o.orbit);
-    if (vm.count("fov")) framing.vertical_fov_degrees = float(o.fov);
-    if (vm.count("fit")) framing.margin = float(o.fit);
-    if (vm.count("distance")) framing.distance = float(o.distance);
-    if (vm.count("sky")) load_options.sky = *parse_sky(o.sky);
-    if (vm.count("sky-map")) {
-      load_options.sky_map = o.sky_map;
-      if (!vm.count("sky")) load_options.sky = Vec3{1, 1, 1};
-      outputs.add_input(o.sky_map);
-    }
+    const SceneLoadOptions load_options = scene_load_options(o, vm);
+    if (vm.count("sky-map")) outputs.add_input(o.sky_map);
     Scene scene = load_scene(o.input, load_options);
     for (const std::string& file : scene.files) outputs.add_input(file);
     // The scene's own exposure (the bare-mesh rig's), unless --exposure says otherwise: the
@@ -459,7 +501,8 @@ int render_command(const std::vector<std::string>& args) {
 
     ProgressBar bar("rendering", progress_style(o.quiet));
     params.progress = [&bar](size_t done, size_t total) { bar.update(done, total); };
-    RenderResult result = render(scene, params);
+    std::vector<RankStats> ranks;
+    RenderResult result = world.render(scene, params, &ranks);
     bar.finish();
     std::vector<std::string>& warnings = result.stats.warnings;
     warnings.insert(warnings.begin(), scene.warnings.begin(), scene.warnings.end());
@@ -475,7 +518,8 @@ int render_command(const std::vector<std::string>& args) {
     const OutputTimes output_times = write_images(o, result, display, outputs);
     if (!o.stats_path.empty()) {
       const std::string text =
-          stats_json(result.stats, load_seconds, scene.load_times, output_times, o.input).dump(2) +
+          stats_json(result.stats, load_seconds, scene.load_times, output_times, o.input, ranks)
+              .dump(2) +
           "\n";
       outputs.write(o.stats_path,
                     [&](const std::string& file) { write_text_file_atomically(file, text); });
@@ -495,7 +539,8 @@ int render_command(const std::vector<std::string>& args) {
     }
     return kOk;
   } catch (const std::exception& e) {
-    return command_failed("render", e);
+    // Distributed: the other ranks wait on this one; end the job (mpirun exits non-zero).
+    return world.abort(command_failed("render", e));
   }
 }
 

@@ -55,6 +55,11 @@ catch_discover_tests(penumbra_tests PROPERTIES ENVIRONMENT "OCIO=")
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:penumbra_app>
                                  ${PROJECT_SOURCE_DIR}/data $<TARGET_FILE:penumbra_test_plugin>)
 set_tests_properties(cli PROPERTIES ENVIRONMENT "OCIO=")
+# Across processes with mpirun (app/distributed/world.h), when built with MPI.
+if(PENUMBRA_MPI)
+  add_test(NAME mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:penumbra_app>
+                                ${PROJECT_SOURCE_DIR}/data)
+endif()
 # Files, signals and special files (docs/RELIABILITY.md), end to end.
 add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh
                                   $<TARGET_FILE:penumbra_app> ${PROJECT_SOURCE_DIR}/data)

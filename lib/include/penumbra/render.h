@@ -53,6 +53,20 @@ std::optional<BvhQuality> bvh_quality_named(const std::string& name);
 /// The quality `automatic` resolves to for a scene of `triangles` seen at `pixels` by `lights`.
 BvhQuality choose_bvh_quality(uint64_t triangles, uint64_t pixels, size_t lights);
 
+/// Where a render's tiles come from, when not all of them are rendered here: a distributed
+/// render hands each process the tiles it asks for. Tiles are numbered in [0, count) in rows
+/// (tile_rect gives their pixels); each one's pixels depend only on the scene, the parameters
+/// and its place, so any process may render any tile.
+class TileSource {
+ public:
+  virtual ~TileSource() = default;
+  /// Called once, after the build, right before the first tile (a distributed render waits
+  /// there for the other processes, so that none asks for tiles before all can answer).
+  virtual void start() {}
+  /// The next tile to render, or none when there are no more. Called from the render threads.
+  virtual std::optional<size_t> next(size_t count) = 0;
+};
+
 /// Render parameters. Unset integrator settings take the scene's, then the defaults.
 struct RenderParams {
   IntegratorSettings settings;
@@ -72,6 +86,9 @@ struct RenderParams {
   /// Called with (0, tiles total) when the tiles start (after the build), then from the render
   /// threads with (tiles done, tiles total) as each ends; keep it cheap.
   std::function<void(size_t, size_t)> progress;
+  /// Null: every tile, here. Else only the tiles it gives (progress is then not called, and the
+  /// black-image warning, which needs the whole image, is left to the caller).
+  TileSource* tile_source = nullptr;
   /// Set to true from any thread to stop; render() then throws CancelledError.
   const std::atomic<bool>* cancel = nullptr;
   RenderLimits limits;
@@ -100,6 +117,9 @@ struct RenderStats {
   uint64_t supersampled_pixels = 0;  ///< pixels on an edge, which took pixel_samples
   uint64_t extra_shaded_points = 0;  ///< their surfaces shaded beyond the pixel centres
   uint64_t triangles = 0;
+  int tile_size = 0;          ///< pixels per tile side, as rendered (aligned to the estimator's)
+  size_t tile_count = 0;      ///< tiles in the image
+  std::vector<size_t> tiles;  ///< with a TileSource: the tiles this render did, in order done
   double build_seconds = 0;   ///< acceleration structure
   std::string bvh_quality;    ///< the build quality used: "low", "medium" or "high"
   double render_seconds = 0;  ///< tracing and shading (wall clock)
@@ -140,6 +160,16 @@ struct RenderResult {
   Image image;
   RenderStats stats;
 };
+
+/// A tile's pixels: its top-left corner and size.
+struct TileRect {
+  int x0 = 0, y0 = 0, width = 0, height = 0;
+};
+/// The pixels of tile `index` of a render of `stats` (tiles in rows of stats.tile_size).
+TileRect tile_rect(const RenderStats& stats, size_t index);
+
+/// The warning for an image whose R, G and B are all zero, or none.
+std::optional<std::string> black_image_warning(const Image& image);
 
 /// Checks `settings` as a render would, before any work: the integrator's name and every value
 /// against its parameter table (InputError naming where a bad value was given). Returns what

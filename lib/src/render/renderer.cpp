@@ -275,25 +275,47 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   renderer::TileCounters totals;
   double busy_seconds = 0;
 
+  stats.tile_size = T;
+  stats.tile_count = tile_count;
+  std::mutex tiles_mutex;  // stats.tiles, with a tile source
+  const bool local = !params.tile_source;
+  auto stopped = [&] {
+    if (cancelled.load(std::memory_order_relaxed) ||
+        (params.cancel && params.cancel->load(std::memory_order_relaxed)))
+      return cancelled = true;
+    return false;
+  };
+
+  if (params.tile_source) params.tile_source->start();
   Stopwatch rendering;
-  if (params.progress) params.progress(0, tile_count);  // the tiles start: what ETAs time
+  if (params.progress && local) params.progress(0, tile_count);  // the tiles start: ETAs' zero
+  // Every tile here (in the stride), or those the source gives, one task a thread pulling them.
+  const size_t tasks = local ? tile_count : size_t(r.threads);
   arena.execute([&] {
     tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, tile_count, 1), [&](const tbb::blocked_range<size_t>& range) {
+        tbb::blocked_range<size_t>(0, tasks, 1), [&](const tbb::blocked_range<size_t>& range) {
           backend::enable_fast_float_mode();
           Stopwatch busy;
           renderer::TileCounters counters;
-          for (size_t tile = range.begin(); tile != range.end(); ++tile) {
-            if (cancelled.load(std::memory_order_relaxed) ||
-                (params.cancel && params.cancel->load(std::memory_order_relaxed))) {
-              cancelled = true;
-              break;
-            }
-            const size_t at = size_t((uint64_t(tile) * stride) % tile_count);
+          auto render_tile = [&](size_t at) {
             const int x0 = int(at % size_t(tiles_x)) * T, y0 = int(at / size_t(tiles_x)) * T;
             tiles.render(x0, y0, std::min(T, W - x0), std::min(T, H - y0), out, counters);
-            size_t done = ++tiles_done;
-            if (params.progress) params.progress(done, tile_count);
+          };
+          for (size_t task = range.begin(); task != range.end() && !stopped(); ++task) {
+            if (local) {
+              render_tile(size_t((uint64_t(task) * stride) % tile_count));
+              const size_t done = ++tiles_done;
+              if (params.progress) params.progress(done, tile_count);
+              continue;
+            }
+            while (!stopped()) {
+              const std::optional<size_t> at = params.tile_source->next(tile_count);
+              if (!at) break;
+              if (*at >= tile_count) throw Error("the tile source gave a tile out of range");
+              render_tile(*at);
+              std::lock_guard<std::mutex> lock(tiles_mutex);
+              stats.tiles.push_back(*at);
+            }
           }
           std::lock_guard<std::mutex> lock(totals_mutex);
           totals.estimator.queries.add(counters.estimator.queries);
@@ -325,15 +347,26 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
       stats.query_widths.push_back({backend::QueryCounters::kWidths[w], queries.queries_by_width[w],
                                     queries.active_by_width[w]});
   stats.estimate_thread_seconds = std::max(0.0, busy_seconds - stats.trace_thread_seconds);
-  // An all-black picture is never what was meant: say so (lights, camera, materials).
-  bool black = true;
-  for (const char* c : {"R", "G", "B"})
-    for (float v : img.at(c).values) black = black && v == 0;
-  if (black)
-    stats.warnings.push_back(
-        "the image is black: no light reaches what the camera sees (check the lights' "
-        "positions and facing, the camera, and the materials' albedo)");
+  if (local)
+    if (auto black = black_image_warning(img)) stats.warnings.push_back(*black);
   return result;
+}
+
+TileRect tile_rect(const RenderStats& stats, size_t index) {
+  const int T = std::max(1, stats.tile_size), tiles_x = (stats.width + T - 1) / T;
+  TileRect r;
+  r.x0 = int(index % size_t(tiles_x)) * T, r.y0 = int(index / size_t(tiles_x)) * T;
+  r.width = std::min(T, stats.width - r.x0), r.height = std::min(T, stats.height - r.y0);
+  return r;
+}
+
+std::optional<std::string> black_image_warning(const Image& image) {
+  // An all-black picture is never what was meant: say so (lights, camera, materials).
+  for (const char* c : {"R", "G", "B"})
+    for (float v : image.at(c).values)
+      if (v != 0) return std::nullopt;
+  return "the image is black: no light reaches what the camera sees (check the lights' "
+         "positions and facing, the camera, and the materials' albedo)";
 }
 
 }  // namespace penumbra

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Renders across processes with mpirun (app/distributed/world.h): the image is bit for bit the
+# single-process one, the statistics list the ranks, and a rank that fails or is killed ends
+# the job with a non-zero exit, its cause, and no file at the target path.
+#   mpi_test.sh PENUMBRA_BINARY DATA_DIR
+set -uo pipefail
+bin=$1
+data=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# CI runs as root; Open MPI refuses to unless told.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OCIO=
+failures=0
+pass() { :; }
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+mpi() { mpirun -n 3 --oversubscribe "$@"; }
+
+# One frame: three ranks of one thread against one process of two threads.
+for input in "$data/scenes/default.json" "$data/meshes/bunny.obj"; do
+  name=$(basename "$input")
+  "$bin" render "$input" -o "$work/one.exr" --width 96 --threads 2 -q || fail "$name: single render"
+  if mpi "$bin" render "$input" -o "$work/three.exr" --png "$work/three.png" --width 96 --threads 1 \
+       --stats "$work/three.json" -q 2>"$work/stderr"; then
+    cmp -s "$work/one.exr" "$work/three.exr" && pass || fail "$name: 3 ranks differ from 1 process"
+    "$bin" compare "$work/three.exr" "$work/one.exr" | grep -q "^RMSE *0$" && pass \
+      || fail "$name: RMSE is not 0"
+    [ "$(grep -c '"rank":' "$work/three.json")" -eq 3 ] && pass || fail "$name: stats do not list 3 ranks"
+    grep -q '"waiting_seconds"' "$work/three.json" && grep -q '"bytes_sent"' "$work/three.json" && pass \
+      || fail "$name: stats lack the ranks' waiting and bytes"
+    [ -s "$work/three.png" ] && pass || fail "$name: no PNG"
+  else
+    fail "$name: mpirun render failed: $(cat "$work/stderr")"
+  fi
+  rm -f "$work"/three.* "$work/one.exr"
+done
+
+# A bad input fails on every rank: an error naming it, a non-zero exit, nothing written.
+printf '{ "camera": ' >"$work/broken.json"
+if mpi "$bin" render "$work/broken.json" -o "$work/bad.exr" -q 2>"$work/stderr"; then
+  fail "a broken scene rendered across ranks"
+else
+  grep -q "broken.json: line 1" "$work/stderr" && pass || fail "broken scene: $(head -c 400 "$work/stderr")"
+fi
+[ ! -e "$work/bad.exr" ] && pass || fail "a failed distributed render wrote its output"
+
+# A rank killed mid-render: the job ends, non-zero, saying which rank and why; no file at the
+# target path, none half-written beside it.
+mkdir "$work/out"
+mpi "$bin" render "$data/meshes/bunny.obj" -o "$work/out/killed.exr" --integrator brute \
+  --light-samples 4000 --width 128 --threads 1 -q 2>"$work/stderr" &
+job=$!
+victim=""
+for _ in $(seq 1 100); do
+  for pid in $(pgrep -f "penumbra render $data/meshes/bunny.obj -o $work/out/killed.exr"); do
+    if tr '\0' '\n' <"/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=1"; then
+      victim=$pid
+    fi
+  done
+  [ -n "$victim" ] && break
+  sleep 0.1
+done
+if [ -z "$victim" ]; then
+  fail "rank 1 never started"
+  kill "$job" 2>/dev/null
+else
+  sleep 1
+  kill -9 "$victim"
+fi
+wait "$job"
+rc=$?
+[ "$rc" -ne 0 ] && pass || fail "a killed rank's job exited 0"
+grep -Eiq "rank 1.*(signal 9|killed)|killed.*rank 1" "$work/stderr" && pass \
+  || fail "the killed rank is not named: $(head -c 600 "$work/stderr")"
+[ -n "${SHOW:-}" ] && cat "$work/stderr"
+[ -z "$(ls -A "$work/out")" ] && pass || fail "a killed job left files: $(ls -A "$work/out")"
+
+if [ "$failures" -gt 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "mpi: all passed"
