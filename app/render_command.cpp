@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -38,6 +39,9 @@ struct RenderOptions {
   std::string orbit;  // "AZIMUTH,ELEVATION"
   std::string sky;    // "L" or "R,G,B"
   std::string sky_map;
+  std::string frames;                    // "A:B[:STEP]"
+  std::vector<std::string> more_inputs;  // a batch: every input after the first
+  int turntable = 0;
   double fov = 0, fit = 0, distance = 0;
   std::string exr_compression = "zip";
   std::string bvh_quality = "auto";
@@ -138,6 +142,10 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
     out.push_back("--light has no effect on a JSON scene (it picks a bare mesh's default light)");
   if (vm.count("up") && file_extension(o.input) == "json")
     out.push_back("--up has no effect on a JSON scene (it turns a bare mesh)");
+  if (vm.count("frames") && scene.turntable.frames == 0)
+    out.push_back(
+        "--frames: the scene has no camera path (--turntable, or a JSON camera's "
+        "\"turntable\"), so every frame is the same picture");
   if (vm.count("fit") && vm.count("distance"))
     out.push_back("--fit has no effect with --distance (the distance places the camera)");
   if (o.png_path.empty())
@@ -152,6 +160,31 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
       if (key.rfind("sky_", 0) == 0 && vm.count(option.flag))
         out.push_back("--" + option.flag + " has no effect: the scene has no sky (--sky)");
   return out;
+}
+
+// "A:B" or "A:B:STEP": the frames A, A + STEP, ... up to B.
+std::optional<std::vector<int>> parse_frames(const std::string& text) {
+  int a = 0, b = 0, step = 1;
+  char extra = 0;
+  const int n = std::sscanf(text.c_str(), "%d:%d:%d%c", &a, &b, &step, &extra);
+  if (!(n == 3 || (n == 2 && text.find(':') == text.rfind(':'))) || a > b || step < 1 ||
+      (int64_t(b) - a) / step > 1000000)
+    return std::nullopt;
+  std::vector<int> frames;
+  for (int64_t f = a; f <= b; f += step) frames.push_back(int(f));
+  return frames;
+}
+
+// `pattern` with its last run of # replaced by `frame`, zero-padded to the run's length.
+std::string frame_path(const std::string& pattern, int frame) {
+  const size_t end = pattern.find_last_of('#');
+  if (end == std::string::npos) return pattern;
+  size_t begin = end;
+  while (begin > 0 && pattern[begin - 1] == '#') --begin;
+  std::string number = std::to_string(std::abs(frame));
+  if (number.size() < end - begin + 1) number.insert(0, end - begin + 1 - number.size(), '0');
+  if (frame < 0) number.insert(0, "-");
+  return pattern.substr(0, begin) + number + pattern.substr(end + 1);
 }
 
 // "AZIMUTH,ELEVATION" in degrees, each in range.
@@ -239,7 +272,7 @@ void add_integrator_options(po::options_description_easy_init& add, RenderOption
 std::optional<int> parse_render_options(const std::vector<std::string>& args, RenderOptions& o,
                                         po::variables_map& vm) {
   po::options_description opts(
-      "usage: penumbra render SCENE_OR_MESH -o OUT.exr [options]\n\n"
+      "usage: penumbra render SCENE_OR_MESH... -o OUT.exr [options]\n\n"
       "Renders a JSON scene or a bare mesh (OBJ, PLY, OFF, STL, OM: auto-framed camera, ground\n"
       "plane, default light) to a linear scene-referred OpenEXR, optionally a display "
       "PNG.\n\noptions");
@@ -284,6 +317,12 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   add("sky-map", po::value(&o.sky_map),
       "latitude-longitude EXR of the sky's radiance (top row up, centre column -z), scaled by "
       "--sky (default 1); lights the scene and is seen behind it");
+  add("frames", po::value(&o.frames),
+      "render frames A to B (inclusive) in steps of STEP of the scene's camera path; outputs "
+      "name the frame with a run of # (out_####.exr)");
+  add("turntable", po::value(&o.turntable),
+      "a camera path of FRAMES frames turning once around the up axis through what the camera "
+      "looks at (over the scene's)");
   add("config", po::value(&o.config), "OCIO config (default: $OCIO, else the bundled config)");
   add("display", po::value(&o.display), "OCIO display for the PNG (default: the config's)");
   add("view", po::value(&o.view), "OCIO view for the PNG (default: the display's)");
@@ -299,7 +338,9 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
       "lights, else medium), low, medium, high");
   add("strict", po::bool_switch(&o.strict), "treat warnings as errors (no output is written)");
   add("quiet,q", po::bool_switch(&o.quiet), "no progress output, no \"wrote\" lines");
-  if (auto exit = parse_command_line("render", args, opts, {{"input", &o.input}}, vm)) return exit;
+  if (auto exit =
+          parse_command_line("render", args, opts, {{"input", &o.input}}, vm, &o.more_inputs))
+    return exit;
   auto usage_error = [](const std::string& what) { return app::usage_error("render", what); };
   if (o.input.empty()) return usage_error("no scene or mesh file given");
   if (o.exr_path.empty()) return usage_error("no output given (-o OUT.exr)");
@@ -317,6 +358,25 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
                        "'");
   if (!up_axis_named(o.up))
     return usage_error("--up must be x, y, z, -x, -y or -z, not '" + o.up + "'");
+  if (!o.more_inputs.empty())
+    for (const std::string* path : {&o.exr_path, &o.png_path, &o.stats_path})
+      if (!path->empty() && path->find("{stem}") == std::string::npos)
+        return usage_error(
+            "with several inputs, every output names its input with {stem} "
+            "(thumbs/{stem}.png), not '" +
+            *path + "'");
+  if (vm.count("frames") && !parse_frames(o.frames))
+    return usage_error("--frames must be A:B or A:B:STEP (integers, A <= B, STEP >= 1), not '" +
+                       o.frames + "'");
+  if (vm.count("turntable") && (o.turntable < 1 || o.turntable > 1000000))
+    return usage_error("--turntable must be in [1, 1000000], not " + std::to_string(o.turntable));
+  if (vm.count("frames") && parse_frames(o.frames)->size() > 1)
+    for (const std::string* path : {&o.exr_path, &o.png_path, &o.stats_path})
+      if (!path->empty() && path->find('#') == std::string::npos)
+        return usage_error(
+            "with several --frames, every output names its frame with a run of # "
+            "(out_####.exr), not '" +
+            *path + "'");
   if (vm.count("sky") && !parse_sky(o.sky))
     return usage_error("--sky must be a radiance L or R,G,B (finite, >= 0), not '" + o.sky + "'");
   if (vm.count("orbit") && !parse_orbit(o.orbit))
@@ -367,13 +427,53 @@ SceneLoadOptions scene_load_options(const RenderOptions& o, const po::variables_
   return load_options;
 }
 
+// The options of a batch's input: it, and its stem in the outputs' {stem}.
+RenderOptions batch_options(const RenderOptions& o, const std::string& input) {
+  RenderOptions oi = o;
+  oi.input = input;
+  oi.more_inputs.clear();
+  const std::string stem = std::filesystem::path(input).stem().string();
+  for (std::string* path : {&oi.exr_path, &oi.png_path, &oi.stats_path})
+    for (size_t at; (at = path->find("{stem}")) != std::string::npos;) path->replace(at, 6, stem);
+  return oi;
+}
+
+// The frames to render: --frames', or the one frame 0 (the scene's camera as it is).
+std::vector<int> frames_of(const RenderOptions& o, const po::variables_map& vm) {
+  return vm.count("frames") ? *parse_frames(o.frames) : std::vector<int>{0};
+}
+int first_frame(const RenderOptions& o, const po::variables_map& vm) {
+  return frames_of(o, vm).front();
+}
+// The options of one frame: its outputs' # runs replaced by its number (with --frames).
+RenderOptions frame_options(const RenderOptions& o, const po::variables_map& vm, int frame) {
+  RenderOptions of = o;
+  if (!vm.count("frames")) return of;
+  for (std::string* path : {&of.exr_path, &of.png_path, &of.stats_path})
+    if (!path->empty() && *path != "-") *path = frame_path(*path, frame);
+  return of;
+}
+
+// The scene as the options say to load it, with --turntable's camera path (every rank loads it
+// the same way).
+Scene load_render_scene(const RenderOptions& o, const po::variables_map& vm) {
+  Scene scene = load_scene(o.input, scene_load_options(o, vm));
+  if (vm.count("turntable"))
+    scene.turntable = Turntable{o.turntable, scene.camera.up, scene.camera.look_at};
+  return scene;
+}
+
 // A rank other than 0 of a distributed render: load, render the tiles it is given, send them;
 // rank 0 writes. An error ends the whole job, naming the rank.
 int render_as_rank(const RenderOptions& o, const po::variables_map& vm, RenderParams params,
                    World& world) {
   try {
-    const Scene scene = load_scene(o.input, scene_load_options(o, vm));
-    world.render(scene, params, nullptr);
+    Scene scene = load_render_scene(o, vm);
+    const Camera still = scene.camera;
+    for (int frame : frames_of(o, vm)) {  // as rank 0 does, frame by frame
+      scene.camera = scene.turntable.at(still, frame);
+      world.render(scene, params, nullptr);
+    }
     return kOk;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "penumbra render: rank %d: %s\n", world.rank(), e.what());
@@ -449,6 +549,93 @@ OutputTimes write_images(const RenderOptions& o, const RenderResult& result,
   return times;
 }
 
+// Renders one input (every frame of it) and writes its outputs; throws on failure. `world`:
+// the ranks sharing its tiles, or none (a batch's input, rendered here alone).
+void render_input(const RenderOptions& o, const po::variables_map& vm, RenderParams params,
+                  World* world) {
+  {
+    // Every output checked before any work (the first frame's, for a sequence): a path that
+    // cannot be written fails now, and no output may replace an input.
+    OutputSet check;
+    add_outputs(frame_options(o, vm, first_frame(o, vm)), check);
+  }
+  // The display transform next: a bad config, display or view fails before any work.
+  std::optional<color::OutputTransform> display;
+  color::OutputTransformParams display_params;
+  if (!o.png_path.empty()) {
+    display_params.config = o.config;
+    display_params.display = o.display;
+    display_params.view = o.view;
+    display_params.looks = o.looks;
+    display_params.exposure = o.exposure;
+    display.emplace(display_params);
+  }
+
+  Stopwatch load;
+  Scene scene = load_render_scene(o, vm);
+  // The scene's own exposure (the bare-mesh rig's), unless --exposure says otherwise: the
+  // display is built again, which costs milliseconds.
+  if (display && !vm.count("exposure") && scene.exposure != 0) {
+    color::OutputTransformParams exposed = display_params;
+    exposed.exposure = scene.exposure;
+    display.emplace(exposed);
+  }
+  const double load_seconds = load.seconds();
+
+  // One frame, or each of --frames: its camera on the scene's path, its outputs a set of
+  // their own (a failure leaves the frames before it complete).
+  const Camera still = scene.camera;
+  for (int frame : frames_of(o, vm)) {
+    const RenderOptions of = frame_options(o, vm, frame);
+    scene.camera = scene.turntable.at(still, frame);
+    OutputSet outputs;
+    add_outputs(of, outputs);
+    if (display) outputs.add_input(display->config_path());
+    if (vm.count("sky-map")) outputs.add_input(o.sky_map);
+    for (const std::string& file : scene.files) outputs.add_input(file);
+
+    ProgressBar bar(vm.count("frames") ? "frame " + std::to_string(frame) : "rendering",
+                    progress_style(o.quiet));
+    params.progress = [&bar](size_t done, size_t total) { bar.update(done, total); };
+    std::vector<RankStats> ranks;
+    RenderResult result = world ? world->render(scene, params, &ranks) : render(scene, params);
+    bar.finish();
+    std::vector<std::string>& warnings = result.stats.warnings;
+    warnings.insert(warnings.begin(), scene.warnings.begin(), scene.warnings.end());
+    const std::vector<std::string> unused = options_without_effect(o, vm, scene);
+    warnings.insert(warnings.begin(), unused.begin(), unused.end());
+    for (const std::string& w : warnings)
+      if (!o.quiet) std::fprintf(stderr, "penumbra render: warning: %s\n", w.c_str());
+    // --strict: a warning fails the run, before any output is written.
+    if (o.strict && !warnings.empty())
+      throw Error("--strict: " + std::to_string(warnings.size()) +
+                  " warning(s), the first: " + warnings.front());
+
+    const OutputTimes output_times = write_images(of, result, display, outputs);
+    if (!of.stats_path.empty()) {
+      const std::string text =
+          stats_json(result.stats, load_seconds, scene.load_times, output_times, o.input, ranks)
+              .dump(2) +
+          "\n";
+      outputs.write(of.stats_path,
+                    [&](const std::string& file) { write_text_file_atomically(file, text); });
+    }
+    outputs.commit();
+    // "wrote" goes to stdout, unless stdout is one of the outputs; --quiet drops it.
+    FILE* report = outputs.writes_stdout() ? stderr : stdout;
+    for (const std::string* path : {&of.exr_path, &of.png_path, &of.stats_path})
+      if (!o.quiet && !path->empty() && *path != "-")
+        std::fprintf(report, "wrote %s\n", path->c_str());
+    if (!o.quiet) {
+      const RenderStats& s = result.stats;
+      std::fprintf(stderr, "%dx%d, %s, %.2f visibility tests/pixel, render %.2fs on %d threads\n",
+                   s.width, s.height, s.integrator.c_str(),
+                   double(s.visibility_tests) / (double(s.width) * s.height), s.render_seconds,
+                   s.threads);
+    }
+  }
+}
+
 }  // namespace
 
 int render_command(const std::vector<std::string>& args) {
@@ -468,75 +655,31 @@ int render_command(const std::vector<std::string>& args) {
     return command_failed("render", e);
   }
   World& world = *joined;
+  // A batch: the inputs are the work items (across ranks, every size-th one here), each
+  // rendered by one process; a failing input is said by name and the others go on.
+  if (!o.more_inputs.empty()) {
+    std::vector<std::string> inputs{o.input};
+    inputs.insert(inputs.end(), o.more_inputs.begin(), o.more_inputs.end());
+    int failed = 0;
+    for (size_t i = size_t(world.rank()); i < inputs.size(); i += size_t(world.size())) {
+      try {
+        render_input(batch_options(o, inputs[i]), vm, params, nullptr);
+      } catch (const std::exception& e) {
+        command_failed("render", e);
+        ++failed;
+      }
+    }
+    // Only rank 0 says how it went, once all are done: mpirun ends the whole job as soon as one
+    // process exits non-zero, which would cut the others' inputs short.
+    const int failures = world.sum(failed);
+    if (world.rank() != 0) return kOk;
+    if (failures)
+      std::fprintf(stderr, "penumbra render: %d of %zu inputs failed\n", failures, inputs.size());
+    return failures ? kFailure : kOk;
+  }
   if (world.rank() != 0) return render_as_rank(o, vm, params, world);
   try {
-    OutputSet outputs;
-    add_outputs(o, outputs);
-    // The display transform next: a bad config, display or view fails before any work.
-    std::optional<color::OutputTransform> display;
-    color::OutputTransformParams display_params;
-    if (!o.png_path.empty()) {
-      display_params.config = o.config;
-      display_params.display = o.display;
-      display_params.view = o.view;
-      display_params.looks = o.looks;
-      display_params.exposure = o.exposure;
-      display.emplace(display_params);
-      outputs.add_input(display->config_path());
-    }
-
-    Stopwatch load;
-    const SceneLoadOptions load_options = scene_load_options(o, vm);
-    if (vm.count("sky-map")) outputs.add_input(o.sky_map);
-    Scene scene = load_scene(o.input, load_options);
-    for (const std::string& file : scene.files) outputs.add_input(file);
-    // The scene's own exposure (the bare-mesh rig's), unless --exposure says otherwise: the
-    // display is built again, which costs milliseconds.
-    if (display && !vm.count("exposure") && scene.exposure != 0) {
-      color::OutputTransformParams exposed = display_params;
-      exposed.exposure = scene.exposure;
-      display.emplace(exposed);
-    }
-    const double load_seconds = load.seconds();
-
-    ProgressBar bar("rendering", progress_style(o.quiet));
-    params.progress = [&bar](size_t done, size_t total) { bar.update(done, total); };
-    std::vector<RankStats> ranks;
-    RenderResult result = world.render(scene, params, &ranks);
-    bar.finish();
-    std::vector<std::string>& warnings = result.stats.warnings;
-    warnings.insert(warnings.begin(), scene.warnings.begin(), scene.warnings.end());
-    const std::vector<std::string> unused = options_without_effect(o, vm, scene);
-    warnings.insert(warnings.begin(), unused.begin(), unused.end());
-    for (const std::string& w : warnings)
-      if (!o.quiet) std::fprintf(stderr, "penumbra render: warning: %s\n", w.c_str());
-    // --strict: a warning fails the run, before any output is written.
-    if (o.strict && !warnings.empty())
-      throw Error("--strict: " + std::to_string(warnings.size()) +
-                  " warning(s), the first: " + warnings.front());
-
-    const OutputTimes output_times = write_images(o, result, display, outputs);
-    if (!o.stats_path.empty()) {
-      const std::string text =
-          stats_json(result.stats, load_seconds, scene.load_times, output_times, o.input, ranks)
-              .dump(2) +
-          "\n";
-      outputs.write(o.stats_path,
-                    [&](const std::string& file) { write_text_file_atomically(file, text); });
-    }
-    outputs.commit();
-    // "wrote" goes to stdout, unless stdout is one of the outputs; --quiet drops it.
-    FILE* report = outputs.writes_stdout() ? stderr : stdout;
-    for (const std::string* path : {&o.exr_path, &o.png_path, &o.stats_path})
-      if (!o.quiet && !path->empty() && *path != "-")
-        std::fprintf(report, "wrote %s\n", path->c_str());
-    if (!o.quiet) {
-      const RenderStats& s = result.stats;
-      std::fprintf(stderr, "%dx%d, %s, %.2f visibility tests/pixel, render %.2fs on %d threads\n",
-                   s.width, s.height, s.integrator.c_str(),
-                   double(s.visibility_tests) / (double(s.width) * s.height), s.render_seconds,
-                   s.threads);
-    }
+    render_input(o, vm, params, world.distributed() ? &world : nullptr);
     return kOk;
   } catch (const std::exception& e) {
     // Distributed: the other ranks wait on this one; end the job (mpirun exits non-zero).

@@ -104,6 +104,27 @@ expect_failure "missing sky map" "nomap.exr" render "$data/meshes/bunny.obj" -o 
 grep -q "warning: --sky-rings has no effect: the scene has no sky" "$work/stderr" && pass \
   || fail "--sky-rings without a sky is not said: $(cat "$work/stderr")"
 
+# Sequences: --frames of a turntable, each frame's outputs named by its number.
+mkdir -p "$work/seq"
+"$bin" render "$data/meshes/bunny.obj" -o "$work/seq/f_###.exr" --png "$work/seq/f_###.png" --turntable 4 \
+  --frames 1:3 --width 32 -q && [ -s "$work/seq/f_001.exr" ] && [ -s "$work/seq/f_003.png" ] \
+  && [ ! -e "$work/seq/f_000.exr" ] && pass || fail "--frames 1:3: $(ls "$work/seq")"
+! cmp -s "$work/seq/f_001.exr" "$work/seq/f_002.exr" && pass || fail "turntable frames are the same picture"
+"$bin" render "$data/scenes/default.json" -o "$work/seq/s_#.exr" --frames 0:1 --width 16 >/dev/null 2>"$work/stderr"
+grep -q "warning: --frames: the scene has no camera path" "$work/stderr" && pass || fail "--frames without a path is not said"
+# Batches: several inputs, outputs named by {stem}; a failing one is said and the others written.
+mkdir -p "$work/batch"
+printf 'v 0 0 0\nf 1 2 3\n' >"$work/broken.obj"
+if "$bin" render "$data/meshes/bunny.obj" "$work/broken.obj" "$data/meshes/teapot.obj" -o "$work/batch/{stem}.exr" \
+     --width 32 -q 2>"$work/stderr"; then
+  fail "a batch with a broken input exited 0"
+else
+  grep -q "broken.obj: the file declares" "$work/stderr" && grep -q "1 of 3 inputs failed" "$work/stderr" && pass \
+    || fail "batch failure: $(cat "$work/stderr")"
+  [ -s "$work/batch/bunny.exr" ] && [ -s "$work/batch/teapot.exr" ] && [ ! -e "$work/batch/broken.exr" ] && pass \
+    || fail "batch outputs: $(ls "$work/batch")"
+fi
+
 # Bad input
 expect_failure "missing scene" "no such file" render "$work/none.json" -o "$work/out.exr" --png "$work/out.png"
 printf '{ "camera": ' >"$work/broken.json"
@@ -117,6 +138,9 @@ expect_failure "bad view" "unknown view 'Nope'" render "$data/meshes/bunny.obj" 
 expect_failure "bad config" "nonexistent.ocio" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --config "$work/nonexistent.ocio"
 expect_failure "bad orbit" "--orbit must be AZIMUTH,ELEVATION" render "$data/meshes/bunny.obj" -o "$work/out.exr" --orbit 30
 expect_failure "orbit overhead" "--orbit must be AZIMUTH,ELEVATION" render "$data/meshes/bunny.obj" -o "$work/out.exr" --orbit 0,90
+expect_failure "bad frames" "--frames must be A:B or A:B:STEP" render "$data/meshes/bunny.obj" -o "$work/out.exr" --frames 3:1
+expect_failure "frames without #" "every output names its frame with a run of #" render "$data/meshes/bunny.obj" -o "$work/out.exr" --frames 0:2
+expect_failure "batch without {stem}" "every output names its input with {stem}" render "$data/meshes/bunny.obj" "$data/meshes/teapot.obj" -o "$work/out.exr"
 expect_failure "bad sky" "--sky must be a radiance L or R,G,B" render "$data/meshes/bunny.obj" -o "$work/out.exr" --sky -1
 expect_failure "bad fov" "--fov must be in [0.1, 179], not 180" render "$data/meshes/bunny.obj" -o "$work/out.exr" --fov 180
 expect_failure "bad integrator" "unknown integrator 'magic'" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --integrator magic

@@ -34,6 +34,41 @@ for input in "$data/scenes/default.json" "$data/meshes/bunny.obj"; do
   rm -f "$work"/three.* "$work/one.exr"
 done
 
+# Frames: --frames 0:4 of a turntable, each frame the single process's, bit for bit.
+"$bin" render "$data/meshes/bunny.obj" -o "$work/one_##.exr" --turntable 8 --frames 0:4 --width 48 -q \
+  || fail "single-process frames"
+if mpi "$bin" render "$data/meshes/bunny.obj" -o "$work/three_##.exr" --turntable 8 --frames 0:4 \
+     --width 48 --threads 1 -q 2>"$work/stderr"; then
+  for f in 00 01 02 03 04; do
+    cmp -s "$work/one_$f.exr" "$work/three_$f.exr" && pass || fail "frame $f differs across ranks"
+  done
+else
+  fail "mpirun --frames failed: $(cat "$work/stderr")"
+fi
+
+# A batch: the inputs are the work items; each output is the single process's.
+mkdir "$work/b1" "$work/b3"
+batch=("$data/meshes/bunny.obj" "$data/meshes/teapot.obj" "$data/scenes/default.json")
+"$bin" render "${batch[@]}" -o "$work/b1/{stem}.exr" --width 48 -q || fail "single-process batch"
+if mpi "$bin" render "${batch[@]}" -o "$work/b3/{stem}.exr" --width 48 --threads 1 -q 2>"$work/stderr"; then
+  for f in bunny teapot default; do
+    cmp -s "$work/b1/$f.exr" "$work/b3/$f.exr" && pass || fail "batch output $f differs across ranks"
+  done
+else
+  fail "mpirun batch failed: $(cat "$work/stderr")"
+fi
+# A failing input is said by name; the others are written; the exit says some failed.
+printf 'v 0 0 0\nf 1 2 3\n' >"$work/broken.obj"
+rm -f "$work"/b3/*
+if mpi "$bin" render "$work/broken.obj" "${batch[@]}" -o "$work/b3/{stem}.exr" --width 48 --threads 1 -q \
+     2>"$work/stderr"; then
+  fail "a batch with a broken input exited 0"
+else
+  grep -q "broken.obj: the file declares" "$work/stderr" && pass || fail "the broken input is not named"
+  grep -q "1 of 4 inputs failed" "$work/stderr" && pass || fail "no summary of the failures"
+  for f in bunny teapot default; do [ -s "$work/b3/$f.exr" ] && pass || fail "batch output $f missing"; done
+fi
+
 # A bad input fails on every rank: an error naming it, a non-zero exit, nothing written.
 printf '{ "camera": ' >"$work/broken.json"
 if mpi "$bin" render "$work/broken.json" -o "$work/bad.exr" -q 2>"$work/stderr"; then

@@ -364,3 +364,24 @@ TEST_CASE("a JSON camera without a position frames the named meshes from its orb
       error_of(edit(R"("position": [0, 2, 6], "look_at": [0, 0, 0],)", R"("orbit": [0, 95],)")),
       Catch::Contains("/camera/orbit/1"));
 }
+
+TEST_CASE("a turntable turns the camera about its axis, and JSON cameras give one",
+          "[scene][camera]") {
+  Camera cam;
+  cam.position = {0, 1, 5}, cam.look_at = {0, 1, 0}, cam.up = {0, 1, 0};
+  const Turntable t{4, {0, 1, 0}, {0, 1, 0}};
+  const Camera quarter = t.at(cam, 1), half = t.at(cam, 2), again = t.at(cam, 4);
+  CHECK(quarter.position.x == Approx(5));  // counter-clockwise seen from +y: +z to +x
+  CHECK(quarter.position.z == Approx(0).margin(1e-5));
+  CHECK(half.position.z == Approx(-5));
+  CHECK(again.position.z == Approx(5));
+  CHECK(half.look_at.y == Approx(1));
+  CHECK(Turntable{}.at(cam, 3).position.z == 5);  // none: the camera as it is
+
+  const Scene s = parse_json_scene(
+      edit(R"("fov": 40,)", R"("fov": 40, "turntable": {"frames": 8},)"), "t.json", ".");
+  CHECK(s.turntable.frames == 8);
+  CHECK(s.turntable.center.y == Approx(0));  // the camera's look_at
+  CHECK_THAT(error_of(edit(R"("fov": 40,)", R"("fov": 40, "turntable": {"frames": 0},)")),
+             Catch::Contains("/camera/turntable/frames"));
+}

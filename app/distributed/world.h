@@ -45,6 +45,9 @@ class World {
   /// calls it with the same scene and parameters. `progress` (rank 0) gets the tiles handed out.
   RenderResult render(const Scene& scene, RenderParams params, std::vector<RankStats>* ranks);
 
+  /// The sum of `value` over the ranks, on every rank (a barrier: all have got here).
+  int sum(int value);
+
   /// Ends the whole job after an error on this rank (MPI_Abort): the other ranks stop too, and
   /// mpirun exits non-zero. Returns `code` when not distributed.
   int abort(int code);

@@ -220,6 +220,13 @@ World::~World() {
   if (size_ > 1) MPI_Finalize();
 }
 
+int World::sum(int value) {
+  if (size_ <= 1) return value;
+  int total = 0;
+  MPI_Allreduce(&value, &total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+  return total;
+}
+
 int World::abort(int code) {
   if (size_ > 1) MPI_Abort(MPI_COMM_WORLD, code);
   return code;

@@ -7,6 +7,10 @@ namespace penumbra::app {
 World::World() = default;
 World::~World() = default;
 
+int World::sum(int value) {
+  return value;
+}
+
 int World::abort(int code) {
   return code;
 }

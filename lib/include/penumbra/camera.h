@@ -38,4 +38,15 @@ struct Camera {
   Vec3 ray_direction(float px, float py) const;
 };
 
+/// A camera that turns around an axis over a sequence of frames: frame f is the camera turned by
+/// 360 f / frames degrees about `axis` through `center` (right-handed: counter-clockwise seen
+/// from the axis' tip).
+struct Turntable {
+  int frames = 0;  ///< a full turn's frames; 0: no turntable, every frame the same camera
+  Vec3 axis{0, 1, 0};
+  Vec3 center;
+  /// `camera` at `frame` (any integer: the turn repeats).
+  Camera at(const Camera& camera, int frame) const;
+};
+
 }  // namespace penumbra

@@ -33,6 +33,8 @@ struct SceneMesh {
 /// Everything the renderer needs.
 struct Scene {
   Camera camera;
+  /// How the camera moves over a sequence of frames (render --frames); none by default.
+  Turntable turntable;
   std::vector<Material> materials{Material{}};
   std::vector<SceneMesh> meshes;
   std::vector<Light> lights;

@@ -43,4 +43,18 @@ Camera Camera::framing(const Bounds3& bounds, int width, int height, const Camer
   return cam;
 }
 
+Camera Turntable::at(const Camera& camera, int frame) const {
+  if (frames <= 0) return camera;
+  const double angle = 2 * kPi * double(frame % frames) / double(frames);
+  const Vec3 k = normalize(axis);
+  const float c = float(std::cos(angle)), s = float(std::sin(angle));
+  // Rodrigues' rotation about k.
+  auto turn = [&](Vec3 v) { return v * c + cross(k, v) * s + k * (dot(k, v) * (1 - c)); };
+  Camera out = camera;
+  out.position = center + turn(camera.position - center);
+  out.look_at = center + turn(camera.look_at - center);
+  out.up = turn(camera.up);
+  return out;
+}
+
 }  // namespace penumbra

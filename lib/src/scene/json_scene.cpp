@@ -141,13 +141,15 @@ class Node {
 // camera is placed once the meshes are read (frame_camera).
 struct CameraNode {
   bool framed = false;
+  std::optional<Vec3> turntable_center;  // the default is the camera's look_at, once placed
   CameraFraming how;
   std::vector<std::pair<std::string, std::string>> frame;  // mesh name, its JSON pointer
 };
 
-CameraNode read_camera(const Node& node, Camera& cam, const FramingOptions& given) {
-  node.expect_object(
-      {"position", "look_at", "up", "fov", "resolution", "orbit", "fit", "distance", "frame"});
+CameraNode read_camera(const Node& node, Camera& cam, Turntable& turntable,
+                       const FramingOptions& given) {
+  node.expect_object({"position", "look_at", "up", "fov", "resolution", "orbit", "fit", "distance",
+                      "frame", "turntable"});
   CameraNode out;
   if (node.has("up")) {
     // A direction: only its way matters, so it is scaled first (3.4e38 squared is no float).
@@ -163,6 +165,19 @@ CameraNode read_camera(const Node& node, Camera& cam, const FramingOptions& give
     if (!res.raw().is_array() || res.size() != 2) res.fail("expected [width, height]");
     cam.width = int(res.at(0).integer_in(1, RenderLimits::kMaxResolution));
     cam.height = int(res.at(1).integer_in(1, RenderLimits::kMaxResolution));
+  }
+  if (node.has("turntable")) {
+    const Node t = node["turntable"];
+    t.expect_object({"frames", "axis", "center"});
+    turntable.frames = int(t["frames"].integer_in(1, 1000000));
+    turntable.axis = cam.up;
+    if (t.has("axis")) {
+      const Vec3 axis = t["axis"].vec3();
+      const float scale = max_abs_component(axis);
+      if (!(scale > 0)) t["axis"].fail("the axis is the zero vector");
+      turntable.axis = normalize(axis / scale);
+    }
+    if (t.has("center")) out.turntable_center = t["center"].point();
   }
   const bool placed = node.has("position") || node.has("look_at");
   const bool framing =
@@ -442,7 +457,8 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
 
   Scene scene;
   scene.source = name;
-  const CameraNode camera = read_camera(root["camera"], scene.camera, options.framing);
+  const CameraNode camera =
+      read_camera(root["camera"], scene.camera, scene.turntable, options.framing);
   // The sky lights the scene, and is what rays that leave it see unless a background is given.
   if (root.has("sky")) {
     const Node sky = root["sky"];
@@ -549,6 +565,7 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
   }
 
   if (camera.framed) frame_camera(camera, scene, name, scene.camera);
+  scene.turntable.center = camera.turntable_center.value_or(scene.camera.look_at);
   if (root.has("integrator")) read_integrator(root["integrator"], name, scene.integrator);
   // The rest of the loader's time went into making the scene of what was read.
   times.prepare += std::max(
