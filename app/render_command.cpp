@@ -477,7 +477,7 @@ int render_as_rank(const RenderOptions& o, const po::variables_map& vm, RenderPa
     return kOk;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "penumbra render: rank %d: %s\n", world.rank(), e.what());
-    return world.abort(kFailure);
+    return world.abort(dynamic_cast<const CancelledError*>(&e) ? kCancelled : kFailure);
   }
 }
 

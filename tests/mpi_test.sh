@@ -109,6 +109,22 @@ grep -Eiq "rank 1.*(signal 9|killed)|killed.*rank 1" "$work/stderr" && pass \
 [ -n "${SHOW:-}" ] && cat "$work/stderr"
 [ -z "$(ls -A "$work/out")" ] && pass || fail "a killed job left files: $(ls -A "$work/out")"
 
+# SIGINT to mpirun: every rank stops, no file is written (Open MPI's mpirun exits with its own
+# non-zero status, not the ranks' 130).
+# (A background job of a script starts with SIGINT ignored, and mpirun keeps it so: it is
+# started with the default action back.)
+mkdir "$work/int"
+python3 -c 'import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); os.execvp(sys.argv[1], sys.argv[1:])' \
+  mpirun -n 3 --oversubscribe "$bin" render "$data/meshes/bunny.obj" -o "$work/int/cut.exr" --integrator brute \
+  --light-samples 100000 --width 128 --threads 1 -q 2>"$work/stderr" &
+job=$!
+sleep 2
+kill -INT "$job"
+wait "$job"
+rc=$?
+[ "$rc" -ne 0 ] && pass || fail "SIGINT to mpirun exited 0"
+[ -z "$(ls -A "$work/int")" ] && pass || fail "SIGINT left files: $(ls -A "$work/int")"
+
 if [ "$failures" -gt 0 ]; then
   echo "$failures failure(s)"
   exit 1

@@ -273,12 +273,7 @@ RenderResult World::render(const Scene& scene, RenderParams params, std::vector<
   params.tile_source = &source;
   params.progress = nullptr;
   RenderResult result;
-  try {
-    result = penumbra::render(scene, params);
-  } catch (...) {
-    abort(1);  // the others wait on this rank: end the job
-    throw;
-  }
+  result = penumbra::render(scene, params);  // on failure, the caller ends the job (abort)
   server.serve_until_done();
   const std::vector<std::vector<char>>& results = server.results;
 
