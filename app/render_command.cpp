@@ -142,7 +142,7 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
     out.push_back("--light has no effect on a JSON scene (it picks a bare mesh's default light)");
   if (vm.count("up") && file_extension(o.input) == "json")
     out.push_back("--up has no effect on a JSON scene (it turns a bare mesh)");
-  if (vm.count("frames") && scene.turntable.frames == 0)
+  if (vm.count("frames") && !scene.has_camera_path())
     out.push_back(
         "--frames: the scene has no camera path (--turntable, or a JSON camera's "
         "\"turntable\"), so every frame is the same picture");
@@ -471,7 +471,8 @@ int render_as_rank(const RenderOptions& o, const po::variables_map& vm, RenderPa
     Scene scene = load_render_scene(o, vm);
     const Camera still = scene.camera;
     for (int frame : frames_of(o, vm)) {  // as rank 0 does, frame by frame
-      scene.camera = scene.turntable.at(still, frame);
+      scene.camera = still;
+      scene.camera = scene.camera_at(frame);
       world.render(scene, params, nullptr);
     }
     return kOk;
@@ -587,7 +588,8 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
   const Camera still = scene.camera;
   for (int frame : frames_of(o, vm)) {
     const RenderOptions of = frame_options(o, vm, frame);
-    scene.camera = scene.turntable.at(still, frame);
+    scene.camera = still;
+    scene.camera = scene.camera_at(frame);
     OutputSet outputs;
     add_outputs(of, outputs);
     if (display) outputs.add_input(display->config_path());

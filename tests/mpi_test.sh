@@ -48,10 +48,10 @@ fi
 
 # A batch: the inputs are the work items; each output is the single process's.
 mkdir "$work/b1" "$work/b3"
-batch=("$data/meshes/bunny.obj" "$data/meshes/teapot.obj" "$data/scenes/default.json")
+batch=("$data/meshes/bunny.obj" "$data/meshes/teapot.obj" "$data/meshes/dragon_vrip_res4.ply")
 "$bin" render "${batch[@]}" -o "$work/b1/{stem}.exr" --width 48 -q || fail "single-process batch"
 if mpi "$bin" render "${batch[@]}" -o "$work/b3/{stem}.exr" --width 48 --threads 1 -q 2>"$work/stderr"; then
-  for f in bunny teapot default; do
+  for f in bunny teapot dragon_vrip_res4; do
     cmp -s "$work/b1/$f.exr" "$work/b3/$f.exr" && pass || fail "batch output $f differs across ranks"
   done
 else
@@ -66,7 +66,7 @@ if mpi "$bin" render "$work/broken.obj" "${batch[@]}" -o "$work/b3/{stem}.exr" -
 else
   grep -q "broken.obj: the file declares" "$work/stderr" && pass || fail "the broken input is not named"
   grep -q "1 of 4 inputs failed" "$work/stderr" && pass || fail "no summary of the failures"
-  for f in bunny teapot default; do [ -s "$work/b3/$f.exr" ] && pass || fail "batch output $f missing"; done
+  for f in bunny teapot dragon_vrip_res4; do [ -s "$work/b3/$f.exr" ] && pass || fail "batch output $f missing"; done
 fi
 
 # A bad input fails on every rank: an error naming it, a non-zero exit, nothing written.

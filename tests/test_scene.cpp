@@ -385,3 +385,35 @@ TEST_CASE("a turntable turns the camera about its axis, and JSON cameras give on
   CHECK_THAT(error_of(edit(R"("fov": 40,)", R"("fov": 40, "turntable": {"frames": 0},)")),
              Catch::Contains("/camera/turntable/frames"));
 }
+
+TEST_CASE("keyframes interpolate the camera and hold past their ends", "[scene][camera]") {
+  Keyframes k;
+  k.keys = {{0, {0, 0, 10}, {0, 0, 0}, {0, 1, 0}, 40}, {10, {10, 0, 0}, {0, 2, 0}, {0, 1, 0}, 20}};
+  Camera cam;
+  cam.width = 33;
+  const Camera mid = k.at(cam, 5), before = k.at(cam, -3), after = k.at(cam, 12);
+  CHECK(mid.position.x == Approx(5));
+  CHECK(mid.position.z == Approx(5));
+  CHECK(mid.look_at.y == Approx(1));
+  CHECK(mid.vertical_fov_degrees == Approx(30));
+  CHECK(mid.width == 33);
+  CHECK(before.position.z == Approx(10));
+  CHECK(after.position.x == Approx(10));
+
+  const Scene s = parse_json_scene(
+      edit(R"("fov": 40,)",
+           R"("fov": 40, "path": [{"frame": 0, "position": [0, 2, 6], "look_at": [0, 0, 0]},
+                                              {"frame": 8, "position": [6, 2, 0], "look_at": [0, 0, 0], "fov": 20}],)"),
+      "p.json", ".");
+  REQUIRE(s.keyframes.keys.size() == 2);
+  CHECK(s.has_camera_path());
+  CHECK(s.camera_at(4).vertical_fov_degrees == Approx(30));
+  CHECK_THAT(error_of(edit(
+                 R"("fov": 40,)",
+                 R"("fov": 40, "path": [{"frame": 3, "position": [0, 2, 6], "look_at": [0, 0, 0]},
+                                              {"frame": 1, "position": [6, 2, 0], "look_at": [0, 0, 0]}],)")),
+             Catch::Contains("/camera/path/1/frame: keyframes must be in increasing frame order"));
+  CHECK_THAT(
+      error_of(edit(R"("fov": 40,)", R"("fov": 40, "turntable": {"frames": 4}, "path": [],)")),
+      Catch::Contains("a path or a turntable, not both"));
+}

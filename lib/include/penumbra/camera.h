@@ -1,6 +1,8 @@
 #pragma once
 // A pinhole camera: position, look-at point, up vector, vertical field of view, resolution.
 
+#include <vector>
+
 #include "penumbra/math.h"
 
 namespace penumbra {
@@ -36,6 +38,20 @@ struct Camera {
 
   /// Unit direction of the ray through image position (px, py) in pixels (pixel centres at +0.5).
   Vec3 ray_direction(float px, float py) const;
+};
+
+/// A camera path through keyframes: between two keys, position, look-at point, up and field
+/// of view are interpolated linearly (up renormalised); before the first key and after the
+/// last the camera holds. Empty: the camera as it is.
+struct Keyframes {
+  struct Key {
+    int frame = 0;
+    Vec3 position, look_at, up{0, 1, 0};
+    float vertical_fov_degrees = 40;
+  };
+  std::vector<Key> keys;  ///< by frame, increasing
+  /// `camera` (its resolution) at `frame`.
+  Camera at(const Camera& camera, int frame) const;
 };
 
 /// A camera that turns around an axis over a sequence of frames: frame f is the camera turned by

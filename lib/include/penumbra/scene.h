@@ -33,8 +33,13 @@ struct SceneMesh {
 /// Everything the renderer needs.
 struct Scene {
   Camera camera;
-  /// How the camera moves over a sequence of frames (render --frames); none by default.
+  /// How the camera moves over a sequence of frames (render --frames): keyframes or a
+  /// turntable (a scene has at most one); none by default.
+  Keyframes keyframes;
   Turntable turntable;
+  bool has_camera_path() const { return !keyframes.keys.empty() || turntable.frames > 0; }
+  /// The camera at `frame` of its path (the camera itself when there is none).
+  Camera camera_at(int frame) const { return turntable.at(keyframes.at(camera, frame), frame); }
   std::vector<Material> materials{Material{}};
   std::vector<SceneMesh> meshes;
   std::vector<Light> lights;

@@ -43,6 +43,25 @@ Camera Camera::framing(const Bounds3& bounds, int width, int height, const Camer
   return cam;
 }
 
+Camera Keyframes::at(const Camera& camera, int frame) const {
+  if (keys.empty()) return camera;
+  size_t next = 0;
+  while (next < keys.size() && keys[next].frame <= frame) ++next;
+  const Key& a = keys[next == 0 ? 0 : next - 1];
+  const Key& b = keys[next == keys.size() ? keys.size() - 1 : next];
+  const float t = b.frame == a.frame
+                      ? 0.0f
+                      : std::clamp(float(frame - a.frame) / float(b.frame - a.frame), 0.0f, 1.0f);
+  auto mix = [t](Vec3 x, Vec3 y) { return x * (1 - t) + y * t; };
+  Camera out = camera;
+  out.position = mix(a.position, b.position);
+  out.look_at = mix(a.look_at, b.look_at);
+  const Vec3 up = mix(a.up, b.up);
+  out.up = length(up) > 0 ? normalize(up) : a.up;
+  out.vertical_fov_degrees = a.vertical_fov_degrees * (1 - t) + b.vertical_fov_degrees * t;
+  return out;
+}
+
 Camera Turntable::at(const Camera& camera, int frame) const {
   if (frames <= 0) return camera;
   const double angle = 2 * kPi * double(frame % frames) / double(frames);

@@ -141,6 +141,7 @@ class Node {
 // camera is placed once the meshes are read (frame_camera).
 struct CameraNode {
   bool framed = false;
+  std::vector<Keyframes::Key> keys;
   std::optional<Vec3> turntable_center;  // the default is the camera's look_at, once placed
   CameraFraming how;
   std::vector<std::pair<std::string, std::string>> frame;  // mesh name, its JSON pointer
@@ -149,7 +150,7 @@ struct CameraNode {
 CameraNode read_camera(const Node& node, Camera& cam, Turntable& turntable,
                        const FramingOptions& given) {
   node.expect_object({"position", "look_at", "up", "fov", "resolution", "orbit", "fit", "distance",
-                      "frame", "turntable"});
+                      "frame", "turntable", "path"});
   CameraNode out;
   if (node.has("up")) {
     // A direction: only its way matters, so it is scaled first (3.4e38 squared is no float).
@@ -178,6 +179,27 @@ CameraNode read_camera(const Node& node, Camera& cam, Turntable& turntable,
       turntable.axis = normalize(axis / scale);
     }
     if (t.has("center")) out.turntable_center = t["center"].point();
+  }
+  if (node.has("path")) {
+    if (node.has("turntable")) node["path"].fail("a camera has a path or a turntable, not both");
+    const Node path = node["path"];
+    path.expect_array();
+    if (path.size() == 0) path.fail("expected keyframes");
+    for (size_t i = 0; i < path.size(); ++i) {
+      const Node k = path.at(i);
+      k.expect_object({"frame", "position", "look_at", "up", "fov"});
+      Keyframes::Key key;
+      key.frame = int(k["frame"].integer_in(-1000000000, 1000000000));
+      if (!out.keys.empty() && key.frame <= out.keys.back().frame)
+        k["frame"].fail("keyframes must be in increasing frame order");
+      key.position = k["position"].point();
+      key.look_at = k["look_at"].point();
+      if (length(key.look_at - key.position) <= 0) k["look_at"].fail("look_at equals position");
+      key.up = k.has("up") ? normalize(k["up"].vec3()) : cam.up;
+      key.vertical_fov_degrees =
+          k.has("fov") ? float(k["fov"].number_in(0.1, 179)) : cam.vertical_fov_degrees;
+      out.keys.push_back(key);
+    }
   }
   const bool placed = node.has("position") || node.has("look_at");
   const bool framing =
@@ -566,6 +588,7 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
 
   if (camera.framed) frame_camera(camera, scene, name, scene.camera);
   scene.turntable.center = camera.turntable_center.value_or(scene.camera.look_at);
+  scene.keyframes.keys = camera.keys;
   if (root.has("integrator")) read_integrator(root["integrator"], name, scene.integrator);
   // The rest of the loader's time went into making the scene of what was read.
   times.prepare += std::max(
