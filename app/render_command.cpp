@@ -162,6 +162,13 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
   return out;
 }
 
+// The first output path given that does not hold `token`, or null.
+const std::string* output_without(const RenderOptions& o, const char* token) {
+  for (const std::string* path : {&o.exr_path, &o.png_path, &o.stats_path})
+    if (!path->empty() && path->find(token) == std::string::npos) return path;
+  return nullptr;
+}
+
 // "A:B" or "A:B:STEP": the frames A, A + STEP, ... up to B.
 std::optional<std::vector<int>> parse_frames(const std::string& text) {
   int a = 0, b = 0, step = 1;
@@ -359,24 +366,22 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   if (!up_axis_named(o.up))
     return usage_error("--up must be x, y, z, -x, -y or -z, not '" + o.up + "'");
   if (!o.more_inputs.empty())
-    for (const std::string* path : {&o.exr_path, &o.png_path, &o.stats_path})
-      if (!path->empty() && path->find("{stem}") == std::string::npos)
-        return usage_error(
-            "with several inputs, every output names its input with {stem} "
-            "(thumbs/{stem}.png), not '" +
-            *path + "'");
+    if (const std::string* path = output_without(o, "{stem}"))
+      return usage_error(
+          "with several inputs, every output names its input with {stem} "
+          "(thumbs/{stem}.png), not '" +
+          *path + "'");
   if (vm.count("frames") && !parse_frames(o.frames))
     return usage_error("--frames must be A:B or A:B:STEP (integers, A <= B, STEP >= 1), not '" +
                        o.frames + "'");
   if (vm.count("turntable") && (o.turntable < 1 || o.turntable > 1000000))
     return usage_error("--turntable must be in [1, 1000000], not " + std::to_string(o.turntable));
   if (vm.count("frames") && parse_frames(o.frames)->size() > 1)
-    for (const std::string* path : {&o.exr_path, &o.png_path, &o.stats_path})
-      if (!path->empty() && path->find('#') == std::string::npos)
-        return usage_error(
-            "with several --frames, every output names its frame with a run of # "
-            "(out_####.exr), not '" +
-            *path + "'");
+    if (const std::string* path = output_without(o, "#"))
+      return usage_error(
+          "with several --frames, every output names its frame with a run of # "
+          "(out_####.exr), not '" +
+          *path + "'");
   if (vm.count("sky") && !parse_sky(o.sky))
     return usage_error("--sky must be a radiance L or R,G,B (finite, >= 0), not '" + o.sky + "'");
   if (vm.count("orbit") && !parse_orbit(o.orbit))

@@ -12,7 +12,6 @@
 #include <cstring>
 #include <deque>
 #include <mutex>
-#include <numeric>
 
 #include "penumbra/error.h"
 #include "penumbra/stopwatch.h"
@@ -39,8 +38,7 @@ class Dealer {
     std::lock_guard<std::mutex> lock(mutex_);
     if (count_ == 0) {
       count_ = count;
-      stride_ = count < 3 ? 1 : std::max<uint64_t>(1, uint64_t(double(count) * 0.6180339887));
-      while (count >= 3 && std::gcd(stride_, uint64_t(count)) != 1) ++stride_;
+      stride_ = tile_stride(count);
     }
     if (count != count_) throw Error("the ranks disagree on the tile count (different scenes?)");
     if (next_ >= count_) return std::nullopt;

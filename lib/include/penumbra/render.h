@@ -165,6 +165,10 @@ struct RenderResult {
 struct TileRect {
   int x0 = 0, y0 = 0, width = 0, height = 0;
 };
+/// The order tiles go in: the i-th is tile (i * tile_stride(count)) mod count, a golden-ratio
+/// step over the image, so that the tiles done at any moment (or a process's share of them)
+/// are spread over all of it.
+uint64_t tile_stride(size_t count);
 /// The pixels of tile `index` of a render of `stats` (tiles in rows of stats.tile_size).
 TileRect tile_rect(const RenderStats& stats, size_t index);
 

@@ -98,15 +98,6 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
   return r;
 }
 
-// A stride near count / golden ratio that is coprime to count: i -> i * stride mod count visits
-// every tile once, each next one far from the last.
-uint64_t coprime_stride(uint64_t count) {
-  if (count < 3) return 1;
-  uint64_t stride = std::max<uint64_t>(1, uint64_t(double(count) * 0.6180339887));
-  while (std::gcd(stride, count) != 1) ++stride;
-  return stride;
-}
-
 // TSC cycles per second, measured once, to report cycle counts as seconds.
 double tsc_per_second() {
   static const double rate = [] {
@@ -268,7 +259,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   // are spread over all of it, so that the share done is the share of the work done (a sky
   // of cheap tiles first would make the ETA a fraction of the truth). Images do not depend on
   // the order.
-  const uint64_t stride = coprime_stride(tile_count);
+  const uint64_t stride = tile_stride(tile_count);
   std::atomic<size_t> tiles_done{0};
   std::atomic<bool> cancelled{false};
   std::mutex totals_mutex;
@@ -350,6 +341,15 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   if (local)
     if (auto black = black_image_warning(img)) stats.warnings.push_back(*black);
   return result;
+}
+
+uint64_t tile_stride(size_t count) {
+  // Near count / golden ratio and coprime to it: i -> i * stride mod count visits every tile
+  // once, each next one far from the last.
+  if (count < 3) return 1;
+  uint64_t stride = std::max<uint64_t>(1, uint64_t(double(count) * 0.6180339887));
+  while (std::gcd(stride, uint64_t(count)) != 1) ++stride;
+  return stride;
 }
 
 TileRect tile_rect(const RenderStats& stats, size_t index) {
