@@ -24,3 +24,8 @@ add_executable(sky_bench sky.cpp)
 set_target_properties(sky_bench PROPERTIES OUTPUT_NAME sky)
 target_link_libraries(sky_bench PRIVATE penumbra)
 target_compile_definitions(sky_bench PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Many lights: the light selection against per-light adaptive at equal error.
+add_executable(many_lights many_lights.cpp)
+target_link_libraries(many_lights PRIVATE penumbra penumbra_color)
+target_compile_definitions(many_lights PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

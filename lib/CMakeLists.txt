@@ -62,6 +62,7 @@ target_link_libraries(penumbra_backend PUBLIC penumbra_scene PRIVATE embree)
 add_library(penumbra_render
   src/integrator/adaptive.cpp
   src/integrator/shaft.cpp
+  src/integrator/light_selection.cpp
   src/integrator/sky.cpp
   src/integrator/integrators.cpp
   src/integrator/parameter_table.cpp

@@ -13,6 +13,7 @@ add_executable(penumbra_tests
   test_antialiasing.cpp
   test_sky.cpp
   test_adaptive.cpp
+  test_many_lights.cpp
   test_integrator_parts.cpp
   test_robustness.cpp
   test_output_set.cpp

@@ -33,6 +33,7 @@
 #include "../lights/light_model.h"
 #include "adaptive_params.h"
 #include "direct_light_estimator.h"
+#include "light_selection.h"
 #include "ray_batch.h"
 #include "sample_cache.h"
 #include "sampled_visibility.h"
@@ -64,7 +65,7 @@ const char* const kCounterNames[kCounterCount] = {
     "patches_visited",     "subdivisions",      "coherent_packets", "split_packets",
     "interpolated_points", "classified_points", "complex_points",   "shaft_tests",
     "proven_lit_points",   "shaft_nodes"};
-static_assert(kCounterCount <= EstimatorCounters::kMaxNamed);
+static_assert(kCounterCount + kSelectionCounterCount <= EstimatorCounters::kMaxNamed);
 
 enum class Status : uint8_t { none, lit, umbra, mixed };
 
@@ -76,6 +77,7 @@ struct LightResult {
   float noise = 0;
   bool solved = false;
   bool complex = false;  // estimated by the ratio-estimator fallback
+  bool preset = false;   // `total` was given by the light selection
 };
 
 struct Patch {
@@ -96,6 +98,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                     const lights::Environment* sky)
       : rays_(rays), params_(p), sky_(sky) {
     for (const Light& l : scene.lights) lights_.push_back(lights::make_light_model(l));
+    selector_ = std::make_unique<LightSelector>(lights_, params_);
     if (params_.shaft_culling) {
       occluders_ = std::make_unique<backend::OccluderTree>(scene);
       for (const auto& light : lights_) hulls_.push_back(light->hull());
@@ -107,12 +110,17 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const size_t L = lights_.size();
     const int points = grid.width * grid.height;
     for (int i = 0; i < points; ++i) out[i] = DirectLight{};
+    // Many lights: each point solves its major lights here, the selection estimated the rest.
+    Selection selection;
+    const bool select = selector_->active();
+    if (select) selector_->select(grid, seed, &counters.named[kCounterCount], selection);
     // Lights are solved a chunk at a time: the workspace holds a result per point and light,
     // which with thousands of lights would take gigabytes a tile. Each light's result does
     // not depend on the others', and the sums run in light order: chunks change nothing.
     for (size_t first = 0; first < L; first += kLightChunk) {
       if (grid.cancelled()) return;
       Workspace ws(grid, first, std::min(kLightChunk, L - first), seed, counters);
+      if (select) take_selection(ws, selection);
       // Reflected points scatter: their shafts are wide and rarely empty, so only camera hits.
       if (params_.shaft_culling && grid.bounce == 0) prove_lit_regions(ws);
       const int B = params_.block_size > 0 ? params_.block_size : 4;
@@ -135,6 +143,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         d.visibility_tests += ws.tests[size_t(i)];
       }
     }
+    if (select)
+      for (int i = 0; i < points; ++i)
+        if (grid.points[i].valid)
+          selector_->add_tail(grid.points[i], size_t(i), selection, rays_, counters.queries,
+                              &counters.named[kCounterCount], out[i]);
     if (sky_) solve_sky(grid, counters, out);
   }
 
@@ -164,7 +177,9 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     return std::max({4, params_.block_size, params_.shaft_culling ? kShaftRegion : 0});
   }
   std::vector<std::string> counter_names() const override {
-    return {std::begin(kCounterNames), std::end(kCounterNames)};
+    std::vector<std::string> names(std::begin(kCounterNames), std::end(kCounterNames));
+    names.insert(names.end(), std::begin(kSelectionCounterNames), std::end(kSelectionCounterNames));
+    return names;
   }
   std::vector<ParameterSetting> parameters() const override {
     return adaptive_parameters().values(params_);
@@ -201,6 +216,24 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     std::vector<uint32_t> patch_samples;            // per patch of the level: its sample indices
     std::vector<const ShadingPoint*> shaft_points;  // a region's unsolved points, for its shaft
   };
+
+  // The lights of the chunk that are not major at a point are solved already (they are the
+  // tail's); the major ones start from the factor the selection computed.
+  void take_selection(Workspace& ws, const Selection& selection) const {
+    const int points = ws.grid.width * ws.grid.height;
+    for (int i = 0; i < points; ++i) {
+      if (!ws.point(i).valid) continue;
+      for (size_t l = ws.first; l < ws.end; ++l) ws.result(i, l).solved = true;
+      for (uint32_t k = selection.offset[size_t(i)]; k < selection.offset[size_t(i) + 1]; ++k) {
+        const size_t l = selection.light[k];
+        if (l < ws.first || l >= ws.end) continue;
+        LightResult& r = ws.result(i, l);
+        r.solved = false;
+        r.preset = true;
+        r.total = selection.factor[k];
+      }
+    }
+  }
 
   // ---- shafts -------------------------------------------------------------------------------
 
@@ -294,7 +327,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         // where its own corners happen to agree.
         for (int y = by + 1; y < by + h - 1; ++y)
           for (int x = bx + 1; x < bx + w - 1; ++x)
-            if (ws.point(ws.index(x, y)).valid) solve_complex(ws, ws.index(x, y), l);
+            if (ws.point(ws.index(x, y)).valid && !ws.result(ws.index(x, y), l).solved)
+              solve_complex(ws, ws.index(x, y), l);
         interior_lights[l] = false;
         continue;
       }
@@ -317,6 +351,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
             continue;
           }
           LightResult& r = ws.result(p, l);
+          if (r.solved) continue;  // not this point's light, or proven lit
           r.total = factor_total(l, ws.point(p));
           r.visible = decided[l] == Status::lit ? r.total : 0.0;
           r.status = r.total > 0 ? decided[l] : Status::none;
@@ -385,6 +420,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                              ((1 - u) * (1 - v) * f(0, 0) + u * (1 - v) * f(3, 0) +
                               (1 - u) * v * f(0, 3) + u * v * f(3, 3));
         LightResult& r = ws.result(p, l);
+        if (r.solved) continue;
         r.total = factor_total(l, ws.point(p));
         r.visible = std::clamp(coons, 0.0, 1.0) * r.total;
         r.status = r.total > 0 ? Status::mixed : Status::none;
@@ -571,7 +607,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     ps.l = l;
     ps.n = packet.count;
     for (int k = 0; k < ps.n; ++k) {
-      ps.total[k] = factor_total(l, ws.point(packet.point[k]));
+      const LightResult& r = ws.result(packet.point[k], l);
+      ps.total[k] = r.preset ? r.total : factor_total(l, ws.point(packet.point[k]));
       if (ps.total[k] > 0) ps.active |= LaneMask(1u << k);
       if (ps.total[k] > ps.total[ps.pivot]) ps.pivot = k;
     }
@@ -834,6 +871,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   AdaptiveParams params_;
   const lights::Environment* sky_;
   std::vector<std::unique_ptr<lights::LightModel>> lights_;
+  std::unique_ptr<LightSelector> selector_;
   std::unique_ptr<backend::OccluderTree> occluders_;  // when shaft culling is on
   std::vector<std::vector<Vec3>> hulls_;              // each light's hull, for its shafts
 };

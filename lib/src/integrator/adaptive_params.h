@@ -4,6 +4,7 @@
 // Adding a parameter is a member here and its row below (docs/DESIGN.md, "How to add an
 // integrator parameter").
 
+#include "light_selection.h"
 #include "parameter_table.h"
 #include "sky.h"
 
@@ -22,7 +23,8 @@ enum class PatchSplit {
              ///< factor (areas)
 };
 
-struct AdaptiveParams {
+/// The light selection's parameters (light_selection.h) come first, from its base.
+struct AdaptiveParams : LightSelectionParams {
   static constexpr int kMaxInitialPatches = 256;
   PatchSamples patch_samples = PatchSamples::corner;
   PatchSplit split = PatchSplit::midpoint;
@@ -73,7 +75,7 @@ struct AdaptiveParams {
 inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
   using P = AdaptiveParams;
   static const ParameterTable<P> table =
-      ParameterTable<P>()
+      add_light_selection_rows(ParameterTable<P>())
           .choice("patch_samples", &P::patch_samples,
                   {{"corner", PatchSamples::corner}, {"jittered", PatchSamples::jittered}},
                   "visibility samples on the patch lattice (corner) or jittered inside")

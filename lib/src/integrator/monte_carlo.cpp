@@ -3,6 +3,7 @@
 // shading point sees (above its horizon, in front of the light) go through the same RayBatch as
 // the adaptive estimator's rays, one point x up to 16 light samples per packet.
 
+#include "light_selection.h"
 #include "parameter_table.h"
 #include "penumbra/error.h"
 #include "penumbra/irradiance.h"
@@ -12,14 +13,17 @@
 namespace penumbra::integrator {
 namespace {
 
-struct MonteCarloParams {
+// Light selection is off by default: brute force is the baseline and makes the references; on, it
+// is brute force with the adaptive integrator's choice of lights.
+struct MonteCarloParams : LightSelectionParams {
+  MonteCarloParams() { light_selection = false; }
   int samples = 100;     ///< light samples per point and light
   int sky_samples = 64;  ///< cosine-weighted sky directions per point, where there is a sky
 };
 
 const ParameterTable<MonteCarloParams>& monte_carlo_parameters() {
   static const ParameterTable<MonteCarloParams> table =
-      ParameterTable<MonteCarloParams>()
+      add_light_selection_rows(ParameterTable<MonteCarloParams>())
           .integer("light_samples", &MonteCarloParams::samples, 1,
                    RenderLimits::kMaxSamplesPerPixel, "light samples per point per light")
           .integer("sky_samples", &MonteCarloParams::sky_samples, 1,
@@ -33,19 +37,41 @@ class MonteCarloEstimator final : public DirectLightEstimator {
                       const MonteCarloParams& params, bool ratio, const lights::Environment* sky)
       : lights_(scene.lights), rays_(rays), params_(params), ratio_(ratio), sky_(sky) {
     for (const Light& l : lights_) models_.push_back(lights::make_light_model(l));
+    selector_ = std::make_unique<LightSelector>(models_, params_);
+    for (uint32_t l = 0; l < lights_.size(); ++l) all_lights_.push_back(l);
   }
 
   void estimate(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
                 DirectLight* out) const override {
+    Selection selection;
+    const bool select = selector_->active();
+    if (select) selector_->select(grid, seed, counters.named, selection);
     for (int y = 0; y < grid.height; ++y)
       for (int x = 0; x < grid.width; ++x) {
         if (grid.cancelled()) return;
-        const ShadingPoint& p = grid.points[y * grid.width + x];
+        const size_t i = size_t(y) * size_t(grid.width) + size_t(x);
+        const ShadingPoint& p = grid.points[i];
         if (!p.valid) continue;
-        out[y * grid.width + x] = estimate_point(
+        const uint32_t* lights = all_lights_.data();
+        size_t count = all_lights_.size();
+        if (select) {
+          lights = selection.light.data() + selection.offset[i];
+          count = selection.offset[i + 1] - selection.offset[i];
+        }
+        DirectLight& d = out[i];
+        d = estimate_point(
             p, pixel_seed(seed, uint32_t(grid.x0 + x), uint32_t(grid.y0 + y), grid.seed_stream()),
-            counters);
+            lights, count, counters);
+        if (select)
+          selector_->add_tail(p, i, selection, rays_, counters.queries, counters.named, d);
       }
+  }
+
+  // The selection cuts the light tree per 4x4 block: tiles hold whole blocks.
+  int tile_alignment() const override { return selector_->active() ? 4 : 1; }
+  std::vector<std::string> counter_names() const override {
+    if (!selector_->active()) return {};
+    return {std::begin(kSelectionCounterNames), std::end(kSelectionCounterNames)};
   }
 
   std::vector<ParameterSetting> parameters() const override {
@@ -53,10 +79,11 @@ class MonteCarloEstimator final : public DirectLightEstimator {
   }
 
  private:
-  DirectLight estimate_point(const ShadingPoint& p, uint64_t seed,
-                             EstimatorCounters& counters) const {
+  DirectLight estimate_point(const ShadingPoint& p, uint64_t seed, const uint32_t* lights,
+                             size_t count, EstimatorCounters& counters) const {
     DirectLight out;
-    for (size_t l = 0; l < lights_.size(); ++l) {
+    for (size_t k = 0; k < count; ++k) {
+      const size_t l = lights[k];
       const Light& light = lights_[l];
       const lights::LightModel& model = *models_[l];
       const Vec3 emission = model.emission();
@@ -93,6 +120,8 @@ class MonteCarloEstimator final : public DirectLightEstimator {
 
   const std::vector<Light>& lights_;
   std::vector<std::unique_ptr<lights::LightModel>> models_;
+  std::unique_ptr<LightSelector> selector_;
+  std::vector<uint32_t> all_lights_;
   const backend::RayQueries& rays_;
   MonteCarloParams params_;
   bool ratio_;

@@ -1,0 +1,116 @@
+#pragma once
+// Many lights at the cost of a few: which lights a point solves one by one, and an unbiased
+// estimate of the rest (docs/ALGORITHM.md, "Many lights").
+//
+// Per 4x4 block of points, the light tree (lights/light_tree.h) is cut: lights whose subtree can
+// give the block more than `cluster_share` of what the cut's bounds sum to are looked at one by
+// one, the rest stay in clusters that are never opened unless a sample picks them. Per point:
+//  - every light looked at gets its exact unoccluded factor (the closed forms);
+//  - ranked by their share of the point's unoccluded total, the leading lights are "major" until
+//    the rest hold at most `tail_share` of it; the integrator solves the major ones with its own
+//    method (adaptive subdivision, or brute force);
+//  - the tail (the minor lights and the clusters) is estimated by `tail_samples` picks in
+//    proportion to the minor lights' unoccluded shares and the clusters' bounds. The minor lights'
+//    unoccluded light is added exactly and only their shadow is sampled: a pick of minor light l
+//    (chance P) traces one ray to a uniform point y of it and, when blocked, subtracts
+//    emission * g(y) / P. A pick of a cluster descends it to one light (chance P q), adds its
+//    closed form / (P q) and subtracts its shadow the same way. Both are unbiased, so the tail
+//    loses no energy on average; where the tail's lights are unoccluded, a point lit only by
+//    minor lights has no noise at all.
+// The split is by shares, never by absolute intensity. With one light there is nothing to choose:
+// the selection is off and images are those of the integrator alone.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "../lights/light_tree.h"
+#include "direct_light_estimator.h"
+#include "parameter_table.h"
+
+namespace penumbra::integrator {
+
+/// The selection's parameters, a base of each integrator's parameter struct.
+struct LightSelectionParams {
+  bool light_selection = true;
+  /// The largest combined share of a point's unoccluded light left to the stochastic tail.
+  double tail_share = 0.05;
+  /// Picks of the tail per point (each one ray at most).
+  int tail_samples = 64;
+  /// A subtree of the light tree stays a cluster when its bound is at most this share of the
+  /// cut's total bound; 0 looks at every light one by one.
+  double cluster_share = 0.002;
+};
+
+/// Adds the selection's rows to an integrator's parameter table.
+template <class P>
+ParameterTable<P> add_light_selection_rows(ParameterTable<P> table) {
+  table
+      .boolean("light_selection", &P::light_selection,
+               "many lights: solve only the lights that matter to a point, estimate the rest")
+      .real("tail_share", &P::tail_share, 0, 1,
+            "light selection: largest share of a point's light left to the stochastic tail")
+      .integer("tail_samples", &P::tail_samples, 1, 256,
+               "light selection: picks of the tail per point (a shadow ray each)")
+      .real("cluster_share", &P::cluster_share, 0, 1,
+            "light selection: subtrees of the light tree below this share of the bound stay "
+            "unopened clusters");
+  return table;
+}
+
+/// What the selection counts, named in the estimators' statistics.
+enum SelectionCounter {
+  kLightsEvaluated,  // points x lights whose closed form was evaluated one by one
+  kMajorLights,      // points x lights solved by the integrator's own method
+  kTailPicks,        // tail picks of a minor light
+  kClusterPicks,     // tail picks of a cluster
+  kSelectionCounterCount
+};
+extern const char* const kSelectionCounterNames[kSelectionCounterCount];
+
+/// A light of a point's tail (cluster < 0) or a cluster of the light tree, with its weight: the
+/// light's luminance of unoccluded irradiance, or the cluster's bound at the point.
+struct TailCandidate {
+  uint32_t light = 0;
+  int cluster = -1;
+  double factor = 0;
+  double weight = 0;
+};
+
+/// Every grid point's major lights and its tail.
+struct Selection {
+  std::vector<uint32_t> offset;  ///< point i's major lights are [offset[i], offset[i + 1])
+  std::vector<uint32_t> light;   ///< major lights, ascending per point
+  std::vector<double> factor;    ///< their unoccluded factors (LightModel::factor of the whole)
+  std::vector<uint32_t> tail_offset;  ///< point i's tail is [tail_offset[i], tail_offset[i + 1])
+  std::vector<TailCandidate> tail;
+  std::vector<uint64_t> seed;  ///< each point's seed for its tail
+};
+
+class LightSelector {
+ public:
+  LightSelector(const std::vector<std::unique_ptr<lights::LightModel>>& models,
+                const LightSelectionParams& params);
+  /// Whether the selection works: it is on and there is more than one light.
+  bool active() const { return active_; }
+  /// Selects the major lights and the tail of every valid grid point. `named`
+  /// (kSelectionCounterCount entries) gets the counts.
+  void select(const PointGrid& grid, uint64_t seed, uint64_t* named, Selection& out) const;
+
+  /// Adds point i's tail estimate to `out`, tracing the picks' rays.
+  void add_tail(const ShadingPoint& p, size_t i, const Selection& selection,
+                const backend::RayQueries& rays, backend::QueryCounters& counters, uint64_t* named,
+                DirectLight& out) const;
+
+ private:
+  void select_point(const ShadingPoint& p, const std::vector<uint32_t>& lights,
+                    const std::vector<int>& clusters, uint64_t* named,
+                    std::vector<TailCandidate>& scratch, Selection& out) const;
+
+  const std::vector<std::unique_ptr<lights::LightModel>>& models_;
+  LightSelectionParams params_;
+  bool active_ = false;
+  std::unique_ptr<lights::LightTree> tree_;
+};
+
+}  // namespace penumbra::integrator
