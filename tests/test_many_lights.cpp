@@ -147,6 +147,7 @@ TEST_CASE("the light selection's tail is unbiased: the mean of many seeds conver
   p.settings.set("light_samples", 16);
   p.settings.set("light_selection", true);
   p.settings.set("tail_share", 0.6);
+  p.settings.set("minor_lights", "stochastic");
   p.settings.set("tail_samples", 1);
   p.settings.set("cluster_share", 0.15);
   p.pixel_samples = 1;

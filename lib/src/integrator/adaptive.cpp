@@ -78,6 +78,7 @@ struct LightResult {
   bool solved = false;
   bool complex = false;  // estimated by the ratio-estimator fallback
   bool preset = false;   // `total` was given by the light selection
+  bool coarse = false;   // a minor light of the selection: solved at the coarsest setting
 };
 
 struct Patch {
@@ -99,6 +100,13 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       : rays_(rays), params_(p), sky_(sky) {
     for (const Light& l : scene.lights) lights_.push_back(lights::make_light_model(l));
     selector_ = std::make_unique<LightSelector>(lights_, params_);
+    // Minor lights: one initial patch, one split, no thin-occluder guard.
+    coarse_ = params_;
+    coarse_.initial_patches = 1;
+    coarse_.illumination_threshold = 0;
+    coarse_.max_depth = 1;
+    coarse_.noise_extra_depth = 0;
+    coarse_.complex_samples = 0;
     if (params_.shaft_culling) {
       occluders_ = std::make_unique<backend::OccluderTree>(scene);
       for (const auto& light : lights_) hulls_.push_back(light->hull());
@@ -231,6 +239,15 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         r.solved = false;
         r.preset = true;
         r.total = selection.factor[k];
+      }
+      for (uint32_t k = selection.minor_offset[size_t(i)];
+           k < selection.minor_offset[size_t(i) + 1]; ++k) {
+        const size_t l = selection.minor[k];
+        if (l < ws.first || l >= ws.end) continue;
+        LightResult& r = ws.result(i, l);
+        r.solved = false;
+        r.preset = r.coarse = true;
+        r.total = selection.minor_factor[k];
       }
     }
   }
@@ -513,24 +530,31 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     for (size_t l = ws.first; l < ws.end; ++l) {
       if (!lights[l]) continue;
       for (size_t start = 0; start < points.size(); start += kMaxLanes) {
-        Packet packet;
+        // A light's major and minor points (light selection) are solved as separate packets.
+        Packet packets[2];
         for (size_t i = start; i < std::min(points.size(), start + kMaxLanes); ++i)
-          if (ws.point(points[i]).valid && !ws.result(points[i], l).solved)
+          if (ws.point(points[i]).valid && !ws.result(points[i], l).solved) {
+            Packet& packet = packets[ws.result(points[i], l).coarse];
             packet.point[packet.count++] = points[i];
-        if (packet.count == 0) continue;
-        if (params_.packets && packet.count > 1 && coherent(ws, packet, l)) {
-          ++ws.counters.named[kCoherentPackets];
-          solve_packet(ws, packet, l);
-        } else {
-          if (packet.count > 1) ++ws.counters.named[kSplitPackets];
-          for (int i = 0; i < packet.count; ++i) {
-            Packet single;
-            single.count = 1;
-            single.point[0] = packet.point[i];
-            solve_packet(ws, single, l);
           }
-        }
+        for (const Packet& packet : packets) solve_packet_or_points(ws, packet, l);
       }
+    }
+  }
+
+  void solve_packet_or_points(Workspace& ws, const Packet& packet, size_t l) const {
+    if (packet.count == 0) return;
+    if (params_.packets && packet.count > 1 && coherent(ws, packet, l)) {
+      ++ws.counters.named[kCoherentPackets];
+      solve_packet(ws, packet, l);
+      return;
+    }
+    if (packet.count > 1) ++ws.counters.named[kSplitPackets];
+    for (int i = 0; i < packet.count; ++i) {
+      Packet single;
+      single.count = 1;
+      single.point[0] = packet.point[i];
+      solve_packet(ws, single, l);
     }
   }
 
@@ -558,6 +582,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     PacketSolve(const backend::RayQueries& rays, backend::QueryCounters& counters)
         : batch(rays, counters) {}
     const lights::LightModel* light = nullptr;
+    const AdaptiveParams* params = nullptr;  // the estimator's, or the coarse ones (minor lights)
     const Packet* packet = nullptr;
     size_t l = 0;
     int n = 0, pivot = 0;
@@ -585,7 +610,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       // Occluders thinner than the initial patches, which the corners missed: the packet takes
       // the fallback. Probed from the pivot alone: the packet's points are coherent, so they see
       // the same occluders, and 16 probes cost one ray per probe rather than 16.
-      if (level == 1 && ps.corner && params_.complex_samples > 0 && params_.complex_probes > 0 &&
+      if (level == 1 && ps.corner && ps.params->complex_samples > 0 &&
+          ps.params->complex_probes > 0 &&
           probe_disagreements(ws, packet, LaneMask(1u << ps.pivot), *ps.light, ps.su, ps.tv,
                               ps.per_patch, ps.seed, ps.batch)) {
         for (int k = 0; k < ps.n; ++k) solve_complex(ws, packet.point[k], l, ps.total[k]);
@@ -603,6 +629,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // (the lane that sees most of the light), and the sampling layout.
   void start_packet(Workspace& ws, const Packet& packet, size_t l, PacketSolve& ps) const {
     ps.light = lights_[l].get();
+    ps.params = ws.result(packet.point[0], l).coarse ? &coarse_ : &params_;
     ps.packet = &packet;
     ps.l = l;
     ps.n = packet.count;
@@ -642,10 +669,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   void make_initial_patches(Workspace& ws, PacketSolve& ps) const {
     const lights::LightModel& light = *ps.light;
     const ShadingPoint& pv = ws.point(ps.packet->point[ps.pivot]);
-    int count = params_.initial_patches;
-    if (params_.illumination_threshold > 0)
+    const AdaptiveParams& params = *ps.params;
+    int count = params.initial_patches;
+    if (params.illumination_threshold > 0)
       count = std::clamp(int(std::ceil(light.apparent_size(pv.position, pv.normal) /
-                                       params_.illumination_threshold)),
+                                       params.illumination_threshold)),
                          1, AdaptiveParams::kMaxInitialPatches);
     int nu = count, nv = 1;
     if (light.is_area()) {
@@ -781,9 +809,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       }
       // Mixed patches split down to the size floor; past it, only while the noise measure says
       // the reconstruction is unreliable (visibility flipping from sample to sample).
-      const bool split_more = patch.depth < params_.max_depth ||
-                              (patch.depth < params_.max_depth + params_.noise_extra_depth &&
-                               decision_noise > params_.noise_threshold);
+      const AdaptiveParams& params = *ps.params;
+      const bool split_more = patch.depth < params.max_depth ||
+                              (patch.depth < params.max_depth + params.noise_extra_depth &&
+                               decision_noise > params.noise_threshold);
       if (mixed && split_more) {
         split(*ps.light, pv, patch, ps.next_id, ws.next);
         ++ws.counters.named[kSubdivisions];
@@ -869,6 +898,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   const backend::RayQueries& rays_;
   AdaptiveParams params_;
+  AdaptiveParams coarse_;  // the minor lights' (light selection)
   const lights::Environment* sky_;
   std::vector<std::unique_ptr<lights::LightModel>> lights_;
   std::unique_ptr<LightSelector> selector_;

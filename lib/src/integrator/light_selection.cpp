@@ -34,7 +34,10 @@ void LightSelector::select(const PointGrid& grid, uint64_t seed, uint64_t* named
                            Selection& out) const {
   const size_t n = size_t(grid.width) * size_t(grid.height);
   out.offset.assign(n + 1, 0);
+  out.minor_offset.assign(n + 1, 0);
   out.tail_offset.assign(n + 1, 0);
+  out.minor.clear();
+  out.minor_factor.clear();
   out.seed.assign(n, 0);
   out.light.clear();
   out.factor.clear();
@@ -66,6 +69,7 @@ void LightSelector::select(const PointGrid& grid, uint64_t seed, uint64_t* named
         select_point(p, lights[b], clusters[b], named, scratch, out);
       }
       out.offset[i + 1] = uint32_t(out.light.size());
+      out.minor_offset[i + 1] = uint32_t(out.minor.size());
       out.tail_offset[i + 1] = uint32_t(out.tail.size());
     }
   }
@@ -99,7 +103,16 @@ void LightSelector::select_point(const ShadingPoint& p, const std::vector<uint32
     out.factor.push_back(c[k].factor);
   }
   named[kMajorLights] += majors;
-  out.tail.insert(out.tail.end(), c.begin() + long(majors), c.end());
+  if (params_.stochastic_minor) {
+    out.tail.insert(out.tail.end(), c.begin() + long(majors), c.end());
+  } else {
+    std::sort(c.begin() + long(majors), c.end(),
+              [](const TailCandidate& a, const TailCandidate& b) { return a.light < b.light; });
+    for (size_t k = majors; k < c.size(); ++k) {
+      out.minor.push_back(c[k].light);
+      out.minor_factor.push_back(c[k].factor);
+    }
+  }
   for (int k : clusters) {
     const double b = tree_->bound_at(k, p.position, p.normal);
     if (b > 0) out.tail.push_back({0, k, 0, b});

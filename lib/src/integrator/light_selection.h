@@ -33,8 +33,12 @@ namespace penumbra::integrator {
 /// The selection's parameters, a base of each integrator's parameter struct.
 struct LightSelectionParams {
   bool light_selection = true;
-  /// The largest combined share of a point's unoccluded light left to the stochastic tail.
-  double tail_share = 0.05;
+  /// The largest combined share of a point's unoccluded light left to the minor lights.
+  double tail_share = 0.1;
+  /// How the minor lights are solved: one by one at the integrator's coarsest setting
+  /// (deterministic: the adaptive integrator's single patch and one split, brute force's
+  /// samples / 8), or in the stochastic tail with the clusters.
+  bool stochastic_minor = false;
   /// Picks of the tail per point (each one ray at most).
   int tail_samples = 64;
   /// A subtree of the light tree stays a cluster when its bound is at most this share of the
@@ -49,7 +53,11 @@ ParameterTable<P> add_light_selection_rows(ParameterTable<P> table) {
       .boolean("light_selection", &P::light_selection,
                "many lights: solve only the lights that matter to a point, estimate the rest")
       .real("tail_share", &P::tail_share, 0, 1,
-            "light selection: largest share of a point's light left to the stochastic tail")
+            "light selection: largest share of a point's light left to the minor lights")
+      .choice("minor_lights", static_cast<bool P::*>(&P::stochastic_minor),
+              std::vector<std::pair<std::string, bool>>{{"coarse", false}, {"stochastic", true}},
+              "light selection: minor lights one by one at the coarsest setting, or sampled "
+              "in the stochastic tail")
       .integer("tail_samples", &P::tail_samples, 1, 256,
                "light selection: picks of the tail per point (a shadow ray each)")
       .real("cluster_share", &P::cluster_share, 0, 1,
@@ -82,6 +90,10 @@ struct Selection {
   std::vector<uint32_t> offset;  ///< point i's major lights are [offset[i], offset[i + 1])
   std::vector<uint32_t> light;   ///< major lights, ascending per point
   std::vector<double> factor;    ///< their unoccluded factors (LightModel::factor of the whole)
+  /// Point i's minor lights solved one by one (stochastic_minor off) are
+  /// [minor_offset[i], minor_offset[i + 1]) of minor and minor_factor, ascending.
+  std::vector<uint32_t> minor_offset, minor;
+  std::vector<double> minor_factor;
   std::vector<uint32_t> tail_offset;  ///< point i's tail is [tail_offset[i], tail_offset[i + 1])
   std::vector<TailCandidate> tail;
   std::vector<uint64_t> seed;  ///< each point's seed for its tail

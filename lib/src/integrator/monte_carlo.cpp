@@ -59,9 +59,20 @@ class MonteCarloEstimator final : public DirectLightEstimator {
           count = selection.offset[i + 1] - selection.offset[i];
         }
         DirectLight& d = out[i];
-        d = estimate_point(
-            p, pixel_seed(seed, uint32_t(grid.x0 + x), uint32_t(grid.y0 + y), grid.seed_stream()),
-            lights, count, counters);
+        const uint64_t point_seed =
+            pixel_seed(seed, uint32_t(grid.x0 + x), uint32_t(grid.y0 + y), grid.seed_stream());
+        d = estimate_point(p, point_seed, lights, count, params_.samples, counters);
+        if (select && selection.minor_offset[i + 1] > selection.minor_offset[i]) {
+          // Minor lights at the coarsest setting: an eighth of the samples.
+          const DirectLight minor =
+              estimate_point(p, point_seed, selection.minor.data() + selection.minor_offset[i],
+                             selection.minor_offset[i + 1] - selection.minor_offset[i],
+                             std::max(1, params_.samples / 8), counters);
+          d.irradiance += minor.irradiance;
+          d.unoccluded += minor.unoccluded;
+          d.visible += minor.visible;
+          d.visibility_tests += minor.visibility_tests;
+        }
         if (select)
           selector_->add_tail(p, i, selection, rays_, counters.queries, counters.named, d);
       }
@@ -80,7 +91,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
 
  private:
   DirectLight estimate_point(const ShadingPoint& p, uint64_t seed, const uint32_t* lights,
-                             size_t count, EstimatorCounters& counters) const {
+                             size_t count, int samples, EstimatorCounters& counters) const {
     DirectLight out;
     for (size_t k = 0; k < count; ++k) {
       const size_t l = lights[k];
@@ -89,7 +100,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
       const Vec3 emission = model.emission();
       const float weight = luminance(emission);
       const uint64_t light_seed = mix64(seed ^ (0x51ed27u + l));
-      const SampledVisibility sum = sample_visibility(model, p, light_seed, params_.samples, rays_,
+      const SampledVisibility sum = sample_visibility(model, p, light_seed, samples, rays_,
                                                       counters.queries, &out.visibility_tests);
       const double sum_geometry = sum.geometry, sum_visible = sum.visible;
 
@@ -103,7 +114,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
         out.unoccluded += luminance(exact);
         out.visible += float(luminance(exact) * f);
       } else {
-        const double inv_n = 1.0 / params_.samples;
+        const double inv_n = 1.0 / samples;
         irradiance = emission * float(sum_visible * inv_n);
         out.unoccluded += float(weight * sum_geometry * inv_n);
         out.visible += float(weight * sum_visible * inv_n);
