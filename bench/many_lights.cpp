@@ -148,9 +148,11 @@ const std::vector<Step> kSelection = {
     {"defaults (tail_share 0.1)", {}},
     {"tail_share 0.2", {{"tail_share", 0.2}}},
     {"tail_share 0.5", {{"tail_share", 0.5}}},
+    {"cluster_share 0.01", {{"cluster_share", 0.01}}},
     {"tail_share 0.5, cluster_share 0.02", {{"tail_share", 0.5}, {"cluster_share", 0.02}}},
+    {"tail_share 0.5, cluster_share 0.05", {{"tail_share", 0.5}, {"cluster_share", 0.05}}},
     {"tail_share 1 (every light coarse)", {{"tail_share", 1}}},
-    {"tail_share 0.1, minor lights stochastic", {{"stochastic_minor", 1}}},
+    {"minor lights stochastic", {{"stochastic_minor", 1}}},
 };
 
 IntegratorSettings adaptive(bool selection, const Step& step) {
@@ -229,8 +231,10 @@ void grid_table(const Options& o) {
       "%.2f%%\n\n",
       o.grid_size, o.grid_size, 100 * o.target);
   std::printf(
-      "| lights | per-light adaptive s at the target | its run | selection s at the target | its "
-      "run | relative RMSE | speed-up |\n|---:|---:|---|---:|---|---:|---:|\n");
+      "| lights | per-light adaptive defaults s | its relative RMSE | per-light adaptive s at the "
+      "target | its run | selection defaults s | its relative RMSE | selection s at the target | "
+      "its run | relative RMSE | speed-up at the target |\n"
+      "|---:|---:|---:|---:|---|---:|---:|---:|---|---:|---:|\n");
   for (int n : o.grid) {
     const std::string path = std::string(PENUMBRA_SOURCE_DIR) + "/data/scenes/many-lights/grid-" +
                              std::to_string(n) + ".json";
@@ -241,8 +245,10 @@ void grid_table(const Options& o) {
     const std::vector<Run> selected = ladder(scene, o.grid_size, ref, o, true);
     const Run& a = at_equal_error(every, o.target);
     const Run& b = at_equal_error(selected, o.target);
-    std::printf("| %d | %.3f | %s | %.3f | %s | %.3f%% | %.2fx |\n", n, a.seconds, a.name.c_str(),
-                b.seconds, b.name.c_str(), 100 * b.relative, a.seconds / b.seconds);
+    std::printf("| %d | %.3f | %.3f%% | %.3f | %s | %.3f | %.3f%% | %.3f | %s | %.3f%% | %.2fx |\n",
+                n, every[0].seconds, 100 * every[0].relative, a.seconds, a.name.c_str(),
+                selected[1].seconds, 100 * selected[1].relative, b.seconds, b.name.c_str(),
+                100 * b.relative, a.seconds / b.seconds);
     std::fflush(stdout);
   }
 }

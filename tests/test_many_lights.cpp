@@ -148,6 +148,7 @@ TEST_CASE("the light selection's tail is unbiased: the mean of many seeds conver
   p.settings.set("light_selection", true);
   p.settings.set("tail_share", 0.6);
   p.settings.set("minor_lights", "stochastic");
+  p.settings.set("clusters", "stochastic");
   p.settings.set("tail_samples", 1);
   p.settings.set("cluster_share", 0.15);
   p.pixel_samples = 1;
@@ -238,4 +239,20 @@ TEST_CASE("with many lights the selection spends fewer tests for the same pictur
   CHECK(selected.stats.counter("major_lights") < selected.stats.counter("lights_evaluated") / 3);
   // Threads and tiles do not change the picks.
   CHECK(other_tiles.image.at("R").values == selected.image.at("R").values);
+
+  // Far lights as clusters, each through its representative: fewer lights looked at, and the
+  // error stays within a small share of the light (each cluster holds at most 5% of the cut's
+  // bound, and the representative's view stands only for its shadow).
+  p.settings.set("cluster_share", 0.05);
+  const RenderResult clustered = render(scene, p);
+  const double e_clustered = compare_images(clustered.image, reference).rmse;
+  auto one_by_one = [](const RenderResult& r) {
+    return r.stats.counter("major_lights") + r.stats.counter("minor_lights");
+  };
+  INFO("clustered: rmse " << e_clustered << ", lights solved one by one " << one_by_one(clustered)
+                          << " vs " << one_by_one(selected) << ", clusters "
+                          << clustered.stats.counter("clusters"));
+  CHECK(clustered.stats.counter("clusters") > 0);
+  CHECK(one_by_one(clustered) * 2 < one_by_one(selected));
+  CHECK(e_clustered < 0.02 * mean);
 }

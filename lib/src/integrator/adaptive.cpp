@@ -79,6 +79,7 @@ struct LightResult {
   bool complex = false;  // estimated by the ratio-estimator fallback
   bool preset = false;   // `total` was given by the light selection
   bool coarse = false;   // a minor light of the selection: solved at the coarsest setting
+  int32_t rep = -1;      // the representative of a cluster: its index in Selection::rep
 };
 
 struct Patch {
@@ -142,6 +143,15 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         DirectLight& d = out[i];
         for (size_t l = ws.first; l < ws.end; ++l) {
           const LightResult& r = ws.result(i, l);
+          if (r.rep >= 0) {
+            // A cluster: its unoccluded light times its representative's visible share.
+            const Vec3 cluster = selection.rep_unoccluded[size_t(r.rep)];
+            const float seen = r.total > 0 ? float(std::clamp(r.visible / r.total, 0.0, 1.0)) : 1;
+            d.irradiance += cluster * seen;
+            d.unoccluded += luminance(cluster);
+            d.visible += luminance(cluster) * seen;
+            continue;
+          }
           const Vec3 scale = lights_[l]->irradiance_scale();
           d.irradiance += scale * float(r.visible);
           d.unoccluded += luminance(scale) * float(r.total);
@@ -248,6 +258,18 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         r.solved = false;
         r.preset = r.coarse = true;
         r.total = selection.minor_factor[k];
+      }
+      for (uint32_t k = selection.rep_offset[size_t(i)]; k < selection.rep_offset[size_t(i) + 1];
+           ++k) {
+        const size_t l = selection.rep[k];
+        if (l < ws.first || l >= ws.end) continue;
+        LightResult& r = ws.result(i, l);
+        r.solved = !(selection.rep_factor[k] > 0);  // below the horizon: the cluster counts as seen
+        // At the coarsest setting: solving it in full measured no better, the representative's
+        // view standing for the cluster's is the larger error.
+        r.preset = r.coarse = true;
+        r.total = std::max(0.0, selection.rep_factor[k]);
+        r.rep = int32_t(k);
       }
     }
   }

@@ -8,7 +8,7 @@
 namespace penumbra::integrator {
 
 const char* const kSelectionCounterNames[kSelectionCounterCount] = {
-    "lights_evaluated", "major_lights", "tail_picks", "cluster_picks"};
+    "lights_evaluated", "major_lights", "minor_lights", "clusters", "tail_picks", "cluster_picks"};
 
 namespace {
 // The tail's own seed purpose, apart from the estimators' per-light streams.
@@ -38,6 +38,10 @@ void LightSelector::select(const PointGrid& grid, uint64_t seed, uint64_t* named
   out.tail_offset.assign(n + 1, 0);
   out.minor.clear();
   out.minor_factor.clear();
+  out.rep_offset.assign(n + 1, 0);
+  out.rep.clear();
+  out.rep_factor.clear();
+  out.rep_unoccluded.clear();
   out.seed.assign(n, 0);
   out.light.clear();
   out.factor.clear();
@@ -56,6 +60,50 @@ void LightSelector::select(const PointGrid& grid, uint64_t seed, uint64_t* named
       const size_t b = size_t(by) * size_t(bw) + size_t(bx);
       if (!receivers.empty()) tree_->cut(receivers, params_.cluster_share, lights[b], clusters[b]);
     }
+  // Representative clusters: each cluster's unoccluded light at every point of its block, from
+  // its exact sum at the block's corners where the block is one smooth surface (a far cluster's
+  // light changes slowly across 4 pixels), else at every point.
+  std::vector<std::vector<Vec3>> cluster_light(lights.size());
+  if (!params_.stochastic_clusters)
+    for (int by = 0; by < bh; ++by)
+      for (int bx = 0; bx < bw; ++bx) {
+        const size_t b = size_t(by) * size_t(bw) + size_t(bx);
+        if (clusters[b].empty()) continue;
+        const int x0 = bx * kBlock, y0 = by * kBlock;
+        const int w = std::min(kBlock, grid.width - x0), h = std::min(kBlock, grid.height - y0);
+        const size_t K = clusters[b].size();
+        std::vector<Vec3>& light = cluster_light[b];
+        light.assign(size_t(kBlock * kBlock) * K, Vec3{});
+        auto at = [&](int x, int y) -> const ShadingPoint& {
+          return grid.points[(y0 + y) * grid.width + x0 + x];
+        };
+        bool smooth = w == kBlock && h == kBlock;
+        for (int y = 0; y < h && smooth; ++y)
+          for (int x = 0; x < w && smooth; ++x)
+            smooth = at(x, y).valid && at(x, y).mesh == at(0, 0).mesh &&
+                     dot(at(x, y).normal, at(0, 0).normal) >= 0.9f;
+        for (size_t k = 0; k < K; ++k) {
+          if (smooth) {
+            const int e = kBlock - 1;
+            const Vec3 c00 = cluster_irradiance(clusters[b][k], at(0, 0), named),
+                       c10 = cluster_irradiance(clusters[b][k], at(e, 0), named),
+                       c01 = cluster_irradiance(clusters[b][k], at(0, e), named),
+                       c11 = cluster_irradiance(clusters[b][k], at(e, e), named);
+            for (int y = 0; y < h; ++y)
+              for (int x = 0; x < w; ++x) {
+                const float u = float(x) / e, v = float(y) / e;
+                light[size_t(y * kBlock + x) * K + k] =
+                    (c00 * (1 - u) + c10 * u) * (1 - v) + (c01 * (1 - u) + c11 * u) * v;
+              }
+          } else {
+            for (int y = 0; y < h; ++y)
+              for (int x = 0; x < w; ++x)
+                if (at(x, y).valid)
+                  light[size_t(y * kBlock + x) * K + k] =
+                      cluster_irradiance(clusters[b][k], at(x, y), named);
+          }
+        }
+      }
   std::vector<TailCandidate> scratch;
   for (int y = 0; y < grid.height; ++y) {
     if (grid.cancelled()) return;
@@ -66,18 +114,37 @@ void LightSelector::select(const PointGrid& grid, uint64_t seed, uint64_t* named
         const size_t b = size_t(y / kBlock) * size_t(bw) + size_t(x / kBlock);
         out.seed[i] = pixel_seed(seed, uint32_t(grid.x0 + x), uint32_t(grid.y0 + y),
                                  kTailPurpose ^ grid.seed_stream());
-        select_point(p, lights[b], clusters[b], named, scratch, out);
+        const Vec3* light = cluster_light[b].empty()
+                                ? nullptr
+                                : &cluster_light[b][size_t((y % kBlock) * kBlock + x % kBlock) *
+                                                    clusters[b].size()];
+        select_point(p, lights[b], clusters[b], light, named, scratch, out);
       }
       out.offset[i + 1] = uint32_t(out.light.size());
       out.minor_offset[i + 1] = uint32_t(out.minor.size());
+      out.rep_offset[i + 1] = uint32_t(out.rep.size());
       out.tail_offset[i + 1] = uint32_t(out.tail.size());
     }
   }
 }
 
+Vec3 LightSelector::cluster_irradiance(int cluster, const ShadingPoint& p, uint64_t* named) const {
+  thread_local std::vector<uint32_t> below;
+  below.clear();
+  tree_->lights_below(cluster, below);
+  Vec3 sum;
+  for (uint32_t l : below) {
+    const double f = models_[l]->factor(p.position, p.normal, lights::ParamRect{});
+    if (f > 0) sum += models_[l]->irradiance_scale() * float(f);
+  }
+  named[kLightsEvaluated] += below.size();
+  return sum;
+}
+
 void LightSelector::select_point(const ShadingPoint& p, const std::vector<uint32_t>& lights,
-                                 const std::vector<int>& clusters, uint64_t* named,
-                                 std::vector<TailCandidate>& c, Selection& out) const {
+                                 const std::vector<int>& clusters, const Vec3* cluster_light,
+                                 uint64_t* named, std::vector<TailCandidate>& c,
+                                 Selection& out) const {
   c.clear();
   double total = 0;
   for (uint32_t l : lights) {
@@ -112,11 +179,39 @@ void LightSelector::select_point(const ShadingPoint& p, const std::vector<uint32
       out.minor.push_back(c[k].light);
       out.minor_factor.push_back(c[k].factor);
     }
+    named[kMinorLights] += c.size() - majors;
   }
-  for (int k : clusters) {
-    const double b = tree_->bound_at(k, p.position, p.normal);
-    if (b > 0) out.tail.push_back({0, k, 0, b});
+  if (params_.stochastic_clusters) {
+    for (int k : clusters) {
+      const double b = tree_->bound_at(k, p.position, p.normal);
+      if (b > 0) out.tail.push_back({0, k, 0, b});
+    }
+    return;
   }
+  // Each cluster through its representative, in ascending order of the representatives.
+  const size_t first = out.rep.size();
+  for (size_t k = 0; k < clusters.size(); ++k) {
+    if (!(luminance(cluster_light[k]) > 0)) continue;
+    const uint32_t r = tree_->representative(clusters[k]);
+    out.rep.push_back(r);
+    out.rep_factor.push_back(models_[r]->factor(p.position, p.normal, lights::ParamRect{}));
+    out.rep_unoccluded.push_back(cluster_light[k]);
+    ++named[kLightsEvaluated];
+    ++named[kClusters];
+  }
+  std::vector<size_t> order(out.rep.size() - first);
+  for (size_t k = 0; k < order.size(); ++k) order[k] = first + k;
+  std::sort(order.begin(), order.end(),
+            [&](size_t a, size_t b) { return out.rep[a] < out.rep[b]; });
+  std::vector<uint32_t> rep;
+  std::vector<double> factor;
+  std::vector<Vec3> light;
+  for (size_t k : order)
+    rep.push_back(out.rep[k]), factor.push_back(out.rep_factor[k]),
+        light.push_back(out.rep_unoccluded[k]);
+  std::copy(rep.begin(), rep.end(), out.rep.begin() + long(first));
+  std::copy(factor.begin(), factor.end(), out.rep_factor.begin() + long(first));
+  std::copy(light.begin(), light.end(), out.rep_unoccluded.begin() + long(first));
 }
 
 void LightSelector::add_tail(const ShadingPoint& p, size_t i, const Selection& selection,

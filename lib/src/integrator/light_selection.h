@@ -39,6 +39,10 @@ struct LightSelectionParams {
   /// (deterministic: the adaptive integrator's single patch and one split, brute force's
   /// samples / 8), or in the stochastic tail with the clusters.
   bool stochastic_minor = false;
+  /// How the clusters of the light tree are solved: as their representative (the cluster's exact
+  /// unoccluded light, interpolated over the block, times the visible share of its strongest
+  /// light, solved like a minor light), or by picks in the stochastic tail (unbiased).
+  bool stochastic_clusters = false;
   /// Picks of the tail per point (each one ray at most).
   int tail_samples = 64;
   /// A subtree of the light tree stays a cluster when its bound is at most this share of the
@@ -58,6 +62,11 @@ ParameterTable<P> add_light_selection_rows(ParameterTable<P> table) {
               std::vector<std::pair<std::string, bool>>{{"coarse", false}, {"stochastic", true}},
               "light selection: minor lights one by one at the coarsest setting, or sampled "
               "in the stochastic tail")
+      .choice("clusters", static_cast<bool P::*>(&P::stochastic_clusters),
+              std::vector<std::pair<std::string, bool>>{{"representative", false},
+                                                        {"stochastic", true}},
+              "light selection: light-tree clusters solved as their strongest light, or "
+              "sampled in the stochastic tail")
       .integer("tail_samples", &P::tail_samples, 1, 256,
                "light selection: picks of the tail per point (a shadow ray each)")
       .real("cluster_share", &P::cluster_share, 0, 1,
@@ -70,6 +79,8 @@ ParameterTable<P> add_light_selection_rows(ParameterTable<P> table) {
 enum SelectionCounter {
   kLightsEvaluated,  // points x lights whose closed form was evaluated one by one
   kMajorLights,      // points x lights solved by the integrator's own method
+  kMinorLights,      // points x lights solved one by one at the coarsest setting
+  kClusters,         // points x clusters solved through their representative
   kTailPicks,        // tail picks of a minor light
   kClusterPicks,     // tail picks of a cluster
   kSelectionCounterCount
@@ -94,6 +105,12 @@ struct Selection {
   /// [minor_offset[i], minor_offset[i + 1]) of minor and minor_factor, ascending.
   std::vector<uint32_t> minor_offset, minor;
   std::vector<double> minor_factor;
+  /// Point i's clusters solved as their representative (stochastic_clusters off) are
+  /// [rep_offset[i], rep_offset[i + 1]): the representative light (ascending), its factor at the
+  /// point and the cluster's unoccluded irradiance there.
+  std::vector<uint32_t> rep_offset, rep;
+  std::vector<double> rep_factor;
+  std::vector<Vec3> rep_unoccluded;
   std::vector<uint32_t> tail_offset;  ///< point i's tail is [tail_offset[i], tail_offset[i + 1])
   std::vector<TailCandidate> tail;
   std::vector<uint64_t> seed;  ///< each point's seed for its tail
@@ -116,8 +133,9 @@ class LightSelector {
 
  private:
   void select_point(const ShadingPoint& p, const std::vector<uint32_t>& lights,
-                    const std::vector<int>& clusters, uint64_t* named,
+                    const std::vector<int>& clusters, const Vec3* cluster_light, uint64_t* named,
                     std::vector<TailCandidate>& scratch, Selection& out) const;
+  Vec3 cluster_irradiance(int cluster, const ShadingPoint& p, uint64_t* named) const;
 
   const std::vector<std::unique_ptr<lights::LightModel>>& models_;
   LightSelectionParams params_;

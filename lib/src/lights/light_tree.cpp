@@ -58,6 +58,20 @@ void LightTree::build(int node, std::vector<uint32_t>& order, size_t begin, size
   nodes_[size_t(node)].box = box;
   nodes_[size_t(node)].power = total;
   nodes_[size_t(node)].count = uint32_t(end - begin);
+  // The representative: the light nearest the power-weighted centre of the node's lights, so
+  // that its view of the scene is the node's on average.
+  Vec3 centre;
+  for (size_t i = begin; i < end; ++i)
+    centre += boxes[order[i]].center() *
+              float(total > 0 ? power[order[i]] / total : 1.0 / double(end - begin));
+  uint32_t nearest = order[begin];
+  float best = INFINITY;
+  for (size_t i = begin; i < end; ++i) {
+    const Vec3 d = boxes[order[i]].center() - centre;
+    const float d2 = dot(d, d);
+    if (d2 < best || (d2 == best && order[i] < nearest)) best = d2, nearest = order[i];
+  }
+  nodes_[size_t(node)].representative = nearest;
   if (end - begin == 1) {
     nodes_[size_t(node)].light = order[begin];
     return;

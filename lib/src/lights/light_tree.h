@@ -48,6 +48,9 @@ class LightTree {
 
   /// The bound of node `node` at the point x with normal n (the weight pick() descends by).
   double bound_at(int node, Vec3 x, Vec3 n) const;
+  /// The light of node `node` nearest its lights' power-weighted centre: what stands for the
+  /// node's lights where they are solved as one.
+  uint32_t representative(int node) const { return nodes_[size_t(node)].representative; }
   /// The lights below node `node`, appended to `out`.
   void lights_below(int node, std::vector<uint32_t>& out) const;
   /// How many lights the node holds.
@@ -55,11 +58,12 @@ class LightTree {
 
  private:
   struct Node {
-    Bounds3 box;           // the box of the lights' hulls
-    double power = 0;      // luminance power: sum of L A (areas) and I l (lines)
-    int first_child = -1;  // children are first_child and first_child + 1; -1 for a leaf
-    uint32_t light = 0;    // a leaf's light
-    uint32_t count = 0;    // lights below
+    Bounds3 box;                  // the box of the lights' hulls
+    double power = 0;             // luminance power: sum of L A (areas) and I l (lines)
+    int first_child = -1;         // children are first_child and first_child + 1; -1 for a leaf
+    uint32_t light = 0;           // a leaf's light
+    uint32_t representative = 0;  // the light below nearest their power-weighted centre
+    uint32_t count = 0;           // lights below
   };
   void build(int node, std::vector<uint32_t>& order, size_t begin, size_t end,
              const std::vector<Bounds3>& boxes, const std::vector<double>& power);
