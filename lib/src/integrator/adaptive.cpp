@@ -120,7 +120,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const int points = grid.width * grid.height;
     for (int i = 0; i < points; ++i) out[i] = DirectLight{};
     // Many lights: each point solves its major lights here, the selection estimated the rest.
-    Selection selection;
+    thread_local Selection selection;  // reused: its lists keep their capacity
     const bool select = selector_->active();
     if (select) selector_->select(grid, seed, &counters.named[kCounterCount], selection);
     // Lights are solved a chunk at a time: the workspace holds a result per point and light,
@@ -128,7 +128,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     // not depend on the others', and the sums run in light order: chunks change nothing.
     for (size_t first = 0; first < L; first += kLightChunk) {
       if (grid.cancelled()) return;
-      Workspace ws(grid, first, std::min(kLightChunk, L - first), seed, counters);
+      Workspace ws(grid, first, std::min(kLightChunk, L - first), seed, counters, select);
       if (select) take_selection(ws, selection);
       // Reflected points scatter: their shafts are wide and rarely empty, so only camera hits.
       if (params_.shaft_culling && grid.bounce == 0) prove_lit_regions(ws);
@@ -206,16 +206,28 @@ class AdaptiveEstimator final : public DirectLightEstimator {
  private:
   // The lights first .. end - 1 of a tile's points: their results and the scratch space.
   struct Workspace {
+    // With the light selection, every result starts solved (a light not chosen for a point is
+    // the tail's); the chosen ones are opened by take_selection.
     Workspace(const PointGrid& g, size_t first_light, size_t lights, uint64_t s,
-              EstimatorCounters& c)
+              EstimatorCounters& c, bool selection)
         : grid(g),
           first(first_light),
           end(first_light + lights),
           light_count(lights),
           seed(s),
           counters(c),
-          results(size_t(g.width) * size_t(g.height) * lights),
-          tests(size_t(g.width) * size_t(g.height), 0) {}
+          results(result_storage()),
+          tests(size_t(g.width) * size_t(g.height), 0) {
+      LightResult start;
+      start.solved = selection;
+      results.assign(size_t(g.width) * size_t(g.height) * lights, start);
+    }
+    // The results' storage, reused from call to call on each thread (a tile's results are
+    // megabytes; allocating them anew each time faulted their pages in every time).
+    static std::vector<LightResult>& result_storage() {
+      thread_local std::vector<LightResult> storage;
+      return storage;
+    }
     LightResult& result(int point, size_t light) {
       return results[size_t(point) * light_count + (light - first)];
     }
@@ -227,7 +239,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     size_t light_count;
     uint64_t seed;
     EstimatorCounters& counters;
-    std::vector<LightResult> results;
+    std::vector<LightResult>& results;
     std::vector<uint32_t> tests;
     SampleCache cache;
     std::vector<Patch> level, next;
@@ -241,7 +253,6 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const int points = ws.grid.width * ws.grid.height;
     for (int i = 0; i < points; ++i) {
       if (!ws.point(i).valid) continue;
-      for (size_t l = ws.first; l < ws.end; ++l) ws.result(i, l).solved = true;
       for (uint32_t k = selection.offset[size_t(i)]; k < selection.offset[size_t(i) + 1]; ++k) {
         const size_t l = selection.light[k];
         if (l < ws.first || l >= ws.end) continue;

@@ -16,7 +16,16 @@ constexpr uint32_t kTailPurpose = 0x7a110000u;
 constexpr int kBlock = 4;
 constexpr int kMaxPicks = 256;
 
-// The tail's cumulative weights, reused from point to point on each thread.
+// Scratch reused from point to point on each thread: the minor lights' quickselect order and
+// flags, the tail's cumulative weights.
+std::vector<uint32_t>& order_scratch() {
+  thread_local std::vector<uint32_t> v;
+  return v;
+}
+std::vector<uint8_t>& flag_scratch() {
+  thread_local std::vector<uint8_t> v;
+  return v;
+}
 std::vector<double>& cumulative_scratch() {
   thread_local std::vector<double> v;
   return v;
@@ -48,8 +57,15 @@ void LightSelector::select(const PointGrid& grid, uint64_t seed, uint64_t* named
   out.tail.clear();
   // The cut of each 4x4 block, over its points' bounds.
   const int bw = (grid.width + kBlock - 1) / kBlock, bh = (grid.height + kBlock - 1) / kBlock;
-  std::vector<std::vector<uint32_t>> lights(size_t(bw) * size_t(bh));
-  std::vector<std::vector<int>> clusters(lights.size());
+  // Per block: its cut's lights and clusters (the containers are reused on each thread).
+  thread_local std::vector<std::vector<uint32_t>> lights;
+  thread_local std::vector<std::vector<int>> clusters;
+  thread_local std::vector<std::vector<Vec3>> cluster_light;
+  lights.resize(std::max(lights.size(), size_t(bw) * size_t(bh)));
+  clusters.resize(lights.size());
+  cluster_light.resize(lights.size());
+  for (size_t b = 0; b < size_t(bw) * size_t(bh); ++b)
+    lights[b].clear(), clusters[b].clear(), cluster_light[b].clear();
   for (int by = 0; by < bh; ++by)
     for (int bx = 0; bx < bw; ++bx) {
       Bounds3 receivers;
@@ -63,7 +79,6 @@ void LightSelector::select(const PointGrid& grid, uint64_t seed, uint64_t* named
   // Representative clusters: each cluster's unoccluded light at every point of its block, from
   // its exact sum at the block's corners where the block is one smooth surface (a far cluster's
   // light changes slowly across 4 pixels), else at every point.
-  std::vector<std::vector<Vec3>> cluster_light(lights.size());
   if (!params_.stochastic_clusters)
     for (int by = 0; by < bh; ++by)
       for (int bx = 0; bx < bw; ++bx) {
@@ -104,7 +119,7 @@ void LightSelector::select(const PointGrid& grid, uint64_t seed, uint64_t* named
           }
         }
       }
-  std::vector<TailCandidate> scratch;
+  thread_local std::vector<TailCandidate> scratch;
   for (int y = 0; y < grid.height; ++y) {
     if (grid.cancelled()) return;
     for (int x = 0; x < grid.width; ++x) {
@@ -155,31 +170,57 @@ void LightSelector::select_point(const ShadingPoint& p, const std::vector<uint32
     c.push_back({l, -1, f, w});
     total += w;
   }
-  // The leading lights by share are major until the rest hold at most tail_share of the total.
-  std::sort(c.begin(), c.end(), [](const TailCandidate& a, const TailCandidate& b) {
-    return a.weight != b.weight ? a.weight > b.weight : a.light < b.light;
-  });
-  size_t majors = 0;
-  double rest = total;
-  while (majors < c.size() && rest > params_.tail_share * total) rest -= c[majors++].weight;
-  // In ascending light order: the integrators sum lights in scene order.
-  std::sort(c.begin(), c.begin() + long(majors),
-            [](const TailCandidate& a, const TailCandidate& b) { return a.light < b.light; });
-  for (size_t k = 0; k < majors; ++k) {
-    out.light.push_back(c[k].light);
-    out.factor.push_back(c[k].factor);
+  // The leading lights by share are major until the rest hold at most tail_share of the total:
+  // the minor lights are the most of the smallest whose sum stays within it, found by a
+  // weighted quickselect (expected linear; a sort per point cost a tenth of the render).
+  // Candidates are in ascending light order, and so are the lists made from them.
+  const size_t n = c.size();
+  const double budget = params_.tail_share * total;
+  std::vector<uint32_t>& order = order_scratch();
+  order.resize(n);
+  for (size_t k = 0; k < n; ++k) order[k] = uint32_t(k);
+  auto smaller = [&](uint32_t a, uint32_t b) {  // unique keys: weight, then the higher light
+    return c[a].weight != c[b].weight ? c[a].weight < c[b].weight : c[a].light > c[b].light;
+  };
+  size_t lo = 0, hi = n, minors = 0;
+  double taken = 0;
+  while (lo < hi) {
+    std::swap(order[lo + (hi - lo) / 2], order[hi - 1]);
+    const uint32_t pivot = order[hi - 1];
+    const size_t split =
+        size_t(std::partition(order.begin() + long(lo), order.begin() + long(hi - 1),
+                              [&](uint32_t k) { return smaller(k, pivot); }) -
+               order.begin());
+    std::swap(order[split], order[hi - 1]);
+    double below = 0;
+    for (size_t k = lo; k < split; ++k) below += c[order[k]].weight;
+    if (taken + below > budget) {
+      hi = split;  // the cut is among the smaller ones
+      continue;
+    }
+    taken += below;
+    if (taken + c[pivot].weight > budget) {
+      lo = hi = split;  // the pivot is the smallest major light
+      break;
+    }
+    taken += c[pivot].weight;
+    lo = split + 1;
   }
+  minors = lo;
+  std::vector<uint8_t>& minor = flag_scratch();
+  minor.assign(n, 0);
+  for (size_t k = 0; k < minors; ++k) minor[order[k]] = 1;
+  const size_t majors = n - minors;
+  for (size_t k = 0; k < n; ++k)
+    if (!minor[k]) out.light.push_back(c[k].light), out.factor.push_back(c[k].factor);
   named[kMajorLights] += majors;
   if (params_.stochastic_minor) {
-    out.tail.insert(out.tail.end(), c.begin() + long(majors), c.end());
+    for (size_t k = 0; k < n; ++k)
+      if (minor[k]) out.tail.push_back(c[k]);
   } else {
-    std::sort(c.begin() + long(majors), c.end(),
-              [](const TailCandidate& a, const TailCandidate& b) { return a.light < b.light; });
-    for (size_t k = majors; k < c.size(); ++k) {
-      out.minor.push_back(c[k].light);
-      out.minor_factor.push_back(c[k].factor);
-    }
-    named[kMinorLights] += c.size() - majors;
+    for (size_t k = 0; k < n; ++k)
+      if (minor[k]) out.minor.push_back(c[k].light), out.minor_factor.push_back(c[k].factor);
+    named[kMinorLights] += minors;
   }
   if (params_.stochastic_clusters) {
     for (int k : clusters) {
@@ -199,14 +240,14 @@ void LightSelector::select_point(const ShadingPoint& p, const std::vector<uint32
     ++named[kLightsEvaluated];
     ++named[kClusters];
   }
-  std::vector<size_t> order(out.rep.size() - first);
-  for (size_t k = 0; k < order.size(); ++k) order[k] = first + k;
-  std::sort(order.begin(), order.end(),
+  std::vector<size_t> rep_order(out.rep.size() - first);
+  for (size_t k = 0; k < rep_order.size(); ++k) rep_order[k] = first + k;
+  std::sort(rep_order.begin(), rep_order.end(),
             [&](size_t a, size_t b) { return out.rep[a] < out.rep[b]; });
   std::vector<uint32_t> rep;
   std::vector<double> factor;
   std::vector<Vec3> light;
-  for (size_t k : order)
+  for (size_t k : rep_order)
     rep.push_back(out.rep[k]), factor.push_back(out.rep_factor[k]),
         light.push_back(out.rep_unoccluded[k]);
   std::copy(rep.begin(), rep.end(), out.rep.begin() + long(first));

@@ -43,7 +43,7 @@ class MonteCarloEstimator final : public DirectLightEstimator {
 
   void estimate(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
                 DirectLight* out) const override {
-    Selection selection;
+    thread_local Selection selection;  // reused: its lists keep their capacity
     const bool select = selector_->active();
     if (select) selector_->select(grid, seed, counters.named, selection);
     for (int y = 0; y < grid.height; ++y)

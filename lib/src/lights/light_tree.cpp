@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <queue>
 
 namespace penumbra::lights {
 namespace {
@@ -126,8 +125,10 @@ void LightTree::cut(const Bounds3& receivers, double share, std::vector<uint32_t
       return bound != o.bound ? bound < o.bound : node > o.node;
     }
   };
-  std::priority_queue<Entry> open;  // inner nodes of the cut, largest bound on top
-  double total = 0;                 // the bounds' sum over the cut (finite nodes)
+  // Inner nodes of the cut, a heap with the largest bound on top (reused on each thread).
+  thread_local std::vector<Entry> open;
+  open.clear();
+  double total = 0;  // the bounds' sum over the cut (finite nodes)
   auto add = [&](int node) {
     const Node& n = nodes_[size_t(node)];
     const double b = bound(node, receivers);
@@ -135,21 +136,22 @@ void LightTree::cut(const Bounds3& receivers, double share, std::vector<uint32_t
     if (n.first_child < 0)
       lights.push_back(n.light);
     else
-      open.push({b, node});
+      open.push_back({b, node}), std::push_heap(open.begin(), open.end());
   };
   add(kRoot);
   // Open the largest node while it holds more than `share` of the total (an unbounded node
   // always opens: it touches the receivers).
   while (!open.empty()) {
-    const Entry top = open.top();
+    const Entry top = open.front();
     if (!std::isinf(top.bound) && top.bound <= share * total) break;
-    open.pop();
+    std::pop_heap(open.begin(), open.end());
+    open.pop_back();
     if (!std::isinf(top.bound)) total -= top.bound;
     const int c = nodes_[size_t(top.node)].first_child;
     add(c);
     add(c + 1);
   }
-  for (; !open.empty(); open.pop()) clusters.push_back(open.top().node);
+  for (const Entry& e : open) clusters.push_back(e.node);
   std::sort(lights.begin(), lights.end());
   std::sort(clusters.begin(), clusters.end());
 }
