@@ -11,7 +11,7 @@
 //
 //   build/bench/many_lights [--size 1024] [--reference 128] [--grid-size 256] [--target 0.01]
 //                           [--threads N] [--scenes office,corridor|none] [--grid 1,...|none]
-//                           [--cache DIR]
+//                           [--no-brute] [--cache DIR]
 
 #include <algorithm>
 #include <cmath>
@@ -34,6 +34,7 @@ namespace {
 struct Options {
   int size = 1024, reference = 128, grid_size = 256, threads = 0;
   double target = 0.01;
+  bool brute = true;  // brute force at 100 samples beside (the slowest runs)
   std::vector<std::string> scenes = {"office", "corridor"};
   std::vector<int> grid = {1, 4, 16, 64, 256};
   std::string cache = "bench/cache";
@@ -205,10 +206,12 @@ void scene_table(const Options& o) {
     const Reference ref = reference(path, scene, o.size, o);
     const std::vector<Run> every = ladder(scene, o.size, ref, o, false);
     const std::vector<Run> selected = ladder(scene, o.size, ref, o, true);
-    const Run brute_sel = measure("brute-100 with the selection", scene,
-                                  estimator("brute", 100, true), o.size, ref, o);
-    const Run brute_all =
-        measure("brute-100", scene, estimator("brute", 100, false), o.size, ref, o);
+    std::vector<Run> brute;
+    if (o.brute) {
+      brute.push_back(measure("brute-100 with the selection", scene,
+                              estimator("brute", 100, true), o.size, ref, o));
+      brute.push_back(measure("brute-100", scene, estimator("brute", 100, false), o.size, ref, o));
+    }
     const Run& every_equal = at_equal_error(every, o.target);
     const Run& selected_equal = at_equal_error(selected, o.target);
     auto row = [&](const Run& r, bool equal) {
@@ -219,8 +222,7 @@ void scene_table(const Options& o) {
     };
     for (const Run& r : every) row(r, &r == &every_equal);
     for (const Run& r : selected) row(r, &r == &selected_equal);
-    row(brute_sel, false);
-    row(brute_all, false);
+    for (const Run& r : brute) row(r, false);
     std::fflush(stdout);
   }
 }
@@ -277,6 +279,8 @@ int main(int argc, char** argv) {
         o.size = std::stoi(next());
       else if (a == "--reference")
         o.reference = std::stoi(next());
+      else if (a == "--no-brute")
+        o.brute = false;
       else if (a == "--target")
         o.target = std::stod(next());
       else if (a == "--grid-size")
@@ -296,7 +300,7 @@ int main(int argc, char** argv) {
             "usage: many_lights [--size 1024] [--reference 128] [--grid-size 256] [--target 0.01]\n"
             "                   [--threads N]\n"
             "                   [--scenes office,corridor|none] [--grid 1,4,16,64,256|none]\n"
-            "                   [--cache DIR]\n"
+            "                   [--no-brute] [--cache DIR]\n"
             "Per-light adaptive against the light selection at equal error (Markdown tables).");
         return 0;
       } else {
