@@ -208,8 +208,8 @@ void scene_table(const Options& o) {
     const std::vector<Run> selected = ladder(scene, o.size, ref, o, true);
     std::vector<Run> brute;
     if (o.brute) {
-      brute.push_back(measure("brute-100 with the selection", scene,
-                              estimator("brute", 100, true), o.size, ref, o));
+      brute.push_back(measure("brute-100 with the selection", scene, estimator("brute", 100, true),
+                              o.size, ref, o));
       brute.push_back(measure("brute-100", scene, estimator("brute", 100, false), o.size, ref, o));
     }
     const Run& every_equal = at_equal_error(every, o.target);

@@ -68,6 +68,7 @@ void LightSelector::select(const PointGrid& grid, uint64_t seed, uint64_t* named
     lights[b].clear(), clusters[b].clear(), cluster_light[b].clear();
   for (int by = 0; by < bh; ++by)
     for (int bx = 0; bx < bw; ++bx) {
+      if (grid.cancelled()) return;  // with thousands of lights a block's cut takes a while
       Bounds3 receivers;
       for (int y = by * kBlock; y < std::min(grid.height, (by + 1) * kBlock); ++y)
         for (int x = bx * kBlock; x < std::min(grid.width, (bx + 1) * kBlock); ++x)
@@ -82,6 +83,7 @@ void LightSelector::select(const PointGrid& grid, uint64_t seed, uint64_t* named
   if (!params_.stochastic_clusters)
     for (int by = 0; by < bh; ++by)
       for (int bx = 0; bx < bw; ++bx) {
+        if (grid.cancelled()) return;
         const size_t b = size_t(by) * size_t(bw) + size_t(bx);
         if (clusters[b].empty()) continue;
         const int x0 = bx * kBlock, y0 = by * kBlock;
