@@ -1,22 +1,23 @@
 #pragma once
-// Many lights at the cost of a few: which lights a point solves one by one, and an unbiased
-// estimate of the rest (docs/ALGORITHM.md, "Many lights").
+// Many lights at the cost of a few: which lights a point solves in full, and how the rest are
+// solved (docs/ALGORITHM.md, "Many lights").
 //
 // Per 4x4 block of points, the light tree (lights/light_tree.h) is cut: lights whose subtree can
 // give the block more than `cluster_share` of what the cut's bounds sum to are looked at one by
-// one, the rest stay in clusters that are never opened unless a sample picks them. Per point:
+// one, the rest stay in clusters. Per point:
 //  - every light looked at gets its exact unoccluded factor (the closed forms);
 //  - ranked by their share of the point's unoccluded total, the leading lights are "major" until
 //    the rest hold at most `tail_share` of it; the integrator solves the major ones with its own
 //    method (adaptive subdivision, or brute force);
-//  - the tail (the minor lights and the clusters) is estimated by `tail_samples` picks in
-//    proportion to the minor lights' unoccluded shares and the clusters' bounds. The minor lights'
-//    unoccluded light is added exactly and only their shadow is sampled: a pick of minor light l
-//    (chance P) traces one ray to a uniform point y of it and, when blocked, subtracts
-//    emission * g(y) / P. A pick of a cluster descends it to one light (chance P q), adds its
-//    closed form / (P q) and subtracts its shadow the same way. Both are unbiased, so the tail
-//    loses no energy on average; where the tail's lights are unoccluded, a point lit only by
-//    minor lights has no noise at all.
+//  - the minor lights are solved one by one at the integrator's coarsest setting (default), and
+//    each cluster through a representative: its exact unoccluded light, interpolated over the
+//    block, times the visible share of its light nearest the cluster's power-weighted centre.
+//  - Or, asked for (stochastic_minor, stochastic_clusters), they form an unbiased tail estimated
+//    by `tail_samples` picks in proportion to the minor lights' unoccluded shares and the
+//    clusters' bounds. The minor lights' unoccluded light is added exactly and only their shadow
+//    is sampled: a pick of minor light l (chance P) traces one ray to a uniform point y of it
+//    and, when blocked, subtracts emission * g(y) / P. A pick of a cluster descends it to one
+//    light (chance P q), adds its closed form / (P q) and subtracts its shadow the same way.
 // The split is by shares, never by absolute intensity. With one light there is nothing to choose:
 // the selection is off and images are those of the integrator alone.
 
