@@ -22,6 +22,7 @@
 
 #include <fstream>
 #include <sstream>
+#include "bench_cache.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/penumbra.h"
 #include "penumbra/text.h"
@@ -44,19 +45,6 @@ struct Run {
   std::string name;
   double seconds = 0, tests_per_pixel = 0, rmse = 0, relative = 0, majors = 0;
 };
-
-std::string read_text_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-uint64_t fnv1a(const std::string& s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
 
 RenderResult render_at(const Scene& scene, const IntegratorSettings& settings, int size,
                        const Options& o) {
@@ -87,11 +75,10 @@ struct Reference {
   double mean = 0;  // of the image's R, G, B
 };
 Reference reference(const std::string& path, const Scene& scene, int size, const Options& o) {
-  const std::string key = read_text_file(path) + "|" + std::to_string(size) + "|" +
+  const std::string key = bench::read_text(path) + "|" + std::to_string(size) + "|" +
                           std::to_string(o.reference) + "|many-lights-v1";
-  char hash[17];
-  std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)fnv1a(key));
-  const std::string base = o.cache + "/" + fs::path(path).stem().string() + "-" + hash;
+  const std::string base =
+      o.cache + "/" + fs::path(path).stem().string() + "-" + bench::cache_key(key);
   Reference r;
   if (!fs::exists(base + ".exr") || !fs::exists(base + "-quarter.exr")) {
     std::fprintf(stderr, "  reference (%d samples per light)...\n", o.reference);

@@ -18,6 +18,7 @@
 #include <map>
 #include <sstream>
 
+#include "bench_cache.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/color/output_transform.h"
 #include "penumbra/penumbra.h"
@@ -114,19 +115,7 @@ std::string sweep_svg(const std::vector<std::pair<double, double>>& brute,
   return s.str();
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-uint64_t fnv1a(const std::string& s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
+using bench::read_text;
 
 std::vector<Variant> variants() {
   auto adaptive = [](std::function<void(IntegratorSettings&)> edit) {
@@ -370,13 +359,12 @@ Image reference_image(const SceneBench& b, const std::string& text, const Option
                       const Plan& plan) {
   const std::string key =
       text + "|" + std::to_string(plan.res) + "|" + std::to_string(plan.ref_spp) + "|ref-v1";
-  char hash[17];
-  std::snprintf(hash, sizeof hash, "%016llx", (unsigned long long)fnv1a(key));
-  const std::string ref_path = o.cache + "/" + b.name + "-" + hash + ".exr";
+  const std::string ref_path = o.cache + "/" + b.name + "-" + bench::cache_key(key) + ".exr";
   if (fs::exists(ref_path)) return color::read_exr(ref_path);
   std::fprintf(stderr, "  reference (%d samples)...\n", plan.ref_spp);
   Variant v{"reference", "", {}};
-  v.settings.type = "brute", v.settings.set("light_samples", int64_t(plan.ref_spp)), v.settings.seed = 4242;
+  v.settings.type = "brute", v.settings.set("light_samples", int64_t(plan.ref_spp)),
+  v.settings.seed = 4242;
   Image reference = render_run(b.scene, v, o, plan.res).image;
   color::write_exr(ref_path, reference);
   return reference;

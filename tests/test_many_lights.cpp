@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -63,6 +64,16 @@ Scene many_light_scene(int lights, int size) {
   s.camera.position = {0, 4, 0};
   s.lights = scattered_lights(lights, 7, 16);
   return s;
+}
+
+// Brute force with every light, `samples` per light, one camera sample per pixel.
+Image brute_reference(const Scene& scene, int samples, std::optional<uint64_t> seed = {}) {
+  RenderParams ref;
+  ref.settings.type = "brute";
+  ref.settings.set("light_samples", samples);
+  ref.settings.seed = seed;
+  ref.pixel_samples = 1;
+  return render(scene, ref).image;
 }
 
 double image_sum(const Image& image) {
@@ -133,14 +144,9 @@ TEST_CASE("the light selection's tail is unbiased: the mean of many seeds conver
   // differs is the tail's noise only. A large tail and clusters, so that most light goes through
   // the tail's picks; every light type is in the tree.
   const Scene scene = many_light_scene(24, 12);
-  RenderParams ref;
-  ref.settings.type = "brute";
-  ref.settings.set("light_samples", 1024);
-  ref.pixel_samples = 1;
-  const Image reference = render(scene, ref).image;
-  ref.settings.seed = 5;
+  const Image reference = brute_reference(scene, 1024);
   const double ref_noise =
-      compare_images(render(scene, ref).image, reference).rmse / std::sqrt(2.0);
+      compare_images(brute_reference(scene, 1024, 5), reference).rmse / std::sqrt(2.0);
 
   RenderParams p;
   p.settings.type = "brute";
@@ -215,11 +221,7 @@ TEST_CASE("with one light the light selection changes nothing", "[many-lights]")
 TEST_CASE("with many lights the selection spends fewer tests for the same picture",
           "[many-lights]") {
   const Scene scene = many_light_scene(64, 32);
-  RenderParams ref;
-  ref.settings.type = "brute";
-  ref.settings.set("light_samples", 256);
-  ref.pixel_samples = 1;
-  const Image reference = render(scene, ref).image;
+  const Image reference = brute_reference(scene, 256);
   RenderParams p;
   p.pixel_samples = 1;
   p.settings.set("light_selection", false);

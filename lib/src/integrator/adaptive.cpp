@@ -144,12 +144,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         for (size_t l = ws.first; l < ws.end; ++l) {
           const LightResult& r = ws.result(i, l);
           if (r.rep >= 0) {
-            // A cluster: its unoccluded light times its representative's visible share.
-            const Vec3 cluster = selection.rep_unoccluded[size_t(r.rep)];
             const float seen = r.total > 0 ? float(std::clamp(r.visible / r.total, 0.0, 1.0)) : 1;
-            d.irradiance += cluster * seen;
-            d.unoccluded += luminance(cluster);
-            d.visible += luminance(cluster) * seen;
+            add_cluster(selection.rep_unoccluded[size_t(r.rep)], seen, d);
             continue;
           }
           const Vec3 scale = lights_[l]->irradiance_scale();
@@ -251,37 +247,28 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // tail's); the major ones start from the factor the selection computed.
   void take_selection(Workspace& ws, const Selection& selection) const {
     const int points = ws.grid.width * ws.grid.height;
+    // Opens light l of point i for solving, from the factor the selection computed.
+    auto open = [&](int i, size_t l, double total, bool coarse, int32_t rep) {
+      if (l < ws.first || l >= ws.end) return;
+      LightResult& r = ws.result(i, l);
+      // A representative below the horizon stays solved: its cluster counts as seen.
+      r.solved = rep >= 0 && !(total > 0);
+      r.preset = true;
+      r.coarse = coarse;
+      r.total = std::max(0.0, total);
+      r.rep = rep;
+    };
     for (int i = 0; i < points; ++i) {
       if (!ws.point(i).valid) continue;
-      for (uint32_t k = selection.offset[size_t(i)]; k < selection.offset[size_t(i) + 1]; ++k) {
-        const size_t l = selection.light[k];
-        if (l < ws.first || l >= ws.end) continue;
-        LightResult& r = ws.result(i, l);
-        r.solved = false;
-        r.preset = true;
-        r.total = selection.factor[k];
-      }
-      for (uint32_t k = selection.minor_offset[size_t(i)];
-           k < selection.minor_offset[size_t(i) + 1]; ++k) {
-        const size_t l = selection.minor[k];
-        if (l < ws.first || l >= ws.end) continue;
-        LightResult& r = ws.result(i, l);
-        r.solved = false;
-        r.preset = r.coarse = true;
-        r.total = selection.minor_factor[k];
-      }
-      for (uint32_t k = selection.rep_offset[size_t(i)]; k < selection.rep_offset[size_t(i) + 1];
-           ++k) {
-        const size_t l = selection.rep[k];
-        if (l < ws.first || l >= ws.end) continue;
-        LightResult& r = ws.result(i, l);
-        r.solved = !(selection.rep_factor[k] > 0);  // below the horizon: the cluster counts as seen
-        // At the coarsest setting: solving it in full measured no better, the representative's
-        // view standing for the cluster's is the larger error.
-        r.preset = r.coarse = true;
-        r.total = std::max(0.0, selection.rep_factor[k]);
-        r.rep = int32_t(k);
-      }
+      const size_t p = size_t(i);
+      for (uint32_t k = selection.offset[p]; k < selection.offset[p + 1]; ++k)
+        open(i, selection.light[k], selection.factor[k], false, -1);
+      for (uint32_t k = selection.minor_offset[p]; k < selection.minor_offset[p + 1]; ++k)
+        open(i, selection.minor[k], selection.minor_factor[k], true, -1);
+      // Representatives at the coarsest setting: solving them in full measured no better, the
+      // representative's view standing for the cluster's is the larger error.
+      for (uint32_t k = selection.rep_offset[p]; k < selection.rep_offset[p + 1]; ++k)
+        open(i, selection.rep[k], selection.rep_factor[k], true, int32_t(k));
     }
   }
 

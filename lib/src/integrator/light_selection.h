@@ -117,6 +117,14 @@ struct Selection {
   std::vector<uint64_t> seed;  ///< each point's seed for its tail
 };
 
+/// Adds a cluster solved through its representative to `d`: the cluster's unoccluded light times
+/// the representative's visible share `seen`.
+inline void add_cluster(Vec3 unoccluded, double seen, DirectLight& d) {
+  d.irradiance += unoccluded * float(seen);
+  d.unoccluded += luminance(unoccluded);
+  d.visible += float(luminance(unoccluded) * seen);
+}
+
 class LightSelector {
  public:
   LightSelector(const std::vector<std::unique_ptr<lights::LightModel>>& models,

@@ -75,19 +75,15 @@ class MonteCarloEstimator final : public DirectLightEstimator {
         }
         if (select)
           for (uint32_t k = selection.rep_offset[i]; k < selection.rep_offset[i + 1]; ++k) {
-            // A cluster: its unoccluded light times its representative's visible share.
-            const Vec3 cluster = selection.rep_unoccluded[k];
             double seen = 1;
             if (selection.rep_factor[k] > 0) {
               const uint32_t r = selection.rep[k];
-              const SampledVisibility v = sample_visibility(
-                  *models_[r], p, mix64(point_seed ^ (0x51ed27u + r)),
-                  std::max(1, params_.samples / 8), rays_, counters.queries, &d.visibility_tests);
-              seen = v.fraction();
+              seen = sample_visibility(*models_[r], p, mix64(point_seed ^ (0x51ed27u + r)),
+                                       std::max(1, params_.samples / 8), rays_, counters.queries,
+                                       &d.visibility_tests)
+                         .fraction();
             }
-            d.irradiance += cluster * float(seen);
-            d.unoccluded += luminance(cluster);
-            d.visible += float(luminance(cluster) * seen);
+            add_cluster(selection.rep_unoccluded[k], seen, d);
           }
         if (select)
           selector_->add_tail(p, i, selection, rays_, counters.queries, counters.named, d);

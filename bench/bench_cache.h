@@ -1,0 +1,33 @@
+#pragma once
+// What the benchmark programs share to cache their references: a file's text and the key a
+// cached render is named by.
+
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "penumbra/error.h"
+
+namespace penumbra::bench {
+
+/// The whole file; throws InputError when it cannot be read.
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// 16 hex digits of FNV-1a over `key`: the name of a cached render made from it.
+inline std::string cache_key(const std::string& key) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : key) h = (h ^ c) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)h);
+  return hex;
+}
+
+}  // namespace penumbra::bench
