@@ -104,7 +104,8 @@ nlohmann::json stats_json(const RenderStats& s, double load, const LoadTimes& lo
       {"thread_seconds",
        {{"tracing", s.trace_thread_seconds},
         {"shadow_rays", s.shadow_thread_seconds},
-        {"estimating", s.estimate_thread_seconds}}},
+        {"estimating", s.estimate_thread_seconds},
+        {"shafts", double(s.counter("shaft_nanoseconds")) * 1e-9}}},
       {"ns_per_visibility_test", s.ns_per_visibility_test()},
       {"warnings", s.warnings}};
   // Occlusion queries by width, and how full they went out.

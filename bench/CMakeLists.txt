@@ -29,3 +29,7 @@ target_compile_definitions(sky_bench PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOUR
 add_executable(many_lights many_lights.cpp)
 target_link_libraries(many_lights PRIVATE penumbra penumbra_color)
 target_compile_definitions(many_lights PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Lit, umbra and penumbra pixels: where each variant's visibility tests go.
+add_executable(visibility_classes visibility_classes.cpp)
+target_link_libraries(visibility_classes PRIVATE penumbra penumbra_color)

@@ -1,6 +1,6 @@
 #pragma once
-// What the benchmark programs share to cache their references: a file's text and the key a
-// cached render is named by.
+// What the benchmark programs share to cache their references: a file's text, a bench scene's
+// text (with the small dragon for a quick run) and the key a cached render is named by.
 
 #include <cstdint>
 #include <cstdio>
@@ -19,6 +19,19 @@ inline std::string read_text(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// A bench scene file's text; with `quick`, the small dragon in data/ stands in for the one
+/// bench/fetch-assets fetches.
+inline std::string scene_text(const std::string& path, bool quick) {
+  std::string text = read_text(path);
+  if (quick) {
+    const std::string big = "../../../bench/assets/dragon_vrip.ply",
+                      small = "../../meshes/dragon_vrip_res4.ply";
+    for (size_t at; (at = text.find(big)) != std::string::npos;)
+      text.replace(at, big.size(), small);
+  }
+  return text;
 }
 
 /// 16 hex digits of FNV-1a over `key`: the name of a cached render made from it.

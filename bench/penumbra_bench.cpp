@@ -342,18 +342,6 @@ void write_preamble(std::ostream& md, const Options& o, const Plan& plan) {
   md << "\n";
 }
 
-// The scene file's text; with --quick, the small dragon stands in for the fetched one.
-std::string scene_text(const std::string& path, bool quick) {
-  std::string text = read_text(path);
-  if (quick) {
-    const std::string big = "../../../bench/assets/dragon_vrip.ply",
-                      small = "../../meshes/dragon_vrip_res4.ply";
-    for (size_t at; (at = text.find(big)) != std::string::npos;)
-      text.replace(at, big.size(), small);
-  }
-  return text;
-}
-
 // The converged reference, cached under a hash of everything that determines it.
 Image reference_image(const SceneBench& b, const std::string& text, const Options& o,
                       const Plan& plan) {
@@ -524,7 +512,7 @@ void write_pictures(std::ostream& md, const SceneBench& b, const Run& brute, con
 
 void bench_scene(std::ostream& md, const std::string& name, const Options& o, const Plan& plan) {
   const std::string path = std::string("data/scenes/bench/") + name + ".json";
-  const std::string text = scene_text(path, o.quick);
+  const std::string text = bench::scene_text(path, o.quick);
   SceneBench b;
   b.name = name;
   const Stopwatch load;

@@ -3,7 +3,8 @@
 
 Runs `penumbra render` on each scene with the adaptive integrator and brute force (100 samples),
 back to back, and prints a markdown table of the phases (`--stats`: load and its parts, build,
-render, output), the tracing/estimating split of the render's thread-seconds, the cost of a
+render, output), the tracing/estimating split of the render's thread-seconds (and the shaft
+tests' part of estimating), the cost of a
 visibility test and how full the 16-wide queries went out. Wall time is the process's, measured
 here. With --before, an older build runs each configuration right after this one, so the two
 are compared side by side on a shared machine.
@@ -64,6 +65,7 @@ def row(label, s):
     return (f"| {label} | {s['wall']:.3f} | {load} | {sec['build']:.3f} "
             f"| {sec['render']:.3f} | {sec['output']:.3f} "
             f"| {threads['tracing']:.2f} | {shadow:.2f} | {threads['estimating']:.2f} "
+            f"| {threads.get('shafts', 0):.2f} "
             f"| {threads['estimating'] / threads['tracing']:.2f} "
             f"| {s['visibility_tests_per_pixel']:.1f} | {s['ns_per_visibility_test']:.0f} "
             f"| {occupancy} |")
@@ -84,10 +86,12 @@ def main():
     binaries = [("now", a.penumbra)] + ([("before", a.before)] if a.before else [])
     print(f"{a.size}x{a.size}, median of {a.repeat} (by wall time); seconds. load (parse/checks/"
           "transfer/prepare); tracing = thread-seconds in Embree, shadow = its occlusion part; "
-          "ns/test = shadow thread-ns per visibility test; occ. = 16-wide lane occupancy.\n")
+          "shafts = the part of estimating that proved regions lit (shaft tests and the proven points' "
+          "closed forms); ns/test = shadow thread-ns per visibility test; occ. = 16-wide lane "
+          "occupancy.\n")
     print("| scene, integrator, build | wall | load | build | render | output | tracing "
-          "| shadow | estimating | est./trace | tests/px | ns/test | occ. |")
-    print("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "| shadow | estimating | shafts | est./trace | tests/px | ns/test | occ. |")
+    print("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     with tempfile.TemporaryDirectory() as work:
         for scene in scenes:
             path = scene_path(scene)

@@ -7,8 +7,10 @@
 #include <cmath>
 
 #include "ground_scene.h"
+#include "integrator/adaptive_params.h"
 #include "penumbra/irradiance.h"
 #include "penumbra/metrics.h"
+#include "penumbra/parameters.h"
 #include "penumbra/render.h"
 #include "penumbra/scene_loader.h"
 
@@ -145,9 +147,66 @@ TEST_CASE("shaft culling proves lit blocks without rays and changes no pixel",
     CHECK(on.image.at(c).values == off.image.at(c).values);
   }
   // And where geometry is in the way, nothing is proven: a tile-size change changes nothing.
-  p.tile_size = 32;
+  p.tile_size = 64;
   const RenderResult big_tiles = render(scene, p);
   CHECK(big_tiles.image.at("visibility.tests").values == on.image.at("visibility.tests").values);
+}
+
+namespace {
+
+std::string used_parameter(const RenderStats& stats, const std::string& key) {
+  for (const auto& [k, v] : stats.parameters)
+    if (k == key) return parameter_text(v);
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("shafts down to single points miss no small occluder and prove most lit points",
+          "[adaptive][shaft]") {
+  // 400 pebbles under a small light: shadows smaller than a 4x4 block, next to lit ground.
+  const Scene scene = load_scene(PENUMBRA_TEST_DATA_DIR "/scenes/bench/pebbles-small-light.json");
+  RenderParams p;
+  p.width = 128, p.height = 128;
+  p.pixel_samples = 1;
+  p.settings.set("shaft_culling", "off");
+  const RenderResult off = render(scene, p);
+  p.settings.set("shaft_culling", "on");
+  const RenderResult on = render(scene, p);
+  for (const char* c : {"R", "G", "B", "visibility.fraction"}) {
+    INFO(c);
+    CHECK(on.image.at(c).values == off.image.at(c).values);
+  }
+  // Most points are lit; shafts prove most of them, and the tests fall by more than half.
+  CHECK(on.stats.counter("proven_lit_points") > uint64_t(p.width.value() * *p.height) / 2);
+  CHECK(2 * on.stats.visibility_tests < off.stats.visibility_tests);
+  // The same counts from other tiles and threads.
+  p.tile_size = 96, p.threads = 1;
+  const RenderResult other = render(scene, p);
+  CHECK(other.stats.visibility_tests == on.stats.visibility_tests);
+  CHECK(other.stats.counter("proven_lit_points") == on.stats.counter("proven_lit_points"));
+}
+
+TEST_CASE("shaft culling is on by default where the scene is large enough for it to pay",
+          "[adaptive][shaft]") {
+  using integrator::AdaptiveParams;
+  CHECK_FALSE(AdaptiveParams::shafts_pay(10000, 1 << 20, 1));  // rays cheaper than shafts
+  CHECK(AdaptiveParams::shafts_pay(32000, 1 << 20, 1));
+  CHECK_FALSE(AdaptiveParams::shafts_pay(871000, 384 * 384, 1));  // the tree outweighs the image
+  CHECK(AdaptiveParams::shafts_pay(871000, 1 << 20, 1));
+  // The choice made is the one the statistics report; a scene file's true still means on.
+  const Scene pebbles =
+      load_scene(PENUMBRA_TEST_DATA_DIR "/scenes/bench/pebbles-small-light.json");  // 32k
+  RenderParams p;
+  p.pixel_samples = 1;
+  p.width = 192, p.height = 192;
+  CHECK(used_parameter(render(pebbles, p).stats, "shaft_culling") == "on");
+  p.width = 64, p.height = 64;  // 2 x 4096 pixels < 32k triangles
+  CHECK(used_parameter(render(pebbles, p).stats, "shaft_culling") == "off");
+  const Scene bunny = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj");
+  CHECK(used_parameter(render(bunny, p).stats, "shaft_culling") == "off");
+  p.settings.set("shaft_culling", true);
+  CHECK(used_parameter(render(bunny, p).stats, "shaft_culling") == "on");
 }
 
 TEST_CASE("on a grille of thin bars the adaptive estimate converges to the reference",

@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <cmath>
 #include <random>
 #include <set>
@@ -12,6 +14,7 @@
 #include "integrator/sample_cache.h"
 #include "integrator/sampler.h"
 #include "integrator/shaft.h"
+#include "penumbra/scene_loader.h"
 #include "square_scene.h"
 
 using namespace penumbra;
@@ -246,4 +249,112 @@ TEST_CASE("the occluder tree finds a triangle in a region, and only there", "[sh
   CHECK(tree.any(hit, &visited));
   CHECK_FALSE(tree.any(miss));
   CHECK(visited > 0);
+}
+
+namespace {
+
+// Does the segment from o to l cross triangle (a, b, c)? (Moller-Trumbore.)
+bool segment_hits(Vec3 o, Vec3 l, Vec3 a, Vec3 b, Vec3 c) {
+  const Vec3 d = l - o, e1 = b - a, e2 = c - a, p = cross(d, e2);
+  const float det = dot(e1, p);
+  if (std::fabs(det) < 1e-12f) return false;
+  const Vec3 t = o - a;
+  const float u = dot(t, p) / det;
+  if (u < 0 || u > 1) return false;
+  const Vec3 q = cross(t, e1);
+  const float v = dot(d, q) / det;
+  if (v < 0 || u + v > 1) return false;
+  const float s = dot(e2, q) / det;
+  return s > 0 && s < 1;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "one receiver's shaft is the pyramid of its rays: it never drops a triangle a ray "
+    "crosses, and drops most of the rest",
+    "[shaft]") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1, 1), t01(0, 1);
+  int culled = 0, outside = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const ShadingPoint p =
+        receiver({u(rng), 0, u(rng)}, normalize(Vec3{u(rng) * 0.3f, 1, u(rng) * 0.3f}));
+    const std::vector<const ShadingPoint*> refs = {&p};
+    const Vec3 corner{u(rng) * 2, 3 + u(rng), u(rng) * 2};
+    const Vec3 eu{0.2f + t01(rng), 0, 0}, ev{0, 0, 0.2f + t01(rng)};
+    const std::vector<Vec3> hull = {corner, corner + eu, corner + eu + ev, corner + ev};
+    const Shaft shaft(refs, hull);
+    INFO("trial " << trial);
+    for (int k = 0; k < 40; ++k) {
+      // A small triangle somewhere between the receiver and the light, often near the rays.
+      const Vec3 l = corner + eu * t01(rng) + ev * t01(rng);
+      const Vec3 centre = lerp(p.shadow_origin, l, t01(rng)) + Vec3{u(rng), u(rng), u(rng)} * 0.3f;
+      const Vec3 a = centre + Vec3{u(rng), u(rng), u(rng)} * 0.1f,
+                 b = centre + Vec3{u(rng), u(rng), u(rng)} * 0.1f,
+                 c = centre + Vec3{u(rng), u(rng), u(rng)} * 0.1f;
+      bool crossed = false;
+      for (int r = 0; r < 400 && !crossed; ++r)
+        crossed = segment_hits(p.shadow_origin, corner + eu * t01(rng) + ev * t01(rng), a, b, c);
+      if (crossed) {
+        REQUIRE(shaft.may_block(a, b, c));
+      } else {
+        ++outside;
+        culled += !shaft.may_block(a, b, c);
+      }
+    }
+  }
+  // Triangles no sampled ray crossed: most are outside the pyramid, and are culled.
+  INFO(culled << " of " << outside);
+  CHECK(culled > outside * 3 / 4);
+}
+
+TEST_CASE("a receiver's neighbours on its own surface do not count as occluders", "[shaft]") {
+  // A point of a gently curved (concave) surface: the triangles around it rise a little above
+  // its tangent plane, but every ray to the light leaves above them.
+  const ShadingPoint p = receiver({0, 0, 0}, {0, 1, 0});
+  const std::vector<const ShadingPoint*> refs = {&p};
+  const std::vector<Vec3> hull = {
+      {-0.5f, 4, -0.5f}, {0.5f, 4, -0.5f}, {0.5f, 4, 0.5f}, {-0.5f, 4, 0.5f}};
+  const Shaft shaft(refs, hull);
+  for (int i = 0; i < 8; ++i) {
+    const float a0 = float(i) * 0.785398f, a1 = a0 + 0.785398f;
+    const Vec3 v0{0.01f * std::cos(a0), 2e-4f, 0.01f * std::sin(a0)};
+    const Vec3 v1{0.01f * std::cos(a1), 2e-4f, 0.01f * std::sin(a1)};
+    CHECK_FALSE(shaft.may_block({0, 0, 0}, v0, v1));
+  }
+  // A blade standing up beside the point, into the rays' pyramid, does count.
+  CHECK(shaft.may_block({0.001f, 0, 0}, {0.001f, 0.05f, 0}, {0.003f, 0.05f, 0.001f}));
+}
+
+TEST_CASE("the occluder tree's candidate list is every triangle the query may block", "[shaft]") {
+  const Scene scene = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj");
+  backend::OccluderTree tree(scene);
+  struct SlabQuery final : backend::RegionQuery {
+    float lo, hi;
+    bool may_overlap(const Bounds3& b) const override { return b.hi.y >= lo && b.lo.y <= hi; }
+    bool may_block(Vec3 a, Vec3 b, Vec3 c) const override {
+      return std::max({a.y, b.y, c.y}) >= lo && std::min({a.y, b.y, c.y}) <= hi;
+    }
+  };
+  const TriangleMesh& mesh =
+      std::max_element(scene.meshes.begin(), scene.meshes.end(), [](const auto& a, const auto& b) {
+        return a.mesh.triangle_count() < b.mesh.triangle_count();
+      })->mesh;  // the bunny, not the ground
+  float top = -INFINITY, bottom = INFINITY;
+  for (Vec3 v : mesh.positions) top = std::max(top, v.y), bottom = std::min(bottom, v.y);
+  SlabQuery slab;
+  slab.lo = bottom + 0.50f * (top - bottom), slab.hi = bottom + 0.52f * (top - bottom);
+  size_t expected = 0;
+  for (const auto& t : mesh.triangles)
+    expected += slab.may_block(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]);
+  REQUIRE(expected > 20);
+  std::vector<backend::Triangle> out;
+  uint64_t visited = 0;
+  REQUIRE(tree.collect(slab, expected, UINT64_MAX, out, &visited));
+  CHECK(out.size() == expected);
+  for (const backend::Triangle& t : out) CHECK(slab.may_block(t.a, t.b, t.c));
+  // One more than allowed, or too many nodes to visit: incomplete, never a wrong "empty".
+  CHECK_FALSE(tree.collect(slab, expected - 1, UINT64_MAX, out));
+  CHECK_FALSE(tree.collect(slab, expected, visited / 2, out));
 }

@@ -18,9 +18,11 @@ struct Node {
   bool leaf = false;
 };
 
+// Four children a node: half the depth of a binary tree, so fewer boxes to test on the way down.
+constexpr unsigned kBranches = 4;
 struct Inner : Node {
-  Bounds3 bounds[2];
-  const Node* child[2] = {nullptr, nullptr};
+  Bounds3 bounds[kBranches];
+  const Node* child[kBranches] = {};
   int children = 0;
 };
 
@@ -29,6 +31,7 @@ struct Leaf : Node {
   static constexpr int kMax = 8;
   int count = 0;
   uint32_t mesh[kMax], first[kMax];
+  Bounds3 box[kMax];  // each cluster's: most are culled here, before their triangles
 };
 
 Bounds3 to_bounds(const RTCBounds& b) {
@@ -41,19 +44,19 @@ Bounds3 to_bounds(const RTCBounds& b) {
 void* create_node(RTCThreadLocalAllocator alloc, unsigned int children, void*) {
   void* p = rtcThreadLocalAlloc(alloc, sizeof(Inner), 16);
   auto* node = new (p) Inner;
-  node->children = int(std::min(children, 2u));
+  node->children = int(std::min(children, kBranches));
   return node;
 }
 
 void set_children(void* node, void** children, unsigned int count, void*) {
   auto* inner = static_cast<Inner*>(node);
-  for (unsigned i = 0; i < count && i < 2; ++i)
+  for (unsigned i = 0; i < count && i < kBranches; ++i)
     inner->child[i] = static_cast<const Node*>(children[i]);
 }
 
 void set_bounds(void* node, const RTCBounds** bounds, unsigned int count, void*) {
   auto* inner = static_cast<Inner*>(node);
-  for (unsigned i = 0; i < count && i < 2; ++i) inner->bounds[i] = to_bounds(*bounds[i]);
+  for (unsigned i = 0; i < count && i < kBranches; ++i) inner->bounds[i] = to_bounds(*bounds[i]);
 }
 
 void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims, size_t count,
@@ -63,7 +66,9 @@ void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims,
   leaf->leaf = true;
   leaf->count = int(std::min<size_t>(count, Leaf::kMax));
   for (int i = 0; i < leaf->count; ++i)
-    leaf->mesh[i] = prims[i].geomID, leaf->first[i] = prims[i].primID;
+    leaf->mesh[i] = prims[i].geomID, leaf->first[i] = prims[i].primID,
+    leaf->box[i].lo = {prims[i].lower_x, prims[i].lower_y, prims[i].lower_z},
+    leaf->box[i].hi = {prims[i].upper_x, prims[i].upper_y, prims[i].upper_z};
   return leaf;
 }
 
@@ -118,7 +123,7 @@ OccluderTree::OccluderTree(const Scene& scene) : impl_(std::make_unique<Impl>(sc
   RTCBuildArguments args = rtcDefaultBuildArguments();
   args.byteSize = sizeof(args);
   args.buildQuality = RTC_BUILD_QUALITY_LOW;  // Morton: boxes good enough for culling, fast
-  args.maxBranchingFactor = 2;
+  args.maxBranchingFactor = kBranches;
   args.maxDepth = 64;
   args.minLeafSize = 1;
   args.maxLeafSize = Leaf::kMax;
@@ -137,27 +142,37 @@ OccluderTree::OccluderTree(const Scene& scene) : impl_(std::make_unique<Impl>(sc
 
 OccluderTree::~OccluderTree() = default;
 
-bool OccluderTree::any(const RegionQuery& query, uint64_t* visited) const {
-  const Node* root = impl_->root;
-  if (!root || !query.may_overlap(impl_->bounds)) return false;
+// Depth first through the boxes `query` may overlap, handing each triangle it may block to
+// `take`, until `take` says stop (returns true). Returns true when stopped.
+template <class Take>
+bool OccluderTree::descend(const RegionQuery& query, uint64_t max_nodes, uint64_t* visited,
+                           Take&& take) const {
+  const Impl& impl = *impl_;
+  const Node* root = impl.root;
+  if (!root || !query.may_overlap(impl.bounds)) return false;
   const Node* stack[128];
   int top = 0;
   stack[top++] = root;
   uint64_t nodes = 0;
-  bool found = false;
-  while (top > 0 && !found) {
+  bool stopped = false;
+  while (top > 0 && !stopped) {
     const Node* node = stack[--top];
-    ++nodes;
+    if (++nodes > max_nodes) {
+      stopped = true;
+      break;
+    }
     if (node->leaf) {
       const auto* leaf = static_cast<const Leaf*>(node);
-      for (int i = 0; i < leaf->count && !found; ++i) {
-        const TriangleMesh& mesh = impl_->scene.meshes[leaf->mesh[i]].mesh;
-        const size_t end =
-            std::min(mesh.triangle_count(), size_t(leaf->first[i]) + kClusterTriangles);
-        for (size_t t = leaf->first[i]; t < end && !found; ++t) {
+      for (int i = 0; i < leaf->count && !stopped; ++i) {
+        if (!query.may_overlap(leaf->box[i])) continue;
+        const TriangleMesh& mesh = impl.scene.meshes[leaf->mesh[i]].mesh;
+        const size_t end = std::min(mesh.triangle_count(),
+                                    size_t(leaf->first[i]) + OccluderTree::kClusterTriangles);
+        for (size_t t = leaf->first[i]; t < end && !stopped; ++t) {
           const auto& tri = mesh.triangles[t];
-          found = query.may_block(mesh.positions[tri[0]], mesh.positions[tri[1]],
-                                  mesh.positions[tri[2]]);
+          const Vec3 a = mesh.positions[tri[0]], b = mesh.positions[tri[1]],
+                     c = mesh.positions[tri[2]];
+          if (query.may_block(a, b, c)) stopped = take(Triangle{a, b, c});
         }
       }
       continue;
@@ -165,12 +180,29 @@ bool OccluderTree::any(const RegionQuery& query, uint64_t* visited) const {
     const auto* inner = static_cast<const Inner*>(node);
     for (int i = 0; i < inner->children; ++i)
       if (inner->child[i] && query.may_overlap(inner->bounds[i])) {
-        if (top == 128) return true;  // deeper than expected: say "maybe", never miss
+        if (top == 128) {  // deeper than expected: say "maybe", never miss
+          stopped = true;
+          break;
+        }
         stack[top++] = inner->child[i];
       }
   }
   if (visited) *visited += nodes;
-  return found;
+  return stopped;
+}
+
+bool OccluderTree::any(const RegionQuery& query, uint64_t* visited) const {
+  return descend(query, UINT64_MAX, visited, [](const Triangle&) { return true; });
+}
+
+bool OccluderTree::collect(const RegionQuery& query, size_t cap, uint64_t max_nodes,
+                           std::vector<Triangle>& out, uint64_t* visited) const {
+  out.clear();
+  const bool overflow = descend(query, max_nodes, visited, [&](const Triangle& t) {
+    out.push_back(t);
+    return out.size() > cap;
+  });
+  return !overflow;
 }
 
 }  // namespace penumbra::backend

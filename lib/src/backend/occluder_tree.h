@@ -4,12 +4,15 @@
 // BVH. Built with Embree's BVH builder (rtcBuildBVH) into nodes of Penumbra's own: Embree's
 // scene BVH answers rays, not regions.
 //
-// Leaves hold clusters of a few consecutive triangles of one mesh (mesh files are written in
-// spatially coherent order, and a cluster's box is only ever a conservative bound of what it
-// holds): a quarter of the build's memory of one entry a triangle.
+// Leaves hold clusters of 16 consecutive triangles of one mesh, each with its box (mesh files are
+// written in spatially coherent order, and a cluster's box is only ever a conservative bound of
+// what it holds). Clusters, not triangles, are what Embree sorts: the 871k-triangle dragon's tree
+// builds in 0.07 s (0.24 s with clusters of 4), and the clusters' boxes in the leaves keep the
+// queries as selective. Nodes have four children.
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "penumbra/math.h"
 #include "penumbra/scene.h"
@@ -26,9 +29,14 @@ class RegionQuery {
   virtual bool may_block(Vec3 a, Vec3 b, Vec3 c) const = 0;
 };
 
+/// A triangle by its corners, as a candidate list holds it.
+struct Triangle {
+  Vec3 a, b, c;
+};
+
 class OccluderTree {
  public:
-  static constexpr int kClusterTriangles = 4;
+  static constexpr int kClusterTriangles = 16;
   /// Builds the hierarchy over every mesh of `scene`, which must outlive it. Throws Error.
   explicit OccluderTree(const Scene& scene);
   ~OccluderTree();
@@ -38,8 +46,16 @@ class OccluderTree {
   /// True when some triangle may matter to `query`: descends through the boxes it may overlap
   /// down to the triangles. Adds the nodes it visited to `*visited` when given.
   bool any(const RegionQuery& query, uint64_t* visited = nullptr) const;
+  /// Every triangle that may matter to `query`, into `out` (cleared first): the candidate list
+  /// that queries inside this one can test instead of the tree. False when there are more than
+  /// `cap`, or when finding them would visit more than `max_nodes` nodes: then `out` holds
+  /// some of them.
+  bool collect(const RegionQuery& query, size_t cap, uint64_t max_nodes, std::vector<Triangle>& out,
+               uint64_t* visited = nullptr) const;
 
  private:
+  template <class Take>
+  bool descend(const RegionQuery& query, uint64_t max_nodes, uint64_t* visited, Take&& take) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -34,6 +34,7 @@
 #include "adaptive_params.h"
 #include "direct_light_estimator.h"
 #include "light_selection.h"
+#include "penumbra/stopwatch.h"
 #include "ray_batch.h"
 #include "sample_cache.h"
 #include "sampled_visibility.h"
@@ -59,12 +60,19 @@ enum Counter {
   kShaftTests,          // shafts tested (regions x lights)
   kProvenLitPoints,     // points x lights an empty shaft proved lit (no rays)
   kShaftNodes,          // occluder-tree nodes the shaft tests visited
+  kShaftNanoseconds,    // thread-nanoseconds the shaft tests took (not deterministic)
+  kTestsInitial,        // visibility tests of the initial patches' samples
+  kTestsSplit,          // ... of the samples of splits down to max_depth
+  kTestsNoise,          // ... of the splits past max_depth that the noise measure asked for
+  kTestsProbes,         // ... of the thin-occluder guard's probes
+  kTestsFallback,       // ... of the ratio-estimator fallback
   kCounterCount
 };
 const char* const kCounterNames[kCounterCount] = {
-    "patches_visited",     "subdivisions",      "coherent_packets", "split_packets",
-    "interpolated_points", "classified_points", "complex_points",   "shaft_tests",
-    "proven_lit_points",   "shaft_nodes"};
+    "patches_visited",     "subdivisions",      "coherent_packets",  "split_packets",
+    "interpolated_points", "classified_points", "complex_points",    "shaft_tests",
+    "proven_lit_points",   "shaft_nodes",       "shaft_nanoseconds", "tests_initial",
+    "tests_split",         "tests_noise",       "tests_probes",      "tests_fallback"};
 static_assert(kCounterCount + kSelectionCounterCount <= EstimatorCounters::kMaxNamed);
 
 enum class Status : uint8_t { none, lit, umbra, mixed };
@@ -108,7 +116,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     coarse_.max_depth = 1;
     coarse_.noise_extra_depth = 0;
     coarse_.complex_samples = 0;
-    if (params_.shaft_culling) {
+    if (params_.shaft_culling == ShaftCulling::on) {
       occluders_ = std::make_unique<backend::OccluderTree>(scene);
       for (const auto& light : lights_) hulls_.push_back(light->hull());
     }
@@ -131,7 +139,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       Workspace ws(grid, first, std::min(kLightChunk, L - first), seed, counters, select);
       if (select) take_selection(ws, selection);
       // Reflected points scatter: their shafts are wide and rarely empty, so only camera hits.
-      if (params_.shaft_culling && grid.bounce == 0) prove_lit_regions(ws);
+      if (shafts() && grid.bounce == 0) {
+        const Stopwatch clock;
+        prove_lit_regions(ws);
+        counters.named[kShaftNanoseconds] += uint64_t(clock.seconds() * 1e9);
+      }
       const int B = params_.block_size > 0 ? params_.block_size : 4;
       for (int by = 0; by < grid.height; by += B)
         for (int bx = 0; bx < grid.width; bx += B) {
@@ -188,7 +200,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   // Shaft culling's regions are 16x16 in image coordinates: tiles hold them whole.
   int tile_alignment() const override {
-    return std::max({4, params_.block_size, params_.shaft_culling ? kShaftRegion : 0});
+    return std::max({4, params_.block_size, shafts() ? kShaftRegion : 0});
   }
   std::vector<std::string> counter_names() const override {
     std::vector<std::string> names(std::begin(kCounterNames), std::end(kCounterNames));
@@ -241,6 +253,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     std::vector<Patch> level, next;
     std::vector<uint32_t> patch_samples;            // per patch of the level: its sample indices
     std::vector<const ShadingPoint*> shaft_points;  // a region's unsolved points, for its shaft
+    std::vector<std::vector<backend::Triangle>> shaft_candidates;  // per level of the descent
+    Shaft shaft;                                                   // reused: keeps its storage
   };
 
   // The lights of the chunk that are not major at a point are solved already (they are the
@@ -274,31 +288,53 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   // ---- shafts -------------------------------------------------------------------------------
 
-  static constexpr int kShaftRegion = 16, kShaftSmallest = 8;
+  static constexpr int kShaftRegion = 32, kShaftLevels = 5;  // 32, 16, 8, 4, 1
+  // A region's list of possible occluders holds at most this many triangles; past it, its
+  // quarters ask the tree again.
+  static constexpr size_t kShaftCandidates = 256;
+  // A region's descent of the occluder tree visits at most this many nodes; past it the region
+  // counts as crowded and its quarters try on their own. Shafts that need more cost more than
+  // the rays they would save (measured at 1024x1024: 256 was 3-6% slower on four of the five
+  // bench scenes, unbounded up to twice as slow).
+  static constexpr uint64_t kShaftNodeBudget = 64;
+  // Crowded regions of this size and smaller leave their points to the rays.
+  static constexpr int kShaftSmallest = 8;
 
-  // Every 16x16 region of the tile, for every light: proven lit as a whole, else by 8x8
-  // quarters (a smaller block's shaft is thinner, so it misses more of the geometry near it;
-  // 4x4 quarters measured 3% fewer tests for 5x the tree nodes visited).
+  // Every 32x32 region of the tile, for every light: proven lit as a whole, else by quarters
+  // down to 4x4 blocks and then point by point. A region's shaft collects the triangles that may
+  // block it, and the shafts inside it test only those: the Haines-Wallace candidate list, which
+  // makes a point's own shaft (the pyramid of its rays, exact but for the triangles' own
+  // planes) cost a few hundred plane tests instead of a descent of the tree.
   void prove_lit_regions(Workspace& ws) const {
+    ws.shaft_candidates.resize(kShaftLevels);  // once: the descent points into them
     for (size_t l = ws.first; l < ws.end; ++l)
       for (int y = 0; y < ws.grid.height; y += kShaftRegion)
         for (int x = 0; x < ws.grid.width; x += kShaftRegion)
           prove_lit_down(ws, x, y, std::min(kShaftRegion, ws.grid.width - x),
-                         std::min(kShaftRegion, ws.grid.height - y), kShaftRegion, l);
+                         std::min(kShaftRegion, ws.grid.height - y), kShaftRegion, l, nullptr, 0);
   }
 
-  void prove_lit_down(Workspace& ws, int x0, int y0, int w, int h, int size, size_t l) const {
-    if (prove_lit(ws, x0, y0, w, h, l) || size <= kShaftSmallest) return;
-    const int half = size / 2;
-    for (int y = y0; y < y0 + h; y += half)
-      for (int x = x0; x < x0 + w; x += half)
-        prove_lit_down(ws, x, y, std::min(half, x0 + w - x), std::min(half, y0 + h - y), half, l);
+  void prove_lit_down(Workspace& ws, int x0, int y0, int w, int h, int size, size_t l,
+                      const std::vector<backend::Triangle>* outer, int depth) const {
+    std::vector<backend::Triangle>& candidates = ws.shaft_candidates[size_t(depth)];
+    bool complete = false;
+    if (prove_lit(ws, x0, y0, w, h, l, outer, candidates, complete) || size == 1) return;
+    if (!complete && size <= kShaftSmallest) return;  // crowded: the rays decide
+    const int inner = size > 4 ? size / 2 : 1;
+    for (int y = y0; y < y0 + h; y += inner)
+      for (int x = x0; x < x0 + w; x += inner)
+        prove_lit_down(ws, x, y, std::min(inner, x0 + w - x), std::min(inner, y0 + h - y), inner, l,
+                       complete ? &candidates : nullptr, depth + 1);
   }
 
   // When nothing in the shaft from the region's points to light l can block a ray, they are lit
   // by all of it: the closed form, solved, with no ray. Exactly what tracing would give (every
   // ray would be unblocked), so proofs change no pixel, only what it cost.
-  bool prove_lit(Workspace& ws, int x0, int y0, int w, int h, size_t l) const {
+  // `outer`, when given, holds every triangle that may block an enclosing region; `candidates`
+  // gets those that may block this one (`complete` when they are all there).
+  bool prove_lit(Workspace& ws, int x0, int y0, int w, int h, size_t l,
+                 const std::vector<backend::Triangle>* outer,
+                 std::vector<backend::Triangle>& candidates, bool& complete) const {
     std::vector<const ShadingPoint*>& points = ws.shaft_points;
     points.clear();
     for (int y = y0; y < y0 + h; ++y)
@@ -307,8 +343,23 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           points.push_back(&ws.point(ws.index(x, y)));
     if (points.empty()) return true;
     ++ws.counters.named[kShaftTests];
-    const Shaft shaft(points, hulls_[l]);
-    if (occluders_->any(shaft, &ws.counters.named[kShaftNodes])) return false;
+    Shaft& shaft = ws.shaft;
+    shaft.reset(points, hulls_[l]);
+    if (outer) {
+      candidates.clear();
+      // A single point has no quarters to hand its list to: its first candidate settles it.
+      const bool last = w == 1 && h == 1;
+      for (const backend::Triangle& t : *outer)
+        if (shaft.may_block(t.a, t.b, t.c)) {
+          candidates.push_back(t);
+          if (last) break;
+        }
+      complete = true;
+    } else {
+      complete = occluders_->collect(shaft, kShaftCandidates, kShaftNodeBudget, candidates,
+                                     &ws.counters.named[kShaftNodes]);
+    }
+    if (!complete || !candidates.empty()) return false;
     for (int y = y0; y < y0 + h; ++y)
       for (int x = x0; x < x0 + w; ++x) {
         const int p = ws.index(x, y);
@@ -497,9 +548,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                                            uint32_t(ws.grid.y0 + point / ws.grid.width),
                                            uint32_t(ws.grid.seed_stream() * 64 + l)) ^
                                 0x9e3779b97f4a7c15ull);
+    const uint64_t before = ws.counters.queries.visibility_tests;
     const SampledVisibility v =
         sample_visibility(*lights_[l], p, seed, params_.complex_samples, rays_, ws.counters.queries,
                           &ws.tests[size_t(point)]);
+    ws.counters.named[kTestsFallback] += ws.counters.queries.visibility_tests - before;
     const double f = v.fraction();
     r.visible = r.total * f;
     r.status = f >= 1 ? Status::lit : (f <= 0 ? Status::umbra : Status::mixed);
@@ -625,8 +678,16 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     start_packet(ws, packet, l, ps);
     if (!ps.active) return finish_packet(ws, ps, false);
     make_initial_patches(ws, ps);
+    uint64_t& tests = ws.counters.queries.visibility_tests;
     for (uint32_t level = 1; !ws.level.empty(); ++level) {
+      // Where the tests go: a level's patches all have depth level - 1.
+      const uint64_t before = tests;
       const uint32_t distinct = trace_level_samples(ws, ps, level);
+      ws.counters.named[level == 1                                    ? kTestsInitial
+                        : level - 1 <= uint32_t(ps.params->max_depth) ? kTestsSplit
+                                                                      : kTestsNoise] +=
+          tests - before;
+      const uint64_t before_probes = tests;
       // Occluders thinner than the initial patches, which the corners missed: the packet takes
       // the fallback. Probed from the pivot alone: the packet's points are coherent, so they see
       // the same occluders, and 16 probes cost one ray per probe rather than 16.
@@ -634,9 +695,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           ps.params->complex_probes > 0 &&
           probe_disagreements(ws, packet, LaneMask(1u << ps.pivot), *ps.light, ps.su, ps.tv,
                               ps.per_patch, ps.seed, ps.batch)) {
+        ws.counters.named[kTestsProbes] += tests - before_probes;
         for (int k = 0; k < ps.n; ++k) solve_complex(ws, packet.point[k], l, ps.total[k]);
         return;
       }
+      ws.counters.named[kTestsProbes] += tests - before_probes;
       float level_noise[kMaxLanes] = {};
       if (ps.corner) corner_noise(ws, ps, distinct, level_noise);
       classify_level(ws, ps, level_noise);
@@ -922,6 +985,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   const lights::Environment* sky_;
   std::vector<std::unique_ptr<lights::LightModel>> lights_;
   std::unique_ptr<LightSelector> selector_;
+  bool shafts() const { return occluders_ != nullptr; }
   std::unique_ptr<backend::OccluderTree> occluders_;  // when shaft culling is on
   std::vector<std::vector<Vec3>> hulls_;              // each light's hull, for its shafts
 };
@@ -933,8 +997,14 @@ const Integrator& adaptive_integrator() {
       "adaptive",
       "adaptive patch subdivision: a few shadow rays per patch, analytic patch illumination",
       adaptive_parameters().info(), [](const EstimatorContext& c, const GivenParameters& given) {
-        return std::make_unique<AdaptiveEstimator>(c.scene, c.rays,
-                                                   adaptive_parameters().read(given), c.sky);
+        AdaptiveParams p = adaptive_parameters().read(given);
+        // Decided once per render from the scene and the image, never per tile or rank.
+        if (p.shaft_culling == ShaftCulling::automatic)
+          p.shaft_culling =
+              AdaptiveParams::shafts_pay(c.scene.triangle_count(), c.pixels, c.scene.lights.size())
+                  ? ShaftCulling::on
+                  : ShaftCulling::off;
+        return std::make_unique<AdaptiveEstimator>(c.scene, c.rays, p, c.sky);
       }};
   return i;
 }

@@ -10,6 +10,13 @@
 
 namespace penumbra::integrator {
 
+/// Whether blocks are proven lit by shafts (shaft.h) before any ray.
+enum class ShaftCulling {
+  automatic,  ///< where the scene is large enough for it to pay (AdaptiveParams::shafts_pay)
+  on,
+  off
+};
+
 /// Where the adaptive integrator's visibility samples sit in a patch.
 enum class PatchSamples {
   corner,   ///< on a lattice including the patch corners, shared with neighbouring patches
@@ -58,11 +65,18 @@ struct AdaptiveParams : LightSelectionParams {
   /// the ratio estimator with `complex_samples` samples instead. complex_samples 0 = off.
   int complex_samples = 64;
   int complex_probes = 16;
-  /// Shaft culling: a 16x16 region, else each 8x8 block, whose shaft to a light holds no
-  /// triangle is lit by all of it, proven without a ray (shaft.h). Off by default: it saves
-  /// 20-25% of the tests on the bench scenes, but the rays it saves are the cheap ones and the
-  /// shaft tests cost more time than they save (docs/BENCHMARKS.md).
-  bool shaft_culling = false;
+  /// Shaft culling: a region whose shaft to a light holds no triangle is lit by all of it,
+  /// proven without a ray (32x32 regions down to single points, shaft.h). It changes no pixel,
+  /// only what they cost. Automatic: on where the occluder tree's build and the shaft tests
+  /// cost less than the rays they save, judged by shafts_pay.
+  ShaftCulling shaft_culling = ShaftCulling::automatic;
+  /// The automatic choice. Shafts pay where rays are dear, in scenes of many triangles, and
+  /// where the tree's build (linear in the triangles) is shared by enough points and lights
+  /// (measured in docs/BENCHMARKS.md: slower on 10k triangles and fewer, faster from 32k; at
+  /// 384x384 the 871k dragon's tree costs more than its proofs save).
+  static bool shafts_pay(uint64_t triangles, uint64_t pixels, size_t lights) {
+    return triangles >= 30000 && triangles <= 2 * pixels * std::max<uint64_t>(1, lights);
+  }
   /// The sky's patches (sky.h), where the scene has a sky.
   int sky_rings = SkyPatches{}.rings, sky_sectors = SkyPatches{}.sectors,
       sky_depth = SkyPatches{}.depth;
@@ -103,8 +117,13 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
           .integer("complex_probes", &P::complex_probes, 0, 16,
                    "Sobol' probes per packet (from its pivot) that check the corners' "
                    "classification")
-          .boolean("shaft_culling", &P::shaft_culling,
-                   "prove blocks lit without rays where their shaft to a light is empty")
+          .choice("shaft_culling", &P::shaft_culling,
+                  {{"auto", ShaftCulling::automatic},
+                   {"on", ShaftCulling::on},
+                   {"off", ShaftCulling::off}},
+                  "prove regions lit without rays where their shaft to a light is empty "
+                  "(auto: in scenes of 30,000 triangles or more, at most twice the pixels "
+                  "times the lights)")
           .integer("sky_rings", &P::sky_rings, 1, 8, "sky: initial patches from zenith to horizon")
           .integer("sky_sectors", &P::sky_sectors, 1, 32, "sky: initial patches around the normal")
           .integer("sky_depth", &P::sky_depth, 0, 5, "sky: 2x2 splits of a partly open patch")

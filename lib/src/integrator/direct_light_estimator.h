@@ -63,7 +63,7 @@ struct PointGrid {
 /// Counters an estimator adds to (one per thread; summed by the renderer): the backend's, and
 /// the estimator's own, which it names in counter_names().
 struct EstimatorCounters {
-  static constexpr int kMaxNamed = 16;
+  static constexpr int kMaxNamed = 24;
   backend::QueryCounters queries;
   uint64_t named[kMaxNamed] = {};
 };
@@ -90,6 +90,8 @@ struct EstimatorContext {
   const backend::RayQueries& rays;
   const RenderLimits& limits;
   const lights::Environment* sky = nullptr;  ///< the scene's sky, when it has one
+  /// The image's pixels, for choices that weigh a cost per scene against a saving per pixel.
+  uint64_t pixels = 0;
 };
 
 /// Given parameter values by key (only the integrator's own are read).

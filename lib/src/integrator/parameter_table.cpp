@@ -88,6 +88,8 @@ std::string read_choice(const ParameterInfo& info, const GivenParameter& g) {
     text = *t;
   else if (auto* i = std::get_if<int64_t>(&g.value))
     text = std::to_string(*i);  // "blocks": 8
+  else if (auto* b = std::get_if<bool>(&g.value))
+    text = *b ? "on" : "off";  // a switch that became a choice: "shaft_culling": true
   else
     fail(g, "expected one of " + join(info.choices));
   for (const std::string& c : info.choices)

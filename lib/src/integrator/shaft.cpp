@@ -15,6 +15,12 @@ constexpr float kPad = 1e-5f;
 }  // namespace
 
 Shaft::Shaft(const std::vector<const ShadingPoint*>& points, const std::vector<Vec3>& light_hull) {
+  reset(points, light_hull);
+}
+
+void Shaft::reset(const std::vector<const ShadingPoint*>& points,
+                  const std::vector<Vec3>& light_hull) {
+  planes_.clear(), receivers_.clear(), hull_.clear();
   Bounds3 receivers, light;
   for (const ShadingPoint* p : points)
     receivers.extend(p->position), receivers.extend(p->shadow_origin);
@@ -22,37 +28,62 @@ Shaft::Shaft(const std::vector<const ShadingPoint*>& points, const std::vector<V
   Bounds3 all = receivers;
   all.extend(light.lo), all.extend(light.hi);
   const float pad = kPad * std::max({max_abs_component(all.lo), max_abs_component(all.hi), 1.0f});
+  pad_ = pad;
   const Vec3 grow{pad, pad, pad};
   receivers.lo = receivers.lo - grow, receivers.hi = receivers.hi + grow;
   light.lo = light.lo - grow, light.hi = light.hi + grow;
   box_ = receivers;
   box_.extend(light.lo), box_.extend(light.hi);
 
-  // For each pair of axes and each corner of the pair's rectangle: where one box sticks out
-  // along the first axis and the other along the second, the plane through both boxes' corner
-  // edges (running along the third axis) cuts the box's corner away.
-  for (int a = 0; a < 3; ++a)
-    for (int b = a + 1; b < 3; ++b)
-      for (int sa = 0; sa < 2; ++sa)
-        for (int sb = 0; sb < 2; ++sb) {
-          auto corner = [&](const Bounds3& box) {
-            return std::pair{(sa ? box.hi : box.lo)[a], (sb ? box.hi : box.lo)[b]};
-          };
-          const auto [la, lb] = corner(light);
-          const auto [ra, rb] = corner(receivers);
-          const float out_a = sa ? 1.0f : -1.0f, out_b = sb ? 1.0f : -1.0f;
-          const bool light_a = (la - ra) * out_a > 0, light_b = (lb - rb) * out_b > 0;
-          const bool receivers_a = (ra - la) * out_a > 0, receivers_b = (rb - lb) * out_b > 0;
-          if (!((light_a && receivers_b) || (receivers_a && light_b))) continue;
-          // The normal is perpendicular to the edge from one corner to the other, outwards.
-          float na = rb - lb, nb = la - ra;
-          if (na * out_a + nb * out_b < 0) na = -na, nb = -nb;
-          const float len = std::hypot(na, nb);
-          if (!(len > 0)) continue;
-          Vec3 n{0, 0, 0};
-          n[a] = na / len, n[b] = nb / len;
-          planes_.push_back({n, n[a] * la + n[b] * lb + pad});
-        }
+  // The planes of the convex hull of the receivers and the light: every face of that hull
+  // passes through an edge of one and a vertex of the other, or three of the light's vertices
+  // (the box's own faces are the bounding box's business). A candidate is kept when every point
+  // lies on one side of it, and its offset is the farthest point's: any normal so offset bounds
+  // the hull, so rounding can only loosen the shaft, never cut a ray. Tighter than Haines and
+  // Wallace's planes, which join only the two boxes' edges. One receiver is its shadow-ray
+  // origin, and its shaft is the pyramid of its rays; more are their box.
+  static constexpr int kBoxEdges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
+                                           {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  const bool one = points.size() == 1;
+  if (one)
+    hull_.push_back(points[0]->shadow_origin);
+  else
+    for (int i = 0; i < 8; ++i)
+      hull_.push_back({i & 1 ? receivers.hi.x : receivers.lo.x,
+                       i & 2 ? receivers.hi.y : receivers.lo.y,
+                       i & 4 ? receivers.hi.z : receivers.lo.z});
+  const size_t corners = hull_.size();
+  hull_.insert(hull_.end(), light_hull.begin(), light_hull.end());
+  auto candidate = [&](Vec3 p, Vec3 q, Vec3 r) {
+    const Vec3 u = q - p, v = r - p;
+    Vec3 n = cross(u, v);
+    const float len = length(n), scale = length(u) * length(v);
+    if (!(len > 1e-6f * scale)) return;  // the three points (nearly) on one line
+    n = n / len;
+    const float at = dot(n, p), tolerance = 1e-5f * std::sqrt(scale);
+    float lo = 0, hi = 0;
+    for (Vec3 x : hull_) {
+      const float h = dot(n, x) - at;
+      lo = std::min(lo, h), hi = std::max(hi, h);
+      if (lo < -tolerance && hi > tolerance) return;  // points on both sides: no face
+    }
+    if (hi > tolerance) n = -n, hi = -lo;
+    for (const Plane& known : planes_)
+      if (dot(known.n, n) > 1 - 1e-6f) return;
+    planes_.push_back({n, dot(n, p) + hi + pad});
+  };
+  const size_t k = light_hull.size();
+  if (!(one && pyramid(hull_[0], light_hull, pad))) {
+    if (!one)
+      for (const auto& e : kBoxEdges)
+        for (size_t v = corners; v < corners + k; ++v)
+          candidate(hull_[e[0]], hull_[e[1]], hull_[v]);
+    for (size_t a = corners; a < corners + k; ++a)
+      for (size_t b = a + 1; b < corners + k; ++b) {
+        for (size_t c = 0; c < corners; ++c) candidate(hull_[a], hull_[b], hull_[c]);
+        for (size_t c = b + 1; c < corners + k; ++c) candidate(hull_[a], hull_[b], hull_[c]);
+      }
+  }
 
   // Receiver culling, only where every receiver sees the whole light above its tangent plane.
   for (const ShadingPoint* p : points) {
@@ -75,6 +106,50 @@ Shaft::Shaft(const std::vector<const ShadingPoint*>& points, const std::vector<V
   }
 }
 
+// The pyramid from apex o over a light whose hull is a convex polygon in order (or a segment):
+// one face through o and each edge, and the light's own plane. False, and nothing added, when o
+// is (nearly) in the light's plane, for the general construction to handle.
+bool Shaft::pyramid(Vec3 o, const std::vector<Vec3>& light, float pad) {
+  const size_t k = light.size();
+  if (k < 2) return false;
+  auto add = [&](Vec3 n, std::initializer_list<Vec3> on) {
+    float d = -INFINITY;
+    for (Vec3 x : on) d = std::max(d, dot(n, x));
+    planes_.push_back({n, d + pad});
+  };
+  if (k == 2) {  // a segment: the flat triangle (o, a, b), both sides
+    const Vec3 n = cross(light[0] - o, light[1] - o);
+    const float len = length(n);
+    if (!(len > 1e-6f * length(light[0] - o) * length(light[1] - o))) return false;
+    add(n / len, {o, light[0], light[1]});
+    add(-n / len, {o, light[0], light[1]});
+    return true;
+  }
+  Vec3 plane = cross(light[1] - light[0], light[2] - light[0]);
+  const float plane_len = length(plane);
+  if (!(plane_len > 0)) return false;
+  plane = plane / plane_len;
+  float height = dot(plane, o - light[0]);
+  if (!(std::fabs(height) > 1e-4f * length(light[0] - o))) return false;
+  if (height > 0) plane = -plane, height = -height;  // outwards: away from the apex
+  for (size_t i = 0; i < k; ++i) {
+    const Vec3 a = light[i], b = light[(i + 1) % k], c = light[(i + 2) % k];
+    Vec3 n = cross(a - o, b - o);
+    const float len = length(n);
+    if (!(len > 0)) {
+      planes_.clear();
+      return false;
+    }
+    n = n / len;
+    if (dot(n, c - o) > 0) n = -n;  // the rest of the light inside
+    add(n, {o, a, b});
+  }
+  float far = -INFINITY;
+  for (Vec3 v : light) far = std::max(far, dot(plane, v));
+  planes_.push_back({plane, far + pad});
+  return true;
+}
+
 bool Shaft::below_receivers(const Vec3* corners, int count) const {
   if (receivers_.empty()) return false;
   for (const Receiver& r : receivers_)
@@ -93,14 +168,14 @@ bool Shaft::may_overlap(const Bounds3& box) const {
         (std::fabs(p.n.x) * half.x + std::fabs(p.n.y) * half.y + std::fabs(p.n.z) * half.z);
     if (nearest > p.d) return false;
   }
-  if (!receivers_.empty()) {
-    Vec3 corners[8];
-    for (int i = 0; i < 8; ++i)
-      corners[i] = {i & 1 ? box.hi.x : box.lo.x, i & 2 ? box.hi.y : box.lo.y,
-                    i & 4 ? box.hi.z : box.lo.z};
-    if (below_receivers(corners, 8)) return false;
+  // Below every receiver's plane: the box's highest corner above each, from its centre.
+  if (receivers_.empty()) return true;
+  for (const Receiver& r : receivers_) {
+    const float highest = dot(r.n, centre) + std::fabs(r.n.x) * half.x + std::fabs(r.n.y) * half.y +
+                          std::fabs(r.n.z) * half.z;
+    if (!(highest < r.below)) return true;
   }
-  return true;
+  return false;
 }
 
 bool Shaft::may_block(Vec3 a, Vec3 b, Vec3 c) const {
@@ -111,7 +186,19 @@ bool Shaft::may_block(Vec3 a, Vec3 b, Vec3 c) const {
   for (const Plane& p : planes_)
     if (dot(p.n, a) > p.d && dot(p.n, b) > p.d && dot(p.n, c) > p.d) return false;
   const Vec3 v[3] = {a, b, c};
-  return !below_receivers(v, 3);
+  if (below_receivers(v, 3)) return false;
+  // The triangle's own plane: the shaft wholly on one side of it (its neighbours on a surface,
+  // which the shaft's planes cannot tell from an occluder near the receivers).
+  const Vec3 n = cross(b - a, c - a);
+  const float scale = length(n);
+  if (!(scale > 0)) return true;
+  const float at = dot(n, a), margin = pad_ * scale;
+  bool above = true, below = true;
+  for (Vec3 x : hull_) {
+    const float h = dot(n, x) - at;
+    above = above && h > margin, below = below && h < -margin;
+  }
+  return !(above || below);
 }
 
 }  // namespace penumbra::integrator

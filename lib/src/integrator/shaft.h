@@ -25,12 +25,16 @@ class Shaft final : public backend::RegionQuery {
   /// The shaft from `points` (their surface positions and shadow-ray origins) to the convex hull
   /// of `light_hull`.
   Shaft(const std::vector<const ShadingPoint*>& points, const std::vector<Vec3>& light_hull);
+  Shaft() = default;
+  /// Makes this the shaft from `points` to `light_hull`, reusing its storage.
+  void reset(const std::vector<const ShadingPoint*>& points, const std::vector<Vec3>& light_hull);
 
   bool may_overlap(const Bounds3& box) const override;
   bool may_block(Vec3 a, Vec3 b, Vec3 c) const override;
 
   int plane_count() const { return int(planes_.size()); }
   bool culls_receivers() const { return !receivers_.empty(); }
+  int receiver_count() const { return int(receivers_.size()); }
 
  private:
   struct Plane {
@@ -43,8 +47,12 @@ class Shaft final : public backend::RegionQuery {
     float below;  // culled: dot(n, x) < below for every vertex
   };
   bool below_receivers(const Vec3* corners, int count) const;
+  bool pyramid(Vec3 apex, const std::vector<Vec3>& light, float pad);
 
   Bounds3 box_;
+  std::vector<Vec3>
+      hull_;  // the shaft's corners: the receivers' (or the ray origin) and the light's
+  float pad_ = 0;
   std::vector<Plane> planes_;
   std::vector<Receiver> receivers_;
 };

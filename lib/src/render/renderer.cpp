@@ -229,8 +229,10 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   std::optional<lights::Environment> sky;
   if (scene.has_sky()) sky.emplace(scene.sky, scene.sky_map);
   // The estimator's own structures (the adaptive one's occluder tree) count as build time.
-  const std::unique_ptr<integrator::DirectLightEstimator> estimator = r.integrator->make(
-      {scene, *rays, params.limits, sky ? &*sky : nullptr}, r.settings.parameters);
+  const std::unique_ptr<integrator::DirectLightEstimator> estimator =
+      r.integrator->make({scene, *rays, params.limits, sky ? &*sky : nullptr,
+                          uint64_t(stats.width) * uint64_t(stats.height)},
+                         r.settings.parameters);
   stats.build_seconds = build.seconds();
   warn_lights_reaching_nothing_seen(scene, *rays, r.tile.camera, stats.warnings, facing_away);
   stats.parameters = estimator->parameters();
