@@ -66,13 +66,21 @@ enum Counter {
   kTestsNoise,          // ... of the splits past max_depth that the noise measure asked for
   kTestsProbes,         // ... of the thin-occluder guard's probes
   kTestsFallback,       // ... of the ratio-estimator fallback
+  kProven32,            // points x lights proven lit by a 32x32 region's shaft
+  kProven16,            // ... by a 16x16 region's
+  kProven8,             // ... by an 8x8 block's
+  kProven4,             // ... by a 4x4 block's
+  kProven1,             // ... by their own
   kCounterCount
 };
-const char* const kCounterNames[kCounterCount] = {
+const char* const kCounterNames[] = {
     "patches_visited",     "subdivisions",      "coherent_packets",  "split_packets",
     "interpolated_points", "classified_points", "complex_points",    "shaft_tests",
     "proven_lit_points",   "shaft_nodes",       "shaft_nanoseconds", "tests_initial",
-    "tests_split",         "tests_noise",       "tests_probes",      "tests_fallback"};
+    "tests_split",         "tests_noise",       "tests_probes",      "tests_fallback",
+    "proven_by_32x32",     "proven_by_16x16",   "proven_by_8x8",     "proven_by_4x4",
+    "proven_by_point"};
+static_assert(std::size(kCounterNames) == kCounterCount, "a name for every counter");
 static_assert(kCounterCount + kSelectionCounterCount <= EstimatorCounters::kMaxNamed);
 
 enum class Status : uint8_t { none, lit, umbra, mixed };
@@ -318,7 +326,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                       const std::vector<backend::Triangle>* outer, int depth) const {
     std::vector<backend::Triangle>& candidates = ws.shaft_candidates[size_t(depth)];
     bool complete = false;
-    if (prove_lit(ws, x0, y0, w, h, l, outer, candidates, complete) || size == 1) return;
+    if (prove_lit(ws, x0, y0, w, h, l, outer, candidates, complete, depth) || size == 1) return;
     if (!complete && size <= kShaftSmallest) return;  // crowded: the rays decide
     const int inner = size > 4 ? size / 2 : 1;
     for (int y = y0; y < y0 + h; y += inner)
@@ -334,7 +342,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // gets those that may block this one (`complete` when they are all there).
   bool prove_lit(Workspace& ws, int x0, int y0, int w, int h, size_t l,
                  const std::vector<backend::Triangle>* outer,
-                 std::vector<backend::Triangle>& candidates, bool& complete) const {
+                 std::vector<backend::Triangle>& candidates, bool& complete, int depth) const {
     std::vector<const ShadingPoint*>& points = ws.shaft_points;
     points.clear();
     for (int y = y0; y < y0 + h; ++y)
@@ -370,6 +378,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         r.status = r.total > 0 ? Status::lit : Status::none;
         r.solved = true;
         ++ws.counters.named[kProvenLitPoints];
+        ++ws.counters.named[kProven32 + depth];  // the levels: 32, 16, 8, 4, 1
       }
     return true;
   }

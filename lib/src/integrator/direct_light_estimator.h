@@ -63,7 +63,7 @@ struct PointGrid {
 /// Counters an estimator adds to (one per thread; summed by the renderer): the backend's, and
 /// the estimator's own, which it names in counter_names().
 struct EstimatorCounters {
-  static constexpr int kMaxNamed = 24;
+  static constexpr int kMaxNamed = 32;
   backend::QueryCounters queries;
   uint64_t named[kMaxNamed] = {};
 };
