@@ -209,6 +209,44 @@ TEST_CASE("shaft culling is on by default where the scene is large enough for it
   CHECK(used_parameter(render(bunny, p).stats, "shaft_culling") == "on");
 }
 
+TEST_CASE("edge inference spends rays only where a lane's own corners disagree", "[adaptive]") {
+  // The bunny on its ground plane under its rect light, and the same with a line light.
+  for (DefaultLight light : {DefaultLight::rect, DefaultLight::linear}) {
+    INFO(int(light));
+    SceneLoadOptions o;
+    o.default_light = light;
+    o.sky = Vec3{0, 0, 0};  // the light's tests alone
+    const Scene scene = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj", o);
+    RenderParams p;
+    p.width = 96, p.height = 72;
+    p.pixel_samples = 1;
+    p.settings.type = "brute";
+    p.settings.set("light_samples", 2048);
+    const Image reference = render(scene, p).image;
+    auto run = [&](bool inference, int depth) {
+      RenderParams q = p;
+      q.settings = IntegratorSettings{};
+      q.settings.type = "adaptive";
+      q.settings.set("edge_inference", inference);
+      q.settings.set("max_depth", depth);
+      return render(scene, q);
+    };
+    const RenderResult plain = run(false, 4), inferred = run(true, 4), deeper = run(true, 8);
+    const double e_plain = rmse(plain.image, reference),
+                 e_inferred = rmse(inferred.image, reference),
+                 e_deeper = rmse(deeper.image, reference);
+    INFO("errors: plain " << e_plain << ", inferred " << e_inferred << ", deeper " << e_deeper
+                          << "; tests " << plain.stats.visibility_tests << " / "
+                          << inferred.stats.visibility_tests);
+    CHECK(inferred.stats.visibility_tests < plain.stats.visibility_tests * 9 / 10);
+    CHECK(inferred.stats.counter("tests_split") < plain.stats.counter("tests_split"));
+    // More error: neighbours no longer refine a lane that agreed with itself (measured 1.4x on
+    // the rect light, 2.8x on the line); refining still lowers it.
+    CHECK(e_inferred < 4 * e_plain);
+    CHECK(e_deeper < e_inferred);
+  }
+}
+
 TEST_CASE("on a grille of thin bars the adaptive estimate converges to the reference",
           "[adaptive]") {
   // Bars 0.04 wide every 0.12 halfway to the light: their shadows on the light are narrower

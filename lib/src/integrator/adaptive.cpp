@@ -73,13 +73,13 @@ enum Counter {
   kProven1,             // ... by their own
   kCounterCount
 };
-const char* const kCounterNames[] = {
-    "patches_visited",     "subdivisions",      "coherent_packets",  "split_packets",
-    "interpolated_points", "classified_points", "complex_points",    "shaft_tests",
-    "proven_lit_points",   "shaft_nodes",       "shaft_nanoseconds", "tests_initial",
-    "tests_split",         "tests_noise",       "tests_probes",      "tests_fallback",
-    "proven_by_32x32",     "proven_by_16x16",   "proven_by_8x8",     "proven_by_4x4",
-    "proven_by_point"};
+const char* const kCounterNames[] = {"patches_visited", "subdivisions",        "coherent_packets",
+                                     "split_packets",   "interpolated_points", "classified_points",
+                                     "complex_points",  "shaft_tests",         "proven_lit_points",
+                                     "shaft_nodes",     "shaft_nanoseconds",   "tests_initial",
+                                     "tests_split",     "tests_noise",         "tests_probes",
+                                     "tests_fallback",  "proven_by_32x32",     "proven_by_16x16",
+                                     "proven_by_8x8",   "proven_by_4x4",       "proven_by_point"};
 static_assert(std::size(kCounterNames) == kCounterCount, "a name for every counter");
 static_assert(kCounterCount + kSelectionCounterCount <= EstimatorCounters::kMaxNamed);
 
@@ -100,6 +100,7 @@ struct LightResult {
 
 struct Patch {
   lights::ParamRect r;
+  lights::ParamRect parent;  // the patch it was split from (depth > 0)
   int depth = 0;
   uint32_t id = 0;  // jittered mode: seeds the patch's samples
 };
@@ -206,7 +207,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     }
   }
 
-  // Shaft culling's regions are 16x16 in image coordinates: tiles hold them whole.
+  // Shaft culling's regions are 32x32 in image coordinates: tiles hold them whole.
   int tile_alignment() const override {
     return std::max({4, params_.block_size, shafts() ? kShaftRegion : 0});
   }
@@ -821,8 +822,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           auto [index, is_new] = ps.corner ? ws.cache.find_or_add(key[0], key[1])
                                            : std::pair{ws.cache.add(s, t), true};
           Sample& smp = ws.cache[index];
-          if (is_new)
-            queue_sample(ws, *ps.packet, ps.active, light.point(s, t), &smp.visible, ps.batch);
+          if (is_new) {
+            const LaneMask trace = infer_from_edge(ws, ps, patch, s, t, smp.visible);
+            queue_sample(ws, *ps.packet, trace, light.point(s, t), &smp.visible, ps.batch);
+          }
           if (smp.level_stamp != level) {
             smp.level_stamp = level;
             ++distinct;
@@ -832,6 +835,27 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     }
     ps.batch.flush();
     return distinct;
+  }
+
+  // Edge inference (AdaptiveParams::edge_inference): a new corner (s, t) of a split patch lies
+  // on an edge of its parent, whose ends were traced at the level before. For the lanes where
+  // the ends agree it takes their value; returns the lanes that still need a ray.
+  LaneMask infer_from_edge(const Workspace& ws, const PacketSolve& ps, const Patch& patch, double s,
+                           double t, LaneMask& visible) const {
+    if (!ps.params->edge_inference || !ps.corner || ps.k_side != 1 || patch.depth == 0)
+      return ps.active;
+    const lights::ParamRect& up = patch.parent;
+    // The split ran across the axis whose range the child lost.
+    const bool across_s = patch.r.s0 != up.s0 || patch.r.s1 != up.s1;
+    const double s0 = across_s ? up.s0 : s, s1 = across_s ? up.s1 : s;
+    const double t0 = across_s ? t : up.t0, t1 = across_s ? t : up.t1;
+    const auto k0 = ps.light->canonical(s0, t0), k1 = ps.light->canonical(s1, t1);
+    const int64_t e0 = ws.cache.find(k0[0], k0[1]), e1 = ws.cache.find(k1[0], k1[1]);
+    if (e0 < 0 || e1 < 0) return ps.active;  // not an edge of traced corners: trace it
+    const LaneMask m0 = ws.cache[uint32_t(e0)].visible, m1 = ws.cache[uint32_t(e1)].visible;
+    const LaneMask agree = LaneMask(ps.active & ~(m0 ^ m1));
+    visible |= LaneMask(agree & m0);
+    return LaneMask(ps.active & ~agree);
   }
 
   // Discontinuities of patch pi: adjacent lattice pairs whose visibility differs, for all lanes
@@ -979,6 +1003,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                            ? light.even_split(pivot.position, pivot.normal, patch.r, axis)
                            : 0.5 * (lo + hi);
     Patch a = patch, b = patch;
+    a.parent = b.parent = patch.r;
     (axis == 0 ? a.r.s1 : a.r.t1) = cut;
     (axis == 0 ? b.r.s0 : b.r.t0) = cut;
     a.depth = b.depth = patch.depth + 1;

@@ -58,6 +58,11 @@ struct AdaptiveParams : LightSelectionParams {
   /// Boundary-value illumination: the inner 2x2 points of a 4x4 block take their visible
   /// fraction from the 12 boundary points where those vary smoothly.
   bool boundary_value = false;
+  /// Edge inference: a split's new corner sample, on an edge of its parent patch, takes the
+  /// value of the edge's two ends for the lanes where those agree (lit or occluded) instead of
+  /// a ray: each lane refines only where its own corners disagree, as if it had decided alone.
+  /// Corner samples only.
+  bool edge_inference = false;
   /// Corner mode's guard against occluders thinner than a patch, which corners can miss: after
   /// the initial patches are classified, `complex_probes` scrambled-Sobol' probes of the light
   /// are traced from the packet's pivot. Where one disagrees with the patch it falls in, the
@@ -109,6 +114,9 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
           .boolean("packets", &P::packets, "4x4 points share decisions, traced as 16-wide packets")
           .choice("blocks", &P::block_size, {{"4", 4}, {"8", 8}, {"16", 16}, {"off", 0}},
                   "block classification size: a block's perimeter decides its interior")
+          .boolean("edge_inference", &P::edge_inference,
+                   "a split's new corner takes its edge's value where the edge's ends agree, "
+                   "per lane, instead of a ray")
           .boolean("boundary_value", &P::boundary_value,
                    "boundary-value illumination of the inner 2x2 points of a 4x4 block")
           .integer("complex_samples", &P::complex_samples, 0, 4096,

@@ -47,6 +47,16 @@ class SampleCache {
       if (x.s == s && x.t == t) return {slots_[i], false};
     }
   }
+  // The index of the sample at (s, t), or -1 when there is none.
+  int64_t find(double s, double t) const {
+    if (slots_.empty()) return -1;
+    const size_t mask = slots_.size() - 1;
+    for (size_t i = hash(s, t) & mask;; i = (i + 1) & mask) {
+      if (slots_[i] == kEmpty) return -1;
+      const Sample& x = samples_[slots_[i]];
+      if (x.s == s && x.t == t) return slots_[i];
+    }
+  }
   Sample& operator[](uint32_t i) { return samples_[i]; }
   const Sample& operator[](uint32_t i) const { return samples_[i]; }
 
