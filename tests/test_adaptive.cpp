@@ -187,6 +187,26 @@ TEST_CASE("shafts down to single points miss no small occluder and prove most li
   CHECK(other.stats.counter("proven_lit_points") == on.stats.counter("proven_lit_points"));
 }
 
+TEST_CASE("with many lights, proofs leave every other point's packet as it was",
+          "[adaptive][shaft]") {
+  // 16 tubes over pillars: the light selection opens some lights per point; a proven point
+  // rides in its packet without rays, so its neighbours' pivots, seeds and splits are unchanged.
+  const Scene scene = load_scene(PENUMBRA_TEST_DATA_DIR "/scenes/many-lights/grid-16.json");
+  RenderParams p;
+  p.width = 96, p.height = 96;
+  p.pixel_samples = 1;
+  p.settings.set("shaft_culling", "off");
+  const RenderResult off = render(scene, p);
+  p.settings.set("shaft_culling", "on");
+  const RenderResult on = render(scene, p);
+  CHECK(on.stats.counter("proven_by_point") + on.stats.counter("proven_by_4x4") > 0);
+  CHECK(on.stats.visibility_tests < off.stats.visibility_tests);
+  for (const char* c : {"R", "G", "B", "visibility.fraction"}) {
+    INFO(c);
+    CHECK(on.image.at(c).values == off.image.at(c).values);
+  }
+}
+
 TEST_CASE("shaft culling is on by default where the scene is large enough for it to pay",
           "[adaptive][shaft]") {
   using integrator::AdaptiveParams;

@@ -94,15 +94,16 @@ struct LightResult {
   bool solved = false;
   bool complex = false;  // estimated by the ratio-estimator fallback
   bool preset = false;   // `total` was given by the light selection
+  bool proven = false;   // a shaft proved it lit: its rays are not traced (they would all pass)
   bool coarse = false;   // a minor light of the selection: solved at the coarsest setting
   int32_t rep = -1;      // the representative of a cluster: its index in Selection::rep
 };
 
 struct Patch {
   lights::ParamRect r;
-  lights::ParamRect parent;  // the patch it was split from (depth > 0)
   int depth = 0;
-  uint32_t id = 0;  // jittered mode: seeds the patch's samples
+  uint32_t id = 0;           // jittered mode: seeds the patch's samples
+  lights::ParamRect parent;  // the patch it was split from (depth > 0)
 };
 
 // A set of points that share one decision per patch.
@@ -337,10 +338,13 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   }
 
   // When nothing in the shaft from the region's points to light l can block a ray, they are lit
-  // by all of it: the closed form, solved, with no ray. Exactly what tracing would give (every
-  // ray would be unblocked), so proofs change no pixel, only what it cost.
+  // by all of it. A proven point is still solved with its packet and block, as a passenger: its
+  // lanes take "visible" for every sample without a ray, which is what tracing would give, so
+  // its neighbours' shared decisions, seeds and pivots are those of a render without shafts and
+  // no pixel changes. Packets and blocks of proven points only cost no ray at all.
   // `outer`, when given, holds every triangle that may block an enclosing region; `candidates`
   // gets those that may block this one (`complete` when they are all there).
+  static bool open(const LightResult& r) { return !r.solved && !r.proven; }
   bool prove_lit(Workspace& ws, int x0, int y0, int w, int h, size_t l,
                  const std::vector<backend::Triangle>* outer,
                  std::vector<backend::Triangle>& candidates, bool& complete, int depth) const {
@@ -348,7 +352,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     points.clear();
     for (int y = y0; y < y0 + h; ++y)
       for (int x = x0; x < x0 + w; ++x)
-        if (ws.point(ws.index(x, y)).valid && !ws.result(ws.index(x, y), l).solved)
+        if (ws.point(ws.index(x, y)).valid && open(ws.result(ws.index(x, y), l)))
           points.push_back(&ws.point(ws.index(x, y)));
     if (points.empty()) return true;
     ++ws.counters.named[kShaftTests];
@@ -373,11 +377,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       for (int x = x0; x < x0 + w; ++x) {
         const int p = ws.index(x, y);
         LightResult& r = ws.result(p, l);
-        if (!ws.point(p).valid || r.solved) continue;
-        r.total = factor_total(l, ws.point(p));
-        r.visible = r.total;
-        r.status = r.total > 0 ? Status::lit : Status::none;
-        r.solved = true;
+        if (!ws.point(p).valid || !open(r)) continue;
+        r.proven = true;
         ++ws.counters.named[kProvenLitPoints];
         ++ws.counters.named[kProven32 + depth];  // the levels: 32, 16, 8, 4, 1
       }
@@ -450,7 +451,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           }
           LightResult& r = ws.result(p, l);
           if (r.solved) continue;  // not this point's light, or proven lit
-          r.total = factor_total(l, ws.point(p));
+          // A light the selection opened keeps the factor it computed, as its solve would.
+          if (!r.preset) r.total = factor_total(l, ws.point(p));
           r.visible = decided[l] == Status::lit ? r.total : 0.0;
           r.status = r.total > 0 ? decided[l] : Status::none;
           r.solved = true;
@@ -519,7 +521,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                               (1 - u) * v * f(0, 3) + u * v * f(3, 3));
         LightResult& r = ws.result(p, l);
         if (r.solved) continue;
-        r.total = factor_total(l, ws.point(p));
+        // A light the selection opened keeps the factor it computed, as its solve would.
+        if (!r.preset) r.total = factor_total(l, ws.point(p));
         r.visible = std::clamp(coons, 0.0, 1.0) * r.total;
         r.status = r.total > 0 ? Status::mixed : Status::none;
         r.solved = true;
@@ -554,6 +557,12 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     r.status = Status::none;
     r.visible = 0;
     if (!(r.total > 0)) return;
+    if (r.proven) {  // every sample would pass: the ratio estimate is the closed form
+      r.visible = r.total;
+      r.status = Status::lit;
+      ++ws.counters.named[kComplexPoints];
+      return;
+    }
     const uint64_t seed = mix64(pixel_seed(ws.seed, uint32_t(ws.grid.x0 + point % ws.grid.width),
                                            uint32_t(ws.grid.y0 + point / ws.grid.width),
                                            uint32_t(ws.grid.seed_stream() * 64 + l)) ^
@@ -572,9 +581,9 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // Lanes for which a probe (a scrambled-Sobol' point of the light) disagrees with the initial
   // patch it falls in: occluded where every corner is visible, or the reverse.
   LaneMask probe_disagreements(Workspace& ws, const Packet& packet, LaneMask active,
-                               const lights::LightModel& light, const std::vector<double>& su,
-                               const std::vector<double>& tv, int per_patch, uint64_t seed,
-                               RayBatch& batch) const {
+                               LaneMask proven, const lights::LightModel& light,
+                               const std::vector<double>& su, const std::vector<double>& tv,
+                               int per_patch, uint64_t seed, RayBatch& batch) const {
     const int count = params_.complex_probes;
     const int nu = int(su.size()) - 1, nv = int(tv.size()) - 1;
     LaneMask seen[16] = {};
@@ -588,7 +597,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       const int j =
           std::clamp(int(std::upper_bound(tv.begin(), tv.end(), t) - tv.begin()) - 1, 0, nv - 1);
       patch_of[q] = size_t(light.is_area() ? j * nu + i : i);
-      queue_sample(ws, packet, active, light.point(s, t), &seen[q], batch);
+      queue_sample(ws, packet, active, proven, light.point(s, t), &seen[q], batch);
     }
     batch.flush();
     LaneMask disagree = 0;
@@ -627,6 +636,21 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   void solve_packet_or_points(Workspace& ws, const Packet& packet, size_t l) const {
     if (packet.count == 0) return;
+    // Every lane proven: what the packet would give, the closed form, without its bookkeeping.
+    bool all_proven = true;
+    for (int i = 0; i < packet.count; ++i) all_proven &= ws.result(packet.point[i], l).proven;
+    if (all_proven) {
+      for (int i = 0; i < packet.count; ++i) {
+        LightResult& r = ws.result(packet.point[i], l);
+        if (!r.preset) r.total = factor_total(l, ws.point(packet.point[i]));
+        r.total = std::max(0.0, r.total);
+        r.visible = r.total;
+        r.status = r.total > 0 ? Status::lit : Status::none;
+        r.noise = 0;
+        r.solved = true;
+      }
+      return;
+    }
     if (params_.packets && packet.count > 1 && coherent(ws, packet, l)) {
       ++ws.counters.named[kCoherentPackets];
       solve_packet(ws, packet, l);
@@ -672,6 +696,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     double total[kMaxLanes], deficit[kMaxLanes] = {};
     float noise[kMaxLanes] = {};
     LaneMask active = 0, any_occluded = 0, any_visible = 0;
+    LaneMask proven = 0;         // lanes a shaft proved lit: "visible" for every sample, no ray
     std::vector<double> su, tv;  // the initial grid's cuts
     uint32_t next_id = 1;
     uint64_t seed = 0;
@@ -703,8 +728,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       // the same occluders, and 16 probes cost one ray per probe rather than 16.
       if (level == 1 && ps.corner && ps.params->complex_samples > 0 &&
           ps.params->complex_probes > 0 &&
-          probe_disagreements(ws, packet, LaneMask(1u << ps.pivot), *ps.light, ps.su, ps.tv,
-                              ps.per_patch, ps.seed, ps.batch)) {
+          probe_disagreements(ws, packet, LaneMask(1u << ps.pivot), ps.proven, *ps.light, ps.su,
+                              ps.tv, ps.per_patch, ps.seed, ps.batch)) {
         ws.counters.named[kTestsProbes] += tests - before_probes;
         for (int k = 0; k < ps.n; ++k) solve_complex(ws, packet.point[k], l, ps.total[k]);
         return;
@@ -730,6 +755,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       const LightResult& r = ws.result(packet.point[k], l);
       ps.total[k] = r.preset ? r.total : factor_total(l, ws.point(packet.point[k]));
       if (ps.total[k] > 0) ps.active |= LaneMask(1u << k);
+      if (r.proven) ps.proven |= LaneMask(1u << k);
       if (ps.total[k] > ps.total[ps.pivot]) ps.pivot = k;
     }
     ps.seed = pixel_seed(ws.seed, uint32_t(ws.grid.x0 + packet.point[0] % ws.grid.width),
@@ -780,7 +806,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     ws.level.clear();
     for (int j = 0; j < nv; ++j)
       for (int i = 0; i < nu; ++i)
-        ws.level.push_back({{ps.su[i], ps.su[i + 1], ps.tv[j], ps.tv[j + 1]}, 0, ps.next_id++});
+        ws.level.push_back({{ps.su[i], ps.su[i + 1], ps.tv[j], ps.tv[j + 1]}, 0, ps.next_id++, {}});
     ws.cache.clear();
   }
 
@@ -824,7 +850,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           Sample& smp = ws.cache[index];
           if (is_new) {
             const LaneMask trace = infer_from_edge(ws, ps, patch, s, t, smp.visible);
-            queue_sample(ws, *ps.packet, trace, light.point(s, t), &smp.visible, ps.batch);
+            queue_sample(ws, *ps.packet, trace, ps.proven, light.point(s, t), &smp.visible,
+                         ps.batch);
           }
           if (smp.level_stamp != level) {
             smp.level_stamp = level;
@@ -948,8 +975,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // Rays from every active lane to light point `target`. Lanes that see it below their horizon
   // count it visible: the closed forms already clipped that part away (counting it occluded
   // darkens grazing points).
-  void queue_sample(Workspace& ws, const Packet& packet, LaneMask active, Vec3 target,
-                    LaneMask* mask, RayBatch& batch) const {
+  void queue_sample(Workspace& ws, const Packet& packet, LaneMask active, LaneMask proven,
+                    Vec3 target, LaneMask* mask, RayBatch& batch) const {
+    *mask |= LaneMask(active & proven);
+    active = LaneMask(active & ~proven);
     for (int k = 0; k < packet.count; ++k) {
       const LaneMask bit = LaneMask(1u << k);
       if (!(active & bit)) continue;
