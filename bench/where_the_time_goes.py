@@ -86,9 +86,8 @@ def main():
     binaries = [("now", a.penumbra)] + ([("before", a.before)] if a.before else [])
     print(f"{a.size}x{a.size}, median of {a.repeat} (by wall time); seconds. load (parse/checks/"
           "transfer/prepare); tracing = thread-seconds in Embree, shadow = its occlusion part; "
-          "shafts = the part of estimating that proved regions lit (shaft tests and the proven points' "
-          "closed forms); ns/test = shadow thread-ns per visibility test; occ. = 16-wide lane "
-          "occupancy.\n")
+          "shafts = the part of estimating that the shaft tests took; ns/test = shadow thread-ns "
+          "per visibility test; occ. = 16-wide lane occupancy.\n")
     print("| scene, integrator, build | wall | load | build | render | output | tracing "
           "| shadow | estimating | shafts | est./trace | tests/px | ns/test | occ. |")
     print("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
