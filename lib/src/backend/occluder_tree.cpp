@@ -65,10 +65,12 @@ void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims,
   auto* leaf = new (p) Leaf;
   leaf->leaf = true;
   leaf->count = int(std::min<size_t>(count, Leaf::kMax));
-  for (int i = 0; i < leaf->count; ++i)
-    leaf->mesh[i] = prims[i].geomID, leaf->first[i] = prims[i].primID,
-    leaf->box[i].lo = {prims[i].lower_x, prims[i].lower_y, prims[i].lower_z},
+  for (int i = 0; i < leaf->count; ++i) {
+    leaf->mesh[i] = prims[i].geomID;
+    leaf->first[i] = prims[i].primID;
+    leaf->box[i].lo = {prims[i].lower_x, prims[i].lower_y, prims[i].lower_z};
     leaf->box[i].hi = {prims[i].upper_x, prims[i].upper_y, prims[i].upper_z};
+  }
   return leaf;
 }
 

@@ -1,13 +1,15 @@
 #pragma once
-// The shaft from a block of receivers to a light (Haines & Wallace, "Shaft culling for efficient
-// ray-cast radiosity", 1994): the box around both the receivers and the light, cut by the planes
-// that join the two boxes' edges where each box sticks out on a different side. It holds every
-// shadow ray from the receivers to the light, so a block whose shaft holds no triangle is lit by
-// the whole light: proven, with no ray.
+// The shaft from a block of receivers to a light (after Haines & Wallace, "Shaft culling for
+// efficient ray-cast radiosity", 1994): the box around both, cut by the faces of the convex hull
+// of the receivers' box and the light's hull; for a single receiver, the pyramid from its
+// shadow-ray origin over the light. It holds every shadow ray from the receivers to the light,
+// so a block whose shaft holds no triangle is lit by the whole light: proven, with no ray.
 //
 // With receiver culling: when the whole light is above every receiver's tangent plane, geometry
 // below all those planes cannot block any of their rays (the ground a block lies on, the surface
-// around a point). Both tests only ever err towards "may block".
+// around a point). And a triangle with the whole shaft on one side of its own plane cannot
+// block either (a receiver's neighbours on its surface). Every test only ever errs towards
+// "may block".
 //
 // It is the integrator's: the backend answers where triangles are (occluder_tree.h), the lights
 // say where they are (LightModel::hull), and the integrator, which owns the visibility loop,
