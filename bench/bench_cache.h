@@ -1,12 +1,14 @@
 #pragma once
-// What the benchmark programs share to cache their references: a file's text, a bench scene's
-// text (with the small dragon for a quick run) and the key a cached render is named by.
+// What the benchmark programs share: a file's text, a bench scene's text (with the small dragon
+// for a quick run), the key a cached render is named by, and their option lists' parsing.
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "penumbra/error.h"
 
@@ -32,6 +34,18 @@ inline std::string scene_text(const std::string& path, bool quick) {
       text.replace(at, big.size(), small);
   }
   return text;
+}
+
+/// The non-empty pieces of `s` between `sep`s ("a,b" -> {"a", "b"}).
+inline std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  size_t at = 0;
+  while (at <= s.size()) {
+    const size_t end = std::min(s.find(sep, at), s.size());
+    if (end > at) out.push_back(s.substr(at, end - at));
+    at = end + 1;
+  }
+  return out;
 }
 
 /// 16 hex digits of FNV-1a over `key`: the name of a cached render made from it.

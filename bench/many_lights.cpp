@@ -242,15 +242,6 @@ void grid_table(const Options& o) {
   }
 }
 
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  size_t at = 0;
-  for (size_t comma; (comma = s.find(',', at)) != std::string::npos; at = comma + 1)
-    out.push_back(s.substr(at, comma - at));
-  out.push_back(s.substr(at));
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -277,11 +268,11 @@ int main(int argc, char** argv) {
       else if (a == "--cache")
         o.cache = next();
       else if (a == "--scenes")
-        o.scenes = next() == "none" ? std::vector<std::string>{} : split_list(argv[i]);
+        o.scenes = next() == "none" ? std::vector<std::string>{} : bench::split(argv[i], ',');
       else if (a == "--grid") {
         o.grid.clear();
         if (std::string(next()) != "none")
-          for (const std::string& n : split_list(argv[i])) o.grid.push_back(std::stoi(n));
+          for (const std::string& n : bench::split(argv[i], ',')) o.grid.push_back(std::stoi(n));
       } else if (a == "--help" || a == "-h") {
         std::puts(
             "usage: many_lights [--size 1024] [--reference 128] [--grid-size 256] [--target 0.01]\n"

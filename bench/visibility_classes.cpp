@@ -45,17 +45,6 @@ struct Options {
 enum Class { kLit, kUmbra, kPenumbra, kUnlit, kClasses };
 const char* const kClassNames[kClasses] = {"lit", "umbra", "penumbra", "unlit"};
 
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  size_t at = 0;
-  while (at <= s.size()) {
-    const size_t end = std::min(s.find(sep, at), s.size());
-    if (end > at) out.push_back(s.substr(at, end - at));
-    at = end + 1;
-  }
-  return out;
-}
-
 // "brute-100", "adaptive", or "adaptive-NAME=VALUE,NAME=VALUE".
 IntegratorSettings variant_settings(const std::string& name) {
   IntegratorSettings s;
@@ -68,7 +57,7 @@ IntegratorSettings variant_settings(const std::string& name) {
   s.type = "adaptive";
   if (name.size() > 8) {
     if (name[8] != '-') throw Error("unknown variant '" + name + "'");
-    for (const std::string& kv : split(name.substr(9), ',')) {
+    for (const std::string& kv : bench::split(name.substr(9), ',')) {
       const size_t eq = kv.find('=');
       if (eq == std::string::npos) throw Error("variant '" + name + "': expected NAME=VALUE");
       s.set(kv.substr(0, eq), kv.substr(eq + 1));  // text: checked as the parameter's kind
@@ -193,9 +182,9 @@ bool parse(int argc, char** argv, Options& o, int& exit_code) {
     else if (a == "--repeat")
       o.repeat = std::max(1, std::stoi(next()));
     else if (a == "--scenes")
-      o.scenes = split(next(), ',');
+      o.scenes = bench::split(next(), ',');
     else if (a == "--variants")
-      o.variants = split(next(), ' ');
+      o.variants = bench::split(next(), ' ');
     else if (a == "--cache")
       o.cache = next();
     else if (a == "--quick")

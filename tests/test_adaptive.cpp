@@ -128,6 +128,28 @@ TEST_CASE("packets, blocks and boundary-value illumination change the cost, not 
   }
 }
 
+namespace {
+
+// The same render with shaft culling off and on.
+struct OffOn {
+  RenderResult off, on;
+};
+OffOn shafts_off_and_on(const Scene& scene, RenderParams p) {
+  p.settings.set("shaft_culling", "off");
+  RenderResult off = render(scene, p);
+  p.settings.set("shaft_culling", "on");
+  return {std::move(off), render(scene, p)};
+}
+
+void check_same_pixels(const OffOn& r, std::initializer_list<const char*> channels) {
+  for (const char* c : channels) {
+    INFO(c);
+    CHECK(r.on.image.at(c).values == r.off.image.at(c).values);
+  }
+}
+
+}  // namespace
+
 TEST_CASE("shaft culling proves lit blocks without rays and changes no pixel",
           "[adaptive][shaft]") {
   // The bunny on its ground plane: most of the ground is lit, some of it by shafts that graze
@@ -135,18 +157,15 @@ TEST_CASE("shaft culling proves lit blocks without rays and changes no pixel",
   const Scene scene = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj");
   RenderParams p;
   p.width = 96, p.height = 72;
-  const RenderResult off = render(scene, p);
-  p.settings.set("shaft_culling", true);
-  const RenderResult on = render(scene, p);
+  const OffOn r = shafts_off_and_on(scene, p);
+  const RenderResult& on = r.on;
   CHECK(on.stats.counter("shaft_tests") > 0);
   CHECK(on.stats.counter("proven_lit_points") > uint64_t(p.width.value() * *p.height) / 4);
-  CHECK(on.stats.visibility_tests < off.stats.visibility_tests);
+  CHECK(on.stats.visibility_tests < r.off.stats.visibility_tests);
   // A proof gives what tracing gives where every ray is unblocked: the same closed form.
-  for (const char* c : {"R", "G", "B", "A", "visibility.fraction"}) {
-    INFO(c);
-    CHECK(on.image.at(c).values == off.image.at(c).values);
-  }
+  check_same_pixels(r, {"R", "G", "B", "A", "visibility.fraction"});
   // And where geometry is in the way, nothing is proven: a tile-size change changes nothing.
+  p.settings.set("shaft_culling", true);
   p.tile_size = 64;
   const RenderResult big_tiles = render(scene, p);
   CHECK(big_tiles.image.at("visibility.tests").values == on.image.at("visibility.tests").values);
@@ -169,18 +188,14 @@ TEST_CASE("shafts down to single points miss no small occluder and prove most li
   RenderParams p;
   p.width = 128, p.height = 128;
   p.pixel_samples = 1;
-  p.settings.set("shaft_culling", "off");
-  const RenderResult off = render(scene, p);
-  p.settings.set("shaft_culling", "on");
-  const RenderResult on = render(scene, p);
-  for (const char* c : {"R", "G", "B", "visibility.fraction"}) {
-    INFO(c);
-    CHECK(on.image.at(c).values == off.image.at(c).values);
-  }
+  const OffOn r = shafts_off_and_on(scene, p);
+  const RenderResult& on = r.on;
+  check_same_pixels(r, {"R", "G", "B", "visibility.fraction"});
   // Most points are lit; shafts prove most of them, and the tests fall by more than half.
   CHECK(on.stats.counter("proven_lit_points") > uint64_t(p.width.value() * *p.height) / 2);
-  CHECK(2 * on.stats.visibility_tests < off.stats.visibility_tests);
+  CHECK(2 * on.stats.visibility_tests < r.off.stats.visibility_tests);
   // The same counts from other tiles and threads.
+  p.settings.set("shaft_culling", "on");
   p.tile_size = 96, p.threads = 1;
   const RenderResult other = render(scene, p);
   CHECK(other.stats.visibility_tests == on.stats.visibility_tests);
@@ -195,16 +210,10 @@ TEST_CASE("with many lights, proofs leave every other point's packet as it was",
   RenderParams p;
   p.width = 96, p.height = 96;
   p.pixel_samples = 1;
-  p.settings.set("shaft_culling", "off");
-  const RenderResult off = render(scene, p);
-  p.settings.set("shaft_culling", "on");
-  const RenderResult on = render(scene, p);
-  CHECK(on.stats.counter("proven_by_point") + on.stats.counter("proven_by_4x4") > 0);
-  CHECK(on.stats.visibility_tests < off.stats.visibility_tests);
-  for (const char* c : {"R", "G", "B", "visibility.fraction"}) {
-    INFO(c);
-    CHECK(on.image.at(c).values == off.image.at(c).values);
-  }
+  const OffOn r = shafts_off_and_on(scene, p);
+  CHECK(r.on.stats.counter("proven_by_point") + r.on.stats.counter("proven_by_4x4") > 0);
+  CHECK(r.on.stats.visibility_tests < r.off.stats.visibility_tests);
+  check_same_pixels(r, {"R", "G", "B", "visibility.fraction"});
 }
 
 TEST_CASE("shaft culling is on by default where the scene is large enough for it to pay",

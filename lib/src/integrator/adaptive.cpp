@@ -451,8 +451,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           }
           LightResult& r = ws.result(p, l);
           if (r.solved) continue;  // not this point's light, or proven lit
-          // A light the selection opened keeps the factor it computed, as its solve would.
-          if (!r.preset) r.total = factor_total(l, ws.point(p));
+          r.total = factor_total(l, ws.point(p));
           r.visible = decided[l] == Status::lit ? r.total : 0.0;
           r.status = r.total > 0 ? decided[l] : Status::none;
           r.solved = true;
@@ -521,8 +520,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                               (1 - u) * v * f(0, 3) + u * v * f(3, 3));
         LightResult& r = ws.result(p, l);
         if (r.solved) continue;
-        // A light the selection opened keeps the factor it computed, as its solve would.
-        if (!r.preset) r.total = factor_total(l, ws.point(p));
+        r.total = factor_total(l, ws.point(p));
         r.visible = std::clamp(coons, 0.0, 1.0) * r.total;
         r.status = r.total > 0 ? Status::mixed : Status::none;
         r.solved = true;

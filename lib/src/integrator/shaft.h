@@ -36,7 +36,6 @@ class Shaft final : public backend::RegionQuery {
 
   int plane_count() const { return int(planes_.size()); }
   bool culls_receivers() const { return !receivers_.empty(); }
-  int receiver_count() const { return int(receivers_.size()); }
 
  private:
   struct Plane {
