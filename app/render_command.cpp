@@ -47,6 +47,7 @@ struct RenderOptions {
   std::string bvh_quality = "auto";
   std::vector<std::string> looks;
   double exposure = 0;
+  double target_error = 0, budget = 0;
   bool strict = false;
   int width = 0, height = 0, threads = 0, reflection_depth = -1;
   int pixel_samples = RenderParams::kDefaultPixelSamples;
@@ -126,6 +127,28 @@ nlohmann::json stats_json(const RenderStats& s, double load, const LoadTimes& lo
                       {"starting_seconds", r.starting_seconds},
                       {"bytes_sent", r.bytes_sent},
                       {"messages_sent", r.messages_sent}});
+  }
+  // The quality pilot: the goal, what it chose, its trials.
+  if (s.pilot) {
+    const QualityPilotStats& p = *s.pilot;
+    nlohmann::json trials = nlohmann::json::array();
+    for (const QualityPilotStats::Trial& t : p.trials) {
+      nlohmann::json trial = {{p.parameter, t.value}, {"tests_per_pixel", t.tests_per_pixel}};
+      if (t.error >= 0) trial["error"] = t.error;
+      trials.push_back(trial);
+    }
+    j["pilot"] = {
+        {"goal", p.goal},
+        {"goal_value", p.goal_value},
+        {"parameter", p.parameter},
+        {"value", p.value},
+        {"predicted", p.predicted},
+        {"tiles", p.tiles},
+        {"pixels", p.pixels},
+        {"visibility_tests", p.visibility_tests},
+        {"visibility_tests_per_pixel", double(p.visibility_tests) / (double(s.width) * s.height)},
+        {"seconds", p.seconds},
+        {"trials", trials}};
   }
   // The integrator's parameters and counters, under its name.
   nlohmann::json& own = j[s.integrator] = nlohmann::json::object();
@@ -301,6 +324,13 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
       ("integrator: " + join(integrator_names()) + " (default: the scene's, else " +
        kDefaultIntegrator + ")")
           .c_str());
+  add("target-error", po::value(&o.target_error),
+      "quality as the one knob: the penumbra's relative RMSE to reach (0.01 = 1%); a pilot "
+      "of the image's tiles sets the integrator's quality parameter (adaptive: "
+      "split_tolerance; brute, ratio: light_samples)");
+  add("budget", po::value(&o.budget),
+      "quality by cost: the render's mean visibility tests per pixel (the pilot's, reported "
+      "apart, come on top); a pilot sets the quality parameter as --target-error does");
   add_integrator_options(add, o);
   add("reflection-depth", po::value(&o.reflection_depth), "mirror bounces (default 1)");
   add("threads", po::value(&o.threads), "render threads (default: all cores)");
@@ -408,6 +438,15 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
     if (vm.count(flag + 2) && (value < lo || value > hi))
       return usage_error(std::string(flag) + " must be in [" + std::to_string(lo) + ", " +
                          std::to_string(hi) + "], not " + std::to_string(value));
+  if (vm.count("target-error") && vm.count("budget"))
+    return usage_error("give --target-error or --budget, not both");
+  for (auto [flag, value, lo, hi] :
+       {std::tuple{"--target-error", o.target_error, QualityGoal::kMinError,
+                   QualityGoal::kMaxError},
+        std::tuple{"--budget", o.budget, QualityGoal::kMinBudget, QualityGoal::kMaxBudget}})
+    if (vm.count(flag + 2) && !(value >= lo && value <= hi))
+      return usage_error(std::string(flag) + " must be in [" + text_number(lo) + ", " +
+                         text_number(hi) + "], not " + text_number(value));
   if (vm.count("seed") && !is_unsigned_integer(o.seed))
     return usage_error("--seed must be an integer in [0, 18446744073709551615], not '" + o.seed +
                        "'");
@@ -495,6 +534,9 @@ RenderParams render_params(const RenderOptions& o, const po::variables_map& vm) 
   if (vm.count("integrator")) set.type = o.integrator, set.type_origin = "--integrator";
   if (vm.count("seed")) set.seed = std::stoull(o.seed);  // checked by parse_render_options
   if (vm.count("reflection-depth")) set.reflection_depth = o.reflection_depth;
+  if (vm.count("target-error"))
+    set.goal = QualityGoal{QualityGoal::Kind::target_error, o.target_error, "--target-error"};
+  if (vm.count("budget")) set.goal = QualityGoal{QualityGoal::Kind::budget, o.budget, "--budget"};
   for (const auto& [key, option] : o.parameters)
     if (vm.count(option.flag)) set.set(key, option.text, "", "--" + option.flag);
   if (vm.count("width")) params.width = o.width;
@@ -640,6 +682,23 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
                    s.width, s.height, s.integrator.c_str(),
                    double(s.visibility_tests) / (double(s.width) * s.height), s.render_seconds,
                    s.threads);
+      if (const std::optional<QualityPilotStats>& p = s.pilot) {
+        const double pixels = double(s.width) * s.height;
+        if (p->goal == "budget")
+          std::fprintf(stderr,
+                       "budget %g tests/pixel: %s %g; the pilot %.2f tests/pixel more (%zu "
+                       "tiles, %zu trials, %.2fs)\n",
+                       p->goal_value, p->parameter.c_str(), p->value,
+                       double(p->visibility_tests) / pixels, p->tiles, p->trials.size(),
+                       p->seconds);
+        else
+          std::fprintf(stderr,
+                       "target error %g: %s %g, pilot's estimate %.3g; the pilot %.2f "
+                       "tests/pixel (%zu tiles, %zu trials, %.2fs)\n",
+                       p->goal_value, p->parameter.c_str(), p->value, p->predicted,
+                       double(p->visibility_tests) / pixels, p->tiles, p->trials.size(),
+                       p->seconds);
+      }
     }
   }
 }

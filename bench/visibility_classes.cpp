@@ -60,7 +60,13 @@ IntegratorSettings variant_settings(const std::string& name) {
     for (const std::string& kv : bench::split(name.substr(9), ',')) {
       const size_t eq = kv.find('=');
       if (eq == std::string::npos) throw Error("variant '" + name + "': expected NAME=VALUE");
-      s.set(kv.substr(0, eq), kv.substr(eq + 1));  // text: checked as the parameter's kind
+      const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+      if (key == "target_error" || key == "budget")  // a quality goal, not a parameter
+        s.goal = QualityGoal{
+            key == "budget" ? QualityGoal::Kind::budget : QualityGoal::Kind::target_error,
+            std::stod(value), name};
+      else
+        s.set(key, value);  // text: checked as the parameter's kind
     }
   }
   return s;
@@ -127,8 +133,8 @@ void bench_scene(const std::string& name, const Options& o) {
               100 * count[kPenumbra] / pixels, 100 * count[kUnlit] / pixels);
   std::printf(
       "| variant | tests/px | lit | umbra | penumbra | share of tests lit / umbra / penumbra | "
-      "RMSE | penumbra error | build + render s | shaft tests | proven lit |\n"
-      "|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|\n");
+      "RMSE | penumbra error | build + render s | shaft tests | proven lit | pilot tests/px |\n"
+      "|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n");
   // Times: the median of --repeat rounds, each round rendering every variant in turn, so that
   // a slow moment of the machine falls on all of them. Build and render: the occluder tree of
   // shaft culling is built with the scene's BVH. Counts and images do not change between rounds.
@@ -157,11 +163,17 @@ void bench_scene(const std::string& name, const Options& o) {
     auto share = [&](int c) { return all > 0 ? 100 * sum[c] / all : 0.0; };
     std::printf(
         "| %s | %.2f | %.2f | %.2f | %.2f | %.0f%% / %.0f%% / %.0f%% | %.3g | %.2f%% | %.3f | "
-        "%llu | %llu |\n",
+        "%llu | %llu | %s |\n",
         label.c_str(), all / pixels, per(kLit), per(kUmbra), per(kPenumbra), share(kLit),
         share(kUmbra), share(kPenumbra), m.rmse, 100 * m.penumbra_relative_rmse.value_or(0),
         seconds, (unsigned long long)r.stats.counter("shaft_tests"),
-        (unsigned long long)r.stats.counter("proven_lit_points"));
+        (unsigned long long)r.stats.counter("proven_lit_points"),
+        r.stats.pilot
+            ? (std::to_string(double(r.stats.pilot->visibility_tests) / pixels).substr(0, 5) +
+               " (" + r.stats.pilot->parameter + " " +
+               std::to_string(r.stats.pilot->value).substr(0, 7) + ")")
+                  .c_str()
+            : "-");
     std::fflush(stdout);
   }
 }

@@ -17,7 +17,8 @@ add_executable(penumbra_tests
   test_integrator_parts.cpp
   test_robustness.cpp
   test_output_set.cpp
-  test_color.cpp)
+  test_color.cpp
+  test_quality.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra penumbra_color Catch2::Catch2WithMain)
 # The plugin test loads a plugin that resolves Penumbra's functions against the test program.
 set_target_properties(penumbra_tests PROPERTIES ENABLE_EXPORTS ON)

@@ -104,6 +104,25 @@ struct QueryWidthStats {
   double occupancy() const { return queries ? double(active_lanes) / double(queries * width) : 0; }
 };
 
+/// With a quality goal (IntegratorSettings::goal): what the pilot measured and chose.
+struct QualityPilotStats {
+  std::string goal;       ///< "target_error" or "budget"
+  double goal_value = 0;  ///< the error asked for, or the tests per pixel
+  std::string parameter;  ///< the quality parameter it set ("split_tolerance")
+  double value = 0;       ///< the value the render used
+  double predicted = 0;   ///< the pilot's error, or tests per pixel, at that value
+  /// Every trial: the value, its tests per pixel, its estimated error (-1: not measured; a
+  /// target error's first trial is the reference).
+  struct Trial {
+    double value = 0, tests_per_pixel = 0, error = -1;
+  };
+  std::vector<Trial> trials;
+  size_t tiles = 0;               ///< pilot tiles (32 x 32 pixels)
+  uint64_t pixels = 0;            ///< their pixels
+  uint64_t visibility_tests = 0;  ///< every trial's, not in RenderStats::visibility_tests
+  double seconds = 0;             ///< wall clock, after the build and before the render
+};
+
 struct RenderStats {
   std::string integrator;
   int width = 0, height = 0;
@@ -140,6 +159,8 @@ struct RenderStats {
   /// The integrator's own counters by name (the adaptive one: patches visited, subdivisions,
   /// coherent and split packets, interpolated, classified and fallback points).
   std::vector<std::pair<std::string, uint64_t>> counters;
+  /// The quality pilot, when a goal was given.
+  std::optional<QualityPilotStats> pilot;
   /// Settings that had no effect (a parameter of another integrator), one sentence each.
   std::vector<std::string> warnings;
 

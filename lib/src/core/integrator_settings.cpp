@@ -27,6 +27,7 @@ IntegratorSettings IntegratorSettings::over(const IntegratorSettings& f) const {
   if (!r.type) r.type = f.type, r.type_origin = f.type_origin;
   if (!r.seed) r.seed = f.seed;
   if (!r.reflection_depth) r.reflection_depth = f.reflection_depth;
+  if (!r.goal) r.goal = f.goal;
   r.parameters.insert(f.parameters.begin(), f.parameters.end());  // keeps ours where both set
   return r;
 }

@@ -126,6 +126,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     coarse_.max_depth = 1;
     coarse_.noise_extra_depth = 0;
     coarse_.complex_samples = 0;
+    coarse_.split_tolerance = 0;
     if (params_.shaft_culling == ShaftCulling::on) {
       occluders_ = std::make_unique<backend::OccluderTree>(scene);
       for (const auto& light : lights_) hulls_.push_back(light->hull());
@@ -576,41 +577,6 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     ++ws.counters.named[kComplexPoints];
   }
 
-  // Lanes for which a probe (a scrambled-Sobol' point of the light) disagrees with the initial
-  // patch it falls in: occluded where every corner is visible, or the reverse.
-  LaneMask probe_disagreements(Workspace& ws, const Packet& packet, LaneMask active,
-                               LaneMask proven, const lights::LightModel& light,
-                               const std::vector<double>& su, const std::vector<double>& tv,
-                               int per_patch, uint64_t seed, RayBatch& batch) const {
-    const int count = params_.complex_probes;
-    const int nu = int(su.size()) - 1, nv = int(tv.size()) - 1;
-    LaneMask seen[16] = {};
-    size_t patch_of[16];
-    const uint64_t probe_seed = mix64(seed ^ 0x5bd1e995u);
-    for (int q = 0; q < count; ++q) {
-      const Sample2 u = sobol2(uint32_t(q), probe_seed);
-      const double s = u.u, t = light.is_area() ? double(u.v) : 0.0;
-      const int i =
-          std::clamp(int(std::upper_bound(su.begin(), su.end(), s) - su.begin()) - 1, 0, nu - 1);
-      const int j =
-          std::clamp(int(std::upper_bound(tv.begin(), tv.end(), t) - tv.begin()) - 1, 0, nv - 1);
-      patch_of[q] = size_t(light.is_area() ? j * nu + i : i);
-      queue_sample(ws, packet, active, proven, light.point(s, t), &seen[q], batch);
-    }
-    batch.flush();
-    LaneMask disagree = 0;
-    for (int q = 0; q < count; ++q) {
-      const uint32_t* idx = &ws.patch_samples[patch_of[q] * size_t(per_patch)];
-      LaneMask all = active, none = active;
-      for (int c = 0; c < per_patch; ++c) {
-        all &= ws.cache[idx[c]].visible;
-        none &= LaneMask(~ws.cache[idx[c]].visible);
-      }
-      disagree |= LaneMask((all & ~seen[q]) | (none & seen[q]));
-    }
-    return LaneMask(disagree & active);
-  }
-
   // ---- packets ------------------------------------------------------------------------------
 
   // Solves `points` for the lights flagged in `lights`, in packets of up to 16 coherent points
@@ -694,7 +660,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     double total[kMaxLanes], deficit[kMaxLanes] = {};
     float noise[kMaxLanes] = {};
     LaneMask active = 0, any_occluded = 0, any_visible = 0;
-    LaneMask proven = 0;         // lanes a shaft proved lit: "visible" for every sample, no ray
+    LaneMask proven = 0;  // lanes a shaft proved lit: "visible" for every sample, no ray
+    int probes = 0;       // the guard's probes, traced from the pivot (first level)
+    double probe_s[16], probe_t[16];
+    bool probe_seen[16];
     std::vector<double> su, tv;  // the initial grid's cuts
     uint32_t next_id = 1;
     uint64_t seed = 0;
@@ -702,6 +671,60 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     int k_side = 1, lattice = 2, per_patch = 4;  // samples per patch side (k), lattice, patch
     RayBatch batch;
   };
+
+  // Lanes for which a probe (a scrambled-Sobol' point of the light) disagrees with the initial
+  // patch it falls in: occluded where every corner is visible, or the reverse. The pivot's
+  // probes are kept (PacketSolve::probe_*) for the leaves' check in tolerance mode.
+  LaneMask probe_disagreements(Workspace& ws, PacketSolve& ps) const {
+    const lights::LightModel& light = *ps.light;
+    const LaneMask active = LaneMask(1u << ps.pivot);
+    const int count = params_.complex_probes;
+    const int nu = int(ps.su.size()) - 1, nv = int(ps.tv.size()) - 1;
+    LaneMask seen[16] = {};
+    size_t patch_of[16];
+    const uint64_t probe_seed = mix64(ps.seed ^ 0x5bd1e995u);
+    for (int q = 0; q < count; ++q) {
+      const Sample2 u = sobol2(uint32_t(q), probe_seed);
+      const double s = u.u, t = light.is_area() ? double(u.v) : 0.0;
+      const int i = std::clamp(
+          int(std::upper_bound(ps.su.begin(), ps.su.end(), s) - ps.su.begin()) - 1, 0, nu - 1);
+      const int j = std::clamp(
+          int(std::upper_bound(ps.tv.begin(), ps.tv.end(), t) - ps.tv.begin()) - 1, 0, nv - 1);
+      patch_of[q] = size_t(light.is_area() ? j * nu + i : i);
+      ps.probe_s[q] = s, ps.probe_t[q] = t;
+      queue_sample(ws, *ps.packet, active, ps.proven, light.point(s, t), &seen[q], ps.batch);
+    }
+    ps.batch.flush();
+    ps.probes = count;
+    LaneMask disagree = 0;
+    for (int q = 0; q < count; ++q) {
+      ps.probe_seen[q] = seen[q] & active;
+      const uint32_t* idx = &ws.patch_samples[patch_of[q] * size_t(ps.per_patch)];
+      LaneMask all = active, none = active;
+      for (int c = 0; c < ps.per_patch; ++c) {
+        all &= ws.cache[idx[c]].visible;
+        none &= LaneMask(~ws.cache[idx[c]].visible);
+      }
+      disagree |= LaneMask((all & ~seen[q]) | (none & seen[q]));
+    }
+    return LaneMask(disagree & active);
+  }
+
+  // Tolerance mode's guard on the leaves: a patch accepted as lit (or dark) for the pivot that
+  // holds a probe which was occluded (or saw the light) hides an occluder between its corners.
+  // With few initial patches most are mixed at first, so the first level's check alone would
+  // let thin occluders through in their halves (measured on the grille, docs/BENCHMARKS.md).
+  bool leaf_contradicts_probes(const PacketSolve& ps, const Patch& patch, LaneMask all,
+                               LaneMask none) const {
+    const LaneMask pivot = LaneMask(1u << ps.pivot);
+    if (!((all | none) & pivot)) return false;  // mixed for the pivot: nothing to contradict
+    const bool lit = all & pivot;
+    for (int q = 0; q < ps.probes; ++q)
+      if (ps.probe_seen[q] != lit && ps.probe_s[q] >= patch.r.s0 && ps.probe_s[q] <= patch.r.s1 &&
+          (!ps.light->is_area() || (ps.probe_t[q] >= patch.r.t0 && ps.probe_t[q] <= patch.r.t1)))
+        return true;
+    return false;
+  }
 
   // The heart: adaptive subdivision of light l for the points of one packet. Each level traces
   // the samples its patches need, checks the corners against the guard's probes (first level),
@@ -725,9 +748,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       // the fallback. Probed from the pivot alone: the packet's points are coherent, so they see
       // the same occluders, and 16 probes cost one ray per probe rather than 16.
       if (level == 1 && ps.corner && ps.params->complex_samples > 0 &&
-          ps.params->complex_probes > 0 &&
-          probe_disagreements(ws, packet, LaneMask(1u << ps.pivot), ps.proven, *ps.light, ps.su,
-                              ps.tv, ps.per_patch, ps.seed, ps.batch)) {
+          ps.params->complex_probes > 0 && probe_disagreements(ws, ps)) {
         ws.counters.named[kTestsProbes] += tests - before_probes;
         for (int k = 0; k < ps.n; ++k) solve_complex(ws, packet.point[k], l, ps.total[k]);
         return;
@@ -735,7 +756,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       ws.counters.named[kTestsProbes] += tests - before_probes;
       float level_noise[kMaxLanes] = {};
       if (ps.corner) corner_noise(ws, ps, distinct, level_noise);
-      classify_level(ws, ps, level_noise);
+      if (!classify_level(ws, ps, level_noise)) {
+        for (int k = 0; k < ps.n; ++k) solve_complex(ws, packet.point[k], l, ps.total[k]);
+        return;
+      }
       std::swap(ws.level, ws.next);
     }
     finish_packet(ws, ps, true);
@@ -801,6 +825,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     }
     ps.su = initial_cuts(light, pv, nu, 0);
     ps.tv = initial_cuts(light, pv, nv, 1);
+    nu = int(ps.su.size()) - 1, nv = int(ps.tv.size()) - 1;  // one more with an offset
     ws.level.clear();
     for (int j = 0; j < nv; ++j)
       for (int i = 0; i < nu; ++i)
@@ -916,8 +941,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   // Step 3: classify every patch; split the mixed ones the measure says are too noisy, and
   // accept the others (every lane with occluded samples loses that share of the patch).
-  void classify_level(Workspace& ws, PacketSolve& ps, const float* level_noise) const {
+  // Returns false where a leaf contradicts the guard's probes (tolerance mode): the packet then
+  // takes the fallback.
+  bool classify_level(Workspace& ws, PacketSolve& ps, const float* level_noise) const {
     const ShadingPoint& pv = ws.point(ps.packet->point[ps.pivot]);
+    const AdaptiveParams& params = *ps.params;
     ws.next.clear();
     for (size_t pi = 0; pi < ws.level.size(); ++pi) {
       const Patch& patch = ws.level[pi];
@@ -949,16 +977,24 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         }
       }
       // Mixed patches split down to the size floor; past it, only while the noise measure says
-      // the reconstruction is unreliable (visibility flipping from sample to sample).
-      const AdaptiveParams& params = *ps.params;
-      const bool split_more = patch.depth < params.max_depth ||
-                              (patch.depth < params.max_depth + params.noise_extra_depth &&
-                               decision_noise > params.noise_threshold);
+      // the reconstruction is unreliable (visibility flipping from sample to sample). In
+      // tolerance mode the floor is the patch's share of the light rather than its depth.
+      const bool noisy = decision_noise > params.noise_threshold;
+      const bool split_more =
+          params.split_tolerance > 0
+              ? patch.depth < AdaptiveParams::kMaxToleranceDepth &&
+                    share_of_light(ps, pv, patch) >
+                        params.split_tolerance / (noisy ? 1 << params.noise_extra_depth : 1)
+              : patch.depth < params.max_depth ||
+                    (patch.depth < params.max_depth + params.noise_extra_depth && noisy);
       if (mixed && split_more) {
         split(*ps.light, pv, patch, ps.next_id, ws.next);
         ++ws.counters.named[kSubdivisions];
         continue;
       }
+      if (params.split_tolerance > 0 && patch.depth > 0 &&
+          leaf_contradicts_probes(ps, patch, all, none))
+        return false;
       for (LaneMask m = LaneMask(ps.active & ~all); m; m &= LaneMask(m - 1)) {
         const int k = __builtin_ctz(m);
         int visible_count = 0;
@@ -968,6 +1004,14 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                          (1.0 - double(visible_count) / ps.per_patch);
       }
     }
+    return true;
+  }
+
+  // Tolerance mode (AdaptiveParams::split_tolerance): the patch's share of the light's
+  // unoccluded factor, as the pivot sees it.
+  double share_of_light(const PacketSolve& ps, const ShadingPoint& pv, const Patch& patch) const {
+    const double total = ps.total[ps.pivot];
+    return total > 0 ? ps.light->approximate_factor(pv.position, pv.normal, patch.r) / total : 0;
   }
 
   // Rays from every active lane to light point `target`. Lanes that see it below their horizon
@@ -994,6 +1038,14 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                                    int count, int axis) const {
     std::vector<double> cuts(size_t(count) + 1);
     for (int i = 0; i <= count; ++i) cuts[size_t(i)] = double(i) / count;
+    if (params_.lattice_offset > 0 && params_.split == PatchSplit::midpoint &&
+        (axis == 0 || light.is_area())) {
+      // The grid shifted by the offset of a patch: count + 1 patches, the first and last
+      // partial (a lattice none of whose points the unshifted one has).
+      cuts.assign(1, 0.0);
+      for (int i = 0; i < count; ++i) cuts.push_back((i + params_.lattice_offset) / count);
+      cuts.push_back(1.0);
+    }
     if (params_.split == PatchSplit::even && count > 1) {
       // Successive even splits of the remaining part keep each strip an equal share.
       for (int i = 1; i < count; ++i) {
@@ -1057,7 +1109,8 @@ const Integrator& adaptive_integrator() {
   static const Integrator i = {
       "adaptive",
       "adaptive patch subdivision: a few shadow rays per patch, analytic patch illumination",
-      adaptive_parameters().info(), [](const EstimatorContext& c, const GivenParameters& given) {
+      adaptive_parameters().info(),
+      [](const EstimatorContext& c, const GivenParameters& given) {
         AdaptiveParams p = adaptive_parameters().read(given);
         // Decided once per render from the scene and the image, never per tile or rank.
         if (p.shaft_culling == ShaftCulling::automatic)
@@ -1066,7 +1119,21 @@ const Integrator& adaptive_integrator() {
                   ? ShaftCulling::on
                   : ShaftCulling::off;
         return std::make_unique<AdaptiveEstimator>(c.scene, c.rays, p, c.sky);
-      }};
+      },
+      // Tolerance mode's share of the light; the default's (max_depth 4 below 9 patches) is
+      // 1/144. Bench fits (docs/BENCHMARKS.md): error about the tolerance, falling as its 3/4
+      // power; tests as its -0.35 power.
+      {"split_tolerance",
+       1e-4,
+       1,
+       0.75,
+       -0.35,
+       1.0 / 144,
+       [](double e) { return e; },
+       false,
+       // Not a dyadic share: no corner of the shifted lattice is one of the trials' at any
+       // depth (a half patch is a corner one bisection down).
+       {{"lattice_offset", 0.3819660113}}}};
   return i;
 }
 

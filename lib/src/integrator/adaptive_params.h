@@ -4,6 +4,9 @@
 // Adding a parameter is a member here and its row below (docs/DESIGN.md, "How to add an
 // integrator parameter").
 
+#include <algorithm>
+#include <cmath>
+
 #include "light_selection.h"
 #include "parameter_table.h"
 #include "sky.h"
@@ -47,6 +50,29 @@ struct AdaptiveParams : LightSelectionParams {
   int max_depth = 4;
   double noise_threshold = 0.5;
   int noise_extra_depth = 4;
+  /// Tolerance mode, when > 0: the continuous form of max_depth, and the knob a quality goal
+  /// turns (--target-error, --budget: render/quality_pilot.h). A mixed patch is split while
+  /// its share of the light's unoccluded factor, as the pivot sees it, is above this (above
+  /// this / 2^noise_extra_depth where its noise measure is above noise_threshold); with 9
+  /// initial patches, 1 / (9 * 2^d) splits as max_depth d does. Unless they are given,
+  /// initial_patches and complex_samples follow it (tolerance_defaults), and the guard's
+  /// probes check the accepted patches too (few initial patches leave thin occluders to it).
+  double split_tolerance = 0;
+  static constexpr int kMaxToleranceDepth = 14;
+  /// Tolerance mode's initial patches and fallback samples for a tolerance: 9 patches and 64
+  /// samples about the default's share (1/144); coarser, fewer of both (measured in
+  /// docs/BENCHMARKS.md, "Quality as the one knob").
+  static int tolerance_initial_patches(double tolerance) {
+    return int(std::clamp(std::lround(9 * std::pow(0.02 / tolerance, 1.6)), 1l, 9l));
+  }
+  static int tolerance_fallback_samples(double tolerance) {
+    const double n = 64 * std::pow(1.0 / (144 * tolerance), 4.0 / 3.0);
+    return int(std::clamp(std::ceil(n / 16) * 16, 16.0, 4096.0));
+  }
+  /// The initial grid shifted by this share of a patch (midpoint splits): a lattice of corner
+  /// samples that shares no point with the unshifted one, whose errors are its own. The quality
+  /// pilot's reference takes 0.5 (render/quality_pilot.h). 0: none.
+  double lattice_offset = 0;
   /// Visibility samples per patch side: corner mode puts (k+1) per side on the lattice (k = 1:
   /// the corners); jittered mode puts k per side inside (default 2).
   int samples_per_patch = 1;
@@ -107,6 +133,11 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
                 "form factor per initial patch; > 0 replaces initial_patches")
           .real("noise_threshold", &P::noise_threshold, 0, 4,
                 "past max_depth, more bisections while discontinuities/sample exceed this")
+          .real("split_tolerance", &P::split_tolerance, 0, 1,
+                "when > 0: mixed patches split while their share of the light exceeds this "
+                "(the continuous max_depth; --target-error and --budget set it)")
+          .real("lattice_offset", &P::lattice_offset, 0, 0.99,
+                "the initial grid shifted by this share of a patch (a lattice of other points)")
           .integer("max_depth", &P::max_depth, 0, 16,
                    "bisections of a partly visible patch below its initial size")
           .integer("samples_per_patch", &P::samples_per_patch, 1, 4,
@@ -141,6 +172,12 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
           .derive([](P& p, const std::set<std::string>& given) {
             if (!given.count("samples_per_patch") && p.patch_samples == PatchSamples::jittered)
               p.samples_per_patch = 2;
+            if (p.split_tolerance > 0) {
+              if (!given.count("initial_patches"))
+                p.initial_patches = P::tolerance_initial_patches(p.split_tolerance);
+              if (!given.count("complex_samples"))
+                p.complex_samples = P::tolerance_fallback_samples(p.split_tolerance);
+            }
           });
   return table;
 }

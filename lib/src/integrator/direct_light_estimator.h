@@ -97,6 +97,24 @@ struct EstimatorContext {
 /// Given parameter values by key (only the integrator's own are read).
 using GivenParameters = std::map<std::string, GivenParameter>;
 
+/// The parameter a quality goal turns (--target-error, --budget; render/quality_pilot.h): one
+/// real or integer parameter along which error falls and cost rises, with how they move.
+struct QualityKnob {
+  std::string parameter;  ///< empty: the integrator takes no quality goal
+  double min = 0, max = 0;
+  /// Locally, error ~ value^error_exponent and tests ~ value^tests_exponent: the pilot's
+  /// first steps, before it has measured the scene's own.
+  double error_exponent = 0, tests_exponent = 0;
+  double start = 0;  ///< the value first tried for a budget: the integrator's default
+  /// The value first tried for a target error (the median of the bench scenes' fits).
+  std::function<double(double error)> for_error;
+  bool integer = false;  ///< an integer parameter: values are rounded
+  /// Parameters of the pilot's reference beside a finer value (and another seed): what makes
+  /// its errors its own rather than a finer copy of the trials' (the adaptive one: a shifted
+  /// lattice of corner samples).
+  std::vector<std::pair<std::string, ParameterValue>> reference;
+};
+
 /// An integrator: its name, its parameters, and how to make its estimator (which throws
 /// InputError for a bad value). The registry is integrators.cpp.
 struct Integrator {
@@ -106,6 +124,7 @@ struct Integrator {
   std::function<std::unique_ptr<DirectLightEstimator>(const EstimatorContext&,
                                                       const GivenParameters&)>
       make;
+  QualityKnob quality;
 };
 
 /// The integrator called `name`, or nullptr.

@@ -3,6 +3,8 @@
 // shading point sees (above its horizon, in front of the light) go through the same RayBatch as
 // the adaptive estimator's rays, one point x up to 16 light samples per packet.
 
+#include <cmath>
+
 #include "light_selection.h"
 #include "parameter_table.h"
 #include "penumbra/error.h"
@@ -152,7 +154,9 @@ class MonteCarloEstimator final : public DirectLightEstimator {
 };
 
 Integrator monte_carlo_integrator(const char* name, const char* summary, bool ratio) {
-  return {name, summary, monte_carlo_parameters().info(),
+  return {name,
+          summary,
+          monte_carlo_parameters().info(),
           [ratio](const EstimatorContext& c, const GivenParameters& given) {
             const MonteCarloParams p = monte_carlo_parameters().read(given);
             if (p.samples > c.limits.max_samples_per_pixel)
@@ -160,7 +164,18 @@ Integrator monte_carlo_integrator(const char* name, const char* summary, bool ra
                                "value " + std::to_string(p.samples) + " is above the limit of " +
                                    std::to_string(c.limits.max_samples_per_pixel));
             return std::make_unique<MonteCarloEstimator>(c.scene, c.rays, p, ratio, c.sky);
-          }};
+          },
+          // Scrambled Sobol' on an area light: error ~ N^-3/4, 2% of the penumbra at 100
+          // samples on the bench's dragon; tests ~ N.
+          {"light_samples",
+           1,
+           4096,
+           -0.75,
+           1,
+           100,
+           [](double e) { return 100 * std::pow(0.02 / e, 4.0 / 3.0); },
+           true,
+           {}}};
 }
 
 }  // namespace

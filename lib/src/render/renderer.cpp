@@ -26,6 +26,7 @@
 #include "penumbra/render.h"
 #include "penumbra/stopwatch.h"
 #include "penumbra/text.h"
+#include "quality_pilot.h"
 #include "tile_renderer.h"
 
 namespace penumbra {
@@ -95,8 +96,98 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
   check(p.threads >= 0 && p.threads <= RenderParams::kMaxThreads,
         "thread count out of range (0.." + std::to_string(RenderParams::kMaxThreads) + ")");
   check(!scene.lights.empty() || scene.has_sky(), "the scene has no lights and no sky");
+  if (const std::optional<QualityGoal>& goal = r.settings.goal) {
+    const std::string& knob = r.integrator->quality.parameter;
+    if (knob.empty())
+      throw InputError("", goal->origin,
+                       "the " + r.integrator->name + " integrator takes no quality goal");
+    if (const auto given = r.settings.parameters.find(knob); given != r.settings.parameters.end())
+      throw InputError(
+          "", goal->origin,
+          std::string(goal->key()) + " sets " + knob + ", which " +
+              (given->second.file.empty() ? given->second.element
+                                          : given->second.file + ": " + given->second.element) +
+              " gives too: give one of them");
+    const bool budget = goal->kind == QualityGoal::Kind::budget;
+    const double lo = budget ? QualityGoal::kMinBudget : QualityGoal::kMinError,
+                 hi = budget ? QualityGoal::kMaxBudget : QualityGoal::kMaxError;
+    if (!(goal->value >= lo && goal->value <= hi))
+      throw InputError("", goal->origin,
+                       "value " + parameter_text(goal->value) + " out of range [" +
+                           parameter_text(lo) + ", " + parameter_text(hi) + "]");
+  }
   return r;
 }
+
+// The quality pilot's trials (quality_pilot.h): tiles rendered with the quality parameter at
+// a value, packed one below the other.
+struct Pilot {
+  const Scene& scene;
+  const backend::RayQueries& rays;
+  const Resolved& r;
+  const integrator::EstimatorContext& context;
+  renderer::TileSettings tile_settings;
+  tbb::task_arena& arena;
+  const std::atomic<bool>* cancel;
+
+  renderer::PilotImage operator()(double value, uint64_t seed, bool reference,
+                                  const std::vector<size_t>& tiles) const {
+    const integrator::QualityKnob& knob = r.integrator->quality;
+    integrator::GivenParameters given = r.settings.parameters;
+    given[knob.parameter] = knob_value(r, value);
+    if (reference)
+      for (const auto& [key, v] : knob.reference) given[key] = {v, "", "the pilot's reference", ""};
+    const std::unique_ptr<integrator::DirectLightEstimator> estimator =
+        r.integrator->make(context, given);
+    renderer::TileSettings settings = tile_settings;
+    settings.seed = seed;
+    const renderer::TileRenderer renderer(scene, rays, *estimator, settings, cancel);
+    constexpr int T = renderer::kPilotTile;
+    const Camera& camera = settings.camera;
+    const size_t tiles_x = size_t((camera.width + T - 1) / T);
+    renderer::PilotImage pilot;
+    Image& img = pilot.image;
+    img = Image(T, T * int(tiles.size()));
+    float* channel[7] = {img.add_channel("R").values.data(),
+                         img.add_channel("G").values.data(),
+                         img.add_channel("B").values.data(),
+                         img.add_channel("A").values.data(),
+                         img.add_channel("visibility.tests").values.data(),
+                         img.add_channel("visibility.fraction", 1.0f).values.data(),
+                         img.add_channel("visibility.noise").values.data()};
+    pilot.tile_tests.assign(tiles.size(), 0);
+    arena.execute([&] {
+      tbb::parallel_for(size_t(0), tiles.size(), [&](size_t k) {
+        backend::enable_fast_float_mode();
+        const int x0 = int(tiles[k] % tiles_x) * T, y0 = int(tiles[k] / tiles_x) * T;
+        const size_t at = k * T * T;
+        renderer::TileRenderer::Output out{channel[0] + at,
+                                           channel[1] + at,
+                                           channel[2] + at,
+                                           channel[3] + at,
+                                           channel[4] + at,
+                                           channel[5] + at,
+                                           channel[6] + at,
+                                           T,
+                                           x0,
+                                           y0};
+        renderer::TileCounters counters;
+        renderer.render(x0, y0, std::min(T, camera.width - x0), std::min(T, camera.height - y0),
+                        out, counters);
+        pilot.tile_tests[k] = counters.estimator.queries.visibility_tests;
+      });
+    });
+    if (cancel && cancel->load()) throw CancelledError();
+    return pilot;
+  }
+
+  // The quality parameter's value as given: from the goal.
+  static GivenParameter knob_value(const Resolved& r, double value) {
+    const integrator::QualityKnob& knob = r.integrator->quality;
+    return {knob.integer ? ParameterValue(int64_t(std::llround(value))) : ParameterValue(value), "",
+            r.settings.goal->origin, ""};
+  }
+};
 
 // TSC cycles per second, measured once, to report cycle counts as seconds.
 double tsc_per_second() {
@@ -173,6 +264,34 @@ void warn_lights_reaching_nothing_seen(const Scene& scene, const backend::RayQue
   }
 }
 
+// Chooses the quality parameter's value for the goal; its trials' figures for the statistics.
+QualityPilotStats run_pilot(const Scene& scene, const backend::RayQueries& rays, const Resolved& r,
+                            const integrator::EstimatorContext& context,
+                            const lights::Environment* sky, tbb::task_arena& arena,
+                            const std::atomic<bool>* cancel, std::vector<std::string>& warnings) {
+  const Stopwatch clock;
+  Pilot pilot{scene, rays, r, context, r.tile, arena, cancel};
+  pilot.tile_settings.sky = sky;
+  const QualityGoal& goal = *r.settings.goal;
+  const Camera& camera = r.tile.camera;
+  const renderer::QualityChoice choice = renderer::choose_quality(
+      r.integrator->quality, goal, std::cref(pilot), r.seed, camera.width, camera.height);
+  QualityPilotStats s;
+  s.goal = goal.key();
+  s.goal_value = goal.value;
+  s.parameter = r.integrator->quality.parameter;
+  s.value = r.integrator->quality.integer ? std::round(choice.value) : choice.value;
+  s.predicted = choice.predicted;
+  for (const renderer::PilotTrial& t : choice.trials)
+    s.trials.push_back({t.value, t.tests_per_pixel, t.error});
+  s.tiles = choice.tiles;
+  s.pixels = choice.pixels;
+  s.visibility_tests = choice.pilot_tests;
+  s.seconds = clock.seconds();
+  for (const std::string& w : choice.warnings) warnings.push_back(goal.origin + ": " + w);
+  return s;
+}
+
 }  // namespace
 
 const char* bvh_quality_name(BvhQuality quality) {
@@ -228,12 +347,20 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   // The sky's model (a map's pyramid and harmonics), once for the estimator and the tiles.
   std::optional<lights::Environment> sky;
   if (scene.has_sky()) sky.emplace(scene.sky, scene.sky_map);
+  const integrator::EstimatorContext context{scene, *rays, params.limits, sky ? &*sky : nullptr,
+                                             uint64_t(stats.width) * uint64_t(stats.height)};
+  integrator::GivenParameters given = r.settings.parameters;
+  if (r.settings.goal) {
+    stats.build_seconds = build.seconds();
+    stats.pilot = run_pilot(scene, *rays, r, context, sky ? &*sky : nullptr, arena, params.cancel,
+                            stats.warnings);
+    given[r.integrator->quality.parameter] = Pilot::knob_value(r, stats.pilot->value);
+    build = Stopwatch();
+  }
   // The estimator's own structures (the adaptive one's occluder tree) count as build time.
   const std::unique_ptr<integrator::DirectLightEstimator> estimator =
-      r.integrator->make({scene, *rays, params.limits, sky ? &*sky : nullptr,
-                          uint64_t(stats.width) * uint64_t(stats.height)},
-                         r.settings.parameters);
-  stats.build_seconds = build.seconds();
+      r.integrator->make(context, given);
+  stats.build_seconds += build.seconds();
   warn_lights_reaching_nothing_seen(scene, *rays, r.tile.camera, stats.warnings, facing_away);
   stats.parameters = estimator->parameters();
   const std::vector<std::string> counter_names = estimator->counter_names();

@@ -45,7 +45,9 @@ void TileRenderer::render(int x0, int y0, int w, int h, const Output& out,
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const size_t i = size_t(y) * size_t(w) + size_t(x);
-      const size_t o = size_t(y0 + y) * size_t(camera.width) + size_t(x0 + x);
+      const size_t o =
+          size_t(y0 + y - out.y_origin) * size_t(out.stride ? out.stride : camera.width) +
+          size_t(x0 + x - out.x_origin);
       out.R[o] = layer.radiance[i].x, out.G[o] = layer.radiance[i].y,
       out.B[o] = layer.radiance[i].z;
       out.A[o] = layer.alpha[i];

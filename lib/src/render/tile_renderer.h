@@ -50,9 +50,12 @@ class TileRenderer {
                const integrator::DirectLightEstimator& estimator, const TileSettings& settings,
                const std::atomic<bool>* cancel);
 
-  /// The image's channels, width x height floats each.
+  /// The image's channels, width x height floats each; or, with a stride, a window of it
+  /// whose top-left pixel is (x_origin, y_origin) (the quality pilot packs its tiles so).
   struct Output {
     float *R, *G, *B, *A, *tests, *fraction, *noise;
+    int stride = 0;  ///< floats a row; 0: the camera's width
+    int x_origin = 0, y_origin = 0;
   };
 
   /// Renders the tile at (x0, y0) of size w x h into `out`.

@@ -344,9 +344,24 @@ void read_integrator(const Node& node, const std::string& file, IntegratorSettin
   if (node.has("reflection_depth"))
     s.reflection_depth =
         int(node["reflection_depth"].integer_in(0, RenderLimits::kMaxReflectionDepth));
+  for (const char* key : {"target_error", "budget"}) {
+    if (!node.has(key)) continue;
+    if (s.goal)
+      node[key].fail("give target_error or budget, not both (" + s.goal->origin + " is given)");
+    QualityGoal goal;
+    goal.kind =
+        std::string(key) == "budget" ? QualityGoal::Kind::budget : QualityGoal::Kind::target_error;
+    goal.value = goal.kind == QualityGoal::Kind::budget
+                     ? node[key].number_in(QualityGoal::kMinBudget, QualityGoal::kMaxBudget)
+                     : node[key].number_in(QualityGoal::kMinError, QualityGoal::kMaxError);
+    goal.origin = file + ": " + node[key].pointer();
+    s.goal = goal;
+  }
   for (auto it = node.raw().begin(); it != node.raw().end(); ++it) {
     const std::string& key = it.key();
-    if (key == "type" || key == "seed" || key == "reflection_depth") continue;
+    if (key == "type" || key == "seed" || key == "reflection_depth" || key == "target_error" ||
+        key == "budget")
+      continue;
     const Node value = node[key.c_str()];
     const json& v = value.raw();
     ParameterValue given;

@@ -1,0 +1,357 @@
+#include "quality_pilot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "../integrator/sampler.h"
+#include "penumbra/metrics.h"
+
+namespace penumbra::renderer {
+namespace {
+
+constexpr int kMaxTrials = 4;
+constexpr size_t kTilesPerCell = 64, kMinCells = 16, kMaxShare = 16;  // at most 1/16 of the tiles
+constexpr double kErrorTolerance = 0.08, kTestsTolerance = 0.03;
+constexpr size_t kWantedPenumbraPixels = 1000;
+constexpr double kWantedTestsPrecision = 0.02;
+// Fewer penumbra pixels than this in the whole pilot: no error to measure.
+constexpr size_t kMinPenumbraPixels = 16;
+// The reference is this many times more accurate than the trial it was made for.
+constexpr double kReferenceGain = 3;
+// Another scramble for the reference: its errors must not repeat the trials'.
+constexpr uint64_t kReferenceSeed = 0x5851f42d4c957f2dull;
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", v);
+  return text;
+}
+
+// Appends b's rows below a's (same width and channels).
+void append_rows(Image& a, const Image& b) {
+  if (a.channels.empty()) {
+    a = b;
+    return;
+  }
+  for (ImageChannel& c : a.channels) {
+    const std::vector<float>& more = b.at(c.name).values;
+    c.values.insert(c.values.end(), more.begin(), more.end());
+  }
+  a.height += b.height;
+}
+
+bool in_penumbra(float alpha, float fraction) {
+  return alpha > 0 && fraction > 0.01f && fraction < 0.99f;
+}
+
+// The pilot's state: its tiles, their pixels, and the trials so far.
+class Search {
+ public:
+  Search(const integrator::QualityKnob& knob, const PilotRender& render, int width, int height,
+         QualityChoice& choice)
+      : knob_(knob), render_(render), width_(width), height_(height), choice_(choice) {
+    tiles_x_ = (width + kPilotTile - 1) / kPilotTile;
+    tiles_y_ = (height + kPilotTile - 1) / kPilotTile;
+    add_layer();
+  }
+
+  double clamp(double v) const {
+    v = std::clamp(v, knob_.min, knob_.max);
+    return knob_.integer ? std::round(v) : v;
+  }
+
+  // v moved for `ratio` of the measured quantity (error or tests) with the local exponent, at
+  // most a factor 8 a step.
+  double step(double v, double ratio, double exponent) const {
+    return clamp(v * std::clamp(std::pow(ratio, 1 / exponent), 1.0 / 8, 8.0));
+  }
+
+  // The local exponent from two trials where they tell one: of the knob's sign, between a
+  // quarter and three times the knob's; else the knob's.
+  static double exponent(double value_a, double value_b, double measured_a, double measured_b,
+                         double prior) {
+    if (value_a == value_b || !(measured_a > 0) || !(measured_b > 0) || measured_a == measured_b)
+      return prior;
+    const double e = std::log(measured_b / measured_a) / std::log(value_b / value_a);
+    if (e * prior <= 0) return prior;
+    const double mag = std::clamp(std::fabs(e), std::fabs(prior) / 4, std::fabs(prior) * 3);
+    return prior > 0 ? mag : -mag;
+  }
+
+  // Another stratified layer of tiles (none already taken); false when the pilot may not grow.
+  bool add_layer() {
+    const size_t total = size_t(tiles_x_) * size_t(tiles_y_);
+    if (!tiles_.empty() && tiles_.size() * kMaxShare >= total) return false;
+    std::set<size_t> taken(tiles_.begin(), tiles_.end());
+    const size_t before = tiles_.size();
+    for (size_t t : pilot_tiles(width_, height_, layers_++))
+      if (taken.insert(t).second) tiles_.push_back(t);
+    for (size_t k = before; k < tiles_.size(); ++k) {
+      const int x0 = int(tiles_[k] % size_t(tiles_x_)) * kPilotTile;
+      const int y0 = int(tiles_[k] / size_t(tiles_x_)) * kPilotTile;
+      pixels_.push_back(uint64_t(std::min(kPilotTile, width_ - x0)) *
+                        uint64_t(std::min(kPilotTile, height_ - y0)));
+    }
+    return tiles_.size() > before;
+  }
+
+  // Renders tiles [from, end) at `value`; their tests are counted as the pilot's.
+  PilotImage render(double value, uint64_t seed, bool reference = false, size_t from = 0) {
+    const std::vector<size_t> some(tiles_.begin() + std::ptrdiff_t(from), tiles_.end());
+    PilotImage p = render_(value, seed, reference, some);
+    for (uint64_t t : p.tile_tests) choice_.pilot_tests += t;
+    return p;
+  }
+
+  // Renders the tiles added since `image` was rendered, and appends them to it.
+  void extend(PilotImage& image, double value, uint64_t seed, bool reference = false) {
+    const size_t have = image.tile_tests.size();
+    if (have == tiles_.size()) return;
+    PilotImage more = render(value, seed, reference, have);
+    append_rows(image.image, more.image);
+    image.tile_tests.insert(image.tile_tests.end(), more.tile_tests.begin(), more.tile_tests.end());
+  }
+
+  uint64_t pixels() const {
+    uint64_t n = 0;
+    for (uint64_t p : pixels_) n += p;
+    return n;
+  }
+  double tests_per_pixel(const PilotImage& p) const {
+    uint64_t tests = 0;
+    for (uint64_t t : p.tile_tests) tests += t;
+    return double(tests) / double(std::max<uint64_t>(1, pixels()));
+  }
+  // The mean's relative standard error, from the differences of neighbouring strata (the
+  // successive-difference estimator of a systematic sample), within each layer.
+  double tests_precision(const PilotImage& p) const {
+    const size_t n = p.tile_tests.size();
+    if (n < 2) return 0;
+    double sum = 0, mean = 0;
+    for (size_t k = 0; k < n; ++k) mean += double(p.tile_tests[k]) / double(pixels_[k]);
+    mean /= double(n);
+    for (size_t k = 1; k < n; ++k) {
+      const double d = double(p.tile_tests[k]) / double(pixels_[k]) -
+                       double(p.tile_tests[k - 1]) / double(pixels_[k - 1]);
+      sum += d * d;
+    }
+    const double variance = sum / (2.0 * double(n - 1));
+    return mean > 0 ? std::sqrt(variance / double(n)) / mean : 0;
+  }
+
+  void finish() {
+    choice_.tiles = tiles_.size();
+    choice_.pixels = pixels();
+  }
+
+ private:
+  const integrator::QualityKnob& knob_;
+  const PilotRender& render_;
+  int width_, height_, tiles_x_ = 0, tiles_y_ = 0, layers_ = 0;
+  std::vector<size_t> tiles_;
+  std::vector<uint64_t> pixels_;
+  QualityChoice& choice_;
+};
+
+void choose_for_budget(const integrator::QualityKnob& knob, const QualityGoal& goal, Search& search,
+                       uint64_t seed, QualityChoice& c) {
+  double v = search.clamp(knob.start), exponent = knob.tests_exponent;
+  for (int k = 0; k < kMaxTrials; ++k) {
+    PilotImage p = search.render(v, seed);
+    // The first trial decides the pilot's size: grown until it knows the mean well enough.
+    while (k == 0 && search.tests_precision(p) > kWantedTestsPrecision && search.add_layer())
+      search.extend(p, v, seed);
+    PilotTrial t{v, search.tests_per_pixel(p), -1};
+    c.trials.push_back(t);
+    if (k > 0) {
+      const PilotTrial& last = c.trials[c.trials.size() - 2];
+      exponent = Search::exponent(last.value, t.value, last.tests_per_pixel, t.tests_per_pixel,
+                                  knob.tests_exponent);
+    }
+    c.value = v, c.predicted = t.tests_per_pixel;
+    const double target = goal.value;
+    if (std::fabs(t.tests_per_pixel / target - 1) <= kTestsTolerance) return;
+    const double next = t.tests_per_pixel > 0 ? search.step(v, target / t.tests_per_pixel, exponent)
+                                              : search.clamp(knob.max);
+    if (next == v) {
+      c.warnings.push_back("the budget of " + number(goal.value) +
+                           " tests per pixel is out of reach: the render costs about " +
+                           number(t.tests_per_pixel) + " at the " +
+                           (target < t.tests_per_pixel ? "coarsest" : "finest") + " setting");
+      return;
+    }
+    v = next;
+    c.value = v;
+    c.predicted = t.tests_per_pixel * std::pow(v / t.value, exponent);
+  }
+}
+
+// The target error's references and trials, measured against the current reference.
+class ErrorSearch {
+  struct Trial {
+    double value;
+    PilotImage image;
+    double measured;
+  };
+
+ public:
+  ErrorSearch(const integrator::QualityKnob& knob, Search& search, uint64_t seed, QualityChoice& c)
+      : knob_(knob), search_(search), seed_(seed), c_(c) {}
+
+  // The reference for trials about `value`; false when the pilot holds no penumbra.
+  bool make_reference(double value, bool grow) {
+    ref_value_ = search_.clamp(value * std::pow(1 / kReferenceGain, 1 / knob_.error_exponent));
+    ref_ = search_.render(ref_value_, seed_ ^ kReferenceSeed, true);
+    while (grow && penumbra() < kWantedPenumbraPixels && search_.add_layer())
+      search_.extend(ref_, ref_value_, seed_ ^ kReferenceSeed, true);
+    c_.trials.push_back({ref_value_, search_.tests_per_pixel(ref_), -1});
+    ref_error_ = -1;
+    // Trials made against an earlier reference are measured again against this one.
+    for (Trial& t : trials_) {
+      search_.extend(t.image, t.value, seed_);
+      t.measured = measure(t.image);
+    }
+    return penumbra() >= kMinPenumbraPixels;
+  }
+  size_t penumbra() const {
+    const std::vector<float>& f = ref_.image.at("visibility.fraction").values;
+    const std::vector<float>& a = ref_.image.at("A").values;
+    size_t n = 0;
+    for (size_t i = 0; i < f.size(); ++i) n += in_penumbra(a[i], f[i]);
+    return n;
+  }
+  // Whether the reference can judge errors at `value`: still about kReferenceGain times finer.
+  bool reference_judges(double value) const {
+    return std::pow(ref_value_ / value, knob_.error_exponent) <= 1.5 / kReferenceGain;
+  }
+  double reference_value() const { return ref_value_; }
+
+  // A trial at `value`: its error, less the reference's part.
+  PilotTrial trial(double value) {
+    Trial t{value, search_.render(value, seed_), 0};
+    t.measured = measure(t.image);
+    PilotTrial out{value, search_.tests_per_pixel(t.image), error_of(t)};
+    trials_.push_back(std::move(t));
+    return out;
+  }
+  double error_of(const Trial& t) {
+    // Trial and reference err independently, so the difference holds both; the reference's
+    // share is the knob's exponent's, judged from the first trial against it.
+    if (ref_error_ < 0) {
+      const double share = std::pow(ref_value_ / t.value, knob_.error_exponent);
+      ref_error_ = t.measured / std::sqrt(1 + share * share) * share;
+    }
+    return std::sqrt(std::max(t.measured * t.measured - ref_error_ * ref_error_,
+                              0.25 * t.measured * t.measured));
+  }
+  double reference_error() const { return ref_error_; }
+  // The last trial's error against the current reference.
+  double last_error() { return error_of(trials_.back()); }
+
+ private:
+  double measure(const PilotImage& p) const {
+    const ImageMetrics m =
+        compare_images(p.image, ref_.image, &ref_.image.at("visibility.fraction").values);
+    return m.penumbra_relative_rmse.value_or(0);
+  }
+
+  const integrator::QualityKnob& knob_;
+  Search& search_;
+  uint64_t seed_;
+  QualityChoice& c_;
+  PilotImage ref_;
+  double ref_value_ = 0, ref_error_ = -1;
+  std::vector<Trial> trials_;
+};
+
+void choose_for_error(const integrator::QualityKnob& knob, const QualityGoal& goal, Search& search,
+                      uint64_t seed, QualityChoice& c) {
+  const double E = goal.value, prior = knob.error_exponent;
+  double v = search.clamp(knob.for_error(E));
+  c.value = v;
+  ErrorSearch errors(knob, search, seed, c);
+  if (!errors.make_reference(v, true)) {
+    c.warnings.push_back("the pilot found no penumbra to measure (" +
+                         std::to_string(errors.penumbra()) +
+                         " pixels): the render takes the first value for the target error, "
+                         "unmeasured");
+    return;
+  }
+  bool refined = false;
+  double exponent = prior;
+  PilotTrial last;
+  for (int k = 0; k < kMaxTrials; ++k) {
+    PilotTrial t = errors.trial(v);
+    c.trials.push_back(t);
+    if (k > 0) exponent = Search::exponent(last.value, t.value, last.error, t.error, prior);
+    last = t;
+    c.value = v, c.predicted = t.error;
+    if (std::fabs(t.error / E - 1) <= kErrorTolerance || !(t.error > 0)) return;
+    double next = search.step(v, E / t.error, exponent);
+    if (next == v) {
+      c.warnings.push_back("the target error " + number(E) + " is out of reach: about " +
+                           number(t.error) + " at the " + (E > t.error ? "coarsest" : "finest") +
+                           " setting");
+      return;
+    }
+    if (!refined && !errors.reference_judges(next)) {
+      // Finer than the reference can judge: a finer one, against which the trials so far are
+      // measured again, and the step taken anew from the last.
+      refined = true;
+      errors.make_reference(next, false);
+      t.error = errors.last_error();
+      last = t;
+      if (std::fabs(t.error / E - 1) <= kErrorTolerance || !(t.error > 0)) return;
+      next = search.step(v, E / t.error, exponent);
+    }
+    v = next;
+    c.value = v;
+    c.predicted = t.error * std::pow(v / t.value, exponent);
+  }
+  if (c.predicted < 2 * errors.reference_error())
+    c.warnings.push_back("the target error " + number(E) +
+                         " is close to what the pilot's reference can tell (about " +
+                         number(errors.reference_error()) + ")");
+}
+
+}  // namespace
+
+std::vector<size_t> pilot_tiles(int width, int height, int layer) {
+  const int tiles_x = (width + kPilotTile - 1) / kPilotTile;
+  const int tiles_y = (height + kPilotTile - 1) / kPilotTile;
+  const size_t total = size_t(tiles_x) * size_t(tiles_y);
+  const size_t wanted = std::min(total, std::max(kMinCells, total / kTilesPerCell));
+  // A grid of cells as square as the image allows, one tile from each at a place a hash of the
+  // cell and layer picks (not a fixed corner, which would repeat a pattern of the image).
+  const int sx =
+      std::clamp(int(std::lround(std::sqrt(double(wanted) * tiles_x / tiles_y))), 1, tiles_x);
+  const int sy = std::clamp(int((wanted + size_t(sx) - 1) / size_t(sx)), 1, tiles_y);
+  std::vector<size_t> tiles;
+  for (int cy = 0; cy < sy; ++cy)
+    for (int cx = 0; cx < sx; ++cx) {
+      const int x0 = cx * tiles_x / sx, x1 = (cx + 1) * tiles_x / sx;
+      const int y0 = cy * tiles_y / sy, y1 = (cy + 1) * tiles_y / sy;
+      if (x1 <= x0 || y1 <= y0) continue;
+      const uint64_t h = integrator::mix64((uint64_t(layer) << 40) ^
+                                           (uint64_t(cy) * 0x9e3779b97f4a7c15ull + uint64_t(cx)));
+      const int x = x0 + int(h % uint64_t(x1 - x0)), y = y0 + int((h >> 32) % uint64_t(y1 - y0));
+      tiles.push_back(size_t(y) * size_t(tiles_x) + size_t(x));
+    }
+  return tiles;
+}
+
+QualityChoice choose_quality(const integrator::QualityKnob& knob, const QualityGoal& goal,
+                             const PilotRender& render, uint64_t seed, int width, int height) {
+  QualityChoice choice;
+  Search search(knob, render, width, height, choice);
+  if (goal.kind == QualityGoal::Kind::budget)
+    choose_for_budget(knob, goal, search, seed, choice);
+  else
+    choose_for_error(knob, goal, search, seed, choice);
+  search.finish();
+  return choice;
+}
+
+}  // namespace penumbra::renderer

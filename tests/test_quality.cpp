@@ -1,0 +1,249 @@
+// Quality as the one knob: the pilot's search (render/quality_pilot.h) on a made-up knob whose
+// error and cost are known exactly, then --target-error and --budget on a real scene against a
+// brute-force reference, and how a goal given wrongly is said.
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "ground_scene.h"
+#include "integrator/sampler.h"
+#include "penumbra/error.h"
+#include "penumbra/metrics.h"
+#include "penumbra/render.h"
+#include "penumbra/scene_loader.h"
+#include "render/quality_pilot.h"
+
+using namespace penumbra;
+
+namespace {
+
+// A knob whose trial at value v has relative error kScale * v^0.75 on every pixel (half of the
+// pixels in the penumbra), in independent noise per seed, and costs kCost * v^-0.35 tests a
+// pixel, more in some tiles than others.
+constexpr double kScale = 0.5, kCost = 10;
+
+integrator::QualityKnob made_up_knob() {
+  return {"tolerance", 1e-4, 1, 0.75, -0.35, 0.01, [](double e) { return e; }, false, {}};
+}
+
+double true_error(double v) {
+  return kScale * std::pow(v, 0.75);
+}
+
+renderer::PilotImage made_up_trial(double v, uint64_t seed, bool,
+                                   const std::vector<size_t>& tiles) {
+  constexpr int T = renderer::kPilotTile;
+  renderer::PilotImage p;
+  p.image = Image(T, T * int(tiles.size()));
+  auto& R = p.image.add_channel("R").values;
+  auto& G = p.image.add_channel("G").values;
+  auto& B = p.image.add_channel("B").values;
+  p.image.add_channel("A", 1.0f);
+  auto& fraction = p.image.add_channel("visibility.fraction", 1.0f).values;
+  for (size_t i = 0; i < R.size(); ++i) {
+    // Errors of +-e on a pixel value of 1: an RMS of e, in a pattern the seed scrambles.
+    const uint64_t h = integrator::mix64(seed * 0x9e3779b97f4a7c15ull + i);
+    const float e = float(true_error(v)) * ((h & 1) ? 1.0f : -1.0f);
+    R[i] = G[i] = B[i] = 1 + e;
+    if (i % 2 == 0) fraction[i] = 0.5f;
+  }
+  for (size_t k = 0; k < tiles.size(); ++k)
+    p.tile_tests.push_back(
+        uint64_t(kCost * std::pow(v, -0.35) * T * T * (1 + 0.5 * double(tiles[k] % 3))));
+  return p;
+}
+
+RenderParams adaptive_with(const std::function<void(IntegratorSettings&)>& edit) {
+  RenderParams p;
+  p.settings.type = "adaptive";
+  p.pixel_samples = 1;
+  edit(p.settings);
+  return p;
+}
+
+QualityGoal goal(QualityGoal::Kind kind, double value) {
+  return {kind, value, kind == QualityGoal::Kind::budget ? "--budget" : "--target-error"};
+}
+
+double penumbra_error(const Image& image, const Image& reference) {
+  const ImageMetrics m =
+      compare_images(image, reference, &reference.at("visibility.fraction").values);
+  return m.penumbra_relative_rmse.value();
+}
+
+}  // namespace
+
+TEST_CASE("the pilot finds the value of a known knob that reaches the target error", "[quality]") {
+  const integrator::QualityKnob knob = made_up_knob();
+  for (double E : {0.003, 0.01, 0.05}) {
+    const renderer::QualityChoice c = renderer::choose_quality(
+        knob, goal(QualityGoal::Kind::target_error, E), made_up_trial, 7, 1024, 1024);
+    INFO("target " << E << ": value " << c.value << ", its error " << true_error(c.value)
+                   << ", trials " << c.trials.size());
+    CHECK(std::fabs(true_error(c.value) / E - 1) < 0.1);
+    CHECK(c.warnings.empty());
+    // A 64th of the tiles (16 of 1024), the made-up image being all penumbra.
+    CHECK(c.tiles == 16);
+    CHECK(c.trials.size() <= 5);  // the reference and at most four trials
+  }
+}
+
+TEST_CASE("the pilot finds the value that spends a budget", "[quality]") {
+  const integrator::QualityKnob knob = made_up_knob();
+  for (double budget : {20.0, 40.0, 80.0}) {
+    const renderer::QualityChoice c = renderer::choose_quality(
+        knob, goal(QualityGoal::Kind::budget, budget), made_up_trial, 7, 1024, 1024);
+    // The whole image at the chosen value, by the made-up cost: tiles cost 1, 1.5 and 2 times
+    // the base in turn, 1.5 on average.
+    const double render = kCost * std::pow(c.value, -0.35) * 1.5;
+    INFO("budget " << budget << ": value " << c.value << ", render " << render << ", pilot tiles "
+                   << c.tiles << ", trials " << c.trials.size());
+    CHECK(std::fabs(render / budget - 1) < 0.1);
+    CHECK(c.warnings.empty());
+  }
+  // Out of reach: the coarsest value costs kCost * 1.5 = 15 tests a pixel.
+  const renderer::QualityChoice c = renderer::choose_quality(
+      knob, goal(QualityGoal::Kind::budget, 5), made_up_trial, 7, 1024, 1024);
+  CHECK(c.value == knob.max);
+  REQUIRE(c.warnings.size() == 1);
+  CHECK(c.warnings[0].find("out of reach") != std::string::npos);
+}
+
+TEST_CASE("the pilot's tiles are spread over the image, one from each cell of a grid",
+          "[quality]") {
+  // 32 x 32 tiles of a 1024 x 1024 image: 16 cells of 8 x 8 tiles, one tile in each.
+  const std::vector<size_t> tiles = renderer::pilot_tiles(1024, 1024, 0);
+  REQUIRE(tiles.size() == 16);
+  std::set<size_t> cells;
+  for (size_t t : tiles) cells.insert((t / 32) / 8 * 4 + (t % 32) / 8);
+  CHECK(cells.size() == 16);
+  // Another layer takes other tiles.
+  const std::vector<size_t> more = renderer::pilot_tiles(1024, 1024, 1);
+  size_t shared = 0;
+  for (size_t t : more) shared += std::count(tiles.begin(), tiles.end(), t);
+  CHECK(shared < 4);
+  // A small image: every tile.
+  CHECK(renderer::pilot_tiles(100, 60, 0).size() == 8);
+}
+
+TEST_CASE("a target error is reached on a real penumbra", "[quality]") {
+  // A wall's edge and a box over the ground under a rect light: penumbrae of one edge, and of
+  // two crossing near the box's corners.
+  const Scene scene =
+      test::ground_scene(RectLight{{-0.5f, 3, -0.5f}, {1, 0, 0}, {0, 0, 1}, {4, 4, 4}},
+                         {make_quad_mesh({-10, 1, -10}, {0, 0, 20}, {9.6f, 0, 0}),
+                          make_quad_mesh({0.2f, 0.8f, -0.3f}, {0, 0, 0.4f}, {0.5f, 0, 0})},
+                         60, 128, 96);
+  RenderParams ref;
+  ref.settings.type = "brute";
+  ref.settings.set("light_samples", 4096);
+  ref.settings.seed = 1234;
+  ref.pixel_samples = 1;
+  const Image reference = render(scene, ref).image;
+
+  double last_error = 1, last_tests = 0;
+  for (double E : {0.05, 0.02}) {
+    const RenderResult r = render(scene, adaptive_with([&](IntegratorSettings& s) {
+                                    s.goal = goal(QualityGoal::Kind::target_error, E);
+                                  }));
+    REQUIRE(r.stats.pilot);
+    const double error = penumbra_error(r.image, reference);
+    INFO("target " << E << ": error " << error << ", split_tolerance " << r.stats.pilot->value
+                   << ", pilot's estimate " << r.stats.pilot->predicted);
+    CHECK(error > 0.6 * E);
+    CHECK(error < 1.4 * E);
+    CHECK(error < last_error);
+    CHECK(r.stats.visibility_tests > last_tests);
+    last_error = error, last_tests = double(r.stats.visibility_tests);
+    // The parameter it set is reported as the one used.
+    bool reported = false;
+    for (const auto& [key, value] : r.stats.parameters)
+      if (key == "split_tolerance")
+        reported = std::fabs(std::get<double>(value) - r.stats.pilot->value) < 1e-12;
+    CHECK(reported);
+  }
+  // Brute force has a knob too: its light samples.
+  RenderParams brute = adaptive_with(
+      [](IntegratorSettings& s) { s.goal = goal(QualityGoal::Kind::target_error, 0.05); });
+  brute.settings.type = "brute";
+  const RenderResult b = render(scene, brute);
+  REQUIRE(b.stats.pilot);
+  CHECK(b.stats.pilot->parameter == "light_samples");
+  const double error = penumbra_error(b.image, reference);
+  CHECK(error > 0.6 * 0.05);
+  CHECK(error < 1.4 * 0.05);
+}
+
+TEST_CASE("a budget is spent as asked, and the image does not depend on threads", "[quality]") {
+  const Scene scene =
+      test::ground_scene(RectLight{{-0.5f, 3, -0.5f}, {1, 0, 0}, {0, 0, 1}, {4, 4, 4}},
+                         {test::half_plane_occluder()}, 60, 96, 64);
+  for (double budget : {8.0, 16.0}) {
+    RenderParams p = adaptive_with(
+        [&](IntegratorSettings& s) { s.goal = goal(QualityGoal::Kind::budget, budget); });
+    p.threads = 1;
+    const RenderResult one = render(scene, p);
+    p.threads = 3;
+    const RenderResult three = render(scene, p);
+    const double tests = double(one.stats.visibility_tests) / (96.0 * 64);
+    INFO("budget " << budget << ": " << tests << " tests/px, split_tolerance "
+                   << one.stats.pilot->value);
+    CHECK(std::fabs(tests / budget - 1) < 0.1);
+    CHECK(compare_images(one.image, three.image).max_error == 0);
+    CHECK(one.stats.pilot->value == three.stats.pilot->value);
+  }
+}
+
+TEST_CASE("a quality goal given wrongly is said, naming where", "[quality]") {
+  const Scene scene = test::ground_scene(
+      RectLight{{-0.5f, 3, -0.5f}, {1, 0, 0}, {0, 0, 1}, {4, 4, 4}}, {}, 60, 32, 32);
+  // With the parameter it would set.
+  RenderParams p = adaptive_with([](IntegratorSettings& s) {
+    s.goal = goal(QualityGoal::Kind::target_error, 0.01);
+    s.set("split_tolerance", 0.01, "", "--split-tolerance");
+  });
+  CHECK_THROWS_WITH(render(scene, p), Catch::Contains("--target-error") &&
+                                          Catch::Contains("--split-tolerance") &&
+                                          Catch::Contains("one of them"));
+  // Out of range.
+  p = adaptive_with(
+      [](IntegratorSettings& s) { s.goal = goal(QualityGoal::Kind::target_error, 0); });
+  CHECK_THROWS_WITH(render(scene, p),
+                    Catch::Contains("--target-error") && Catch::Contains("out of range"));
+  p = adaptive_with([](IntegratorSettings& s) { s.goal = goal(QualityGoal::Kind::budget, -3); });
+  CHECK_THROWS_WITH(render(scene, p),
+                    Catch::Contains("--budget") && Catch::Contains("out of range"));
+  // A scene file with both.
+  CHECK_THROWS_WITH(parse_json_scene(R"({"camera": {"position": [0, 1, 3], "look_at": [0, 0, 0]},
+          "lights": [{"type": "rect", "corner": [-0.5, 2, -0.5], "edge_u": [1, 0, 0],
+                      "edge_v": [0, 0, 1], "radiance": [1, 1, 1]}],
+          "materials": {"grey": {"albedo": [0.5, 0.5, 0.5]}},
+          "meshes": [{"quad": {"corner": [-1, 0, -1], "edge_u": [0, 0, 2], "edge_v": [2, 0, 0]},
+                      "material": "grey"}],
+          "integrator": {"target_error": 0.01, "budget": 10}})",
+                                     "both.json", "."),
+                    Catch::Contains("both.json") && Catch::Contains("/integrator/budget") &&
+                        Catch::Contains("not both"));
+  // A scene's goal: checked where it is read, and carried to the render with its place.
+  const std::string scene_text = R"({"camera": {"position": [0, 1, 3], "look_at": [0, 0, 0]},
+          "lights": [{"type": "rect", "corner": [-0.5, 2, -0.5], "edge_u": [1, 0, 0],
+                      "edge_v": [0, 0, 1], "radiance": [1, 1, 1]}],
+          "materials": {"grey": {"albedo": [0.5, 0.5, 0.5]}},
+          "meshes": [{"quad": {"corner": [-1, 0, -1], "edge_u": [0, 0, 2], "edge_v": [2, 0, 0]},
+                      "material": "grey"}],
+          "integrator": {"target_error": ERROR}})";
+  auto with_error = [&](const std::string& e) {
+    std::string text = scene_text;
+    text.replace(text.find("ERROR"), 5, e);
+    return parse_json_scene(text, "goal.json", ".");
+  };
+  CHECK_THROWS_WITH(with_error("0.9"),
+                    Catch::Contains("goal.json") && Catch::Contains("/integrator/target_error"));
+  const Scene with_goal = with_error("0.02");
+  REQUIRE(with_goal.integrator.goal);
+  CHECK(with_goal.integrator.goal->value == 0.02);
+  CHECK(with_goal.integrator.goal->origin == "goal.json: /integrator/target_error");
+}
