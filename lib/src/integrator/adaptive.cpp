@@ -568,8 +568,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                                 0x9e3779b97f4a7c15ull);
     const uint64_t before = ws.counters.queries.visibility_tests;
     const SampledVisibility v =
-        sample_visibility(*lights_[l], p, seed, params_.complex_samples, rays_, ws.counters.queries,
-                          &ws.tests[size_t(point)]);
+        sample_visibility(*lights_[l], p, seed, params_.fallback_samples(lights_[l]->is_area()),
+                          rays_, ws.counters.queries, &ws.tests[size_t(point)]);
     ws.counters.named[kTestsFallback] += ws.counters.queries.visibility_tests - before;
     const double f = v.fraction();
     r.visible = r.total * f;

@@ -59,15 +59,26 @@ struct AdaptiveParams : LightSelectionParams {
   /// probes check the accepted patches too (few initial patches leave thin occluders to it).
   double split_tolerance = 0;
   static constexpr int kMaxToleranceDepth = 14;
-  /// Tolerance mode's initial patches and fallback samples for a tolerance: 9 patches and 64
-  /// samples about the default's share (1/144); coarser, fewer of both (measured in
-  /// docs/BENCHMARKS.md, "Quality as the one knob").
+  /// Tolerance mode's initial patches and fallback samples for a tolerance: 9 patches down to
+  /// 0.02, fewer above (the error can then grow to what coarse asks); the fallback's samples
+  /// so that its error keeps pace with the subdivision's (2% of the penumbra with 100 samples
+  /// on an area light, about the error of a 0.02 tolerance; its Sobol' error falls about as
+  /// fast as the tolerance's), so that no few packets hold most of the error (measured in
+  /// docs/BENCHMARKS.md, "Quality as the one knob"). A line's fallback takes fewer samples
+  /// (kLineFallbackShare): Sobol' points on a segment converge faster.
   static int tolerance_initial_patches(double tolerance) {
     return int(std::clamp(std::lround(9 * std::pow(0.02 / tolerance, 1.6)), 1l, 9l));
   }
   static int tolerance_fallback_samples(double tolerance) {
-    const double n = 64 * std::pow(1.0 / (144 * tolerance), 4.0 / 3.0);
+    const double n = 100 * (0.02 / tolerance);
     return int(std::clamp(std::ceil(n / 16) * 16, 16.0, 4096.0));
+  }
+  static constexpr double kLineFallbackShare = 0.4;
+  bool fallback_from_tolerance = false;  // complex_samples was set by the tolerance
+  /// The fallback's samples for a light.
+  int fallback_samples(bool area) const {
+    if (area || !fallback_from_tolerance) return complex_samples;
+    return std::max(16, int(std::ceil(kLineFallbackShare * complex_samples / 16)) * 16);
   }
   /// The initial grid shifted by this share of a patch (midpoint splits): a lattice of corner
   /// samples that shares no point with the unshifted one, whose errors are its own. The quality
@@ -175,8 +186,10 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
             if (p.split_tolerance > 0) {
               if (!given.count("initial_patches"))
                 p.initial_patches = P::tolerance_initial_patches(p.split_tolerance);
-              if (!given.count("complex_samples"))
+              if (!given.count("complex_samples")) {
                 p.complex_samples = P::tolerance_fallback_samples(p.split_tolerance);
+                p.fallback_from_tolerance = true;
+              }
             }
           });
   return table;

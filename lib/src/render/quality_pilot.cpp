@@ -6,16 +6,17 @@
 #include <set>
 
 #include "../integrator/sampler.h"
-#include "penumbra/metrics.h"
 
 namespace penumbra::renderer {
 namespace {
 
 constexpr int kMaxTrials = 4;
 constexpr size_t kTilesPerCell = 64, kMinCells = 16, kMaxShare = 16;  // at most 1/16 of the tiles
-constexpr double kErrorTolerance = 0.08, kTestsTolerance = 0.03;
+constexpr double kErrorTolerance = 0.12, kTestsTolerance = 0.03;
+// After the last trial: the closest trial within this, else the value the last two point to.
+constexpr double kCloseEnough = 0.25, kTestsCloseEnough = 0.06;
 constexpr size_t kWantedPenumbraPixels = 1000;
-constexpr double kWantedTestsPrecision = 0.02;
+constexpr double kWantedErrorPrecision = 0.12, kWantedTestsPrecision = 0.02;
 // Fewer penumbra pixels than this in the whole pilot: no error to measure.
 constexpr size_t kMinPenumbraPixels = 16;
 // The reference is this many times more accurate than the trial it was made for.
@@ -155,37 +156,85 @@ class Search {
   QualityChoice& choice_;
 };
 
+// What a trial measured: the error or the tests per pixel at a value.
+struct Point {
+  double value, measured;
+};
+
+// The next value to try for `target`: between the closest points on either side of it (in
+// log-log), else stepped from the closest point with the exponent of the closest two (or the
+// knob's), at most a factor 8 a step.
+double next_value(const std::vector<Point>& points, double target, double prior,
+                  const Search& search) {
+  const Point *below = nullptr, *above = nullptr, *closest = nullptr;
+  for (const Point& p : points) {
+    if (!(p.measured > 0)) continue;
+    if (p.measured <= target && (!below || p.measured > below->measured)) below = &p;
+    if (p.measured >= target && (!above || p.measured < above->measured)) above = &p;
+    if (!closest ||
+        std::fabs(std::log(p.measured / target)) < std::fabs(std::log(closest->measured / target)))
+      closest = &p;
+  }
+  if (!closest) return search.clamp(points.back().value * 8);
+  if (below && above && below->value != above->value) {
+    if (below->measured == above->measured) return std::sqrt(below->value * above->value);
+    const double t =
+        std::log(target / below->measured) / std::log(above->measured / below->measured);
+    return search.clamp(below->value * std::pow(above->value / below->value, t));
+  }
+  // One side only: the exponent from the closest and the next closest in value.
+  const Point* second = nullptr;
+  for (const Point& p : points)
+    if (&p != closest && p.measured > 0 &&
+        (!second || std::fabs(std::log(p.value / closest->value)) <
+                        std::fabs(std::log(second->value / closest->value))))
+      second = &p;
+  const double exponent = second ? Search::exponent(second->value, closest->value, second->measured,
+                                                    closest->measured, prior)
+                                 : prior;
+  return search.step(closest->value, target / closest->measured, exponent);
+}
+
+// The point closest to target, when within `close` of it; else none.
+const Point* closest_within(const std::vector<Point>& points, double target, double close) {
+  const Point* best = nullptr;
+  for (const Point& p : points)
+    if (p.measured > 0 && (!best || std::fabs(std::log(p.measured / target)) <
+                                        std::fabs(std::log(best->measured / target))))
+      best = &p;
+  return best && std::fabs(best->measured / target - 1) <= close ? best : nullptr;
+}
+
 void choose_for_budget(const integrator::QualityKnob& knob, const QualityGoal& goal, Search& search,
                        uint64_t seed, QualityChoice& c) {
-  double v = search.clamp(knob.start), exponent = knob.tests_exponent;
+  const double target = goal.value;
+  std::vector<Point> points;
+  double v = search.clamp(knob.start);
   for (int k = 0; k < kMaxTrials; ++k) {
     PilotImage p = search.render(v, seed);
     // The first trial decides the pilot's size: grown until it knows the mean well enough.
     while (k == 0 && search.tests_precision(p) > kWantedTestsPrecision && search.add_layer())
       search.extend(p, v, seed);
-    PilotTrial t{v, search.tests_per_pixel(p), -1};
+    const PilotTrial t{v, search.tests_per_pixel(p), -1};
     c.trials.push_back(t);
-    if (k > 0) {
-      const PilotTrial& last = c.trials[c.trials.size() - 2];
-      exponent = Search::exponent(last.value, t.value, last.tests_per_pixel, t.tests_per_pixel,
-                                  knob.tests_exponent);
-    }
+    points.push_back({v, t.tests_per_pixel});
     c.value = v, c.predicted = t.tests_per_pixel;
-    const double target = goal.value;
     if (std::fabs(t.tests_per_pixel / target - 1) <= kTestsTolerance) return;
-    const double next = t.tests_per_pixel > 0 ? search.step(v, target / t.tests_per_pixel, exponent)
-                                              : search.clamp(knob.max);
+    const double next = next_value(points, target, knob.tests_exponent, search);
     if (next == v) {
-      c.warnings.push_back("the budget of " + number(goal.value) +
+      c.warnings.push_back("the budget of " + number(target) +
                            " tests per pixel is out of reach: the render costs about " +
                            number(t.tests_per_pixel) + " at the " +
                            (target < t.tests_per_pixel ? "coarsest" : "finest") + " setting");
       return;
     }
     v = next;
-    c.value = v;
-    c.predicted = t.tests_per_pixel * std::pow(v / t.value, exponent);
   }
+  // The trials' closest where close enough, else the value they point to, untried.
+  if (const Point* best = closest_within(points, target, kTestsCloseEnough))
+    c.value = best->value, c.predicted = best->measured;
+  else
+    c.value = v, c.predicted = -1;
 }
 
 // The target error's references and trials, measured against the current reference.
@@ -228,10 +277,17 @@ class ErrorSearch {
   }
   double reference_value() const { return ref_value_; }
 
-  // A trial at `value`: its error, less the reference's part.
+  // A trial at `value`: its error, less the reference's part. The first decides the pilot's
+  // size: grown until the error is known to kWantedErrorPrecision.
   PilotTrial trial(double value) {
     Trial t{value, search_.render(value, seed_), 0};
-    t.measured = measure(t.image);
+    double precision = 0;
+    t.measured = measure(t.image, &precision);
+    while (trials_.empty() && precision > kWantedErrorPrecision && search_.add_layer()) {
+      search_.extend(ref_, ref_value_, seed_ ^ kReferenceSeed, true);
+      search_.extend(t.image, value, seed_);
+      t.measured = measure(t.image, &precision);
+    }
     PilotTrial out{value, search_.tests_per_pixel(t.image), error_of(t)};
     trials_.push_back(std::move(t));
     return out;
@@ -247,14 +303,48 @@ class ErrorSearch {
                               0.25 * t.measured * t.measured));
   }
   double reference_error() const { return ref_error_; }
-  // The last trial's error against the current reference.
-  double last_error() { return error_of(trials_.back()); }
+  // Every trial's error against the current reference.
+  std::vector<Point> remeasured() {
+    std::vector<Point> points;
+    for (const Trial& t : trials_) points.push_back({t.value, error_of(t)});
+    return points;
+  }
 
  private:
-  double measure(const PilotImage& p) const {
-    const ImageMetrics m =
-        compare_images(p.image, ref_.image, &ref_.image.at("visibility.fraction").values);
-    return m.penumbra_relative_rmse.value_or(0);
+  // The relative RMSE over the reference's penumbra, as compare_images measures it: the root
+  // of the squared differences' sum over the reference's squares' sum. With `precision`, its
+  // relative standard error, from the tiles' sums (the ratio's linearisation, neighbouring
+  // strata's differences for the variance).
+  double measure(const PilotImage& p, double* precision = nullptr) const {
+    const size_t tile = size_t(kPilotTile) * kPilotTile, n = p.tile_tests.size();
+    const std::vector<float>& f = ref_.image.at("visibility.fraction").values;
+    const std::vector<float>& alpha = ref_.image.at("A").values;
+    std::vector<double> d2(n, 0), r2(n, 0);
+    for (const char* name : {"R", "G", "B"}) {
+      const std::vector<float>& a = p.image.at(name).values;
+      const std::vector<float>& b = ref_.image.at(name).values;
+      for (size_t i = 0; i < a.size(); ++i)
+        if (in_penumbra(alpha[i], f[i])) {
+          const double d = double(a[i]) - b[i];
+          d2[i / tile] += d * d;
+          r2[i / tile] += double(b[i]) * b[i];
+        }
+    }
+    double sum_d = 0, sum_r = 0;
+    for (size_t k = 0; k < n; ++k) sum_d += d2[k], sum_r += r2[k];
+    if (!(sum_r > 0)) return 0;
+    const double ratio = sum_d / sum_r;
+    if (precision) {
+      double sum = 0;
+      for (size_t k = 1; k < n; ++k) {
+        const double e = (d2[k] - ratio * r2[k]) - (d2[k - 1] - ratio * r2[k - 1]);
+        sum += e * e;
+      }
+      // var(ratio) ~ n var(d - ratio r) / (sum r)^2; the root's relative error is half.
+      const double var = n > 1 ? sum / (2.0 * double(n - 1)) * double(n) / (sum_r * sum_r) : 0;
+      *precision = ratio > 0 ? 0.5 * std::sqrt(var) / ratio : 0;
+    }
+    return std::sqrt(ratio);
   }
 
   const integrator::QualityKnob& knob_;
@@ -280,37 +370,39 @@ void choose_for_error(const integrator::QualityKnob& knob, const QualityGoal& go
     return;
   }
   bool refined = false;
-  double exponent = prior;
-  PilotTrial last;
+  std::vector<Point> points;
   for (int k = 0; k < kMaxTrials; ++k) {
     PilotTrial t = errors.trial(v);
     c.trials.push_back(t);
-    if (k > 0) exponent = Search::exponent(last.value, t.value, last.error, t.error, prior);
-    last = t;
+    points.push_back({v, t.error});
     c.value = v, c.predicted = t.error;
     if (std::fabs(t.error / E - 1) <= kErrorTolerance || !(t.error > 0)) return;
-    double next = search.step(v, E / t.error, exponent);
-    if (next == v) {
-      c.warnings.push_back("the target error " + number(E) + " is out of reach: about " +
-                           number(t.error) + " at the " + (E > t.error ? "coarsest" : "finest") +
-                           " setting");
-      return;
-    }
+    double next = next_value(points, E, prior, search);
     if (!refined && !errors.reference_judges(next)) {
       // Finer than the reference can judge: a finer one, against which the trials so far are
-      // measured again, and the step taken anew from the last.
+      // measured again.
       refined = true;
       errors.make_reference(next, false);
-      t.error = errors.last_error();
-      last = t;
-      if (std::fabs(t.error / E - 1) <= kErrorTolerance || !(t.error > 0)) return;
-      next = search.step(v, E / t.error, exponent);
+      points = errors.remeasured();
+      c.predicted = points.back().measured;
+      if (std::fabs(points.back().measured / E - 1) <= kErrorTolerance) return;
+      next = next_value(points, E, prior, search);
+    }
+    if (next == v) {
+      c.warnings.push_back("the target error " + number(E) + " is out of reach: about " +
+                           number(c.predicted) + " at the " +
+                           (E > c.predicted ? "coarsest" : "finest") + " setting");
+      return;
     }
     v = next;
-    c.value = v;
-    c.predicted = t.error * std::pow(v / t.value, exponent);
   }
-  if (c.predicted < 2 * errors.reference_error())
+  // The trials' closest where close enough (the error can step where the initial patches
+  // change), else the value they point to, untried.
+  if (const Point* best = closest_within(points, E, kCloseEnough))
+    c.value = best->value, c.predicted = best->measured;
+  else
+    c.value = v, c.predicted = -1;
+  if (c.predicted > 0 && c.predicted < 2 * errors.reference_error())
     c.warnings.push_back("the target error " + number(E) +
                          " is close to what the pilot's reference can tell (about " +
                          number(errors.reference_error()) + ")");

@@ -6,8 +6,8 @@
 // The pilot renders a sample of the image's 32 x 32 tiles at trial values and measures them.
 // The sample is stratified (pilot_tiles: one tile from each cell of a grid over the image, a
 // 64th of the tiles, at least 16) and grows by further such layers, to at most a sixteenth of
-// the image, until it measures well enough: 1,000 penumbra pixels for an error, the mean tests
-// known to 2% for a budget.
+// the image, until it measures well enough: the error known to 8% (and 1,000 penumbra pixels),
+// the mean tests to 2% (standard errors from neighbouring strata's differences).
 //  - A budget: the render's tests per pixel, searched by secant steps in log-log (the pilot's
 //    own tests come on top, reported apart: a 64th to a 16th of the image a trial).
 //  - A target error: a reference three times more accurate than the first trial is rendered
