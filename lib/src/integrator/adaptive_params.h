@@ -74,6 +74,13 @@ struct AdaptiveParams : LightSelectionParams {
     return int(std::clamp(std::ceil(n / 16) * 16, 16.0, 4096.0));
   }
   static constexpr double kLineFallbackShare = 0.4;
+  /// With several lights, the share of a point's light left to its minor lights (solved at the
+  /// coarsest setting, light_selection.h) is an error floor no tolerance removes: 1.0% of the
+  /// penumbra at the default 0.1 under a tube and a triangle, 0.34% at 0.03 (measured). In
+  /// tolerance mode it follows the tolerance, at most the default.
+  static double tolerance_tail_share(double tolerance, double tail_share) {
+    return std::clamp(4 * tolerance, 0.005, tail_share);
+  }
   bool fallback_from_tolerance = false;  // complex_samples was set by the tolerance
   /// The fallback's samples for a light.
   int fallback_samples(bool area) const {
@@ -190,6 +197,8 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
                 p.complex_samples = P::tolerance_fallback_samples(p.split_tolerance);
                 p.fallback_from_tolerance = true;
               }
+              if (!given.count("tail_share"))
+                p.tail_share = P::tolerance_tail_share(p.split_tolerance, p.tail_share);
             }
           });
   return table;
