@@ -647,6 +647,9 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
     ProgressBar bar(vm.count("frames") ? "frame " + std::to_string(frame) : "rendering",
                     progress_style(o.quiet));
     params.progress = [&bar](size_t done, size_t total) { bar.update(done, total); };
+    // The pilot's trials, once (every rank runs the same pilot).
+    if (!o.quiet && (!world || world->rank() == 0))
+      params.status = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     std::vector<RankStats> ranks;
     RenderResult result = world ? world->render(scene, params, &ranks) : render(scene, params);
     bar.finish();

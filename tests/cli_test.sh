@@ -48,6 +48,16 @@ grep -Eq "^rendering: +[0-9]+%, [0-9.]+ s elapsed, about [0-9.]+ s left$" "$work
   || fail "no progress lines on a non-terminal stderr: $(head -c 300 "$work/stderr")"
 grep -q $'\r' "$work/stderr" && fail "a redrawn bar went to a non-terminal stderr" || pass
 
+# A quality goal: the pilot's trials are said on stderr (nothing with --quiet), its choice too.
+"$bin" render "$data/meshes/bunny.obj" -o "$work/goal.exr" --width 96 --height 72 --pixel-samples 1 \
+  --target-error 0.02 >/dev/null 2>"$work/stderr"
+grep -Eq "^quality pilot: reference at split_tolerance [0-9.e-]+, [0-9]+ tiles: [0-9.]+ tests/pixel" "$work/stderr" \
+  && pass || fail "no pilot lines: $(head -c 300 "$work/stderr")"
+grep -q "^target error 0.02: split_tolerance" "$work/stderr" && pass || fail "the pilot's choice is not said"
+"$bin" render "$data/meshes/bunny.obj" -o "$work/goal.exr" --width 96 --height 72 --pixel-samples 1 \
+  --budget 8 --quiet >/dev/null 2>"$work/stderr"
+[ ! -s "$work/stderr" ] && pass || fail "render --budget --quiet printed: $(cat "$work/stderr")"
+
 # Options that do nothing here are said; --strict makes that an error and writes nothing.
 "$bin" render "$data/meshes/bunny.obj" -o "$work/plain.exr" --look "Plus One Stop" --width 32 >/dev/null 2>"$work/stderr"
 grep -q "warning: --look has no effect without --png" "$work/stderr" && pass || fail "--look without --png is not said: $(cat "$work/stderr")"

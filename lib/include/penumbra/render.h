@@ -86,6 +86,9 @@ struct RenderParams {
   /// Called with (0, tiles total) when the tiles start (after the build), then from the render
   /// threads with (tiles done, tiles total) as each ends; keep it cheap.
   std::function<void(size_t, size_t)> progress;
+  /// Called with a line on what the render does before its tiles start: each trial of the
+  /// quality pilot (a goal's). Null: nothing said.
+  std::function<void(const std::string&)> status;
   /// Null: every tile, here. Else only the tiles it gives (progress is then not called, and the
   /// black-image warning, which needs the whole image, is left to the caller).
   TileSource* tile_source = nullptr;

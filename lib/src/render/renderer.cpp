@@ -129,9 +129,11 @@ struct Pilot {
   renderer::TileSettings tile_settings;
   tbb::task_arena& arena;
   const std::atomic<bool>* cancel;
+  const std::function<void(const std::string&)>& status;
 
   renderer::PilotImage operator()(double value, uint64_t seed, bool reference,
                                   const std::vector<size_t>& tiles) const {
+    const Stopwatch clock;
     const integrator::QualityKnob& knob = r.integrator->quality;
     integrator::GivenParameters given = r.settings.parameters;
     given[knob.parameter] = knob_value(r, value);
@@ -178,6 +180,21 @@ struct Pilot {
       });
     });
     if (cancel && cancel->load()) throw CancelledError();
+    if (status) {
+      uint64_t sum = 0, pixels = 0;
+      for (size_t k = 0; k < tiles.size(); ++k) {
+        sum += pilot.tile_tests[k];
+        const int x0 = int(tiles[k] % tiles_x) * T, y0 = int(tiles[k] / tiles_x) * T;
+        pixels +=
+            uint64_t(std::min(T, camera.width - x0)) * uint64_t(std::min(T, camera.height - y0));
+      }
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "quality pilot: %s at %s %.4g, %zu tiles: %.2f tests/pixel, %.2f s",
+                    reference ? "reference" : "trial", knob.parameter.c_str(), value, tiles.size(),
+                    double(sum) / double(std::max<uint64_t>(1, pixels)), clock.seconds());
+      status(line);
+    }
     return pilot;
   }
 
@@ -268,9 +285,9 @@ void warn_lights_reaching_nothing_seen(const Scene& scene, const backend::RayQue
 QualityPilotStats run_pilot(const Scene& scene, const backend::RayQueries& rays, const Resolved& r,
                             const integrator::EstimatorContext& context,
                             const lights::Environment* sky, tbb::task_arena& arena,
-                            const std::atomic<bool>* cancel, std::vector<std::string>& warnings) {
+                            const RenderParams& params, std::vector<std::string>& warnings) {
   const Stopwatch clock;
-  Pilot pilot{scene, rays, r, context, r.tile, arena, cancel};
+  Pilot pilot{scene, rays, r, context, r.tile, arena, params.cancel, params.status};
   pilot.tile_settings.sky = sky;
   const QualityGoal& goal = *r.settings.goal;
   const Camera& camera = r.tile.camera;
@@ -352,8 +369,8 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   integrator::GivenParameters given = r.settings.parameters;
   if (r.settings.goal) {
     stats.build_seconds = build.seconds();
-    stats.pilot = run_pilot(scene, *rays, r, context, sky ? &*sky : nullptr, arena, params.cancel,
-                            stats.warnings);
+    stats.pilot =
+        run_pilot(scene, *rays, r, context, sky ? &*sky : nullptr, arena, params, stats.warnings);
     given[r.integrator->quality.parameter] = Pilot::knob_value(r, stats.pilot->value);
     build = Stopwatch();
   }
