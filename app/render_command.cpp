@@ -695,12 +695,13 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
                        double(p->visibility_tests) / pixels, p->tiles, p->trials.size(),
                        p->seconds);
         else
-          std::fprintf(stderr,
-                       "target error %g: %s %g, pilot's estimate %.3g; the pilot %.2f "
-                       "tests/pixel (%zu tiles, %zu trials, %.2fs)\n",
-                       p->goal_value, p->parameter.c_str(), p->value, p->predicted,
-                       double(p->visibility_tests) / pixels, p->tiles, p->trials.size(),
-                       p->seconds);
+          std::fprintf(
+              stderr,
+              "target error %g: %s %g, pilot's estimate %s; the pilot %.2f "
+              "tests/pixel (%zu tiles, %zu trials, %.2fs)\n",
+              p->goal_value, p->parameter.c_str(), p->value,
+              p->predicted < 0 ? "none (an untried value)" : text_number(p->predicted).c_str(),
+              double(p->visibility_tests) / pixels, p->tiles, p->trials.size(), p->seconds);
       }
     }
   }

@@ -979,15 +979,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       // Mixed patches split down to the size floor; past it, only while the noise measure says
       // the reconstruction is unreliable (visibility flipping from sample to sample). In
       // tolerance mode the floor is the patch's share of the light rather than its depth.
-      const bool noisy = decision_noise > params.noise_threshold;
-      const bool split_more =
-          params.split_tolerance > 0
-              ? patch.depth < AdaptiveParams::kMaxToleranceDepth &&
-                    share_of_light(ps, pv, patch) >
-                        params.split_tolerance / (noisy ? 1 << params.noise_extra_depth : 1)
-              : patch.depth < params.max_depth ||
-                    (patch.depth < params.max_depth + params.noise_extra_depth && noisy);
-      if (mixed && split_more) {
+      if (mixed && split_more(ps, pv, patch, decision_noise)) {
         split(*ps.light, pv, patch, ps.next_id, ws.next);
         ++ws.counters.named[kSubdivisions];
         continue;
@@ -1007,11 +999,22 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     return true;
   }
 
-  // Tolerance mode (AdaptiveParams::split_tolerance): the patch's share of the light's
-  // unoccluded factor, as the pivot sees it.
-  double share_of_light(const PacketSolve& ps, const ShadingPoint& pv, const Patch& patch) const {
+  // Whether a mixed patch is split. Only mixed patches ask: tolerance mode's share is a closed
+  // form, not to be spent on the lit and dark ones.
+  bool split_more(const PacketSolve& ps, const ShadingPoint& pv, const Patch& patch,
+                  float decision_noise) const {
+    const AdaptiveParams& params = *ps.params;
+    const bool noisy = decision_noise > params.noise_threshold;
+    if (!(params.split_tolerance > 0))
+      return patch.depth < params.max_depth ||
+             (patch.depth < params.max_depth + params.noise_extra_depth && noisy);
+    // Tolerance mode (AdaptiveParams::split_tolerance): the patch's share of the light's
+    // unoccluded factor, as the pivot sees it.
+    if (patch.depth >= AdaptiveParams::kMaxToleranceDepth) return false;
     const double total = ps.total[ps.pivot];
-    return total > 0 ? ps.light->approximate_factor(pv.position, pv.normal, patch.r) / total : 0;
+    const double share =
+        total > 0 ? ps.light->approximate_factor(pv.position, pv.normal, patch.r) / total : 0;
+    return share > params.split_tolerance / (noisy ? 1 << params.noise_extra_depth : 1);
   }
 
   // Rays from every active lane to light point `target`. Lanes that see it below their horizon

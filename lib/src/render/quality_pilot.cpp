@@ -125,8 +125,8 @@ class Search {
     for (uint64_t t : p.tile_tests) tests += t;
     return double(tests) / double(std::max<uint64_t>(1, pixels()));
   }
-  // The mean's relative standard error, from the differences of neighbouring strata (the
-  // successive-difference estimator of a systematic sample), within each layer.
+  // The mean's relative standard error, from the differences of tiles next to each other in
+  // the order they were taken (the successive-difference estimator of a systematic sample).
   double tests_precision(const PilotImage& p) const {
     const size_t n = p.tile_tests.size();
     if (n < 2) return 0;
@@ -161,19 +161,26 @@ struct Point {
   double value, measured;
 };
 
+// The trial whose measure is closest to `target` (in ratio), or none.
+const Point* closest_to(const std::vector<Point>& points, double target) {
+  const Point* best = nullptr;
+  for (const Point& p : points)
+    if (p.measured > 0 && (!best || std::fabs(std::log(p.measured / target)) <
+                                        std::fabs(std::log(best->measured / target))))
+      best = &p;
+  return best;
+}
+
 // The next value to try for `target`: between the closest points on either side of it (in
 // log-log), else stepped from the closest point with the exponent of the closest two (or the
 // knob's), at most a factor 8 a step.
 double next_value(const std::vector<Point>& points, double target, double prior,
                   const Search& search) {
-  const Point *below = nullptr, *above = nullptr, *closest = nullptr;
+  const Point *below = nullptr, *above = nullptr, *closest = closest_to(points, target);
   for (const Point& p : points) {
     if (!(p.measured > 0)) continue;
     if (p.measured <= target && (!below || p.measured > below->measured)) below = &p;
     if (p.measured >= target && (!above || p.measured < above->measured)) above = &p;
-    if (!closest ||
-        std::fabs(std::log(p.measured / target)) < std::fabs(std::log(closest->measured / target)))
-      closest = &p;
   }
   if (!closest) return search.clamp(points.back().value * 8);
   if (below && above && below->value != above->value) {
@@ -195,14 +202,15 @@ double next_value(const std::vector<Point>& points, double target, double prior,
   return search.step(closest->value, target / closest->measured, exponent);
 }
 
-// The point closest to target, when within `close` of it; else none.
-const Point* closest_within(const std::vector<Point>& points, double target, double close) {
-  const Point* best = nullptr;
-  for (const Point& p : points)
-    if (p.measured > 0 && (!best || std::fabs(std::log(p.measured / target)) <
-                                        std::fabs(std::log(best->measured / target))))
-      best = &p;
-  return best && std::fabs(best->measured / target - 1) <= close ? best : nullptr;
+// After the last trial, none within the tolerance: the trial closest to the target when within
+// `close` of it, else `untried`, the value the trials point to (predicted: -1, unmeasured).
+void settle(const std::vector<Point>& points, double target, double close, double untried,
+            QualityChoice& c) {
+  const Point* best = closest_to(points, target);
+  if (best && std::fabs(best->measured / target - 1) <= close)
+    c.value = best->value, c.predicted = best->measured;
+  else
+    c.value = untried, c.predicted = -1;
 }
 
 void choose_for_budget(const integrator::QualityKnob& knob, const QualityGoal& goal, Search& search,
@@ -230,11 +238,7 @@ void choose_for_budget(const integrator::QualityKnob& knob, const QualityGoal& g
     }
     v = next;
   }
-  // The trials' closest where close enough, else the value they point to, untried.
-  if (const Point* best = closest_within(points, target, kTestsCloseEnough))
-    c.value = best->value, c.predicted = best->measured;
-  else
-    c.value = v, c.predicted = -1;
+  settle(points, target, kTestsCloseEnough, v, c);
 }
 
 // The target error's references and trials, measured against the current reference.
@@ -275,7 +279,6 @@ class ErrorSearch {
   bool reference_judges(double value) const {
     return std::pow(ref_value_ / value, knob_.error_exponent) <= 1.5 / kReferenceGain;
   }
-  double reference_value() const { return ref_value_; }
 
   // A trial at `value`: its error, less the reference's part. The first decides the pilot's
   // size: grown until the error is known to kWantedErrorPrecision.
@@ -396,12 +399,8 @@ void choose_for_error(const integrator::QualityKnob& knob, const QualityGoal& go
     }
     v = next;
   }
-  // The trials' closest where close enough (the error can step where the initial patches
-  // change), else the value they point to, untried.
-  if (const Point* best = closest_within(points, E, kCloseEnough))
-    c.value = best->value, c.predicted = best->measured;
-  else
-    c.value = v, c.predicted = -1;
+  // (The error can step where the initial patches change: a tried value over an untried one.)
+  settle(points, E, kCloseEnough, v, c);
   if (c.predicted > 0 && c.predicted < 2 * errors.reference_error())
     c.warnings.push_back("the target error " + number(E) +
                          " is close to what the pilot's reference can tell (about " +

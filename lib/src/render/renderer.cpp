@@ -147,47 +147,33 @@ struct Pilot {
     constexpr int T = renderer::kPilotTile;
     const Camera& camera = settings.camera;
     const size_t tiles_x = size_t((camera.width + T - 1) / T);
+    std::vector<TileRect> rects(tiles.size());
+    uint64_t pixels = 0;
+    for (size_t k = 0; k < tiles.size(); ++k) {
+      TileRect& t = rects[k];
+      t.x0 = int(tiles[k] % tiles_x) * T, t.y0 = int(tiles[k] / tiles_x) * T;
+      t.width = std::min(T, camera.width - t.x0), t.height = std::min(T, camera.height - t.y0);
+      pixels += uint64_t(t.width) * uint64_t(t.height);
+    }
     renderer::PilotImage pilot;
     Image& img = pilot.image;
     img = Image(T, T * int(tiles.size()));
-    float* channel[7] = {img.add_channel("R").values.data(),
-                         img.add_channel("G").values.data(),
-                         img.add_channel("B").values.data(),
-                         img.add_channel("A").values.data(),
-                         img.add_channel("visibility.tests").values.data(),
-                         img.add_channel("visibility.fraction", 1.0f).values.data(),
-                         img.add_channel("visibility.noise").values.data()};
+    const renderer::TileRenderer::Output packed = renderer::TileRenderer::Output::channels_of(img);
     pilot.tile_tests.assign(tiles.size(), 0);
     arena.execute([&] {
       tbb::parallel_for(size_t(0), tiles.size(), [&](size_t k) {
         backend::enable_fast_float_mode();
-        const int x0 = int(tiles[k] % tiles_x) * T, y0 = int(tiles[k] / tiles_x) * T;
-        const size_t at = k * T * T;
-        renderer::TileRenderer::Output out{channel[0] + at,
-                                           channel[1] + at,
-                                           channel[2] + at,
-                                           channel[3] + at,
-                                           channel[4] + at,
-                                           channel[5] + at,
-                                           channel[6] + at,
-                                           T,
-                                           x0,
-                                           y0};
+        const TileRect& t = rects[k];
         renderer::TileCounters counters;
-        renderer.render(x0, y0, std::min(T, camera.width - x0), std::min(T, camera.height - y0),
-                        out, counters);
+        renderer.render(t.x0, t.y0, t.width, t.height, packed.window(k * T * T, T, t.x0, t.y0),
+                        counters);
         pilot.tile_tests[k] = counters.estimator.queries.visibility_tests;
       });
     });
     if (cancel && cancel->load()) throw CancelledError();
     if (status) {
-      uint64_t sum = 0, pixels = 0;
-      for (size_t k = 0; k < tiles.size(); ++k) {
-        sum += pilot.tile_tests[k];
-        const int x0 = int(tiles[k] % tiles_x) * T, y0 = int(tiles[k] / tiles_x) * T;
-        pixels +=
-            uint64_t(std::min(T, camera.width - x0)) * uint64_t(std::min(T, camera.height - y0));
-      }
+      uint64_t sum = 0;
+      for (uint64_t tests : pilot.tile_tests) sum += tests;
       char line[200];
       std::snprintf(line, sizeof line,
                     "quality pilot: %s at %s %.4g, %zu tiles: %.2f tests/pixel, %.2f s",
@@ -391,13 +377,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   const int W = r.tile.camera.width, H = r.tile.camera.height, T = tile;
   Image& img = result.image;
   img = Image(W, H);
-  renderer::TileRenderer::Output out{img.add_channel("R").values.data(),
-                                     img.add_channel("G").values.data(),
-                                     img.add_channel("B").values.data(),
-                                     img.add_channel("A").values.data(),
-                                     img.add_channel("visibility.tests").values.data(),
-                                     img.add_channel("visibility.fraction", 1.0f).values.data(),
-                                     img.add_channel("visibility.noise").values.data()};
+  const renderer::TileRenderer::Output out = renderer::TileRenderer::Output::channels_of(img);
 
   const int tiles_x = (W + T - 1) / T, tiles_y = (H + T - 1) / T;
   const size_t tile_count = size_t(tiles_x) * size_t(tiles_y);

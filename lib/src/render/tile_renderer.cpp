@@ -24,6 +24,21 @@ SurfaceKey::Hit key_hit(const integrator::ShadingPoint& p) {
 
 }  // namespace
 
+TileRenderer::Output TileRenderer::Output::channels_of(Image& image) {
+  return {image.add_channel("R").values.data(),
+          image.add_channel("G").values.data(),
+          image.add_channel("B").values.data(),
+          image.add_channel("A").values.data(),
+          image.add_channel("visibility.tests").values.data(),
+          image.add_channel("visibility.fraction", 1.0f).values.data(),
+          image.add_channel("visibility.noise").values.data()};
+}
+
+TileRenderer::Output TileRenderer::Output::window(size_t offset, int row, int x, int y) const {
+  return {R + offset,        G + offset,     B + offset, A + offset, tests + offset,
+          fraction + offset, noise + offset, row,        x,          y};
+}
+
 TileRenderer::TileRenderer(const Scene& scene, const backend::RayQueries& rays,
                            const integrator::DirectLightEstimator& estimator,
                            const TileSettings& settings, const std::atomic<bool>* cancel)

@@ -22,6 +22,7 @@
 #include "../integrator/direct_light_estimator.h"
 #include "../lights/environment.h"
 #include "penumbra/camera.h"
+#include "penumbra/image.h"
 #include "penumbra/scene.h"
 #include "surface_key.h"
 
@@ -56,6 +57,12 @@ class TileRenderer {
     float *R, *G, *B, *A, *tests, *fraction, *noise;
     int stride = 0;  ///< floats a row; 0: the camera's width
     int x_origin = 0, y_origin = 0;
+    /// Adds the channels a render writes to `image` (R G B A and the visibility AOVs) and
+    /// points at them.
+    static Output channels_of(Image& image);
+    /// The window of this output that starts `offset` floats in, `stride` floats a row, with
+    /// pixel (x_origin, y_origin) first.
+    Output window(size_t offset, int stride, int x_origin, int y_origin) const;
   };
 
   /// Renders the tile at (x0, y0) of size w x h into `out`.
