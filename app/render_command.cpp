@@ -149,6 +149,14 @@ nlohmann::json stats_json(const RenderStats& s, double load, const LoadTimes& lo
         {"visibility_tests_per_pixel", double(p.visibility_tests) / (double(s.width) * s.height)},
         {"seconds", p.seconds},
         {"trials", trials}};
+    if (!p.waves.empty()) {
+      nlohmann::json& waves = j["pilot"]["waves"] = nlohmann::json::array();
+      for (const QualityPilotStats::Wave& w : p.waves)
+        waves.push_back({{p.parameter, w.value},
+                         {"pixels", w.pixels},
+                         {"visibility_tests", w.visibility_tests},
+                         {"tests_per_pixel", double(w.visibility_tests) / double(w.pixels)}});
+    }
   }
   // The integrator's parameters and counters, under its name.
   nlohmann::json& own = j[s.integrator] = nlohmann::json::object();
@@ -687,14 +695,17 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
                    s.threads);
       if (const std::optional<QualityPilotStats>& p = s.pilot) {
         const double pixels = double(s.width) * s.height;
-        if (p->goal == "budget")
+        if (p->goal == "budget") {
+          std::string waves;
+          for (const QualityPilotStats::Wave& w : p->waves)
+            waves += (waves.empty() ? "" : ", ") + text_number(w.value);
           std::fprintf(stderr,
-                       "budget %g tests/pixel: %s %g; the pilot %.2f tests/pixel more (%zu "
-                       "tiles, %zu trials, %.2fs)\n",
-                       p->goal_value, p->parameter.c_str(), p->value,
-                       double(p->visibility_tests) / pixels, p->tiles, p->trials.size(),
-                       p->seconds);
-        else
+                       "budget %g tests/pixel: %s %g, in %zu waves at %s; the pilot %.2f "
+                       "tests/pixel more (%zu tiles, %zu trials, %.2fs)\n",
+                       p->goal_value, p->parameter.c_str(), p->value, p->waves.size(),
+                       waves.c_str(), double(p->visibility_tests) / pixels, p->tiles,
+                       p->trials.size(), p->seconds);
+        } else
           std::fprintf(
               stderr,
               "target error %g: %s %g, pilot's estimate %s; the pilot %.2f "

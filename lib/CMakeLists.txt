@@ -68,6 +68,7 @@ add_library(penumbra_render
   src/integrator/parameter_table.cpp
   src/integrator/monte_carlo.cpp
   src/render/renderer.cpp
+  src/render/budget_waves.cpp
   src/render/quality_pilot.cpp
   src/render/tile_renderer.cpp
   src/render/supersampled_reference.cpp)

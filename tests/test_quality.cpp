@@ -14,6 +14,7 @@
 #include "penumbra/metrics.h"
 #include "penumbra/render.h"
 #include "penumbra/scene_loader.h"
+#include "render/budget_waves.h"
 #include "render/quality_pilot.h"
 
 using namespace penumbra;
@@ -112,6 +113,59 @@ TEST_CASE("the pilot finds the value that spends a budget", "[quality]") {
   CHECK(c.warnings[0].find("out of reach") != std::string::npos);
 }
 
+TEST_CASE("a budget's waves end at growing stretches of the tiles, the last at all of them",
+          "[quality]") {
+  for (size_t tiles : {size_t(1), size_t(7), size_t(8), size_t(24), size_t(4096), size_t(4099)}) {
+    const std::vector<size_t> ends = renderer::budget_wave_ends(tiles);
+    INFO(tiles << " tiles");
+    REQUIRE(!ends.empty());
+    CHECK(ends.back() == tiles);
+    CHECK(ends.front() > 0);
+    for (size_t k = 1; k < ends.size(); ++k) CHECK(ends[k] > ends[k - 1]);
+    // The last wave is at most a quarter of the image, when there are waves.
+    if (tiles >= 8) CHECK(4 * (ends.back() - ends[ends.size() - 2]) <= tiles + 3);
+  }
+  CHECK(renderer::budget_wave_ends(4096).size() == 5);
+  CHECK(renderer::budget_wave_ends(7).size() == 1);
+}
+
+TEST_CASE("a budget's waves correct the pilot's misjudged cost", "[quality]") {
+  // Tests per pixel of a wave: 10 v^-0.35 times the waves' own factor (tiles differ), while
+  // the pilot thought 0.7 of it: the first wave overspends; the rest must make up for it.
+  const integrator::QualityKnob knob = made_up_knob();
+  const double budget = 12;
+  const uint64_t image = 1 << 20, wave_pixels[] = {1 << 17, 1 << 17, 1 << 18, 1 << 18, 1 << 18};
+  const double factor[] = {1.0, 1.1, 0.95, 1.05, 1.0};
+  const double first = std::pow(0.7 * 10 / budget, 1 / 0.35);  // spends 12 by the pilot's reckoning
+  for (double exponent : {-0.35, -0.2, -0.7}) {                // the true one, and misjudged ones
+    renderer::BudgetWaves waves(knob, budget, image, first, exponent);
+    uint64_t tests = 0;
+    for (int k = 0; k < 5; ++k) {
+      const double rate = factor[k] * kCost * std::pow(waves.value(), -0.35);
+      const uint64_t t = uint64_t(rate * double(wave_pixels[k]));
+      tests += t;
+      waves.record(wave_pixels[k], t);
+    }
+    const double spent = double(tests) / double(image);
+    INFO("exponent " << exponent << ": " << spent << " tests/px for " << budget);
+    CHECK(std::fabs(spent / budget - 1) < (exponent == -0.35 ? 0.02 : 0.06));
+    REQUIRE(waves.waves().size() == 5);
+    CHECK(waves.waves()[0].value == first);
+    CHECK(waves.waves()[1].value > first);  // coarser after overspending
+  }
+  // Overspent beyond recovery: the next wave takes the cheapest step allowed, within the knob.
+  renderer::BudgetWaves waves(knob, 1, image, 0.5, -0.35);
+  waves.record(1 << 19, uint64_t(4) << 20);
+  CHECK(waves.value() == knob.max);
+  // An integer knob's values stay integers.
+  integrator::QualityKnob samples = knob;
+  samples.min = 1, samples.max = 4096, samples.integer = true, samples.tests_exponent = 1;
+  renderer::BudgetWaves integer(samples, 50, image, 64, 1);
+  integer.record(1 << 18, uint64_t(70) << 18);
+  CHECK(integer.value() == std::round(integer.value()));
+  CHECK(integer.value() < 64);
+}
+
 TEST_CASE("the pilot's tiles are spread over the image, one from each cell of a grid",
           "[quality]") {
   // 32 x 32 tiles of a 1024 x 1024 image: 16 cells of 8 x 8 tiles, one tile in each.
@@ -191,9 +245,18 @@ TEST_CASE("a budget is spent as asked, and the image does not depend on threads"
     const double tests = double(one.stats.visibility_tests) / (96.0 * 64);
     INFO("budget " << budget << ": " << tests << " tests/px, split_tolerance "
                    << one.stats.pilot->value);
-    CHECK(std::fabs(tests / budget - 1) < 0.1);
+    CHECK(std::fabs(tests / budget - 1) < 0.05);
     CHECK(compare_images(one.image, three.image).max_error == 0);
     CHECK(one.stats.pilot->value == three.stats.pilot->value);
+    // The waves: the first at the pilot's value, all of them together the render.
+    const std::vector<QualityPilotStats::Wave>& waves = one.stats.pilot->waves;
+    REQUIRE(waves.size() > 1);
+    CHECK(waves.front().value == one.stats.pilot->value);
+    uint64_t pixels = 0, wave_tests = 0;
+    for (const QualityPilotStats::Wave& w : waves)
+      pixels += w.pixels, wave_tests += w.visibility_tests;
+    CHECK(pixels == 96 * 64);
+    CHECK(wave_tests == one.stats.visibility_tests);
   }
 }
 

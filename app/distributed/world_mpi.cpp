@@ -1,5 +1,8 @@
 // The distributed render over MPI (world.h). Messages, all to or from rank 0:
-//   request (a rank's render thread -> 0): the tile count it computed; reply: a tile or -1;
+//   request (a rank's render thread -> 0): the tile count it computed and the end of the
+//     current wave in the deal order; reply: a tile or -1;
+//   wave (a rank -> 0, after each wave of a render in waves, a budget's): its tests in the
+//     wave; reply (0 -> each rank, once every rank's has come): the wave's tests over all;
 //   result (a rank -> 0, once, after its render): its statistics, tile numbers and pixels.
 // Rank 0's render threads answer them between tiles and take their own from the same dealer;
 // when its tiles run out it answers until every rank has sent its result. MPI is only ever
@@ -20,7 +23,7 @@
 namespace penumbra::app {
 namespace {
 
-enum Tag { kRequest = 1, kTile = 2, kResult = 3 };
+enum Tag { kRequest = 1, kTile = 2, kResult = 3, kWave = 4, kWaveTotal = 5 };
 
 // Launched by mpirun: Open MPI's, or a PMI launcher's, size in the environment.
 int launched_size() {
@@ -34,14 +37,14 @@ int launched_size() {
 class Dealer {
  public:
   explicit Dealer(std::function<void(size_t, size_t)> progress) : progress_(std::move(progress)) {}
-  std::optional<size_t> take(size_t count) {
+  std::optional<size_t> take(size_t count, size_t end) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (count_ == 0) {
       count_ = count;
       stride_ = tile_stride(count);
     }
     if (count != count_) throw Error("the ranks disagree on the tile count (different scenes?)");
-    if (next_ >= count_) return std::nullopt;
+    if (next_ >= std::min(end, count_)) return std::nullopt;
     const size_t tile = size_t((uint64_t(next_++) * stride_) % count_);
     if (progress_) progress_(next_, count_);
     return tile;
@@ -81,6 +84,23 @@ class Server {
     }
   }
 
+  /// Serves until every other rank has said its tests of the wave; sends each the total with
+  /// `own` (rank 0's) and returns it.
+  uint64_t gather_wave(uint64_t own) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    while (wave_reports_ < ranks_ - 1) {
+      MPI_Status status;
+      MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+      handle(status);
+    }
+    const uint64_t total = own + wave_tests_;
+    wave_tests_ = 0, wave_reports_ = 0;
+    for (int rank = 1; rank < ranks_; ++rank)
+      MPI_Send(&total, 1, MPI_UINT64_T, rank, kWaveTotal, MPI_COMM_WORLD);
+    bytes_sent += uint64_t(ranks_ - 1) * sizeof total, messages_sent += uint64_t(ranks_ - 1);
+    return total;
+  }
+
   std::vector<std::vector<char>> results;  // by rank
   uint64_t bytes_sent = 0, messages_sent = 0;
 
@@ -88,12 +108,18 @@ class Server {
   void handle(const MPI_Status& status) {
     const int from = status.MPI_SOURCE;
     if (status.MPI_TAG == kRequest) {
-      int64_t count = 0;
-      MPI_Recv(&count, 1, MPI_INT64_T, from, kRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      const std::optional<size_t> tile = dealer_.take(size_t(count));
+      int64_t count_end[2] = {0, 0};
+      MPI_Recv(count_end, 2, MPI_INT64_T, from, kRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      const std::optional<size_t> tile = dealer_.take(size_t(count_end[0]), size_t(count_end[1]));
       const int64_t reply = tile ? int64_t(*tile) : -1;
       MPI_Send(&reply, 1, MPI_INT64_T, from, kTile, MPI_COMM_WORLD);
       bytes_sent += sizeof reply, ++messages_sent;
+      return;
+    }
+    if (status.MPI_TAG == kWave) {
+      uint64_t tests = 0;
+      MPI_Recv(&tests, 1, MPI_UINT64_T, from, kWave, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      wave_tests_ += tests, ++wave_reports_;
       return;
     }
     int bytes = 0;
@@ -107,6 +133,8 @@ class Server {
   std::mutex mutex_;
   Dealer& dealer_;
   int ranks_, done_ = 0;
+  int wave_reports_ = 0;  // ranks that have said their tests of the current wave
+  uint64_t wave_tests_ = 0;
 };
 
 // Rank 0's render threads: serve what has arrived, then take a tile.
@@ -119,10 +147,11 @@ class ServingSource final : public TileSource {
     starting = clock.seconds();
   }
   double starting = 0;
-  std::optional<size_t> next(size_t count) override {
+  std::optional<size_t> next(size_t count, size_t end) override {
     server_.serve_pending();
-    return dealer_.take(count);
+    return dealer_.take(count, end);
   }
+  uint64_t end_wave(uint64_t tests) override { return server_.gather_wave(tests); }
 
  private:
   Dealer& dealer_;
@@ -138,11 +167,11 @@ class AskingSource final : public TileSource {
     MPI_Barrier(MPI_COMM_WORLD);  // every rank built: go
     starting = clock.seconds();
   }
-  std::optional<size_t> next(size_t count) override {
+  std::optional<size_t> next(size_t count, size_t end) override {
     std::lock_guard<std::mutex> lock(mutex_);
     if (exhausted_) return std::nullopt;
     const Stopwatch clock;
-    while (pending_.size() < kAhead) ask(count);
+    while (pending_.size() < kAhead) ask(count, end);
     MPI_Wait(&pending_.front().request, MPI_STATUS_IGNORE);
     const int64_t tile = pending_.front().tile;
     pending_.pop_front();
@@ -154,6 +183,19 @@ class AskingSource final : public TileSource {
     waiting += clock.seconds();
     return tile < 0 ? std::nullopt : std::optional<size_t>(size_t(tile));
   }
+  // The wave's tests, to rank 0; the total back. Every reply of the wave has come (the
+  // threads stop asking at the first -1 and wait for the rest), so the next wave asks afresh.
+  uint64_t end_wave(uint64_t tests) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Stopwatch clock;
+    MPI_Send(&tests, 1, MPI_UINT64_T, 0, kWave, MPI_COMM_WORLD);
+    uint64_t total = 0;
+    MPI_Recv(&total, 1, MPI_UINT64_T, 0, kWaveTotal, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    bytes_sent += sizeof tests, ++messages_sent;
+    exhausted_ = false;
+    waiting += clock.seconds();
+    return total;
+  }
   double waiting = 0, starting = 0;
   uint64_t bytes_sent = 0, messages_sent = 0;
 
@@ -163,9 +205,9 @@ class AskingSource final : public TileSource {
     MPI_Request request = MPI_REQUEST_NULL;
     int64_t tile = -1;
   };
-  void ask(size_t count) {
-    const int64_t message = int64_t(count);
-    MPI_Send(&message, 1, MPI_INT64_T, 0, kRequest, MPI_COMM_WORLD);
+  void ask(size_t count, size_t end) {
+    const int64_t message[2] = {int64_t(count), int64_t(end)};
+    MPI_Send(message, 2, MPI_INT64_T, 0, kRequest, MPI_COMM_WORLD);
     Pending& p = pending_.emplace_back();  // a deque: its address stays while the reply comes
     MPI_Irecv(&p.tile, 1, MPI_INT64_T, 0, kTile, MPI_COMM_WORLD, &p.request);
     bytes_sent += sizeof message, ++messages_sent;

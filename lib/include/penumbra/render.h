@@ -63,8 +63,14 @@ class TileSource {
   /// Called once, after the build, right before the first tile (a distributed render waits
   /// there for the other processes, so that none asks for tiles before all can answer).
   virtual void start() {}
-  /// The next tile to render, or none when there are no more. Called from the render threads.
-  virtual std::optional<size_t> next(size_t count) = 0;
+  /// The next tile to render, or none when there are no more before `end`. Tiles are dealt in
+  /// tile_stride's order over [0, count); a render in waves (a budget's) renders the first `end`
+  /// of that order before the next wave, else `end` is `count`. Called from the render threads.
+  virtual std::optional<size_t> next(size_t count, size_t end) = 0;
+  /// Called by a render in waves after each wave, from one thread, with the
+  /// visibility tests of the wave's tiles rendered here; returns the wave's tests over every
+  /// process (a distributed render waits there for all of them).
+  virtual uint64_t end_wave(uint64_t tests) { return tests; }
 };
 
 /// Render parameters. Unset integrator settings take the scene's, then the defaults.
@@ -124,6 +130,14 @@ struct QualityPilotStats {
   uint64_t pixels = 0;            ///< their pixels
   uint64_t visibility_tests = 0;  ///< every trial's, not in RenderStats::visibility_tests
   double seconds = 0;             ///< wall clock, after the build and before the render
+  /// A budget's render goes in waves of tiles spread over the image, the first at `value`,
+  /// each next at the value that spends what is left of the budget on what is left: each
+  /// wave's value, pixels and tests.
+  struct Wave {
+    double value = 0;
+    uint64_t pixels = 0, visibility_tests = 0;
+  };
+  std::vector<Wave> waves;
 };
 
 struct RenderStats {

@@ -115,7 +115,7 @@ struct Packet {
 class AdaptiveEstimator final : public DirectLightEstimator {
  public:
   AdaptiveEstimator(const Scene& scene, const backend::RayQueries& rays, const AdaptiveParams& p,
-                    const lights::Environment* sky)
+                    const lights::Environment* sky, EstimatorCache* cache)
       : rays_(rays), params_(p), sky_(sky) {
     for (const Light& l : scene.lights) lights_.push_back(lights::make_light_model(l));
     selector_ = std::make_unique<LightSelector>(lights_, params_);
@@ -128,7 +128,9 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     coarse_.complex_samples = 0;
     coarse_.split_tolerance = 0;
     if (params_.shaft_culling == ShaftCulling::on) {
-      occluders_ = std::make_unique<backend::OccluderTree>(scene);
+      auto build = [&] { return std::make_unique<backend::OccluderTree>(scene); };
+      occluders_ = cache ? cache->get<backend::OccluderTree>("occluder tree", build)
+                         : std::shared_ptr<const backend::OccluderTree>(build());
       for (const auto& light : lights_) hulls_.push_back(light->hull());
     }
   }
@@ -1102,8 +1104,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   std::vector<std::unique_ptr<lights::LightModel>> lights_;
   std::unique_ptr<LightSelector> selector_;
   bool shafts() const { return occluders_ != nullptr; }
-  std::unique_ptr<backend::OccluderTree> occluders_;  // when shaft culling is on
-  std::vector<std::vector<Vec3>> hulls_;              // each light's hull, for its shafts
+  std::shared_ptr<const backend::OccluderTree> occluders_;  // when shaft culling is on
+  std::vector<std::vector<Vec3>> hulls_;                    // each light's hull, for its shafts
 };
 
 }  // namespace
@@ -1121,7 +1123,7 @@ const Integrator& adaptive_integrator() {
               AdaptiveParams::shafts_pay(c.scene.triangle_count(), c.pixels, c.scene.lights.size())
                   ? ShaftCulling::on
                   : ShaftCulling::off;
-        return std::make_unique<AdaptiveEstimator>(c.scene, c.rays, p, c.sky);
+        return std::make_unique<AdaptiveEstimator>(c.scene, c.rays, p, c.sky, c.cache);
       },
       // Tolerance mode's share of the light; the default's (max_depth 4 below 9 patches) is
       // 1/144. Bench fits (docs/BENCHMARKS.md): error about the tolerance, falling as its 3/4

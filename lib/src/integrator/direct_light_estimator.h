@@ -15,6 +15,7 @@
 
 #include "../backend/ray_queries.h"
 #include "../lights/environment.h"
+#include "estimator_cache.h"
 #include "penumbra/render.h"
 #include "penumbra/scene.h"
 
@@ -92,6 +93,8 @@ struct EstimatorContext {
   const lights::Environment* sky = nullptr;  ///< the scene's sky, when it has one
   /// The image's pixels, for choices that weigh a cost per scene against a saving per pixel.
   uint64_t pixels = 0;
+  /// Structures shared by the estimators made for one render; null: each builds its own.
+  EstimatorCache* cache = nullptr;
 };
 
 /// Given parameter values by key (only the integrator's own are read).

@@ -64,6 +64,9 @@ struct QualityChoice {
   size_t tiles = 0;                ///< the pilot's tiles in the end
   uint64_t pixels = 0;             ///< their pixels
   double predicted = 0;            ///< the chosen value's measured or extrapolated error / tests
+  /// A budget's: tests per pixel ~ value^tests_exponent near the chosen value, as the trials
+  /// measured it (else the knob's).
+  double tests_exponent = 0;
   std::vector<std::string> warnings;
 };
 

@@ -20,6 +20,7 @@
 
 #include "../backend/ray_queries.h"
 #include "../integrator/direct_light_estimator.h"
+#include "budget_waves.h"
 #include "penumbra/error.h"
 #include "penumbra/input_file.h"
 #include "penumbra/irradiance.h"
@@ -271,7 +272,8 @@ void warn_lights_reaching_nothing_seen(const Scene& scene, const backend::RayQue
 QualityPilotStats run_pilot(const Scene& scene, const backend::RayQueries& rays, const Resolved& r,
                             const integrator::EstimatorContext& context,
                             const lights::Environment* sky, tbb::task_arena& arena,
-                            const RenderParams& params, std::vector<std::string>& warnings) {
+                            const RenderParams& params, std::vector<std::string>& warnings,
+                            double& tests_exponent) {
   const Stopwatch clock;
   Pilot pilot{scene, rays, r, context, r.tile, arena, params.cancel, params.status};
   pilot.tile_settings.sky = sky;
@@ -292,6 +294,7 @@ QualityPilotStats run_pilot(const Scene& scene, const backend::RayQueries& rays,
   s.visibility_tests = choice.pilot_tests;
   s.seconds = clock.seconds();
   for (const std::string& w : choice.warnings) warnings.push_back(goal.origin + ": " + w);
+  tests_exponent = choice.tests_exponent;
   return s;
 }
 
@@ -350,19 +353,33 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   // The sky's model (a map's pyramid and harmonics), once for the estimator and the tiles.
   std::optional<lights::Environment> sky;
   if (scene.has_sky()) sky.emplace(scene.sky, scene.sky_map);
-  const integrator::EstimatorContext context{scene, *rays, params.limits, sky ? &*sky : nullptr,
-                                             uint64_t(stats.width) * uint64_t(stats.height)};
-  integrator::GivenParameters given = r.settings.parameters;
+  integrator::EstimatorCache cache;  // the pilot's trials and the waves share the occluder tree
+  const integrator::EstimatorContext context{scene,
+                                             *rays,
+                                             params.limits,
+                                             sky ? &*sky : nullptr,
+                                             uint64_t(stats.width) * uint64_t(stats.height),
+                                             &cache};
+  const integrator::QualityKnob& knob = r.integrator->quality;
+  auto make_estimator = [&](std::optional<double> knob_value) {
+    integrator::GivenParameters given = r.settings.parameters;
+    if (knob_value) given[knob.parameter] = Pilot::knob_value(r, *knob_value);
+    return r.integrator->make(context, given);
+  };
+  std::optional<renderer::BudgetWaves> waves;  // a budget's
   if (r.settings.goal) {
     stats.build_seconds = build.seconds();
-    stats.pilot =
-        run_pilot(scene, *rays, r, context, sky ? &*sky : nullptr, arena, params, stats.warnings);
-    given[r.integrator->quality.parameter] = Pilot::knob_value(r, stats.pilot->value);
+    double tests_exponent = knob.tests_exponent;
+    stats.pilot = run_pilot(scene, *rays, r, context, sky ? &*sky : nullptr, arena, params,
+                            stats.warnings, tests_exponent);
+    if (r.settings.goal->kind == QualityGoal::Kind::budget)
+      waves.emplace(knob, r.settings.goal->value, uint64_t(stats.width) * uint64_t(stats.height),
+                    stats.pilot->value, tests_exponent);
     build = Stopwatch();
   }
   // The estimator's own structures (the adaptive one's occluder tree) count as build time.
-  const std::unique_ptr<integrator::DirectLightEstimator> estimator =
-      r.integrator->make(context, given);
+  std::unique_ptr<integrator::DirectLightEstimator> estimator =
+      make_estimator(stats.pilot ? std::optional<double>(stats.pilot->value) : std::nullopt);
   stats.build_seconds += build.seconds();
   warn_lights_reaching_nothing_seen(scene, *rays, r.tile.camera, stats.warnings, facing_away);
   stats.parameters = estimator->parameters();
@@ -372,7 +389,6 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   const int tile = ((params.tile_size + 7) / 8 * 8 + align - 1) / align * align;
   renderer::TileSettings tile_settings = r.tile;
   tile_settings.sky = sky ? &*sky : nullptr;
-  const renderer::TileRenderer tiles(scene, *rays, *estimator, tile_settings, params.cancel);
 
   const int W = r.tile.camera.width, H = r.tile.camera.height, T = tile;
   Image& img = result.image;
@@ -383,9 +399,13 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   const size_t tile_count = size_t(tiles_x) * size_t(tiles_y);
   // Tiles go in a golden-ratio stride over the image, not in rows: the tiles done at any moment
   // are spread over all of it, so that the share done is the share of the work done (a sky
-  // of cheap tiles first would make the ETA a fraction of the truth). Images do not depend on
+  // of cheap tiles first would make the ETA a fraction of the truth), and so that each of a
+  // budget's waves, a stretch of that order, is a sample of the whole. Images do not depend on
   // the order.
   const uint64_t stride = tile_stride(tile_count);
+  auto tile_at = [&](size_t place) { return size_t((uint64_t(place) * stride) % tile_count); };
+  const std::vector<size_t> wave_ends =
+      waves ? renderer::budget_wave_ends(tile_count) : std::vector<size_t>{tile_count};
   std::atomic<size_t> tiles_done{0};
   std::atomic<bool> cancelled{false};
   std::mutex totals_mutex;
@@ -406,44 +426,65 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   if (params.tile_source) params.tile_source->start();
   Stopwatch rendering;
   if (params.progress && local) params.progress(0, tile_count);  // the tiles start: ETAs' zero
-  // Every tile here (in the stride), or those the source gives, one task a thread pulling them.
-  const size_t tasks = local ? tile_count : size_t(r.threads);
-  arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, tasks, 1), [&](const tbb::blocked_range<size_t>& range) {
-          backend::enable_fast_float_mode();
-          Stopwatch busy;
-          renderer::TileCounters counters;
-          auto render_tile = [&](size_t at) {
-            const int x0 = int(at % size_t(tiles_x)) * T, y0 = int(at / size_t(tiles_x)) * T;
-            tiles.render(x0, y0, std::min(T, W - x0), std::min(T, H - y0), out, counters);
-          };
-          for (size_t task = range.begin(); task != range.end() && !stopped(); ++task) {
-            if (local) {
-              render_tile(size_t((uint64_t(task) * stride) % tile_count));
-              const size_t done = ++tiles_done;
-              if (params.progress) params.progress(done, tile_count);
-              continue;
+  for (size_t wave = 0, begin = 0; wave < wave_ends.size() && !stopped(); ++wave) {
+    const size_t end = wave_ends[wave];
+    if (wave > 0) estimator = make_estimator(waves->value());
+    const renderer::TileRenderer tiles(scene, *rays, *estimator, tile_settings, params.cancel);
+    std::atomic<uint64_t> wave_tests{0};
+    // The wave's tiles here (in the stride), or those the source gives, one task a thread
+    // pulling them.
+    const size_t tasks = local ? end - begin : size_t(r.threads);
+    arena.execute([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<size_t>(0, tasks, 1), [&](const tbb::blocked_range<size_t>& range) {
+            backend::enable_fast_float_mode();
+            Stopwatch busy;
+            renderer::TileCounters counters;
+            auto render_tile = [&](size_t at) {
+              const int x0 = int(at % size_t(tiles_x)) * T, y0 = int(at / size_t(tiles_x)) * T;
+              tiles.render(x0, y0, std::min(T, W - x0), std::min(T, H - y0), out, counters);
+            };
+            for (size_t task = range.begin(); task != range.end() && !stopped(); ++task) {
+              if (local) {
+                render_tile(tile_at(begin + task));
+                const size_t done = ++tiles_done;
+                if (params.progress) params.progress(done, tile_count);
+                continue;
+              }
+              while (!stopped()) {
+                const std::optional<size_t> at = params.tile_source->next(tile_count, end);
+                if (!at) break;
+                if (*at >= tile_count) throw Error("the tile source gave a tile out of range");
+                render_tile(*at);
+                std::lock_guard<std::mutex> lock(tiles_mutex);
+                stats.tiles.push_back(*at);
+              }
             }
-            while (!stopped()) {
-              const std::optional<size_t> at = params.tile_source->next(tile_count);
-              if (!at) break;
-              if (*at >= tile_count) throw Error("the tile source gave a tile out of range");
-              render_tile(*at);
-              std::lock_guard<std::mutex> lock(tiles_mutex);
-              stats.tiles.push_back(*at);
-            }
-          }
-          std::lock_guard<std::mutex> lock(totals_mutex);
-          totals.estimator.queries.add(counters.estimator.queries);
-          for (int c = 0; c < integrator::EstimatorCounters::kMaxNamed; ++c)
-            totals.estimator.named[c] += counters.estimator.named[c];
-          totals.reflection_rays += counters.reflection_rays;
-          totals.supersampled_pixels += counters.supersampled_pixels;
-          totals.extra_shaded_points += counters.extra_shaded_points;
-          busy_seconds += busy.seconds();
-        });
-  });
+            wave_tests += counters.estimator.queries.visibility_tests;
+            std::lock_guard<std::mutex> lock(totals_mutex);
+            totals.estimator.queries.add(counters.estimator.queries);
+            for (int c = 0; c < integrator::EstimatorCounters::kMaxNamed; ++c)
+              totals.estimator.named[c] += counters.estimator.named[c];
+            totals.reflection_rays += counters.reflection_rays;
+            totals.supersampled_pixels += counters.supersampled_pixels;
+            totals.extra_shaded_points += counters.extra_shaded_points;
+            busy_seconds += busy.seconds();
+          });
+    });
+    if (waves && !stopped()) {
+      // Every process's tests of the wave choose the next one's value, the same everywhere.
+      const uint64_t all =
+          params.tile_source ? params.tile_source->end_wave(wave_tests) : wave_tests.load();
+      uint64_t pixels = 0;
+      for (size_t place = begin; place < end; ++place) {
+        const TileRect t = tile_rect(stats, tile_at(place));
+        pixels += uint64_t(t.width) * uint64_t(t.height);
+      }
+      stats.pilot->waves.push_back({waves->value(), pixels, all});
+      waves->record(pixels, all);
+    }
+    begin = end;
+  }
   stats.render_seconds = rendering.seconds();
   // A cancel during the last tiles left them unfinished: the image is not returned.
   if (cancelled || (params.cancel && params.cancel->load())) throw CancelledError();
