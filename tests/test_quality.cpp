@@ -234,7 +234,7 @@ TEST_CASE("a target error is reached on a real penumbra", "[quality]") {
 TEST_CASE("a budget is spent as asked, and the image does not depend on threads", "[quality]") {
   const Scene scene =
       test::ground_scene(RectLight{{-0.5f, 3, -0.5f}, {1, 0, 0}, {0, 0, 1}, {4, 4, 4}},
-                         {test::half_plane_occluder()}, 60, 96, 64);
+                         {test::half_plane_occluder()}, 60, 192, 128);
   for (double budget : {8.0, 16.0}) {
     RenderParams p = adaptive_with(
         [&](IntegratorSettings& s) { s.goal = goal(QualityGoal::Kind::budget, budget); });
@@ -242,7 +242,7 @@ TEST_CASE("a budget is spent as asked, and the image does not depend on threads"
     const RenderResult one = render(scene, p);
     p.threads = 3;
     const RenderResult three = render(scene, p);
-    const double tests = double(one.stats.visibility_tests) / (96.0 * 64);
+    const double tests = double(one.stats.visibility_tests) / (192.0 * 128);
     INFO("budget " << budget << ": " << tests << " tests/px, split_tolerance "
                    << one.stats.pilot->value);
     CHECK(std::fabs(tests / budget - 1) < 0.05);
@@ -255,7 +255,7 @@ TEST_CASE("a budget is spent as asked, and the image does not depend on threads"
     uint64_t pixels = 0, wave_tests = 0;
     for (const QualityPilotStats::Wave& w : waves)
       pixels += w.pixels, wave_tests += w.visibility_tests;
-    CHECK(pixels == 96 * 64);
+    CHECK(pixels == 192 * 128);
     CHECK(wave_tests == one.stats.visibility_tests);
   }
 }

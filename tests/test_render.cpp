@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <set>
 
 #include "ground_scene.h"
 #include "penumbra/color/output_transform.h"
@@ -180,6 +181,33 @@ TEST_CASE("the image does not depend on thread count or tile size", "[render]") 
   RenderParams other = one;
   other.settings.seed = 12345;
   CHECK(render(scene, other).image.at("R").values != render(scene, one).image.at("R").values);
+}
+
+TEST_CASE("tiles go in an order whose every stretch is spread over the image", "[render]") {
+  for (auto [tx, ty] : {std::pair{64, 64}, std::pair{37, 21}, std::pair{1, 1}, std::pair{5, 1}}) {
+    const std::vector<size_t> order = tile_order(tx, ty);
+    std::vector<size_t> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<size_t> all(size_t(tx) * size_t(ty));
+    for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+    CHECK(sorted == all);  // every tile once
+  }
+  // On a 64 x 64 grid: a quarter holds one tile of each 2 x 2 block, a sixteenth one of each
+  // 4 x 4, and neither always the same tile of its block.
+  const std::vector<size_t> order = tile_order(64, 64);
+  for (int side : {2, 4, 8}) {
+    const size_t blocks = size_t(64 / side) * size_t(64 / side);
+    std::vector<int> seen(blocks, 0);
+    std::set<size_t> places;  // the tile's place in its block
+    for (size_t i = 0; i < blocks; ++i) {
+      const int x = int(order[i] % 64), y = int(order[i] / 64);
+      ++seen[size_t(y / side) * size_t(64 / side) + size_t(x / side)];
+      places.insert(size_t(y % side) * size_t(side) + size_t(x % side));
+    }
+    INFO(side << " x " << side << " blocks");
+    CHECK(std::count(seen.begin(), seen.end(), 1) == int(blocks));
+    CHECK(places.size() > 1);
+  }
 }
 
 TEST_CASE("every BVH build quality gives the same image, vertices shared or copied", "[render]") {

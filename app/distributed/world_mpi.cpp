@@ -1,6 +1,6 @@
 // The distributed render over MPI (world.h). Messages, all to or from rank 0:
 //   request (a rank's render thread -> 0): the tile count it computed and the end of the
-//     current wave in the deal order; reply: a tile or -1;
+//     current wave; reply: the next place in the render's tile order, or -1;
 //   wave (a rank -> 0, after each wave of a render in waves, a budget's): its tests in the
 //     wave; reply (0 -> each rank, once every rank's has come): the wave's tests over all;
 //   result (a rank -> 0, once, after its render): its statistics, tile numbers and pixels.
@@ -32,28 +32,24 @@ int launched_size() {
   return 1;
 }
 
-// Tiles handed out in the single-process render's golden-ratio stride, so that every rank's
-// share is spread over the image.
+// Places in the render's tile order (tile_order: spread over the image, so that every rank's
+// share is too) handed out in turn, up to the current wave's end.
 class Dealer {
  public:
   explicit Dealer(std::function<void(size_t, size_t)> progress) : progress_(std::move(progress)) {}
   std::optional<size_t> take(size_t count, size_t end) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (count_ == 0) {
-      count_ = count;
-      stride_ = tile_stride(count);
-    }
+    if (count_ == 0) count_ = count;
     if (count != count_) throw Error("the ranks disagree on the tile count (different scenes?)");
     if (next_ >= std::min(end, count_)) return std::nullopt;
-    const size_t tile = size_t((uint64_t(next_++) * stride_) % count_);
+    const size_t place = next_++;
     if (progress_) progress_(next_, count_);
-    return tile;
+    return place;
   }
 
  private:
   std::mutex mutex_;
   size_t count_ = 0, next_ = 0;
-  uint64_t stride_ = 1;
   std::function<void(size_t, size_t)> progress_;
 };
 

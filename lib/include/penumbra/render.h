@@ -63,9 +63,10 @@ class TileSource {
   /// Called once, after the build, right before the first tile (a distributed render waits
   /// there for the other processes, so that none asks for tiles before all can answer).
   virtual void start() {}
-  /// The next tile to render, or none when there are no more before `end`. Tiles are dealt in
-  /// tile_stride's order over [0, count); a render in waves (a budget's) renders the first `end`
-  /// of that order before the next wave, else `end` is `count`. Called from the render threads.
+  /// The next place in tile_order's order of the `count` tiles to render, or none when there
+  /// are no more before place `end`: places are dealt in turn, each once. A render in waves
+  /// (a budget's) renders places [0, end) before the next wave, else `end` is `count`. Called
+  /// from the render threads.
   virtual std::optional<size_t> next(size_t count, size_t end) = 0;
   /// Called by a render in waves after each wave, from one thread, with the
   /// visibility tests of the wave's tiles rendered here; returns the wave's tests over every
@@ -203,10 +204,12 @@ struct RenderResult {
 struct TileRect {
   int x0 = 0, y0 = 0, width = 0, height = 0;
 };
-/// The order tiles go in: the i-th is tile (i * tile_stride(count)) mod count, a golden-ratio
-/// step over the image, so that the tiles done at any moment (or a process's share of them)
-/// are spread over all of it.
-uint64_t tile_stride(size_t count);
+/// The order tiles go in (indices in rows of tiles_x), every stretch of it spread evenly over
+/// the image, so that the tiles done at any moment, a process's share of them, or a budget's
+/// wave are a fair sample of it all: the first quarter holds one tile of every 2 x 2 block, the
+/// first sixteenth one of every 4 x 4, and so on (a scrambled bit-reversed Morton order; the
+/// scramble varies which tile of a block comes first).
+std::vector<size_t> tile_order(int tiles_x, int tiles_y);
 /// The pixels of tile `index` of a render of `stats` (tiles in rows of stats.tile_size).
 TileRect tile_rect(const RenderStats& stats, size_t index);
 

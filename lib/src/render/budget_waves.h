@@ -2,7 +2,7 @@
 // A budget kept by the render itself (--budget). The quality pilot measures a sample of tiles,
 // and where the cost varies from tile to tile (a penumbra in few places) its mean misses the
 // image's by up to a third. So a budget's render goes in waves of tiles, each spread over the
-// whole image (a stretch of the tiles' golden-ratio order, tile_stride): the first at the
+// whole image (a stretch of tile_order, stratified at every scale): the first at the
 // pilot's value, each next at the value that spends what is left of the budget on the tiles
 // that are left, as the waves so far measured it. Only the last wave's misjudgement remains,
 // a quarter of the image's.
@@ -18,7 +18,7 @@
 
 namespace penumbra::renderer {
 
-/// Where the waves end, as counts of tiles in the deal order: an eighth, a quarter, a half,
+/// Where the waves end, as places in tile_order: an eighth, a quarter, a half,
 /// three quarters and all of them (fewer and larger waves when there are few tiles).
 std::vector<size_t> budget_wave_ends(size_t tiles);
 

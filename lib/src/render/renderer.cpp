@@ -20,6 +20,7 @@
 
 #include "../backend/ray_queries.h"
 #include "../integrator/direct_light_estimator.h"
+#include "../integrator/sampler.h"
 #include "budget_waves.h"
 #include "penumbra/error.h"
 #include "penumbra/input_file.h"
@@ -397,13 +398,14 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
 
   const int tiles_x = (W + T - 1) / T, tiles_y = (H + T - 1) / T;
   const size_t tile_count = size_t(tiles_x) * size_t(tiles_y);
-  // Tiles go in a golden-ratio stride over the image, not in rows: the tiles done at any moment
-  // are spread over all of it, so that the share done is the share of the work done (a sky
-  // of cheap tiles first would make the ETA a fraction of the truth), and so that each of a
-  // budget's waves, a stretch of that order, is a sample of the whole. Images do not depend on
+  // Tiles go in tile_order, not in rows: the tiles done at any moment are spread over all of
+  // the image, so that the share done is the share of the work done (a sky of cheap tiles
+  // first would make the ETA a fraction of the truth), and each of a budget's waves, a stretch
+  // of that order, is a stratified sample of the whole. (A golden-ratio stride over the tiles
+  // in rows was 16% off the dragon's mean cost in its first eighth.) Images do not depend on
   // the order.
-  const uint64_t stride = tile_stride(tile_count);
-  auto tile_at = [&](size_t place) { return size_t((uint64_t(place) * stride) % tile_count); };
+  const std::vector<size_t> order = tile_order(tiles_x, tiles_y);
+  auto tile_at = [&](size_t place) { return order[place]; };
   const std::vector<size_t> wave_ends =
       waves ? renderer::budget_wave_ends(tile_count) : std::vector<size_t>{tile_count};
   std::atomic<size_t> tiles_done{0};
@@ -452,12 +454,12 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
                 continue;
               }
               while (!stopped()) {
-                const std::optional<size_t> at = params.tile_source->next(tile_count, end);
-                if (!at) break;
-                if (*at >= tile_count) throw Error("the tile source gave a tile out of range");
-                render_tile(*at);
+                const std::optional<size_t> place = params.tile_source->next(tile_count, end);
+                if (!place) break;
+                if (*place >= end) throw Error("the tile source gave a tile out of range");
+                render_tile(tile_at(*place));
                 std::lock_guard<std::mutex> lock(tiles_mutex);
-                stats.tiles.push_back(*at);
+                stats.tiles.push_back(tile_at(*place));
               }
             }
             wave_tests += counters.estimator.queries.visibility_tests;
@@ -510,13 +512,28 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   return result;
 }
 
-uint64_t tile_stride(size_t count) {
-  // Near count / golden ratio and coprime to it: i -> i * stride mod count visits every tile
-  // once, each next one far from the last.
-  if (count < 3) return 1;
-  uint64_t stride = std::max<uint64_t>(1, uint64_t(double(count) * 0.6180339887));
-  while (std::gcd(stride, uint64_t(count)) != 1) ++stride;
-  return stride;
+std::vector<size_t> tile_order(int tiles_x, int tiles_y) {
+  // The key's leading 2-bit digit is a tile's place in its 2 x 2 block, the next its block's
+  // place in its 4 x 4 block, and so on; each digit is scrambled by a hash of the block it is
+  // in, a bijection within the block. Sorted by key, each prefix is stratified at every scale.
+  int levels = 0;
+  while ((1 << levels) < std::max(tiles_x, tiles_y)) ++levels;
+  std::vector<std::pair<uint64_t, size_t>> keyed;
+  keyed.reserve(size_t(std::max(0, tiles_x)) * size_t(std::max(0, tiles_y)));
+  for (int y = 0; y < tiles_y; ++y)
+    for (int x = 0; x < tiles_x; ++x) {
+      uint64_t key = 0;
+      for (int l = 0; l < levels; ++l) {
+        const uint64_t digit = uint64_t((x >> l) & 1) | uint64_t((y >> l) & 1) << 1;
+        const uint64_t block = (uint64_t(x >> (l + 1)) << 32) | uint64_t(y >> (l + 1));
+        key = key << 2 | (digit ^ (integrator::mix64(block * 64 + uint64_t(l)) & 3));
+      }
+      keyed.emplace_back(key, size_t(y) * size_t(tiles_x) + size_t(x));
+    }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<size_t> order(keyed.size());
+  for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
+  return order;
 }
 
 TileRect tile_rect(const RenderStats& stats, size_t index) {
