@@ -131,14 +131,30 @@ TEST_CASE("a budget's waves end at growing stretches of the tiles, the last at a
 
 TEST_CASE("a budget's waves correct the pilot's misjudged cost", "[quality]") {
   // Tests per pixel of a wave: 10 v^-0.35 times the waves' own factor (tiles differ), while
-  // the pilot thought 0.7 of it: the first wave overspends; the rest must make up for it.
+  // the pilot measured 0.7 of it: the first wave overspends; the rest must make up for it.
   const integrator::QualityKnob knob = made_up_knob();
   const double budget = 12;
   const uint64_t image = 1 << 20, wave_pixels[] = {1 << 17, 1 << 17, 1 << 18, 1 << 18, 1 << 18};
   const double factor[] = {1.0, 1.1, 0.95, 1.05, 1.0};
   const double first = std::pow(0.7 * 10 / budget, 1 / 0.35);  // spends 12 by the pilot's reckoning
-  for (double exponent : {-0.35, -0.2, -0.7}) {                // the true one, and misjudged ones
-    renderer::BudgetWaves waves(knob, budget, image, first, exponent);
+  auto pilot = [&](double exponent, std::vector<double> values) {
+    std::vector<renderer::BudgetWaves::Trial> trials;
+    for (double v : values)
+      trials.push_back({v, 0.7 * 10 * std::pow(v / first, exponent) * std::pow(first, -0.35)});
+    return trials;
+  };
+  struct Case {
+    const char* what;
+    std::vector<renderer::BudgetWaves::Trial> trials;
+    double within;
+  };
+  const std::vector<Case> cases = {
+      {"three trials of the true shape", pilot(-0.35, {first / 4, first, first * 4}), 0.02},
+      {"one trial, the knob's exponent", pilot(-0.35, {first}), 0.02},
+      {"trials of a wrong shape", pilot(-0.6, {first / 3, first, first * 3}), 0.06},
+      {"a flat pilot", pilot(0, {first / 2, first}), 0.06}};
+  for (const Case& c : cases) {
+    renderer::BudgetWaves waves(knob, budget, image, first, c.trials);
     uint64_t tests = 0;
     for (int k = 0; k < 5; ++k) {
       const double rate = factor[k] * kCost * std::pow(waves.value(), -0.35);
@@ -147,20 +163,20 @@ TEST_CASE("a budget's waves correct the pilot's misjudged cost", "[quality]") {
       waves.record(wave_pixels[k], t);
     }
     const double spent = double(tests) / double(image);
-    INFO("exponent " << exponent << ": " << spent << " tests/px for " << budget);
-    CHECK(std::fabs(spent / budget - 1) < (exponent == -0.35 ? 0.02 : 0.06));
+    INFO(c.what << ": " << spent << " tests/px for " << budget);
+    CHECK(std::fabs(spent / budget - 1) < c.within);
     REQUIRE(waves.waves().size() == 5);
     CHECK(waves.waves()[0].value == first);
     CHECK(waves.waves()[1].value > first);  // coarser after overspending
   }
   // Overspent beyond recovery: the next wave takes the cheapest step allowed, within the knob.
-  renderer::BudgetWaves waves(knob, 1, image, 0.5, -0.35);
+  renderer::BudgetWaves waves(knob, 1, image, 0.5, {{0.5, 2}});
   waves.record(1 << 19, uint64_t(4) << 20);
   CHECK(waves.value() == knob.max);
   // An integer knob's values stay integers.
   integrator::QualityKnob samples = knob;
   samples.min = 1, samples.max = 4096, samples.integer = true, samples.tests_exponent = 1;
-  renderer::BudgetWaves integer(samples, 50, image, 64, 1);
+  renderer::BudgetWaves integer(samples, 50, image, 64, {{32, 32}, {64, 64}});
   integer.record(1 << 18, uint64_t(70) << 18);
   CHECK(integer.value() == std::round(integer.value()));
   CHECK(integer.value() < 64);

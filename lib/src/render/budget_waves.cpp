@@ -8,8 +8,10 @@ namespace {
 
 // Below this many tiles an image is one wave: the pilot's sample is most of it.
 constexpr size_t kMinTilesForWaves = 8;
-// A wave's value is at most this factor from the last one's: the exponent is local.
-constexpr double kMaxStep = 8;
+// A wave's value is at most this factor from the last one's: the pilot's shape is local.
+constexpr double kMaxStep = 4;
+// Values tried for the next wave, over the knob's range in log steps.
+constexpr int kSearchSteps = 512;
 
 }  // namespace
 
@@ -25,44 +27,59 @@ std::vector<size_t> budget_wave_ends(size_t tiles) {
 }
 
 BudgetWaves::BudgetWaves(const integrator::QualityKnob& knob, double budget, uint64_t image_pixels,
-                         double first, double tests_exponent)
-    : knob_(knob),
-      budget_(budget),
-      image_pixels_(image_pixels),
-      exponent_(tests_exponent),
-      value_(first) {}
+                         double first, std::vector<Trial> trials)
+    : knob_(knob), budget_(budget), image_pixels_(image_pixels), value_(first) {
+  std::sort(trials.begin(), trials.end(),
+            [](const Trial& a, const Trial& b) { return a.value < b.value; });
+  for (const Trial& t : trials)
+    if (t.value > 0 && t.tests_per_pixel > 0 && (trials_.empty() || t.value > trials_.back().value))
+      trials_.push_back(t);
+}
 
-double BudgetWaves::predicted(double value) const {
-  // Tests ~ value^exponent locally: each wave's tests as if rendered at `value`.
-  double tests = 0;
-  uint64_t pixels = 0;
-  for (const Wave& w : waves_) {
-    tests += double(w.tests) * std::pow(value / w.value, exponent_);
-    pixels += w.pixels;
+double BudgetWaves::pilot_cost(double value) const {
+  if (trials_.empty()) return 0;
+  if (trials_.size() == 1)
+    return trials_[0].tests_per_pixel * std::pow(value / trials_[0].value, knob_.tests_exponent);
+  // The segment that holds the value, else the end one; beyond the ends its exponent of the
+  // knob's sign, from a quarter to three times the knob's (a flat end would say nothing).
+  size_t k = 1;
+  while (k + 1 < trials_.size() && value > trials_[k].value) ++k;
+  const Trial &a = trials_[k - 1], &b = trials_[k];
+  double exponent = std::log(b.tests_per_pixel / a.tests_per_pixel) / std::log(b.value / a.value);
+  if (value < trials_.front().value || value > trials_.back().value) {
+    const double prior = knob_.tests_exponent;
+    const double mag = exponent * prior > 0 ? std::fabs(exponent) : std::fabs(prior);
+    exponent = std::copysign(std::clamp(mag, std::fabs(prior) / 4, std::fabs(prior) * 3), prior);
   }
-  return tests / double(std::max<uint64_t>(1, pixels));
+  return a.tests_per_pixel * std::pow(value / a.value, exponent);
 }
 
 void BudgetWaves::record(uint64_t pixels, uint64_t tests) {
   waves_.push_back({value_, pixels, tests});
+  // The image's cost over the pilot's, as the waves so far measured it (a ratio estimator).
+  double expected = 0;
   uint64_t done_pixels = 0, done_tests = 0;
-  for (const Wave& w : waves_) done_pixels += w.pixels, done_tests += w.tests;
-  if (done_pixels >= image_pixels_ || exponent_ == 0) return;
-  // What is left of the budget, per pixel that is left.
-  const double want =
-      (budget_ * double(image_pixels_) - double(done_tests)) / double(image_pixels_ - done_pixels);
+  for (const Wave& w : waves_) {
+    expected += pilot_cost(w.value) * double(w.pixels);
+    done_pixels += w.pixels, done_tests += w.tests;
+  }
+  if (done_pixels >= image_pixels_ || !(expected > 0)) return;
+  const double factor = double(done_tests) / expected;
+  // What is left of the budget, per pixel that is left, in the pilot's tests.
+  const double want = (budget_ * double(image_pixels_) - double(done_tests)) /
+                      double(image_pixels_ - done_pixels) / factor;
+  // The value within a step whose pilot cost is closest to it; of equals, the nearest.
   const double lo = std::max(knob_.min, value_ / kMaxStep),
                hi = std::min(knob_.max, value_ * kMaxStep);
-  double v;
-  if (want <= 0) {
-    v = exponent_ < 0 ? hi : lo;  // overspent: the cheapest step
-  } else {
-    // predicted(v) = predicted(value_) (v / value_)^exponent, solved for want.
-    const double now = predicted(value_);
-    v = now > 0 ? value_ * std::pow(want / now, 1 / exponent_) : value_;
-    v = std::clamp(v, lo, hi);
+  double best = value_, best_miss = INFINITY;
+  for (int i = 0; i <= kSearchSteps; ++i) {
+    const double v = lo * std::pow(hi / lo, double(i) / kSearchSteps);
+    const double cost = pilot_cost(v);
+    const double miss = want > 0 ? std::fabs(std::log(cost / want)) : cost;
+    const double nearer = std::fabs(std::log(v / value_)) < std::fabs(std::log(best / value_));
+    if (miss < best_miss - 1e-9 || (miss < best_miss + 1e-9 && nearer)) best = v, best_miss = miss;
   }
-  value_ = knob_.integer ? std::max(std::round(v), knob_.min) : v;
+  value_ = knob_.integer ? std::max(std::round(best), knob_.min) : best;
 }
 
 }  // namespace penumbra::renderer

@@ -213,21 +213,6 @@ void settle(const std::vector<Point>& points, double target, double close, doubl
     c.value = untried, c.predicted = -1;
 }
 
-// The tests' exponent at the chosen value: from the trial nearest to it in value, else the knob's.
-double local_tests_exponent(const std::vector<PilotTrial>& trials, double chosen, double prior) {
-  const PilotTrial *at = nullptr, *near = nullptr;
-  for (const PilotTrial& t : trials)
-    if (t.value == chosen) at = &t;
-  for (const PilotTrial& t : trials)
-    if (at && t.value != chosen &&
-        (!near ||
-         std::fabs(std::log(t.value / chosen)) < std::fabs(std::log(near->value / chosen))))
-      near = &t;
-  return at && near ? Search::exponent(near->value, at->value, near->tests_per_pixel,
-                                       at->tests_per_pixel, prior)
-                    : prior;
-}
-
 void choose_for_budget(const integrator::QualityKnob& knob, const QualityGoal& goal, Search& search,
                        uint64_t seed, QualityChoice& c) {
   const double target = goal.value;
@@ -452,10 +437,9 @@ QualityChoice choose_quality(const integrator::QualityKnob& knob, const QualityG
                              const PilotRender& render, uint64_t seed, int width, int height) {
   QualityChoice choice;
   Search search(knob, render, width, height, choice);
-  if (goal.kind == QualityGoal::Kind::budget) {
+  if (goal.kind == QualityGoal::Kind::budget)
     choose_for_budget(knob, goal, search, seed, choice);
-    choice.tests_exponent = local_tests_exponent(choice.trials, choice.value, knob.tests_exponent);
-  } else
+  else
     choose_for_error(knob, goal, search, seed, choice);
   search.finish();
   return choice;

@@ -9,7 +9,8 @@
 // the image, until it measures well enough: the error known to 12% (and 1,000 penumbra
 // pixels), the mean tests to 2% (standard errors from neighbouring strata's differences).
 //  - A budget: the render's tests per pixel (the pilot's own tests come on top, reported
-//    apart: a 64th to a 16th of the image a trial).
+//    apart: a 64th to a 16th of the image a trial). The pilot's value starts the render, which
+//    keeps the budget itself, in waves (budget_waves.h).
 //  - A target error: a reference three times more accurate than the first trial is rendered
 //    with another seed and the knob's reference parameters (the adaptive one's: a shifted
 //    lattice), so that its errors do not repeat the trials'; a trial's error is its relative
@@ -64,9 +65,6 @@ struct QualityChoice {
   size_t tiles = 0;                ///< the pilot's tiles in the end
   uint64_t pixels = 0;             ///< their pixels
   double predicted = 0;            ///< the chosen value's measured or extrapolated error / tests
-  /// A budget's: tests per pixel ~ value^tests_exponent near the chosen value, as the trials
-  /// measured it (else the knob's).
-  double tests_exponent = 0;
   std::vector<std::string> warnings;
 };
 

@@ -273,8 +273,7 @@ void warn_lights_reaching_nothing_seen(const Scene& scene, const backend::RayQue
 QualityPilotStats run_pilot(const Scene& scene, const backend::RayQueries& rays, const Resolved& r,
                             const integrator::EstimatorContext& context,
                             const lights::Environment* sky, tbb::task_arena& arena,
-                            const RenderParams& params, std::vector<std::string>& warnings,
-                            double& tests_exponent) {
+                            const RenderParams& params, std::vector<std::string>& warnings) {
   const Stopwatch clock;
   Pilot pilot{scene, rays, r, context, r.tile, arena, params.cancel, params.status};
   pilot.tile_settings.sky = sky;
@@ -295,7 +294,6 @@ QualityPilotStats run_pilot(const Scene& scene, const backend::RayQueries& rays,
   s.visibility_tests = choice.pilot_tests;
   s.seconds = clock.seconds();
   for (const std::string& w : choice.warnings) warnings.push_back(goal.origin + ": " + w);
-  tests_exponent = choice.tests_exponent;
   return s;
 }
 
@@ -370,12 +368,15 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   std::optional<renderer::BudgetWaves> waves;  // a budget's
   if (r.settings.goal) {
     stats.build_seconds = build.seconds();
-    double tests_exponent = knob.tests_exponent;
-    stats.pilot = run_pilot(scene, *rays, r, context, sky ? &*sky : nullptr, arena, params,
-                            stats.warnings, tests_exponent);
-    if (r.settings.goal->kind == QualityGoal::Kind::budget)
+    stats.pilot =
+        run_pilot(scene, *rays, r, context, sky ? &*sky : nullptr, arena, params, stats.warnings);
+    if (r.settings.goal->kind == QualityGoal::Kind::budget) {
+      std::vector<renderer::BudgetWaves::Trial> trials;
+      for (const QualityPilotStats::Trial& t : stats.pilot->trials)
+        trials.push_back({t.value, t.tests_per_pixel});
       waves.emplace(knob, r.settings.goal->value, uint64_t(stats.width) * uint64_t(stats.height),
-                    stats.pilot->value, tests_exponent);
+                    stats.pilot->value, std::move(trials));
+    }
     build = Stopwatch();
   }
   // The estimator's own structures (the adaptive one's occluder tree) count as build time.
