@@ -338,7 +338,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
       "split_tolerance; brute, ratio: light_samples)");
   add("budget", po::value(&o.budget),
       "quality by cost: the render's mean visibility tests per pixel (the pilot's, reported "
-      "apart, come on top); a pilot sets the quality parameter as --target-error does");
+      "apart, come on top); a pilot sets the quality parameter as --target-error does, and the "
+      "render keeps to the budget in waves of tiles");
   add_integrator_options(add, o);
   add("reflection-depth", po::value(&o.reflection_depth), "mirror bounces (default 1)");
   add("threads", po::value(&o.threads), "render threads (default: all cores)");
