@@ -92,6 +92,27 @@ TEST_CASE("the pilot finds the value of a known knob that reaches the target err
   }
 }
 
+TEST_CASE("a target error between two steps of the error takes a measured value under it",
+          "[quality]") {
+  // The error triples at v = 0.05 (from 0.053 to 0.158): 0.08 is reached by no value. The
+  // value chosen is a trial's, whose error is under the target, not a guess between the steps.
+  auto stepped_error = [](double v) { return v < 0.05 ? v : v * std::pow(3.0, 1 / 0.75); };
+  auto stepped_trial = [&](double v, uint64_t seed, bool reference,
+                           const std::vector<size_t>& tiles) {
+    return made_up_trial(stepped_error(v), seed, reference, tiles);
+  };
+  const renderer::QualityChoice c = renderer::choose_quality(
+      made_up_knob(), goal(QualityGoal::Kind::target_error, 0.08), stepped_trial, 7, 1024, 1024);
+  const double error = true_error(stepped_error(c.value));
+  INFO("value " << c.value << ", its error " << error << ", predicted " << c.predicted);
+  CHECK(error < 0.08);
+  CHECK(error > 0.04);
+  CHECK(c.predicted > 0);  // measured
+  bool tried = false;
+  for (const renderer::PilotTrial& t : c.trials) tried = tried || t.value == c.value;
+  CHECK(tried);
+}
+
 TEST_CASE("the pilot finds the value that spends a budget", "[quality]") {
   const integrator::QualityKnob knob = made_up_knob();
   for (double budget : {20.0, 40.0, 80.0}) {

@@ -15,6 +15,8 @@ constexpr size_t kTilesPerCell = 64, kMinCells = 16, kMaxShare = 16;  // at most
 constexpr double kErrorTolerance = 0.12, kTestsTolerance = 0.03;
 // After the last trial: the closest trial within this, else the value the last two point to.
 constexpr double kCloseEnough = 0.25, kTestsCloseEnough = 0.06;
+// Else a trial under the target error, down to this share of it.
+constexpr double kMeetsTarget = 0.5;
 constexpr size_t kWantedPenumbraPixels = 1000;
 constexpr double kWantedErrorPrecision = 0.12, kWantedTestsPrecision = 0.02;
 // Fewer penumbra pixels than this in the whole pilot: no error to measure.
@@ -203,12 +205,21 @@ double next_value(const std::vector<Point>& points, double target, double prior,
 }
 
 // After the last trial, none within the tolerance: the trial closest to the target when within
-// `close` of it, else `untried`, the value the trials point to (predicted: -1, unmeasured).
+// `close` of it; else, when `below` is given, the closest trial under the target and above
+// `below` times it (a target error: a measured value that meets it over a guess); else
+// `untried`, the value the trials point to (predicted: -1, unmeasured).
 void settle(const std::vector<Point>& points, double target, double close, double untried,
-            QualityChoice& c) {
+            QualityChoice& c, double below = 0) {
   const Point* best = closest_to(points, target);
+  const Point* under = nullptr;
+  for (const Point& p : points)
+    if (below > 0 && p.measured < target && p.measured >= below * target &&
+        (!under || p.measured > under->measured))
+      under = &p;
   if (best && std::fabs(best->measured / target - 1) <= close)
     c.value = best->value, c.predicted = best->measured;
+  else if (under)
+    c.value = under->value, c.predicted = under->measured;
   else
     c.value = untried, c.predicted = -1;
 }
@@ -400,7 +411,7 @@ void choose_for_error(const integrator::QualityKnob& knob, const QualityGoal& go
     v = next;
   }
   // (The error can step where the initial patches change: a tried value over an untried one.)
-  settle(points, E, kCloseEnough, v, c);
+  settle(points, E, kCloseEnough, v, c, kMeetsTarget);
   if (c.predicted > 0 && c.predicted < 2 * errors.reference_error())
     c.warnings.push_back("the target error " + number(E) +
                          " is close to what the pilot's reference can tell (about " +
