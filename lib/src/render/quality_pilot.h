@@ -19,8 +19,9 @@
 //    finer than the reference can judge, the reference is rendered finer once.
 // Each step goes between the closest trials on either side of the goal once there are such,
 // else along the local exponent (log-log). The search stops within 12% (error) or 3% (tests)
-// of the goal; after kMaxTrials trials it takes the closest trial within 25% (6%), else the
-// value the trials point to, untried. Images depend on the scene, seed and goal only: the
+// of the goal; after kMaxTrials trials it takes the closest trial within 25% (6%), else (a
+// target error) the closest trial under the target down to half of it, else the value the
+// trials point to, untried. Images depend on the scene, seed and goal only: the
 // pilot's tiles are fixed and their results do not depend on threads.
 
 #include <functional>
