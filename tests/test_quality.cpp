@@ -123,8 +123,9 @@ TEST_CASE("the pilot finds the value that spends a budget", "[quality]") {
     const double render = kCost * std::pow(c.value, -0.35) * 1.5;
     INFO("budget " << budget << ": value " << c.value << ", render " << render << ", pilot tiles "
                    << c.tiles << ", trials " << c.trials.size());
-    CHECK(std::fabs(render / budget - 1) < 0.1);
+    CHECK(std::fabs(render / budget - 1) < 0.15);  // the render's waves do the rest
     CHECK(c.warnings.empty());
+    CHECK(c.tiles == 16);  // its first layer only
   }
   // Out of reach: the coarsest value costs kCost * 1.5 = 15 tests a pixel.
   const renderer::QualityChoice c = renderer::choose_quality(
@@ -146,7 +147,8 @@ TEST_CASE("a budget's waves end at growing stretches of the tiles, the last at a
     // The last wave is at most a quarter of the image, when there are waves.
     if (tiles >= 8) CHECK(4 * (ends.back() - ends[ends.size() - 2]) <= tiles + 3);
   }
-  CHECK(renderer::budget_wave_ends(4096).size() == 5);
+  CHECK(renderer::budget_wave_ends(4096).size() == 7);
+  CHECK(renderer::budget_wave_ends(4096).front() == 128);
   CHECK(renderer::budget_wave_ends(7).size() == 1);
 }
 

@@ -20,8 +20,9 @@
 
 namespace penumbra::renderer {
 
-/// Where the waves end, as places in tile_order: an eighth, a quarter, a half, three quarters
-/// and all of the tiles (fewer and larger waves when there are few tiles).
+/// Where the waves end, as places in tile_order: a 32nd, a 16th, an eighth, a quarter, a half,
+/// three quarters and all of the tiles (fewer and larger waves when there are few tiles). The
+/// first waves are small, as the pilot's value may be far off and a wave's tiles keep it.
 std::vector<size_t> budget_wave_ends(size_t tiles);
 
 /// Chooses each wave's value of the quality parameter for a budget of tests per pixel.

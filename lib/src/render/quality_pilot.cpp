@@ -12,13 +12,16 @@ namespace {
 
 constexpr int kMaxTrials = 4;
 constexpr size_t kTilesPerCell = 64, kMinCells = 16, kMaxShare = 16;  // at most 1/16 of the tiles
-constexpr double kErrorTolerance = 0.12, kTestsTolerance = 0.03;
+constexpr double kErrorTolerance = 0.12;
+// A budget's pilot needs only a start: the render's waves make up its misjudgement
+// (budget_waves.h), so it keeps its first layer of tiles and stops within 10%.
+constexpr double kTestsTolerance = 0.1;
 // After the last trial: the closest trial within this, else the value the last two point to.
-constexpr double kCloseEnough = 0.25, kTestsCloseEnough = 0.06;
+constexpr double kCloseEnough = 0.25;
 // Else a trial under the target error, down to this share of it.
 constexpr double kMeetsTarget = 0.5;
 constexpr size_t kWantedPenumbraPixels = 1000;
-constexpr double kWantedErrorPrecision = 0.12, kWantedTestsPrecision = 0.02;
+constexpr double kWantedErrorPrecision = 0.12;
 // Fewer penumbra pixels than this in the whole pilot: no error to measure.
 constexpr size_t kMinPenumbraPixels = 16;
 // The reference is this many times more accurate than the trial it was made for.
@@ -127,23 +130,6 @@ class Search {
     for (uint64_t t : p.tile_tests) tests += t;
     return double(tests) / double(std::max<uint64_t>(1, pixels()));
   }
-  // The mean's relative standard error, from the differences of tiles next to each other in
-  // the order they were taken (the successive-difference estimator of a systematic sample).
-  double tests_precision(const PilotImage& p) const {
-    const size_t n = p.tile_tests.size();
-    if (n < 2) return 0;
-    double sum = 0, mean = 0;
-    for (size_t k = 0; k < n; ++k) mean += double(p.tile_tests[k]) / double(pixels_[k]);
-    mean /= double(n);
-    for (size_t k = 1; k < n; ++k) {
-      const double d = double(p.tile_tests[k]) / double(pixels_[k]) -
-                       double(p.tile_tests[k - 1]) / double(pixels_[k - 1]);
-      sum += d * d;
-    }
-    const double variance = sum / (2.0 * double(n - 1));
-    return mean > 0 ? std::sqrt(variance / double(n)) / mean : 0;
-  }
-
   void finish() {
     choice_.tiles = tiles_.size();
     choice_.pixels = pixels();
@@ -230,10 +216,7 @@ void choose_for_budget(const integrator::QualityKnob& knob, const QualityGoal& g
   std::vector<Point> points;
   double v = search.clamp(knob.start);
   for (int k = 0; k < kMaxTrials; ++k) {
-    PilotImage p = search.render(v, seed);
-    // The first trial decides the pilot's size: grown until it knows the mean well enough.
-    while (k == 0 && search.tests_precision(p) > kWantedTestsPrecision && search.add_layer())
-      search.extend(p, v, seed);
+    const PilotImage p = search.render(v, seed);
     const PilotTrial t{v, search.tests_per_pixel(p), -1};
     c.trials.push_back(t);
     points.push_back({v, t.tests_per_pixel});
@@ -249,7 +232,7 @@ void choose_for_budget(const integrator::QualityKnob& knob, const QualityGoal& g
     }
     v = next;
   }
-  settle(points, target, kTestsCloseEnough, v, c);
+  settle(points, target, kCloseEnough, v, c);
 }
 
 // The target error's references and trials, measured against the current reference.

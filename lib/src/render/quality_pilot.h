@@ -5,24 +5,24 @@
 //
 // The pilot renders a sample of the image's 32 x 32 tiles at trial values and measures them.
 // The sample is stratified (pilot_tiles: one tile from each cell of a grid over the image, a
-// 64th of the tiles, at least 16) and grows by further such layers, to at most a sixteenth of
-// the image, until it measures well enough: the error known to 12% (and 1,000 penumbra
-// pixels), the mean tests to 2% (standard errors from neighbouring strata's differences).
+// 64th of the tiles, at least 16).
 //  - A budget: the render's tests per pixel (the pilot's own tests come on top, reported
-//    apart: a 64th to a 16th of the image a trial). The pilot's value starts the render, which
-//    keeps the budget itself, in waves (budget_waves.h).
-//  - A target error: a reference three times more accurate than the first trial is rendered
-//    with another seed and the knob's reference parameters (the adaptive one's: a shifted
-//    lattice), so that its errors do not repeat the trials'; a trial's error is its relative
-//    RMSE over the reference's penumbra (visible fraction in (0.01, 0.99), as the bench
-//    measures it) less the part the reference's own error explains. Where the search goes
-//    finer than the reference can judge, the reference is rendered finer once.
+//    apart). The pilot needs only a start, as the render keeps the budget itself, in waves
+//    (budget_waves.h): it keeps its first layer of tiles and stops within 10%.
+//  - A target error: the sample grows by further such layers, to at most a sixteenth of the
+//    image, until the error is known to 12% (and 1,000 penumbra pixels; standard errors from
+//    neighbouring strata's differences). A reference three times more accurate than the first
+//    trial is rendered with another seed and the knob's reference parameters (the adaptive
+//    one's: a shifted lattice), so that its errors do not repeat the trials'; a trial's error
+//    is its relative RMSE over the reference's penumbra (visible fraction in (0.01, 0.99), as
+//    the bench measures it) less the part the reference's own error explains. Where the
+//    search goes finer than the reference can judge, the reference is rendered finer once.
 // Each step goes between the closest trials on either side of the goal once there are such,
-// else along the local exponent (log-log). The search stops within 12% (error) or 3% (tests)
-// of the goal; after kMaxTrials trials it takes the closest trial within 25% (6%), else (a
-// target error) the closest trial under the target down to half of it, else the value the
-// trials point to, untried. Images depend on the scene, seed and goal only: the
-// pilot's tiles are fixed and their results do not depend on threads.
+// else along the local exponent (log-log). The search stops within 12% (error) or 10% (tests)
+// of the goal; after kMaxTrials trials it takes the closest trial within 25%, else (a target
+// error) the closest trial under the target down to half of it, else the value the trials
+// point to, untried. Images depend on the scene, seed and goal only: the pilot's tiles are
+// fixed and their results do not depend on threads.
 
 #include <functional>
 #include <string>
