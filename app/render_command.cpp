@@ -701,11 +701,12 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
           for (const QualityPilotStats::Wave& w : p->waves)
             waves += (waves.empty() ? "" : ", ") + text_number(w.value);
           std::fprintf(stderr,
-                       "budget %g tests/pixel: %s %g, in %zu waves at %s; the pilot %.2f "
+                       "budget %g tests/pixel: %s %g, in %zu wave%s at %s; the pilot %.2f "
                        "tests/pixel more (%zu tiles, %zu trials, %.2fs)\n",
                        p->goal_value, p->parameter.c_str(), p->value, p->waves.size(),
-                       waves.c_str(), double(p->visibility_tests) / pixels, p->tiles,
-                       p->trials.size(), p->seconds);
+                       p->waves.size() == 1 ? "" : "s", waves.c_str(),
+                       double(p->visibility_tests) / pixels, p->tiles, p->trials.size(),
+                       p->seconds);
         } else
           std::fprintf(
               stderr,
