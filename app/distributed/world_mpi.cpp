@@ -39,7 +39,10 @@ class Dealer {
   explicit Dealer(std::function<void(size_t, size_t)> progress) : progress_(std::move(progress)) {}
   std::optional<size_t> take(size_t count, size_t end) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (count_ == 0) count_ = count;
+    if (count_ == 0) {
+      count_ = count;
+      if (progress_) progress_(0, count_);  // the tiles start: ETAs' zero (after any pilot)
+    }
     if (count != count_) throw Error("the ranks disagree on the tile count (different scenes?)");
     if (next_ >= std::min(end, count_)) return std::nullopt;
     const size_t place = next_++;

@@ -434,7 +434,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
     if (wave > 0) estimator = make_estimator(waves->value());
     const renderer::TileRenderer tiles(scene, *rays, *estimator, tile_settings, params.cancel);
     std::atomic<uint64_t> wave_tests{0};
-    // The wave's tiles here (in the stride), or those the source gives, one task a thread
+    // The wave's tiles here (in tile_order), or those the source gives, one task a thread
     // pulling them.
     const size_t tasks = local ? end - begin : size_t(r.threads);
     arena.execute([&] {
