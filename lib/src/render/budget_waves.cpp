@@ -76,7 +76,7 @@ void BudgetWaves::record(uint64_t pixels, uint64_t tests) {
     const double v = lo * std::pow(hi / lo, double(i) / kSearchSteps);
     const double cost = pilot_cost(v);
     const double miss = want > 0 ? std::fabs(std::log(cost / want)) : cost;
-    const double nearer = std::fabs(std::log(v / value_)) < std::fabs(std::log(best / value_));
+    const bool nearer = std::fabs(std::log(v / value_)) < std::fabs(std::log(best / value_));
     if (miss < best_miss - 1e-9 || (miss < best_miss + 1e-9 && nearer)) best = v, best_miss = miss;
   }
   value_ = knob_.integer ? std::max(std::round(best), knob_.min) : best;
