@@ -137,19 +137,25 @@ TEST_CASE("the pilot finds the value that spends a budget", "[quality]") {
 
 TEST_CASE("a budget's waves end at growing stretches of the tiles, the last at all of them",
           "[quality]") {
-  for (size_t tiles : {size_t(1), size_t(7), size_t(8), size_t(24), size_t(4096), size_t(4099)}) {
+  for (size_t tiles : {size_t(1), size_t(7), size_t(8), size_t(24), size_t(64), size_t(100),
+                       size_t(4096), size_t(4099)}) {
     const std::vector<size_t> ends = renderer::budget_wave_ends(tiles);
     INFO(tiles << " tiles");
     REQUIRE(!ends.empty());
     CHECK(ends.back() == tiles);
     CHECK(ends.front() > 0);
     for (size_t k = 1; k < ends.size(); ++k) CHECK(ends[k] > ends[k - 1]);
-    // The last wave is at most a quarter of the image, when there are waves.
-    if (tiles >= 8) CHECK(4 * (ends.back() - ends[ends.size() - 2]) <= tiles + 3);
+    // Waves of at least 16 tiles; the last at most a quarter of the image, when there are
+    // waves.
+    for (size_t k = 0; k < ends.size(); ++k)
+      if (ends.size() > 1) CHECK(ends[k] - (k ? ends[k - 1] : 0) >= 16);
+    if (ends.size() > 1) CHECK(4 * (ends.back() - ends[ends.size() - 2]) <= tiles + 3);
   }
   CHECK(renderer::budget_wave_ends(4096).size() == 7);
   CHECK(renderer::budget_wave_ends(4096).front() == 128);
   CHECK(renderer::budget_wave_ends(7).size() == 1);
+  CHECK(renderer::budget_wave_ends(31).size() == 1);  // waves of at least 16 tiles
+  CHECK(renderer::budget_wave_ends(64) == std::vector<size_t>{16, 32, 48, 64});
 }
 
 TEST_CASE("a budget's waves correct the pilot's misjudged cost", "[quality]") {
@@ -177,7 +183,7 @@ TEST_CASE("a budget's waves correct the pilot's misjudged cost", "[quality]") {
       {"trials of a wrong shape", pilot(-0.6, {first / 3, first, first * 3}), 0.06},
       {"a flat pilot", pilot(0, {first / 2, first}), 0.06}};
   for (const Case& c : cases) {
-    renderer::BudgetWaves waves(knob, budget, image, first, c.trials);
+    renderer::BudgetWaves waves(knob, budget, image, first, c.trials, 16 * 1024);
     uint64_t tests = 0;
     for (int k = 0; k < 5; ++k) {
       const double rate = factor[k] * kCost * std::pow(waves.value(), -0.35);
@@ -193,16 +199,22 @@ TEST_CASE("a budget's waves correct the pilot's misjudged cost", "[quality]") {
     CHECK(waves.waves()[1].value > first);  // coarser after overspending
   }
   // Overspent beyond recovery: the next wave takes the cheapest step allowed, within the knob.
-  renderer::BudgetWaves waves(knob, 1, image, 0.5, {{0.5, 2}});
+  renderer::BudgetWaves waves(knob, 1, image, 0.5, {{0.5, 2}}, 16 * 1024);
   waves.record(1 << 19, uint64_t(4) << 20);
   CHECK(waves.value() == knob.max);
   // An integer knob's values stay integers.
   integrator::QualityKnob samples = knob;
   samples.min = 1, samples.max = 4096, samples.integer = true, samples.tests_exponent = 1;
-  renderer::BudgetWaves integer(samples, 50, image, 64, {{32, 32}, {64, 64}});
+  renderer::BudgetWaves integer(samples, 50, image, 64, {{32, 32}, {64, 64}}, 16 * 1024);
   integer.record(1 << 18, uint64_t(70) << 18);
   CHECK(integer.value() == std::round(integer.value()));
   CHECK(integer.value() < 64);
+  // A pilot that saw the whole image outweighs a first wave of a 32nd of it that cost 0.4 of
+  // what the pilot said (a few cheap tiles): the next value moves a little, not 4x.
+  renderer::BudgetWaves pooled(knob, 10, image, 0.1, {{0.1, 10}}, image);
+  pooled.record(image / 32, uint64_t(4) * (image / 32));
+  CHECK(pooled.value() < 0.1);  // finer, to spend more
+  CHECK(pooled.value() > 0.1 / 1.5);
 }
 
 TEST_CASE("the pilot's tiles are spread over the image, one from each cell of a grid",

@@ -6,8 +6,9 @@
 namespace penumbra::renderer {
 namespace {
 
-// Below this many tiles an image is one wave: the pilot's sample is most of it.
-constexpr size_t kMinTilesForWaves = 8;
+// A wave holds at least this many tiles (smaller ones join the next): a wave of one or two
+// tiles says more about them than about the image.
+constexpr size_t kMinWaveTiles = 16;
 // A wave's value is at most this factor from the last one's: the pilot's shape is local.
 constexpr double kMaxStep = 4;
 // Values tried for the next wave, over the knob's range in log steps.
@@ -16,19 +17,23 @@ constexpr int kSearchSteps = 512;
 }  // namespace
 
 std::vector<size_t> budget_wave_ends(size_t tiles) {
-  if (tiles < kMinTilesForWaves) return {tiles};
   std::vector<size_t> ends;
   for (double share : {1.0 / 32, 1.0 / 16, 0.125, 0.25, 0.5, 0.75}) {
     const size_t end = size_t(std::llround(share * double(tiles)));
-    if (end > 0 && (ends.empty() || end > ends.back())) ends.push_back(end);
+    if (end >= (ends.empty() ? 0 : ends.back()) + kMinWaveTiles && tiles >= end + kMinWaveTiles)
+      ends.push_back(end);
   }
   ends.push_back(tiles);
   return ends;
 }
 
 BudgetWaves::BudgetWaves(const integrator::QualityKnob& knob, double budget, uint64_t image_pixels,
-                         double first, std::vector<Trial> trials)
-    : knob_(knob), budget_(budget), image_pixels_(image_pixels), value_(first) {
+                         double first, std::vector<Trial> trials, uint64_t pilot_pixels)
+    : knob_(knob),
+      budget_(budget),
+      image_pixels_(image_pixels),
+      pilot_pixels_(pilot_pixels),
+      value_(first) {
   std::sort(trials.begin(), trials.end(),
             [](const Trial& a, const Trial& b) { return a.value < b.value; });
   for (const Trial& t : trials)
@@ -56,15 +61,19 @@ double BudgetWaves::pilot_cost(double value) const {
 
 void BudgetWaves::record(uint64_t pixels, uint64_t tests) {
   waves_.push_back({value_, pixels, tests});
-  // The image's cost over the pilot's, as the waves so far measured it (a ratio estimator).
-  double expected = 0;
+  // The image's cost over the pilot's, as the waves so far measured it: a ratio estimator over
+  // their tiles and the pilot's own (whose ratio is 1), so that the first small waves move it
+  // only as far as they weigh against the pilot.
+  const double pilot_tests = pilot_cost(waves_.front().value) * double(pilot_pixels_);
+  double expected = pilot_tests, measured = pilot_tests;
   uint64_t done_pixels = 0, done_tests = 0;
   for (const Wave& w : waves_) {
     expected += pilot_cost(w.value) * double(w.pixels);
+    measured += double(w.tests);
     done_pixels += w.pixels, done_tests += w.tests;
   }
   if (done_pixels >= image_pixels_ || !(expected > 0)) return;
-  const double factor = double(done_tests) / expected;
+  const double factor = measured / expected;
   // What is left of the budget, per pixel that is left, in the pilot's tests.
   const double want = (budget_ * double(image_pixels_) - double(done_tests)) /
                       double(image_pixels_ - done_pixels) / factor;

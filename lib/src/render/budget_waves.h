@@ -21,8 +21,9 @@
 namespace penumbra::renderer {
 
 /// Where the waves end, as places in tile_order: a 32nd, a 16th, an eighth, a quarter, a half,
-/// three quarters and all of the tiles (fewer and larger waves when there are few tiles). The
-/// first waves are small, as the pilot's value may be far off and a wave's tiles keep it.
+/// three quarters and all of the tiles, each wave of at least 16 tiles (fewer and larger waves
+/// when there are few tiles; one below 32). The first waves are small, as the pilot's value may
+/// be far off and a wave's tiles keep it.
 std::vector<size_t> budget_wave_ends(size_t tiles);
 
 /// Chooses each wave's value of the quality parameter for a budget of tests per pixel.
@@ -37,9 +38,10 @@ class BudgetWaves {
     double value = 0, tests_per_pixel = 0;
   };
 
-  /// `first` is the pilot's value, `trials` what it measured (at least one).
+  /// `first` is the pilot's value, `trials` what it measured (at least one) on its
+  /// `pilot_pixels`.
   BudgetWaves(const integrator::QualityKnob& knob, double budget, uint64_t image_pixels,
-              double first, std::vector<Trial> trials);
+              double first, std::vector<Trial> trials, uint64_t pilot_pixels);
 
   /// The value for the next wave.
   double value() const { return value_; }
@@ -54,7 +56,7 @@ class BudgetWaves {
 
   const integrator::QualityKnob& knob_;
   double budget_;
-  uint64_t image_pixels_;
+  uint64_t image_pixels_, pilot_pixels_;
   double value_;
   std::vector<Trial> trials_;  // by value, one per value
   std::vector<Wave> waves_;

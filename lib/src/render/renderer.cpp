@@ -375,7 +375,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
       for (const QualityPilotStats::Trial& t : stats.pilot->trials)
         trials.push_back({t.value, t.tests_per_pixel});
       waves.emplace(knob, r.settings.goal->value, uint64_t(stats.width) * uint64_t(stats.height),
-                    stats.pilot->value, std::move(trials));
+                    stats.pilot->value, std::move(trials), stats.pilot->pixels);
     }
     build = Stopwatch();
   }
