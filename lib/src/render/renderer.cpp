@@ -13,7 +13,6 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
-#include <numeric>
 #include <optional>
 #include <thread>
 #include <variant>
@@ -121,6 +120,23 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
   return r;
 }
 
+// The integrator's estimator with the given parameters; with a goal's, its quality parameter at
+// `value` (the pilot's trials, a budget's waves), and the knob's reference parameters for the
+// pilot's reference.
+std::unique_ptr<integrator::DirectLightEstimator> make_estimator(
+    const Resolved& r, const integrator::EstimatorContext& context, std::optional<double> value,
+    bool reference = false) {
+  const integrator::QualityKnob& knob = r.integrator->quality;
+  integrator::GivenParameters given = r.settings.parameters;
+  if (value)
+    given[knob.parameter] = {
+        knob.integer ? ParameterValue(int64_t(std::llround(*value))) : ParameterValue(*value), "",
+        r.settings.goal->origin, ""};
+  if (reference)
+    for (const auto& [key, v] : knob.reference) given[key] = {v, "", "the pilot's reference", ""};
+  return r.integrator->make(context, given);
+}
+
 // The quality pilot's trials (quality_pilot.h): tiles rendered with the quality parameter at
 // a value, packed one below the other.
 struct Pilot {
@@ -137,12 +153,8 @@ struct Pilot {
                                   const std::vector<size_t>& tiles) const {
     const Stopwatch clock;
     const integrator::QualityKnob& knob = r.integrator->quality;
-    integrator::GivenParameters given = r.settings.parameters;
-    given[knob.parameter] = knob_value(r, value);
-    if (reference)
-      for (const auto& [key, v] : knob.reference) given[key] = {v, "", "the pilot's reference", ""};
     const std::unique_ptr<integrator::DirectLightEstimator> estimator =
-        r.integrator->make(context, given);
+        make_estimator(r, context, value, reference);
     renderer::TileSettings settings = tile_settings;
     settings.seed = seed;
     const renderer::TileRenderer renderer(scene, rays, *estimator, settings, cancel);
@@ -184,13 +196,6 @@ struct Pilot {
       status(line);
     }
     return pilot;
-  }
-
-  // The quality parameter's value as given: from the goal.
-  static GivenParameter knob_value(const Resolved& r, double value) {
-    const integrator::QualityKnob& knob = r.integrator->quality;
-    return {knob.integer ? ParameterValue(int64_t(std::llround(value))) : ParameterValue(value), "",
-            r.settings.goal->origin, ""};
   }
 };
 
@@ -360,11 +365,6 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
                                              uint64_t(stats.width) * uint64_t(stats.height),
                                              &cache};
   const integrator::QualityKnob& knob = r.integrator->quality;
-  auto make_estimator = [&](std::optional<double> knob_value) {
-    integrator::GivenParameters given = r.settings.parameters;
-    if (knob_value) given[knob.parameter] = Pilot::knob_value(r, *knob_value);
-    return r.integrator->make(context, given);
-  };
   std::optional<renderer::BudgetWaves> waves;  // a budget's
   if (r.settings.goal) {
     stats.build_seconds = build.seconds();
@@ -380,8 +380,8 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
     build = Stopwatch();
   }
   // The estimator's own structures (the adaptive one's occluder tree) count as build time.
-  std::unique_ptr<integrator::DirectLightEstimator> estimator =
-      make_estimator(stats.pilot ? std::optional<double>(stats.pilot->value) : std::nullopt);
+  std::unique_ptr<integrator::DirectLightEstimator> estimator = make_estimator(
+      r, context, stats.pilot ? std::optional<double>(stats.pilot->value) : std::nullopt);
   stats.build_seconds += build.seconds();
   warn_lights_reaching_nothing_seen(scene, *rays, r.tile.camera, stats.warnings, facing_away);
   stats.parameters = estimator->parameters();
@@ -431,7 +431,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   if (params.progress && local) params.progress(0, tile_count);  // the tiles start: ETAs' zero
   for (size_t wave = 0, begin = 0; wave < wave_ends.size() && !stopped(); ++wave) {
     const size_t end = wave_ends[wave];
-    if (wave > 0) estimator = make_estimator(waves->value());
+    if (wave > 0) estimator = make_estimator(r, context, waves->value());
     const renderer::TileRenderer tiles(scene, *rays, *estimator, tile_settings, params.cancel);
     std::atomic<uint64_t> wave_tests{0};
     // The wave's tiles here (in tile_order), or those the source gives, one task a thread
@@ -444,8 +444,8 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
             Stopwatch busy;
             renderer::TileCounters counters;
             auto render_tile = [&](size_t at) {
-              const int x0 = int(at % size_t(tiles_x)) * T, y0 = int(at / size_t(tiles_x)) * T;
-              tiles.render(x0, y0, std::min(T, W - x0), std::min(T, H - y0), out, counters);
+              const TileRect t = tile_rect(stats, at);
+              tiles.render(t.x0, t.y0, t.width, t.height, out, counters);
             };
             for (size_t task = range.begin(); task != range.end() && !stopped(); ++task) {
               if (local) {
