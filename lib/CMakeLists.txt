@@ -62,6 +62,7 @@ target_link_libraries(penumbra_backend PUBLIC penumbra_scene PRIVATE embree)
 add_library(penumbra_render
   src/integrator/adaptive.cpp
   src/integrator/shaft.cpp
+  src/integrator/shaft_kernel.cpp
   src/integrator/light_selection.cpp
   src/integrator/sky.cpp
   src/integrator/integrators.cpp
@@ -72,7 +73,9 @@ add_library(penumbra_render
   src/render/quality_pilot.cpp
   src/render/tile_renderer.cpp
   src/render/supersampled_reference.cpp)
-target_link_libraries(penumbra_render PUBLIC penumbra_scene PRIVATE penumbra_backend TBB::tbb)
+target_link_libraries(penumbra_render PUBLIC penumbra_scene PRIVATE penumbra_backend TBB::tbb hwy::hwy)
+# Highway's per-target recompilation includes shaft_kernel.cpp by its path under src/.
+target_include_directories(penumbra_render PRIVATE src)
 
 # The whole library for consumers.
 add_library(penumbra INTERFACE)

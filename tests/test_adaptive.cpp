@@ -219,8 +219,8 @@ TEST_CASE("with many lights, proofs leave every other point's packet as it was",
 TEST_CASE("shaft culling is on by default where the scene is large enough for it to pay",
           "[adaptive][shaft]") {
   using integrator::AdaptiveParams;
-  CHECK_FALSE(AdaptiveParams::shafts_pay(10000, 1 << 20, 1));  // rays cheaper than shafts
-  CHECK(AdaptiveParams::shafts_pay(32000, 1 << 20, 1));
+  CHECK_FALSE(AdaptiveParams::shafts_pay(3000, 1 << 20, 1));  // little to prove absent
+  CHECK(AdaptiveParams::shafts_pay(10000, 1 << 20, 1));
   CHECK_FALSE(AdaptiveParams::shafts_pay(871000, 384 * 384, 1));  // the tree outweighs the image
   CHECK(AdaptiveParams::shafts_pay(871000, 1 << 20, 1));
   // The choice made is the one the statistics report; a scene file's true still means on.
@@ -232,7 +232,8 @@ TEST_CASE("shaft culling is on by default where the scene is large enough for it
   CHECK(used_parameter(render(pebbles, p).stats, "shaft_culling") == "on");
   p.width = 64, p.height = 64;  // 2 x 4096 pixels < 32k triangles
   CHECK(used_parameter(render(pebbles, p).stats, "shaft_culling") == "off");
-  const Scene bunny = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj");
+  const Scene bunny = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj");  // 3.7k
+  p.width = 192, p.height = 192;
   CHECK(used_parameter(render(bunny, p).stats, "shaft_culling") == "off");
   p.settings.set("shaft_culling", true);
   CHECK(used_parameter(render(bunny, p).stats, "shaft_culling") == "on");

@@ -349,12 +349,56 @@ TEST_CASE("the occluder tree's candidate list is every triangle the query may bl
   for (const auto& t : mesh.triangles)
     expected += slab.may_block(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]);
   REQUIRE(expected > 20);
-  std::vector<backend::Triangle> out;
+  backend::TriangleList out;
   uint64_t visited = 0;
   REQUIRE(tree.collect(slab, expected, UINT64_MAX, out, &visited));
   CHECK(out.size() == expected);
-  for (const backend::Triangle& t : out) CHECK(slab.may_block(t.a, t.b, t.c));
+  for (size_t i = 0; i < out.size(); ++i) CHECK(slab.may_block(out[i].a, out[i].b, out[i].c));
   // One more than allowed, or too many nodes to visit: incomplete, never a wrong "empty".
   CHECK_FALSE(tree.collect(slab, expected - 1, UINT64_MAX, out));
   CHECK_FALSE(tree.collect(slab, expected, visited / 2, out));
+}
+
+TEST_CASE("the shaft tests a run of triangles in SIMD lanes as it tests each alone", "[shaft]") {
+  // Receivers on a floor and on a slope (two tangent planes: receiver culling on), one alone
+  // (the pyramid), and a line light (the flat shaft): triangles everywhere around, many near
+  // the shafts' faces, in runs whose lengths are not whole vectors.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1, 1), t01(0, 1);
+  std::vector<ShadingPoint> pts = {receiver({0, 0, 0}, {0, 1, 0}),
+                                   receiver({0.3f, 0, 0.2f}, {0, 1, 0}),
+                                   receiver({0.1f, 0.05f, -0.2f}, normalize(Vec3{0.2f, 1, 0}))};
+  const std::vector<Vec3> rect = {{1, 3, -0.5f}, {2, 3, -0.5f}, {2, 3, 0.5f}, {1, 3, 0.5f}};
+  const std::vector<Vec3> line = {{-1, 2, 0}, {1, 2.5f, 0.5f}};
+  int kept = 0, culled = 0;
+  for (int shape = 0; shape < 4; ++shape) {
+    std::vector<const ShadingPoint*> refs;
+    for (size_t i = 0; i < (shape % 2 ? 1 : pts.size()); ++i) refs.push_back(&pts[i]);
+    const Shaft shaft(refs, shape < 2 ? rect : line);
+    for (size_t n : {1, 7, 16, 33, 200}) {
+      backend::TriangleList list;
+      for (size_t i = 0; i < n; ++i) {
+        // Half of them around the rays, half anywhere.
+        const std::vector<Vec3>& light = shape < 2 ? rect : line;
+        const Vec3 on_ray = lerp(pts[0].position, light[rng() % light.size()], t01(rng));
+        const Vec3 centre = i % 2 ? on_ray + Vec3{u(rng), u(rng), u(rng)} * 0.3f
+                                  : Vec3{u(rng) * 2, t01(rng) * 3, u(rng) * 2};
+        const float size = t01(rng) < 0.5f ? 0.02f : 0.5f;
+        list.push_back({centre + Vec3{u(rng), u(rng), u(rng)} * size,
+                        centre + Vec3{u(rng), u(rng), u(rng)} * size,
+                        centre + Vec3{u(rng), u(rng), u(rng)} * size});
+      }
+      std::vector<uint8_t> may(n, 2);
+      shaft.which_may_block(list.span(), may.data());
+      for (size_t i = 0; i < n; ++i) {
+        INFO("shape " << shape << ", run of " << n << ", triangle " << i);
+        REQUIRE(bool(may[i]) == shaft.may_block(list[i].a, list[i].b, list[i].c));
+        (may[i] ? kept : culled) += 1;
+      }
+    }
+  }
+  // Both answers occur: the comparison says something.
+  INFO(kept << " kept, " << culled << " culled");
+  CHECK(kept > 100);
+  CHECK(culled > 100);
 }

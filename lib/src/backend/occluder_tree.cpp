@@ -144,11 +144,18 @@ OccluderTree::OccluderTree(const Scene& scene) : impl_(std::make_unique<Impl>(sc
 
 OccluderTree::~OccluderTree() = default;
 
-// Depth first through the boxes `query` may overlap, handing each triangle it may block to
-// `take`, until `take` says stop (returns true). Returns true when stopped.
-template <class Take>
+void RegionQuery::which_may_block(const TriangleSpan& span, uint8_t* may) const {
+  for (size_t i = 0; i < span.count; ++i) {
+    auto at = [&](size_t k) { return span.coord[k][i]; };
+    may[i] = may_block({at(0), at(1), at(2)}, {at(3), at(4), at(5)}, {at(6), at(7), at(8)});
+  }
+}
+
+// Depth first through the boxes `query` may overlap down to the triangles, each cluster's
+// tested at once; those it may block go to `out` (when given) until there are `limit`. Returns
+// true when stopped there or at `max_nodes` nodes.
 bool OccluderTree::descend(const RegionQuery& query, uint64_t max_nodes, uint64_t* visited,
-                           Take&& take) const {
+                           size_t limit, TriangleList* out) const {
   const Impl& impl = *impl_;
   const Node* root = impl.root;
   if (!root || !query.may_overlap(impl.bounds)) return false;
@@ -156,7 +163,11 @@ bool OccluderTree::descend(const RegionQuery& query, uint64_t max_nodes, uint64_
   int top = 0;
   stack[top++] = root;
   uint64_t nodes = 0;
+  size_t found = 0;
   bool stopped = false;
+  // One cluster's triangles in the layout the query tests (padded to whole vectors).
+  alignas(64) float cluster[9][padded(kClusterTriangles)] = {};
+  uint8_t may[padded(kClusterTriangles)];
   while (top > 0 && !stopped) {
     const Node* node = stack[--top];
     if (++nodes > max_nodes) {
@@ -168,13 +179,26 @@ bool OccluderTree::descend(const RegionQuery& query, uint64_t max_nodes, uint64_
       for (int i = 0; i < leaf->count && !stopped; ++i) {
         if (!query.may_overlap(leaf->box[i])) continue;
         const TriangleMesh& mesh = impl.scene.meshes[leaf->mesh[i]].mesh;
-        const size_t end = std::min(mesh.triangle_count(),
-                                    size_t(leaf->first[i]) + OccluderTree::kClusterTriangles);
-        for (size_t t = leaf->first[i]; t < end && !stopped; ++t) {
-          const auto& tri = mesh.triangles[t];
-          const Vec3 a = mesh.positions[tri[0]], b = mesh.positions[tri[1]],
-                     c = mesh.positions[tri[2]];
-          if (query.may_block(a, b, c)) stopped = take(Triangle{a, b, c});
+        const size_t first = leaf->first[i];
+        const size_t n = std::min<size_t>(mesh.triangle_count() - first, kClusterTriangles);
+        TriangleSpan span;
+        span.count = n;
+        for (size_t k = 0; k < 9; ++k) span.coord[k] = cluster[k];
+        for (size_t t = 0; t < n; ++t) {
+          const auto& tri = mesh.triangles[first + t];
+          for (size_t v = 0; v < 3; ++v) {
+            const Vec3 p = mesh.positions[tri[v]];
+            cluster[3 * v][t] = p.x, cluster[3 * v + 1][t] = p.y, cluster[3 * v + 2][t] = p.z;
+          }
+        }
+        query.which_may_block(span, may);
+        for (size_t t = 0; t < n && !stopped; ++t) {
+          if (!may[t]) continue;
+          if (out)
+            out->push_back(Triangle{{cluster[0][t], cluster[1][t], cluster[2][t]},
+                                    {cluster[3][t], cluster[4][t], cluster[5][t]},
+                                    {cluster[6][t], cluster[7][t], cluster[8][t]}});
+          stopped = ++found >= limit;
         }
       }
       continue;
@@ -194,17 +218,13 @@ bool OccluderTree::descend(const RegionQuery& query, uint64_t max_nodes, uint64_
 }
 
 bool OccluderTree::any(const RegionQuery& query, uint64_t* visited) const {
-  return descend(query, UINT64_MAX, visited, [](const Triangle&) { return true; });
+  return descend(query, UINT64_MAX, visited, 1, nullptr);
 }
 
 bool OccluderTree::collect(const RegionQuery& query, size_t cap, uint64_t max_nodes,
-                           std::vector<Triangle>& out, uint64_t* visited) const {
+                           TriangleList& out, uint64_t* visited) const {
   out.clear();
-  const bool overflow = descend(query, max_nodes, visited, [&](const Triangle& t) {
-    out.push_back(t);
-    return out.size() > cap;
-  });
-  return !overflow;
+  return !descend(query, max_nodes, visited, cap + 1, &out);
 }
 
 }  // namespace penumbra::backend

@@ -16,6 +16,7 @@
 
 #include "penumbra/math.h"
 #include "penumbra/scene.h"
+#include "triangle_list.h"
 
 namespace penumbra::backend {
 
@@ -27,11 +28,9 @@ class RegionQuery {
   virtual bool may_overlap(const Bounds3& box) const = 0;
   /// Could the triangle (a, b, c) matter?
   virtual bool may_block(Vec3 a, Vec3 b, Vec3 c) const = 0;
-};
-
-/// A triangle by its corners, as a candidate list holds it.
-struct Triangle {
-  Vec3 a, b, c;
+  /// may[i] = may_block(triangle i of `span`), for a run of triangles. The default asks
+  /// may_block of each; a query that can test many at once overrides it.
+  virtual void which_may_block(const TriangleSpan& span, uint8_t* may) const;
 };
 
 class OccluderTree {
@@ -50,12 +49,12 @@ class OccluderTree {
   /// that queries inside this one can test instead of the tree. False when there are more than
   /// `cap`, or when finding them would visit more than `max_nodes` nodes: then `out` holds
   /// some of them.
-  bool collect(const RegionQuery& query, size_t cap, uint64_t max_nodes, std::vector<Triangle>& out,
+  bool collect(const RegionQuery& query, size_t cap, uint64_t max_nodes, TriangleList& out,
                uint64_t* visited = nullptr) const;
 
  private:
-  template <class Take>
-  bool descend(const RegionQuery& query, uint64_t max_nodes, uint64_t* visited, Take&& take) const;
+  bool descend(const RegionQuery& query, uint64_t max_nodes, uint64_t* visited, size_t limit,
+               TriangleList* out) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

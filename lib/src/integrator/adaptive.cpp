@@ -151,8 +151,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       if (grid.cancelled()) return;
       Workspace ws(grid, first, std::min(kLightChunk, L - first), seed, counters, select);
       if (select) take_selection(ws, selection);
-      // Reflected points scatter: their shafts are wide and rarely empty, so only camera hits.
-      if (shafts() && grid.bounce == 0) {
+      // Only the pixels' centres: reflected points scatter, so their shafts are wide and rarely
+      // empty, and an anti-aliased pixel's other surfaces are few to a region, along edges
+      // (measured on the default scene: 0.013 thread-seconds for 0.03 tests a pixel).
+      if (shafts() && grid.bounce == 0 && grid.layer == 0) {
         const Stopwatch clock;
         prove_lit_regions(ws);
         counters.named[kShaftNanoseconds] += uint64_t(clock.seconds() * 1e9);
@@ -266,8 +268,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     std::vector<Patch> level, next;
     std::vector<uint32_t> patch_samples;            // per patch of the level: its sample indices
     std::vector<const ShadingPoint*> shaft_points;  // a region's unsolved points, for its shaft
-    std::vector<std::vector<backend::Triangle>> shaft_candidates;  // per level of the descent
-    Shaft shaft;                                                   // reused: keeps its storage
+    std::vector<backend::TriangleList> shaft_candidates;  // per level of the descent
+    Shaft shaft;                                          // reused: keeps its storage
+    // Candidates are tested against a shaft this many at once (a multiple of backend::kLanes).
+    static constexpr size_t kShaftBatch = 64;
+    uint8_t shaft_may[kShaftBatch];  // which of a batch may block the shaft
   };
 
   // The lights of the chunk that are not major at a point are solved already (they are the
@@ -305,10 +310,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // A region's list of possible occluders holds at most this many triangles; past it, its
   // quarters ask the tree again.
   static constexpr size_t kShaftCandidates = 256;
-  // A region's descent of the occluder tree visits at most this many nodes; past it the region
-  // counts as crowded and its quarters try on their own. Shafts that need more cost more than
-  // the rays they would save (measured at 1024x1024: 256 was 3-6% slower on four of the five
-  // bench scenes, unbounded up to twice as slow).
+  // A region's descent of the occluder tree visits at most one node per point it would prove,
+  // and at least this many; past it the region counts as crowded and its quarters try on their
+  // own. Shafts that need more cost more than the rays they would save (measured at 1024x1024:
+  // two nodes a point made the armadillo 5% slower for 0.8 fewer tests a lit pixel; unbounded,
+  // twice as slow).
   static constexpr uint64_t kShaftNodeBudget = 64;
   // Crowded regions of this size and smaller leave their points to the rays.
   static constexpr int kShaftSmallest = 8;
@@ -328,8 +334,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   }
 
   void prove_lit_down(Workspace& ws, int x0, int y0, int w, int h, int size, size_t l,
-                      const std::vector<backend::Triangle>* outer, int depth) const {
-    std::vector<backend::Triangle>& candidates = ws.shaft_candidates[size_t(depth)];
+                      const backend::TriangleList* outer, int depth) const {
+    backend::TriangleList& candidates = ws.shaft_candidates[size_t(depth)];
     bool complete = false;
     if (prove_lit(ws, x0, y0, w, h, l, outer, candidates, complete, depth) || size == 1) return;
     if (!complete && size <= kShaftSmallest) return;  // crowded: the rays decide
@@ -349,8 +355,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // gets those that may block this one (`complete` when they are all there).
   static bool open(const LightResult& r) { return !r.solved && !r.proven; }
   bool prove_lit(Workspace& ws, int x0, int y0, int w, int h, size_t l,
-                 const std::vector<backend::Triangle>* outer,
-                 std::vector<backend::Triangle>& candidates, bool& complete, int depth) const {
+                 const backend::TriangleList* outer, backend::TriangleList& candidates,
+                 bool& complete, int depth) const {
     std::vector<const ShadingPoint*>& points = ws.shaft_points;
     points.clear();
     for (int y = y0; y < y0 + h; ++y)
@@ -365,14 +371,22 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       candidates.clear();
       // A single point has no quarters to hand its list to: its first candidate settles it.
       const bool last = w == 1 && h == 1;
-      for (const backend::Triangle& t : *outer)
-        if (shaft.may_block(t.a, t.b, t.c)) {
-          candidates.push_back(t);
-          if (last) break;
-        }
+      const backend::TriangleSpan all = outer->span();
+      uint8_t* may = ws.shaft_may;
+      for (size_t first = 0; first < all.count && !(last && !candidates.empty());
+           first += Workspace::kShaftBatch) {
+        const backend::TriangleSpan batch =
+            all.sub(first, std::min(Workspace::kShaftBatch, all.count - first));
+        shaft.which_may_block(batch, may);
+        for (size_t i = 0; i < batch.count; ++i)
+          if (may[i]) candidates.push_back((*outer)[first + i]);
+      }
       complete = true;
     } else {
-      complete = occluders_->collect(shaft, kShaftCandidates, kShaftNodeBudget, candidates,
+      // The tree's nodes a shaft may visit grow with the points it would prove: a 32x32
+      // region's proof saves a thousand points' rays, a 4x4 block's sixteen.
+      const uint64_t budget = std::max<uint64_t>(kShaftNodeBudget, points.size());
+      complete = occluders_->collect(shaft, kShaftCandidates, budget, candidates,
                                      &ws.counters.named[kShaftNodes]);
     }
     if (!complete || !candidates.empty()) return false;

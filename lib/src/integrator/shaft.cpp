@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "shaft_kernel.h"
+
 namespace penumbra::integrator {
 namespace {
 
@@ -99,10 +101,14 @@ void Shaft::reset(const std::vector<const ShadingPoint*>& points,
     const float below = dot(g, p->position) + 0.5f * std::min(lowest, offset);
     auto same = std::find_if(receivers_.begin(), receivers_.end(),
                              [&](const Receiver& r) { return r.n == g; });
-    if (same == receivers_.end())
-      receivers_.push_back({g, below});
-    else
+    if (same != receivers_.end()) {
       same->below = std::min(same->below, below);
+    } else if (receivers_.size() == kMaxReceiverPlanes) {
+      receivers_.clear();
+      break;
+    } else {
+      receivers_.push_back({g, below});
+    }
   }
 }
 
@@ -199,6 +205,21 @@ bool Shaft::may_block(Vec3 a, Vec3 b, Vec3 c) const {
     above = above && h > margin, below = below && h < -margin;
   }
   return !(above || below);
+}
+
+void Shaft::which_may_block(const backend::TriangleSpan& span, uint8_t* may) const {
+  static_assert(sizeof(Plane) == 4 * sizeof(float) && sizeof(Receiver) == 4 * sizeof(float) &&
+                sizeof(Vec3) == 3 * sizeof(float));
+  ShaftTestData data;
+  for (int k = 0; k < 3; ++k) data.lo[k] = box_.lo[k], data.hi[k] = box_.hi[k];
+  data.planes = reinterpret_cast<const float*>(planes_.data());
+  data.plane_count = planes_.size();
+  data.receivers = reinterpret_cast<const float*>(receivers_.data());
+  data.receiver_count = receivers_.size();
+  data.hull = reinterpret_cast<const float*>(hull_.data());
+  data.hull_count = hull_.size();
+  data.pad = pad_;
+  shaft_which_may_block(data, span, may);
 }
 
 }  // namespace penumbra::integrator

@@ -33,11 +33,16 @@ class Shaft final : public backend::RegionQuery {
 
   bool may_overlap(const Bounds3& box) const override;
   bool may_block(Vec3 a, Vec3 b, Vec3 c) const override;
+  /// may_block of a run of triangles at once, in SIMD lanes (shaft_kernel.h).
+  void which_may_block(const backend::TriangleSpan& span, uint8_t* may) const override;
 
   int plane_count() const { return int(planes_.size()); }
   bool culls_receivers() const { return !receivers_.empty(); }
 
  private:
+  // Receivers of more tangent planes than this (a curved surface's) are not culled: every
+  // box would be tested against each plane, and below them all is rare.
+  static constexpr size_t kMaxReceiverPlanes = 8;
   struct Plane {
     Vec3 n;
     float d;  // inside: dot(n, x) <= d
