@@ -9,7 +9,7 @@
 //
 //   build/bench/visibility_classes [--size 512] [--reference 1024] [--threads N] [--repeat R]
 //                                  [--scenes dragon-rect,...] [--variants adaptive,...]
-//                                  [--cache DIR] [--quick]
+//                                  [--cache DIR] [--quick] [--hybrid]
 //
 // Variants: brute-100, adaptive (the defaults), and adaptive-VAR=VALUE[,VAR=VALUE...] for any
 // integrator parameter (e.g. adaptive-shaft_culling=off).
@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,8 @@ namespace {
 
 struct Options {
   int size = 512, reference = 1024, threads = 0, repeat = 1;
-  bool quick = false;  // the small dragon instead of the fetched one
+  bool quick = false;   // the small dragon instead of the fetched one
+  bool hybrid = false;  // the seed's hybrid: an oracle's per-tile choice, instead of the classes
   std::vector<std::string> scenes = {"dragon-rect", "bunny-teapot-linear", "armadillo-mixed-mirror",
                                      "grille-rect", "pebbles-small-light"};
   // Main's default before shaft culling, and the default now.
@@ -45,13 +47,16 @@ struct Options {
 enum Class { kLit, kUmbra, kPenumbra, kUnlit, kClasses };
 const char* const kClassNames[kClasses] = {"lit", "umbra", "penumbra", "unlit"};
 
-// "brute-100", "adaptive", or "adaptive-NAME=VALUE,NAME=VALUE".
+// "brute-N", "ratio-N" (N samples per light), "adaptive", or "adaptive-NAME=VALUE,...".
 IntegratorSettings variant_settings(const std::string& name) {
   IntegratorSettings s;
-  if (name == "brute-100") {
-    s.type = "brute";
-    s.set("light_samples", int64_t(100));
-    return s;
+  for (const char* type : {"brute", "ratio"}) {  // brute-N, ratio-N: N samples per light
+    const std::string prefix = std::string(type) + "-";
+    if (name.rfind(prefix, 0) == 0) {
+      s.type = type;
+      s.set("light_samples", int64_t(std::stoi(name.substr(prefix.size()))));
+      return s;
+    }
   }
   if (name.rfind("adaptive", 0) != 0) throw Error("unknown variant '" + name + "'");
   s.type = "adaptive";
@@ -178,6 +183,120 @@ void bench_scene(const std::string& name, const Options& o) {
   }
 }
 
+// ---- the seed's hybrid: an oracle's choice per tile between the adaptive and the ratio
+// estimator (docs/BENCHMARKS.md, "The seed's hybrid") ----------------------------------------
+
+// Deals the tiles in order to one render thread and notes when each ends: the time between two
+// calls of next() is a tile's.
+class TimedTiles final : public TileSource {
+ public:
+  std::optional<size_t> next(size_t count, size_t end) override {
+    const double now = clock_.seconds();
+    if (place_ > 0) seconds_.push_back(now - last_);
+    last_ = now;
+    if (place_ >= std::min(count, end)) return std::nullopt;
+    return place_++;
+  }
+  const std::vector<double>& seconds() const { return seconds_; }  // in the order done
+
+ private:
+  Stopwatch clock_;
+  double last_ = 0;
+  size_t place_ = 0;
+  std::vector<double> seconds_;
+};
+
+// Per tile of a one-thread render: its seconds and its squared error against the reference.
+struct TileCosts {
+  std::vector<double> seconds, squared_error;
+  std::vector<bool> penumbra;  // the tile holds a penumbra pixel of the reference
+  double tests_per_pixel = 0;
+};
+
+TileCosts tile_costs(const Scene& scene, const std::string& variant, const Image& ref,
+                     const std::vector<int>& cls, const Options& o) {
+  RenderParams p;
+  p.width = o.size, p.height = o.size;
+  p.pixel_samples = 1;
+  p.threads = 1;
+  p.tile_size = 32;  // the shafts' regions
+  p.settings = variant_settings(variant);
+  TimedTiles timed;
+  p.tile_source = &timed;
+  const RenderResult r = render(scene, p);
+  const size_t tiles = r.stats.tile_count;
+  TileCosts c;
+  c.seconds.assign(tiles, 0), c.squared_error.assign(tiles, 0), c.penumbra.assign(tiles, false);
+  for (size_t k = 0; k < r.stats.tiles.size() && k < timed.seconds().size(); ++k)
+    c.seconds[r.stats.tiles[k]] = timed.seconds()[k];
+  const char* channels[] = {"R", "G", "B"};
+  for (size_t t = 0; t < tiles; ++t) {
+    const TileRect rect = tile_rect(r.stats, t);
+    for (int y = rect.y0; y < rect.y0 + rect.height; ++y)
+      for (int x = rect.x0; x < rect.x0 + rect.width; ++x) {
+        const size_t i = size_t(y) * size_t(o.size) + size_t(x);
+        for (const char* ch : channels) {
+          const double e = double(r.image.at(ch).values[i]) - double(ref.at(ch).values[i]);
+          c.squared_error[t] += e * e;
+        }
+        c.penumbra[t] = c.penumbra[t] || cls[i] == kPenumbra;
+      }
+  }
+  c.tests_per_pixel = double(r.stats.visibility_tests) / (double(o.size) * double(o.size));
+  return c;
+}
+
+// The oracle knows each tile's error (from the reference) and takes the cheaper of the
+// adaptive estimator and the ratio estimator at the samples that match the adaptive's squared
+// error there (the ratio's error is noise: its square falls as 1/N, from ratio-16's). Its time
+// is an upper bound on what any real rule for switching per tile could save.
+void bench_hybrid(const std::string& name, const Options& o) {
+  const std::string path = "data/scenes/bench/" + name + ".json";
+  const std::string text = bench::scene_text(path, o.quick);
+  const Scene scene = parse_json_scene(text, path, "data/scenes/bench");
+  const Image ref = reference(name, text, scene, o);
+  const std::vector<int> cls = classify(ref);
+  const TileCosts a = tile_costs(scene, "adaptive", ref, cls, o);
+  const int ns[] = {1, 16, 64};
+  std::vector<TileCosts> ratio;
+  for (int n : ns) ratio.push_back(tile_costs(scene, "ratio-" + std::to_string(n), ref, cls, o));
+  // A tile's ratio-estimator seconds at n samples: piecewise linear through 1, 16 and 64.
+  auto ratio_seconds = [&](size_t t, double n) {
+    const double s1 = ratio[0].seconds[t], s16 = ratio[1].seconds[t], s64 = ratio[2].seconds[t];
+    return n <= 16 ? s1 + (s16 - s1) * (n - 1) / 15 : s16 + (s64 - s16) * (n - 16) / 48;
+  };
+  double adaptive = 0, oracle = 0, ratio_alone = 0;
+  size_t switched = 0, switched_penumbra = 0, tiles_penumbra = 0;
+  const size_t tiles = a.seconds.size();
+  for (size_t t = 0; t < tiles; ++t) {
+    adaptive += a.seconds[t];
+    tiles_penumbra += a.penumbra[t];
+    const double sa = a.squared_error[t], sr = ratio[1].squared_error[t];
+    // Samples for the adaptive's error: one where neither errs (lit or umbra throughout),
+    // none can do where the adaptive is exact and the ratio's 16 samples are not.
+    double n = 1;
+    if (sr > 0) n = sa > 0 ? std::max(1.0, std::ceil(16 * sr / sa)) : INFINITY;
+    const double r = std::isfinite(n) ? ratio_seconds(t, n) : INFINITY;
+    ratio_alone += r;
+    if (r < a.seconds[t]) {
+      oracle += r;
+      ++switched;
+      switched_penumbra += a.penumbra[t];
+    } else {
+      oracle += a.seconds[t];
+    }
+  }
+  char alone[32] = "- (some tile it cannot match)";
+  if (std::isfinite(ratio_alone)) std::snprintf(alone, sizeof alone, "%.3f", ratio_alone);
+  std::printf(
+      "| %s | %.3f | %s | %.3f (%.1f%%) | %zu of %zu (%zu of the %zu with penumbra) | %.2f / "
+      "%.2f / %.2f / %.2f |\n",
+      name.c_str(), adaptive, alone, oracle, 100 * (1 - oracle / adaptive), switched, tiles,
+      switched_penumbra, tiles_penumbra, a.tests_per_pixel, ratio[0].tests_per_pixel,
+      ratio[1].tests_per_pixel, ratio[2].tests_per_pixel);
+  std::fflush(stdout);
+}
+
 bool parse(int argc, char** argv, Options& o, int& exit_code) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -201,14 +320,19 @@ bool parse(int argc, char** argv, Options& o, int& exit_code) {
       o.cache = next();
     else if (a == "--quick")
       o.quick = true;
+    else if (a == "--hybrid")
+      o.hybrid = true;
     else if (a == "-h" || a == "--help") {
       std::printf(
           "usage: visibility_classes [--size 512] [--reference 1024] [--threads N] [--repeat R]\n"
           "                          [--scenes a,b,...] [--variants 'v1 v2 ...'] [--cache DIR]\n"
-          "                          [--quick]\n"
+          "                          [--quick] [--hybrid]\n"
           "Sorts each bench scene's pixels into lit, umbra and penumbra by a brute-force\n"
           "reference and prints, per variant (brute-100, adaptive, adaptive-NAME=VALUE,...),\n"
-          "the tests per pixel in each class, the errors and the shaft counters.\n");
+          "the tests per pixel in each class, the errors and the shaft counters.\n"
+          "--hybrid: instead, one-thread renders timed tile by tile: the adaptive estimator\n"
+          "against the ratio estimator at the samples that match its error in each tile, and\n"
+          "what an oracle choosing per tile would save (the seed's hybrid).\n");
       exit_code = 0;
       return false;
     } else
@@ -227,7 +351,13 @@ int main(int argc, char** argv) {
     fs::create_directories(o.cache);
     std::printf("Reference: brute force, %d samples per light; one camera sample per pixel.\n",
                 o.reference);
-    for (const std::string& name : o.scenes) bench_scene(name, o);
+    if (o.hybrid)
+      std::printf(
+          "\n| scene | adaptive s | ratio alone s | oracle hybrid s (saved) | tiles switched to "
+          "ratio | tests/px: adaptive / ratio-1 / ratio-16 / ratio-64 |\n"
+          "|---|---:|---:|---:|---|---|\n");
+    for (const std::string& name : o.scenes)
+      o.hybrid ? bench_hybrid(name, o) : bench_scene(name, o);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "visibility_classes: %s\n", e.what());

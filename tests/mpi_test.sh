@@ -36,9 +36,9 @@ done
 
 # A budget: its render goes in waves, each next one's value chosen from the tests of all
 # ranks, the same on every rank: the image is the single process's, bit for bit.
-"$bin" render "$data/scenes/default.json" -o "$work/one.exr" --width 160 --budget 10 --threads 2 -q \
+"$bin" render "$data/scenes/default.json" -o "$work/one.exr" --width 320 --budget 10 --threads 2 -q \
   || fail "single-process budget render"
-if mpi "$bin" render "$data/scenes/default.json" -o "$work/three.exr" --width 160 --budget 10 \
+if mpi "$bin" render "$data/scenes/default.json" -o "$work/three.exr" --width 320 --budget 10 \
      --threads 1 --stats "$work/three.json" -q 2>"$work/stderr"; then
   cmp -s "$work/one.exr" "$work/three.exr" && pass || fail "budget: 3 ranks differ from 1 process"
   [ "$(grep -c '"tests_per_pixel"' "$work/three.json")" -ge 5 ] && grep -q '"waves"' "$work/three.json" \
