@@ -19,7 +19,8 @@ add_executable(penumbra_tests
   test_output_set.cpp
   test_color.cpp
   test_quality.cpp)
-target_link_libraries(penumbra_tests PRIVATE penumbra penumbra_color Catch2::Catch2WithMain)
+target_link_libraries(penumbra_tests PRIVATE penumbra penumbra_color Catch2::Catch2WithMain
+                      hwy::hwy)  # the shaft kernel's test runs every compiled target
 # The plugin test loads a plugin that resolves Penumbra's functions against the test program.
 set_target_properties(penumbra_tests PROPERTIES ENABLE_EXPORTS ON)
 

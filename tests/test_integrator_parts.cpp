@@ -1,6 +1,7 @@
 // The integrators' building blocks on their own: the sampler's stratification, determinism and
 // seeding, the ray batch's routing of results to masks and counters, and the sample cache's keys.
 
+#include <hwy/targets.h>
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -388,13 +389,20 @@ TEST_CASE("the shaft tests a run of triangles in SIMD lanes as it tests each alo
                         centre + Vec3{u(rng), u(rng), u(rng)} * size,
                         centre + Vec3{u(rng), u(rng), u(rng)} * size});
       }
-      std::vector<uint8_t> may(n, 2);
-      shaft.which_may_block(list.span(), may.data());
-      for (size_t i = 0; i < n; ++i) {
-        INFO("shape " << shape << ", run of " << n << ", triangle " << i);
-        REQUIRE(bool(may[i]) == shaft.may_block(list[i].a, list[i].b, list[i].c));
-        (may[i] ? kept : culled) += 1;
+      // Every instruction set the kernel was compiled for that this machine runs (SSE2 to
+      // AVX-512), not only the one the dispatch would choose.
+      for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
+        hwy::SetSupportedTargetsForTest(target);
+        std::vector<uint8_t> may(n, 2);
+        shaft.which_may_block(list.span(), may.data());
+        for (size_t i = 0; i < n; ++i) {
+          INFO(hwy::TargetName(target)
+               << ", shape " << shape << ", run of " << n << ", triangle " << i);
+          REQUIRE(bool(may[i]) == shaft.may_block(list[i].a, list[i].b, list[i].c));
+          (may[i] ? kept : culled) += 1;
+        }
       }
+      hwy::SetSupportedTargetsForTest(0);  // the machine's own again
     }
   }
   // Both answers occur: the comparison says something.
