@@ -13,6 +13,7 @@
 #include "penumbra/parameters.h"
 #include "penumbra/render.h"
 #include "penumbra/scene_loader.h"
+#include "test_util.h"
 
 using namespace penumbra;
 
@@ -171,16 +172,6 @@ TEST_CASE("shaft culling proves lit blocks without rays and changes no pixel",
   CHECK(big_tiles.image.at("visibility.tests").values == on.image.at("visibility.tests").values);
 }
 
-namespace {
-
-std::string used_parameter(const RenderStats& stats, const std::string& key) {
-  for (const auto& [k, v] : stats.parameters)
-    if (k == key) return parameter_text(v);
-  return "";
-}
-
-}  // namespace
-
 TEST_CASE("shafts down to single points miss no small occluder and prove most lit points",
           "[adaptive][shaft]") {
   // 400 pebbles under a small light: shadows smaller than a 4x4 block, next to lit ground.
@@ -219,24 +210,31 @@ TEST_CASE("with many lights, proofs leave every other point's packet as it was",
 TEST_CASE("shaft culling is on by default where the scene is large enough for it to pay",
           "[adaptive][shaft]") {
   using integrator::AdaptiveParams;
-  CHECK_FALSE(AdaptiveParams::shafts_pay(3000, 1 << 20, 1));  // little to prove absent
-  CHECK(AdaptiveParams::shafts_pay(10000, 1 << 20, 1));
-  CHECK_FALSE(AdaptiveParams::shafts_pay(871000, 384 * 384, 1));  // the tree outweighs the image
-  CHECK(AdaptiveParams::shafts_pay(871000, 1 << 20, 1));
+  CHECK_FALSE(AdaptiveParams::shafts_pay(10000, 1 << 20, 1, false));  // rays cheaper than shafts
+  CHECK(AdaptiveParams::shafts_pay(32000, 1 << 20, 1, false));
+  CHECK_FALSE(AdaptiveParams::shafts_pay(871000, 384 * 384, 1, false));  // the tree outweighs
+  CHECK(AdaptiveParams::shafts_pay(871000, 1 << 20, 1, false));
+  // A budget counts tests: every proof frees some for the penumbra, however small the scene.
+  CHECK(AdaptiveParams::shafts_pay(26, 1 << 20, 1, true));
+  CHECK(AdaptiveParams::shafts_pay(10000, 1 << 20, 1, true));
+  CHECK_FALSE(AdaptiveParams::shafts_pay(871000, 384 * 384, 1, true));
   // The choice made is the one the statistics report; a scene file's true still means on.
   const Scene pebbles =
       load_scene(PENUMBRA_TEST_DATA_DIR "/scenes/bench/pebbles-small-light.json");  // 32k
   RenderParams p;
   p.pixel_samples = 1;
   p.width = 192, p.height = 192;
-  CHECK(used_parameter(render(pebbles, p).stats, "shaft_culling") == "on");
+  CHECK(test::used_parameter(render(pebbles, p).stats, "shaft_culling") == "on");
   p.width = 64, p.height = 64;  // 2 x 4096 pixels < 32k triangles
-  CHECK(used_parameter(render(pebbles, p).stats, "shaft_culling") == "off");
+  CHECK(test::used_parameter(render(pebbles, p).stats, "shaft_culling") == "off");
   const Scene bunny = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj");  // 3.7k
   p.width = 192, p.height = 192;
-  CHECK(used_parameter(render(bunny, p).stats, "shaft_culling") == "off");
+  CHECK(test::used_parameter(render(bunny, p).stats, "shaft_culling") == "off");
+  RenderParams budget = p;
+  budget.settings.goal = QualityGoal{QualityGoal::Kind::budget, 8, "--budget"};
+  CHECK(test::used_parameter(render(bunny, budget).stats, "shaft_culling") == "on");
   p.settings.set("shaft_culling", true);
-  CHECK(used_parameter(render(bunny, p).stats, "shaft_culling") == "on");
+  CHECK(test::used_parameter(render(bunny, p).stats, "shaft_culling") == "on");
 }
 
 TEST_CASE("edge inference spends rays only where a lane's own corners disagree", "[adaptive]") {

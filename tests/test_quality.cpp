@@ -16,6 +16,7 @@
 #include "penumbra/scene_loader.h"
 #include "render/budget_waves.h"
 #include "render/quality_pilot.h"
+#include "test_util.h"
 
 using namespace penumbra;
 
@@ -283,9 +284,11 @@ TEST_CASE("a target error is reached on a real penumbra", "[quality]") {
 }
 
 TEST_CASE("a budget is spent as asked, and the image does not depend on threads", "[quality]") {
+  // 96 tiles of 32 pixels (a budget takes shafts, whose regions the tiles align to): 4 waves.
+  constexpr int W = 384, H = 256;
   const Scene scene =
       test::ground_scene(RectLight{{-0.5f, 3, -0.5f}, {1, 0, 0}, {0, 0, 1}, {4, 4, 4}},
-                         {test::half_plane_occluder()}, 60, 192, 128);
+                         {test::half_plane_occluder()}, 60, W, H);
   for (double budget : {8.0, 16.0}) {
     RenderParams p = adaptive_with(
         [&](IntegratorSettings& s) { s.goal = goal(QualityGoal::Kind::budget, budget); });
@@ -293,7 +296,7 @@ TEST_CASE("a budget is spent as asked, and the image does not depend on threads"
     const RenderResult one = render(scene, p);
     p.threads = 3;
     const RenderResult three = render(scene, p);
-    const double tests = double(one.stats.visibility_tests) / (192.0 * 128);
+    const double tests = double(one.stats.visibility_tests) / (double(W) * H);
     INFO("budget " << budget << ": " << tests << " tests/px, split_tolerance "
                    << one.stats.pilot->value);
     CHECK(std::fabs(tests / budget - 1) < 0.05);
@@ -306,8 +309,9 @@ TEST_CASE("a budget is spent as asked, and the image does not depend on threads"
     uint64_t pixels = 0, wave_tests = 0;
     for (const QualityPilotStats::Wave& w : waves)
       pixels += w.pixels, wave_tests += w.visibility_tests;
-    CHECK(pixels == 192 * 128);
+    CHECK(pixels == uint64_t(W) * H);
     CHECK(wave_tests == one.stats.visibility_tests);
+    CHECK(test::used_parameter(one.stats, "shaft_culling") == "on");
   }
 }
 

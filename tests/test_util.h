@@ -1,9 +1,13 @@
 #pragma once
-// Helpers shared by the tests: a scratch directory per test and paths into data/.
+// Helpers shared by the tests: a scratch directory per test, paths into data/, a render's
+// parameter as used.
 
 #include <filesystem>
 #include <random>
 #include <string>
+
+#include "penumbra/parameters.h"
+#include "penumbra/render.h"
 
 namespace penumbra::test {
 
@@ -30,5 +34,12 @@ class ScratchDir {
  private:
   std::filesystem::path path_;
 };
+
+/// The value a render used for its integrator's parameter `key`, as text ("" when none).
+inline std::string used_parameter(const RenderStats& stats, const std::string& key) {
+  for (const auto& [k, v] : stats.parameters)
+    if (k == key) return parameter_text(v);
+  return "";
+}
 
 }  // namespace penumbra::test

@@ -1133,10 +1133,10 @@ const Integrator& adaptive_integrator() {
         AdaptiveParams p = adaptive_parameters().read(given);
         // Decided once per render from the scene and the image, never per tile or rank.
         if (p.shaft_culling == ShaftCulling::automatic)
-          p.shaft_culling =
-              AdaptiveParams::shafts_pay(c.scene.triangle_count(), c.pixels, c.scene.lights.size())
-                  ? ShaftCulling::on
-                  : ShaftCulling::off;
+          p.shaft_culling = AdaptiveParams::shafts_pay(c.scene.triangle_count(), c.pixels,
+                                                       c.scene.lights.size(), c.budget)
+                                ? ShaftCulling::on
+                                : ShaftCulling::off;
         return std::make_unique<AdaptiveEstimator>(c.scene, c.rays, p, c.sky, c.cache);
       },
       // Tolerance mode's share of the light; the default's (max_depth 4 below 9 patches) is

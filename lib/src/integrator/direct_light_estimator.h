@@ -95,6 +95,8 @@ struct EstimatorContext {
   uint64_t pixels = 0;
   /// Structures shared by the estimators made for one render; null: each builds its own.
   EstimatorCache* cache = nullptr;
+  /// A budget's render (--budget): visibility tests, not time, are what it spends.
+  bool budget = false;
 };
 
 /// Given parameter values by key (only the integrator's own are read).

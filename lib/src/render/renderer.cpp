@@ -358,12 +358,14 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   std::optional<lights::Environment> sky;
   if (scene.has_sky()) sky.emplace(scene.sky, scene.sky_map);
   integrator::EstimatorCache cache;  // the pilot's trials and the waves share the occluder tree
-  const integrator::EstimatorContext context{scene,
-                                             *rays,
-                                             params.limits,
-                                             sky ? &*sky : nullptr,
-                                             uint64_t(stats.width) * uint64_t(stats.height),
-                                             &cache};
+  const integrator::EstimatorContext context{
+      scene,
+      *rays,
+      params.limits,
+      sky ? &*sky : nullptr,
+      uint64_t(stats.width) * uint64_t(stats.height),
+      &cache,
+      r.settings.goal && r.settings.goal->kind == QualityGoal::Kind::budget};
   const integrator::QualityKnob& knob = r.integrator->quality;
   std::optional<renderer::BudgetWaves> waves;  // a budget's
   if (r.settings.goal) {
