@@ -77,14 +77,19 @@ IntegratorSettings variant_settings(const std::string& name) {
   return s;
 }
 
-RenderResult render_at(const Scene& scene, IntegratorSettings settings, const Options& o) {
+// A bench render: the options' size and threads, one camera sample per pixel.
+RenderParams params_at(IntegratorSettings settings, const Options& o) {
   RenderParams p;
   p.width = o.size;
   p.height = o.size;
   p.pixel_samples = 1;
   p.threads = o.threads;
   p.settings = std::move(settings);
-  return render(scene, p);
+  return p;
+}
+
+RenderResult render_at(const Scene& scene, IntegratorSettings settings, const Options& o) {
+  return render(scene, params_at(std::move(settings), o));
 }
 
 Image reference(const std::string& name, const std::string& text, const Scene& scene,
@@ -120,12 +125,27 @@ std::vector<int> classify(const Image& ref) {
   return cls;
 }
 
-void bench_scene(const std::string& name, const Options& o) {
+// A bench scene, its reference and the reference's classes of pixels.
+struct BenchScene {
+  Scene scene;
+  Image ref;
+  std::vector<int> cls;
+};
+
+BenchScene load_bench_scene(const std::string& name, const Options& o) {
   const std::string path = "data/scenes/bench/" + name + ".json";
   const std::string text = bench::scene_text(path, o.quick);
-  const Scene scene = parse_json_scene(text, path, "data/scenes/bench");
-  const Image ref = reference(name, text, scene, o);
-  const std::vector<int> cls = classify(ref);
+  BenchScene b{parse_json_scene(text, path, "data/scenes/bench"), {}, {}};
+  b.ref = reference(name, text, b.scene, o);
+  b.cls = classify(b.ref);
+  return b;
+}
+
+void bench_scene(const std::string& name, const Options& o) {
+  const BenchScene b = load_bench_scene(name, o);
+  const Scene& scene = b.scene;
+  const Image& ref = b.ref;
+  const std::vector<int>& cls = b.cls;
   const std::vector<float>& mask = ref.at("visibility.fraction").values;
   double count[kClasses] = {};
   for (int c : cls) ++count[c];
@@ -215,12 +235,9 @@ struct TileCosts {
 
 TileCosts tile_costs(const Scene& scene, const std::string& variant, const Image& ref,
                      const std::vector<int>& cls, const Options& o) {
-  RenderParams p;
-  p.width = o.size, p.height = o.size;
-  p.pixel_samples = 1;
+  RenderParams p = params_at(variant_settings(variant), o);
   p.threads = 1;
   p.tile_size = 32;  // the shafts' regions
-  p.settings = variant_settings(variant);
   TimedTiles timed;
   p.tile_source = &timed;
   const RenderResult r = render(scene, p);
@@ -251,15 +268,12 @@ TileCosts tile_costs(const Scene& scene, const std::string& variant, const Image
 // error there (the ratio's error is noise: its square falls as 1/N, from ratio-16's). Its time
 // is an upper bound on what any real rule for switching per tile could save.
 void bench_hybrid(const std::string& name, const Options& o) {
-  const std::string path = "data/scenes/bench/" + name + ".json";
-  const std::string text = bench::scene_text(path, o.quick);
-  const Scene scene = parse_json_scene(text, path, "data/scenes/bench");
-  const Image ref = reference(name, text, scene, o);
-  const std::vector<int> cls = classify(ref);
-  const TileCosts a = tile_costs(scene, "adaptive", ref, cls, o);
+  const BenchScene b = load_bench_scene(name, o);
+  const TileCosts a = tile_costs(b.scene, "adaptive", b.ref, b.cls, o);
   const int ns[] = {1, 16, 64};
   std::vector<TileCosts> ratio;
-  for (int n : ns) ratio.push_back(tile_costs(scene, "ratio-" + std::to_string(n), ref, cls, o));
+  for (int n : ns)
+    ratio.push_back(tile_costs(b.scene, "ratio-" + std::to_string(n), b.ref, b.cls, o));
   // A tile's ratio-estimator seconds at n samples: piecewise linear through 1, 16 and 64.
   auto ratio_seconds = [&](size_t t, double n) {
     const double s1 = ratio[0].seconds[t], s16 = ratio[1].seconds[t], s64 = ratio[2].seconds[t];

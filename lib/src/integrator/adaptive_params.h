@@ -183,9 +183,8 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
                    {"on", ShaftCulling::on},
                    {"off", ShaftCulling::off}},
                   "prove regions lit without rays where their shaft to a light is empty "
-                  "(auto: in scenes of 30,000 triangles or more or with a budget, at most twice "
-                  "the pixels "
-                  "times the lights)")
+                  "(auto: in scenes of 30,000 triangles or more or with a budget, at most "
+                  "twice the pixels times the lights)")
           .integer("sky_rings", &P::sky_rings, 1, 8, "sky: initial patches from zenith to horizon")
           .integer("sky_sectors", &P::sky_sectors, 1, 32, "sky: initial patches around the normal")
           .integer("sky_depth", &P::sky_depth, 0, 5, "sky: 2x2 splits of a partly open patch")
