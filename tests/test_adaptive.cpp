@@ -8,6 +8,8 @@
 
 #include "ground_scene.h"
 #include "integrator/adaptive_params.h"
+#include "integrator/direct_light_estimator.h"
+#include "penumbra/error.h"
 #include "penumbra/irradiance.h"
 #include "penumbra/metrics.h"
 #include "penumbra/parameters.h"
@@ -325,4 +327,35 @@ TEST_CASE("on a grille of thin bars the adaptive estimate converges to the refer
   CHECK(one.image.at("R").values == other.image.at("R").values);
   CHECK(one.stats.counter("complex_points") > 0);
   CHECK(one.stats.counter("complex_points") == other.stats.counter("complex_points"));
+}
+
+TEST_CASE("in tolerance mode the thin-occluder fallback follows the tolerance to the finest",
+          "[adaptive]") {
+  using P = integrator::AdaptiveParams;
+  // Over the knob's whole range: a finer tolerance never takes fewer samples, and the finest
+  // still more than twice it (capped lower, a budget near the finest could not be spent).
+  const integrator::Integrator* adaptive = integrator::find_integrator("adaptive");
+  REQUIRE(adaptive);
+  CHECK(adaptive->quality.min == P::kFinestTolerance);
+  int previous = 0;
+  for (double t = 0.02; t >= P::kFinestTolerance * 0.999; t /= 1.25) {
+    const int n = P::tolerance_fallback_samples(t);
+    CHECK(n >= previous);
+    previous = n;
+  }
+  CHECK(P::tolerance_fallback_samples(P::kFinestTolerance) == P::kMaxFallbackSamples);
+  CHECK(P::tolerance_fallback_samples(2 * P::kFinestTolerance) == P::kMaxFallbackSamples / 2);
+  CHECK(P::tolerance_fallback_samples(P::kFinestTolerance / 10) == P::kMaxFallbackSamples);
+
+  // A render takes them (the grille sends packets to the fallback), and an expert may set as
+  // many, not more.
+  const Scene scene = ground_scene(kRect, grille(0.04f, 0.12f));
+  const RenderResult fine = render_with(scene, [](auto& s) { s.set("split_tolerance", 1.2e-4); });
+  CHECK(test::used_parameter(fine.stats, "complex_samples") == "16672");  // 100 * 0.02 / 1.2e-4
+  CHECK(fine.stats.counter("complex_points") > 0);
+  CHECK_NOTHROW(
+      render_with(scene, [](auto& s) { s.set("complex_samples", P::kMaxFallbackSamples); }));
+  CHECK_THROWS_AS(
+      render_with(scene, [](auto& s) { s.set("complex_samples", P::kMaxFallbackSamples + 1); }),
+      InputError);
 }

@@ -114,6 +114,35 @@ TEST_CASE("a target error between two steps of the error takes a measured value 
   CHECK(tried);
 }
 
+TEST_CASE("a target error under the error's floor takes the cheapest value as good as the finest",
+          "[quality]") {
+  // The error stops falling at 0.008 (as a pilot's reference limits what it can see): 0.002
+  // is out of reach, and values finer than where the floor begins only cost more.
+  constexpr double kFloor = 0.008;
+  auto floored_error = [](double v) { return std::hypot(true_error(v), kFloor); };
+  auto floored_trial = [&](double v, uint64_t seed, bool reference,
+                           const std::vector<size_t>& tiles) {
+    // made_up_trial's error is true_error of its value: the value whose error is the floored.
+    return made_up_trial(std::pow(floored_error(v) / kScale, 1 / 0.75), seed, reference, tiles);
+  };
+  const integrator::QualityKnob knob = made_up_knob();
+  const renderer::QualityChoice c = renderer::choose_quality(
+      knob, goal(QualityGoal::Kind::target_error, 0.002), floored_trial, 7, 1024, 1024);
+  INFO("value " << c.value << ", its error " << floored_error(c.value) << ", predicted "
+                << c.predicted << ", trials " << c.trials.size());
+  REQUIRE(c.warnings.size() >= 1);
+  CHECK(c.warnings[0].find("out of reach") != std::string::npos);
+  bool finest_tried = false, chosen_tried = false;
+  for (const renderer::PilotTrial& t : c.trials) {
+    finest_tried = finest_tried || t.value == knob.min;
+    chosen_tried = chosen_tried || t.value == c.value;
+  }
+  CHECK(finest_tried);             // it looked
+  CHECK(chosen_tried);             // and took a measured value
+  CHECK(c.value >= 2 * knob.min);  // not the finest, which costs more for the same error
+  CHECK(floored_error(c.value) <= 1.25 * floored_error(knob.min));  // about as good
+}
+
 TEST_CASE("the pilot finds the value that spends a budget", "[quality]") {
   const integrator::QualityKnob knob = made_up_knob();
   for (double budget : {20.0, 40.0, 80.0}) {
@@ -152,7 +181,10 @@ TEST_CASE("a budget's waves end at growing stretches of the tiles, the last at a
       if (ends.size() > 1) CHECK(ends[k] - (k ? ends[k - 1] : 0) >= 16);
     if (ends.size() > 1) CHECK(4 * (ends.back() - ends[ends.size() - 2]) <= tiles + 3);
   }
-  CHECK(renderer::budget_wave_ends(4096).size() == 7);
+  // Enough tiles: the last wave is an eighth of them, as its misjudgement is what remains.
+  CHECK(renderer::budget_wave_ends(4096).size() == 8);
+  CHECK(renderer::budget_wave_ends(4096) ==
+        std::vector<size_t>{128, 256, 512, 1024, 2048, 3072, 3584, 4096});
   CHECK(renderer::budget_wave_ends(4096).front() == 128);
   CHECK(renderer::budget_wave_ends(7).size() == 1);
   CHECK(renderer::budget_wave_ends(31).size() == 1);  // waves of at least 16 tiles

@@ -1143,7 +1143,7 @@ const Integrator& adaptive_integrator() {
       // 1/144. Bench fits (docs/BENCHMARKS.md): error about the tolerance, falling as its 3/4
       // power; tests as its -0.35 power.
       {"split_tolerance",
-       1e-4,
+       AdaptiveParams::kFinestTolerance,
        1,
        0.75,
        -0.35,

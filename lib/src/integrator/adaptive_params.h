@@ -59,19 +59,24 @@ struct AdaptiveParams : LightSelectionParams {
   /// probes check the accepted patches too (few initial patches leave thin occluders to it).
   double split_tolerance = 0;
   static constexpr int kMaxToleranceDepth = 14;
+  /// The finest tolerance a quality goal may take (the knob's range, adaptive.cpp).
+  static constexpr double kFinestTolerance = 1e-4;
   /// Tolerance mode's initial patches and fallback samples for a tolerance: 9 patches down to
   /// 0.02, fewer above (the error can then grow to what coarse asks); the fallback's samples
   /// so that its error keeps pace with the subdivision's (2% of the penumbra with 100 samples
   /// on an area light, about the error of a 0.02 tolerance; its Sobol' error falls about as
   /// fast as the tolerance's), so that no few packets hold most of the error (measured in
   /// docs/BENCHMARKS.md, "Quality as the one knob"). A line's fallback takes fewer samples
-  /// (kLineFallbackShare): Sobol' points on a segment converge faster.
+  /// (kLineFallbackShare): Sobol' points on a segment converge faster. The fallback follows
+  /// the tolerance over the knob's whole range (20,000 samples at the finest): capped at 4,096
+  /// it stopped growing below a tolerance of 5e-4, and where the fallback is most of a
+  /// render's tests a budget near the finest could not be spent.
   static int tolerance_initial_patches(double tolerance) {
     return int(std::clamp(std::lround(9 * std::pow(0.02 / tolerance, 1.6)), 1l, 9l));
   }
   static int tolerance_fallback_samples(double tolerance) {
-    const double n = 100 * (0.02 / tolerance);
-    return int(std::clamp(std::ceil(n / 16) * 16, 16.0, 4096.0));
+    const double n = 100 * (0.02 / std::max(tolerance, kFinestTolerance));
+    return int(std::clamp(std::ceil(n / 16) * 16, 16.0, double(kMaxFallbackSamples)));
   }
   static constexpr double kLineFallbackShare = 0.4;
   /// With several lights, the share of a point's light left to its minor lights (solved at the
@@ -113,6 +118,7 @@ struct AdaptiveParams : LightSelectionParams {
   /// packet (and the interior of its block when it is on a block's perimeter) is estimated by
   /// the ratio estimator with `complex_samples` samples instead. complex_samples 0 = off.
   int complex_samples = 64;
+  static constexpr int kMaxFallbackSamples = 20000;
   int complex_probes = 16;
   /// Shaft culling: a region whose shaft to a light holds no triangle is lit by all of it,
   /// proven without a ray (32x32 regions down to single points, shaft.h). It changes no pixel,
@@ -172,7 +178,7 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
                    "per lane, instead of a ray")
           .boolean("boundary_value", &P::boundary_value,
                    "boundary-value illumination of the inner 2x2 points of a 4x4 block")
-          .integer("complex_samples", &P::complex_samples, 0, 4096,
+          .integer("complex_samples", &P::complex_samples, 0, P::kMaxFallbackSamples,
                    "samples of the ratio-estimator fallback where corners can miss thin "
                    "occluders; 0 = off")
           .integer("complex_probes", &P::complex_probes, 0, 16,

@@ -18,7 +18,7 @@ constexpr int kSearchSteps = 512;
 
 std::vector<size_t> budget_wave_ends(size_t tiles) {
   std::vector<size_t> ends;
-  for (double share : {1.0 / 32, 1.0 / 16, 0.125, 0.25, 0.5, 0.75}) {
+  for (double share : {1.0 / 32, 1.0 / 16, 0.125, 0.25, 0.5, 0.75, 0.875}) {
     const size_t end = size_t(std::llround(share * double(tiles)));
     if (end >= (ends.empty() ? 0 : ends.back()) + kMinWaveTiles && tiles >= end + kMinWaveTiles)
       ends.push_back(end);

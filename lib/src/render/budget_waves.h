@@ -7,7 +7,7 @@
 // left. The pilot's trials, all on the same tiles, give the shape of the cost against the value
 // (steps and all: the initial patches and the fallback's samples change with it); the waves
 // give the factor between the pilot's tiles and the image's. Only the last wave's misjudgement
-// remains, a quarter of the image's.
+// remains, an eighth of the image's.
 //
 // Every process of a distributed render sees the same waves' totals and so chooses the same
 // values: the image depends on the scene, the seed and the budget alone.
@@ -21,9 +21,9 @@
 namespace penumbra::renderer {
 
 /// Where the waves end, as places in tile_order: a 32nd, a 16th, an eighth, a quarter, a half,
-/// three quarters and all of the tiles, each wave of at least 16 tiles (fewer and larger waves
-/// when there are few tiles; one below 32). The first waves are small, as the pilot's value may
-/// be far off and a wave's tiles keep it.
+/// three quarters, seven eighths and all of the tiles, each wave of at least 16 tiles (fewer and
+/// larger waves when there are few tiles; one below 32). The first waves are small, as the pilot's
+/// value may be far off and a wave's tiles keep it.
 std::vector<size_t> budget_wave_ends(size_t tiles);
 
 /// Chooses each wave's value of the quality parameter for a budget of tests per pixel.

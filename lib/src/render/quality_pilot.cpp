@@ -210,6 +210,22 @@ void settle(const std::vector<Point>& points, double target, double close, doubl
     c.value = untried, c.predicted = -1;
 }
 
+// Out of reach at the finest setting: the coarsest trial whose error is within
+// kErrorTolerance of the lowest measured. Where the measured error stops falling (the grille's
+// at 0.85% from a tolerance of 0.002 to 1e-4, the reference's own floor) a finer value costs
+// many times the tests for nothing the pilot can see.
+void take_cheapest_as_good(const integrator::QualityKnob& knob, const std::vector<Point>& points,
+                           QualityChoice& c) {
+  double lowest = INFINITY;
+  for (const Point& p : points)
+    if (p.measured > 0) lowest = std::min(lowest, p.measured);
+  for (const Point& p : points) {
+    const bool cheaper = (p.value - c.value) * knob.tests_exponent < 0;
+    if (p.measured > 0 && p.measured <= lowest * (1 + kErrorTolerance) && cheaper)
+      c.value = p.value, c.predicted = p.measured;
+  }
+}
+
 void choose_for_budget(const integrator::QualityKnob& knob, const QualityGoal& goal, Search& search,
                        uint64_t seed, QualityChoice& c) {
   const double target = goal.value;
@@ -389,6 +405,7 @@ void choose_for_error(const integrator::QualityKnob& knob, const QualityGoal& go
       c.warnings.push_back("the target error " + number(E) + " is out of reach: about " +
                            number(c.predicted) + " at the " +
                            (E > c.predicted ? "coarsest" : "finest") + " setting");
+      if (E < c.predicted) take_cheapest_as_good(knob, points, c);
       return;
     }
     v = next;
