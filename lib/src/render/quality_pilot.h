@@ -21,7 +21,9 @@
 // else along the local exponent (log-log). The search stops within 12% (error) or 10% (tests)
 // of the goal; after kMaxTrials trials it takes the closest trial within 25%, else (a target
 // error) the closest trial under the target down to half of it, else the value the trials
-// point to, untried. Images depend on the scene, seed and goal only: the pilot's tiles are
+// point to, untried. A target error out of reach at the finest value takes the coarsest trial
+// within 12% of the lowest error measured: where the measured error stops falling, finer
+// values cost more for nothing the pilot can see. Images depend on the scene, seed and goal only: the pilot's tiles are
 // fixed and their results do not depend on threads.
 
 #include <functional>
