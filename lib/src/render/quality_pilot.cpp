@@ -210,15 +210,19 @@ void settle(const std::vector<Point>& points, double target, double close, doubl
     c.value = untried, c.predicted = -1;
 }
 
-// Out of reach at the finest setting: the coarsest trial whose error is within
-// kErrorTolerance of the lowest measured. Where the measured error stops falling (the grille's
-// at 0.85% from a tolerance of 0.002 to 1e-4, the reference's own floor) a finer value costs
-// many times the tests for nothing the pilot can see.
-void take_cheapest_as_good(const integrator::QualityKnob& knob, const std::vector<Point>& points,
-                           QualityChoice& c) {
+// Out of reach at the finest setting (the target error under every trial's): said, and the
+// coarsest trial whose error is within kErrorTolerance of the lowest measured is taken. Where
+// the measured error stops falling (the grille's at 0.85% from a tolerance of 0.002 to 1e-4,
+// the reference's own floor) a finer value costs many times the tests for nothing the pilot
+// can see.
+void out_of_reach_at_finest(const integrator::QualityKnob& knob, const std::vector<Point>& points,
+                            double target, QualityChoice& c) {
   double lowest = INFINITY;
   for (const Point& p : points)
     if (p.measured > 0) lowest = std::min(lowest, p.measured);
+  if (!(lowest < INFINITY)) return;
+  c.warnings.push_back("the target error " + number(target) + " is out of reach: about " +
+                       number(lowest) + " at the finest setting");
   for (const Point& p : points) {
     const bool cheaper = (p.value - c.value) * knob.tests_exponent < 0;
     if (p.measured > 0 && p.measured <= lowest * (1 + kErrorTolerance) && cheaper)
@@ -402,16 +406,24 @@ void choose_for_error(const integrator::QualityKnob& knob, const QualityGoal& go
       next = next_value(points, E, prior, search);
     }
     if (next == v) {
-      c.warnings.push_back("the target error " + number(E) + " is out of reach: about " +
-                           number(c.predicted) + " at the " +
-                           (E > c.predicted ? "coarsest" : "finest") + " setting");
-      if (E < c.predicted) take_cheapest_as_good(knob, points, c);
+      if (E < c.predicted)
+        out_of_reach_at_finest(knob, points, E, c);
+      else
+        c.warnings.push_back("the target error " + number(E) + " is out of reach: about " +
+                             number(c.predicted) + " at the coarsest setting");
       return;
     }
     v = next;
   }
   // (The error can step where the initial patches change: a tried value over an untried one.)
   settle(points, E, kCloseEnough, v, c, kMeetsTarget);
+  // The trials point past the finest value, none met the target: out of reach, as above.
+  const double finest = knob.tests_exponent < 0 ? knob.min : knob.max;
+  if (c.predicted < 0 && c.value == finest &&
+      std::all_of(points.begin(), points.end(), [&](const Point& p) { return p.measured > E; })) {
+    out_of_reach_at_finest(knob, points, E, c);
+    return;
+  }
   if (c.predicted > 0 && c.predicted < 2 * errors.reference_error())
     c.warnings.push_back("the target error " + number(E) +
                          " is close to what the pilot's reference can tell (about " +
