@@ -195,6 +195,34 @@ TEST_CASE("shafts down to single points miss no small occluder and prove most li
   CHECK(other.stats.counter("proven_lit_points") == on.stats.counter("proven_lit_points"));
 }
 
+TEST_CASE("point by point, shafts try a block's corners first and its inner points where they pay",
+          "[adaptive][shaft]") {
+  // A bunny and a teapot under a line light: wide penumbrae, where a 4x4 block's points can
+  // rarely be proven one by one; and the pebbles, whose shadows are smaller than a block.
+  for (const char* name : {"bunny-teapot-linear", "pebbles-small-light"}) {
+    INFO(name);
+    const Scene scene =
+        load_scene(std::string(PENUMBRA_TEST_DATA_DIR "/scenes/bench/") + name + ".json");
+    RenderParams p;
+    p.width = 256, p.height = 256;
+    p.pixel_samples = 1;
+    p.settings.set("shaft_culling", "on");
+    const RenderResult points = render(scene, p);
+    p.settings.set("shaft_smallest", 4);
+    const RenderResult blocks = render(scene, p);
+    // The points' own shafts, and what they proved: each proof costs a few (trying every point
+    // of the bunny's blocks: 8.1 a proof).
+    const uint64_t point_shafts =
+        points.stats.counter("shaft_tests") - blocks.stats.counter("shaft_tests");
+    const uint64_t proven = points.stats.counter("proven_by_point");
+    INFO(point_shafts << " point shafts, " << proven << " points proven");
+    CHECK(proven > 0);
+    CHECK(point_shafts < 5 * proven);
+    CHECK(blocks.stats.counter("proven_by_point") == 0);
+    CHECK(points.image.at("R").values == blocks.image.at("R").values);
+  }
+}
+
 TEST_CASE("with many lights, proofs leave every other point's packet as it was",
           "[adaptive][shaft]") {
   // 16 tubes over pillars: the light selection opens some lights per point; a proven point
@@ -212,8 +240,8 @@ TEST_CASE("with many lights, proofs leave every other point's packet as it was",
 TEST_CASE("shaft culling is on by default where the scene is large enough for it to pay",
           "[adaptive][shaft]") {
   using integrator::AdaptiveParams;
-  CHECK_FALSE(AdaptiveParams::shafts_pay(10000, 1 << 20, 1, false));  // rays cheaper than shafts
-  CHECK(AdaptiveParams::shafts_pay(32000, 1 << 20, 1, false));
+  CHECK_FALSE(AdaptiveParams::shafts_pay(3000, 1 << 20, 1, false));  // rays cheaper than shafts
+  CHECK(AdaptiveParams::shafts_pay(10000, 1 << 20, 1, false));
   CHECK_FALSE(AdaptiveParams::shafts_pay(871000, 384 * 384, 1, false));  // the tree outweighs
   CHECK(AdaptiveParams::shafts_pay(871000, 1 << 20, 1, false));
   // A budget counts tests: every proof frees some for the penumbra, however small the scene.

@@ -337,13 +337,36 @@ class AdaptiveEstimator final : public DirectLightEstimator {
                       const backend::TriangleList* outer, int depth) const {
     backend::TriangleList& candidates = ws.shaft_candidates[size_t(depth)];
     bool complete = false;
-    if (prove_lit(ws, x0, y0, w, h, l, outer, candidates, complete, depth) || size == 1) return;
+    if (prove_lit(ws, x0, y0, w, h, l, outer, candidates, complete, depth) ||
+        size <= params_.shaft_smallest)
+      return;
     if (!complete && size <= kShaftSmallest) return;  // crowded: the rays decide
-    const int inner = size > 4 ? size / 2 : 1;
-    for (int y = y0; y < y0 + h; y += inner)
-      for (int x = x0; x < x0 + w; x += inner)
-        prove_lit_down(ws, x, y, std::min(inner, x0 + w - x), std::min(inner, y0 + h - y), inner, l,
-                       complete ? &candidates : nullptr, depth + 1);
+    const backend::TriangleList* list = complete ? &candidates : nullptr;
+    if (size > 4) {
+      const int inner = size / 2;
+      for (int y = y0; y < y0 + h; y += inner)
+        for (int x = x0; x < x0 + w; x += inner)
+          prove_lit_down(ws, x, y, std::min(inner, x0 + w - x), std::min(inner, y0 + h - y), inner,
+                         l, list, depth + 1);
+      return;
+    }
+    // A block's points one by one, its corners first: where none of them is proven the block
+    // lies in a penumbra or an umbra wider than itself (the bunny's under a line light: 6% of
+    // the points' shafts proved their point), and its other points are left to the rays.
+    const int corners[4][2] = {{0, 0}, {w - 1, 0}, {0, h - 1}, {w - 1, h - 1}};
+    bool any = false;
+    for (const auto& c : corners) {
+      const int x = x0 + c[0], y = y0 + c[1];
+      const LightResult& r = ws.result(ws.index(x, y), l);
+      if (!ws.point(ws.index(x, y)).valid || !open(r)) continue;  // done, or a repeated corner
+      prove_lit_down(ws, x, y, 1, 1, 1, l, list, depth + 1);
+      any = any || r.proven;
+    }
+    if (!any) return;
+    for (int y = y0; y < y0 + h; ++y)
+      for (int x = x0; x < x0 + w; ++x)
+        if ((x != x0 && x != x0 + w - 1) || (y != y0 && y != y0 + h - 1))  // not a corner
+          prove_lit_down(ws, x, y, 1, 1, 1, l, list, depth + 1);
   }
 
   // When nothing in the shaft from the region's points to light l can block a ray, they are lit

@@ -125,13 +125,17 @@ struct AdaptiveParams : LightSelectionParams {
   /// only what they cost. Automatic: on where the occluder tree's build and the shaft tests
   /// cost less than the rays they save, judged by shafts_pay.
   ShaftCulling shaft_culling = ShaftCulling::automatic;
+  /// The smallest regions shafts try to prove, in pixels a side (32, 16, 8, 4 or 1: single
+  /// points, a 4x4 block's corners first).
+  int shaft_smallest = 1;
   /// The automatic choice. By time, shafts pay where rays are dear, in scenes of many
   /// triangles, and where the tree's build (linear in the triangles) is shared by enough points
-  /// and lights (measured in docs/BENCHMARKS.md: from 6k to 30k triangles between 5% faster and
-  /// 8% slower, the default scene 2.5-4% slower; faster or within 5% from 32k; at 384x384 the
-  /// 871k dragon's tree costs more than its proofs save). A budget counts visibility tests, not
+  /// and lights (measured in docs/BENCHMARKS.md: from 6k to 11k triangles between 2% faster and
+  /// 4% slower, the default scene the same within 1%, for 29-90% fewer tests on lit pixels;
+  /// faster or within 5% from 32k; the 26-triangle grille 4% slower; at 384x384 the 871k
+  /// dragon's tree costs more than its proofs save). A budget counts visibility tests, not
   /// time: there every proof frees tests for the penumbra, whatever the scene's size.
-  static constexpr uint64_t kShaftsFromTriangles = 30000;
+  static constexpr uint64_t kShaftsFromTriangles = 5000;
   static bool shafts_pay(uint64_t triangles, uint64_t pixels, size_t lights, bool budget) {
     return (budget || triangles >= kShaftsFromTriangles) &&
            triangles <= 2 * pixels * std::max<uint64_t>(1, lights);
@@ -189,8 +193,10 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
                    {"on", ShaftCulling::on},
                    {"off", ShaftCulling::off}},
                   "prove regions lit without rays where their shaft to a light is empty "
-                  "(auto: in scenes of 30,000 triangles or more or with a budget, at most "
+                  "(auto: in scenes of 5,000 triangles or more or with a budget, at most "
                   "twice the pixels times the lights)")
+          .integer("shaft_smallest", &P::shaft_smallest, 1, 32,
+                   "the smallest regions shafts prove, pixels a side (1: single points)")
           .integer("sky_rings", &P::sky_rings, 1, 8, "sky: initial patches from zenith to horizon")
           .integer("sky_sectors", &P::sky_sectors, 1, 32, "sky: initial patches around the normal")
           .integer("sky_depth", &P::sky_depth, 0, 5, "sky: 2x2 splits of a partly open patch")
