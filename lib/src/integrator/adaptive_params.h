@@ -196,7 +196,8 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
                   "(auto: in scenes of 5,000 triangles or more or with a budget, at most "
                   "twice the pixels times the lights)")
           .integer("shaft_smallest", &P::shaft_smallest, 1, 32,
-                   "the smallest regions shafts prove, pixels a side (1: single points)")
+                   "the smallest regions shafts prove, pixels a side: 1 (single points), 4, 8, 16 "
+                   "or 32")
           .integer("sky_rings", &P::sky_rings, 1, 8, "sky: initial patches from zenith to horizon")
           .integer("sky_sectors", &P::sky_sectors, 1, 32, "sky: initial patches around the normal")
           .integer("sky_depth", &P::sky_depth, 0, 5, "sky: 2x2 splits of a partly open patch")

@@ -221,8 +221,8 @@ void out_of_reach_at_finest(const integrator::QualityKnob& knob, const std::vect
   for (const Point& p : points)
     if (p.measured > 0) lowest = std::min(lowest, p.measured);
   if (!(lowest < INFINITY)) return;
-  c.warnings.push_back("the target error " + number(target) + " is out of reach: about " +
-                       number(lowest) + " at the finest setting");
+  c.warnings.push_back("the target error " + number(target) +
+                       " is out of reach: the finest settings measure about " + number(lowest));
   for (const Point& p : points) {
     const bool cheaper = (p.value - c.value) * knob.tests_exponent < 0;
     if (p.measured > 0 && p.measured <= lowest * (1 + kErrorTolerance) && cheaper)

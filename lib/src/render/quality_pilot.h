@@ -23,8 +23,8 @@
 // error) the closest trial under the target down to half of it, else the value the trials
 // point to, untried. A target error out of reach at the finest value takes the coarsest trial
 // within 12% of the lowest error measured: where the measured error stops falling, finer
-// values cost more for nothing the pilot can see. Images depend on the scene, seed and goal only: the pilot's tiles are
-// fixed and their results do not depend on threads.
+// values cost more for nothing the pilot can see. Images depend on the scene, seed and goal
+// only: the pilot's tiles are fixed and their results do not depend on threads.
 
 #include <functional>
 #include <string>
