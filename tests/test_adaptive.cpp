@@ -281,28 +281,52 @@ TEST_CASE("edge inference spends rays only where a lane's own corners disagree",
     p.settings.type = "brute";
     p.settings.set("light_samples", 2048);
     const Image reference = render(scene, p).image;
-    auto run = [&](bool inference, int depth) {
+    auto run = [&](bool inference, int depth, int from = 1) {
       RenderParams q = p;
       q.settings = IntegratorSettings{};
       q.settings.type = "adaptive";
       q.settings.set("edge_inference", inference);
+      q.settings.set("edge_inference_depth", from);
       q.settings.set("max_depth", depth);
       return render(scene, q);
     };
-    const RenderResult plain = run(false, 4), inferred = run(true, 4), deeper = run(true, 8);
+    const RenderResult plain = run(false, 4), inferred = run(true, 4), deeper = run(true, 8),
+                       from_third = run(true, 4, 3);
     const double e_plain = rmse(plain.image, reference),
                  e_inferred = rmse(inferred.image, reference),
-                 e_deeper = rmse(deeper.image, reference);
+                 e_deeper = rmse(deeper.image, reference),
+                 e_third = rmse(from_third.image, reference);
     INFO("errors: plain " << e_plain << ", inferred " << e_inferred << ", deeper " << e_deeper
-                          << "; tests " << plain.stats.visibility_tests << " / "
-                          << inferred.stats.visibility_tests);
+                          << ", from the third split " << e_third << "; tests "
+                          << plain.stats.visibility_tests << " / "
+                          << inferred.stats.visibility_tests << " / "
+                          << from_third.stats.visibility_tests);
     CHECK(inferred.stats.visibility_tests < plain.stats.visibility_tests * 9 / 10);
     CHECK(inferred.stats.counter("tests_split") < plain.stats.counter("tests_split"));
     // More error: neighbours no longer refine a lane that agreed with itself (measured 1.4x on
     // the rect light, 2.8x on the line); refining still lowers it.
     CHECK(e_inferred < 4 * e_plain);
     CHECK(e_deeper < e_inferred);
+    // From the third split on (the default), where a patch's edges are short: between the two
+    // in tests, and about the error of none.
+    CHECK(from_third.stats.visibility_tests < plain.stats.visibility_tests);
+    CHECK(from_third.stats.visibility_tests > inferred.stats.visibility_tests);
+    CHECK(e_third < 1.15 * e_plain);
+    CHECK(e_third < e_inferred);
   }
+  // The default is the third; a tolerance (a quality goal's) turns it off unless it is given.
+  const integrator::AdaptiveParams defaults;
+  CHECK(defaults.edge_inference);
+  CHECK(defaults.edge_inference_depth == 3);
+  const Scene scene = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj");
+  RenderParams q;
+  q.width = 32, q.height = 24;
+  q.settings.type = "adaptive";
+  CHECK(test::used_parameter(render(scene, q).stats, "edge_inference") == "on");
+  q.settings.set("split_tolerance", 0.01);
+  CHECK(test::used_parameter(render(scene, q).stats, "edge_inference") == "off");
+  q.settings.set("edge_inference", true);
+  CHECK(test::used_parameter(render(scene, q).stats, "edge_inference") == "on");
 }
 
 TEST_CASE("on a grille of thin bars the adaptive estimate converges to the reference",

@@ -931,7 +931,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // the ends agree it takes their value; returns the lanes that still need a ray.
   LaneMask infer_from_edge(const Workspace& ws, const PacketSolve& ps, const Patch& patch, double s,
                            double t, LaneMask& visible) const {
-    if (!ps.params->edge_inference || !ps.corner || ps.k_side != 1 || patch.depth == 0)
+    if (!ps.params->edge_inference || !ps.corner || ps.k_side != 1 || patch.depth == 0 ||
+        patch.depth < ps.params->edge_inference_depth)
       return ps.active;
     const lights::ParamRect& up = patch.parent;
     // The split ran across the axis whose range the child lost.

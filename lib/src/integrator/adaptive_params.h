@@ -55,8 +55,9 @@ struct AdaptiveParams : LightSelectionParams {
   /// its share of the light's unoccluded factor, as the pivot sees it, is above this (above
   /// this / 2^noise_extra_depth where its noise measure is above noise_threshold); with 9
   /// initial patches, 1 / (9 * 2^d) splits as max_depth d does. Unless they are given,
-  /// initial_patches and complex_samples follow it (tolerance_defaults), and the guard's
-  /// probes check the accepted patches too (few initial patches leave thin occluders to it).
+  /// initial_patches and complex_samples follow it (tolerance_defaults) and edge inference is
+  /// off, and the guard's probes check the accepted patches too (few initial patches leave thin
+  /// occluders to it).
   double split_tolerance = 0;
   static constexpr int kMaxToleranceDepth = 14;
   /// The finest tolerance a quality goal may take (the knob's range, adaptive.cpp).
@@ -111,7 +112,12 @@ struct AdaptiveParams : LightSelectionParams {
   /// value of the edge's two ends for the lanes where those agree (lit or occluded) instead of
   /// a ray: each lane refines only where its own corners disagree, as if it had decided alone.
   /// Corner samples only.
-  bool edge_inference = false;
+  bool edge_inference = true;
+  /// Edge inference only for splits this deep and deeper (1: every split): a coarse patch's
+  /// edge is long enough to cross a shadow's boundary twice between ends that agree, and a
+  /// neighbour's split there refines a lane's estimate for free (measured: from every split,
+  /// 1.1-1.8x the error of none; from the third, 1.00-1.06x for 18-30% fewer tests).
+  int edge_inference_depth = 3;
   /// Corner mode's guard against occluders thinner than a patch, which corners can miss: after
   /// the initial patches are classified, `complex_probes` scrambled-Sobol' probes of the light
   /// are traced from the packet's pivot. Where one disagrees with the patch it falls in, the
@@ -180,6 +186,8 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
           .boolean("edge_inference", &P::edge_inference,
                    "a split's new corner takes its edge's value where the edge's ends agree, "
                    "per lane, instead of a ray")
+          .integer("edge_inference_depth", &P::edge_inference_depth, 1, 16,
+                   "edge inference for splits this deep and deeper (1: every split; default 3)")
           .boolean("boundary_value", &P::boundary_value,
                    "boundary-value illumination of the inner 2x2 points of a 4x4 block")
           .integer("complex_samples", &P::complex_samples, 0, P::kMaxFallbackSamples,
@@ -216,6 +224,10 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
               }
               if (!given.count("tail_share"))
                 p.tail_share = P::tolerance_tail_share(p.split_tolerance, p.tail_share);
+              // A tolerance splits deeper than max_depth does, where inferred corners' errors
+              // add up: the pilot then takes a finer tolerance (the dragon at 0.5%: 46 tests a
+              // pixel instead of 36), and the grille's thin bars double its error at 0.5%.
+              if (!given.count("edge_inference")) p.edge_inference = false;
             }
           });
   return table;
