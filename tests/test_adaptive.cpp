@@ -314,7 +314,8 @@ TEST_CASE("edge inference spends rays only where a lane's own corners disagree",
     CHECK(e_third < 1.15 * e_plain);
     CHECK(e_third < e_inferred);
   }
-  // The default is the third; a tolerance (a quality goal's) turns it off unless it is given.
+  // The default is the third; a tolerance (a quality goal's) takes the last two bisections it
+  // reaches (1e-3: 1/(9 * 2^7), the sixth on), unless it is given.
   const integrator::AdaptiveParams defaults;
   CHECK(defaults.edge_inference);
   CHECK(defaults.edge_inference_depth == 3);
@@ -323,10 +324,15 @@ TEST_CASE("edge inference spends rays only where a lane's own corners disagree",
   q.width = 32, q.height = 24;
   q.settings.type = "adaptive";
   CHECK(test::used_parameter(render(scene, q).stats, "edge_inference") == "on");
-  q.settings.set("split_tolerance", 0.01);
+  CHECK(integrator::AdaptiveParams::tolerance_inference_depth(1.0 / 144) == 3);
+  q.settings.set("split_tolerance", 1e-3);
+  const RenderStats fine = render(scene, q).stats;
+  CHECK(test::used_parameter(fine, "edge_inference") == "on");
+  CHECK(test::used_parameter(fine, "edge_inference_depth") == "6");
+  q.settings.set("edge_inference_depth", 2);
+  CHECK(test::used_parameter(render(scene, q).stats, "edge_inference_depth") == "2");
+  q.settings.set("edge_inference", false);
   CHECK(test::used_parameter(render(scene, q).stats, "edge_inference") == "off");
-  q.settings.set("edge_inference", true);
-  CHECK(test::used_parameter(render(scene, q).stats, "edge_inference") == "on");
 }
 
 TEST_CASE("on a grille of thin bars the adaptive estimate converges to the reference",

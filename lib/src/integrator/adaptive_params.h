@@ -55,8 +55,8 @@ struct AdaptiveParams : LightSelectionParams {
   /// its share of the light's unoccluded factor, as the pivot sees it, is above this (above
   /// this / 2^noise_extra_depth where its noise measure is above noise_threshold); with 9
   /// initial patches, 1 / (9 * 2^d) splits as max_depth d does. Unless they are given,
-  /// initial_patches and complex_samples follow it (tolerance_defaults) and edge inference is
-  /// off, and the guard's probes check the accepted patches too (few initial patches leave thin
+  /// initial_patches, complex_samples and edge_inference_depth follow it (tolerance_defaults),
+  /// and the guard's probes check the accepted patches too (few initial patches leave thin
   /// occluders to it).
   double split_tolerance = 0;
   static constexpr int kMaxToleranceDepth = 14;
@@ -80,6 +80,11 @@ struct AdaptiveParams : LightSelectionParams {
     return int(std::clamp(std::ceil(n / 16) * 16, 16.0, double(kMaxFallbackSamples)));
   }
   static constexpr double kLineFallbackShare = 0.4;
+  /// Edge inference in tolerance mode: in the last two bisections the tolerance reaches, as the
+  /// default's from the third of max_depth 4 (1/144: 3).
+  static int tolerance_inference_depth(double tolerance) {
+    return std::max(3, int(std::lround(std::log2(1 / (9 * tolerance)))) - 1);
+  }
   /// With several lights, the share of a point's light left to its minor lights (solved at the
   /// coarsest setting, light_selection.h) is an error floor no tolerance removes: 1.0% of the
   /// penumbra at the default 0.1 under a tube and a triangle, 0.34% at 0.03 (measured). In
@@ -224,10 +229,11 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
               }
               if (!given.count("tail_share"))
                 p.tail_share = P::tolerance_tail_share(p.split_tolerance, p.tail_share);
-              // A tolerance splits deeper than max_depth does, where inferred corners' errors
-              // add up: the pilot then takes a finer tolerance (the dragon at 0.5%: 46 tests a
-              // pixel instead of 36), and the grille's thin bars double its error at 0.5%.
-              if (!given.count("edge_inference")) p.edge_inference = false;
+              // A tolerance splits deeper than max_depth does: from the third split there the
+              // inferred corners' errors added up (the dragon at 0.5%: 46 tests a pixel instead
+              // of 36; the grille at 1.00%), in the last two bisections they do not.
+              if (!given.count("edge_inference_depth"))
+                p.edge_inference_depth = P::tolerance_inference_depth(p.split_tolerance);
             }
           });
   return table;
