@@ -356,9 +356,9 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const int corners[4][2] = {{0, 0}, {w - 1, 0}, {0, h - 1}, {w - 1, h - 1}};
     bool any = false;
     for (const auto& c : corners) {
-      const int x = x0 + c[0], y = y0 + c[1];
-      const LightResult& r = ws.result(ws.index(x, y), l);
-      if (!ws.point(ws.index(x, y)).valid || !open(r)) continue;  // done, or a repeated corner
+      const int x = x0 + c[0], y = y0 + c[1], p = ws.index(x, y);
+      const LightResult& r = ws.result(p, l);
+      if (!ws.point(p).valid || !open(r)) continue;  // done, or a repeated corner
       prove_lit_down(ws, x, y, 1, 1, 1, l, list, depth + 1);
       any = any || r.proven;
     }
@@ -931,7 +931,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // the ends agree it takes their value; returns the lanes that still need a ray.
   LaneMask infer_from_edge(const Workspace& ws, const PacketSolve& ps, const Patch& patch, double s,
                            double t, LaneMask& visible) const {
-    if (!ps.params->edge_inference || !ps.corner || ps.k_side != 1 || patch.depth == 0 ||
+    // (edge_inference_depth >= 1: the initial patches, depth 0, have no parent.)
+    if (!ps.params->edge_inference || !ps.corner || ps.k_side != 1 ||
         patch.depth < ps.params->edge_inference_depth)
       return ps.active;
     const lights::ParamRect& up = patch.parent;
