@@ -223,6 +223,36 @@ TEST_CASE("point by point, shafts try a block's corners first and its inner poin
   }
 }
 
+TEST_CASE("more shaft effort proves more of a self-shadowing mesh lit and changes no pixel",
+          "[adaptive][shaft]") {
+  // The 11k dragon under a tube and a triangle: its own body crowds every region's shaft.
+  const Scene scene =
+      load_scene(PENUMBRA_TEST_DATA_DIR "/scenes/bench/dragon-small-two-lights.json");
+  RenderParams p;
+  p.width = 128, p.height = 128;
+  p.pixel_samples = 1;
+  p.settings.set("shaft_culling", "on");
+  const RenderResult least = render(scene, p);
+  CHECK(test::used_parameter(least.stats, "shaft_effort") == "1");  // by time, without a budget
+  p.settings.set("shaft_effort", 16);
+  const RenderResult most = render(scene, p);
+  INFO(least.stats.counter("proven_lit_points")
+       << " -> " << most.stats.counter("proven_lit_points"));
+  CHECK(most.stats.counter("proven_lit_points") > least.stats.counter("proven_lit_points"));
+  CHECK(most.stats.visibility_tests < least.stats.visibility_tests);
+  CHECK(most.stats.counter("shaft_tests") > least.stats.counter("shaft_tests"));
+  for (const char* c : {"R", "G", "B", "visibility.fraction"}) {
+    INFO(c);
+    CHECK(most.image.at(c).values == least.image.at(c).values);
+  }
+  // A budget counts tests: it searches hardest unless told otherwise.
+  RenderParams b;
+  b.width = 128, b.height = 128;
+  b.pixel_samples = 1;
+  b.settings.goal = QualityGoal{QualityGoal::Kind::budget, 8, "--budget"};
+  CHECK(test::used_parameter(render(scene, b).stats, "shaft_effort") == "16");
+}
+
 TEST_CASE("with many lights, proofs leave every other point's packet as it was",
           "[adaptive][shaft]") {
   // 16 tubes over pillars: the light selection opens some lights per point; a proven point

@@ -310,14 +310,30 @@ TEST_CASE(
   CHECK(culled > outside * 3 / 4);
 }
 
+// A unit square light 4 above the origin, facing down.
+static std::vector<Vec3> square_light_above() {
+  return {{-0.5f, 4, -0.5f}, {0.5f, 4, -0.5f}, {0.5f, 4, 0.5f}, {-0.5f, 4, 0.5f}};
+}
+
+TEST_CASE("one receiver's shaft drops a triangle beside an edge of its pyramid", "[shaft]") {
+  // At height 1 the pyramid's section is the square |x|, |z| <= 0.125. The triangle lies in
+  // x + z >= 0.3, outside that square's corner, but each of its corners is inside one of the
+  // pyramid's side planes and the shaft straddles its own plane: only the plane through the
+  // ray origin and the triangle's edge x + z = 0.3 shows it misses every ray.
+  const ShadingPoint p = receiver({0, 0, 0}, {0, 1, 0});
+  const Shaft shaft({&p}, square_light_above());
+  CHECK_FALSE(shaft.may_block({0.2f, 1, 0.1f}, {0.1f, 1, 0.2f}, {0.3f, 1, 0.3f}));
+  // Moved in across the corner (x + z = 0.2), the same triangle crosses rays.
+  CHECK(shaft.may_block({0.15f, 1, 0.05f}, {0.05f, 1, 0.15f}, {0.3f, 1, 0.3f}));
+  CHECK(segment_hits(p.shadow_origin, {0.45f, 4, 0.45f}, {0.15f, 1, 0.05f}, {0.05f, 1, 0.15f},
+                     {0.3f, 1, 0.3f}));
+}
+
 TEST_CASE("a receiver's neighbours on its own surface do not count as occluders", "[shaft]") {
   // A point of a gently curved (concave) surface: the triangles around it rise a little above
   // its tangent plane, but every ray to the light leaves above them.
   const ShadingPoint p = receiver({0, 0, 0}, {0, 1, 0});
-  const std::vector<const ShadingPoint*> refs = {&p};
-  const std::vector<Vec3> hull = {
-      {-0.5f, 4, -0.5f}, {0.5f, 4, -0.5f}, {0.5f, 4, 0.5f}, {-0.5f, 4, 0.5f}};
-  const Shaft shaft(refs, hull);
+  const Shaft shaft({&p}, square_light_above());
   for (int i = 0; i < 8; ++i) {
     const float a0 = float(i) * 0.785398f, a1 = a0 + 0.785398f;
     const Vec3 v0{0.01f * std::cos(a0), 2e-4f, 0.01f * std::sin(a0)};

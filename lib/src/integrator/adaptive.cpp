@@ -307,17 +307,18 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // ---- shafts -------------------------------------------------------------------------------
 
   static constexpr int kShaftRegion = 32, kShaftLevels = 5;  // 32, 16, 8, 4, 1
-  // A region's list of possible occluders holds at most this many triangles; past it, its
-  // quarters ask the tree again.
-  static constexpr size_t kShaftCandidates = 256;
-  // A region's descent of the occluder tree visits at most one node per point it would prove,
-  // and at least this many; past it the region counts as crowded and its quarters try on their
-  // own. Shafts that need more cost more than the rays they would save (measured at 1024x1024:
-  // two nodes a point made the armadillo 5% slower for 0.8 fewer tests a lit pixel; unbounded,
-  // twice as slow).
-  static constexpr uint64_t kShaftNodeBudget = 64;
-  // Crowded regions of this size and smaller leave their points to the rays.
-  static constexpr int kShaftSmallest = 8;
+  // How far a shaft searches before its region counts as crowded (AdaptiveParams::shaft_effort,
+  // E): its list of possible occluders holds at most 256 E triangles (past it, its quarters ask
+  // the tree again), and its descent of the occluder tree visits at most E nodes per point it
+  // would prove, and at least 64. Crowded regions of 8x8 and smaller leave their points to the
+  // rays; from E = 4 those of 8x8 try their 4x4 blocks, from E = 16 those of 4x4 their points.
+  size_t shaft_candidates() const { return 256 * size_t(params_.shaft_effort); }
+  uint64_t shaft_node_budget(size_t points) const {
+    return std::max<uint64_t>(64, uint64_t(params_.shaft_effort) * points);
+  }
+  int shaft_crowded_smallest() const {
+    return params_.shaft_effort >= 16 ? 1 : params_.shaft_effort >= 4 ? 4 : 8;
+  }
 
   // Every 32x32 region of the tile, for every light: proven lit as a whole, else by quarters
   // down to 4x4 blocks and then point by point. A region's shaft collects the triangles that may
@@ -340,7 +341,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     if (prove_lit(ws, x0, y0, w, h, l, outer, candidates, complete, depth) ||
         size <= params_.shaft_smallest)
       return;
-    if (!complete && size <= kShaftSmallest) return;  // crowded: the rays decide
+    if (!complete && size <= shaft_crowded_smallest()) return;  // crowded: the rays decide
     const backend::TriangleList* list = complete ? &candidates : nullptr;
     if (size > 4) {
       const int inner = size / 2;
@@ -408,9 +409,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     } else {
       // The tree's nodes a shaft may visit grow with the points it would prove: a 32x32
       // region's proof saves a thousand points' rays, a 4x4 block's sixteen.
-      const uint64_t budget = std::max<uint64_t>(kShaftNodeBudget, points.size());
-      complete = occluders_->collect(shaft, kShaftCandidates, budget, candidates,
-                                     &ws.counters.named[kShaftNodes]);
+      complete = occluders_->collect(shaft, shaft_candidates(), shaft_node_budget(points.size()),
+                                     candidates, &ws.counters.named[kShaftNodes]);
     }
     if (!complete || !candidates.empty()) return false;
     for (int y = y0; y < y0 + h; ++y)
@@ -1157,6 +1157,7 @@ const Integrator& adaptive_integrator() {
       [](const EstimatorContext& c, const GivenParameters& given) {
         AdaptiveParams p = adaptive_parameters().read(given);
         // Decided once per render from the scene and the image, never per tile or rank.
+        if (p.shaft_effort == 0) p.shaft_effort = AdaptiveParams::shaft_effort_for(c.budget);
         if (p.shaft_culling == ShaftCulling::automatic)
           p.shaft_culling = AdaptiveParams::shafts_pay(c.scene.triangle_count(), c.pixels,
                                                        c.scene.lights.size(), c.budget)

@@ -151,6 +151,18 @@ struct AdaptiveParams : LightSelectionParams {
     return (budget || triangles >= kShaftsFromTriangles) &&
            triangles <= 2 * pixels * std::max<uint64_t>(1, lights);
   }
+  /// How far shafts search a crowded region before leaving its points to the rays (1-64; 0:
+  /// chosen by shaft_effort_for). A region's list of possible occluders may hold 256 times this
+  /// many triangles and its descent of the occluder tree visit this many nodes a point; from 4
+  /// crowded 8x8 regions try their 4x4 blocks, from 16 crowded 4x4 blocks their points. More
+  /// effort proves more points lit for more shaft tests, and the rays it saves are the cheapest
+  /// there are (unblocked): by time 1 pays best, by tests the most (measured in
+  /// docs/BENCHMARKS.md: at 16 the dragon's lit pixels cost 0.65 tests instead of 3.49, and
+  /// the render 1.5x the time).
+  int shaft_effort = 0;
+  /// By time without a budget, by tests with one (a budget counts tests: a proof frees them for
+  /// the penumbra).
+  static int shaft_effort_for(bool budget) { return budget ? 16 : 1; }
   /// The sky's patches (sky.h), where the scene has a sky.
   int sky_rings = SkyPatches{}.rings, sky_sectors = SkyPatches{}.sectors,
       sky_depth = SkyPatches{}.depth;
@@ -211,6 +223,10 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
           .integer("shaft_smallest", &P::shaft_smallest, 1, 32,
                    "the smallest regions shafts prove, pixels a side: 1 (single points), 4, 8, 16 "
                    "or 32")
+          .integer("shaft_effort", &P::shaft_effort, 0, 64,
+                   "how far shafts search crowded regions: 256 x E candidate triangles, E tree "
+                   "nodes a point, from 4 (16) crowded 8x8 (4x4) regions go on down; 0 = 1, or "
+                   "16 with a budget")
           .integer("sky_rings", &P::sky_rings, 1, 8, "sky: initial patches from zenith to horizon")
           .integer("sky_sectors", &P::sky_sectors, 1, 32, "sky: initial patches around the normal")
           .integer("sky_depth", &P::sky_depth, 0, 5, "sky: 2x2 splits of a partly open patch")

@@ -47,6 +47,7 @@ void Shaft::reset(const std::vector<const ShadingPoint*>& points,
   static constexpr int kBoxEdges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
                                            {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   const bool one = points.size() == 1;
+  apex_ = one;
   if (one)
     hull_.push_back(points[0]->shadow_origin);
   else
@@ -204,7 +205,22 @@ bool Shaft::may_block(Vec3 a, Vec3 b, Vec3 c) const {
     const float h = dot(n, x) - at;
     above = above && h > margin, below = below && h < -margin;
   }
-  return !(above || below);
+  if (above || below) return false;
+  // One receiver: a plane through its ray origin and an edge of the triangle, the light wholly
+  // beyond it and the triangle's third corner not (every ray leaves the plane at its origin).
+  if (!apex_) return true;
+  const Vec3 o = hull_[0];
+  for (int e = 0; e < 3; ++e) {
+    const Vec3 m = cross(v[e] - o, v[(e + 1) % 3] - o);
+    const float side = dot(m, v[(e + 2) % 3] - o), edge_margin = pad_ * length(m);
+    float lo = INFINITY, hi = -INFINITY;
+    for (size_t h = 1; h < hull_.size(); ++h) {
+      const float s = dot(m, hull_[h] - o);
+      lo = std::min(lo, s), hi = std::max(hi, s);
+    }
+    if ((side >= 0 && hi < -edge_margin) || (side <= 0 && lo > edge_margin)) return false;
+  }
+  return true;
 }
 
 void Shaft::which_may_block(const backend::TriangleSpan& span, uint8_t* may) const {
@@ -219,6 +235,7 @@ void Shaft::which_may_block(const backend::TriangleSpan& span, uint8_t* may) con
   data.hull = reinterpret_cast<const float*>(hull_.data());
   data.hull_count = hull_.size();
   data.pad = pad_;
+  data.apex = apex_;
   shaft_which_may_block(data, span, may);
 }
 

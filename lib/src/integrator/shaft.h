@@ -59,6 +59,10 @@ class Shaft final : public backend::RegionQuery {
   std::vector<Vec3>
       hull_;  // the shaft's corners: the receivers' (or the ray origin) and the light's
   float pad_ = 0;
+  // One receiver: hull_[0] is its shadow-ray origin, the apex of every ray, and a plane through
+  // it and a triangle's edge with the light wholly on the other side separates the two (the
+  // central projection's own test: the triangle's shadow on the light's plane misses the light).
+  bool apex_ = false;
   std::vector<Plane> planes_;
   std::vector<Receiver> receivers_;
 };

@@ -79,6 +79,31 @@ void WhichMayBlock(const ShaftTestData& s, const backend::TriangleSpan& span, ui
       under = hn::And(under, hn::Lt(side, neg_margin));
     }
     cull = hn::Or(cull, hn::Or(above, under));
+    // One receiver: the planes through its ray origin and each edge of the triangle.
+    if (s.apex) {
+      const V ox = hn::Set(d, s.hull[0]), oy = hn::Set(d, s.hull[1]), oz = hn::Set(d, s.hull[2]);
+      const V px[3] = {hn::Sub(ax, ox), hn::Sub(bx, ox), hn::Sub(cx, ox)};
+      const V py[3] = {hn::Sub(ay, oy), hn::Sub(by, oy), hn::Sub(cy, oy)};
+      const V pz[3] = {hn::Sub(az, oz), hn::Sub(bz, oz), hn::Sub(cz, oz)};
+      for (int e = 0; e < 3; ++e) {
+        const int f = (e + 1) % 3, g = (e + 2) % 3;
+        const V mx = hn::Sub(hn::Mul(py[e], pz[f]), hn::Mul(pz[e], py[f]));
+        const V my = hn::Sub(hn::Mul(pz[e], px[f]), hn::Mul(px[e], pz[f]));
+        const V mz = hn::Sub(hn::Mul(px[e], py[f]), hn::Mul(py[e], px[f]));
+        const V side = dot(mx, my, mz, px[g], py[g], pz[g]);
+        const V edge_margin = hn::Mul(hn::Set(d, s.pad), hn::Sqrt(dot(mx, my, mz, mx, my, mz)));
+        V lo = hn::Set(d, INFINITY), hi = hn::Set(d, -INFINITY);
+        for (size_t h = 1; h < s.hull_count; ++h) {
+          const float* x = s.hull + 3 * h;
+          const V side_h = dot(mx, my, mz, hn::Set(d, x[0] - s.hull[0]),
+                               hn::Set(d, x[1] - s.hull[1]), hn::Set(d, x[2] - s.hull[2]));
+          lo = hn::Min(lo, side_h), hi = hn::Max(hi, side_h);
+        }
+        const auto beyond = hn::And(hn::Ge(side, hn::Zero(d)), hn::Lt(hi, hn::Neg(edge_margin)));
+        const auto before = hn::And(hn::Le(side, hn::Zero(d)), hn::Gt(lo, edge_margin));
+        cull = hn::Or(cull, hn::Or(beyond, before));
+      }
+    }
     hn::Store(hn::BitCast(du, hn::VecFromMask(d, cull)), du, flags);
     const size_t lanes = std::min(N, span.count - i);
     for (size_t l = 0; l < lanes; ++l) may[i + l] = flags[l] == 0;

@@ -19,7 +19,8 @@ struct ShaftTestData {
   size_t receiver_count = 0;
   const float* hull = nullptr;  // x, y, z each: the shaft's corners
   size_t hull_count = 0;
-  float pad = 0;  // the margin a triangle's own plane keeps from the corners, per unit of |n|
+  float pad = 0;      // the margin a triangle's own plane keeps from the corners, per unit of |n|
+  bool apex = false;  // hull[0] is the one receiver's ray origin, the rest the light's corners
 };
 
 /// may[i] = whether triangle i of `span` may block a ray of the shaft: Shaft::may_block's
