@@ -408,9 +408,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       complete = true;
     } else {
       // The tree's nodes a shaft may visit grow with the points it would prove: a 32x32
-      // region's proof saves a thousand points' rays, a 4x4 block's sixteen.
-      complete = occluders_->collect(shaft, shaft_candidates(), shaft_node_budget(points.size()),
-                                     candidates, &ws.counters.named[kShaftNodes]);
+      // region's proof saves a thousand points' rays, a 4x4 block's sixteen. A single point's
+      // list has no quarters to serve: its first candidate settles it.
+      const size_t cap = w == 1 && h == 1 ? 0 : shaft_candidates();
+      complete = occluders_->collect(shaft, cap, shaft_node_budget(points.size()), candidates,
+                                     &ws.counters.named[kShaftNodes]);
     }
     if (!complete || !candidates.empty()) return false;
     for (int y = y0; y < y0 + h; ++y)
