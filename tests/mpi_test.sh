@@ -93,10 +93,11 @@ fi
 [ ! -e "$work/bad.exr" ] && pass || fail "a failed distributed render wrote its output"
 
 # A rank killed mid-render: the job ends, non-zero, saying which rank and why; no file at the
-# target path, none half-written beside it.
+# target path, none half-written beside it. The job would take about 12 s (at 128 pixels wide
+# it took 1.4 s on an idle machine, and could end before the kill a second after rank 1 starts).
 mkdir "$work/out"
 mpi "$bin" render "$data/meshes/bunny.obj" -o "$work/out/killed.exr" --integrator brute \
-  --light-samples 4000 --width 128 --threads 1 -q 2>"$work/stderr" &
+  --light-samples 4000 --width 512 --threads 1 -q 2>"$work/stderr" &
 job=$!
 victim=""
 for _ in $(seq 1 100); do

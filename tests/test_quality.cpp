@@ -242,6 +242,27 @@ TEST_CASE("a budget's waves correct the pilot's misjudged cost", "[quality]") {
   integer.record(1 << 18, uint64_t(70) << 18);
   CHECK(integer.value() == std::round(integer.value()));
   CHECK(integer.value() < 64);
+  // Near the knob's finest value (where it costs 251 a pixel, 201 on most tiles): the second
+  // wave holds a few tiles that cost 3x the rest. Taking the image for as dear as a ratio of
+  // sums says, the waves after it went coarse and the last ones reached the finest value with
+  // 8% of the budget unspent; the geometric mean of the waves' ratios spends it within 4%.
+  {
+    const double near_finest = 180;
+    const double wave_factor[] = {1.0, 3.0, 0.8, 0.8, 0.8, 0.8, 0.8, 0.8};
+    const double shares[] = {1.0 / 32, 1.0 / 32, 1.0 / 16, 0.125, 0.25, 0.25, 0.125, 0.125};
+    const double start = std::pow(kCost / near_finest, 1 / 0.35);
+    renderer::BudgetWaves dear(knob, near_finest, image, start,
+                               {{start, kCost * std::pow(start, -0.35)}}, 16 * 1024);
+    double spent = 0;
+    for (int k = 0; k < 8; ++k) {
+      const uint64_t pixels = uint64_t(shares[k] * double(image));
+      const double t = wave_factor[k] * kCost * std::pow(dear.value(), -0.35) * double(pixels);
+      spent += t;
+      if (k < 7) dear.record(pixels, uint64_t(t));
+    }
+    INFO(spent / double(image) << " tests/px for " << near_finest);
+    CHECK(std::fabs(spent / double(image) / near_finest - 1) < 0.04);
+  }
   // A pilot that saw the whole image outweighs a first wave of a 32nd of it that cost 0.4 of
   // what the pilot said (a few cheap tiles): the next value moves a little, not 4x.
   renderer::BudgetWaves pooled(knob, 10, image, 0.1, {{0.1, 10}}, image);

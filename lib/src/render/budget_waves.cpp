@@ -61,19 +61,25 @@ double BudgetWaves::pilot_cost(double value) const {
 
 void BudgetWaves::record(uint64_t pixels, uint64_t tests) {
   waves_.push_back({value_, pixels, tests});
-  // The image's cost over the pilot's, as the waves so far measured it: a ratio estimator over
-  // their tiles and the pilot's own (whose ratio is 1), so that the first small waves move it
-  // only as far as they weigh against the pilot.
-  const double pilot_tests = pilot_cost(waves_.front().value) * double(pilot_pixels_);
-  double expected = pilot_tests, measured = pilot_tests;
+  // The image's cost over the pilot's, as the waves so far measured it: the geometric mean of
+  // their ratios (measured over the pilot's curve) and the pilot's own (1), weighted by their
+  // pixels, so that the first small waves move it only as far as they weigh against the pilot.
+  // Geometric, not a ratio of sums: where a few tiles cost several times the rest (the bunny's
+  // self-shadowed facets under a line light), a wave that holds them made the ratio of sums
+  // take the image for dearer than it was, the waves after it went coarse, and the last ones
+  // reached the knob's finest value with a tenth of the budget unspent (docs/BENCHMARKS.md).
+  double log_ratios = 0, weight = double(pilot_pixels_);
   uint64_t done_pixels = 0, done_tests = 0;
   for (const Wave& w : waves_) {
-    expected += pilot_cost(w.value) * double(w.pixels);
-    measured += double(w.tests);
+    const double expected = pilot_cost(w.value) * double(w.pixels);
+    if (expected > 0 && w.tests > 0) {
+      log_ratios += double(w.pixels) * std::log(double(w.tests) / expected);
+      weight += double(w.pixels);
+    }
     done_pixels += w.pixels, done_tests += w.tests;
   }
-  if (done_pixels >= image_pixels_ || !(expected > 0)) return;
-  const double factor = measured / expected;
+  if (done_pixels >= image_pixels_ || !(weight > 0)) return;
+  const double factor = std::exp(log_ratios / weight);
   // What is left of the budget, per pixel that is left, in the pilot's tests.
   const double want = (budget_ * double(image_pixels_) - double(done_tests)) /
                       double(image_pixels_ - done_pixels) / factor;
