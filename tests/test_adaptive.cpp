@@ -297,6 +297,27 @@ TEST_CASE("shaft culling is on by default where the scene is large enough for it
   CHECK(test::used_parameter(render(bunny, p).stats, "shaft_culling") == "on");
 }
 
+TEST_CASE("the guard's probes take rays only where they can contradict a patch", "[adaptive]") {
+  // Every 4x4 packet solved (no block classification), so both renders probe the same packets
+  // from the same initial patches. Tolerance mode checks its leaves against every probe; at the
+  // default's depth floor a probe in a patch whose corners disagree for the pivot can
+  // contradict nothing and is not traced.
+  const Scene scene = load_scene(PENUMBRA_TEST_DATA_DIR "/scenes/bench/bunny-teapot-linear.json");
+  RenderParams p;
+  p.width = 96, p.height = 96;
+  p.pixel_samples = 1;
+  p.settings.set("blocks", "off");
+  const RenderResult depth = render(scene, p);
+  p.settings.set("split_tolerance", 1.0 / 144);
+  p.settings.set("initial_patches", 9);
+  const RenderResult tolerance = render(scene, p);
+  const uint64_t some = depth.stats.counter("tests_probes"),
+                 every = tolerance.stats.counter("tests_probes");
+  INFO(some << " probe rays at the depth floor, " << every << " in tolerance mode");
+  CHECK(some > 0);
+  CHECK(some < every);
+}
+
 TEST_CASE("edge inference spends rays only where a lane's own corners disagree", "[adaptive]") {
   // The bunny on its ground plane under its rect light, and the same with a line light.
   for (DefaultLight light : {DefaultLight::rect, DefaultLight::linear}) {

@@ -721,9 +721,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const LaneMask active = LaneMask(1u << ps.pivot);
     const int count = params_.complex_probes;
     const int nu = int(ps.su.size()) - 1, nv = int(ps.tv.size()) - 1;
-    LaneMask seen[16] = {};
-    size_t patch_of[16];
+    LaneMask seen[16] = {}, all[16], none[16];
     const uint64_t probe_seed = mix64(ps.seed ^ 0x5bd1e995u);
+    // Only tolerance mode checks the leaves against the probes; otherwise a probe in a patch
+    // whose corners disagree for the pivot can contradict nothing, and takes no ray.
+    const bool for_leaves = ps.params->split_tolerance > 0;
     for (int q = 0; q < count; ++q) {
       const Sample2 u = sobol2(uint32_t(q), probe_seed);
       const double s = u.u, t = light.is_area() ? double(u.v) : 0.0;
@@ -731,22 +733,23 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           int(std::upper_bound(ps.su.begin(), ps.su.end(), s) - ps.su.begin()) - 1, 0, nu - 1);
       const int j = std::clamp(
           int(std::upper_bound(ps.tv.begin(), ps.tv.end(), t) - ps.tv.begin()) - 1, 0, nv - 1);
-      patch_of[q] = size_t(light.is_area() ? j * nu + i : i);
+      const size_t patch = size_t(light.is_area() ? j * nu + i : i);
+      const uint32_t* idx = &ws.patch_samples[patch * size_t(ps.per_patch)];
+      all[q] = none[q] = active;
+      for (int c = 0; c < ps.per_patch; ++c) {
+        all[q] &= ws.cache[idx[c]].visible;
+        none[q] &= LaneMask(~ws.cache[idx[c]].visible);
+      }
       ps.probe_s[q] = s, ps.probe_t[q] = t;
-      queue_sample(ws, *ps.packet, active, ps.proven, light.point(s, t), &seen[q], ps.batch);
+      if (for_leaves || (all[q] | none[q]))
+        queue_sample(ws, *ps.packet, active, ps.proven, light.point(s, t), &seen[q], ps.batch);
     }
     ps.batch.flush();
     ps.probes = count;
     LaneMask disagree = 0;
     for (int q = 0; q < count; ++q) {
       ps.probe_seen[q] = seen[q] & active;
-      const uint32_t* idx = &ws.patch_samples[patch_of[q] * size_t(ps.per_patch)];
-      LaneMask all = active, none = active;
-      for (int c = 0; c < ps.per_patch; ++c) {
-        all &= ws.cache[idx[c]].visible;
-        none &= LaneMask(~ws.cache[idx[c]].visible);
-      }
-      disagree |= LaneMask((all & ~seen[q]) | (none & seen[q]));
+      disagree |= LaneMask((all[q] & ~seen[q]) | (none[q] & seen[q]));
     }
     return LaneMask(disagree & active);
   }
