@@ -391,10 +391,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     ++ws.counters.named[kShaftTests];
     Shaft& shaft = ws.shaft;
     shaft.reset(points, hulls_[l]);
+    // A single point has no quarters to hand its list to: its first candidate settles it.
+    const bool last = w == 1 && h == 1;
     if (outer) {
       candidates.clear();
-      // A single point has no quarters to hand its list to: its first candidate settles it.
-      const bool last = w == 1 && h == 1;
       const backend::TriangleSpan all = outer->span();
       uint8_t* may = ws.shaft_may;
       for (size_t first = 0; first < all.count && !(last && !candidates.empty());
@@ -408,10 +408,9 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       complete = true;
     } else {
       // The tree's nodes a shaft may visit grow with the points it would prove: a 32x32
-      // region's proof saves a thousand points' rays, a 4x4 block's sixteen. A single point's
-      // list has no quarters to serve: its first candidate settles it.
-      const size_t cap = w == 1 && h == 1 ? 0 : shaft_candidates();
-      complete = occluders_->collect(shaft, cap, shaft_node_budget(points.size()), candidates,
+      // region's proof saves a thousand points' rays, a 4x4 block's sixteen.
+      complete = occluders_->collect(shaft, last ? 0 : shaft_candidates(),
+                                     shaft_node_budget(points.size()), candidates,
                                      &ws.counters.named[kShaftNodes]);
     }
     if (!complete || !candidates.empty()) return false;
@@ -745,7 +744,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         queue_sample(ws, *ps.packet, active, ps.proven, light.point(s, t), &seen[q], ps.batch);
     }
     ps.batch.flush();
-    ps.probes = count;
+    ps.probes = for_leaves ? count : 0;  // the leaves' check reads only probes that were traced
     LaneMask disagree = 0;
     for (int q = 0; q < count; ++q) {
       ps.probe_seen[q] = seen[q] & active;

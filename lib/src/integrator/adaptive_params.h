@@ -158,7 +158,7 @@ struct AdaptiveParams : LightSelectionParams {
   /// effort proves more points lit for more shaft tests, and the rays it saves are the cheapest
   /// there are (unblocked): by time 1 pays best, by tests the most (measured in
   /// docs/BENCHMARKS.md: at 16 the dragon's lit pixels cost 0.65 tests instead of 3.49, and
-  /// the render 1.5x the time).
+  /// the render 1.36x the time).
   int shaft_effort = 0;
   /// By time without a budget, by tests with one (a budget counts tests: a proof frees them for
   /// the penumbra).
