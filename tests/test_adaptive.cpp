@@ -113,7 +113,8 @@ TEST_CASE("packets, blocks and boundary-value illumination change the cost, not 
         {"packets off", [](auto& s) { s.set("packets", false); }},
         {"blocks off", [](auto& s) { s.set("blocks", "off"); }},
         {"blocks 16", [](auto& s) { s.set("blocks", 16); }},
-        {"boundary value on", [](auto& s) { s.set("boundary_value", true); }}};
+        {"boundary value on", [](auto& s) { s.set("boundary_value", true); }},
+        {"ring inference off", [](auto& s) { s.set("ring_inference", false); }}};
     for (const Switch& sw : switches) {
       INFO(sw.name);
       const RenderResult other = render_with(scene, sw.edit);
@@ -318,20 +319,35 @@ TEST_CASE("the guard's probes take rays only where they can contradict a patch",
   CHECK(some < every);
 }
 
+namespace {
+
+// The bunny on its ground plane under one light (no sky: the light's tests alone), and a
+// brute-force reference of 2048 samples at width x height.
+struct BunnyAndReference {
+  Scene scene;
+  RenderParams params;  // the reference's size and camera samples
+  Image reference;
+};
+BunnyAndReference bunny_and_reference(DefaultLight light, int width, int height) {
+  SceneLoadOptions o;
+  o.default_light = light;
+  o.sky = Vec3{0, 0, 0};
+  BunnyAndReference b{load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj", o), {}, {}};
+  b.params.width = width, b.params.height = height;
+  b.params.pixel_samples = 1;
+  b.params.settings.type = "brute";
+  b.params.settings.set("light_samples", 2048);
+  b.reference = render(b.scene, b.params).image;
+  return b;
+}
+
+}  // namespace
+
 TEST_CASE("edge inference spends rays only where a lane's own corners disagree", "[adaptive]") {
   // The bunny on its ground plane under its rect light, and the same with a line light.
   for (DefaultLight light : {DefaultLight::rect, DefaultLight::linear}) {
     INFO(int(light));
-    SceneLoadOptions o;
-    o.default_light = light;
-    o.sky = Vec3{0, 0, 0};  // the light's tests alone
-    const Scene scene = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj", o);
-    RenderParams p;
-    p.width = 96, p.height = 72;
-    p.pixel_samples = 1;
-    p.settings.type = "brute";
-    p.settings.set("light_samples", 2048);
-    const Image reference = render(scene, p).image;
+    const auto [scene, p, reference] = bunny_and_reference(light, 96, 72);
     auto run = [&](bool inference, int depth, int from = 1) {
       RenderParams q = p;
       q.settings = IntegratorSettings{};
@@ -384,6 +400,38 @@ TEST_CASE("edge inference spends rays only where a lane's own corners disagree",
   CHECK(test::used_parameter(render(scene, q).stats, "edge_inference_depth") == "2");
   q.settings.set("edge_inference", false);
   CHECK(test::used_parameter(render(scene, q).stats, "edge_inference") == "off");
+}
+
+TEST_CASE("a block's interior takes from its perimeter what every perimeter point saw alike",
+          "[adaptive]") {
+  // The bunny on its ground plane under its rect light, and under a line light: penumbrae on
+  // smooth surfaces, where block classification cannot decide a light for a whole interior.
+  for (DefaultLight light : {DefaultLight::rect, DefaultLight::linear}) {
+    INFO(int(light));
+    const auto [scene, p, reference] = bunny_and_reference(light, 128, 96);
+    auto run = [&](bool ring) {
+      RenderParams q = p;
+      q.settings = IntegratorSettings{};
+      q.settings.type = "adaptive";
+      q.settings.set("ring_inference", ring);
+      return render(scene, q);
+    };
+    const RenderResult off = run(false), on = run(true);
+    const double e_off = rmse(off.image, reference), e_on = rmse(on.image, reference);
+    INFO("errors: off " << e_off << ", on " << e_on << "; tests " << off.stats.visibility_tests
+                        << " / " << on.stats.visibility_tests << ", inferred "
+                        << on.stats.counter("ring_inferred"));
+    CHECK(off.stats.counter("ring_inferred") == 0);
+    CHECK(on.stats.counter("ring_inferred") > 0);
+    // Each inferred sample is a ray less (up to the horizon's, which count as lit either way):
+    // 3-4% at this size (at 1024x1024 on the bench's scenes 11-24%, docs/BENCHMARKS.md).
+    CHECK(on.stats.visibility_tests < off.stats.visibility_tests * 98 / 100);
+    CHECK(on.stats.visibility_tests + on.stats.counter("ring_inferred") >=
+          off.stats.visibility_tests * 98 / 100);
+    // The same error, within a few percent.
+    CHECK(e_on < 1.05 * e_off);
+  }
+  CHECK(integrator::AdaptiveParams{}.ring_inference);
 }
 
 TEST_CASE("on a grille of thin bars the adaptive estimate converges to the reference",

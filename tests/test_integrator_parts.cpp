@@ -1,5 +1,6 @@
 // The integrators' building blocks on their own: the sampler's stratification, determinism and
-// seeding, the ray batch's routing of results to masks and counters, and the sample cache's keys.
+// seeding, the ray batch's routing of results to masks and counters, the sample cache's keys, and
+// the block perimeter's table of what it saw.
 
 #include <hwy/targets.h>
 #include <catch2/catch.hpp>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "integrator/ray_batch.h"
+#include "integrator/ring_samples.h"
 #include "integrator/sample_cache.h"
 #include "integrator/sampler.h"
 #include "integrator/shaft.h"
@@ -153,6 +155,39 @@ TEST_CASE("the sample cache finds a position by its exact key", "[samplecache]")
     for (int i = 0; i < 300; ++i) cache.find_or_add(10 + i, 0);
     CHECK(first == &cache[index[0]].visible);
   }
+}
+
+TEST_CASE("a block's ring speaks for a position only where every perimeter point saw it alike",
+          "[samplecache]") {
+  RingSamples ring;
+  for (int round = 0; round < 2; ++round) {  // the second round reuses the grown table
+    ring.clear();
+    // Three perimeter points; two share a packet's 200 positions, the third has most of them.
+    for (int point = 0; point < 3; ++point) {
+      ring.count_point(false);
+      for (int i = 0; i < 200; ++i) {
+        if (point == 2 && i % 10 == 0) continue;  // positions its packet never split to
+        const bool lit = i % 3 != 0 || (i % 3 == 0 && point == 1 && i % 2 == 0);
+        ring.add(i / 23.0, (i % 23) / 23.0, lit);
+      }
+    }
+    CHECK(ring.counted() == 3);
+    CHECK(ring.agreed(1 / 23.0, 1 / 23.0) == 1);     // i = 1: lit for all three
+    CHECK(ring.agreed(3 / 23.0, 3 / 23.0) == 0);     // i = 3: dark for all three
+    CHECK(ring.agreed(6 / 23.0, 6 / 23.0) == -1);    // i = 6: lit for the second point only
+    CHECK(ring.agreed(10 / 23.0, 10 / 23.0) == -1);  // i = 10: the third never saw it
+    CHECK(ring.agreed(0.5, 0.25) == -1);             // nobody did
+    CHECK(ring.agreed(std::nextafter(1 / 23.0, 1.0), 1 / 23.0) == -1);  // exact keys only
+    // A proven point is lit everywhere: it keeps "lit", never "dark".
+    ring.count_point(true);
+    CHECK(ring.agreed(1 / 23.0, 1 / 23.0) == 1);
+    CHECK(ring.agreed(3 / 23.0, 3 / 23.0) == -1);
+    // A point the ring cannot speak for silences it.
+    ring.spoil();
+    CHECK(ring.agreed(1 / 23.0, 1 / 23.0) == -1);
+  }
+  ring.clear();
+  CHECK(ring.agreed(0, 0) == -1);  // no perimeter point: nothing to say
 }
 
 namespace {

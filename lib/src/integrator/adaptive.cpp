@@ -36,6 +36,7 @@
 #include "light_selection.h"
 #include "penumbra/stopwatch.h"
 #include "ray_batch.h"
+#include "ring_samples.h"
 #include "sample_cache.h"
 #include "sampled_visibility.h"
 #include "sampler.h"
@@ -71,15 +72,16 @@ enum Counter {
   kProven8,             // ... by an 8x8 block's
   kProven4,             // ... by a 4x4 block's
   kProven1,             // ... by their own
+  kRingInferred,        // samples x points a block's perimeter decided for its interior
   kCounterCount
 };
-const char* const kCounterNames[] = {"patches_visited", "subdivisions",        "coherent_packets",
-                                     "split_packets",   "interpolated_points", "classified_points",
-                                     "complex_points",  "shaft_tests",         "proven_lit_points",
-                                     "shaft_nodes",     "shaft_nanoseconds",   "tests_initial",
-                                     "tests_split",     "tests_noise",         "tests_probes",
-                                     "tests_fallback",  "proven_by_32x32",     "proven_by_16x16",
-                                     "proven_by_8x8",   "proven_by_4x4",       "proven_by_point"};
+const char* const kCounterNames[] = {
+    "patches_visited",     "subdivisions",      "coherent_packets",  "split_packets",
+    "interpolated_points", "classified_points", "complex_points",    "shaft_tests",
+    "proven_lit_points",   "shaft_nodes",       "shaft_nanoseconds", "tests_initial",
+    "tests_split",         "tests_noise",       "tests_probes",      "tests_fallback",
+    "proven_by_32x32",     "proven_by_16x16",   "proven_by_8x8",     "proven_by_4x4",
+    "proven_by_point",     "ring_inferred"};
 static_assert(std::size(kCounterNames) == kCounterCount, "a name for every counter");
 static_assert(kCounterCount + kSelectionCounterCount <= EstimatorCounters::kMaxNamed);
 
@@ -266,7 +268,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     std::vector<uint32_t> tests;
     SampleCache cache;
     std::vector<Patch> level, next;
-    std::vector<uint32_t> patch_samples;            // per patch of the level: its sample indices
+    std::vector<uint32_t> patch_samples;  // per patch of the level: its sample indices
+    // Per light of the chunk, what a block's perimeter saw (ring_inference): recorded while
+    // the perimeter is solved, read while its interior is.
+    std::vector<RingSamples> ring;
+    enum class Ring { off, recording, reading } ring_mode = Ring::off;
     std::vector<const ShadingPoint*> shaft_points;  // a region's unsolved points, for its shaft
     std::vector<backend::TriangleList> shaft_candidates;  // per level of the descent
     Shaft shaft;                                          // reused: keeps its storage
@@ -444,10 +450,28 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     for (int y = by + 1; y < by + h; ++y) perimeter.push_back(ws.index(bx + w - 1, y));
     for (int x = bx + w - 2; x >= bx; --x) perimeter.push_back(ws.index(x, by + h - 1));
     for (int y = by + h - 2; y > by; --y) perimeter.push_back(ws.index(bx, y));
-    solve_points(ws, perimeter, all_lights);
-
     // Which lights the perimeter decides for the interior.
     const bool smooth = block_is_one_smooth_surface(ws, bx, by, w, h);
+    const bool ring = smooth && params_.ring_inference;
+    std::vector<uint32_t> ring_points;  // per light, the perimeter points it is solved for
+    if (ring) {
+      ws.ring.resize(ws.end - ws.first);
+      ring_points.assign(ws.end - ws.first, 0);
+      for (size_t l = ws.first; l < ws.end; ++l) {
+        ws.ring[l - ws.first].clear();
+        for (int p : perimeter)
+          ring_points[l - ws.first] += ws.point(p).valid && !ws.result(p, l).solved;
+      }
+      ws.ring_mode = Workspace::Ring::recording;
+    }
+    solve_points(ws, perimeter, all_lights);
+    ws.ring_mode = Workspace::Ring::off;
+    if (ring)
+      for (size_t l = ws.first; l < ws.end; ++l)
+        // A point solved some other way (its light below the horizon) leaves a gap.
+        if (ws.ring[l - ws.first].counted() != ring_points[l - ws.first])
+          ws.ring[l - ws.first].spoil();
+
     std::vector<bool> interior_lights(L, true);
     std::vector<Status> decided(L, Status::none);
     bool any_to_solve = false;
@@ -501,9 +525,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       }
     if (!any_to_solve) return;
     // The rest of the interior, as 4x4 packets.
+    if (ring) ws.ring_mode = Workspace::Ring::reading;
     for (int y = by; y < by + h; y += 4)
       for (int x = bx; x < bx + w; x += 4)
         solve_4x4(ws, x, y, std::min(4, bx + w - x), std::min(4, by + h - y), interior_lights);
+    ws.ring_mode = Workspace::Ring::off;
   }
 
   // A 4x4 (or smaller) packet: solved directly, or boundary first and the inner 2x2 by
@@ -652,6 +678,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         r.status = r.total > 0 ? Status::lit : Status::none;
         r.noise = 0;
         r.solved = true;
+        if (ws.ring_mode == Workspace::Ring::recording) ws.ring[l - ws.first].count_point(true);
       }
       return;
     }
@@ -794,6 +821,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           ps.params->complex_probes > 0 && probe_disagreements(ws, ps)) {
         ws.counters.named[kTestsProbes] += tests - before_probes;
         for (int k = 0; k < ps.n; ++k) solve_complex(ws, packet.point[k], l, ps.total[k]);
+        if (ws.ring_mode == Workspace::Ring::recording) ws.ring[l - ws.first].spoil();
         return;
       }
       ws.counters.named[kTestsProbes] += tests - before_probes;
@@ -801,11 +829,27 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       if (ps.corner) corner_noise(ws, ps, distinct, level_noise);
       if (!classify_level(ws, ps, level_noise)) {
         for (int k = 0; k < ps.n; ++k) solve_complex(ws, packet.point[k], l, ps.total[k]);
+        if (ws.ring_mode == Workspace::Ring::recording) ws.ring[l - ws.first].spoil();
         return;
       }
       std::swap(ws.level, ws.next);
     }
+    if (ws.ring_mode == Workspace::Ring::recording) record_ring(ws, ps);
     finish_packet(ws, ps, true);
+  }
+
+  // A perimeter packet's samples into its block's ring (every lane is a perimeter point).
+  void record_ring(Workspace& ws, const PacketSolve& ps) const {
+    RingSamples& ring = ws.ring[ps.l - ws.first];
+    if (!ps.corner) return ring.spoil();  // jittered samples are the packet's own
+    const LaneMask traced = LaneMask(ps.active & ~ps.proven);
+    for (int k = 0; k < ps.n; ++k)
+      if (ps.active >> k & 1) ring.count_point(!(traced >> k & 1));
+    for (uint32_t i = 0; i < ws.cache.size(); ++i) {
+      const Sample& smp = ws.cache[i];
+      for (LaneMask m = traced; m; m &= LaneMask(m - 1))
+        ring.add(smp.s, smp.t, (smp.visible >> __builtin_ctz(m)) & 1);
+    }
   }
 
   // Every lane's unoccluded factor, the active lanes (those the light reaches) and the pivot
@@ -905,6 +949,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const lights::LightModel& light = *ps.light;
     ws.patch_samples.assign(ws.level.size() * size_t(ps.per_patch), 0);
     uint32_t distinct = 0;
+    // An interior packet of a block whose perimeter agreed on some positions (corner samples:
+    // the perimeter's positions are these).
+    const RingSamples* ring =
+        ws.ring_mode == Workspace::Ring::reading && ps.corner ? &ws.ring[ps.l - ws.first] : nullptr;
     for (size_t pi = 0; pi < ws.level.size(); ++pi) {
       const Patch& patch = ws.level[pi];
       for (int b = 0; b < (light.is_area() ? ps.lattice : 1); ++b)
@@ -916,8 +964,13 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           Sample& smp = ws.cache[index];
           if (is_new) {
             const LaneMask trace = infer_from_edge(ws, ps, patch, s, t, smp.visible);
-            queue_sample(ws, *ps.packet, trace, ps.proven, light.point(s, t), &smp.visible,
-                         ps.batch);
+            const int agreed = ring ? ring->agreed(key[0], key[1]) : -1;
+            if (agreed >= 0)
+              infer_sample(ws, *ps.packet, trace, ps.proven, light.point(s, t), agreed == 1,
+                           smp.visible);
+            else
+              queue_sample(ws, *ps.packet, trace, ps.proven, light.point(s, t), &smp.visible,
+                           ps.batch);
           }
           if (smp.level_stamp != level) {
             smp.level_stamp = level;
@@ -1078,6 +1131,21 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         continue;
       }
       batch.add(p.shadow_origin, target, mask, bit, &ws.tests[size_t(packet.point[k])]);
+    }
+  }
+
+  // What queue_sample does for `active`, with `lit` in place of the rays' answers (a position
+  // below a lane's horizon counts lit, as there).
+  void infer_sample(Workspace& ws, const Packet& packet, LaneMask active, LaneMask proven,
+                    Vec3 target, bool lit, LaneMask& mask) const {
+    mask |= LaneMask(active & proven);
+    active = LaneMask(active & ~proven);
+    for (int k = 0; k < packet.count; ++k) {
+      const LaneMask bit = LaneMask(1u << k);
+      if (!(active & bit)) continue;
+      const ShadingPoint& p = ws.point(packet.point[k]);
+      if (lit || dot(p.normal, target - p.position) <= 0) mask |= bit;
+      ++ws.counters.named[kRingInferred];
     }
   }
 

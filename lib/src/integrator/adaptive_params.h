@@ -123,6 +123,13 @@ struct AdaptiveParams : LightSelectionParams {
   /// neighbour's split there refines a lane's estimate for free (measured: from every split,
   /// 1.1-1.8x the error of none; from the third, 1.00-1.06x for 18-30% fewer tests).
   int edge_inference_depth = 3;
+  /// Ring inference: where block classification cannot decide a light for a block's interior,
+  /// its interior packets take a sample position every perimeter point saw lit (or dark)
+  /// without a ray; the block must be one smooth surface, as for classification. A shadow
+  /// that at that light position reaches none of the perimeter points and yet falls inside is
+  /// smaller than the block: the risk classification takes, per position instead of per light
+  /// (measured in docs/BENCHMARKS.md: 7-17% fewer tests, the same errors). Corner samples only.
+  bool ring_inference = true;
   /// Corner mode's guard against occluders thinner than a patch, which corners can miss: after
   /// the initial patches are classified, `complex_probes` scrambled-Sobol' probes of the light
   /// are traced from the packet's pivot. Where one disagrees with the patch it falls in, the
@@ -205,6 +212,9 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
                    "per lane, instead of a ray")
           .integer("edge_inference_depth", &P::edge_inference_depth, 1, 16,
                    "edge inference for splits this deep and deeper (1: every split; default 3)")
+          .boolean("ring_inference", &P::ring_inference,
+                   "a block's interior takes the sample positions its perimeter saw all lit or "
+                   "all dark without rays")
           .boolean("boundary_value", &P::boundary_value,
                    "boundary-value illumination of the inner 2x2 points of a 4x4 block")
           .integer("complex_samples", &P::complex_samples, 0, P::kMaxFallbackSamples,

@@ -16,6 +16,14 @@
 
 namespace penumbra::integrator {
 
+// The table slot of a light position (exact doubles: shared corners are equal keys).
+inline size_t position_hash(double s, double t) {
+  uint64_t ks, kt;
+  std::memcpy(&ks, &s, 8);
+  std::memcpy(&kt, &t, 8);
+  return size_t(mix64(ks ^ (kt * 0x9e3779b97f4a7c15ull)));
+}
+
 // Visibility of one light position from every lane of a packet.
 struct Sample {
   double s, t;
@@ -59,15 +67,11 @@ class SampleCache {
   }
   Sample& operator[](uint32_t i) { return samples_[i]; }
   const Sample& operator[](uint32_t i) const { return samples_[i]; }
+  uint32_t size() const { return uint32_t(samples_.size()); }
 
  private:
   static constexpr uint32_t kEmpty = ~0u;
-  static size_t hash(double s, double t) {
-    uint64_t ks, kt;
-    std::memcpy(&ks, &s, 8);
-    std::memcpy(&kt, &t, 8);
-    return size_t(mix64(ks ^ (kt * 0x9e3779b97f4a7c15ull)));
-  }
+  static size_t hash(double s, double t) { return position_hash(s, t); }
   void grow() {
     std::vector<uint32_t> old;
     old.swap(slots_);
