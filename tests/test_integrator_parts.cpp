@@ -168,7 +168,7 @@ TEST_CASE("a block's ring speaks for a position only where every perimeter point
       for (int i = 0; i < 200; ++i) {
         if (point == 2 && i % 10 == 0) continue;  // positions its packet never split to
         const bool lit = i % 3 != 0 || (i % 3 == 0 && point == 1 && i % 2 == 0);
-        ring.add(i / 23.0, (i % 23) / 23.0, lit);
+        ring.add(i / 23.0, (i % 23) / 23.0, 1, lit);
       }
     }
     CHECK(ring.counted() == 3);

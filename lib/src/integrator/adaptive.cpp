@@ -845,10 +845,11 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const LaneMask traced = LaneMask(ps.active & ~ps.proven);
     for (int k = 0; k < ps.n; ++k)
       if (ps.active >> k & 1) ring.count_point(!(traced >> k & 1));
+    const uint32_t points = uint32_t(__builtin_popcount(traced));
+    if (points == 0) return;
     for (uint32_t i = 0; i < ws.cache.size(); ++i) {
       const Sample& smp = ws.cache[i];
-      for (LaneMask m = traced; m; m &= LaneMask(m - 1))
-        ring.add(smp.s, smp.t, (smp.visible >> __builtin_ctz(m)) & 1);
+      ring.add(smp.s, smp.t, points, uint32_t(__builtin_popcount(smp.visible & traced)));
     }
   }
 

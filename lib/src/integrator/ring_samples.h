@@ -26,8 +26,8 @@ class RingSamples {
     points_ = proven_ = 0;
     usable_ = true;
   }
-  /// Adds a perimeter point's view of (s, t).
-  void add(double s, double t, bool lit) {
+  /// Adds what `points` perimeter points saw of (s, t), `lit` of them lit.
+  void add(double s, double t, uint32_t points, uint32_t lit) {
     if (2 * (entries_.size() + 1) > slots_.size()) grow();
     const size_t mask = slots_.size() - 1;
     for (size_t i = position_hash(s, t) & mask;; i = (i + 1) & mask) {
@@ -37,7 +37,7 @@ class RingSamples {
       }
       Entry& e = entries_[slots_[i]];
       if (e.s == s && e.t == t) {
-        ++e.points;
+        e.points += points;
         e.lit += lit;
         return;
       }
