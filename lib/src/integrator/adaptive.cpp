@@ -272,7 +272,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     // Per light of the chunk, what a block's perimeter saw (ring_inference): recorded while
     // the perimeter is solved, read while its interior is.
     std::vector<RingSamples> ring;
-    enum class Ring { off, recording, reading } ring_mode = Ring::off;
+    std::vector<RingSamples>* ring_recording = nullptr;      // the tables packets write, if any
+    const std::vector<RingSamples>* ring_reading = nullptr;  // ... and those they read
     std::vector<const ShadingPoint*> shaft_points;  // a region's unsolved points, for its shaft
     std::vector<backend::TriangleList> shaft_candidates;  // per level of the descent
     Shaft shaft;                                          // reused: keeps its storage
@@ -453,24 +454,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     // Which lights the perimeter decides for the interior.
     const bool smooth = block_is_one_smooth_surface(ws, bx, by, w, h);
     const bool ring = smooth && params_.ring_inference;
-    std::vector<uint32_t> ring_points;  // per light, the perimeter points it is solved for
-    if (ring) {
-      ws.ring.resize(ws.end - ws.first);
-      ring_points.assign(ws.end - ws.first, 0);
-      for (size_t l = ws.first; l < ws.end; ++l) {
-        ws.ring[l - ws.first].clear();
-        for (int p : perimeter)
-          ring_points[l - ws.first] += ws.point(p).valid && !ws.result(p, l).solved;
-      }
-      ws.ring_mode = Workspace::Ring::recording;
-    }
-    solve_points(ws, perimeter, all_lights);
-    ws.ring_mode = Workspace::Ring::off;
-    if (ring)
-      for (size_t l = ws.first; l < ws.end; ++l)
-        // A point solved some other way (its light below the horizon) leaves a gap.
-        if (ws.ring[l - ws.first].counted() != ring_points[l - ws.first])
-          ws.ring[l - ws.first].spoil();
+    solve_ring(ws, perimeter, all_lights, ring ? &ws.ring : nullptr);
 
     std::vector<bool> interior_lights(L, true);
     std::vector<Status> decided(L, Status::none);
@@ -525,11 +509,35 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       }
     if (!any_to_solve) return;
     // The rest of the interior, as 4x4 packets.
-    if (ring) ws.ring_mode = Workspace::Ring::reading;
+    ws.ring_reading = ring ? &ws.ring : nullptr;
     for (int y = by; y < by + h; y += 4)
       for (int x = bx; x < bx + w; x += 4)
         solve_4x4(ws, x, y, std::min(4, bx + w - x), std::min(4, by + h - y), interior_lights);
-    ws.ring_mode = Workspace::Ring::off;
+    ws.ring_reading = nullptr;
+  }
+
+  // Solves a block's perimeter for `lights`, writing what its points saw into `record` when
+  // given (ring inference).
+  void solve_ring(Workspace& ws, const std::vector<int>& points, const std::vector<bool>& lights,
+                  std::vector<RingSamples>* record) const {
+    std::vector<uint32_t> expected;  // per light, the points it is solved for
+    if (record) {
+      record->resize(ws.end - ws.first);
+      expected.assign(ws.end - ws.first, 0);
+      for (size_t l = ws.first; l < ws.end; ++l) {
+        (*record)[l - ws.first].clear();
+        for (int p : points)
+          expected[l - ws.first] += lights[l] && ws.point(p).valid && !ws.result(p, l).solved;
+      }
+    }
+    ws.ring_recording = record;
+    solve_points(ws, points, lights);
+    ws.ring_recording = nullptr;
+    if (record)
+      for (size_t l = ws.first; l < ws.end; ++l)
+        // A point solved some other way (its light below the horizon) leaves a gap.
+        if ((*record)[l - ws.first].counted() != expected[l - ws.first])
+          (*record)[l - ws.first].spoil();
   }
 
   // A 4x4 (or smaller) packet: solved directly, or boundary first and the inner 2x2 by
@@ -678,7 +686,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         r.status = r.total > 0 ? Status::lit : Status::none;
         r.noise = 0;
         r.solved = true;
-        if (ws.ring_mode == Workspace::Ring::recording) ws.ring[l - ws.first].count_point(true);
+        if (ws.ring_recording) (*ws.ring_recording)[l - ws.first].count_point(true);
       }
       return;
     }
@@ -821,7 +829,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           ps.params->complex_probes > 0 && probe_disagreements(ws, ps)) {
         ws.counters.named[kTestsProbes] += tests - before_probes;
         for (int k = 0; k < ps.n; ++k) solve_complex(ws, packet.point[k], l, ps.total[k]);
-        if (ws.ring_mode == Workspace::Ring::recording) ws.ring[l - ws.first].spoil();
+        if (ws.ring_recording) (*ws.ring_recording)[l - ws.first].spoil();
         return;
       }
       ws.counters.named[kTestsProbes] += tests - before_probes;
@@ -829,18 +837,18 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       if (ps.corner) corner_noise(ws, ps, distinct, level_noise);
       if (!classify_level(ws, ps, level_noise)) {
         for (int k = 0; k < ps.n; ++k) solve_complex(ws, packet.point[k], l, ps.total[k]);
-        if (ws.ring_mode == Workspace::Ring::recording) ws.ring[l - ws.first].spoil();
+        if (ws.ring_recording) (*ws.ring_recording)[l - ws.first].spoil();
         return;
       }
       std::swap(ws.level, ws.next);
     }
-    if (ws.ring_mode == Workspace::Ring::recording) record_ring(ws, ps);
+    if (ws.ring_recording) record_ring(ws, ps);
     finish_packet(ws, ps, true);
   }
 
   // A perimeter packet's samples into its block's ring (every lane is a perimeter point).
   void record_ring(Workspace& ws, const PacketSolve& ps) const {
-    RingSamples& ring = ws.ring[ps.l - ws.first];
+    RingSamples& ring = (*ws.ring_recording)[ps.l - ws.first];
     if (!ps.corner) return ring.spoil();  // jittered samples are the packet's own
     const LaneMask traced = LaneMask(ps.active & ~ps.proven);
     for (int k = 0; k < ps.n; ++k)
@@ -953,7 +961,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     // An interior packet of a block whose perimeter agreed on some positions (corner samples:
     // the perimeter's positions are these).
     const RingSamples* ring =
-        ws.ring_mode == Workspace::Ring::reading && ps.corner ? &ws.ring[ps.l - ws.first] : nullptr;
+        ws.ring_reading && ps.corner ? &(*ws.ring_reading)[ps.l - ws.first] : nullptr;
     for (size_t pi = 0; pi < ws.level.size(); ++pi) {
       const Patch& patch = ws.level[pi];
       for (int b = 0; b < (light.is_area() ? ps.lattice : 1); ++b)
