@@ -128,7 +128,8 @@ struct AdaptiveParams : LightSelectionParams {
   /// without a ray; the block must be one smooth surface, as for classification. A shadow
   /// that at that light position reaches none of the perimeter points and yet falls inside is
   /// smaller than the block: the risk classification takes, per position instead of per light
-  /// (measured in docs/BENCHMARKS.md: 7-17% fewer tests, the same errors). Corner samples only.
+  /// (measured in docs/BENCHMARKS.md: 11-24% fewer tests on soft shadows, the same errors). Corner
+  /// samples only.
   bool ring_inference = true;
   /// Corner mode's guard against occluders thinner than a patch, which corners can miss: after
   /// the initial patches are classified, `complex_probes` scrambled-Sobol' probes of the light
@@ -164,8 +165,8 @@ struct AdaptiveParams : LightSelectionParams {
   /// crowded 8x8 regions try their 4x4 blocks, from 16 crowded 4x4 blocks their points. More
   /// effort proves more points lit for more shaft tests, and the rays it saves are the cheapest
   /// there are (unblocked): by time 1 pays best, by tests the most (measured in
-  /// docs/BENCHMARKS.md: at 16 the dragon's lit pixels cost 0.65 tests instead of 3.49, and
-  /// the render 1.36x the time).
+  /// docs/BENCHMARKS.md: at 16 the dragon's lit pixels cost 0.61 tests instead of 3.33, and
+  /// the render 1.37x the time).
   int shaft_effort = 0;
   /// By time without a budget, by tests with one (a budget counts tests: a proof frees them for
   /// the penumbra).
