@@ -520,24 +520,20 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   // given (ring inference).
   void solve_ring(Workspace& ws, const std::vector<int>& points, const std::vector<bool>& lights,
                   std::vector<RingSamples>* record) const {
-    std::vector<uint32_t> expected;  // per light, the points it is solved for
+    uint32_t valid = 0;
+    for (int p : points) valid += ws.point(p).valid;
     if (record) {
       record->resize(ws.end - ws.first);
-      expected.assign(ws.end - ws.first, 0);
-      for (size_t l = ws.first; l < ws.end; ++l) {
-        (*record)[l - ws.first].clear();
-        for (int p : points)
-          expected[l - ws.first] += lights[l] && ws.point(p).valid && !ws.result(p, l).solved;
-      }
+      for (RingSamples& ring : *record) ring.clear();
     }
     ws.ring_recording = record;
     solve_points(ws, points, lights);
     ws.ring_recording = nullptr;
     if (record)
       for (size_t l = ws.first; l < ws.end; ++l)
-        // A point solved some other way (its light below the horizon) leaves a gap.
-        if ((*record)[l - ws.first].counted() != expected[l - ws.first])
-          (*record)[l - ws.first].spoil();
+        // Every point of the ring must speak: one that was not traced for the light (below its
+        // horizon, or the light a minor one of its selection) is a gap a shadow may pass.
+        if ((*record)[l - ws.first].counted() != valid) (*record)[l - ws.first].spoil();
   }
 
   // A 4x4 (or smaller) packet: solved directly, or boundary first and the inner 2x2 by
