@@ -109,5 +109,6 @@ TEST_CASE("work beyond the limits is refused before it allocates", "[robustness]
   p.settings.type = "brute";
   p.settings.set("light_samples", 1000);
   p.limits.max_samples_per_pixel = 999;
-  CHECK_THROWS_WITH(render(scene, p), Catch::Contains("light_samples: value 1000 is above the limit of 999"));
+  CHECK_THROWS_WITH(render(scene, p),
+                    Catch::Contains("light_samples: value 1000 is above the limit of 999"));
 }
