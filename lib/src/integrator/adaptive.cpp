@@ -969,13 +969,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           Sample& smp = ws.cache[index];
           if (is_new) {
             const LaneMask trace = infer_from_edge(ws, ps, patch, s, t, smp.visible);
-            const int agreed = ring ? ring->agreed(key[0], key[1]) : -1;
-            if (agreed >= 0)
-              infer_sample(ws, *ps.packet, trace, ps.proven, light.point(s, t), agreed == 1,
-                           smp.visible);
-            else
-              queue_sample(ws, *ps.packet, trace, ps.proven, light.point(s, t), &smp.visible,
-                           ps.batch);
+            // Asked only where a lane still needs a ray (edge inference may have answered all).
+            const int known = ring && trace ? ring->agreed(key[0], key[1]) : -1;
+            queue_sample(ws, *ps.packet, trace, ps.proven, light.point(s, t), &smp.visible,
+                         ps.batch, known);
           }
           if (smp.level_stamp != level) {
             smp.level_stamp = level;
@@ -1122,35 +1119,25 @@ class AdaptiveEstimator final : public DirectLightEstimator {
 
   // Rays from every active lane to light point `target`. Lanes that see it below their horizon
   // count it visible: the closed forms already clipped that part away (counting it occluded
-  // darkens grazing points).
+  // darkens grazing points). `known` (ring inference: 1 lit, 0 dark) answers for the lanes in
+  // place of rays; -1 traces them.
   void queue_sample(Workspace& ws, const Packet& packet, LaneMask active, LaneMask proven,
-                    Vec3 target, LaneMask* mask, RayBatch& batch) const {
+                    Vec3 target, LaneMask* mask, RayBatch& batch, int known = -1) const {
     *mask |= LaneMask(active & proven);
     active = LaneMask(active & ~proven);
     for (int k = 0; k < packet.count; ++k) {
       const LaneMask bit = LaneMask(1u << k);
       if (!(active & bit)) continue;
       const ShadingPoint& p = ws.point(packet.point[k]);
-      if (dot(p.normal, target - p.position) <= 0) {
+      const bool below = dot(p.normal, target - p.position) <= 0;
+      if (known >= 0) {
+        if (known == 1 || below) *mask |= bit;
+        ++ws.counters.named[kRingInferred];
+      } else if (below) {
         *mask |= bit;
-        continue;
+      } else {
+        batch.add(p.shadow_origin, target, mask, bit, &ws.tests[size_t(packet.point[k])]);
       }
-      batch.add(p.shadow_origin, target, mask, bit, &ws.tests[size_t(packet.point[k])]);
-    }
-  }
-
-  // What queue_sample does for `active`, with `lit` in place of the rays' answers (a position
-  // below a lane's horizon counts lit, as there).
-  void infer_sample(Workspace& ws, const Packet& packet, LaneMask active, LaneMask proven,
-                    Vec3 target, bool lit, LaneMask& mask) const {
-    mask |= LaneMask(active & proven);
-    active = LaneMask(active & ~proven);
-    for (int k = 0; k < packet.count; ++k) {
-      const LaneMask bit = LaneMask(1u << k);
-      if (!(active & bit)) continue;
-      const ShadingPoint& p = ws.point(packet.point[k]);
-      if (lit || dot(p.normal, target - p.position) <= 0) mask |= bit;
-      ++ws.counters.named[kRingInferred];
     }
   }
 
