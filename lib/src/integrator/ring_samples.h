@@ -5,9 +5,7 @@
 // without a ray (AdaptiveParams::ring_inference). Positions are exact doubles on the lattice of
 // the initial patches and their midpoint splits, which every packet of the block shares.
 
-#include <algorithm>
 #include <cstdint>
-#include <vector>
 
 #include "sample_cache.h"
 
@@ -15,33 +13,16 @@ namespace penumbra::integrator {
 
 class RingSamples {
  public:
-  struct Entry {
-    double s = 0, t = 0;
-    uint32_t points = 0;  // perimeter points that have the position
-    uint32_t lit = 0;     // ... and saw it lit
-  };
   void clear() {
-    entries_.clear();
-    std::fill(slots_.begin(), slots_.end(), kEmpty);
+    table_.clear();
     points_ = proven_ = 0;
     usable_ = true;
   }
   /// Adds what `points` perimeter points saw of (s, t), `lit` of them lit.
   void add(double s, double t, uint32_t points, uint32_t lit) {
-    if (2 * (entries_.size() + 1) > slots_.size()) grow();
-    const size_t mask = slots_.size() - 1;
-    for (size_t i = position_hash(s, t) & mask;; i = (i + 1) & mask) {
-      if (slots_[i] == kEmpty) {
-        slots_[i] = uint32_t(entries_.size());
-        entries_.push_back({s, t, 0, 0});
-      }
-      Entry& e = entries_[slots_[i]];
-      if (e.s == s && e.t == t) {
-        e.points += points;
-        e.lit += lit;
-        return;
-      }
-    }
+    Entry& e = table_[table_.find_or_add(s, t).first];
+    e.points += points;
+    e.lit += lit;
   }
   /// A perimeter point that traced the light (`proven`: lit at every position, no samples).
   void count_point(bool proven) { ++(proven ? proven_ : points_); }
@@ -53,31 +34,22 @@ class RingSamples {
 
   /// Lit (1) or dark (0) where every perimeter point saw (s, t) so; -1 otherwise.
   int agreed(double s, double t) const {
-    if (!usable_ || points_ == 0 || slots_.empty()) return -1;
-    const size_t mask = slots_.size() - 1;
-    for (size_t i = position_hash(s, t) & mask;; i = (i + 1) & mask) {
-      if (slots_[i] == kEmpty) return -1;
-      const Entry& e = entries_[slots_[i]];
-      if (e.s != s || e.t != t) continue;
-      if (e.points != points_) return -1;
-      if (e.lit == points_) return 1;
-      return e.lit == 0 && proven_ == 0 ? 0 : -1;
-    }
+    if (!usable_ || points_ == 0) return -1;
+    const int64_t i = table_.find(s, t);
+    if (i < 0) return -1;
+    const Entry& e = table_[uint32_t(i)];
+    if (e.points != points_) return -1;
+    if (e.lit == points_) return 1;
+    return e.lit == 0 && proven_ == 0 ? 0 : -1;
   }
 
  private:
-  static constexpr uint32_t kEmpty = ~0u;
-  void grow() {
-    slots_.assign(std::max<size_t>(64, 2 * slots_.size()), kEmpty);
-    const size_t mask = slots_.size() - 1;
-    for (uint32_t idx = 0; idx < entries_.size(); ++idx) {
-      size_t i = position_hash(entries_[idx].s, entries_[idx].t) & mask;
-      while (slots_[i] != kEmpty) i = (i + 1) & mask;
-      slots_[i] = idx;
-    }
-  }
-  std::vector<uint32_t> slots_;
-  std::vector<Entry> entries_;
+  struct Entry {
+    double s = 0, t = 0;
+    uint32_t points = 0;  // perimeter points that have the position
+    uint32_t lit = 0;     // ... and saw it lit
+  };
+  PositionTable<Entry> table_;
   uint32_t points_ = 0, proven_ = 0;
   bool usable_ = true;
 };
