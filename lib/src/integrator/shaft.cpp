@@ -22,7 +22,7 @@ Shaft::Shaft(const std::vector<const ShadingPoint*>& points, const std::vector<V
 
 void Shaft::reset(const std::vector<const ShadingPoint*>& points,
                   const std::vector<Vec3>& light_hull) {
-  planes_.clear(), receivers_.clear(), hull_.clear();
+  planes_.clear(), receivers_.clear(), hull_.clear(), apex_light_.clear();
   Bounds3 receivers, light;
   for (const ShadingPoint* p : points)
     receivers.extend(p->position), receivers.extend(p->shadow_origin);
@@ -47,7 +47,6 @@ void Shaft::reset(const std::vector<const ShadingPoint*>& points,
   static constexpr int kBoxEdges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
                                            {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   const bool one = points.size() == 1;
-  apex_ = one;
   if (one)
     hull_.push_back(points[0]->shadow_origin);
   else
@@ -57,6 +56,8 @@ void Shaft::reset(const std::vector<const ShadingPoint*>& points,
                        i & 4 ? receivers.hi.z : receivers.lo.z});
   const size_t corners = hull_.size();
   hull_.insert(hull_.end(), light_hull.begin(), light_hull.end());
+  if (one)  // once here, not for every triangle tested
+    for (size_t h = 1; h < hull_.size(); ++h) apex_light_.push_back(hull_[h] - hull_[0]);
   auto candidate = [&](Vec3 p, Vec3 q, Vec3 r) {
     const Vec3 u = q - p, v = r - p;
     Vec3 n = cross(u, v);
@@ -208,14 +209,14 @@ bool Shaft::may_block(Vec3 a, Vec3 b, Vec3 c) const {
   if (above || below) return false;
   // One receiver: a plane through its ray origin and an edge of the triangle, the light wholly
   // beyond it and the triangle's third corner not (every ray leaves the plane at its origin).
-  if (!apex_) return true;
+  if (apex_light_.empty()) return true;
   const Vec3 o = hull_[0];
   for (int e = 0; e < 3; ++e) {
     const Vec3 m = cross(v[e] - o, v[(e + 1) % 3] - o);
     const float side = dot(m, v[(e + 2) % 3] - o), edge_margin = pad_ * length(m);
     float lo = INFINITY, hi = -INFINITY;
-    for (size_t h = 1; h < hull_.size(); ++h) {
-      const float s = dot(m, hull_[h] - o);
+    for (Vec3 x : apex_light_) {
+      const float s = dot(m, x);
       lo = std::min(lo, s), hi = std::max(hi, s);
     }
     if ((side >= 0 && hi < -edge_margin) || (side <= 0 && lo > edge_margin)) return false;
@@ -235,7 +236,8 @@ void Shaft::which_may_block(const backend::TriangleSpan& span, uint8_t* may) con
   data.hull = reinterpret_cast<const float*>(hull_.data());
   data.hull_count = hull_.size();
   data.pad = pad_;
-  data.apex = apex_;
+  data.apex_light = reinterpret_cast<const float*>(apex_light_.data());
+  data.apex_light_count = apex_light_.size();
   shaft_which_may_block(data, span, may);
 }
 

@@ -62,7 +62,8 @@ class Shaft final : public backend::RegionQuery {
   // One receiver: hull_[0] is its shadow-ray origin, the apex of every ray, and a plane through
   // it and a triangle's edge with the light wholly on the other side separates the two (the
   // central projection's own test: the triangle's shadow on the light's plane misses the light).
-  bool apex_ = false;
+  // The light's corners relative to that apex; empty for more receivers.
+  std::vector<Vec3> apex_light_;
   std::vector<Plane> planes_;
   std::vector<Receiver> receivers_;
 };

@@ -80,7 +80,7 @@ void WhichMayBlock(const ShaftTestData& s, const backend::TriangleSpan& span, ui
     }
     cull = hn::Or(cull, hn::Or(above, under));
     // One receiver: the planes through its ray origin and each edge of the triangle.
-    if (s.apex) {
+    if (s.apex_light_count > 0) {
       const V ox = hn::Set(d, s.hull[0]), oy = hn::Set(d, s.hull[1]), oz = hn::Set(d, s.hull[2]);
       const V px[3] = {hn::Sub(ax, ox), hn::Sub(bx, ox), hn::Sub(cx, ox)};
       const V py[3] = {hn::Sub(ay, oy), hn::Sub(by, oy), hn::Sub(cy, oy)};
@@ -93,10 +93,9 @@ void WhichMayBlock(const ShaftTestData& s, const backend::TriangleSpan& span, ui
         const V side = dot(mx, my, mz, px[g], py[g], pz[g]);
         const V edge_margin = hn::Mul(hn::Set(d, s.pad), hn::Sqrt(dot(mx, my, mz, mx, my, mz)));
         V lo = hn::Set(d, INFINITY), hi = hn::Set(d, -INFINITY);
-        for (size_t h = 1; h < s.hull_count; ++h) {
-          const float* x = s.hull + 3 * h;
-          const V side_h = dot(mx, my, mz, hn::Set(d, x[0] - s.hull[0]),
-                               hn::Set(d, x[1] - s.hull[1]), hn::Set(d, x[2] - s.hull[2]));
+        for (size_t h = 0; h < s.apex_light_count; ++h) {
+          const float* x = s.apex_light + 3 * h;
+          const V side_h = dot(mx, my, mz, hn::Set(d, x[0]), hn::Set(d, x[1]), hn::Set(d, x[2]));
           lo = hn::Min(lo, side_h), hi = hn::Max(hi, side_h);
         }
         const auto beyond = hn::And(hn::Ge(side, hn::Zero(d)), hn::Lt(hi, hn::Neg(edge_margin)));

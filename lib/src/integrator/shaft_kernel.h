@@ -19,8 +19,11 @@ struct ShaftTestData {
   size_t receiver_count = 0;
   const float* hull = nullptr;  // x, y, z each: the shaft's corners
   size_t hull_count = 0;
-  float pad = 0;      // the margin a triangle's own plane keeps from the corners, per unit of |n|
-  bool apex = false;  // hull[0] is the one receiver's ray origin, the rest the light's corners
+  float pad = 0;  // the margin a triangle's own plane keeps from the corners, per unit of |n|
+  // One receiver: the light's corners relative to its ray origin, hull[0] (x, y, z each);
+  // none for more receivers.
+  const float* apex_light = nullptr;
+  size_t apex_light_count = 0;
 };
 
 /// may[i] = whether triangle i of `span` may block a ray of the shaft: Shaft::may_block's
