@@ -33,6 +33,7 @@ add_library(penumbra_scene
   src/geometry/mesh_io.cpp
   src/geometry/readable_copy.cpp
   src/geometry/mesh_readers.cpp
+  src/metrics/flip.cpp
   src/metrics/metrics.cpp
   src/scene/bare_mesh_scene.cpp
   src/scene/json_scene.cpp

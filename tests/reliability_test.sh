@@ -216,6 +216,22 @@ compare_exit "C3 different sizes" 3 lighter.exr ref.exr
 compare_exit "C4 a missing file" 4 lighter.exr missing.exr
 for bad in 0 -1 nan; do compare_exit "C5 --heatmap-max $bad" 4 lighter.exr grey.exr --heatmap-max=$bad; done
 compare_exit "C5 --heatmap x.jpg" 4 lighter.exr grey.exr --heatmap x.jpg
+# FLIP: a verdict on it, its report and heatmap, PNG inputs, and its options checked.
+compare_exit "C7 FLIP of an image with itself passes --fail 0" 0 grey.exr grey.exr --metric flip --fail 0
+compare_exit "C7 FLIP above --fail" 2 lighter.exr grey.exr --metric flip --fail 0.001
+grep -q "HDR-FLIP" stdout && grep -q "penumbra FLIP" stdout && pass || fail "C7: no FLIP report: $(cat stdout)"
+compare_exit "C7 LDR-FLIP, JSON" 0 lighter.exr grey.exr --flip ldr --json
+grep -q '"flip":{' stdout && grep -q '"mode":"ldr"' stdout && pass || fail "C7: no FLIP in the JSON: $(cat stdout)"
+compare_exit "C7 the FLIP map" 0 lighter.exr grey.exr --metric flip --heatmap flipmap.png
+[ -s flipmap.png ] && pass || fail "C7: no FLIP heatmap"
+compare_exit "C7 PNG inputs" 0 flipmap.png flipmap.png --flip ldr --fail 0
+compare_exit "C8 --flip sideways" 4 lighter.exr grey.exr --flip sideways
+compare_exit "C8 --ppd 0" 4 lighter.exr grey.exr --ppd 0
+compare_exit "C8 --ppd with --screen-width" 4 lighter.exr grey.exr --ppd 30 --screen-width 1
+compare_exit "C8 --tone-mapper with LDR" 4 lighter.exr grey.exr --flip ldr --tone-mapper aces
+compare_exit "C8 --stop-exposure below --start-exposure" 4 lighter.exr grey.exr --start-exposure 2 --stop-exposure 1
+compare_exit "C8 flip-penumbra without a mask" 2 lighter.exr grey.exr --metric flip-penumbra --fail 1
+grep -q "no penumbra mask for --metric flip-penumbra" stdout && pass || fail "C8: the missing mask is not said: $(cat stdout)"
 "$bin" render "$bunny" -o ref8.exr --width 8 --height 8 -q >/dev/null
 compare_exit "C6 a mask of the wrong size" 4 ref8.exr ref8.exr --penumbra-from ref.exr
 grep -q "penumbra compare: ref.exr: is 16x16, but the images are 8x8" stderr && pass \

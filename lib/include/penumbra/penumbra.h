@@ -5,6 +5,7 @@
 #include "penumbra/atomic_file.h"
 #include "penumbra/camera.h"
 #include "penumbra/error.h"
+#include "penumbra/flip.h"
 #include "penumbra/image.h"
 #include "penumbra/irradiance.h"
 #include "penumbra/light.h"
