@@ -48,7 +48,9 @@ std::optional<double> measure(const ImageMetrics& m, const std::optional<FlipRes
   return m.penumbra_relative_rmse;
 }
 
-const char* flip_name(const FlipOptions& o) { return o.mode == FlipMode::hdr ? "HDR-FLIP" : "LDR-FLIP"; }
+const char* flip_name(const FlipOptions& o) {
+  return o.mode == FlipMode::hdr ? "HDR-FLIP" : "LDR-FLIP";
+}
 
 // pass, warn or fail. A test with NaN or infinite pixels fails whatever the thresholds: a render
 // that produced them is broken, and they are left out of the numbers.
@@ -98,13 +100,15 @@ nlohmann::json flip_json(const FlipResult& f, const FlipOptions& o) {
                       {"penumbra_pixels", f.penumbra_pixels},
                       {"pixels_per_degree", o.pixels_per_degree}};
   if (o.mode == FlipMode::hdr)
-    j["exposures"] = {{"start", f.start_exposure}, {"stop", f.stop_exposure}, {"count", f.exposures}};
+    j["exposures"] = {
+        {"start", f.start_exposure}, {"stop", f.stop_exposure}, {"count", f.exposures}};
   return j;
 }
 
 void print_flip(FILE* out, const FlipResult& f, const FlipOptions& o) {
-  std::fprintf(out, "%-15s %.6f (weighted quartiles %.4f %.4f %.4f; %.1f pixels/degree", flip_name(o),
-               f.mean, f.weighted_q1, f.weighted_median, f.weighted_q3, o.pixels_per_degree);
+  std::fprintf(out, "%-15s %.6f (weighted quartiles %.4f %.4f %.4f; %.1f pixels/degree",
+               flip_name(o), f.mean, f.weighted_q1, f.weighted_median, f.weighted_q3,
+               o.pixels_per_degree);
   if (o.mode == FlipMode::hdr)
     std::fprintf(out, "; %d exposures %+.2f to %+.2f", f.exposures, f.start_exposure,
                  f.stop_exposure);
@@ -157,8 +161,14 @@ void print_metrics(FILE* out, const ImageMetrics& m, const std::optional<FlipRes
 
 // FLIP's options; an error message when one is out of range.
 std::optional<std::string> parse_flip_options(const po::variables_map& vm, CompareOptions& o) {
-  const char* flags[] = {"flip",        "ppd",          "screen-distance", "screen-width",
-                         "screen-resolution", "tone-mapper", "start-exposure", "stop-exposure",
+  const char* flags[] = {"flip",
+                         "ppd",
+                         "screen-distance",
+                         "screen-width",
+                         "screen-resolution",
+                         "tone-mapper",
+                         "start-exposure",
+                         "stop-exposure",
                          "exposure"};
   bool any = is_flip_metric(o.metric);
   for (const char* f : flags) any = any || vm.count(f);
@@ -171,8 +181,7 @@ std::optional<std::string> parse_flip_options(const po::variables_map& vm, Compa
   }
   const bool screen =
       vm.count("screen-distance") || vm.count("screen-width") || vm.count("screen-resolution");
-  if (vm.count("ppd") && screen)
-    return std::string("--ppd and --screen-* say the same: give one");
+  if (vm.count("ppd") && screen) return std::string("--ppd and --screen-* say the same: give one");
   auto positive = [&](const char* name, double fallback, double& out) -> bool {
     out = vm.count(name) ? vm[name].as<double>() : fallback;
     return out > 0 && std::isfinite(out);
@@ -188,10 +197,14 @@ std::optional<std::string> parse_flip_options(const po::variables_map& vm, Compa
     return std::string("FLIP's pixels per degree must be in (0, 1000]");
   if (vm.count("tone-mapper")) {
     const std::string t = vm["tone-mapper"].as<std::string>();
-    if (t == "aces") f.tone_mapper = FlipToneMapper::aces;
-    else if (t == "reinhard") f.tone_mapper = FlipToneMapper::reinhard;
-    else if (t == "hable") f.tone_mapper = FlipToneMapper::hable;
-    else return "--tone-mapper must be aces, reinhard or hable, not '" + t + "'";
+    if (t == "aces")
+      f.tone_mapper = FlipToneMapper::aces;
+    else if (t == "reinhard")
+      f.tone_mapper = FlipToneMapper::reinhard;
+    else if (t == "hable")
+      f.tone_mapper = FlipToneMapper::hable;
+    else
+      return "--tone-mapper must be aces, reinhard or hable, not '" + t + "'";
   }
   for (auto [name, slot] : {std::pair{"start-exposure", &f.start_exposure},
                             std::pair{"stop-exposure", &f.stop_exposure}})

@@ -73,7 +73,9 @@ V3 lab_hunt(V3 rgb) {
   double L = 116 * fy - 16;
   return {L, 0.01 * L * 500 * (fx - fy), 0.01 * L * 200 * (fy - fz)};
 }
-double hyab_distance(V3 a, V3 b) { return std::fabs(a.x - b.x) + std::hypot(a.y - b.y, a.z - b.z); }
+double hyab_distance(V3 a, V3 b) {
+  return std::fabs(a.x - b.x) + std::hypot(a.y - b.y, a.z - b.z);
+}
 
 using Kernel = std::vector<std::vector<double>>;  // [dy][dx], centred
 Kernel csf_kernel(double a1, double b1, double a2, double b2, int r, double ppd) {
@@ -166,10 +168,10 @@ std::vector<double> direct_ldr_flip(const Image& test, const Image& reference, d
     double e = std::pow(hyab_distance(t.lab[i], f.lab[i]), 0.7);
     double c = e < 0.4 * cmax ? 0.95 / (0.4 * cmax) * e
                               : 0.95 + (e - 0.4 * cmax) / (cmax - 0.4 * cmax) * 0.05;
-    double df = std::pow(
-        std::max(std::fabs(t.edge[i] - f.edge[i]), std::fabs(t.point[i] - f.point[i])) /
-            std::sqrt(2.0),
-        0.5);
+    double df =
+        std::pow(std::max(std::fabs(t.edge[i] - f.edge[i]), std::fabs(t.point[i] - f.point[i])) /
+                     std::sqrt(2.0),
+                 0.5);
     out[i] = std::pow(std::min(c, 1.0), 1 - df);
   }
   return out;
@@ -241,7 +243,7 @@ TEST_CASE("FLIP weighs a one-pixel edge error above the same energy as smooth no
   const FlipResult line_flip = flip(line, reference, ldr());
   const FlipResult smooth_flip = flip(smooth, reference, ldr());
   INFO("weighted medians: line " << line_flip.weighted_median << ", smooth "
-                                   << smooth_flip.weighted_median);
+                                 << smooth_flip.weighted_median);
   // The smooth error covers 64 times the pixels, so its mean is larger; where the error lies
   // (the weighted median), the line's is seen as the larger difference (measured 0.178 and
   // 0.116), and its brightest pixel too.
@@ -293,7 +295,7 @@ TEST_CASE("FLIP pools the penumbra and leaves out non-finite pixels", "[flip]") 
   std::vector<float> mask(size_t(w * h), 1.0f);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w / 2; ++x) {
-      mask[size_t(y * w + x)] = 0.5f;                          // left half: penumbra
+      mask[size_t(y * w + x)] = 0.5f;                                     // left half: penumbra
       test.find("R")->values[size_t(y * w + x)] = (x % 2) ? 0.8f : 0.2f;  // with an error
     }
   test.find("G")->values[size_t(w * h - 1)] = std::numeric_limits<float>::quiet_NaN();

@@ -24,9 +24,10 @@ struct Rgb3 {
 };
 
 // Linear Rec.709 / sRGB primaries to CIE XYZ (D65), and back.
-constexpr double kToXyz[3][3] = {{10135552.0 / 24577794, 8788810.0 / 24577794, 4435075.0 / 24577794},
-                                 {2613072.0 / 12288897, 8788810.0 / 12288897, 887015.0 / 12288897},
-                                 {1425312.0 / 73733382, 8788810.0 / 73733382, 70074185.0 / 73733382}};
+constexpr double kToXyz[3][3] = {
+    {10135552.0 / 24577794, 8788810.0 / 24577794, 4435075.0 / 24577794},
+    {2613072.0 / 12288897, 8788810.0 / 12288897, 887015.0 / 12288897},
+    {1425312.0 / 73733382, 8788810.0 / 73733382, 70074185.0 / 73733382}};
 constexpr double kWhite[3] = {0.950428545, 1.0, 1.088900371};  // D65, Y = 1
 
 Rgb3 to_xyz(Rgb3 c) {
@@ -83,8 +84,7 @@ double hyab(Rgb3 a, Rgb3 b) {
 
 // The largest colour difference, green against blue, raised to q_c.
 double max_colour_difference() {
-  static const double cmax =
-      std::pow(hyab(hunt_lab({0, 1, 0}), hunt_lab({0, 0, 1})), kQc);
+  static const double cmax = std::pow(hyab(hunt_lab({0, 1, 0}), hunt_lab({0, 0, 1})), kQc);
   return cmax;
 }
 
@@ -99,7 +99,8 @@ void convolve(const Plane& in, Plane& out, int w, int h, const std::vector<float
       const float* line = &in[size_t(y) * w];
       for (int x = 0; x < w; ++x) {
         float sum = 0;
-        for (int k = -r; k <= r; ++k) sum += kernel[size_t(k + r)] * line[std::clamp(x + k, 0, w - 1)];
+        for (int k = -r; k <= r; ++k)
+          sum += kernel[size_t(k + r)] * line[std::clamp(x + k, 0, w - 1)];
         out[size_t(y) * w + x] = sum;
       }
     }
@@ -296,7 +297,9 @@ double tone_inverse(const std::array<double, 6>& k, double t) {
   return -0.5 * c0 + std::sqrt(0.25 * c0 * c0 - c1);
 }
 
-double luminance_of(double r, double g, double b) { return 0.2126 * r + 0.7152 * g + 0.0722 * b; }
+double luminance_of(double r, double g, double b) {
+  return 0.2126 * r + 0.7152 * g + 0.0722 * b;
+}
 
 // The weighted percentile: the value below which `q` of the total error lies.
 double weighted_percentile(const std::vector<float>& sorted, double total, double q) {
