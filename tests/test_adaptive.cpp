@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "ground_scene.h"
@@ -515,4 +516,53 @@ TEST_CASE("in tolerance mode the thin-occluder fallback follows the tolerance to
   CHECK_THROWS_AS(
       render_with(scene, [](auto& s) { s.set("complex_samples", P::kMaxFallbackSamples + 1); }),
       InputError);
+}
+
+TEST_CASE("leaf dither turns a straight shadow edge's bands into unbiased noise", "[adaptive]") {
+  // The half-plane x < 0 at height 1 under the rect: a ground point at x sees the part of the
+  // light with light x >= -2x, a rectangle, so every pixel has an exact answer. Without dither
+  // a mixed leaf's share is its corners' quarter steps, the same along the edge (image columns):
+  // bands. With it each point's own sample makes the error its own.
+  const Scene scene = ground_scene(kRect, {test::half_plane_occluder()});
+  const Camera& cam = scene.camera;
+  std::vector<double> exact(size_t(cam.width) * size_t(cam.height));
+  std::vector<bool> penumbra(exact.size());
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const Vec3 p = ground_point(cam, x, y);
+      const float x0 = std::clamp(-2 * p.x, -0.5f, 0.5f);
+      const RectLight visible{{x0, 3, -0.5f}, {0.5f - x0, 0, 0}, {0, 0, 1}, kRect.radiance};
+      const size_t i = size_t(y * cam.width + x);
+      exact[i] = x0 < 0.5f ? kAlbedo / kPi * rect_irradiance(visible, p, {0, 1, 0}).x : 0.0;
+      penumbra[i] = p.x > -0.24f && p.x < 0.24f;
+    }
+  struct Errors {
+    double rmse, bias, along_edge;  // along_edge: correlation of vertically adjacent errors
+  };
+  auto errors = [&](bool dither) {
+    const RenderResult r = render_with(scene, [&](auto& s) { s.set("leaf_dither", dither); });
+    const auto& got = r.image.at("R").values;
+    double se = 0, sum = 0, n = 0, cov = 0, var = 0;
+    for (int y = 0; y + 1 < cam.height; ++y)
+      for (int x = 0; x < cam.width; ++x) {
+        const size_t i = size_t(y * cam.width + x), below = i + size_t(cam.width);
+        if (!penumbra[i]) continue;
+        const double e = got[i] - exact[i], e2 = got[below] - exact[below];
+        se += e * e, sum += e, n += 1, cov += e * e2, var += e * e;
+      }
+    CHECK((dither ? r.stats.counter("tests_dither") > 0 : r.stats.counter("tests_dither") == 0));
+    return Errors{std::sqrt(se / n), sum / n, cov / var};
+  };
+  const double lit = kAlbedo / kPi * rect_irradiance(kRect, {0, 0, 0}, {0, 1, 0}).x;
+  const Errors off = errors(false), on = errors(true);
+  INFO("off: rmse " << off.rmse / lit << " bias " << off.bias / lit << " correlation "
+                    << off.along_edge << "; on: rmse " << on.rmse / lit << " bias " << on.bias / lit
+                    << " correlation " << on.along_edge);
+  // Measured at 60x48: off, 2.3% of the lit value and a correlation of 1.00 (every column one
+  // value); on, 0.64% and -0.04, the mean error 0.016%.
+  CHECK(off.along_edge > 0.8);
+  CHECK(on.along_edge < 0.3);
+  CHECK(std::fabs(on.bias) < 0.002 * lit);
+  CHECK(on.rmse < off.rmse);
+  CHECK(integrator::AdaptiveParams{}.leaf_dither);
 }

@@ -73,6 +73,7 @@ enum Counter {
   kProven4,             // ... by a 4x4 block's
   kProven1,             // ... by their own
   kRingInferred,        // samples x points a block's perimeter decided for its interior
+  kTestsDither,         // visibility tests of the mixed leaves' own samples (leaf_dither)
   kCounterCount
 };
 const char* const kCounterNames[] = {
@@ -81,7 +82,7 @@ const char* const kCounterNames[] = {
     "proven_lit_points",   "shaft_nodes",       "shaft_nanoseconds", "tests_initial",
     "tests_split",         "tests_noise",       "tests_probes",      "tests_fallback",
     "proven_by_32x32",     "proven_by_16x16",   "proven_by_8x8",     "proven_by_4x4",
-    "proven_by_point",     "ring_inferred"};
+    "proven_by_point",     "ring_inferred",     "tests_dither"};
 static_assert(std::size(kCounterNames) == kCounterCount, "a name for every counter");
 static_assert(kCounterCount + kSelectionCounterCount <= EstimatorCounters::kMaxNamed);
 
@@ -269,6 +270,15 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     SampleCache cache;
     std::vector<Patch> level, next;
     std::vector<uint32_t> patch_samples;  // per patch of the level: its sample indices
+    // A level's mixed leaves that take a sample of their own per point (leaf_dither).
+    struct LeafDither {
+      int lane;
+      double factor;      // the patch's unoccluded factor at the lane's point
+      double estimate;    // the corners' share, less their bilinear value at the sample
+      double s, t;        // the lane's own sample
+      LaneMask seen = 0;  // bit 0: the sample sees the light
+    };
+    std::vector<LeafDither> dithers;
     // Per light of the chunk, what a block's perimeter saw (ring_inference): recorded while
     // the perimeter is solved, read while its interior is.
     std::vector<RingSamples> ring;
@@ -1047,6 +1057,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const ShadingPoint& pv = ws.point(ps.packet->point[ps.pivot]);
     const AdaptiveParams& params = *ps.params;
     ws.next.clear();
+    ws.dithers.clear();  // a level left for the fallback leaves its dithers untraced
     for (size_t pi = 0; pi < ws.level.size(); ++pi) {
       const Patch& patch = ws.level[pi];
       ++ws.counters.named[kPatchesVisited];
@@ -1087,16 +1098,64 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       if (params.split_tolerance > 0 && patch.depth > 0 &&
           leaf_contradicts_probes(ps, patch, all, none))
         return false;
+      const bool dither = ps.corner && ps.k_side == 1 && params.leaf_dither;
       for (LaneMask m = LaneMask(ps.active & ~all); m; m &= LaneMask(m - 1)) {
         const int k = __builtin_ctz(m);
         int visible_count = 0;
         for (int q = 0; q < ps.per_patch; ++q) visible_count += (ws.cache[idx[q]].visible >> k) & 1;
         const ShadingPoint& p = ws.point(ps.packet->point[k]);
-        ps.deficit[k] += ps.light->approximate_factor(p.position, p.normal, patch.r) *
-                         (1.0 - double(visible_count) / ps.per_patch);
+        const double factor = ps.light->approximate_factor(p.position, p.normal, patch.r);
+        const double share = double(visible_count) / ps.per_patch;
+        if (dither && (mixed >> k & 1))
+          ws.dithers.push_back(leaf_dither(ws, ps, patch, idx, k, factor, share));
+        else
+          ps.deficit[k] += factor * (1.0 - share);
       }
     }
+    trace_dithers(ws, ps);
     return true;
+  }
+
+  // Leaf dither (AdaptiveParams::leaf_dither): a mixed leaf's corners give its visible share
+  // in steps of a quarter, the same for neighbouring points, so a straight shadow edge crossing
+  // the lattice shows as bands. The lane's own sample at a random position u of the patch
+  // corrects the corners' estimate by v(u) - bilinear(u): unbiased (the bilinear interpolant's
+  // mean over the patch is the corners' share), and its error is each point's own, noise
+  // instead of steps.
+  Workspace::LeafDither leaf_dither(const Workspace& ws, const PacketSolve& ps, const Patch& patch,
+                                    const uint32_t* idx, int k, double factor, double share) const {
+    const uint64_t h =
+        mix64(ps.seed ^ (uint64_t(patch.id) * 0x9e3779b97f4a7c15ull) ^ (uint64_t(k + 1) << 58));
+    const double x = to_unit_float(uint32_t(h)), y = to_unit_float(uint32_t(h >> 32));
+    auto v = [&](int q) { return double((ws.cache[idx[q]].visible >> k) & 1); };
+    // Corners in lattice order: (s0, t0), (s1, t0) and, on an area light, (s0, t1), (s1, t1).
+    const double bilinear = ps.light->is_area() ? (1 - y) * ((1 - x) * v(0) + x * v(1)) +
+                                                      y * ((1 - x) * v(2) + x * v(3))
+                                                : (1 - x) * v(0) + x * v(1);
+    const double s = patch.r.s0 + (patch.r.s1 - patch.r.s0) * x;
+    const double t = ps.light->is_area() ? patch.r.t0 + (patch.r.t1 - patch.r.t0) * y : 0.0;
+    return {k, factor, share - bilinear, s, t};
+  }
+
+  // Traces a level's leaf dithers and takes their shares.
+  void trace_dithers(Workspace& ws, PacketSolve& ps) const {
+    if (ws.dithers.empty()) return;
+    uint64_t& tests = ws.counters.queries.visibility_tests;
+    const uint64_t before = tests;
+    for (Workspace::LeafDither& d : ws.dithers) {
+      const ShadingPoint& p = ws.point(ps.packet->point[d.lane]);
+      const Vec3 target = ps.light->point(d.s, d.t);
+      if (dot(p.normal, target - p.position) <= 0)
+        d.seen = 1;  // below the horizon: the factor has no share there (as queue_sample)
+      else
+        ps.batch.add(p.shadow_origin, target, &d.seen, 1,
+                     &ws.tests[size_t(ps.packet->point[d.lane])]);
+    }
+    ps.batch.flush();
+    ws.counters.named[kTestsDither] += tests - before;
+    for (const Workspace::LeafDither& d : ws.dithers)
+      ps.deficit[d.lane] += d.factor * (1.0 - (d.estimate + double(d.seen)));
+    ws.dithers.clear();
   }
 
   // Whether a mixed patch is split. Only mixed patches ask: tolerance mode's share is a closed

@@ -131,6 +131,12 @@ struct AdaptiveParams : LightSelectionParams {
   /// (measured in docs/BENCHMARKS.md: 11-24% fewer tests on soft shadows, the same errors). Corner
   /// samples only.
   bool ring_inference = true;
+  /// Leaf dither: a patch accepted while mixed for a point takes one more sample for that point,
+  /// at the point's own random position, correcting the corners' bilinear estimate there
+  /// (adaptive.cpp, leaf_dither). Unbiased; the corners' quantised shares, the same for
+  /// neighbouring points, became bands along straight shadow edges, and are noise instead.
+  /// Corner samples with one sample per side only.
+  bool leaf_dither = true;
   /// Corner mode's guard against occluders thinner than a patch, which corners can miss: after
   /// the initial patches are classified, `complex_probes` scrambled-Sobol' probes of the light
   /// are traced from the packet's pivot. Where one disagrees with the patch it falls in, the
@@ -216,6 +222,9 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
           .boolean("ring_inference", &P::ring_inference,
                    "a block's interior takes the sample positions its perimeter saw all lit or "
                    "all dark without rays")
+          .boolean("leaf_dither", &P::leaf_dither,
+                   "a mixed leaf patch takes one more sample per point at its own random "
+                   "position (bands become noise)")
           .boolean("boundary_value", &P::boundary_value,
                    "boundary-value illumination of the inner 2x2 points of a 4x4 block")
           .integer("complex_samples", &P::complex_samples, 0, P::kMaxFallbackSamples,

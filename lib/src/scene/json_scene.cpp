@@ -4,7 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -267,6 +269,22 @@ void frame_camera(const CameraNode& node, const Scene& scene, const std::string&
 
 void read_sky_map(const std::string& path, Scene& scene) {
   scene.sky_map = read_scene_image(path);
+  // Maps as they are shipped: lossy codecs (DWA, as Blender's studio lights use) ring to tiny
+  // negative values beside dark texels. They are clamped and said; NaN and infinity stay errors
+  // (the Environment's checks below).
+  size_t negative = 0;
+  float largest = 0;
+  for (const char* c : {"R", "G", "B"})
+    if (ImageChannel* channel = scene.sky_map.find(c))
+      for (float& v : channel->values)
+        if (v < 0 && std::isfinite(v)) ++negative, largest = std::max(largest, -v), v = 0;
+  if (negative) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "%zu negative values clamped to 0 (the largest -%.3g; a lossy codec's ringing)",
+                  negative, double(largest));
+    scene.warnings.push_back(path + ": sky map: " + text);
+  }
   try {
     lights::Environment(Vec3{1, 1, 1}, scene.sky_map);  // its checks
   } catch (const InputError& e) {

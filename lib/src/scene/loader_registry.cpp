@@ -18,7 +18,7 @@ Scene load_bare_mesh(const std::string& path, const SceneLoadOptions& options) {
   TriangleMesh mesh = read_mesh(path, {}, &report);
   Stopwatch prepare;
   Scene scene = make_bare_mesh_scene(std::move(mesh), path, options);
-  scene.warnings = report.warnings;
+  scene.warnings.insert(scene.warnings.begin(), report.warnings.begin(), report.warnings.end());
   scene.load_times = report.times;
   scene.load_times.prepare += prepare.seconds();
   scene.source = path;
