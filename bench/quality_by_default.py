@@ -34,9 +34,13 @@ def scene_path(name):
     return os.path.join(ROOT, "data", "scenes", "bench", name + ".json")
 
 
+EXTRA = []
+
+
 def render(binary, scene, size, out, args):
     stats = out + ".stats.json"
-    cmd = [binary, "render", scene, "-o", out, "--width", str(size), "--stats", stats, "-q"] + args
+    cmd = [binary, "render", scene, "-o", out, "--width", str(size), "--stats", stats, "-q"] + \
+        EXTRA + args
     done = subprocess.run(cmd, capture_output=True, text=True)
     if done.returncode != 0:
         sys.exit("quality_by_default: %s failed:\n%s" % (" ".join(cmd), done.stderr))
@@ -65,7 +69,12 @@ def main():
     ap.add_argument("--reference-samples", type=int, default=4096)
     ap.add_argument("--no-brute", action="store_true", help="leave out brute-100 and brute-16")
     ap.add_argument("--keep", help="a folder to keep the renders in (EXR), for looking at them")
+    ap.add_argument("--args", default="",
+                    help="more arguments for every render, the reference's too (--sky-map M)")
+    ap.add_argument("--whole", action="store_true",
+                    help="FLIP and RMSE over the whole image, not the penumbra (a sky's shadows)")
     o = ap.parse_args()
+    EXTRA.extend(o.args.split())
     variants = [("defaults", [])]
     if not o.no_brute:
         variants += [("brute-100", ["--integrator", "brute", "--light-samples", "100"]),
@@ -76,13 +85,14 @@ def main():
     os.makedirs(o.cache, exist_ok=True)
     work = o.keep or tempfile.mkdtemp(prefix="penumbra-quality-")
     os.makedirs(work, exist_ok=True)
-    print("| scene | render | tests/px | penumbra HDR-FLIP | x brute-100's | penumbra rel. RMSE "
-          "| render s | x brute-100's |")
+    where = "image" if o.whole else "penumbra"
+    print("| scene | render | tests/px | %s HDR-FLIP | x brute-100's | %s "
+          "| render s | x brute-100's |" % (where, "RMSE" if o.whole else "penumbra rel. RMSE"))
     print("|---|---|---:|---:|---:|---:|---:|---:|")
     for name in o.scenes.split(","):
         scene = scene_path(name)
         with open(scene, "rb") as f:
-            key = hashlib.sha256(f.read() + str(o.size).encode() +
+            key = hashlib.sha256(f.read() + str(o.size).encode() + o.args.encode() +
                                  str(o.reference_samples).encode()).hexdigest()[:16]
         base = os.path.basename(name).rsplit(".", 1)[0]
         reference = os.path.join(o.cache, "%s-%d-%s.exr" % (base, o.size, key))
@@ -103,16 +113,17 @@ def main():
                     c = compare(o.binary, out, reference)
                     rows[vname] = (s["visibility_tests_per_pixel"], c)
         brute_time = statistics.median(times["brute-100"]) if "brute-100" in times else None
-        brute_flip = rows["brute-100"][1]["flip"]["penumbra_mean"] if "brute-100" in rows else None
+        which = "mean" if o.whole else "penumbra_mean"
+        brute_flip = rows["brute-100"][1]["flip"][which] if "brute-100" in rows else None
         for vname, _ in variants:
             tests, c = rows[vname]
-            f = c["flip"]["penumbra_mean"]
+            f = c["flip"]["mean" if o.whole else "penumbra_mean"]
             t = statistics.median(times[vname])
-            rel = c.get("penumbra_relative_rmse")
+            rel = c.get("rmse" if o.whole else "penumbra_relative_rmse")
             print("| %s | %s | %.2f | %s | %s | %s | %.3f | %s |" % (
                 base, vname, tests, "%.4f" % f if f is not None else "n/a",
                 "%.2f" % (f / brute_flip) if f is not None and brute_flip else "",
-                "%.2f%%" % (100 * rel) if rel is not None else "n/a", t,
+                ("%.4g" % rel if o.whole else "%.2f%%" % (100 * rel)) if rel is not None else "n/a", t,
                 "%.2f" % (t / brute_time) if brute_time else ""))
         sys.stdout.flush()
 

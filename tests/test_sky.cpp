@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 
 #include "ground_scene.h"
 #include "penumbra/error.h"
@@ -268,13 +269,19 @@ TEST_CASE("a sky map lights an open plane by its closed form, by every estimator
     for (float v : img.at("R").values)
       CHECK(v == Approx(closed.x * test::kGroundAlbedo / kPi).epsilon(1e-4));
   }
-  // A constant map renders as the uniform sky of that radiance.
-  Scene flat = sky_scene({test::half_plane_occluder()});
-  const Image uniform = render(flat, sky_params("adaptive")).image;
-  flat.sky = Vec3{1, 1, 1};
-  flat.sky_map = latlong(64, [](Vec3) { return kSky; });
-  const Image mapped = render(flat, sky_params("adaptive")).image;
-  CHECK(compare_images(mapped, uniform).max_error < 2e-3);
+  // A constant map renders as the uniform sky of that radiance, by either of the adaptive
+  // integrator's methods.
+  for (const char* method : {"patches", "sampled"}) {
+    INFO(method);
+    RenderParams p = sky_params("adaptive");
+    p.settings.set("sky_method", method);
+    Scene flat = sky_scene({test::half_plane_occluder()});
+    const Image uniform = render(flat, p).image;
+    flat.sky = Vec3{1, 1, 1};
+    flat.sky_map = latlong(64, [](Vec3) { return kSky; });
+    const Image mapped = render(flat, p).image;
+    CHECK(compare_images(mapped, uniform).max_error < 2e-3);
+  }
 }
 
 TEST_CASE("scene files read sky maps through the registered image readers", "[sky][map][scene]") {
@@ -308,4 +315,57 @@ TEST_CASE("scene files read sky maps through the registered image readers", "[sk
   for (size_t i = 0; i < img.pixel_count(); ++i)
     if (img.at("A").values[i] == 0) sky_pixels += img.at("B").values[i] > 0;
   CHECK(sky_pixels > 0);
+}
+
+TEST_CASE("sky maps as shipped: lossy codecs' small negative texels are clamped and said",
+          "[sky][map][scene]") {
+  color::register_image_readers();
+  test::ScratchDir dir;
+  Image map = latlong(32, gradient_sky);
+  map.find("G")->values[5] = -3e-6f;  // what DWA compression leaves beside dark texels
+  map.find("B")->values[40] = -1.5e-3f;
+  color::write_exr(dir.file("lossy.exr"), map);
+  const std::string text = R"({
+  "camera": {"position": [0, 2, 6], "look_at": [0, 0, 0]},
+  "meshes": [{"quad": {"corner": [-5, 0, -5], "edge_u": [0, 0, 10], "edge_v": [10, 0, 0]}}],
+  "sky": {"map": "MAP"}})";
+  auto with = [&](const std::string& file) {
+    std::string t = text;
+    return t.replace(t.find("MAP"), 3, file);
+  };
+  const Scene s = parse_json_scene(with("lossy.exr"), "scene.json", dir.path().string());
+  REQUIRE(s.warnings.size() == 1);
+  CHECK_THAT(s.warnings[0], Catch::Contains("lossy.exr") &&
+                                Catch::Contains("2 negative values clamped to 0") &&
+                                Catch::Contains("-0.0015"));
+  CHECK(s.sky_map.at("G").values[5] == 0.0f);
+  CHECK(s.sky_map.at("B").values[40] == 0.0f);
+  // NaN and infinity are no codec's ringing: still refused.
+  map.find("R")->values[7] = std::numeric_limits<float>::quiet_NaN();
+  color::write_exr(dir.file("nan.exr"), map);
+  CHECK_THROWS_WITH(parse_json_scene(with("nan.exr"), "scene.json", dir.path().string()),
+                    Catch::Contains("nan.exr") && Catch::Contains("not finite"));
+}
+
+TEST_CASE("the adaptive integrator samples a sky map and splits a uniform sky", "[sky][map]") {
+  // Measured on Blender's studio lights (docs/BENCHMARKS.md, "Sky maps as shipped"): on a map,
+  // cosine-weighted samples beat the patches by FLIP at equal time; a uniform sky keeps them.
+  auto settings = [](const char* method) {
+    RenderParams p = sky_params("adaptive");
+    if (method) p.settings.set("sky_method", method);
+    return p;
+  };
+  Scene mapped = sky_scene({test::half_plane_occluder()});
+  mapped.sky = Vec3{1, 1, 1};
+  mapped.sky_map = latlong(64, gradient_sky);
+  const RenderResult automatic = render(mapped, settings(nullptr));
+  const RenderResult sampled = render(mapped, settings("sampled"));
+  const RenderResult patches = render(mapped, settings("patches"));
+  CHECK(automatic.image.at("R").values == sampled.image.at("R").values);
+  CHECK(automatic.image.at("R").values != patches.image.at("R").values);
+  // Both estimate the same sky: within a few percent of each other over the row.
+  CHECK(compare_images(sampled.image, patches.image).relmse < 2e-3);
+  const Scene uniform = sky_scene({test::half_plane_occluder()});
+  CHECK(render(uniform, settings(nullptr)).image.at("R").values ==
+        render(uniform, settings("patches")).image.at("R").values);
 }

@@ -192,27 +192,41 @@ class AdaptiveEstimator final : public DirectLightEstimator {
         if (grid.points[i].valid)
           selector_->add_tail(grid.points[i], size_t(i), selection, rays_, counters.queries,
                               &counters.named[kCounterCount], out[i]);
-    if (sky_) solve_sky(grid, counters, out);
+    if (sky_) solve_sky(grid, seed, counters, out);
   }
 
   // The sky at every point, after the lights: where they outshine it, its error weighs less in
   // the pixel, so the point gets fewer patches (sky_scaling): rings and sectors by the square
   // root of the sky's share of what reaches the point. A ratio of two estimates, so it does not
   // depend on absolute intensity.
-  void solve_sky(const PointGrid& grid, EstimatorCounters& counters, DirectLight* out) const {
+  void solve_sky(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
+                 DirectLight* out) const {
     const SkyPatches full = params_.sky();
+    const bool sampled = params_.sky_sampled(sky_->uniform());
     for (int i = 0; i < grid.width * grid.height; ++i) {
       if (grid.cancelled()) return;
       if (!grid.points[i].valid) continue;
-      SkyPatches patches = full;
+      const uint64_t point_seed =
+          pixel_seed(seed, uint32_t(grid.x0 + i % grid.width), uint32_t(grid.y0 + i / grid.width),
+                     uint32_t(grid.seed_stream() * 64)) ^
+          0x5c1e5c1eu;
+      double share = 1;
       if (params_.sky_scaling) {
         const double sky = luminance(sky_->irradiance(grid.points[i].normal));
-        const double share = sky / (sky + std::max(0.0f, out[i].visible));
+        share = sky / (sky + std::max(0.0f, out[i].visible));
+      }
+      if (sampled) {  // samples in proportion to the sky's share: the variance it adds, weighed
+        const int n = std::max(16, int(std::lround(params_.sky_samples * share)));
+        sampled_sky(grid.points[i], *sky_, n, point_seed, rays_, counters.queries, out[i]);
+        continue;
+      }
+      SkyPatches patches = full;
+      if (params_.sky_scaling) {
         const double scale = std::sqrt(share);
         patches.rings = std::max(2, int(std::lround(full.rings * scale)));
         patches.sectors = std::max(4, int(std::lround(full.sectors * scale)));
       }
-      adaptive_sky(grid.points[i], *sky_, patches, rays_, counters.queries, out[i]);
+      adaptive_sky(grid.points[i], *sky_, patches, point_seed, rays_, counters.queries, out[i]);
     }
   }
 

@@ -33,6 +33,13 @@ enum class PatchSplit {
              ///< factor (areas)
 };
 
+/// How the adaptive integrator estimates the sky.
+enum class SkyMethod {
+  automatic,  ///< by the sky's kind (AdaptiveParams::sky_sampled)
+  patches,    ///< adaptive patches of the hemisphere (sky.h, adaptive_sky)
+  sampled     ///< cosine-weighted directions, as brute force (sky.h, sampled_sky)
+};
+
 /// The light selection's parameters (light_selection.h) come first, from its base.
 struct AdaptiveParams : LightSelectionParams {
   static constexpr int kMaxInitialPatches = 256;
@@ -180,7 +187,20 @@ struct AdaptiveParams : LightSelectionParams {
   /// The sky's patches (sky.h), where the scene has a sky.
   int sky_rings = SkyPatches{}.rings, sky_sectors = SkyPatches{}.sectors,
       sky_depth = SkyPatches{}.depth;
-  SkyPatches sky() const { return {sky_rings, sky_sectors, sky_depth}; }
+  SkyPatches sky() const { return {sky_rings, sky_sectors, sky_depth, leaf_dither}; }
+  SkyMethod sky_method = SkyMethod::automatic;
+  /// The sampled sky's directions a point (fewer where the lights outshine the sky, with
+  /// sky_scaling: in proportion to its share, at least 16).
+  int sky_samples = 256;
+  /// Whether the sky is sampled: as asked, or automatically patches for a uniform sky and
+  /// samples for a map. On Blender's studio-light maps, 256 samples beat the patches by FLIP
+  /// in less time (the maps' detail needs more patches than a uniform sky's shadows do, and
+  /// the patches' corners leave their polygons in the shadows; docs/BENCHMARKS.md, "Sky maps
+  /// as shipped").
+  bool sky_sampled(bool uniform) const {
+    if (sky_method != SkyMethod::automatic) return sky_method == SkyMethod::sampled;
+    return !uniform;
+  }
   /// Fewer sky patches where the lights outshine the sky (adaptive.cpp, solve_sky).
   bool sky_scaling = true;
 };
@@ -252,6 +272,14 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
           .integer("sky_depth", &P::sky_depth, 0, 5, "sky: 2x2 splits of a partly open patch")
           .boolean("sky_scaling", &P::sky_scaling,
                    "sky: fewer patches where the lights outshine the sky")
+          .choice("sky_method", &P::sky_method,
+                  {{"auto", SkyMethod::automatic},
+                   {"patches", SkyMethod::patches},
+                   {"sampled", SkyMethod::sampled}},
+                  "sky: adaptive patches or cosine-weighted samples (auto: patches for a "
+                  "uniform sky, samples for a map)")
+          .integer("sky_samples", &P::sky_samples, 1, 4096,
+                   "sky: cosine-weighted directions a point when sampled (default 256)")
 
           .derive([](P& p, const std::set<std::string>& given) {
             if (!given.count("samples_per_patch") && p.patch_samples == PatchSamples::jittered)

@@ -27,7 +27,7 @@ void frame(Vec3 n, Vec3& t, Vec3& b) {
 void add_sky(const lights::Environment& sky, const ShadingPoint& p, Vec3 open, Vec3 all,
              DirectLight& out) {
   const Vec3 unoccluded = sky.irradiance(p.normal);
-  auto ratio = [](float o, float a) { return a > 0 ? std::min(1.0f, o / a) : 0.0f; };
+  auto ratio = [](float o, float a) { return a > 0 ? std::clamp(o / a, 0.0f, 1.0f) : 0.0f; };
   const Vec3 irradiance =
       unoccluded * Vec3{ratio(open.x, all.x), ratio(open.y, all.y), ratio(open.z, all.z)};
   out.irradiance += irradiance;
@@ -48,7 +48,7 @@ Vec3 sky_direction(Vec3 n, double u, double v) {
 }
 
 void adaptive_sky(const ShadingPoint& p, const lights::Environment& sky, const SkyPatches& patches,
-                  const backend::RayQueries& rays, backend::QueryCounters& counters,
+                  uint64_t seed, const backend::RayQueries& rays, backend::QueryCounters& counters,
                   DirectLight& out) {
   const int step0 = 1 << patches.depth;
   const int Nu = patches.rings * step0, Nv = patches.sectors * step0;
@@ -99,6 +99,38 @@ void adaptive_sky(const ShadingPoint& p, const lights::Environment& sky, const S
     return count ? sum * (1.0f / float(count)) : Vec3{};
   };
   const double cell = 1.0 / (double(Nu) * double(Nv));  // a lattice cell's share
+  // The dithered leaves: a direction each, traced after the last level.
+  struct Dither {
+    double u, v;   // the direction's parameters
+    Vec3 corners;  // the corners' mean of open radiance, less their bilinear value at (u, v)
+    double share;  // the patch's share of the projected solid angle
+    float radius;  // the patch's angular size, for the map's lookup
+    LaneMask seen = 0;
+  };
+  thread_local std::vector<Dither> dithers;
+  dithers.clear();
+  auto add_dither = [&](const Patch& q, double share) {
+    const uint64_t h = mix64(seed ^ (uint64_t(q.u0) << 32 | uint32_t(q.v0)));
+    const double x = to_unit_float(uint32_t(h)), y = to_unit_float(uint32_t(h >> 32));
+    const double du = 1.0 / Nu, dv = 1.0 / Nv, u0 = double(q.u0) / Nu, v0 = double(q.v0) / Nv;
+    const float radius = float(
+        0.5 * std::max(std::asin(std::sqrt(std::min(1.0, u0 + du))) - std::asin(std::sqrt(u0)),
+                       2 * kPi * dv * std::sqrt(u0 + du)));
+    // Open radiance at the corners, (a, b) in {0, 1}^2 along u and v.
+    Vec3 c[2][2], mean_open;
+    for (int a : {0, 1})
+      for (int b : {0, 1}) {
+        const bool is_open = corner(q.u0 + a, q.v0 + b) & open;
+        c[a][b] = !is_open ? Vec3{}
+                  : uniform
+                      ? sky.radiance(p.normal)
+                      : sky.average(sky_direction(p.normal, u0 + a * du, v0 + b * dv), radius);
+        mean_open += c[a][b] * 0.25f;
+      }
+    const Vec3 bilinear = (c[0][0] * float(1 - y) + c[0][1] * float(y)) * float(1 - x) +
+                          (c[1][0] * float(1 - y) + c[1][1] * float(y)) * float(x);
+    dithers.push_back({u0 + x * du, v0 + y * dv, mean_open - bilinear, share, radius});
+  };
   for (int i = 0; i < patches.rings; ++i)
     for (int j = 0; j < patches.sectors; ++j) level.push_back({i * step0, j * step0, step0});
   while (!level.empty()) {
@@ -122,10 +154,26 @@ void adaptive_sky(const ShadingPoint& p, const lights::Environment& sky, const S
       all_part += whole * float(share);
       if (seen == 4)
         open_part += whole * float(share);
+      else if (seen > 0 && patches.dither && q.step == 1)
+        add_dither(q, share);
       else if (seen > 0)
         open_part += (uniform ? whole : mean(q, true)) * float(share * seen / 4.0);
     }
     level.swap(next);
+  }
+  for (Dither& d : dithers) {
+    const Vec3 dir = sky_direction(p.normal, d.u, d.v);
+    if (dot(dir, p.geometric_normal) > 0)
+      batch.add_direction(p.shadow_origin, dir, &d.seen, 1, &out.visibility_tests);
+  }
+  batch.flush();
+  for (const Dither& d : dithers) {
+    const Vec3 along = !d.seen   ? Vec3{}
+                       : uniform ? sky.radiance(p.normal)
+                                 : sky.average(sky_direction(p.normal, d.u, d.v), d.radius);
+    // Not clamped per patch: the correction's mean is what makes it unbiased (add_sky clamps
+    // the share of the whole).
+    open_part += (d.corners + along) * float(d.share);
   }
   add_sky(sky, p, open_part, all_part, out);
 }

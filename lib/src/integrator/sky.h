@@ -36,14 +36,19 @@ struct SkyPatches {
   int rings = 6;     ///< initial patches along u (from the zenith to the horizon)
   int sectors = 16;  ///< initial patches around the normal
   int depth = 2;     ///< 2 x 2 splits of a mixed patch
+  /// A mixed patch at the last level takes one more direction of its own, at a random position
+  /// seeded by adaptive_sky's seed, correcting its corners' bilinear estimate there (as the
+  /// lights' leaf dither, adaptive_params.h): unbiased, and noise where corners alone left
+  /// the lattice's polygons and streaks.
+  bool dither = true;
   /// The finest lattice is (rings << depth) x (sectors << depth) corners.
   static constexpr int kMaxLattice = 1 << 12;
 };
 
 /// The sky's irradiance at `p` by adaptive patches, added to `out` (irradiance, unoccluded and
-/// visible luminance, tests).
+/// visible luminance, tests). `seed` places the dithered leaves' directions.
 void adaptive_sky(const ShadingPoint& p, const lights::Environment& sky, const SkyPatches& patches,
-                  const backend::RayQueries& rays, backend::QueryCounters& counters,
+                  uint64_t seed, const backend::RayQueries& rays, backend::QueryCounters& counters,
                   DirectLight& out);
 
 /// The sky's irradiance at `p` by `samples` cosine-weighted directions, added to `out`.
