@@ -75,3 +75,34 @@ TEST_CASE("the origin offset scales with the position", "[backend]") {
   CHECK(rays.origin_offset({1000, 0, 0}) > 100 * rays.origin_offset({1, 0, 0}));
   CHECK(rays.origin_offset({0, 0, 0}) > 0);
 }
+
+TEST_CASE("a blend of vertex normals that cannot shade its triangle gives way to the facet's",
+          "[backend]") {
+  // Normals a file gave per face corner, merged into one per vertex, as a cube's corners each
+  // taking one face's normal: on this square, opposite corners' normals cancel in the middle and
+  // the others lie in its plane. Normalising such a blend gave pixels a random direction.
+  Scene s = test::square_scene();
+  TriangleMesh& q = s.meshes[0].mesh;
+  q.normals = {normalize(Vec3{0.3f, 1, 0}), {1, 0, 0}, {0, -1, 0}, {0, 0, 1}};
+  RayQueries rays(s);
+  QueryCounters c;
+  auto hit_at = [&](float x, float z) {
+    auto hit = rays.intersect(Ray{{x, 0, z}, {0, 1, 0}, 0, INFINITY}, c);
+    REQUIRE(hit);
+    return *hit;
+  };
+  // The centre: corners 0 and 2 nearly cancel, the rest lie in the plane.
+  const SurfaceHit centre = hit_at(0.5f, 0.5f);
+  CHECK(std::fabs(dot(centre.shading_normal, centre.geometric_normal)) == Approx(1));
+  // Near corner 0 the blend is mostly its tilted normal: a shading normal, kept.
+  const SurfaceHit near0 = hit_at(0.02f, 0.02f);
+  CHECK(std::fabs(dot(near0.shading_normal, centre.geometric_normal)) < 0.99f);
+  CHECK(near0.shading_normal.x > 0.2f);
+  // Smooth normals are kept as they are.
+  q.normals = compute_vertex_normals(q);
+  q.normals[2] = normalize(Vec3{0.3f, 1, 0});
+  RayQueries smooth(s);
+  auto tilted = smooth.intersect(Ray{{0.9f, 0, 0.9f}, {0, 1, 0}, 0, INFINITY}, c);
+  REQUIRE(tilted);
+  CHECK(tilted->shading_normal.x > 0.05f);
+}

@@ -9,6 +9,7 @@
 #include <pmmintrin.h>
 #include <x86intrin.h>
 #include <xmmintrin.h>
+#include <cmath>
 
 #include <string>
 #include <vector>
@@ -181,10 +182,17 @@ std::optional<SurfaceHit> RayQueries::intersect(const Ray& ray, QueryCounters& c
   hit.position = P[tri[0]] * w + P[tri[1]] * u + P[tri[2]] * v;
   hit.geometric_normal = normalize(cross(P[tri[1]] - P[tri[0]], P[tri[2]] - P[tri[0]]));
   const auto& N = md.mesh->normals;
-  hit.shading_normal =
-      N.empty() ? hit.geometric_normal : normalize(N[tri[0]] * w + N[tri[1]] * u + N[tri[2]] * v);
-  if (!is_finite(hit.shading_normal) || hit.shading_normal == Vec3{})
-    hit.shading_normal = hit.geometric_normal;
+  hit.shading_normal = hit.geometric_normal;
+  if (!N.empty()) {
+    // Unit normals that (nearly) cancel, or a blend within 78 degrees of the facet's plane, are
+    // no shading normal of this triangle: normals a file gave per face corner that were merged
+    // into one per vertex (a cube's corner taking one face's normal) blend through zero, and
+    // normalising what is left gives pixels a random direction, black or lit at random.
+    const Vec3 n = N[tri[0]] * w + N[tri[1]] * u + N[tri[2]] * v;
+    const float len = length(n);
+    if (len > 0.25f && is_finite(n) && std::fabs(dot(n, hit.geometric_normal)) > 0.2f * len)
+      hit.shading_normal = n / len;
+  }
   hit.mesh = rh.hit.geomID;
   hit.material = md.material;
   return hit;

@@ -449,11 +449,20 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       for (int x = x0; x < x0 + w; ++x) {
         const int p = ws.index(x, y);
         LightResult& r = ws.result(p, l);
-        if (!ws.point(p).valid || !open(r)) continue;
+        if (!ws.point(p).valid || !open(r) || !above_facet(ws.point(p), hulls_[l])) continue;
         r.proven = true;
         ++ws.counters.named[kProvenLitPoints];
         ++ws.counters.named[kProven32 + depth];  // the levels: 32, 16, 8, 4, 1
       }
+    return true;
+  }
+
+  // Whether the whole light (its hull) lies above a point's facet. Where part of it lies below,
+  // the facet itself blocks that part's rays (RayBatch::add_from_surface), which an empty shaft
+  // cannot prove away.
+  static bool above_facet(const ShadingPoint& p, const std::vector<Vec3>& hull) {
+    for (Vec3 v : hull)
+      if (!(dot(p.geometric_normal, v - p.shadow_origin) > 0)) return false;
     return true;
   }
 
@@ -1162,8 +1171,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       if (dot(p.normal, target - p.position) <= 0)
         d.seen = 1;  // below the horizon: the factor has no share there (as queue_sample)
       else
-        ps.batch.add(p.shadow_origin, target, &d.seen, 1,
-                     &ws.tests[size_t(ps.packet->point[d.lane])]);
+        ps.batch.add_from_surface(p.shadow_origin, p.geometric_normal, target, &d.seen, 1,
+                                  &ws.tests[size_t(ps.packet->point[d.lane])]);
     }
     ps.batch.flush();
     ws.counters.named[kTestsDither] += tests - before;
@@ -1209,7 +1218,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       } else if (below) {
         *mask |= bit;
       } else {
-        batch.add(p.shadow_origin, target, mask, bit, &ws.tests[size_t(packet.point[k])]);
+        batch.add_from_surface(p.shadow_origin, p.geometric_normal, target, mask, bit,
+                               &ws.tests[size_t(packet.point[k])]);
       }
     }
   }
