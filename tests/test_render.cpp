@@ -493,3 +493,38 @@ TEST_CASE("a scene built in code renders", "[render]") {
   CHECK_THROWS_AS(scene.add_mesh(TriangleMesh{}, 7, "x"), InputError);
   CHECK_THROWS_AS(scene.add_material({"hot", {2, 0, 0}, {0, 0, 0}}), InputError);
 }
+
+TEST_CASE("Blender's cube, its per-corner normals merged, renders its faces without speckle",
+          "[render]") {
+  // Blender's OBJ export gives each face its own normal at every corner; read one per vertex,
+  // a corner keeps one face's normal and the blends across a face pass through zero. Normalised,
+  // they pointed anywhere: pixels went black or lit at random. A blend that cannot shade its
+  // triangle now takes the facet's normal, so a face varies smoothly.
+  Scene scene = load_scene(test::data_path("scenes/bench/cube-large-light.json"));
+  scene.meshes.erase(scene.meshes.begin());  // the floor: every covered pixel is the cube's
+  RenderParams p;
+  p.width = 96;
+  p.pixel_samples = 1;
+  p.settings.type = "brute";
+  p.settings.set("light_samples", 64);
+  const Image img = render(scene, p).image;
+  const auto &G = img.at("G").values, &A = img.at("A").values;
+  int covered = 0, speckles = 0;
+  for (int y = 1; y + 1 < img.height; ++y)
+    for (int x = 1; x + 1 < img.width; ++x) {
+      std::vector<float> around;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const size_t j = size_t((y + dy) * img.width + x + dx);
+          if (A[j] > 0) around.push_back(G[j]);
+        }
+      if (around.size() < 9) continue;  // the cube's inside only: no silhouette, no crease
+      ++covered;
+      std::nth_element(around.begin(), around.begin() + 4, around.end());
+      const float median = around[4], v = G[size_t(y * img.width + x)];
+      speckles += std::fabs(v - median) > 0.5f * median + 1e-4f;
+    }
+  INFO(covered << " covered pixels, " << speckles << " speckles");
+  REQUIRE(covered > 300);
+  CHECK(speckles <= covered / 100);  // a crease between two faces may cross a 3x3 window
+}
