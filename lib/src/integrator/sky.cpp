@@ -79,13 +79,16 @@ void adaptive_sky(const ShadingPoint& p, const lights::Environment& sky, const S
   const bool uniform = sky.uniform();
   // The map's mean over a patch: at its centre, from the pyramid level of its size (one
   // lookup: the level's box is the average), or over its open corners for a mixed one.
+  // A patch's angular size: its span in elevation or around, whichever is larger.
+  auto angular_radius = [](double u0, double du, double dv) {
+    return float(0.5 *
+                 std::max(std::asin(std::sqrt(std::min(1.0, u0 + du))) - std::asin(std::sqrt(u0)),
+                          2 * kPi * dv * std::sqrt(u0 + du)));
+  };
   auto mean = [&](const Patch& q, bool open_corners_only) {
     const double du = double(q.step) / Nu, dv = double(q.step) / Nv;
     const double u0 = double(q.u0) / Nu, v0 = double(q.v0) / Nv;
-    // The patch's angular size: its span in elevation or around, whichever is larger.
-    const float radius = float(
-        0.5 * std::max(std::asin(std::sqrt(std::min(1.0, u0 + du))) - std::asin(std::sqrt(u0)),
-                       2 * kPi * dv * std::sqrt(u0 + du)));
+    const float radius = angular_radius(u0, du, dv);
     if (!open_corners_only)
       return sky.average(sky_direction(p.normal, u0 + 0.5 * du, v0 + 0.5 * dv), radius);
     Vec3 sum;
@@ -113,9 +116,7 @@ void adaptive_sky(const ShadingPoint& p, const lights::Environment& sky, const S
     const uint64_t h = mix64(seed ^ (uint64_t(q.u0) << 32 | uint32_t(q.v0)));
     const double x = to_unit_float(uint32_t(h)), y = to_unit_float(uint32_t(h >> 32));
     const double du = 1.0 / Nu, dv = 1.0 / Nv, u0 = double(q.u0) / Nu, v0 = double(q.v0) / Nv;
-    const float radius = float(
-        0.5 * std::max(std::asin(std::sqrt(std::min(1.0, u0 + du))) - std::asin(std::sqrt(u0)),
-                       2 * kPi * dv * std::sqrt(u0 + du)));
+    const float radius = angular_radius(u0, du, dv);
     // Open radiance at the corners, (a, b) in {0, 1}^2 along u and v.
     Vec3 c[2][2], mean_open;
     for (int a : {0, 1})
