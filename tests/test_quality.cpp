@@ -422,3 +422,35 @@ TEST_CASE("a quality goal given wrongly is said, naming where", "[quality]") {
   CHECK(with_goal.integrator.goal->value == 0.02);
   CHECK(with_goal.integrator.goal->origin == "goal.json: /integrator/target_error");
 }
+
+TEST_CASE("a pilot whose error stalls stops there, on a measured value", "[quality]") {
+  // The grille's case: the error stops falling early (here at 0.03, from a value near 0.01),
+  // far above the target. Twice the tests that buy no fall in the error end the search: the
+  // pilot takes the cheapest trial as good as the best, measured, instead of going on to the
+  // finest value (where the grille's fallback took 14x the tests for the same error).
+  constexpr double kFloor = 0.03;
+  auto floored_error = [](double v) { return std::hypot(true_error(v), kFloor); };
+  auto floored_trial = [&](double v, uint64_t seed, bool reference,
+                           const std::vector<size_t>& tiles) {
+    renderer::PilotImage p =
+        made_up_trial(std::pow(floored_error(v) / kScale, 1 / 0.75), seed, reference, tiles);
+    // The cost follows the value, as the fallback's samples follow the tolerance.
+    for (uint64_t& tests : p.tile_tests) tests = uint64_t(kCost / v * 1024);
+    return p;
+  };
+  const integrator::QualityKnob knob = made_up_knob();
+  const renderer::QualityChoice c = renderer::choose_quality(
+      knob, goal(QualityGoal::Kind::target_error, 0.003), floored_trial, 7, 1024, 1024);
+  INFO("value " << c.value << ", predicted " << c.predicted << ", trials " << c.trials.size());
+  REQUIRE(c.warnings.size() >= 1);
+  CHECK(c.warnings[0].find("out of reach") != std::string::npos);
+  CHECK(c.predicted > 0);  // a measured value
+  CHECK(c.value >= 10 * knob.min);
+  CHECK(floored_error(c.value) <= 1.15 * kFloor);
+  // It stopped at the stall: no trial (references aside) near the finest value, which would
+  // cost 3x the tests of the finest tried.
+  double finest_trial = 1;
+  for (const renderer::PilotTrial& t : c.trials)
+    if (t.error >= 0) finest_trial = std::min(finest_trial, t.value);
+  CHECK(finest_trial > 3 * knob.min);
+}

@@ -222,12 +222,33 @@ void out_of_reach_at_finest(const integrator::QualityKnob& knob, const std::vect
     if (p.measured > 0) lowest = std::min(lowest, p.measured);
   if (!(lowest < INFINITY)) return;
   c.warnings.push_back("the target error " + number(target) +
-                       " is out of reach: the finest settings measure about " + number(lowest));
+                       " is out of reach: finer settings measure about " + number(lowest));
   for (const Point& p : points) {
     const bool cheaper = (p.value - c.value) * knob.tests_exponent < 0;
     if (p.measured > 0 && p.measured <= lowest * (1 + kErrorTolerance) && cheaper)
       c.value = p.value, c.predicted = p.measured;
   }
+}
+
+// Whether the measured error has stopped falling above the target: a trial that cost at least
+// twice another's tests measured within kErrorTolerance of it. Where the error follows the knob
+// (about the tests' -2 power on the bench), twice the tests buy a fall of three quarters; where
+// it stalls (the grille's fallback at 0.85% from a tolerance of 0.0017 to 1e-4), the search
+// would go on to the finest value for nothing the pilot can see.
+bool error_stalled(const std::vector<Point>& points, const std::vector<PilotTrial>& trials,
+                   double target) {
+  auto tests = [&](double value) {
+    for (const PilotTrial& t : trials)
+      if (t.value == value && t.error >= 0) return t.tests_per_pixel;
+    return 0.0;
+  };
+  for (const Point& fine : points)
+    for (const Point& coarse : points)
+      if (fine.measured > target && coarse.measured > 0 &&
+          tests(fine.value) >= 2 * tests(coarse.value) && tests(coarse.value) > 0 &&
+          fine.measured >= (1 - kErrorTolerance) * coarse.measured)
+        return true;
+  return false;
 }
 
 void choose_for_budget(const integrator::QualityKnob& knob, const QualityGoal& goal, Search& search,
@@ -405,6 +426,8 @@ void choose_for_error(const integrator::QualityKnob& knob, const QualityGoal& go
       if (std::fabs(points.back().measured / E - 1) <= kErrorTolerance) return;
       next = next_value(points, E, prior, search);
     }
+    if (E < c.predicted && error_stalled(points, c.trials, E))
+      return out_of_reach_at_finest(knob, points, E, c);
     if (next == v) {
       if (E < c.predicted)
         out_of_reach_at_finest(knob, points, E, c);
@@ -418,8 +441,9 @@ void choose_for_error(const integrator::QualityKnob& knob, const QualityGoal& go
   // (The error can step where the initial patches change: a tried value over an untried one.)
   settle(points, E, kCloseEnough, v, c, kMeetsTarget);
   // The trials point past the finest value, none met the target: out of reach, as above.
+  // (Within a few percent of the finest: the trials' local exponent rarely lands on it.)
   const double finest = knob.tests_exponent < 0 ? knob.min : knob.max;
-  if (c.predicted < 0 && c.value == finest &&
+  if (c.predicted < 0 && std::fabs(std::log(c.value / finest)) < 0.1 &&
       std::all_of(points.begin(), points.end(), [&](const Point& p) { return p.measured > E; })) {
     out_of_reach_at_finest(knob, points, E, c);
     return;
