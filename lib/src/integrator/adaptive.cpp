@@ -1081,6 +1081,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     const AdaptiveParams& params = *ps.params;
     ws.next.clear();
     ws.dithers.clear();  // a level left for the fallback leaves its dithers untraced
+    const bool dither = ps.corner && ps.k_side == 1 && params.leaf_dither;
     for (size_t pi = 0; pi < ws.level.size(); ++pi) {
       const Patch& patch = ws.level[pi];
       ++ws.counters.named[kPatchesVisited];
@@ -1121,7 +1122,6 @@ class AdaptiveEstimator final : public DirectLightEstimator {
       if (params.split_tolerance > 0 && patch.depth > 0 &&
           leaf_contradicts_probes(ps, patch, all, none))
         return false;
-      const bool dither = ps.corner && ps.k_side == 1 && params.leaf_dither;
       for (LaneMask m = LaneMask(ps.active & ~all); m; m &= LaneMask(m - 1)) {
         const int k = __builtin_ctz(m);
         int visible_count = 0;
@@ -1165,15 +1165,8 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     if (ws.dithers.empty()) return;
     uint64_t& tests = ws.counters.queries.visibility_tests;
     const uint64_t before = tests;
-    for (Workspace::LeafDither& d : ws.dithers) {
-      const ShadingPoint& p = ws.point(ps.packet->point[d.lane]);
-      const Vec3 target = ps.light->point(d.s, d.t);
-      if (dot(p.normal, target - p.position) <= 0)
-        d.seen = 1;  // below the horizon: the factor has no share there (as queue_sample)
-      else
-        ps.batch.add_from_surface(p.shadow_origin, p.geometric_normal, target, &d.seen, 1,
-                                  &ws.tests[size_t(ps.packet->point[d.lane])]);
-    }
+    for (Workspace::LeafDither& d : ws.dithers)
+      queue_ray(ws, ps.packet->point[d.lane], ps.light->point(d.s, d.t), &d.seen, 1, ps.batch);
     ps.batch.flush();
     ws.counters.named[kTestsDither] += tests - before;
     for (const Workspace::LeafDither& d : ws.dithers)
@@ -1210,18 +1203,26 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     for (int k = 0; k < packet.count; ++k) {
       const LaneMask bit = LaneMask(1u << k);
       if (!(active & bit)) continue;
-      const ShadingPoint& p = ws.point(packet.point[k]);
-      const bool below = dot(p.normal, target - p.position) <= 0;
       if (known >= 0) {
-        if (known == 1 || below) *mask |= bit;
+        const ShadingPoint& p = ws.point(packet.point[k]);
+        if (known == 1 || dot(p.normal, target - p.position) <= 0) *mask |= bit;
         ++ws.counters.named[kRingInferred];
-      } else if (below) {
-        *mask |= bit;
       } else {
-        batch.add_from_surface(p.shadow_origin, p.geometric_normal, target, mask, bit,
-                               &ws.tests[size_t(packet.point[k])]);
+        queue_ray(ws, packet.point[k], target, mask, bit, batch);
       }
     }
+  }
+
+  // One point's shadow ray to a light position, into `batch`. Below the point's horizon the
+  // position counts as seen without a ray: the light's factor has no share there.
+  void queue_ray(Workspace& ws, int point, Vec3 target, LaneMask* mask, LaneMask bit,
+                 RayBatch& batch) const {
+    const ShadingPoint& p = ws.point(point);
+    if (dot(p.normal, target - p.position) <= 0)
+      *mask |= bit;
+    else
+      batch.add_from_surface(p.shadow_origin, p.geometric_normal, target, mask, bit,
+                             &ws.tests[size_t(point)]);
   }
 
   // Cut positions of the initial grid along one axis.
