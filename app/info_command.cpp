@@ -13,6 +13,7 @@
 #include "penumbra/mesh_analysis.h"
 #include "penumbra/mesh_io.h"
 #include "penumbra/scene_loader.h"
+#include "penumbra/smoothing.h"
 #include "signals.h"
 
 namespace penumbra::app {
@@ -29,7 +30,6 @@ nlohmann::json mesh_json(const MeshAnalysis& a) {
           {"triangles", a.triangles},
           {"max_face_size", a.max_face_size},
           {"bounds", {{"min", vec(a.bounds.lo)}, {"max", vec(a.bounds.hi)}}},
-          {"normals", a.has_normals},
           {"edges", a.edges},
           {"boundary_edges", a.boundary_edges},
           {"non_manifold_edges", a.non_manifold_edges},
@@ -56,12 +56,10 @@ nlohmann::json light_json(const Light& light) {
 }
 
 void print_mesh(const MeshAnalysis& a, const char* indent) {
-  std::printf("%svertices %zu, faces %zu (%zu triangles%s), normals %s\n", indent, a.vertices,
-              a.faces, a.triangles,
-              a.max_face_size > 3
-                  ? (", faces up to " + std::to_string(a.max_face_size) + "-gons").c_str()
-                  : "",
-              a.has_normals ? "yes" : "no");
+  std::printf(
+      "%svertices %zu, faces %zu (%zu triangles%s)\n", indent, a.vertices, a.faces, a.triangles,
+      a.max_face_size > 3 ? (", faces up to " + std::to_string(a.max_face_size) + "-gons").c_str()
+                          : "");
   std::printf("%sbounds [%g %g %g] .. [%g %g %g], surface area %g\n", indent, a.bounds.lo.x,
               a.bounds.lo.y, a.bounds.lo.z, a.bounds.hi.x, a.bounds.hi.y, a.bounds.hi.z,
               a.surface_area);
@@ -104,6 +102,12 @@ int info_command(const std::vector<std::string>& args) {
         MeshFileReport report;
         const PolygonMesh mesh = read_polygon_mesh(path, &report);
         MeshAnalysis a = analyze_mesh(mesh);
+        // The normals the file gives, and those `render` would shade it with by default.
+        const char* given = !mesh.corner_normals.empty() ? "per corner"
+                            : !mesh.normals.empty()      ? "per vertex"
+                                                         : "none";
+        PolygonMesh shaded = mesh;
+        const SmoothingReport shading = resolve_normals(shaded);
         // The file's degenerate faces: those the reader left out and those with no area.
         a.degenerate_faces += report.skipped_faces;
         a.faces += report.skipped_faces;
@@ -111,9 +115,29 @@ int info_command(const std::vector<std::string>& args) {
         j["format"] = report.format;
         j.update(mesh_json(a));
         j["skipped_faces"] = report.skipped_faces;
+        j["normals"] = given;
+        j["smoothing_groups"] = !mesh.smoothing_groups.empty();
+        j["shading"] = {{"normals", describe(shading.source)},
+                        {"split_vertices", shading.split_vertices},
+                        {"sharp_edges", shading.sharp_edges}};
+        if (shading.source == NormalSource::auto_smooth) {
+          j["shading"]["smooth_angle"] = shading.smooth_angle_degrees;
+          j["shading"]["edges_near_crease"] = shading.near_crease;
+        }
         if (!as_json) {
           std::printf("%s: %s mesh\n", path.c_str(), report.format.c_str());
           print_mesh(a, "  ");
+          std::printf("  normals: %s%s; shaded %s", given,
+                      mesh.smoothing_groups.empty() ? "" : ", smoothing groups",
+                      describe(shading.source));
+          if (shading.source == NormalSource::auto_smooth)
+            std::printf(shading.smooth_angle_degrees < 180
+                            ? " at %g degrees"
+                            : " (every edge: %.1f%% of the edges bend by 15-45 degrees)",
+                        shading.smooth_angle_degrees < 180 ? double(shading.smooth_angle_degrees)
+                                                           : 100 * shading.near_crease);
+          std::printf(", %zu sharp edges, %zu vertices split\n", shading.sharp_edges,
+                      shading.split_vertices);
           for (const std::string& w : report.warnings) std::printf("  note: %s\n", w.c_str());
         }
       } else {

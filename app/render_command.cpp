@@ -52,7 +52,8 @@ struct RenderOptions {
   int width = 0, height = 0, threads = 0, reflection_depth = -1;
   int pixel_samples = RenderParams::kDefaultPixelSamples;
   std::string seed;
-  bool half = false, quiet = false;
+  bool half = false, quiet = false, flat = false;
+  double smooth_angle = -1;  // given: in [0, 180]
   // Integrator parameters by key: the flag that sets one, and its text when given.
   struct ParameterOption {
     std::string flag, text;
@@ -347,6 +348,11 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   add("light", po::value(&o.light), "default light of a bare mesh: rect (default) or linear");
   add("up", po::value(&o.up),
       "a bare mesh's up axis: x, y (default), z (Blender's: -y faces the viewer), -x, -y, -z");
+  add("smooth-angle", po::value(&o.smooth_angle),
+      "meshes without normals of their own: edges bending by more than DEG degrees stay sharp "
+      "(0: flat, 180: smooth everywhere; default auto: 30 where that separates the mesh's "
+      "edges cleanly, else 180)");
+  add("flat", po::bool_switch(&o.flat), "shade every face flat, ignoring the files' normals");
   add("orbit", po::value(&o.orbit),
       "frame the camera from AZIMUTH,ELEVATION in degrees around the up axis (0: the front, "
       "positive to the right; default for a bare mesh -30,20: front-left, above); on a JSON "
@@ -405,6 +411,10 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
                        "'");
   if (!up_axis_named(o.up))
     return usage_error("--up must be x, y, z, -x, -y or -z, not '" + o.up + "'");
+  if (vm.count("smooth-angle") && !(o.smooth_angle >= 0 && o.smooth_angle <= 180))
+    return usage_error("--smooth-angle must be in [0, 180] degrees");
+  if (vm.count("smooth-angle") && o.flat)
+    return usage_error("--smooth-angle and --flat are alternatives");
   if (!o.more_inputs.empty())
     if (const std::string* path = output_without(o, "{stem}"))
       return usage_error(
@@ -467,6 +477,8 @@ SceneLoadOptions scene_load_options(const RenderOptions& o, const po::variables_
   SceneLoadOptions load_options;
   load_options.default_light = o.light == "linear" ? DefaultLight::linear : DefaultLight::rect;
   load_options.up = *up_axis_named(o.up);  // checked by parse_render_options
+  if (vm.count("smooth-angle")) load_options.smoothing.smooth_angle_degrees = float(o.smooth_angle);
+  load_options.smoothing.flat = o.flat;
   FramingOptions& framing = load_options.framing;
   if (vm.count("orbit"))
     std::tie(framing.azimuth_degrees, framing.elevation_degrees) = *parse_orbit(o.orbit);

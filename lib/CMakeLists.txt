@@ -33,6 +33,8 @@ add_library(penumbra_scene
   src/geometry/mesh_io.cpp
   src/geometry/readable_copy.cpp
   src/geometry/mesh_readers.cpp
+  src/geometry/obj_corners.cpp
+  src/geometry/smoothing.cpp
   src/metrics/flip.cpp
   src/metrics/metrics.cpp
   src/scene/bare_mesh_scene.cpp

@@ -7,6 +7,7 @@ add_executable(penumbra_tests
   test_backend.cpp
   test_irradiance.cpp
   test_mesh_io.cpp
+  test_smoothing.cpp
   test_flip.cpp
   test_metrics.cpp
   test_scene.cpp

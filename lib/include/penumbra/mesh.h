@@ -33,6 +33,13 @@ struct PolygonMesh {
   std::vector<Vec3> normals;        ///< empty or one per position
   std::vector<TexCoord> texcoords;  ///< empty or one per position
   std::vector<Vec3> colors;         ///< vertex colours in [0, 1]: empty or one per position
+  /// What a file gives per face corner (OBJ's `v/vt/vn` indices): empty, or one per entry of
+  /// face_indices. A corner's normal of zero length has none. smoothing.h's resolve_normals
+  /// turns them into per-vertex data.
+  std::vector<Vec3> corner_normals;
+  std::vector<TexCoord> corner_texcoords;
+  /// OBJ's smoothing group of each face (0: flat): empty or one per face.
+  std::vector<uint32_t> smoothing_groups;
   std::vector<uint32_t> face_offsets{0};
   std::vector<uint32_t> face_indices;
 

@@ -1,7 +1,8 @@
 #pragma once
 // Reading and writing mesh files: OBJ, PLY (ascii and binary), OFF, STL (ascii and binary), OM.
-// Polygons are triangulated; normals come from the file when it has them (not for STL, whose
-// per-vertex normals are faceted), else they are computed. A file that is missing, malformed,
+// Polygons are triangulated; normals come from the file when it has them, per corner (OBJ) or
+// per vertex (not STL's, which are faceted), else from smoothing groups or auto-smooth
+// (smoothing.h). A file that is missing, malformed,
 // empty, has non-finite coordinates or faces that index missing vertices is an InputError naming
 // it.
 
@@ -11,6 +12,7 @@
 
 #include "penumbra/load_times.h"
 #include "penumbra/mesh.h"
+#include "penumbra/smoothing.h"
 
 namespace penumbra {
 
@@ -19,7 +21,11 @@ struct MeshFileReport {
   std::string format;     ///< "obj", "ply", "off", "stl" or "om"
   size_t file_faces = 0;  ///< polygons read (before triangulation)
   bool normals_from_file = false;
-  size_t skipped_faces = 0;           ///< degenerate faces (a vertex used twice) left out
+  /// Which normals the file gives (read_polygon_mesh) or the mesh got (read_mesh).
+  NormalSource normals = NormalSource::auto_smooth;
+  size_t split_vertices = 0;  ///< read_mesh: vertices added so that corners keep their normals
+  size_t sharp_edges = 0;     ///< read_mesh: edges smoothing kept sharp
+  size_t skipped_faces = 0;   ///< degenerate faces (a vertex used twice) left out
   std::vector<std::string> warnings;  ///< what was left out, one sentence each, naming the file
   std::vector<std::string> not_read;  ///< what the file holds that the mesh does not (OBJ groups)
   LoadTimes times;                    ///< where reading it took its time
@@ -27,7 +33,8 @@ struct MeshFileReport {
 
 /// Options for read_mesh.
 struct MeshReadOptions {
-  bool use_file_normals = true;  ///< false: always recompute smooth vertex normals
+  bool use_file_normals = true;  ///< false: the file's normals are ignored (smoothing applies)
+  SmoothingOptions smoothing;    ///< how a mesh without normals of its own is smoothed
 };
 
 /// Reads a mesh file; the format comes from the extension. Throws InputError.
@@ -35,7 +42,9 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options =
                        MeshFileReport* report = nullptr);
 
 /// Reads a mesh file keeping its polygons as they are (for conversion). `normals` holds the
-/// file's vertex normals, or is empty when it has none (STL's faceted ones are not kept).
+/// file's vertex normals, or is empty when it has none (STL's faceted ones are not kept); an
+/// OBJ's per-corner normals, texture coordinates and smoothing groups are in `corner_normals`,
+/// `corner_texcoords` and `smoothing_groups` (resolve_normals turns them into vertex data).
 PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report = nullptr);
 
 /// Options for write_mesh.

@@ -12,6 +12,7 @@
 
 #include "penumbra/image.h"
 #include "penumbra/scene.h"
+#include "penumbra/smoothing.h"
 
 namespace penumbra {
 
@@ -51,6 +52,9 @@ struct SceneLoadOptions {
   std::optional<Vec3> sky;
   /// A latitude-longitude image of the sky (read_scene_image), over the scene's; `sky` scales it.
   std::string sky_map;
+  /// How meshes are smoothed (smoothing.h); a scene file's `smooth_angle` or `flat` on a mesh
+  /// wins for that mesh.
+  SmoothingOptions smoothing;
 };
 
 /// Reads the latitude-longitude sky map at `path` into `scene` (a sky of radiance 1 when it has

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "number_parsing.h"
 #include "penumbra/error.h"
 #include "penumbra/math.h"
 
@@ -150,27 +151,6 @@ bool is_number(std::string_view token, double* value = nullptr) {
   const double x = std::strtod(text, &end);
   if (value) *value = x;
   return end == text + token.size();
-}
-
-// strtod or strtoll (`c_parse`) on [p, end), NUL-terminated at end, by from_chars where it
-// reads the number (several times faster), else by the C function: the end of the number, or p.
-template <typename T, typename CParse>
-const char* parse_number(const char* p, const char* end, T& x, CParse c_parse) {
-  const char* q = p;
-  while (q < end && (*q == ' ' || *q == '\t')) ++q;
-  const auto [ptr, ec] = std::from_chars(q, end, x);
-  if (ec == std::errc() && ptr != q) return ptr;
-  char* c_end = nullptr;
-  x = c_parse(p, &c_end);
-  return c_end;
-}
-
-const char* parse_double(const char* p, const char* end, double& x) {
-  return parse_number(p, end, x, [](const char* s, char** e) { return std::strtod(s, e); });
-}
-
-const char* parse_integer(const char* p, const char* end, long long& x) {
-  return parse_number(p, end, x, [](const char* s, char** e) { return std::strtoll(s, e, 10); });
 }
 
 std::string first_chars(std::string_view token) {
@@ -380,15 +360,13 @@ DeclaredCounts read_off(const std::string& path, uint64_t size) {
   return counts;
 }
 
-// Counts "v " and "f " lines. OBJ has no header, so this is the only way to know what it holds.
-// Counts "v " and "f " lines. OBJ has no header, so this is the only way to know what it holds.
 // Counts "v " and "f " lines. OBJ has no header, so this is the only way to know what it holds;
 // the faces' indices are checked on the way, to name a face OpenMesh would drop.
 DeclaredCounts read_obj(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   DeclaredCounts counts;
   uint64_t v = 0, f = 0;
-  bool groups = false, materials = false, smoothing = false;
+  bool groups = false, materials = false;
   std::string line;
   std::vector<int64_t> face;
   for (uint64_t line_no = 1; std::getline(in, line); ++line_no) {
@@ -433,8 +411,11 @@ DeclaredCounts read_obj(const std::string& path) {
       } else if (line[i] == 'g' || line[i] == 'o') {
         groups = true;
       } else if (line[i] == 's') {
-        smoothing = true;
+        counts.obj_corner_data = true;
       }
+    } else if (line[i] == 'v' && (line[i + 1] == 'n' || line[i + 1] == 't') &&
+               i + 2 < line.size() && (line[i + 2] == ' ' || line[i + 2] == '\t')) {
+      counts.obj_corner_data = true;
     } else if (line.compare(i, 7, "usemtl ") == 0 || line.compare(i, 7, "mtllib ") == 0) {
       materials = true;
     }
@@ -443,7 +424,6 @@ DeclaredCounts read_obj(const std::string& path) {
   // most), for a converter to say it was not kept.
   if (groups) counts.not_read.push_back("groups and objects (g, o)");
   if (materials) counts.not_read.push_back("materials (mtllib, usemtl)");
-  if (smoothing) counts.not_read.push_back("smoothing groups (s)");
   counts.vertices = v;
   counts.faces = f;
   return counts;

@@ -23,6 +23,8 @@ struct DeclaredCounts {
   /// first of them named as suspect_face is.
   uint64_t degenerate_faces = 0;
   std::string first_degenerate_face;
+  /// An OBJ that gives what OpenMesh's reader drops (vn, vt or s lines): obj_corners.h reads it.
+  bool obj_corner_data = false;
   /// What the file holds that a mesh read from it will not ("materials (mtllib, usemtl)").
   std::vector<std::string> not_read;
 };

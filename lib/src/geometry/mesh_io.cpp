@@ -16,6 +16,7 @@
 #include "declared_counts.h"
 #include "isolated_read.h"
 #include "mesh_readers.h"
+#include "obj_corners.h"
 #include "openmesh_errors.h"
 #include "penumbra/atomic_file.h"
 #include "penumbra/error.h"
@@ -85,7 +86,8 @@ std::vector<Vec3> usable_normals(geometry::RawMesh& raw, const std::string& form
 
 // Reads `path` in the helper process with every check a file gets before and after (declared
 // counts, memory, faces lost, vertex and index ranges); fills `report`, times included.
-geometry::RawMesh read_checked(const std::string& path, MeshFileReport& report) {
+geometry::RawMesh read_checked(const std::string& path, MeshFileReport& report,
+                               geometry::DeclaredCounts* declared_out = nullptr) {
   LoadTimes& times = report.times;
   times = {};
   Stopwatch checks;
@@ -192,6 +194,7 @@ geometry::RawMesh read_checked(const std::string& path, MeshFileReport& report) 
                               " degenerate face(s) (the first: " + declared.first_degenerate_face +
                               ")");
   times.checks += checks.seconds();
+  if (declared_out) *declared_out = declared;
   return raw;
 }
 
@@ -224,6 +227,26 @@ PolygonMesh polygon_mesh_from(geometry::RawMesh& raw, const std::string& format)
   return mesh;
 }
 
+// What an OBJ gives per corner and per face besides OpenMesh's per-vertex data, laid onto `mesh`.
+void add_obj_corners(const std::string& path, const geometry::DeclaredCounts& declared,
+                     PolygonMesh& mesh, MeshFileReport& report) {
+  if (report.format != "obj" || !declared.obj_corner_data) return;
+  Stopwatch prepare;
+  if (!geometry::apply_obj_corners(geometry::read_obj_corners(path), mesh))
+    report.warnings.push_back(path +
+                              ": its per-corner normals and smoothing groups are not used (its "
+                              "faces read differently in a second pass); normals are per vertex");
+  report.times.prepare += prepare.seconds();
+}
+
+// Which normals a polygon mesh as read carries.
+NormalSource normals_given(const PolygonMesh& mesh) {
+  if (!mesh.corner_normals.empty()) return NormalSource::file_corners;
+  if (!mesh.normals.empty()) return NormalSource::file_vertices;
+  if (!mesh.smoothing_groups.empty()) return NormalSource::smoothing_groups;
+  return NormalSource::auto_smooth;
+}
+
 }  // namespace
 
 PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
@@ -236,16 +259,25 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
     Stopwatch checks;
     geometry::check_polygon_mesh(mesh, path);
     times.checks = checks.seconds();
-    if (report)
-      *report = {file_extension(path), mesh.face_count(), !mesh.normals.empty(), 0, {}, {}, times};
+    if (report) {
+      *report = {};
+      report->format = file_extension(path);
+      report->file_faces = mesh.face_count();
+      report->normals = normals_given(mesh);
+      report->normals_from_file = !mesh.normals.empty() || !mesh.corner_normals.empty();
+      report->times = times;
+    }
     return mesh;
   }
   MeshFileReport checked;
-  geometry::RawMesh raw = read_checked(path, checked);
+  geometry::DeclaredCounts declared;
+  geometry::RawMesh raw = read_checked(path, checked, &declared);
   Stopwatch prepare;
   PolygonMesh mesh = polygon_mesh_from(raw, checked.format);
-  checked.normals_from_file = !mesh.normals.empty();
   checked.times.prepare += prepare.seconds();
+  add_obj_corners(path, declared, mesh, checked);
+  checked.normals = normals_given(mesh);
+  checked.normals_from_file = !mesh.normals.empty() || !mesh.corner_normals.empty();
   if (report) *report = std::move(checked);
   return mesh;
 }
@@ -254,30 +286,41 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
                        MeshFileReport* report) {
   MeshFileReport checked;
   TriangleMesh mesh;
+  std::optional<PolygonMesh> polygons;
   if (geometry::registered_mesh_reader(file_extension(path))) {
-    PolygonMesh polygons = read_polygon_mesh(path, &checked);
-    Stopwatch prepare;
-    mesh = triangulate(std::move(polygons));
-    checked.times.prepare += prepare.seconds();
+    polygons = read_polygon_mesh(path, &checked);
   } else {
-    // The renderer's path: the helper's triangles as they came, when the file has only those.
-    geometry::RawMesh raw = read_checked(path, checked);
+    geometry::DeclaredCounts declared;
+    geometry::RawMesh raw = read_checked(path, checked, &declared);
     Stopwatch prepare;
-    if (!raw.triangles.empty()) {
-      mesh.normals = usable_normals(raw, checked.format);
-      // Without usable ones, the memory the reader touched for them takes the computed ones.
-      if (mesh.normals.empty()) mesh.normals = std::move(raw.normals);
+    const bool corners = checked.format == "obj" && declared.obj_corner_data;
+    std::vector<Vec3> normals;  // (usable_normals moves them out only when it returns them)
+    if (!raw.triangles.empty() && !corners && !options.smoothing.flat && options.use_file_normals)
+      normals = usable_normals(raw, checked.format);
+    if (!normals.empty()) {
+      // The renderer's fast path: the helper's triangles and the file's normals as they came.
+      mesh.normals = std::move(normals);
       mesh.positions = std::move(raw.positions);
       mesh.triangles = std::move(raw.triangles);
+      checked.normals = NormalSource::file_vertices;
     } else {
-      mesh = triangulate(polygon_mesh_from(raw, checked.format));
+      polygons = polygon_mesh_from(raw, checked.format);
     }
     checked.times.prepare += prepare.seconds();
+    if (polygons) add_obj_corners(path, declared, *polygons, checked);
   }
-  Stopwatch prepare;
-  checked.normals_from_file = options.use_file_normals && !mesh.normals.empty();
-  if (!checked.normals_from_file) compute_vertex_normals(mesh, mesh.normals);
-  checked.times.prepare += prepare.seconds();
+  if (polygons) {
+    Stopwatch prepare;
+    if (!options.use_file_normals) polygons->normals.clear(), polygons->corner_normals.clear();
+    const SmoothingReport smoothing = resolve_normals(*polygons, options.smoothing);
+    checked.normals = smoothing.source;
+    checked.split_vertices = smoothing.split_vertices;
+    checked.sharp_edges = smoothing.sharp_edges;
+    mesh = triangulate(std::move(*polygons));
+    checked.times.prepare += prepare.seconds();
+  }
+  checked.normals_from_file = checked.normals == NormalSource::file_corners ||
+                              checked.normals == NormalSource::file_vertices;
   if (report) *report = std::move(checked);
   return mesh;
 }

@@ -90,6 +90,13 @@ void check_polygon_mesh(const PolygonMesh& mesh, const std::string& path) {
   }
   if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
     throw InputError(path, "", "normals do not match the vertices one to one");
+  if (!mesh.corner_normals.empty() && mesh.corner_normals.size() != mesh.face_indices.size())
+    throw InputError(path, "", "corner normals do not match the face corners one to one");
+  if (!mesh.corner_texcoords.empty() && mesh.corner_texcoords.size() != mesh.face_indices.size())
+    throw InputError(path, "",
+                     "corner texture coordinates do not match the face corners one to one");
+  if (!mesh.smoothing_groups.empty() && mesh.smoothing_groups.size() != mesh.face_count())
+    throw InputError(path, "", "smoothing groups do not match the faces one to one");
 }
 
 }  // namespace geometry

@@ -92,6 +92,10 @@ class Node {
     if (!value_.is_number_integer()) fail("expected an integer");
     fail("value " + value_.dump() + " out of range [0, 18446744073709551615]");
   }
+  bool boolean() const {
+    if (!value_.is_boolean()) fail("expected true or false");
+    return value_.get<bool>();
+  }
   std::string string() const {
     if (!value_.is_string()) fail("expected a string");
     return value_.get<std::string>();
@@ -566,7 +570,7 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
   if (meshes.size() == 0) meshes.fail("a scene needs at least one mesh");
   for (size_t i = 0; i < meshes.size(); ++i) {
     Node m = meshes.at(i);
-    m.expect_object({"file", "quad", "material", "transform", "name"});
+    m.expect_object({"file", "quad", "material", "transform", "name", "smooth_angle", "flat"});
     SceneMesh sm;
     if (m.has("file") == m.has("quad")) m.fail("a mesh needs exactly one of 'file' or 'quad'");
     if (m.has("file")) {
@@ -574,15 +578,22 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
       if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
       sm.name = file.string();
       scene.files.push_back(sm.name);
+      MeshReadOptions read_options;
+      read_options.smoothing = options.smoothing;
+      if (m.has("smooth_angle"))
+        read_options.smoothing.smooth_angle_degrees = float(m["smooth_angle"].number_in(0, 180));
+      if (m.has("flat")) read_options.smoothing.flat = m["flat"].boolean();
       try {
         MeshFileReport report;
-        sm.mesh = read_mesh(sm.name, {}, &report);
+        sm.mesh = read_mesh(sm.name, read_options, &report);
         for (const std::string& w : report.warnings) scene.warnings.push_back(w);
         times += report.times;
       } catch (const InputError& e) {
         m["file"].fail(e.what());
       }
     } else {
+      if (m.has("smooth_angle") || m.has("flat"))
+        m.fail("'smooth_angle' and 'flat' apply to a mesh read from a file");
       sm.mesh = read_quad(m["quad"]);
       sm.name = "quad";
     }

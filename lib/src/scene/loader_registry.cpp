@@ -15,7 +15,9 @@ namespace {
 
 Scene load_bare_mesh(const std::string& path, const SceneLoadOptions& options) {
   MeshFileReport report;
-  TriangleMesh mesh = read_mesh(path, {}, &report);
+  MeshReadOptions read_options;
+  read_options.smoothing = options.smoothing;
+  TriangleMesh mesh = read_mesh(path, read_options, &report);
   Stopwatch prepare;
   Scene scene = make_bare_mesh_scene(std::move(mesh), path, options);
   scene.warnings.insert(scene.warnings.begin(), report.warnings.begin(), report.warnings.end());

@@ -1,0 +1,151 @@
+// OBJ's per-corner normals, texture coordinates and smoothing groups (obj_corners.h), read the
+// way OpenMesh's OBJ reader reads faces, so that its faces and these line up one to one.
+
+#include "obj_corners.h"
+
+#include <algorithm>
+#include <fstream>
+#include <string_view>
+
+#include "number_parsing.h"
+
+namespace penumbra::geometry {
+namespace {
+
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
+}
+
+std::string_view trimmed(std::string_view s) {
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+// The next whitespace-separated token of `s`, removed from it.
+std::string_view next_token(std::string_view& s) {
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  size_t n = 0;
+  while (n < s.size() && !is_space(s[n])) ++n;
+  std::string_view token = s.substr(0, n);
+  s.remove_prefix(n);
+  return token;
+}
+
+// Up to `count` floats from `s`; how many were read.
+int read_floats(std::string_view s, float* out, int count) {
+  int read = 0;
+  const char* p = s.data();
+  const char* end = s.data() + s.size();
+  for (; read < count; ++read) {
+    double x = 0;
+    const char* q = parse_double(p, end, x);
+    if (q == p) break;
+    out[read] = float(x);
+    p = q;
+  }
+  return read;
+}
+
+// An OBJ index (1-based, or negative counting back from `count` so far) as 0-based, or -1.
+long long resolve_index(std::string_view text, size_t count) {
+  long long value = 0;
+  const char* end = text.data() + text.size();
+  if (text.empty() || parse_integer(text.data(), end, value) == text.data()) return -1;
+  if (value < 0) value += (long long)count + 1;
+  return value - 1;
+}
+
+}  // namespace
+
+ObjCorners read_obj_corners(const std::string& path) {
+  ObjCorners out;
+  std::ifstream in(path, std::ios::binary);
+  std::vector<Vec3> normals;
+  std::vector<TexCoord> texcoords;
+  size_t positions = 0, texcoord_lines = 0, normal_lines = 0;
+  uint32_t group = 0;
+  std::string line;
+  // One face's corners before OpenMesh's rule removes repeated vertices.
+  struct Corner {
+    long long vertex;
+    Vec3 normal;
+    TexCoord texcoord;
+    bool has_texcoord;
+  };
+  std::vector<Corner> face;
+  while (std::getline(in, line)) {
+    std::string_view rest = trimmed(line);
+    if (rest.empty() || rest.front() == '#') continue;
+    const std::string_view keyword = next_token(rest);
+    if (keyword == "v") {
+      ++positions;
+    } else if (keyword == "vt") {
+      ++texcoord_lines;
+      float t[2];
+      if (read_floats(rest, t, 2) == 2) texcoords.push_back({t[0], t[1]});
+    } else if (keyword == "vn") {
+      ++normal_lines;
+      float n[3];
+      if (read_floats(rest, n, 3) == 3) normals.push_back({n[0], n[1], n[2]});
+    } else if (keyword == "s") {
+      const std::string_view value = next_token(rest);
+      long long g = 1;
+      if (value == "off" || value.empty()) {
+        g = 0;
+      } else if (parse_integer(value.data(), value.data() + value.size(), g) == value.data()) {
+        g = 1;  // a named group: smooth
+      }
+      group = uint32_t(std::clamp<long long>(g, 0, 0xFFFFFFFFll));
+      out.any_smoothing = true;
+    } else if (keyword == "f") {
+      face.clear();
+      for (std::string_view token = next_token(rest); !token.empty(); token = next_token(rest)) {
+        // "v", "v/vt", "v//vn", "v/vt/vn".
+        std::string_view part[3];
+        for (int k = 0; k < 3 && !token.empty(); ++k) {
+          const size_t slash = token.find('/');
+          part[k] = token.substr(0, slash);
+          token = slash == std::string_view::npos ? std::string_view() : token.substr(slash + 1);
+        }
+        Corner c{resolve_index(part[0], positions), {0, 0, 0}, {}, false};
+        const long long t = resolve_index(part[1], texcoord_lines);
+        if (t >= 0 && size_t(t) < texcoords.size())
+          c.texcoord = texcoords[size_t(t)], c.has_texcoord = true;
+        const long long n = resolve_index(part[2], normal_lines);
+        if (n >= 0 && size_t(n) < normals.size()) c.normal = normals[size_t(n)];
+        if (c.vertex < 0) continue;
+        // OpenMesh keeps the first corner of a vertex a face names twice.
+        if (std::none_of(face.begin(), face.end(),
+                         [&](const Corner& o) { return o.vertex == c.vertex; }))
+          face.push_back(c);
+      }
+      if (face.size() < 3) continue;
+      for (const Corner& c : face) {
+        out.vertices.push_back(uint32_t(c.vertex));
+        out.normals.push_back(c.normal);
+        out.texcoords.push_back(c.texcoord);
+        out.has_texcoord.push_back(c.has_texcoord);
+        out.any_normals |= c.normal.x != 0 || c.normal.y != 0 || c.normal.z != 0;
+        out.any_texcoords |= c.has_texcoord;
+      }
+      out.face_offsets.push_back(uint32_t(out.vertices.size()));
+      out.smoothing_groups.push_back(group);
+    }
+  }
+  return out;
+}
+
+bool apply_obj_corners(const ObjCorners& corners, PolygonMesh& mesh) {
+  if (corners.face_offsets != mesh.face_offsets || corners.vertices != mesh.face_indices)
+    return false;
+  if (corners.any_normals) mesh.corner_normals = corners.normals;
+  // Texture coordinates per corner only when every corner has one (else OpenMesh's stay).
+  if (corners.any_texcoords && std::all_of(corners.has_texcoord.begin(), corners.has_texcoord.end(),
+                                           [](uint8_t h) { return h != 0; }))
+    mesh.corner_texcoords = corners.texcoords;
+  if (corners.any_smoothing) mesh.smoothing_groups = corners.smoothing_groups;
+  return true;
+}
+
+}  // namespace penumbra::geometry
