@@ -10,6 +10,7 @@
 #include "penumbra/error.h"
 #include "penumbra/mesh_io.h"
 #include "penumbra/output_set.h"
+#include "penumbra/smoothing.h"
 #include "signals.h"
 
 namespace penumbra::app {
@@ -30,7 +31,7 @@ int convert_command(const std::vector<std::string>& args) {
   add("binary", po::bool_switch(&binary), "binary PLY or STL (the default for both)");
   add("ascii", po::bool_switch(&ascii), "ascii PLY or STL");
   add("recompute-normals", po::bool_switch(&recompute),
-      "replace the file's normals by smooth area-weighted vertex normals");
+      "replace the file's normals by those render gives a mesh without normals (auto-smooth)");
   add("no-normals", po::bool_switch(&no_normals), "write no vertex normals");
   add("triangulate", po::bool_switch(&triangulate_faces), "fan-triangulate every polygon");
   add("quiet,q", po::bool_switch(&quiet), "no summary line");
@@ -58,6 +59,39 @@ int convert_command(const std::vector<std::string>& args) {
     PolygonMesh mesh = read_polygon_mesh(in_path, &report);
     const size_t faces_in = mesh.face_count();
 
+    // Normals first: per-corner data become per-vertex (split vertices) before faces change.
+    std::string normals;
+    std::vector<std::string> dropped;
+    const bool normals_in = !mesh.normals.empty() || !mesh.corner_normals.empty();
+    const auto split_note = [](const SmoothingReport& r) {
+      return r.split_vertices ? ", " + std::to_string(r.split_vertices) +
+                                    " vertices split so that each holds one"
+                              : std::string();
+    };
+    if (no_normals) {
+      normals = normals_in ? "dropped (--no-normals)" : "none";
+      mesh.normals.clear(), mesh.corner_normals.clear();
+    } else if (recompute) {
+      // As `render` shades a mesh without normals (smoothing.h).
+      mesh.normals.clear(), mesh.corner_normals.clear();
+      const SmoothingReport r = resolve_normals(mesh);
+      normals = std::string("recomputed, ") + describe(r.source) +
+                (r.smooth_angle_degrees < 180 ? " at 30 degrees" : "") + split_note(r);
+    } else if (!mesh.corner_normals.empty()) {
+      normals = "kept per corner" + split_note(resolve_normals(mesh));
+    } else {
+      normals = mesh.normals.empty() ? "none in the input" : "kept";
+    }
+    if (!mesh.corner_texcoords.empty()) {
+      // Texture seams: corners of one vertex that name different coordinates.
+      const bool had_normals = !mesh.normals.empty();
+      resolve_normals(mesh);
+      if (!had_normals) mesh.normals.clear();
+    }
+    if (!mesh.smoothing_groups.empty() && mesh.normals.empty())
+      dropped.push_back("smoothing groups (s)");
+    mesh.smoothing_groups.clear();
+
     std::string polygons = mesh.is_triangles() ? "triangles" : "polygons kept";
     if (!mesh.is_triangles() && (triangulate_faces || !mesh_format_has_polygons(out_format))) {
       mesh = triangulated(mesh);
@@ -66,18 +100,6 @@ int convert_command(const std::vector<std::string>& args) {
       if (!triangulate_faces) polygons += ", as STL holds only triangles";
     }
 
-    std::string normals;
-    if (no_normals) {
-      normals = mesh.normals.empty() ? "none" : "dropped (--no-normals)";
-      mesh.normals.clear();
-    } else if (recompute) {
-      mesh.normals = compute_vertex_normals(triangulate(mesh));
-      normals = "recomputed";
-    } else if (mesh.normals.empty()) {
-      normals = "none in the input";
-    } else {
-      normals = "kept";
-    }
     if (!mesh.normals.empty() && !mesh_format_has_normals(out_format))
       normals = "dropped (." + out_format + " has no vertex normals)";
 
@@ -103,6 +125,7 @@ int convert_command(const std::vector<std::string>& args) {
         kept.push_back("vertex colours");
       if (!kept.empty()) std::printf("  kept: %s\n", join(kept).c_str());
       std::vector<std::string> lost = report.not_read;
+      lost.insert(lost.end(), dropped.begin(), dropped.end());
       lost.insert(lost.end(), written.lost.begin(), written.lost.end());
       if (!lost.empty()) std::printf("  not kept: %s\n", join(lost).c_str());
       if (out_format == "stl")

@@ -240,6 +240,25 @@ for sig in INT TERM; do
 done
 
 # --- plugins: a made-up format reaches render, info and convert ---------------------------
+# Normals as the file gives them: per corner (Blender's cube), auto-smooth (a CAD box).
+"$bin" info "$data/meshes/cube_blender.obj" | grep -q "normals: per corner" && pass || fail "info: per-corner normals"
+"$bin" info --json "$data/meshes/bunny.obj" | grep -q '"normals": "none"' && pass || fail "info --json: normals none"
+"$bin" convert "$data/meshes/cube_blender.obj" "$work/cube.ply" | grep -q "24 vertices, 6 faces; polygons kept; normals kept per corner" \
+  && pass || fail "convert keeps per-corner normals by splitting vertices"
+"$bin" render "$data/meshes/cube_blender.obj" --up z -o "$work/cube_obj.exr" --width 48 -q \
+  && "$bin" render "$work/cube.ply" --up z -o "$work/cube_ply.exr" --width 48 -q \
+  && "$bin" compare "$work/cube_obj.exr" "$work/cube_ply.exr" --json | grep -q '"rmse":0.0[,}]' \
+  && pass || fail "the converted cube renders as the OBJ does"
+"$bin" render "$data/meshes/cube_blender.obj" --up z -o "$work/cube_flat.exr" --width 48 -q --flat \
+  && "$bin" compare "$work/cube_obj.exr" "$work/cube_flat.exr" --json | grep -q '"relmse":[0-9.]*e-0[5-9]' \
+  && pass || fail "--flat renders the cube as its file's corner normals do"
+"$bin" render "$data/meshes/bunny.obj" -o "$work/crease.exr" --width 48 -q --smooth-angle 20 \
+  && "$bin" render "$data/meshes/bunny.obj" -o "$work/smooth.exr" --width 48 -q \
+  && ! "$bin" compare "$work/crease.exr" "$work/smooth.exr" --json | grep -q '"rmse":0.0[,}]' \
+  && pass || fail "--smooth-angle creases the bunny"
+expect_failure "render: --smooth-angle out of range" "--smooth-angle must be in [0, 180]" render "$data/meshes/bunny.obj" -o "$work/out.exr" --smooth-angle 200
+expect_failure "render: --smooth-angle with --flat" "alternatives" render "$data/meshes/bunny.obj" -o "$work/out.exr" --smooth-angle 10 --flat
+
 if [ -n "$plugin" ]; then
   printf 'v 0 0 0\nv 1 0 0\nv 0 0 -1\nv 0.3 1 -0.3\nt 0 2 1\nt 0 1 3\nt 1 2 3\nt 2 0 3\n' >"$work/tet.tri"
   "$bin" info "$work/tet.tri" >/dev/null 2>&1 && fail "a .tri file without the plugin is accepted" || pass
