@@ -14,6 +14,7 @@
 #include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
 #include "penumbra/flip.h"
+#include "penumbra/math.h"
 #include "penumbra/metrics.h"
 #include "penumbra/output_set.h"
 #include "signals.h"
@@ -302,8 +303,7 @@ Image read_comparable(const std::string& path) {
   if (file_extension(path) != "png") return color::read_exr(path);
   Image image = color::read_png(path);
   for (const char* c : {"R", "G", "B"})
-    for (float& v : image.find(c)->values)
-      v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+    for (float& v : image.find(c)->values) v = float(srgb_decode(v));
   return image;
 }
 

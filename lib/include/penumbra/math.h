@@ -122,4 +122,14 @@ struct Bounds3 {
 
 constexpr double kPi = 3.14159265358979323846;
 
+/// The sRGB transfer function (IEC 61966-2-1): display-encoded [0, 1] to linear, and back
+/// (clamped to [0, 1]). 8-bit colours in files (vertex colours, PNG pixels) are encoded so.
+inline double srgb_decode(double v) {
+  return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
+inline double srgb_encode(double v) {
+  v = std::clamp(v, 0.0, 1.0);
+  return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+}
+
 }  // namespace penumbra

@@ -10,10 +10,13 @@
 
 namespace penumbra {
 
-/// An indexed triangle mesh. `normals` is empty or has one unit normal per position.
+/// An indexed triangle mesh. `normals` is empty or has one unit normal per position; `colors`
+/// is empty or has one linear RGB tint in [0, 1] per position, which multiplies the material's
+/// albedo (a file's vertex colours, decoded from sRGB).
 struct TriangleMesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
+  std::vector<Vec3> colors;
   std::vector<std::array<uint32_t, 3>> triangles;
 
   size_t vertex_count() const { return positions.size(); }

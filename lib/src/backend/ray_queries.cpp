@@ -193,6 +193,8 @@ std::optional<SurfaceHit> RayQueries::intersect(const Ray& ray, QueryCounters& c
     if (len > 0.25f && is_finite(n) && std::fabs(dot(n, hit.geometric_normal)) > 0.2f * len)
       hit.shading_normal = n / len;
   }
+  if (const auto& C = md.mesh->colors; !C.empty())
+    hit.color = C[tri[0]] * w + C[tri[1]] * u + C[tri[2]] * v;
   hit.mesh = rh.hit.geomID;
   hit.material = md.material;
   return hit;

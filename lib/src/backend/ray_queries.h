@@ -28,6 +28,7 @@ struct SurfaceHit {
   Vec3 position;
   Vec3 geometric_normal;  ///< unit, as wound (not flipped toward the ray)
   Vec3 shading_normal;    ///< unit, interpolated vertex normal
+  Vec3 color{1, 1, 1};    ///< the interpolated vertex colour (white without one)
   uint32_t mesh = 0;
   uint32_t material = 0;
 };

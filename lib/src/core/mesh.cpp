@@ -51,6 +51,7 @@ TriangleMesh triangulate(const PolygonMesh& mesh) {
   TriangleMesh tri;
   tri.positions = mesh.positions;
   tri.normals = mesh.normals;
+  tri.colors = mesh.colors;
   tri.triangles = fan_triangles(mesh);
   return tri;
 }
@@ -60,13 +61,13 @@ TriangleMesh triangulate(PolygonMesh&& mesh) {
   tri.triangles = fan_triangles(mesh);
   tri.positions = std::move(mesh.positions);
   tri.normals = std::move(mesh.normals);
+  tri.colors = std::move(mesh.colors);
   return tri;
 }
 
 PolygonMesh triangulated(const PolygonMesh& mesh) {
   PolygonMesh out = to_polygon_mesh(triangulate(mesh));
   out.texcoords = mesh.texcoords;
-  out.colors = mesh.colors;
   return out;
 }
 
@@ -74,6 +75,7 @@ PolygonMesh to_polygon_mesh(const TriangleMesh& mesh) {
   PolygonMesh poly;
   poly.positions = mesh.positions;
   poly.normals = mesh.normals;
+  poly.colors = mesh.colors;
   poly.face_indices.reserve(3 * mesh.triangles.size());
   poly.face_offsets.reserve(mesh.triangles.size() + 1);
   for (const auto& t : mesh.triangles) poly.add_face(t.data(), 3);

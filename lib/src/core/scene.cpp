@@ -16,10 +16,15 @@ Bounds3 Scene::bounds() const {
   return b;
 }
 
+namespace {
+
+bool in_unit(Vec3 c) {
+  return is_finite(c) && c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x <= 1 && c.y <= 1 && c.z <= 1;
+}
+
+}  // namespace
+
 uint32_t Scene::add_material(const Material& material) {
-  auto in_unit = [](Vec3 c) {
-    return is_finite(c) && c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x <= 1 && c.y <= 1 && c.z <= 1;
-  };
   if (!in_unit(material.albedo) || !in_unit(material.mirror) ||
       max_component(material.albedo + material.mirror) > 1)
     throw InputError("material '" + material.name +
@@ -42,6 +47,11 @@ SceneMesh& Scene::add_mesh(TriangleMesh mesh, uint32_t material, const std::stri
         throw InputError(name, "triangle " + std::to_string(t),
                          "index " + std::to_string(v) + " out of range");
   if (mesh.normals.size() != mesh.positions.size()) mesh.normals = compute_vertex_normals(mesh);
+  if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size())
+    throw InputError(name, "", "vertex colours do not match the vertices one to one");
+  for (size_t i = 0; i < mesh.colors.size(); ++i)
+    if (!in_unit(mesh.colors[i]))
+      throw InputError(name, "vertex " + std::to_string(i), "colour outside [0, 1]");
   meshes.push_back({name, std::move(mesh), material});
   return meshes.back();
 }

@@ -300,6 +300,8 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
     if (!normals.empty()) {
       // The renderer's fast path: the helper's triangles and the file's normals as they came.
       mesh.normals = std::move(normals);
+      if (mesh_format_has_colors(checked.format) && raw.colors.size() == raw.positions.size())
+        mesh.colors = std::move(raw.colors);
       mesh.positions = std::move(raw.positions);
       mesh.triangles = std::move(raw.triangles);
       checked.normals = NormalSource::file_vertices;
@@ -321,6 +323,12 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
   }
   checked.normals_from_file = checked.normals == NormalSource::file_corners ||
                               checked.normals == NormalSource::file_vertices;
+  // Vertex colours are display colours (8-bit sRGB in PLY, OFF, OM): the renderer's tint is
+  // linear. One that is not finite drops them all, as polygon_mesh_from does.
+  if (!std::all_of(mesh.colors.begin(), mesh.colors.end(), [](Vec3 c) { return is_finite(c); }))
+    mesh.colors.clear();
+  for (Vec3& c : mesh.colors)
+    for (float* x : {&c.x, &c.y, &c.z}) *x = float(srgb_decode(std::clamp(*x, 0.0f, 1.0f)));
   if (report) *report = std::move(checked);
   return mesh;
 }

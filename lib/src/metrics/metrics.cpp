@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "penumbra/error.h"
+#include "penumbra/math.h"
 
 namespace penumbra {
 namespace {
@@ -19,11 +20,6 @@ Rgb channels_of(const Image& img, const char* what) {
   for (const char* c : {"R", "G", "B"})
     if (!img.find(c)) throw Error(std::string(what) + " image has no '" + c + "' channel");
   return {img.at("R").values, img.at("G").values, img.at("B").values};
-}
-
-double srgb_encode(double v) {
-  v = std::clamp(v, 0.0, 1.0);
-  return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
 }
 
 std::vector<double> display_luminance(const Rgb& c, size_t n) {

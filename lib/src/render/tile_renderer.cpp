@@ -79,7 +79,7 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
   std::vector<integrator::ShadingPoint> points(n);
   std::vector<integrator::DirectLight> light(n);
   std::vector<Vec3> throughput(n, Vec3{1, 1, 1}), direction = directions;
-  std::vector<uint32_t> material(n);
+  std::vector<SurfaceMaterial> material(n);
   out.radiance.assign(n, Vec3{});
   out.direct.assign(n, Vec3{});
   out.alpha.assign(n, 0);
@@ -105,15 +105,15 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
     bool any_reflection = false;
     for (size_t i = 0; i < n; ++i) {
       if (!points[i].valid) continue;
-      const Material& mat = scene_.materials[material[i]];
-      out.radiance[i] += throughput[i] * mat.albedo * light[i].irradiance * float(1.0 / kPi);
+      const Vec3 albedo = material[i].albedo;
+      out.radiance[i] += throughput[i] * albedo * light[i].irradiance * float(1.0 / kPi);
       out.tests[i] += light[i].visibility_tests;
       if (bounce == 0) {
-        out.direct[i] = mat.albedo * light[i].irradiance * float(1.0 / kPi);
+        out.direct[i] = albedo * light[i].irradiance * float(1.0 / kPi);
         out.fraction[i] = light[i].unoccluded > 0 ? light[i].visible / light[i].unoccluded : 1.0f;
         out.noise[i] = light[i].noise;
       }
-      any_reflection |= bounce < settings_.reflection_depth && is_mirror(material[i]);
+      any_reflection |= bounce < settings_.reflection_depth && is_mirror(material[i].index);
     }
     if (!any_reflection) break;
 
@@ -122,11 +122,11 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
       if (!p.valid) continue;
       p.valid = false;
       Vec3 reflected;
-      if (bounce >= settings_.reflection_depth || !is_mirror(material[i]) ||
+      if (bounce >= settings_.reflection_depth || !is_mirror(material[i].index) ||
           !reflect(p, direction[i], reflected))
         continue;
       ++counters.reflection_rays;
-      throughput[i] = throughput[i] * scene_.materials[material[i]].mirror;
+      throughput[i] = throughput[i] * scene_.materials[material[i].index].mirror;
       direction[i] = reflected;
       if (!trace(backend::Ray{p.shadow_origin, reflected, 0, INFINITY}, p, material[i], counters))
         out.radiance[i] += throughput[i] * escaped(reflected);
@@ -163,7 +163,7 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
     Vec3 direction;
     SurfaceKey key;
     integrator::ShadingPoint point;  // the camera ray's hit
-    uint32_t material = 0;
+    SurfaceMaterial material;
     int layer = -1;  // -1 until a shaded surface matches
   };
   struct EdgePixel {
@@ -249,7 +249,7 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
       const Layer& from = *shaded[l];
       Vec3 radiance = from.radiance[i];
       if (matched && sample.point.valid)
-        radiance += scene_.materials[sample.material].albedo * unoccluded_light(sample.point) *
+        radiance += sample.material.albedo * unoccluded_light(sample.point) *
                         (from.fraction[i] * float(1.0 / kPi)) -
                     from.direct[i];
       sum += radiance;
@@ -273,15 +273,15 @@ Vec3 TileRenderer::unoccluded_light(const integrator::ShadingPoint& p) const {
 
 SurfaceKey TileRenderer::trace_key(Vec3 direction, TileCounters& counters,
                                    integrator::ShadingPoint* primary,
-                                   uint32_t* primary_material) const {
+                                   SurfaceMaterial* primary_material) const {
   SurfaceKey key;
   integrator::ShadingPoint p;
-  uint32_t material = 0;
+  SurfaceMaterial material;
   trace(backend::Ray{settings_.camera.position, direction, 0, INFINITY}, p, material, counters);
   key.primary = key_hit(p);
   if (primary) *primary = p, *primary_material = material;
   Vec3 reflected;
-  if (p.valid && settings_.reflection_depth > 0 && is_mirror(material) &&
+  if (p.valid && settings_.reflection_depth > 0 && is_mirror(material.index) &&
       reflect(p, direction, reflected)) {
     ++counters.reflection_rays;
     trace(backend::Ray{p.shadow_origin, reflected, 0, INFINITY}, p, material, counters);
@@ -290,8 +290,8 @@ SurfaceKey TileRenderer::trace_key(Vec3 direction, TileCounters& counters,
   return key;
 }
 
-bool TileRenderer::trace(const backend::Ray& ray, integrator::ShadingPoint& sp, uint32_t& material,
-                         TileCounters& counters) const {
+bool TileRenderer::trace(const backend::Ray& ray, integrator::ShadingPoint& sp,
+                         SurfaceMaterial& material, TileCounters& counters) const {
   std::optional<backend::SurfaceHit> hit = rays_.intersect(ray, counters.estimator.queries);
   sp.valid = bool(hit);
   if (!hit) return false;
@@ -303,7 +303,7 @@ bool TileRenderer::trace(const backend::Ray& ray, integrator::ShadingPoint& sp, 
                                                                 : hit->shading_normal;
   sp.shadow_origin = sp.position + sp.geometric_normal * rays_.origin_offset(sp.position);
   sp.mesh = hit->mesh;
-  material = hit->material;
+  material = {hit->material, scene_.materials[hit->material].albedo * hit->color};
   return true;
 }
 

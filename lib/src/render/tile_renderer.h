@@ -45,6 +45,13 @@ struct TileCounters {
   uint64_t extra_shaded_points = 0;  ///< surfaces shaded beyond each pixel's centre
 };
 
+/// What shades a hit: its material, and the albedo there (the material's, tinted by the mesh's
+/// vertex colours).
+struct SurfaceMaterial {
+  uint32_t index = 0;
+  Vec3 albedo;
+};
+
 class TileRenderer {
  public:
   TileRenderer(const Scene& scene, const backend::RayQueries& rays,
@@ -86,10 +93,10 @@ class TileRenderer {
   // camera ray's hit in `primary` when asked.
   SurfaceKey trace_key(Vec3 direction, TileCounters& counters,
                        integrator::ShadingPoint* primary = nullptr,
-                       uint32_t* primary_material = nullptr) const;
+                       SurfaceMaterial* primary_material = nullptr) const;
   // Every light's and the sky's irradiance at `p` as if nothing stood between (closed forms).
   Vec3 unoccluded_light(const integrator::ShadingPoint& p) const;
-  bool trace(const backend::Ray& ray, integrator::ShadingPoint& sp, uint32_t& material,
+  bool trace(const backend::Ray& ray, integrator::ShadingPoint& sp, SurfaceMaterial& material,
              TileCounters& counters) const;
   // The mirror direction at `p` for a ray along `d`, or none when the shading normal bends it
   // below the surface.
