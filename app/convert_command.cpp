@@ -90,6 +90,8 @@ int convert_command(const std::vector<std::string>& args) {
     }
     if (!mesh.smoothing_groups.empty() && mesh.normals.empty())
       dropped.push_back("smoothing groups (s)");
+    // No writer keeps materials (OpenMesh's OBJ writer writes no .mtl).
+    if (!mesh.materials.empty()) dropped.push_back("materials (mtllib, usemtl)");
     mesh.smoothing_groups.clear();
 
     std::string polygons = mesh.is_triangles() ? "triangles" : "polygons kept";

@@ -34,10 +34,12 @@ add_library(penumbra_scene
   src/geometry/readable_copy.cpp
   src/geometry/mesh_readers.cpp
   src/geometry/obj_corners.cpp
+  src/geometry/obj_materials.cpp
   src/geometry/smoothing.cpp
   src/metrics/flip.cpp
   src/metrics/metrics.cpp
   src/scene/bare_mesh_scene.cpp
+  src/scene/file_materials.cpp
   src/scene/json_scene.cpp
   src/scene/loader_registry.cpp
   src/scene/transform.cpp)

@@ -256,6 +256,7 @@ done
   && "$bin" render "$data/meshes/bunny.obj" -o "$work/smooth.exr" --width 48 -q \
   && ! "$bin" compare "$work/crease.exr" "$work/smooth.exr" --json | grep -q '"rmse":0.0[,}]' \
   && pass || fail "--smooth-angle creases the bunny"
+expect_failure "render: --strict refuses what a material library holds that is not rendered" "cube_blender.mtl: not rendered (Penumbra's materials are diffuse): Ks, Ns" render "$data/meshes/cube_blender.obj" -o "$work/out.exr" --strict
 expect_failure "render: --smooth-angle out of range" "--smooth-angle must be in [0, 180]" render "$data/meshes/bunny.obj" -o "$work/out.exr" --smooth-angle 200
 expect_failure "render: --smooth-angle with --flat" "alternatives" render "$data/meshes/bunny.obj" -o "$work/out.exr" --smooth-angle 10 --flat
 

@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -86,4 +87,69 @@ TEST_CASE("vertex colours survive conversion and a round trip into the renderer'
       CHECK(c.z == 0);
     }
   }
+}
+
+TEST_CASE("an OBJ's materials give its faces their Kd, and what is not rendered is said",
+          "[mesh][color]") {
+  test::ScratchDir dir;
+  // Two squares side by side, one per material; a third material is textured and shiny.
+  std::ofstream(dir.file("two.mtl")) << "newmtl red\nKd 0.9 0.1 0.05\nKs 0.5 0.5 0.5\nNs 200\n"
+                                        "newmtl green\nKd 0.1 0.7 0.2\nmap_Kd -s 1 1 1 wood.png\n";
+  std::ofstream(dir.file("two.obj"))
+      << "mtllib two.mtl\nv -1 -1 0\nv 0 -1 0\nv 0 1 0\nv -1 1 0\nv 1 -1 0\nv 1 1 0\n"
+         "usemtl red\nf 1 2 3 4\nusemtl green\nf 2 5 6 3\n";
+  MeshFileReport report;
+  const TriangleMesh m = read_mesh(dir.file("two.obj"), {}, &report);
+  REQUIRE(m.materials.size() == 2);
+  CHECK(m.materials[0].name == "red");
+  CHECK(m.materials[1].diffuse_map == "wood.png");
+  REQUIRE(m.triangle_materials.size() == 4);
+  CHECK(m.triangle_materials[0] == 0);
+  CHECK(m.triangle_materials[3] == 1);
+  std::string warnings;
+  for (const std::string& w : report.warnings) warnings += w + "\n";
+  INFO(warnings);
+  CHECK(warnings.find("not rendered (Penumbra's materials are diffuse): Ks, Ns") !=
+        std::string::npos);
+  CHECK(warnings.find("map_Kd") != std::string::npos);
+
+  // Rendered as a bare mesh, each half shows its Kd: the ratio of red to green channels of a
+  // pixel is the ratio of the Kd's, where both squares get the same light.
+  SceneLoadOptions options;
+  options.up = UpAxis::z;       // the squares face +z: up is z, and the camera looks down on them
+  options.sky = Vec3{0, 0, 0};  // the rig's light alone: its colour is (1, 0.96, 0.9)
+  const Scene scene = load_scene(dir.file("two.obj"), options);
+  int parts = 0;
+  for (const SceneMesh& sm : scene.meshes) {
+    if (sm.name.find("(red)") != std::string::npos) {
+      ++parts;
+      CHECK(scene.materials[sm.material].albedo.x == Approx(0.9f));
+    }
+    if (sm.name.find("(green)") != std::string::npos) {
+      ++parts;
+      CHECK(scene.materials[sm.material].albedo.y == Approx(0.7f));
+    }
+  }
+  CHECK(parts == 2);
+  CHECK(std::find(scene.warnings.begin(), scene.warnings.end(), report.warnings.front()) !=
+        scene.warnings.end());
+  RenderParams p;
+  p.width = 64;
+  p.height = 48;
+  p.pixel_samples = 1;
+  p.settings.type = "brute";
+  p.settings.set("light_samples", 4);
+  const Image img = render(scene, p).image;
+  const auto &R = img.at("R").values, &G = img.at("G").values;
+  int red = 0, green = 0;
+  for (size_t i = 0; i < R.size(); ++i) {
+    if (!(R[i] + G[i] > 1e-3f)) continue;
+    const float ratio = R[i] / (G[i] + 1e-9f);
+    // Red Kd: R/G = 9 (times the light's 1/0.96); green: 1/7 (the same); the grey ground: 1.
+    red += std::fabs(ratio - 9.0f / 0.96f) < 0.01f;
+    green += std::fabs(ratio - 1.0f / 7.0f / 0.96f) < 0.001f;
+  }
+  INFO(red << " red pixels, " << green << " green");
+  CHECK(red > 60);  // each square covers about 90 of the 64x48 pixels
+  CHECK(green > 60);
 }

@@ -4,11 +4,22 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "penumbra/math.h"
 
 namespace penumbra {
+
+/// A material a mesh file names (an OBJ's `usemtl`, defined in its .mtl): what the renderer
+/// uses of it.
+struct MeshMaterial {
+  std::string name;
+  Vec3 diffuse{0.8f, 0.8f, 0.8f};  ///< Kd, linear reflectance
+  bool has_diffuse = false;        ///< the file gave Kd
+  float opacity = 1;               ///< d (1 - Tr)
+  std::string diffuse_map;         ///< map_Kd, as a path from the .mtl's folder
+};
 
 /// An indexed triangle mesh. `normals` is empty or has one unit normal per position; `colors`
 /// is empty or has one linear RGB tint in [0, 1] per position, which multiplies the material's
@@ -18,6 +29,10 @@ struct TriangleMesh {
   std::vector<Vec3> normals;
   std::vector<Vec3> colors;
   std::vector<std::array<uint32_t, 3>> triangles;
+  /// The materials the file names, and each triangle's (an index into them): both empty, or
+  /// one index per triangle.
+  std::vector<MeshMaterial> materials;
+  std::vector<uint32_t> triangle_materials;
 
   size_t vertex_count() const { return positions.size(); }
   size_t triangle_count() const { return triangles.size(); }
@@ -43,6 +58,9 @@ struct PolygonMesh {
   std::vector<TexCoord> corner_texcoords;
   /// OBJ's smoothing group of each face (0: flat): empty or one per face.
   std::vector<uint32_t> smoothing_groups;
+  /// The materials the file names and each face's (as TriangleMesh's, per face).
+  std::vector<MeshMaterial> materials;
+  std::vector<uint32_t> face_materials;
   std::vector<uint32_t> face_offsets{0};
   std::vector<uint32_t> face_indices;
 

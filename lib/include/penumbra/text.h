@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,6 +19,13 @@ inline std::string to_lower(std::string s) {
 }
 
 /// The lower-case extension of a file name, without the dot ("Bunny.OBJ" -> "obj", "scene" -> "").
+/// A number as printf's %g writes it ("0.5", "1e+18"): short, for messages.
+inline std::string shortest_text(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+
 inline std::string file_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   return to_lower(ext.empty() ? ext : ext.substr(1));

@@ -31,6 +31,16 @@ Bounds3 PolygonMesh::bounds() const {
 
 namespace {
 
+// Each fan triangle's material: its face's.
+std::vector<uint32_t> fan_materials(const PolygonMesh& mesh) {
+  std::vector<uint32_t> out;
+  if (mesh.face_materials.size() != mesh.face_count()) return out;
+  for (size_t f = 0; f < mesh.face_count(); ++f)
+    if (mesh.face_size(f) >= 3)
+      out.insert(out.end(), mesh.face_size(f) - 2, mesh.face_materials[f]);
+  return out;
+}
+
 // Fan triangles of every face, in order.
 std::vector<std::array<uint32_t, 3>> fan_triangles(const PolygonMesh& mesh) {
   size_t count = 0;
@@ -53,12 +63,16 @@ TriangleMesh triangulate(const PolygonMesh& mesh) {
   tri.normals = mesh.normals;
   tri.colors = mesh.colors;
   tri.triangles = fan_triangles(mesh);
+  tri.triangle_materials = fan_materials(mesh);
+  if (!tri.triangle_materials.empty()) tri.materials = mesh.materials;
   return tri;
 }
 
 TriangleMesh triangulate(PolygonMesh&& mesh) {
   TriangleMesh tri;
   tri.triangles = fan_triangles(mesh);
+  tri.triangle_materials = fan_materials(mesh);
+  if (!tri.triangle_materials.empty()) tri.materials = std::move(mesh.materials);
   tri.positions = std::move(mesh.positions);
   tri.normals = std::move(mesh.normals);
   tri.colors = std::move(mesh.colors);
@@ -76,6 +90,10 @@ PolygonMesh to_polygon_mesh(const TriangleMesh& mesh) {
   poly.positions = mesh.positions;
   poly.normals = mesh.normals;
   poly.colors = mesh.colors;
+  if (mesh.triangle_materials.size() == mesh.triangles.size()) {
+    poly.materials = mesh.materials;
+    poly.face_materials = mesh.triangle_materials;
+  }
   poly.face_indices.reserve(3 * mesh.triangles.size());
   poly.face_offsets.reserve(mesh.triangles.size() + 1);
   for (const auto& t : mesh.triangles) poly.add_face(t.data(), 3);

@@ -15,6 +15,7 @@
 #include "number_parsing.h"
 #include "penumbra/error.h"
 #include "penumbra/math.h"
+#include "penumbra/text.h"
 
 namespace penumbra::geometry {
 namespace {
@@ -24,12 +25,6 @@ uint64_t file_size_of(const std::string& path) {
   auto size = std::filesystem::file_size(path, ec);
   if (ec) throw InputError(path, "", "cannot read: " + ec.message());
   return size;
-}
-
-std::string shortest_text(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", x);
-  return text;
 }
 
 bool is_index(std::string_view token, uint64_t limit, uint64_t* value = nullptr) {
@@ -366,7 +361,7 @@ DeclaredCounts read_obj(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   DeclaredCounts counts;
   uint64_t v = 0, f = 0;
-  bool groups = false, materials = false;
+  bool groups = false;
   std::string line;
   std::vector<int64_t> face;
   for (uint64_t line_no = 1; std::getline(in, line); ++line_no) {
@@ -417,13 +412,12 @@ DeclaredCounts read_obj(const std::string& path) {
                i + 2 < line.size() && (line[i + 2] == ' ' || line[i + 2] == '\t')) {
       counts.obj_corner_data = true;
     } else if (line.compare(i, 7, "usemtl ") == 0 || line.compare(i, 7, "mtllib ") == 0) {
-      materials = true;
+      counts.obj_corner_data = true;  // the second pass reads the faces' materials
     }
   }
   // What OpenMesh's mesh does not hold (its OBJ reader turns materials into face colours at
   // most), for a converter to say it was not kept.
   if (groups) counts.not_read.push_back("groups and objects (g, o)");
-  if (materials) counts.not_read.push_back("materials (mtllib, usemtl)");
   counts.vertices = v;
   counts.faces = f;
   return counts;

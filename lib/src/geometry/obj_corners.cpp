@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "number_parsing.h"
+#include "obj_materials.h"
 
 namespace penumbra::geometry {
 namespace {
@@ -64,7 +65,7 @@ ObjCorners read_obj_corners(const std::string& path) {
   std::vector<Vec3> normals;
   std::vector<TexCoord> texcoords;
   size_t positions = 0, texcoord_lines = 0, normal_lines = 0;
-  uint32_t group = 0;
+  uint32_t group = 0, material = ~0u;
   std::string line;
   // One face's corners before OpenMesh's rule removes repeated vertices.
   struct Corner {
@@ -98,6 +99,15 @@ ObjCorners read_obj_corners(const std::string& path) {
       }
       group = uint32_t(std::clamp<long long>(g, 0, 0xFFFFFFFFll));
       out.any_smoothing = true;
+    } else if (keyword == "usemtl") {
+      const std::string name(trimmed(rest));
+      const auto it = std::find(out.material_names.begin(), out.material_names.end(), name);
+      material = uint32_t(it - out.material_names.begin());
+      if (it == out.material_names.end()) out.material_names.push_back(name);
+    } else if (keyword == "mtllib") {
+      // Names separated by spaces (a name with spaces cannot be told apart; the whole rest of
+      // the line is tried first, as OpenMesh does).
+      out.material_libraries.emplace_back(trimmed(rest));
     } else if (keyword == "f") {
       face.clear();
       for (std::string_view token = next_token(rest); !token.empty(); token = next_token(rest)) {
@@ -131,12 +141,14 @@ ObjCorners read_obj_corners(const std::string& path) {
       }
       out.face_offsets.push_back(uint32_t(out.vertices.size()));
       out.smoothing_groups.push_back(group);
+      out.face_materials.push_back(material);
     }
   }
   return out;
 }
 
-bool apply_obj_corners(const ObjCorners& corners, PolygonMesh& mesh) {
+bool apply_obj_corners(const ObjCorners& corners, const std::string& obj_path, PolygonMesh& mesh,
+                       std::vector<std::string>& warnings) {
   if (corners.face_offsets != mesh.face_offsets || corners.vertices != mesh.face_indices)
     return false;
   if (corners.any_normals) mesh.corner_normals = corners.normals;
@@ -145,6 +157,18 @@ bool apply_obj_corners(const ObjCorners& corners, PolygonMesh& mesh) {
                                            [](uint8_t h) { return h != 0; }))
     mesh.corner_texcoords = corners.texcoords;
   if (corners.any_smoothing) mesh.smoothing_groups = corners.smoothing_groups;
+  if (!corners.material_names.empty()) {
+    mesh.materials =
+        obj_materials(obj_path, corners.material_libraries, corners.material_names, warnings);
+    // Faces before any usemtl take a default material of their own.
+    mesh.face_materials = corners.face_materials;
+    if (std::find(mesh.face_materials.begin(), mesh.face_materials.end(), ~0u) !=
+        mesh.face_materials.end()) {
+      for (uint32_t& m : mesh.face_materials)
+        if (m == ~0u) m = uint32_t(mesh.materials.size());
+      mesh.materials.push_back(MeshMaterial{"(none)", {0.8f, 0.8f, 0.8f}, false, 1, {}});
+    }
+  }
   return true;
 }
 

@@ -21,6 +21,11 @@ struct ObjCorners {
   std::vector<TexCoord> texcoords;  ///< the vt it names (valid where has_texcoord)
   std::vector<uint8_t> has_texcoord;
   std::vector<uint32_t> smoothing_groups;  ///< per face: the `s` in force (0: off)
+  /// Per face: the `usemtl` in force, an index into material_names (in order of first use);
+  /// faces before any usemtl have none (~0u).
+  std::vector<uint32_t> face_materials;
+  std::vector<std::string> material_names;
+  std::vector<std::string> material_libraries;  ///< `mtllib` files, as the OBJ names them
   bool any_normals = false, any_texcoords = false, any_smoothing = false;
 };
 
@@ -28,8 +33,11 @@ struct ObjCorners {
 ObjCorners read_obj_corners(const std::string& path);
 
 /// Lays `corners` onto `mesh` (read from the same file by OpenMesh): corner normals, corner
-/// texture coordinates where every corner has one, smoothing groups where the file has them.
-/// Returns false, touching nothing, when the faces differ (then OpenMesh's per-vertex data stay).
-bool apply_obj_corners(const ObjCorners& corners, PolygonMesh& mesh);
+/// texture coordinates where every corner has one, smoothing groups where the file has them,
+/// the faces' materials (their definitions from the .mtl files, read here: `obj_path` locates
+/// them; what cannot be used goes to `warnings`). Returns false, touching nothing, when the
+/// faces differ (then OpenMesh's per-vertex data stay).
+bool apply_obj_corners(const ObjCorners& corners, const std::string& obj_path, PolygonMesh& mesh,
+                       std::vector<std::string>& warnings);
 
 }  // namespace penumbra::geometry

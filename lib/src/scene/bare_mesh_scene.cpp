@@ -5,6 +5,7 @@
 
 #include "penumbra/error.h"
 #include "penumbra/irradiance.h"
+#include "file_materials.h"
 #include "penumbra/scene_loader.h"
 
 namespace penumbra {
@@ -66,7 +67,7 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
   Vec3 ground_corner{c.x - half, b.lo.y, c.z - half};
   scene.meshes.push_back(
       {"ground", make_quad_mesh(ground_corner, {0, 0, 2 * half}, {2 * half, 0, 0}), 1});
-  scene.meshes.push_back({name, std::move(mesh), 0});
+  scene::add_file_mesh(scene, {name, std::move(mesh), 0}, true);
 
   // Camera: a three-quarter view from the front-left and above (CameraFraming's defaults),
   // unless the caller says otherwise.

@@ -25,6 +25,7 @@
 #include "penumbra/scene_loader.h"
 #include "penumbra/stopwatch.h"
 #include "penumbra/text.h"
+#include "file_materials.h"
 #include "transform.h"
 
 namespace penumbra {
@@ -615,7 +616,8 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
       }
       sm.material = it->second;
     }
-    scene.meshes.push_back(std::move(sm));
+    // The scene's material for the mesh wins over the file's own.
+    scene::add_file_mesh(scene, std::move(sm), !m.has("material"));
   }
 
   // A sky alone lights a scene too.

@@ -1,0 +1,135 @@
+// .mtl files (obj_materials.h), as Wavefront's format and Blender's exporter write them.
+
+#include "obj_materials.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "penumbra/input_file.h"
+#include "penumbra/text.h"
+
+namespace penumbra::geometry {
+namespace {
+
+struct Library {
+  std::map<std::string, MeshMaterial> materials;
+  std::set<std::string> unused_keywords;  // what the renderer does not use
+  std::vector<std::string> problems;
+};
+
+Library read_library(const std::string& path) {
+  Library lib;
+  std::ifstream in(path);
+  MeshMaterial* current = nullptr;
+  std::string line;
+  for (size_t line_no = 1; std::getline(in, line); ++line_no) {
+    std::istringstream l(line);
+    std::string key;
+    if (!(l >> key) || key[0] == '#') continue;
+    const std::string where = path + ": line " + std::to_string(line_no);
+    if (key == "newmtl") {
+      std::string name;
+      std::getline(l >> std::ws, name);
+      while (!name.empty() && std::isspace(static_cast<unsigned char>(name.back())))
+        name.pop_back();
+      current =
+          &lib.materials.try_emplace(name, MeshMaterial{name, {0.8f, 0.8f, 0.8f}, false, 1, {}})
+               .first->second;
+      continue;
+    }
+    if (!current) continue;  // before any newmtl: nothing to attach it to
+    if (key == "Kd") {
+      float r = 0, g = 0, b = 0;
+      if (!(l >> r)) {
+        lib.problems.push_back(where + ": Kd needs a colour");
+        continue;
+      }
+      if (!(l >> g >> b)) g = b = r;  // one value: grey
+      const Vec3 kd{r, g, b};
+      if (!is_finite(kd)) {
+        lib.problems.push_back(where + ": Kd is not finite");
+        continue;
+      }
+      const Vec3 clamped = min(max(kd, Vec3{0, 0, 0}), Vec3{1, 1, 1});
+      if (!(clamped == kd))
+        lib.problems.push_back(where + ": Kd " + shortest_text(r) + " " + shortest_text(g) + " " +
+                               shortest_text(b) + " clamped to [0, 1]");
+      current->diffuse = clamped, current->has_diffuse = true;
+    } else if (key == "d" || key == "Tr") {
+      float x = 1;
+      if (l >> x && std::isfinite(x))
+        current->opacity = std::clamp(key == "d" ? x : 1 - x, 0.0f, 1.0f);
+    } else if (key == "map_Kd") {
+      // Options (-s, -o, -bm ...) come first; the file name is the last word.
+      std::string word, last;
+      while (l >> word) last = word;
+      current->diffuse_map = last;
+    } else if (key == "Ka" || key == "illum") {
+      // Ambient colour and the illumination model: no physically based renderer uses them.
+    } else if (key == "Ke" || key == "Ni") {
+      // Emission and an index of refraction matter only when not zero / not opaque.
+      float x = 0;
+      if (l >> x && (key == "Ke" ? x != 0 : current->opacity < 1)) lib.unused_keywords.insert(key);
+    } else {
+      lib.unused_keywords.insert(key);
+    }
+  }
+  return lib;
+}
+
+}  // namespace
+
+std::vector<MeshMaterial> obj_materials(const std::string& obj_path,
+                                        const std::vector<std::string>& libraries,
+                                        const std::vector<std::string>& names,
+                                        std::vector<std::string>& warnings) {
+  const std::filesystem::path folder = std::filesystem::path(obj_path).parent_path();
+  std::vector<Library> read;
+  for (const std::string& name : libraries) {
+    const std::string path = (folder / name).string();
+    try {
+      require_regular_input(path);
+    } catch (const std::exception&) {
+      warnings.push_back(obj_path + ": its material library '" + name +
+                         "' cannot be read; its faces take the default material");
+      continue;
+    }
+    read.push_back(read_library(path));
+    Library& lib = read.back();
+    for (const std::string& p : lib.problems) warnings.push_back(p);
+    if (!lib.unused_keywords.empty())
+      warnings.push_back(
+          path + ": not rendered (Penumbra's materials are diffuse): " +
+          join(std::vector<std::string>(lib.unused_keywords.begin(), lib.unused_keywords.end())));
+  }
+  std::vector<MeshMaterial> out;
+  std::vector<std::string> undefined, textured, translucent;
+  for (const std::string& name : names) {
+    const MeshMaterial* found = nullptr;
+    for (const Library& lib : read)
+      if (auto it = lib.materials.find(name); it != lib.materials.end() && !found)
+        found = &it->second;
+    if (!found) undefined.push_back(name);
+    out.push_back(found ? *found : MeshMaterial{name, {0.8f, 0.8f, 0.8f}, false, 1, {}});
+    if (found && !found->diffuse_map.empty()) textured.push_back(name);
+    if (found && found->opacity < 1) translucent.push_back(name);
+  }
+  if (!undefined.empty())
+    warnings.push_back(obj_path +
+                       ": materials no library defines (default material): " + join(undefined));
+  if (!textured.empty())
+    warnings.push_back(obj_path +
+                       ": diffuse textures (map_Kd) are not rendered yet; these take "
+                       "their Kd: " +
+                       join(textured));
+  if (!translucent.empty())
+    warnings.push_back(
+        obj_path + ": opacity (d below 1) is not rendered; these are opaque: " + join(translucent));
+  return out;
+}
+
+}  // namespace penumbra::geometry

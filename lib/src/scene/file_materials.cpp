@@ -1,0 +1,55 @@
+#include "file_materials.h"
+
+#include <algorithm>
+
+namespace penumbra::scene {
+namespace {
+
+// The triangles of `mesh` whose material is `m`, with only the vertices they use.
+TriangleMesh part_of(const TriangleMesh& mesh, uint32_t m) {
+  TriangleMesh part;
+  std::vector<uint32_t> remap(mesh.positions.size(), ~0u);
+  const auto copy = [&](uint32_t v) {
+    if (remap[v] == ~0u) {
+      remap[v] = uint32_t(part.positions.size());
+      part.positions.push_back(mesh.positions[v]);
+      if (!mesh.normals.empty()) part.normals.push_back(mesh.normals[v]);
+      if (!mesh.colors.empty()) part.colors.push_back(mesh.colors[v]);
+    }
+    return remap[v];
+  };
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    if (mesh.triangle_materials[t] == m) {
+      const auto& tri = mesh.triangles[t];
+      part.triangles.push_back({copy(tri[0]), copy(tri[1]), copy(tri[2])});
+    }
+  return part;
+}
+
+}  // namespace
+
+void add_file_mesh(Scene& scene, SceneMesh mesh, bool use_file_materials) {
+  TriangleMesh& m = mesh.mesh;
+  const bool split = use_file_materials && !m.materials.empty() &&
+                     m.triangle_materials.size() == m.triangles.size();
+  if (!split) {
+    m.materials.clear(), m.triangle_materials.clear();
+    scene.meshes.push_back(std::move(mesh));
+    return;
+  }
+  for (uint32_t i = 0; i < m.materials.size(); ++i) {
+    if (std::find(m.triangle_materials.begin(), m.triangle_materials.end(), i) ==
+        m.triangle_materials.end())
+      continue;
+    const MeshMaterial& file = m.materials[i];
+    Material material;
+    material.name = file.name;
+    // Kd is the albedo; a material without one keeps the mesh's own.
+    material.albedo = file.has_diffuse ? file.diffuse : scene.materials[mesh.material].albedo;
+    material.mirror = file.has_diffuse ? Vec3{0, 0, 0} : scene.materials[mesh.material].mirror;
+    const uint32_t index = scene.add_material(material);
+    scene.meshes.push_back({mesh.name + " (" + file.name + ")", part_of(m, i), index});
+  }
+}
+
+}  // namespace penumbra::scene
