@@ -133,13 +133,7 @@ TEST_CASE("an OBJ's materials give its faces their Kd, and what is not rendered 
   CHECK(parts == 2);
   CHECK(std::find(scene.warnings.begin(), scene.warnings.end(), report.warnings.front()) !=
         scene.warnings.end());
-  RenderParams p;
-  p.width = 64;
-  p.height = 48;
-  p.pixel_samples = 1;
-  p.settings.type = "brute";
-  p.settings.set("light_samples", 4);
-  const Image img = render(scene, p).image;
+  const Image img = render(scene, test::brute_params(64, 48, 4)).image;
   const auto &R = img.at("R").values, &G = img.at("G").values;
   int red = 0, green = 0;
   for (size_t i = 0; i < R.size(); ++i) {

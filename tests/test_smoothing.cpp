@@ -107,13 +107,7 @@ Image render_brute(const std::string& path, UpAxis up = UpAxis::y) {
   options.up = up;
   options.sky = Vec3{0, 0, 0};
   const Scene scene = load_scene(path, options);
-  RenderParams p;
-  p.width = 96;
-  p.height = 72;
-  p.pixel_samples = 1;
-  p.settings.type = "brute";
-  p.settings.set("light_samples", 16);
-  return render(scene, p).image;
+  return render(scene, test::brute_params(96, 72, 16)).image;
 }
 
 double relative_rms(const Image& a, const Image& b) {

@@ -35,6 +35,18 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
+/// Brute force at `light_samples` per light, one camera ray a pixel, `width` x `height`: a
+/// render whose every pixel is the same for the same scene and seed.
+inline RenderParams brute_params(int width, int height, int light_samples) {
+  RenderParams p;
+  p.width = width;
+  p.height = height;
+  p.pixel_samples = 1;
+  p.settings.type = "brute";
+  p.settings.set("light_samples", light_samples);
+  return p;
+}
+
 /// The value a render used for its integrator's parameter `key`, as text ("" when none).
 inline std::string used_parameter(const RenderStats& stats, const std::string& key) {
   for (const auto& [k, v] : stats.parameters)
