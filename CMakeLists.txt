@@ -45,6 +45,7 @@ find_package(embree 3.13 REQUIRED)       # target embree (not namespaced)
 find_package(TBB REQUIRED)               # TBB::tbb
 find_package(hwy REQUIRED)               # hwy::hwy (Google Highway: SIMD with run-time dispatch)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(TinyGLTF REQUIRED)          # TinyGLTF::TinyGLTF (Debian builds it as a shared library)
 find_package(OpenEXR 3 REQUIRED)         # OpenEXR::OpenEXR
 find_package(PNG REQUIRED)               # PNG::PNG
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)

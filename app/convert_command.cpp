@@ -22,9 +22,11 @@ int convert_command(const std::vector<std::string>& args) {
        triangulate_faces = false, quiet = false;
   po::options_description opts(
       "usage: penumbra convert IN OUT [options]\n\n"
-      "Converts a mesh between OBJ, PLY, OFF, STL and OM (formats by extension). Polygons, vertex\n"
-      "and face counts and vertex normals are kept where both formats carry them; STL holds\n"
-      "only triangles and no vertex normals. The output is written completely or not at all.\n\n"
+      "Converts a mesh between OBJ, PLY, OFF, STL and OM, or from glTF 2.0 (.gltf, .glb) to\n"
+      "them (formats by extension). Polygons, vertex and face counts and vertex normals are kept\n"
+      "where both formats carry them (an OBJ's per-corner normals by splitting vertices); STL\n"
+      "holds only triangles and no vertex normals. The output is written completely or not at\n"
+      "all.\n\n"
       "options");
   auto add = opts.add_options();
   add("help,h", "show this help");

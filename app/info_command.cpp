@@ -83,9 +83,9 @@ int info_command(const std::vector<std::string>& args) {
   bool as_json = false;
   po::options_description opts(
       "usage: penumbra info FILE... [--json]\n\n"
-      "Describes meshes (OBJ, PLY, OFF, STL, OM: format, counts, bounds, normals, boundary and\n"
-      "non-manifold edges and vertices, degenerate faces) and scenes (the same per mesh, plus\n"
-      "lights, camera and the total triangle count).\n\noptions");
+      "Describes meshes (OBJ, PLY, OFF, STL, OM, glTF: format, counts, bounds, normals and how\n"
+      "render shades them, boundary and non-manifold edges and vertices, degenerate faces) and\n"
+      "scenes (the same per mesh, plus lights, camera and the total triangle count).\n\noptions");
   auto add = opts.add_options();
   add("help,h", "show this help");
   add("json", po::bool_switch(&as_json), "print a JSON array, one object per file");

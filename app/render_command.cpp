@@ -313,8 +313,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
                                         po::variables_map& vm) {
   po::options_description opts(
       "usage: penumbra render SCENE_OR_MESH... -o OUT.exr [options]\n\n"
-      "Renders a JSON scene or a bare mesh (OBJ, PLY, OFF, STL, OM: auto-framed camera, ground\n"
-      "plane, default light) to a linear scene-referred OpenEXR, optionally a display "
+      "Renders a JSON scene or a bare mesh (OBJ, PLY, OFF, STL, OM, glTF: auto-framed camera or\n"
+      "the glTF's, ground plane, default light) to a linear scene-referred OpenEXR, optionally a display "
       "PNG.\n\noptions");
   auto add = opts.add_options();
   add("help,h", "show this help");

@@ -15,7 +15,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/PenumbraConfig.cmake
 if(BUILD_SHARED_LIBS)
   set(PENUMBRA_PC_LIBS_PRIVATE "")
 else()
-  set(PENUMBRA_PC_LIBS_PRIVATE "-lOpenMeshCore -lembree3")
+  set(PENUMBRA_PC_LIBS_PRIVATE "-lOpenMeshCore -lembree3 -ltinygltf")
 endif()
 file(RELATIVE_PATH PENUMBRA_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
 configure_file(penumbra.pc.in ${CMAKE_CURRENT_BINARY_DIR}/penumbra.pc @ONLY)

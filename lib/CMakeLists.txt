@@ -27,6 +27,7 @@ add_library(penumbra_scene
   src/core/scene.cpp
   src/geometry/declared_counts.cpp
   src/geometry/flat_importer.cpp
+  src/geometry/gltf_reader.cpp
   src/geometry/isolated_read.cpp
   src/geometry/mesh_analysis.cpp
   src/geometry/mesh_transfer.cpp
@@ -44,7 +45,8 @@ add_library(penumbra_scene
   src/scene/loader_registry.cpp
   src/scene/transform.cpp)
 target_include_directories(penumbra_scene PUBLIC ${PENUMBRA_PUBLIC_INCLUDE})
-target_link_libraries(penumbra_scene PRIVATE OpenMeshCore nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_link_libraries(penumbra_scene PRIVATE OpenMeshCore TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+  ${CMAKE_DL_LIBS})
 # OpenMesh's headers trigger warnings of their own; they are not ours to fix.
 set_source_files_properties(src/geometry/mesh_io.cpp src/geometry/isolated_read.cpp
   src/geometry/flat_importer.cpp PROPERTIES

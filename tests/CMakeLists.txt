@@ -9,6 +9,7 @@ add_executable(penumbra_tests
   test_mesh_io.cpp
   test_smoothing.cpp
   test_mesh_colors.cpp
+  test_gltf.cpp
   test_flip.cpp
   test_metrics.cpp
   test_scene.cpp

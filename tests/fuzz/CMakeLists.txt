@@ -1,7 +1,8 @@
 # Fuzz targets. With PENUMBRA_FUZZ=ON (clang): libFuzzer binaries fuzz_<target>, run by
 # scripts/fuzz. Always: fuzz_<target>_regression, which replays the seed corpus and the crash
 # inputs kept in tests/fuzz/regressions/<target>/ (a ctest each).
-set(PENUMBRA_FUZZ_TARGETS scene_json mesh_obj mesh_ply mesh_off mesh_stl mesh_om image_exr image_png
+set(PENUMBRA_FUZZ_TARGETS scene_json mesh_obj mesh_ply mesh_off mesh_stl mesh_om mesh_gltf mesh_glb
+    image_exr image_png
     output_paths)
 
 function(penumbra_fuzz_target name)

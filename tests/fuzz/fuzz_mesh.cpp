@@ -1,6 +1,6 @@
-// Fuzz target: one mesh reader (PENUMBRA_FUZZ_EXTENSION: ".obj", ".ply", ".off", ".stl" or
-// ".om"), through read_mesh as `penumbra render/info/convert` use it. Any input must give a mesh
-// whose indices are in range, or an InputError.
+// Fuzz target: one mesh reader (PENUMBRA_FUZZ_EXTENSION: ".obj", ".ply", ".off", ".stl", ".om",
+// ".gltf" or ".glb"), through read_mesh as `penumbra render/info/convert` use it. Any input
+// must give a mesh whose indices are in range, or an InputError.
 
 #include <cstdint>
 #include <cstdlib>

@@ -1,5 +1,6 @@
 #pragma once
-// Reading and writing mesh files: OBJ, PLY (ascii and binary), OFF, STL (ascii and binary), OM.
+// Reading and writing mesh files: OBJ, PLY (ascii and binary), OFF, STL (ascii and binary), OM;
+// glTF 2.0 (.gltf, .glb) is read, not written.
 // Polygons are triangulated; normals come from the file when it has them, per corner (OBJ) or
 // per vertex (not STL's, which are faceted), else from smoothing groups or auto-smooth
 // (smoothing.h). A file that is missing, malformed,
@@ -7,9 +8,11 @@
 // it.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "penumbra/camera.h"
 #include "penumbra/load_times.h"
 #include "penumbra/mesh.h"
 #include "penumbra/smoothing.h"
@@ -29,6 +32,9 @@ struct MeshFileReport {
   std::vector<std::string> warnings;  ///< what was left out, one sentence each, naming the file
   std::vector<std::string> not_read;  ///< what the file holds that the mesh does not (OBJ groups)
   LoadTimes times;                    ///< where reading it took its time
+  std::vector<std::string> files;     ///< the other files it read (a glTF's buffers)
+  /// A glTF's first perspective camera, placed in the world (its resolution is not the file's).
+  std::optional<Camera> camera;
 };
 
 /// Options for read_mesh.
@@ -96,6 +102,9 @@ using MeshReader = std::function<PolygonMesh(const std::string& path)>;
 /// `penumbra render`, `info` and `convert` (as input) accept them. The built-in formats cannot
 /// be replaced. Thread-safe.
 void register_mesh_reader(const std::string& extension, MeshReader reader);
+
+/// The formats read_mesh reads but write_mesh does not: glTF 2.0 ("gltf", "glb").
+const std::vector<std::string>& read_only_mesh_extensions();
 
 /// Every extension read_mesh reads: the built-in formats and the registered ones, sorted.
 std::vector<std::string> readable_mesh_extensions();

@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "declared_counts.h"
+#include "gltf_reader.h"
 #include "isolated_read.h"
 #include "mesh_readers.h"
 #include "obj_corners.h"
@@ -48,6 +49,11 @@ std::string require_mesh_format(const std::string& path) {
 
 const std::vector<std::string>& mesh_file_extensions() {
   static const std::vector<std::string> ext = {"obj", "ply", "off", "stl", "om"};
+  return ext;
+}
+
+const std::vector<std::string>& read_only_mesh_extensions() {
+  static const std::vector<std::string> ext = {"gltf", "glb"};
   return ext;
 }
 
@@ -232,8 +238,7 @@ void add_obj_corners(const std::string& path, const geometry::DeclaredCounts& de
                      PolygonMesh& mesh, MeshFileReport& report) {
   if (report.format != "obj" || !declared.obj_corner_data) return;
   Stopwatch prepare;
-  if (!geometry::apply_obj_corners(geometry::read_obj_corners(path), path, mesh,
-                                   report.warnings))
+  if (!geometry::apply_obj_corners(geometry::read_obj_corners(path), path, mesh, report.warnings))
     report.warnings.push_back(path +
                               ": its per-corner normals and smoothing groups are not used (its "
                               "faces read differently in a second pass); normals are per vertex");
@@ -251,6 +256,37 @@ NormalSource normals_given(const PolygonMesh& mesh) {
 }  // namespace
 
 PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
+  if (const std::string ext = file_extension(path); ext == "gltf" || ext == "glb") {
+    Stopwatch parse;
+    geometry::GltfContents gltf = geometry::read_gltf(path);
+    LoadTimes times;
+    times.parse = parse.seconds();
+    Stopwatch checks;
+    geometry::check_polygon_mesh(gltf.mesh, path);
+    times.checks = checks.seconds();
+    // glTF: "when normals are not specified, client implementations MUST calculate flat
+    // normals" (the specification, 3.7.2.1): every face its own smoothing group of none.
+    if (gltf.mesh.normals.empty()) gltf.mesh.smoothing_groups.assign(gltf.mesh.face_count(), 0);
+    if (report) {
+      *report = {};
+      report->format = ext;
+      report->file_faces = gltf.mesh.face_count();
+      report->normals = normals_given(gltf.mesh);
+      report->normals_from_file = !gltf.mesh.normals.empty();
+      report->warnings = std::move(gltf.warnings);
+      report->files = std::move(gltf.files);
+      if (gltf.camera) {
+        Camera c;
+        c.position = gltf.camera->position, c.look_at = gltf.camera->look_at;
+        c.up = gltf.camera->up, c.vertical_fov_degrees = gltf.camera->vertical_fov_degrees;
+        if (gltf.camera->aspect_ratio > 0)
+          c.width = int(std::lround(c.height * gltf.camera->aspect_ratio));
+        report->camera = c;
+      }
+      report->times = times;
+    }
+    return std::move(gltf.mesh);
+  }
   if (const MeshReader reader = geometry::registered_mesh_reader(file_extension(path))) {
     require_regular_input(path);
     Stopwatch parse;
@@ -288,7 +324,8 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
   MeshFileReport checked;
   TriangleMesh mesh;
   std::optional<PolygonMesh> polygons;
-  if (geometry::registered_mesh_reader(file_extension(path))) {
+  const std::string ext = file_extension(path);
+  if (geometry::registered_mesh_reader(ext) || ext == "gltf" || ext == "glb") {
     polygons = read_polygon_mesh(path, &checked);
   } else {
     geometry::DeclaredCounts declared;

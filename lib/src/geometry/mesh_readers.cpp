@@ -27,7 +27,9 @@ void register_mesh_reader(const std::string& extension, MeshReader reader) {
   const std::string ext = normalize_extension(extension);
   if (ext.empty() || !reader) throw Error("register_mesh_reader: empty extension or reader");
   const auto& builtin = mesh_file_extensions();
-  if (std::find(builtin.begin(), builtin.end(), ext) != builtin.end())
+  const auto& read_only = read_only_mesh_extensions();
+  if (std::find(builtin.begin(), builtin.end(), ext) != builtin.end() ||
+      std::find(read_only.begin(), read_only.end(), ext) != read_only.end())
     throw Error("register_mesh_reader: '." + ext + "' is a built-in format");
   {
     Readers& r = readers();
@@ -44,6 +46,7 @@ void register_mesh_reader(const std::string& extension, MeshReader reader) {
 
 std::vector<std::string> readable_mesh_extensions() {
   std::vector<std::string> out = mesh_file_extensions();
+  for (const std::string& ext : read_only_mesh_extensions()) out.push_back(ext);
   Readers& r = readers();
   std::lock_guard<std::mutex> lock(r.mutex);
   for (const auto& [ext, reader] : r.by_extension) out.push_back(ext);

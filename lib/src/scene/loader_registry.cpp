@@ -20,6 +20,19 @@ Scene load_bare_mesh(const std::string& path, const SceneLoadOptions& options) {
   TriangleMesh mesh = read_mesh(path, read_options, &report);
   Stopwatch prepare;
   Scene scene = make_bare_mesh_scene(std::move(mesh), path, options);
+  // A glTF's camera replaces the framed one (the rig's light and ground stay); its buffers are
+  // inputs of the render as the file is.
+  if (report.camera) {
+    const Camera framed = scene.camera;
+    scene.camera = *report.camera;
+    scene.camera.width = framed.width;
+    scene.camera.height =
+        report.camera->width != Camera{}.width
+            ? std::max(1, int(std::lround(framed.width * double(report.camera->height) /
+                                          report.camera->width)))
+            : framed.height;
+  }
+  scene.files.insert(scene.files.end(), report.files.begin(), report.files.end());
   scene.warnings.insert(scene.warnings.begin(), report.warnings.begin(), report.warnings.end());
   scene.load_times = report.times;
   scene.load_times.prepare += prepare.seconds();
@@ -36,6 +49,7 @@ struct Registry {
   Registry() {
     loaders["json"] = load_json_scene;
     for (const std::string& ext : mesh_file_extensions()) loaders[ext] = load_bare_mesh;
+    for (const std::string& ext : read_only_mesh_extensions()) loaders[ext] = load_bare_mesh;
   }
 };
 

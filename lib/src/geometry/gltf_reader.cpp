@@ -1,0 +1,512 @@
+// glTF 2.0 through tinygltf (gltf_reader.h). tinygltf parses the JSON and loads the buffers
+// through the callbacks below; everything read out of a buffer is checked here.
+
+#include "gltf_reader.h"
+
+#include <tiny_gltf.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+
+#include "penumbra/error.h"
+#include "penumbra/input_file.h"
+#include "penumbra/math.h"
+#include "penumbra/text.h"
+
+namespace penumbra::geometry {
+namespace {
+
+using Matrix = std::array<double, 16>;  // column-major, as glTF writes it
+
+Matrix identity() {
+  return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+}
+
+Matrix multiply(const Matrix& a, const Matrix& b) {
+  Matrix c{};
+  for (int col = 0; col < 4; ++col)
+    for (int row = 0; row < 4; ++row) {
+      double s = 0;
+      for (int k = 0; k < 4; ++k) s += a[k * 4 + row] * b[col * 4 + k];
+      c[col * 4 + row] = s;
+    }
+  return c;
+}
+
+// A node's local transform: its matrix, or translation * rotation * scale.
+Matrix local_transform(const tinygltf::Node& node) {
+  if (node.matrix.size() == 16) {
+    Matrix m;
+    std::copy(node.matrix.begin(), node.matrix.end(), m.begin());
+    return m;
+  }
+  Matrix t = identity(), r = identity(), s = identity();
+  if (node.translation.size() == 3)
+    t[12] = node.translation[0], t[13] = node.translation[1], t[14] = node.translation[2];
+  if (node.scale.size() == 3) s[0] = node.scale[0], s[5] = node.scale[1], s[10] = node.scale[2];
+  if (node.rotation.size() == 4) {
+    const double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2],
+                 w = node.rotation[3];
+    r = {1 - 2 * (y * y + z * z),
+         2 * (x * y + z * w),
+         2 * (x * z - y * w),
+         0,
+         2 * (x * y - z * w),
+         1 - 2 * (x * x + z * z),
+         2 * (y * z + x * w),
+         0,
+         2 * (x * z + y * w),
+         2 * (y * z - x * w),
+         1 - 2 * (x * x + y * y),
+         0,
+         0,
+         0,
+         0,
+         1};
+  }
+  return multiply(t, multiply(r, s));
+}
+
+Vec3 transform_point(const Matrix& m, Vec3 p) {
+  return {float(m[0] * p.x + m[4] * p.y + m[8] * p.z + m[12]),
+          float(m[1] * p.x + m[5] * p.y + m[9] * p.z + m[13]),
+          float(m[2] * p.x + m[6] * p.y + m[10] * p.z + m[14])};
+}
+
+Vec3 transform_vector(const Matrix& m, Vec3 v) {
+  return {float(m[0] * v.x + m[4] * v.y + m[8] * v.z), float(m[1] * v.x + m[5] * v.y + m[9] * v.z),
+          float(m[2] * v.x + m[6] * v.y + m[10] * v.z)};
+}
+
+double determinant3(const Matrix& m) {
+  return m[0] * (m[5] * m[10] - m[9] * m[6]) - m[4] * (m[1] * m[10] - m[9] * m[2]) +
+         m[8] * (m[1] * m[6] - m[5] * m[2]);
+}
+
+// The inverse transpose of the upper 3x3 (for normals), as a Matrix without translation.
+Matrix normal_matrix(const Matrix& m) {
+  const double d = determinant3(m);
+  Matrix n{};
+  const auto at = [&](int r, int c) { return m[c * 4 + r]; };
+  // Cofactors of the 3x3 divided by the determinant: the inverse's transpose.
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      const int r1 = (r + 1) % 3, r2 = (r + 2) % 3, c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+      n[c * 4 + r] = (at(r1, c1) * at(r2, c2) - at(r1, c2) * at(r2, c1)) / d;
+    }
+  n[15] = 1;
+  return n;
+}
+
+// Reads `accessor` as `width` floats per element (normalised integers mapped to [0, 1]).
+// Throws InputError naming the accessor when it lies outside its buffer.
+std::vector<float> read_floats(const tinygltf::Model& model, int index, int width,
+                               const std::string& path, const std::string& what) {
+  const std::string where = "accessor " + std::to_string(index) + " (" + what + ")";
+  if (index < 0 || size_t(index) >= model.accessors.size())
+    throw InputError(path, where, "no such accessor");
+  const tinygltf::Accessor& a = model.accessors[size_t(index)];
+  if (a.sparse.isSparse) throw InputError(path, where, "sparse accessors are not supported");
+  const int components = tinygltf::GetNumComponentsInType(uint32_t(a.type));
+  const int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+  if (components < width || size <= 0)
+    throw InputError(path, where,
+                     "has " + std::to_string(components) + " components of type " +
+                         std::to_string(a.componentType) + ", " + std::to_string(width) +
+                         " expected");
+  std::vector<float> out(a.count * size_t(width), 0.0f);
+  if (a.count == 0 || a.bufferView < 0) return out;  // no view: all zeros, as the spec says
+  if (size_t(a.bufferView) >= model.bufferViews.size())
+    throw InputError(path, where, "its buffer view does not exist");
+  const tinygltf::BufferView& view = model.bufferViews[size_t(a.bufferView)];
+  if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
+    throw InputError(path, where, "its buffer does not exist");
+  const std::vector<unsigned char>& data = model.buffers[size_t(view.buffer)].data;
+  const int stride = a.ByteStride(view);
+  if (stride <= 0) throw InputError(path, where, "invalid byte stride");
+  const uint64_t begin = uint64_t(view.byteOffset) + a.byteOffset;
+  const uint64_t element = uint64_t(components) * uint64_t(size);
+  const uint64_t end = begin + uint64_t(stride) * (a.count - 1) + element;
+  if (a.byteOffset + uint64_t(stride) * (a.count - 1) + element > view.byteLength ||
+      end > data.size() || begin > data.size())
+    throw InputError(path, where, "reaches past the end of its buffer");
+  for (size_t i = 0; i < a.count; ++i) {
+    const unsigned char* p = data.data() + begin + uint64_t(stride) * i;
+    for (int k = 0; k < width; ++k) {
+      const unsigned char* c = p + size_t(k) * size_t(size);
+      float v = 0;
+      switch (a.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+          std::memcpy(&v, c, 4);
+          break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+          v = float(*c) / (a.normalized ? 255.0f : 1);
+          break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          uint16_t s;
+          std::memcpy(&s, c, 2);
+          v = float(s) / (a.normalized ? 65535.0f : 1);
+          break;
+        }
+        default:
+          throw InputError(path, where,
+                           "component type " + std::to_string(a.componentType) + " is not read");
+      }
+      if (!std::isfinite(v)) throw InputError(path, where, "holds a value that is not finite");
+      out[i * size_t(width) + size_t(k)] = v;
+    }
+  }
+  return out;
+}
+
+// A primitive's indices (or 0..count-1 without any).
+std::vector<uint32_t> read_indices(const tinygltf::Model& model, const tinygltf::Primitive& prim,
+                                   size_t vertex_count, const std::string& path) {
+  std::vector<uint32_t> out;
+  if (prim.indices < 0) {
+    out.resize(vertex_count);
+    for (size_t i = 0; i < vertex_count; ++i) out[i] = uint32_t(i);
+    return out;
+  }
+  const std::string where = "accessor " + std::to_string(prim.indices) + " (indices)";
+  if (size_t(prim.indices) >= model.accessors.size())
+    throw InputError(path, where, "no such accessor");
+  const tinygltf::Accessor& a = model.accessors[size_t(prim.indices)];
+  if (a.type != TINYGLTF_TYPE_SCALAR) throw InputError(path, where, "indices must be scalars");
+  if (a.sparse.isSparse) throw InputError(path, where, "sparse accessors are not supported");
+  if (a.bufferView < 0 || size_t(a.bufferView) >= model.bufferViews.size())
+    throw InputError(path, where, "its buffer view does not exist");
+  const tinygltf::BufferView& view = model.bufferViews[size_t(a.bufferView)];
+  if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
+    throw InputError(path, where, "its buffer does not exist");
+  const std::vector<unsigned char>& data = model.buffers[size_t(view.buffer)].data;
+  const int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+  const int stride = view.byteStride ? int(view.byteStride) : size;
+  if (size != 1 && size != 2 && size != 4)
+    throw InputError(path, where, "index type " + std::to_string(a.componentType) + " is not read");
+  const uint64_t begin = uint64_t(view.byteOffset) + a.byteOffset;
+  if (a.count > 0 &&
+      (a.byteOffset + uint64_t(stride) * (a.count - 1) + uint64_t(size) > view.byteLength ||
+       begin + uint64_t(stride) * (a.count - 1) + uint64_t(size) > data.size()))
+    throw InputError(path, where, "reaches past the end of its buffer");
+  out.resize(a.count);
+  for (size_t i = 0; i < a.count; ++i) {
+    const unsigned char* p = data.data() + begin + uint64_t(stride) * i;
+    uint32_t v = 0;
+    if (size == 1) v = *p;
+    if (size == 2) v = uint32_t(p[0]) | uint32_t(p[1]) << 8;
+    if (size == 4) std::memcpy(&v, p, 4);
+    if (v >= vertex_count)
+      throw InputError(path, where,
+                       "index " + std::to_string(v) + " beyond the " +
+                           std::to_string(vertex_count) + " vertices");
+    out[i] = v;
+  }
+  return out;
+}
+
+// Buffers and images are read only as regular files, named from the glTF's folder, within the
+// memory budget: a URI cannot make the reader block on a FIFO or read a device forever.
+struct FileAccess {
+  std::string gltf;
+  std::vector<std::string>* files;
+};
+
+bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const std::string& file,
+                     void* user) {
+  FileAccess& access = *static_cast<FileAccess*>(user);
+  try {
+    require_regular_input(file);
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(file, ec);
+    if (ec) throw InputError(file, "", "cannot read: " + ec.message());
+    require_memory(double(size), 0.5, file, "reading it");
+    std::ifstream in(file, std::ios::binary);
+    out->resize(size);
+    if (size && !in.read(reinterpret_cast<char*>(out->data()), std::streamsize(size)))
+      throw InputError(file, "", "cannot read it whole");
+    access.files->push_back(file);
+    return true;
+  } catch (const std::exception& e) {
+    if (err) *err += e.what();
+    return false;
+  }
+}
+
+bool file_exists(const std::string& file, void*) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(file, ec);
+}
+
+std::string same_path(const std::string& file, void*) {
+  return file;  // no ~ or $VAR expansion: a URI names a file beside the glTF
+}
+
+bool refuse_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err = "writing is not allowed";
+  return false;
+}
+
+// Images are not decoded by tinygltf: base colour textures are named by their URI.
+bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                          const unsigned char*, int, void*) {
+  return true;
+}
+
+// sRGB encoding of a linear colour (glTF vertex colours are linear; meshes hold them encoded).
+float encode(float v) {
+  return float(srgb_encode(double(v)));
+}
+
+}  // namespace
+
+GltfContents read_gltf(const std::string& path) {
+  require_regular_input(path);
+  GltfContents out;
+  tinygltf::TinyGLTF loader;
+  FileAccess access{path, &out.files};
+  loader.SetFsCallbacks({&file_exists, &same_path, &read_whole_file, &refuse_write, &access});
+  loader.SetImageLoader(&keep_image_undecoded, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool binary = file_extension(path) == "glb";
+  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  if (!ok) {
+    while (!err.empty() && std::isspace(static_cast<unsigned char>(err.back()))) err.pop_back();
+    throw InputError(path, "", "cannot read glTF: " + (err.empty() ? "malformed" : err));
+  }
+
+  PolygonMesh& mesh = out.mesh;
+  // Materials: one per glTF material, and a default for primitives without one.
+  for (size_t i = 0; i < model.materials.size(); ++i) {
+    const tinygltf::Material& m = model.materials[i];
+    MeshMaterial mat;
+    mat.name = m.name.empty() ? "material " + std::to_string(i) : m.name;
+    const auto& f = m.pbrMetallicRoughness.baseColorFactor;
+    if (f.size() == 4) {
+      const Vec3 c{float(f[0]), float(f[1]), float(f[2])};
+      mat.diffuse =
+          is_finite(c) ? min(max(c, Vec3{0, 0, 0}), Vec3{1, 1, 1}) : Vec3{0.8f, 0.8f, 0.8f};
+      mat.opacity = std::isfinite(f[3]) ? float(std::clamp(f[3], 0.0, 1.0)) : 1.0f;
+    }
+    mat.has_diffuse = true;
+    const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
+    if (texture >= 0 && size_t(texture) < model.textures.size()) {
+      const int source = model.textures[size_t(texture)].source;
+      if (source >= 0 && size_t(source) < model.images.size())
+        mat.diffuse_map = model.images[size_t(source)].uri.empty()
+                              ? "(embedded image " + std::to_string(source) + ")"
+                              : model.images[size_t(source)].uri;
+    }
+    mesh.materials.push_back(mat);
+  }
+  const uint32_t default_material = uint32_t(mesh.materials.size());
+  bool used_default = false;
+
+  size_t points = 0, lines = 0, cameras_unused = 0;
+  bool all_normals = true, all_texcoords = true, all_colors = true;
+  struct Part {
+    size_t first_vertex;
+    bool normals, texcoords, colors;
+  };
+  std::vector<Part> parts;
+  std::map<std::string, std::pair<size_t, size_t>> vertex_sets;  // key: (first vertex, count)
+  std::function<void(int, const Matrix&, int)> visit = [&](int node_index, const Matrix& parent,
+                                                           int depth) {
+    if (node_index < 0 || size_t(node_index) >= model.nodes.size() || depth > 64)
+      throw InputError(path, "node " + std::to_string(node_index),
+                       depth > 64 ? "nodes nest deeper than 64 (a cycle?)" : "no such node");
+    const tinygltf::Node& node = model.nodes[size_t(node_index)];
+    const Matrix world = multiply(parent, local_transform(node));
+    for (double x : world)
+      if (!std::isfinite(x))
+        throw InputError(path, "node " + std::to_string(node_index), "transform is not finite");
+    if (node.camera >= 0 && size_t(node.camera) < model.cameras.size()) {
+      const tinygltf::Camera& c = model.cameras[size_t(node.camera)];
+      if (!out.camera && c.type == "perspective" && c.perspective.yfov > 0) {
+        // A glTF camera looks along its -z with +y up.
+        GltfCamera cam;
+        cam.position = transform_point(world, {0, 0, 0});
+        cam.look_at = cam.position + normalize(transform_vector(world, {0, 0, -1}));
+        cam.up = normalize(transform_vector(world, {0, 1, 0}));
+        cam.vertical_fov_degrees = float(c.perspective.yfov * 180 / kPi);
+        cam.aspect_ratio = float(c.perspective.aspectRatio);
+        out.camera = cam;
+      } else {
+        ++cameras_unused;
+      }
+    }
+    if (node.mesh >= 0) {
+      if (size_t(node.mesh) >= model.meshes.size())
+        throw InputError(path, "node " + std::to_string(node_index), "its mesh does not exist");
+      const Matrix normals = normal_matrix(world);
+      const bool mirrored = determinant3(world) < 0;
+      const tinygltf::Mesh& m = model.meshes[size_t(node.mesh)];
+      for (size_t pi = 0; pi < m.primitives.size(); ++pi) {
+        const tinygltf::Primitive& prim = m.primitives[pi];
+        const std::string what =
+            "mesh " + std::to_string(node.mesh) + " primitive " + std::to_string(pi);
+        if (prim.mode == TINYGLTF_MODE_POINTS) {
+          ++points;
+          continue;
+        }
+        if (prim.mode == TINYGLTF_MODE_LINE || prim.mode == TINYGLTF_MODE_LINE_LOOP ||
+            prim.mode == TINYGLTF_MODE_LINE_STRIP) {
+          ++lines;
+          continue;
+        }
+        const auto pos = prim.attributes.find("POSITION");
+        if (pos == prim.attributes.end()) throw InputError(path, what, "has no POSITION");
+        // Primitives of one node that share their vertex accessors (one per material, as
+        // Blender writes them) share their vertices.
+        std::string key = std::to_string(node_index);
+        for (const char* name : {"POSITION", "NORMAL", "TEXCOORD_0", "COLOR_0"}) {
+          const auto a = prim.attributes.find(name);
+          key += " " + std::to_string(a == prim.attributes.end() ? -1 : a->second);
+        }
+        const auto shared = vertex_sets.find(key);
+        const std::vector<float> p =
+            shared != vertex_sets.end()
+                ? std::vector<float>()
+                : read_floats(model, pos->second, 3, path, what + " POSITION");
+        const size_t n = shared != vertex_sets.end() ? shared->second.second : p.size() / 3;
+        const size_t base =
+            shared != vertex_sets.end() ? shared->second.first : mesh.positions.size();
+        if (shared == vertex_sets.end()) {
+          vertex_sets[key] = {base, n};
+          if (base + n > 0xFFFFFFF0ull) throw InputError(path, what, "too many vertices");
+          Part part{base, false, false, false};
+          for (size_t i = 0; i < n; ++i)
+            mesh.positions.push_back(
+                transform_point(world, {p[3 * i], p[3 * i + 1], p[3 * i + 2]}));
+          if (auto a = prim.attributes.find("NORMAL"); a != prim.attributes.end()) {
+            const std::vector<float> v = read_floats(model, a->second, 3, path, what + " NORMAL");
+            if (v.size() == 3 * n) {
+              for (size_t i = 0; i < n; ++i) {
+                const Vec3 t = transform_vector(normals, {v[3 * i], v[3 * i + 1], v[3 * i + 2]});
+                const float l = length(t);
+                mesh.normals.push_back(l > 0 ? t / l : Vec3{0, 0, 0});
+              }
+              part.normals = true;
+            }
+          }
+          if (auto a = prim.attributes.find("TEXCOORD_0"); a != prim.attributes.end()) {
+            const std::vector<float> v =
+                read_floats(model, a->second, 2, path, what + " TEXCOORD_0");
+            if (v.size() == 2 * n) {
+              // glTF's v runs down the image; the other formats' (OBJ's) up.
+              for (size_t i = 0; i < n; ++i) mesh.texcoords.push_back({v[2 * i], 1 - v[2 * i + 1]});
+              part.texcoords = true;
+            }
+          }
+          if (auto a = prim.attributes.find("COLOR_0"); a != prim.attributes.end()) {
+            const std::vector<float> v = read_floats(model, a->second, 3, path, what + " COLOR_0");
+            if (v.size() == 3 * n) {
+              for (size_t i = 0; i < n; ++i)
+                mesh.colors.push_back(
+                    {encode(v[3 * i]), encode(v[3 * i + 1]), encode(v[3 * i + 2])});
+              part.colors = true;
+            }
+          }
+          all_normals &= part.normals, all_texcoords &= part.texcoords, all_colors &= part.colors;
+          // Arrays stay aligned with the positions while every primitive so far has them.
+          if (!all_normals) mesh.normals.resize(mesh.positions.size());
+          if (!all_texcoords) mesh.texcoords.resize(mesh.positions.size());
+          if (!all_colors) mesh.colors.resize(mesh.positions.size(), Vec3{1, 1, 1});
+          parts.push_back(part);
+        }
+
+        const std::vector<uint32_t> idx = read_indices(model, prim, n, path);
+        uint32_t material = default_material;
+        if (prim.material >= 0 && size_t(prim.material) < model.materials.size())
+          material = uint32_t(prim.material);
+        else
+          used_default = true;
+        const auto add = [&](uint32_t a, uint32_t b, uint32_t c) {
+          if (a == b || b == c || a == c) return;  // degenerate (strips' joins)
+          uint32_t f[3] = {uint32_t(base) + a, uint32_t(base) + (mirrored ? c : b),
+                           uint32_t(base) + (mirrored ? b : c)};
+          mesh.add_face(f, 3);
+          mesh.face_materials.push_back(material);
+        };
+        if (prim.mode == TINYGLTF_MODE_TRIANGLES || prim.mode == -1) {
+          if (idx.size() % 3) throw InputError(path, what, "index count is not a multiple of 3");
+          for (size_t i = 0; i + 2 < idx.size(); i += 3) add(idx[i], idx[i + 1], idx[i + 2]);
+        } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+          for (size_t i = 0; i + 2 < idx.size(); ++i)
+            i % 2 ? add(idx[i + 1], idx[i], idx[i + 2]) : add(idx[i], idx[i + 1], idx[i + 2]);
+        } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+          for (size_t i = 1; i + 1 < idx.size(); ++i) add(idx[0], idx[i], idx[i + 1]);
+        } else {
+          throw InputError(path, what, "unknown primitive mode " + std::to_string(prim.mode));
+        }
+      }
+    }
+    for (int child : node.children) visit(child, world, depth + 1);
+  };
+
+  std::vector<int> roots;
+  const int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
+  if (size_t(scene) < model.scenes.size()) {
+    roots = model.scenes[size_t(scene)].nodes;
+  } else {
+    // No scene: every node no other node has as a child.
+    std::vector<bool> child(model.nodes.size(), false);
+    for (const auto& n : model.nodes)
+      for (int c : n.children)
+        if (c >= 0 && size_t(c) < child.size()) child[size_t(c)] = true;
+    for (size_t i = 0; i < model.nodes.size(); ++i)
+      if (!child[i]) roots.push_back(int(i));
+  }
+  for (int root : roots) visit(root, identity(), 0);
+
+  if (used_default)
+    mesh.materials.push_back(MeshMaterial{"(none)", {0.8f, 0.8f, 0.8f}, false, 1, {}});
+  if (!all_normals) mesh.normals.clear();
+  if (!all_texcoords) mesh.texcoords.clear();
+  if (!all_colors) {
+    // Some primitives have colours: the others are white, so every face shows its own.
+    bool any = false;
+    for (const Part& part : parts) any |= part.colors;
+    if (!any) mesh.colors.clear();
+  }
+  if (mesh.positions.empty() || mesh.face_count() == 0)
+    throw InputError(path, "",
+                     "the scene has no triangles" +
+                         std::string(points || lines ? " (only points or lines)" : ""));
+  // A normal of zero length (a broken file's) means the file's normals are not usable.
+  for (Vec3 n : mesh.normals)
+    if (!(length(n) > 0.5f)) {
+      mesh.normals.clear();
+      out.warnings.push_back(path + ": some normals have no length; normals are computed");
+      break;
+    }
+
+  if (points || lines)
+    out.warnings.push_back(path + ": " + std::to_string(points + lines) +
+                           " primitives of points or lines are not rendered");
+  if (cameras_unused)
+    out.warnings.push_back(path + ": " + std::to_string(cameras_unused) +
+                           " camera(s) not used (the first perspective one is)");
+  if (!model.lights.empty())
+    out.warnings.push_back(path + ": its " + std::to_string(model.lights.size()) +
+                           " KHR_lights_punctual light(s) (point, spot, directional) are not "
+                           "rendered: Penumbra's lights are linear and area lights");
+  for (const MeshMaterial& m : mesh.materials)
+    if (!m.diffuse_map.empty()) {
+      out.warnings.push_back(path +
+                             ": base colour textures are not rendered yet; materials "
+                             "take their base colour factor");
+      break;
+    }
+  if (!warn.empty()) out.warnings.push_back(path + ": " + warn.substr(0, warn.find('\n')));
+  return out;
+}
+
+}  // namespace penumbra::geometry
