@@ -53,6 +53,7 @@ struct RenderOptions {
   int pixel_samples = RenderParams::kDefaultPixelSamples;
   std::string seed;
   bool half = false, quiet = false, flat = false;
+  std::string terminator = "on";
   double smooth_angle = -1;  // given: in [0, 180]
   // Integrator parameters by key: the flag that sets one, and its text when given.
   struct ParameterOption {
@@ -314,7 +315,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   po::options_description opts(
       "usage: penumbra render SCENE_OR_MESH... -o OUT.exr [options]\n\n"
       "Renders a JSON scene or a bare mesh (OBJ, PLY, OFF, STL, OM, glTF: auto-framed camera or\n"
-      "the glTF's, ground plane, default light) to a linear scene-referred OpenEXR, optionally a display "
+      "the glTF's, ground plane, default light) to a linear scene-referred OpenEXR, optionally a "
+      "display "
       "PNG.\n\noptions");
   auto add = opts.add_options();
   add("help,h", "show this help");
@@ -329,6 +331,9 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
        "default " +
        std::to_string(RenderParams::kDefaultPixelSamples) + ")")
           .c_str());
+  add("terminator-offset", po::value(&o.terminator),
+      "on (default): shadow rays start on the smooth surface the vertex normals describe, so "
+      "low-poly smooth meshes show no faceted self-shadow (Hanika 2021); off: on the triangles");
   add("integrator", po::value(&o.integrator),
       ("integrator: " + join(integrator_names()) + " (default: the scene's, else " +
        kDefaultIntegrator + ")")
@@ -411,6 +416,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
                        "'");
   if (!up_axis_named(o.up))
     return usage_error("--up must be x, y, z, -x, -y or -z, not '" + o.up + "'");
+  if (o.terminator != "on" && o.terminator != "off")
+    return usage_error("--terminator-offset must be on or off, not '" + o.terminator + "'");
   if (vm.count("smooth-angle") && !(o.smooth_angle >= 0 && o.smooth_angle <= 180))
     return usage_error("--smooth-angle must be in [0, 180] degrees");
   if (vm.count("smooth-angle") && o.flat)
@@ -565,6 +572,7 @@ RenderParams render_params(const RenderOptions& o, const po::variables_map& vm) 
   if (vm.count("height")) params.height = o.height;
   params.threads = o.threads;
   params.pixel_samples = o.pixel_samples;
+  params.terminator_offset = o.terminator == "on";
   params.cancel = &cancel_flag();
   return params;
 }

@@ -196,8 +196,8 @@ ShadingPoint receiver(Vec3 p, Vec3 g) {
   ShadingPoint s;
   s.valid = true;
   s.position = p;
-  s.normal = s.geometric_normal = g;
-  s.shadow_origin = p + g * 1e-4f;
+  s.normal = s.geometric_normal = s.horizon_normal = g;
+  s.shadow_origin = s.horizon_point = p + g * 1e-4f;
   return s;
 }
 

@@ -86,6 +86,10 @@ struct RenderParams {
   static constexpr int kDefaultPixelSamples = 16;
   static constexpr int kMaxPixelSamples = 256;
   int pixel_samples = kDefaultPixelSamples;
+  /// Shadow rays start on the smooth surface a mesh's vertex normals describe, not on its flat
+  /// triangles (Hanika's shadow terminator fix), so low-poly smooth meshes do not shadow
+  /// themselves along their facets. false: from the triangles, as before.
+  bool terminator_offset = true;
   static constexpr int kMaxThreads = 1024;
   int threads = 0;     ///< 0: all hardware threads; at most kMaxThreads
   int tile_size = 16;  ///< pixels per tile side

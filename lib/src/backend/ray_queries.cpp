@@ -193,6 +193,21 @@ std::optional<SurfaceHit> RayQueries::intersect(const Ray& ray, QueryCounters& c
     if (len > 0.25f && is_finite(n) && std::fabs(dot(n, hit.geometric_normal)) > 0.2f * len)
       hit.shading_normal = n / len;
   }
+  hit.terminator_position[0] = hit.terminator_position[1] = hit.position;
+  if (!N.empty() && !(hit.shading_normal == hit.geometric_normal))
+    for (int side = 0; side < 2; ++side) {
+      // Each vertex's tangent plane lifts the point where it lies below it (on the convex
+      // side); the lifts blend by the barycentric weights. Nothing moves on a flat or concave
+      // patch, so contact shadows keep their origins.
+      const float s = side ? -1.0f : 1.0f, weight[3] = {w, u, v};
+      Vec3 lifted = hit.position;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 nk = N[tri[k]] * s;
+        const float below = std::min(0.0f, dot(hit.position - P[tri[k]], nk));
+        lifted = lifted - nk * (below * weight[k]);
+      }
+      if (is_finite(lifted)) hit.terminator_position[side] = lifted;
+    }
   if (const auto& C = md.mesh->colors; !C.empty())
     hit.color = C[tri[0]] * w + C[tri[1]] * u + C[tri[2]] * v;
   hit.mesh = rh.hit.geomID;

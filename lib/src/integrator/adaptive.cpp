@@ -1221,7 +1221,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     if (dot(p.normal, target - p.position) <= 0)
       *mask |= bit;
     else
-      batch.add_from_surface(p.shadow_origin, p.geometric_normal, target, mask, bit,
+      batch.add_from_surface(p.shadow_origin, p.horizon_point, p.horizon_normal, target, mask, bit,
                              &ws.tests[size_t(point)]);
   }
 

@@ -28,6 +28,11 @@ struct ShadingPoint {
   Vec3 normal;            ///< shading normal
   Vec3 geometric_normal;  ///< true surface normal, same side as `normal`
   Vec3 shadow_origin;     ///< position moved off the surface, where shadow rays start
+  /// The plane below which a light position is blocked without a ray: the facet's, through
+  /// shadow_origin (geometric_normal); or, where the origin was lifted onto the smooth surface
+  /// the vertex normals describe (the shadow terminator fix), the shading normal's plane through
+  /// position, the one below which the light's factor has no share.
+  Vec3 horizon_point, horizon_normal;
   uint32_t mesh = 0;
 };
 

@@ -321,8 +321,9 @@ void LightSelector::add_tail(const ShadingPoint& p, size_t i, const Selection& s
     const lights::LightSample ls = models_[l]->sample(p.position, p.normal, s.u, s.v);
     if (!(ls.geometry > 0)) continue;
     shadows[traced] = models_[l]->emission() * float(ls.geometry / (chance * M));
-    batch.add_from_surface(p.shadow_origin, p.geometric_normal, ls.point, &masks[traced / 16],
-                           LaneMask(1u << (traced % 16)), &out.visibility_tests);
+    batch.add_from_surface(p.shadow_origin, p.horizon_point, p.horizon_normal, ls.point,
+                           &masks[traced / 16], LaneMask(1u << (traced % 16)),
+                           &out.visibility_tests);
     ++traced;
   }
   batch.flush();

@@ -37,13 +37,13 @@ class RayBatch {
   }
 
   /// Queues a shadow ray from a surface point's `origin` to `target`, unless the target lies
-  /// below the surface's own plane (`geometric_normal`): there the surface itself blocks it, and
-  /// no ray is traced or counted. A smooth mesh's shading normal can lean past its facet's (a
-  /// cube whose corners share one normal), and a ray into the facet starts on it: it would hit
-  /// or miss the facet by rounding, pixels black or lit at random.
-  void add_from_surface(Vec3 origin, Vec3 geometric_normal, Vec3 target, LaneMask* mask,
-                        LaneMask bit, uint32_t* tests) {
-    if (dot(geometric_normal, target - origin) > 0) add(origin, target, mask, bit, tests);
+  /// below the surface's horizon (the plane through `horizon_point` with `horizon_normal`,
+  /// ShadingPoint's): there the surface itself blocks it, and no ray is traced or counted. A
+  /// smooth mesh's shading normal can lean past its facet's, and a ray into the facet starts on
+  /// it: it would hit or miss the facet by rounding, pixels black or lit at random.
+  void add_from_surface(Vec3 origin, Vec3 horizon_point, Vec3 horizon_normal, Vec3 target,
+                        LaneMask* mask, LaneMask bit, uint32_t* tests) {
+    if (dot(horizon_normal, target - horizon_point) > 0) add(origin, target, mask, bit, tests);
   }
 
   /// Queues a ray from `origin` along the unit direction `dir` to infinity (a sky direction).

@@ -45,8 +45,8 @@ inline SampledVisibility sample_visibility(const lights::LightModel& light, cons
     for (int i = 0; i < count; ++i) {
       sum.geometry += ls[i].geometry;
       if (ls[i].geometry > 0)
-        batch.add_from_surface(p.shadow_origin, p.geometric_normal, ls[i].point, &visible,
-                               LaneMask(1u << i), tests);
+        batch.add_from_surface(p.shadow_origin, p.horizon_point, p.horizon_normal, ls[i].point,
+                               &visible, LaneMask(1u << i), tests);
     }
     batch.flush();
     for (LaneMask m = visible; m; m &= LaneMask(m - 1))

@@ -67,7 +67,7 @@ void adaptive_sky(const ShadingPoint& p, const lights::Environment& sky, const S
     if (c != unknown) return;
     c = queued;
     const Vec3 d = sky_direction(p.normal, double(iu) / Nu, double(iv % Nv) / Nv);
-    if (dot(d, p.geometric_normal) > 0)  // below the facet: blocked by the surface itself
+    if (dot(d, p.horizon_normal) > 0)  // below the horizon: blocked by the surface itself
       batch.add_direction(p.shadow_origin, d, &c, open, &out.visibility_tests);
   };
 
@@ -164,7 +164,7 @@ void adaptive_sky(const ShadingPoint& p, const lights::Environment& sky, const S
   }
   for (Dither& d : dithers) {
     const Vec3 dir = sky_direction(p.normal, d.u, d.v);
-    if (dot(dir, p.geometric_normal) > 0)
+    if (dot(dir, p.horizon_normal) > 0)
       batch.add_direction(p.shadow_origin, dir, &d.seen, 1, &out.visibility_tests);
   }
   batch.flush();
@@ -190,7 +190,7 @@ void sampled_sky(const ShadingPoint& p, const lights::Environment& sky, int samp
   for (int s = 0; s < samples; ++s) {
     const Sample2 uv = sobol2(uint32_t(s), seed);
     const Vec3 d = along[size_t(s)] = sky_direction(p.normal, uv.u, uv.v);
-    if (dot(d, p.geometric_normal) > 0)
+    if (dot(d, p.horizon_normal) > 0)
       batch.add_direction(p.shadow_origin, d, &seen[size_t(s)], 1, &out.visibility_tests);
   }
   batch.flush();

@@ -65,6 +65,7 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
   r.tile.seed = r.seed;
   r.tile.reflection_depth = r.reflection_depth;
   r.tile.pixel_samples = p.pixel_samples;
+  r.tile.terminator_offset = p.terminator_offset;
   r.threads = p.threads > 0 ? p.threads : int(std::max(1u, std::thread::hardware_concurrency()));
 
   const RenderLimits& limits = p.limits;

@@ -299,9 +299,15 @@ bool TileRenderer::trace(const backend::Ray& ray, integrator::ShadingPoint& sp,
   // Two-sided surfaces: shade the side the ray sees.
   sp.geometric_normal = dot(hit->geometric_normal, ray.direction) > 0 ? -hit->geometric_normal
                                                                       : hit->geometric_normal;
-  sp.normal = dot(hit->shading_normal, sp.geometric_normal) < 0 ? -hit->shading_normal
-                                                                : hit->shading_normal;
-  sp.shadow_origin = sp.position + sp.geometric_normal * rays_.origin_offset(sp.position);
+  const bool flipped = dot(hit->shading_normal, sp.geometric_normal) < 0;
+  sp.normal = flipped ? -hit->shading_normal : hit->shading_normal;
+  // Shadow rays start on the smooth surface the vertex normals describe, just off the facet.
+  const Vec3 origin =
+      settings_.terminator_offset ? hit->terminator_position[flipped ? 1 : 0] : sp.position;
+  sp.shadow_origin = origin + sp.geometric_normal * rays_.origin_offset(origin);
+  const bool lifted = !(origin == sp.position);
+  sp.horizon_point = lifted ? sp.position : sp.shadow_origin;
+  sp.horizon_normal = lifted ? sp.normal : sp.geometric_normal;
   sp.mesh = hit->mesh;
   material = {hit->material, scene_.materials[hit->material].albedo * hit->color};
   return true;

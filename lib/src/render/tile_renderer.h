@@ -34,6 +34,7 @@ struct TileSettings {
   uint64_t seed = 0;
   int reflection_depth = 1;
   int pixel_samples = 1;                     ///< 1: one ray through each pixel centre
+  bool terminator_offset = true;             ///< RenderParams::terminator_offset
   const lights::Environment* sky = nullptr;  ///< the scene's sky, when it has one
 };
 
