@@ -135,8 +135,10 @@ int convert_command(const std::vector<std::string>& args) {
       if (out_format == "stl")
         std::printf("  STL shares no vertices: each triangle stores its own three\n");
       if (written.split_vertices)
-        std::printf("  %zu vertices copied so that non-manifold faces could be written\n",
-                    written.split_vertices);
+        std::printf(
+            "  %zu vertices copied so that %zu non-manifold faces (at a complex edge or vertex) "
+            "could be written\n",
+            written.split_vertices, written.non_manifold_faces);
       for (const std::string& w : report.warnings) std::printf("  note: %s\n", w.c_str());
     }
     return kOk;

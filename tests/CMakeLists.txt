@@ -11,6 +11,7 @@ add_executable(penumbra_tests
   test_mesh_colors.cpp
   test_gltf.cpp
   test_terminator.cpp
+  test_openmesh_files.cpp
   test_flip.cpp
   test_metrics.cpp
   test_scene.cpp

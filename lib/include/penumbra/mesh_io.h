@@ -64,6 +64,7 @@ struct MeshWriteReport {
   size_t vertices = 0;  ///< vertices in the file (STL: 3 per triangle, it shares none)
   size_t faces = 0;
   size_t split_vertices = 0;      ///< copies made so that non-manifold faces can be written
+  size_t non_manifold_faces = 0;  ///< the faces that needed them
   std::vector<std::string> lost;  ///< "texture coordinates (.stl has none)", ...
 };
 

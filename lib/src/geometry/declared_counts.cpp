@@ -1,5 +1,6 @@
 #include "declared_counts.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -399,10 +400,21 @@ DeclaredCounts read_obj(const std::string& path) {
           p = end;
           while (*p && !std::isspace(static_cast<unsigned char>(*p))) ++p;  // the /vt/vn part
         }
-        // Checked against the vertices so far: OBJ faces may only use earlier vertices.
-        note_face(counts, face, v, [&] {
+        // OpenMesh's OBJ reader drops a face's repeated vertices (keeping the first of each) and
+        // then a face of fewer than 3: that face is degenerate, the others are read as they are.
+        for (size_t k = 0; k < face.size(); ++k)
+          if (std::find(face.begin(), face.begin() + long(k), face[k]) != face.begin() + long(k))
+            face.erase(face.begin() + long(k--));
+        const auto where = [&] {
           return "face " + std::to_string(f) + " (line " + std::to_string(line_no) + ")";
-        });
+        };
+        if (face.size() < 3) {
+          if (counts.degenerate_faces++ == 0)
+            counts.first_degenerate_face = where() + " has fewer than 3 distinct vertices";
+          continue;
+        }
+        // Checked against the vertices so far: OBJ faces may only use earlier vertices.
+        note_face(counts, face, v, where);
       } else if (line[i] == 'g' || line[i] == 'o') {
         groups = true;
       } else if (line[i] == 's') {

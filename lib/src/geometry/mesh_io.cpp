@@ -92,8 +92,9 @@ std::vector<Vec3> usable_normals(geometry::RawMesh& raw, const std::string& form
 
 // Reads `path` in the helper process with every check a file gets before and after (declared
 // counts, memory, faces lost, vertex and index ranges); fills `report`, times included.
+// `faces_needed`: a file without faces (a point cloud) is an error, else it is read.
 geometry::RawMesh read_checked(const std::string& path, MeshFileReport& report,
-                               geometry::DeclaredCounts* declared_out = nullptr) {
+                               geometry::DeclaredCounts* declared_out, bool faces_needed) {
   LoadTimes& times = report.times;
   times = {};
   Stopwatch checks;
@@ -127,7 +128,7 @@ geometry::RawMesh read_checked(const std::string& path, MeshFileReport& report,
     ~RemovedAfter() {
       if (!path.empty()) std::remove(path.c_str());
     }
-  } copy{format == "ply"   ? geometry::ply_without_face_data_lists(path)
+  } copy{format == "ply"   ? geometry::ply_without_data_lists(path)
          : format == "off" ? geometry::off_without_comments(path)
                            : std::string()};
   times.checks += checks.seconds();
@@ -174,7 +175,13 @@ geometry::RawMesh read_checked(const std::string& path, MeshFileReport& report,
   }
   // Counts, finiteness and index ranges: the checks every reader gets.
   if (raw.positions.empty()) throw InputError(path, "", "mesh has no vertices");
-  if (faces_read == 0) throw InputError(path, "", "mesh has no faces");
+  if (faces_read == 0 && faces_needed)
+    throw InputError(path, "",
+                     raw.positions.empty()
+                         ? "mesh has no faces"
+                         : "a point cloud (" + std::to_string(raw.positions.size()) +
+                               " vertices, no faces): rendering needs faces (info and convert "
+                               "read it)");
   geometry::check_vertices(raw.positions, path);
   if (!raw.triangles.empty()) {
     for (size_t f = 0; f < faces_read; ++f)
@@ -308,7 +315,7 @@ PolygonMesh read_polygon_mesh(const std::string& path, MeshFileReport* report) {
   }
   MeshFileReport checked;
   geometry::DeclaredCounts declared;
-  geometry::RawMesh raw = read_checked(path, checked, &declared);
+  geometry::RawMesh raw = read_checked(path, checked, &declared, false);
   Stopwatch prepare;
   PolygonMesh mesh = polygon_mesh_from(raw, checked.format);
   checked.times.prepare += prepare.seconds();
@@ -329,7 +336,7 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
     polygons = read_polygon_mesh(path, &checked);
   } else {
     geometry::DeclaredCounts declared;
-    geometry::RawMesh raw = read_checked(path, checked, &declared);
+    geometry::RawMesh raw = read_checked(path, checked, &declared, true);
     Stopwatch prepare;
     const bool corners = checked.format == "obj" && declared.obj_corner_data;
     std::vector<Vec3> normals;  // (usable_normals moves them out only when it returns them)
@@ -407,8 +414,12 @@ void write_mesh(const PolygonMesh& input, const std::string& path, const MeshWri
                     {byte(mesh.colors[i].x), byte(mesh.colors[i].y), byte(mesh.colors[i].z)});
     }
   }
-  size_t rejected = 0;
+  size_t rejected = 0, non_manifold = 0;
   std::vector<PolyMesh::VertexHandle> face;
+  // OpenMesh says "PolyMeshT::add_face: complex edge" for every non-manifold face (1,104 lines
+  // for the small dragon): captured, and said once as a count (MeshWriteReport).
+  std::unique_lock<std::mutex> omerr_lock(geometry::omerr_mutex);
+  std::optional<geometry::OmerrCapture> quiet(std::in_place);
   for (size_t f = 0; f < mesh.face_count(); ++f) {
     face.clear();
     for (size_t k = 0; k < mesh.face_size(f); ++k) {
@@ -420,6 +431,7 @@ void write_mesh(const PolygonMesh& input, const std::string& path, const MeshWri
     if (out.add_face(face).is_valid()) continue;
     // A non-manifold face: give it its own copies of its vertices, as OpenMesh's readers do,
     // so that no face is lost.
+    ++non_manifold;
     for (auto& h : face) {
       const auto original = h;
       h = out.add_vertex(out.point(original));
@@ -429,6 +441,8 @@ void write_mesh(const PolygonMesh& input, const std::string& path, const MeshWri
     }
     if (!out.add_face(face).is_valid()) ++rejected;
   }
+  quiet.reset();
+  omerr_lock.unlock();
   if (rejected)
     throw Error(path + ": " + std::to_string(rejected) +
                 " degenerate faces (a vertex used twice) cannot be written by OpenMesh");
@@ -462,6 +476,7 @@ void write_mesh(const PolygonMesh& input, const std::string& path, const MeshWri
   if (report) {
     written.faces = out.n_faces();
     written.split_vertices = out.n_vertices() - mesh.positions.size();
+    written.non_manifold_faces = non_manifold;
     // STL shares no vertex: each triangle stores its three.
     written.vertices = format == "stl" ? 3 * out.n_faces() : out.n_vertices();
     *report = std::move(written);

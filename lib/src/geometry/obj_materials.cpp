@@ -59,10 +59,14 @@ Library read_library(const std::string& path) {
         lib.problems.push_back(where + ": Kd " + shortest_text(r) + " " + shortest_text(g) + " " +
                                shortest_text(b) + " clamped to [0, 1]");
       current->diffuse = clamped, current->has_diffuse = true;
-    } else if (key == "d" || key == "Tr") {
+    } else if (key == "d") {
       float x = 1;
-      if (l >> x && std::isfinite(x))
-        current->opacity = std::clamp(key == "d" ? x : 1 - x, 0.0f, 1.0f);
+      if (l >> x && std::isfinite(x)) current->opacity = std::clamp(x, 0.0f, 1.0f);
+    } else if (key == "Tr") {
+      // Transparency, 1 - d by the format; exporters that write opacity there write "Tr 1" for
+      // an opaque material (OpenMesh's own test files do), so 0 and 1 both read as opaque.
+      float x = 0;
+      if (l >> x && std::isfinite(x) && x > 0 && x < 1) current->opacity = 1 - x;
     } else if (key == "map_Kd") {
       // Options (-s, -o, -bm ...) come first; the file name is the last word.
       std::string word, last;

@@ -45,7 +45,7 @@ std::string temporary_copy_name(const std::string& path) {
 
 }  // namespace
 
-std::string ply_without_face_data_lists(const std::string& path) {
+std::string ply_without_data_lists(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::vector<std::string> header;
   std::vector<Element> elements;
@@ -66,8 +66,9 @@ std::string ply_without_face_data_lists(const std::string& path) {
       if (a == "list") {
         words >> b >> c >> name;
         p.list = true, p.count_size = ply_type_size(b), p.item_size = ply_type_size(c);
-        p.keep =
-            elements.back().name != "face" || name == "vertex_indices" || name == "vertex_index";
+        const std::string& element = elements.back().name;
+        p.keep = element == "face" ? name == "vertex_indices" || name == "vertex_index"
+                                   : element != "vertex";
         strip = strip || !p.keep;
       } else {
         p.item_size = ply_type_size(a);
