@@ -26,6 +26,7 @@ add_library(penumbra_scene
   src/core/plugins.cpp
   src/core/scene.cpp
   src/geometry/declared_counts.cpp
+  src/geometry/duplicate_faces.cpp
   src/geometry/flat_importer.cpp
   src/geometry/gltf_reader.cpp
   src/geometry/isolated_read.cpp
@@ -49,6 +50,7 @@ target_link_libraries(penumbra_scene PRIVATE OpenMeshCore TinyGLTF::TinyGLTF nlo
   ${CMAKE_DL_LIBS})
 # OpenMesh's headers trigger warnings of their own; they are not ours to fix.
 set_source_files_properties(src/geometry/mesh_io.cpp src/geometry/isolated_read.cpp
+  src/geometry/duplicate_faces.cpp
   src/geometry/flat_importer.cpp PROPERTIES
   COMPILE_OPTIONS "-Wno-deprecated-copy;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 

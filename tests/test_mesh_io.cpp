@@ -48,10 +48,11 @@ TEST_CASE("real meshes load with the counts OpenMesh reads", "[mesh]") {
   };
   // The files' own counts: the dragon's PLY header declares 5205 vertices. (OpenMesh's half-edge
   // mesh makes it 8517: it gives each non-manifold face vertices of its own. The renderer reads
-  // through flat arrays, which keep the file's.)
+  // through flat arrays, which keep the file's.) The renderer leaves out the dragon's 502 faces
+  // that repeat earlier ones (duplicate_faces.h); info and convert keep all 11,102.
   const Expect meshes[] = {{"meshes/bunny.obj", 1839, 3674, false},
                            {"meshes/teapot.obj", 3644, 6320, false},
-                           {"meshes/dragon_vrip_res4.ply", 5205, 11102, false}};
+                           {"meshes/dragon_vrip_res4.ply", 5205, 11102 - 502, false}};
   for (const Expect& e : meshes) {
     MeshFileReport report;
     TriangleMesh m = read_mesh(data_path(e.file), {}, &report);

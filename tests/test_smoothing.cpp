@@ -265,3 +265,25 @@ TEST_CASE("scanned and organic meshes stay smooth: their normals are the old one
   CHECK(report.sharp_edges > 0);
   CHECK(report.split_vertices > 0);
 }
+
+TEST_CASE("a face listed twice is left out, so that its vertices' normals do not cancel",
+          "[mesh][smoothing]") {
+  // A tent of two triangles, the first listed again with the opposite winding (a fold of zero
+  // thickness, as the small dragons have 502 and 1,489 of).
+  test::ScratchDir dir;
+  const std::string path = write(dir, "fold.obj",
+                                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0.2\n"
+                                 "f 1 2 3\nf 2 4 3\nf 1 3 2\n");
+  MeshFileReport report;
+  const TriangleMesh m = read_mesh(path, {}, &report);
+  CHECK(report.duplicate_faces == 1);
+  CHECK(m.triangle_count() == 2);
+  REQUIRE(!report.warnings.empty());
+  CHECK(report.warnings.back().find("1 faces repeat an earlier face's vertices") !=
+        std::string::npos);
+  // Vertex 1 belongs to the first triangle only: its normal is that triangle's (+z), not the
+  // arbitrary unit vector of a cancelled sum.
+  CHECK(m.normals[0].z > 0.99f);
+  // info and convert keep the file's faces.
+  CHECK(read_polygon_mesh(path).face_count() == 3);
+}

@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "declared_counts.h"
+#include "duplicate_faces.h"
 #include "gltf_reader.h"
 #include "isolated_read.h"
 #include "mesh_readers.h"
@@ -358,6 +359,13 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
   }
   if (polygons) {
     Stopwatch prepare;
+    if (const size_t repeated = geometry::drop_duplicate_faces(*polygons)) {
+      checked.duplicate_faces = repeated;
+      checked.warnings.push_back(
+          path + ": " + std::to_string(repeated) +
+          " faces repeat an earlier face's vertices (a fold of zero thickness): left out, so "
+          "that their normals do not cancel");
+    }
     if (!options.use_file_normals) polygons->normals.clear(), polygons->corner_normals.clear();
     const SmoothingReport smoothing = resolve_normals(*polygons, options.smoothing);
     checked.normals = smoothing.source;
