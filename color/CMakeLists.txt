@@ -2,6 +2,7 @@
 add_library(penumbra_color
   src/output_transform.cpp
   src/exr_io.cpp
+  src/image_readers.cpp
   src/png_io.cpp)
 target_include_directories(penumbra_color PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -23,6 +23,7 @@ add_library(penumbra_scene
   src/core/image.cpp
   src/core/integrator_settings.cpp
   src/core/mesh.cpp
+  src/core/texture.cpp
   src/core/plugins.cpp
   src/core/scene.cpp
   src/geometry/declared_counts.cpp

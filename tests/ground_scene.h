@@ -13,7 +13,7 @@ constexpr float kGroundAlbedo = 0.5f;
 inline Scene ground_scene(const Light& light, std::vector<TriangleMesh> occluders, float fov,
                           int width, int height) {
   Scene s;
-  s.materials = {Material{"grey", {kGroundAlbedo, kGroundAlbedo, kGroundAlbedo}, {0, 0, 0}}};
+  s.materials = {Material{"grey", {kGroundAlbedo, kGroundAlbedo, kGroundAlbedo}, {0, 0, 0}, {}}};
   s.meshes.push_back({"ground", make_quad_mesh({-10, 0, -10}, {0, 0, 20}, {20, 0, 0}), 0});
   for (TriangleMesh& m : occluders) s.meshes.push_back({"occluder", std::move(m), 0});
   s.lights.push_back(light);

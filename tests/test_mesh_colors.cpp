@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "penumbra/color/image_io.h"
 #include "penumbra/mesh_io.h"
 #include "penumbra/render.h"
 #include "penumbra/scene_loader.h"
@@ -102,7 +103,7 @@ TEST_CASE("an OBJ's materials give its faces their Kd, and what is not rendered 
   const TriangleMesh m = read_mesh(dir.file("two.obj"), {}, &report);
   REQUIRE(m.materials.size() == 2);
   CHECK(m.materials[0].name == "red");
-  CHECK(m.materials[1].diffuse_map == "wood.png");
+  CHECK(m.materials[1].diffuse_map == dir.file("wood.png"));  // from the .mtl's folder
   REQUIRE(m.triangle_materials.size() == 4);
   CHECK(m.triangle_materials[0] == 0);
   CHECK(m.triangle_materials[3] == 1);
@@ -111,7 +112,6 @@ TEST_CASE("an OBJ's materials give its faces their Kd, and what is not rendered 
   INFO(warnings);
   CHECK(warnings.find("not rendered (Penumbra's materials are diffuse): Ks, Ns") !=
         std::string::npos);
-  CHECK(warnings.find("map_Kd") != std::string::npos);
 
   // Rendered as a bare mesh, each half shows its Kd: the ratio of red to green channels of a
   // pixel is the ratio of the Kd's, where both squares get the same light.
@@ -131,6 +131,11 @@ TEST_CASE("an OBJ's materials give its faces their Kd, and what is not rendered 
     }
   }
   CHECK(parts == 2);
+  // The green material's texture cannot be used: the squares have no texture coordinates.
+  bool said = false;
+  for (const std::string& w : scene.warnings)
+    said |= w.find("has a texture but the mesh has no texture coordinates") != std::string::npos;
+  CHECK(said);
   CHECK(std::find(scene.warnings.begin(), scene.warnings.end(), report.warnings.front()) !=
         scene.warnings.end());
   const Image img = render(scene, test::brute_params(64, 48, 4)).image;
@@ -146,4 +151,74 @@ TEST_CASE("an OBJ's materials give its faces their Kd, and what is not rendered 
   INFO(red << " red pixels, " << green << " green");
   CHECK(red > 60);  // each square covers about 90 of the 64x48 pixels
   CHECK(green > 60);
+}
+
+TEST_CASE("a texture multiplies the albedo: map_Kd, a glTF's baseColorTexture, albedo_map",
+          "[mesh][color]") {
+  color::register_image_readers();
+  test::ScratchDir dir;
+  // An 8x1 PNG, red on the left half, green on the right (sRGB 255 and 0: linear 1 and 0).
+  std::vector<uint8_t> rgba;
+  for (int x = 0; x < 8; ++x)
+    rgba.insert(rgba.end(), {uint8_t(x < 4 ? 255 : 0), uint8_t(x < 4 ? 0 : 255), 0, 255});
+  color::write_png(dir.file("rg.png"), 8, 1, rgba);
+  // The same square three ways: an OBJ whose .mtl names the PNG, a glTF whose material's base
+  // colour texture is it, and a JSON scene's quad whose material's albedo_map is it.
+  std::ofstream(dir.file("sq.mtl")) << "newmtl tex\nKd 0.8 0.8 0.8\nmap_Kd rg.png\n";
+  std::ofstream(dir.file("sq.obj")) << "mtllib sq.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\n"
+                                       "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl tex\n"
+                                       "f 1/1 2/2 3/3 4/4\n";
+  {
+    // glTF: positions and texture coordinates (glTF's v runs down the image) in one buffer.
+    const float data[20] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0, 0, 1, 1, 1, 1, 0, 0, 0};
+    const uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
+    std::ofstream bin(dir.file("sq.bin"), std::ios::binary);
+    bin.write(reinterpret_cast<const char*>(data), sizeof data);
+    bin.write(reinterpret_cast<const char*>(idx), sizeof idx);
+    std::ofstream(dir.file("sq.gltf"))
+        << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}],
+      "nodes": [{"mesh": 0}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2,
+                                  "material": 0}]}],
+      "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.8, 0.8, 1],
+                                              "baseColorTexture": {"index": 0}}}],
+      "textures": [{"source": 0}], "images": [{"uri": "rg.png"}],
+      "buffers": [{"uri": "sq.bin", "byteLength": 92}],
+      "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+                      {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"},
+                    {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+                    {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
+  }
+  for (const char* mesh : {"sq.obj", "sq.gltf", "quad"}) {
+    INFO(mesh);
+    const std::string scene = dir.file("tex.json");
+    const std::string geometry =
+        std::string(mesh) == "quad"
+            ? R"("quad": {"corner": [-1, -1, 0], "edge_u": [2, 0, 0], "edge_v": [0, 2, 0]},
+                 "material": "tex")"
+            : R"("file": ")" + std::string(mesh) + R"(")";
+    std::ofstream(scene) << R"({
+      "camera": {"position": [0, 0, 4], "look_at": [0, 0, 0], "fov": 30, "resolution": [32, 32]},
+      "materials": {"tex": {"albedo": [0.8, 0.8, 0.8], "albedo_map": "rg.png"}},
+      "meshes": [{)" << geometry
+                         << R"(}],
+      "lights": [{"type": "rect", "corner": [-1, -1, 3], "edge_u": [0, 2, 0], "edge_v": [2, 0, 0],
+                  "radiance": [5, 5, 5]}],
+      "integrator": {"type": "brute", "light_samples": 4, "seed": 1}})";
+    const Image img = render(load_scene(scene), test::brute_params(32, 32, 4)).image;
+    const auto &R = img.at("R").values, &G = img.at("G").values;
+    // Columns well inside each half: red on the left, green on the right.
+    int red = 0, green = 0, lit = 0;
+    for (int y = 10; y < 22; ++y)
+      for (int x : {11, 12, 19, 20}) {
+        const size_t i = size_t(y * 32 + x);
+        lit += R[i] + G[i] > 1e-3f;
+        if (x < 16) red += R[i] > 20 * G[i];
+        if (x > 16) green += G[i] > 20 * R[i];
+      }
+    CHECK(lit == 48);
+    CHECK(red == 24);
+    CHECK(green == 24);
+  }
 }

@@ -270,8 +270,8 @@ TEST_CASE("a mirror floor shows the lit ceiling it reflects, exactly", "[render]
   // at y = 0.2 facing up. The camera (at y = 0.5, looking down) sees the ceiling only through
   // the mirror.
   Scene s;
-  s.materials = {Material{"mirror", {0, 0, 0}, {1, 1, 1}},
-                 Material{"ceiling", {kAlbedo, kAlbedo, kAlbedo}, {0, 0, 0}}};
+  s.materials = {Material{"mirror", {0, 0, 0}, {1, 1, 1}, {}},
+                 Material{"ceiling", {kAlbedo, kAlbedo, kAlbedo}, {0, 0, 0}, {}}};
   s.meshes.push_back({"ground", quad({-10, 0, -10}, {0, 0, 20}, {20, 0, 0}), 0});
   s.meshes.push_back({"ceiling", quad({-10, 2, -10}, {20, 0, 0}, {0, 0, 20}), 1});
   const RectLight up{{-0.5f, 0.2f, -0.5f}, {0, 0, 1}, {1, 0, 0}, {4, 4, 4}};
@@ -472,7 +472,7 @@ TEST_CASE("registered mesh formats and plugins render through every entry point"
 
 TEST_CASE("a scene built in code renders", "[render]") {
   Scene scene;
-  const uint32_t white = scene.add_material({"white", {0.8f, 0.8f, 0.8f}, {0, 0, 0}});
+  const uint32_t white = scene.add_material({"white", {0.8f, 0.8f, 0.8f}, {0, 0, 0}, {}});
   const float ground[] = {-5, 0, -5, 5, 0, -5, 5, 0, 5, -5, 0, 5};
   const uint32_t quads[] = {0, 2, 1, 0, 3, 2};
   scene.add_mesh(make_triangle_mesh(ground, 4, quads, 2), white, "ground");
@@ -491,7 +491,7 @@ TEST_CASE("a scene built in code renders", "[render]") {
   CHECK_THROWS_WITH(scene.add_light(LinearLight{{0, 2, 0}, {0, 2, 0}, {1, 1, 1}}),
                     Catch::Contains("zero-length"));
   CHECK_THROWS_AS(scene.add_mesh(TriangleMesh{}, 7, "x"), InputError);
-  CHECK_THROWS_AS(scene.add_material({"hot", {2, 0, 0}, {0, 0, 0}}), InputError);
+  CHECK_THROWS_AS(scene.add_material({"hot", {2, 0, 0}, {0, 0, 0}, {}}), InputError);
 }
 
 TEST_CASE("Blender's cube, its per-corner normals merged, renders its faces without speckle",

@@ -392,8 +392,4 @@ Image read_exr(const std::string& path, ExrFileInfo* info) {
   }
 }
 
-void register_image_readers() {
-  register_image_reader("exr", [](const std::string& path) { return read_exr(path); });
-}
-
 }  // namespace penumbra::color

@@ -11,6 +11,11 @@
 
 namespace penumbra {
 
+/// A texture coordinate.
+struct TexCoord {
+  float u = 0, v = 0;
+};
+
 /// A material a mesh file names (an OBJ's `usemtl`, defined in its .mtl): what the renderer
 /// uses of it.
 struct MeshMaterial {
@@ -18,7 +23,7 @@ struct MeshMaterial {
   Vec3 diffuse{0.8f, 0.8f, 0.8f};  ///< Kd, linear reflectance
   bool has_diffuse = false;        ///< the file gave Kd
   float opacity = 1;               ///< d (1 - Tr)
-  std::string diffuse_map;         ///< map_Kd, as a path from the .mtl's folder
+  std::string diffuse_map;         ///< map_Kd or baseColorTexture: the image file's path
 };
 
 /// An indexed triangle mesh. `normals` is empty or has one unit normal per position; `colors`
@@ -28,6 +33,7 @@ struct TriangleMesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
   std::vector<Vec3> colors;
+  std::vector<TexCoord> texcoords;  ///< empty or one per position
   std::vector<std::array<uint32_t, 3>> triangles;
   /// The materials the file names, and each triangle's (an index into them): both empty, or
   /// one index per triangle.
@@ -37,11 +43,6 @@ struct TriangleMesh {
   size_t vertex_count() const { return positions.size(); }
   size_t triangle_count() const { return triangles.size(); }
   Bounds3 bounds() const;
-};
-
-/// A texture coordinate.
-struct TexCoord {
-  float u = 0, v = 0;
 };
 
 /// A polygon mesh as a file holds it (for conversion): faces of any size, in the file's order
@@ -92,7 +93,7 @@ TriangleMesh make_triangle_mesh(const float* positions, size_t vertex_count,
                                 const float* normals = nullptr);
 
 /// A parallelogram corner + [0,1]*edge_u + [0,1]*edge_v as two triangles, facing
-/// cross(edge_u, edge_v).
+/// cross(edge_u, edge_v), with texture coordinates (u, v) along the two edges.
 TriangleMesh make_quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v);
 
 /// Area-weighted smooth vertex normals (degenerate triangles contribute nothing).

@@ -26,10 +26,10 @@ struct MeshFileReport {
   bool normals_from_file = false;
   /// Which normals the file gives (read_polygon_mesh) or the mesh got (read_mesh).
   NormalSource normals = NormalSource::auto_smooth;
-  size_t split_vertices = 0;  ///< read_mesh: vertices added so that corners keep their normals
-  size_t sharp_edges = 0;     ///< read_mesh: edges smoothing kept sharp
+  size_t split_vertices = 0;   ///< read_mesh: vertices added so that corners keep their normals
+  size_t sharp_edges = 0;      ///< read_mesh: edges smoothing kept sharp
   size_t duplicate_faces = 0;  ///< read_mesh: faces left out as repeats of earlier ones
-  size_t skipped_faces = 0;   ///< degenerate faces (a vertex used twice) left out
+  size_t skipped_faces = 0;    ///< degenerate faces (a vertex used twice) left out
   std::vector<std::string> warnings;  ///< what was left out, one sentence each, naming the file
   std::vector<std::string> not_read;  ///< what the file holds that the mesh does not (OBJ groups)
   LoadTimes times;                    ///< where reading it took its time

@@ -3,6 +3,7 @@
 // world space (their transforms applied), so later stages never see transforms.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "penumbra/light.h"
 #include "penumbra/load_times.h"
 #include "penumbra/mesh.h"
+#include "penumbra/texture.h"
 
 namespace penumbra {
 
@@ -21,6 +23,9 @@ struct Material {
   std::string name = "default";
   Vec3 albedo{0.8f, 0.8f, 0.8f};
   Vec3 mirror{0, 0, 0};
+  /// A texture the albedo is multiplied by, over the mesh's texture coordinates (none: the
+  /// albedo alone); shared by the materials that name one file.
+  std::shared_ptr<const Texture> albedo_map;
 };
 
 /// A mesh in world space with its material (an index into Scene::materials).

@@ -210,6 +210,9 @@ std::optional<SurfaceHit> RayQueries::intersect(const Ray& ray, QueryCounters& c
     }
   if (const auto& C = md.mesh->colors; !C.empty())
     hit.color = C[tri[0]] * w + C[tri[1]] * u + C[tri[2]] * v;
+  if (const auto& T = md.mesh->texcoords; !T.empty())
+    hit.texcoord = {T[tri[0]].u * w + T[tri[1]].u * u + T[tri[2]].u * v,
+                    T[tri[0]].v * w + T[tri[1]].v * u + T[tri[2]].v * v};
   hit.mesh = rh.hit.geomID;
   hit.material = md.material;
   return hit;

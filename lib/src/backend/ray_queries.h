@@ -29,6 +29,7 @@ struct SurfaceHit {
   Vec3 geometric_normal;  ///< unit, as wound (not flipped toward the ray)
   Vec3 shading_normal;    ///< unit, interpolated vertex normal
   Vec3 color{1, 1, 1};    ///< the interpolated vertex colour (white without one)
+  TexCoord texcoord;      ///< the interpolated texture coordinate (0, 0 without any)
   /// Where shadow rays should start instead of `position` so that a smooth-shaded low-poly
   /// surface does not shadow itself along its facets (Hanika, "Hacking the Shadow Terminator",
   /// Ray Tracing Gems II, 2021): the hit moved onto the curved surface the vertex normals

@@ -62,6 +62,7 @@ TriangleMesh triangulate(const PolygonMesh& mesh) {
   tri.positions = mesh.positions;
   tri.normals = mesh.normals;
   tri.colors = mesh.colors;
+  tri.texcoords = mesh.texcoords;
   tri.triangles = fan_triangles(mesh);
   tri.triangle_materials = fan_materials(mesh);
   if (!tri.triangle_materials.empty()) tri.materials = mesh.materials;
@@ -76,13 +77,12 @@ TriangleMesh triangulate(PolygonMesh&& mesh) {
   tri.positions = std::move(mesh.positions);
   tri.normals = std::move(mesh.normals);
   tri.colors = std::move(mesh.colors);
+  tri.texcoords = std::move(mesh.texcoords);
   return tri;
 }
 
 PolygonMesh triangulated(const PolygonMesh& mesh) {
-  PolygonMesh out = to_polygon_mesh(triangulate(mesh));
-  out.texcoords = mesh.texcoords;
-  return out;
+  return to_polygon_mesh(triangulate(mesh));
 }
 
 PolygonMesh to_polygon_mesh(const TriangleMesh& mesh) {
@@ -90,6 +90,7 @@ PolygonMesh to_polygon_mesh(const TriangleMesh& mesh) {
   poly.positions = mesh.positions;
   poly.normals = mesh.normals;
   poly.colors = mesh.colors;
+  poly.texcoords = mesh.texcoords;
   if (mesh.triangle_materials.size() == mesh.triangles.size()) {
     poly.materials = mesh.materials;
     poly.face_materials = mesh.triangle_materials;
@@ -134,6 +135,7 @@ TriangleMesh make_quad_mesh(Vec3 corner, Vec3 edge_u, Vec3 edge_v) {
   TriangleMesh quad;
   quad.positions = {corner, corner + edge_u, corner + edge_u + edge_v, corner + edge_v};
   quad.normals.assign(4, normalize(cross(edge_u, edge_v)));
+  quad.texcoords = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   quad.triangles = {{0, 1, 2}, {0, 2, 3}};
   return quad;
 }

@@ -275,14 +275,34 @@ GltfContents read_gltf(const std::string& path) {
   tinygltf::Model model;
   std::string err, warn;
   const bool binary = file_extension(path) == "glb";
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  {
+    // A .glb begins with its 12-byte header ("glTF", version, length); tinygltf 2.7 reads an
+    // empty or shorter file out of range (std::out_of_range from a vector's at()).
+    std::ifstream in(path, std::ios::binary);
+    char magic[4] = {};
+    if (binary && !(in.read(magic, 4) && std::string(magic, 4) == "glTF"))
+      throw InputError(path, "", "not a binary glTF (it does not begin with \"glTF\")");
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec) require_memory(4.0 * double(size), 0.5, path, "reading it");
+  }
+  bool ok = false;
+  try {
+    ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // tinygltf's own checks throw on some malformed input instead of returning false.
+    throw InputError(path, "", std::string("cannot read glTF: malformed (") + e.what() + ")");
+  }
   if (!ok) {
     while (!err.empty() && std::isspace(static_cast<unsigned char>(err.back()))) err.pop_back();
     throw InputError(path, "", "cannot read glTF: " + (err.empty() ? "malformed" : err));
   }
 
   PolygonMesh& mesh = out.mesh;
+  std::vector<std::string> embedded_textures;  // in the .glb's buffer or a data: URI
   // Materials: one per glTF material, and a default for primitives without one.
   for (size_t i = 0; i < model.materials.size(); ++i) {
     const tinygltf::Material& m = model.materials[i];
@@ -299,10 +319,13 @@ GltfContents read_gltf(const std::string& path) {
     const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
     if (texture >= 0 && size_t(texture) < model.textures.size()) {
       const int source = model.textures[size_t(texture)].source;
-      if (source >= 0 && size_t(source) < model.images.size())
-        mat.diffuse_map = model.images[size_t(source)].uri.empty()
-                              ? "(embedded image " + std::to_string(source) + ")"
-                              : model.images[size_t(source)].uri;
+      if (source >= 0 && size_t(source) < model.images.size()) {
+        const tinygltf::Image& image = model.images[size_t(source)];
+        if (image.uri.empty() || image.uri.rfind("data:", 0) == 0)
+          embedded_textures.push_back(mat.name);
+        else
+          mat.diffuse_map = (std::filesystem::path(path).parent_path() / image.uri).string();
+      }
     }
     mesh.materials.push_back(mat);
   }
@@ -498,13 +521,11 @@ GltfContents read_gltf(const std::string& path) {
     out.warnings.push_back(path + ": its " + std::to_string(model.lights.size()) +
                            " KHR_lights_punctual light(s) (point, spot, directional) are not "
                            "rendered: Penumbra's lights are linear and area lights");
-  for (const MeshMaterial& m : mesh.materials)
-    if (!m.diffuse_map.empty()) {
-      out.warnings.push_back(path +
-                             ": base colour textures are not rendered yet; materials "
-                             "take their base colour factor");
-      break;
-    }
+  if (!embedded_textures.empty())
+    out.warnings.push_back(path +
+                           ": base colour textures embedded in the file are not read yet; these "
+                           "take their base colour factor: " +
+                           join(embedded_textures));
   if (!warn.empty()) out.warnings.push_back(path + ": " + warn.substr(0, warn.find('\n')));
   return out;
 }

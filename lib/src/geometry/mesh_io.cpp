@@ -348,6 +348,8 @@ TriangleMesh read_mesh(const std::string& path, const MeshReadOptions& options,
       mesh.normals = std::move(normals);
       if (mesh_format_has_colors(checked.format) && raw.colors.size() == raw.positions.size())
         mesh.colors = std::move(raw.colors);
+      if (mesh_format_has_texcoords(checked.format) && raw.texcoords.size() == raw.positions.size())
+        mesh.texcoords = std::move(raw.texcoords);
       mesh.positions = std::move(raw.positions);
       mesh.triangles = std::move(raw.triangles);
       checked.normals = NormalSource::file_vertices;

@@ -71,7 +71,8 @@ Library read_library(const std::string& path) {
       // Options (-s, -o, -bm ...) come first; the file name is the last word.
       std::string word, last;
       while (l >> word) last = word;
-      current->diffuse_map = last;
+      if (!last.empty())
+        current->diffuse_map = (std::filesystem::path(path).parent_path() / last).string();
     } else if (key == "Ka" || key == "illum") {
       // Ambient colour and the illumination model: no physically based renderer uses them.
     } else if (key == "Ke" || key == "Ni") {
@@ -111,7 +112,7 @@ std::vector<MeshMaterial> obj_materials(const std::string& obj_path,
           join(std::vector<std::string>(lib.unused_keywords.begin(), lib.unused_keywords.end())));
   }
   std::vector<MeshMaterial> out;
-  std::vector<std::string> undefined, textured, translucent;
+  std::vector<std::string> undefined, translucent;
   for (const std::string& name : names) {
     const MeshMaterial* found = nullptr;
     for (const Library& lib : read)
@@ -119,17 +120,11 @@ std::vector<MeshMaterial> obj_materials(const std::string& obj_path,
         found = &it->second;
     if (!found) undefined.push_back(name);
     out.push_back(found ? *found : MeshMaterial{name, {0.8f, 0.8f, 0.8f}, false, 1, {}});
-    if (found && !found->diffuse_map.empty()) textured.push_back(name);
     if (found && found->opacity < 1) translucent.push_back(name);
   }
   if (!undefined.empty())
     warnings.push_back(obj_path +
                        ": materials no library defines (default material): " + join(undefined));
-  if (!textured.empty())
-    warnings.push_back(obj_path +
-                       ": diffuse textures (map_Kd) are not rendered yet; these take "
-                       "their Kd: " +
-                       join(textured));
   if (!translucent.empty())
     warnings.push_back(
         obj_path + ": opacity (d below 1) is not rendered; these are opaque: " + join(translucent));

@@ -309,7 +309,9 @@ bool TileRenderer::trace(const backend::Ray& ray, integrator::ShadingPoint& sp,
   sp.horizon_point = lifted ? sp.position : sp.shadow_origin;
   sp.horizon_normal = lifted ? sp.normal : sp.geometric_normal;
   sp.mesh = hit->mesh;
-  material = {hit->material, scene_.materials[hit->material].albedo * hit->color};
+  const Material& m = scene_.materials[hit->material];
+  material = {hit->material, m.albedo * hit->color};
+  if (m.albedo_map) material.albedo = material.albedo * m.albedo_map->lookup(hit->texcoord);
   return true;
 }
 

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
+#include "file_materials.h"
 #include "penumbra/error.h"
 #include "penumbra/irradiance.h"
-#include "file_materials.h"
 #include "penumbra/scene_loader.h"
 
 namespace penumbra {
@@ -59,8 +59,8 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
 
   Scene scene;
   scene.source = name;
-  scene.materials = {Material{"mesh", {0.8f, 0.8f, 0.8f}, {0, 0, 0}},
-                     Material{"ground", {0.7f, 0.7f, 0.7f}, {0, 0, 0}}};
+  scene.materials = {Material{"mesh", {0.8f, 0.8f, 0.8f}, {0, 0, 0}, {}},
+                     Material{"ground", {0.7f, 0.7f, 0.7f}, {0, 0, 0}, {}}};
 
   // Ground: a square 10 radii wide under the mesh, facing +y (meshes are taken as y-up).
   const float half = 5 * r;

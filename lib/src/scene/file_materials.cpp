@@ -2,6 +2,9 @@
 
 #include <algorithm>
 
+#include "penumbra/error.h"
+#include "penumbra/scene_loader.h"
+
 namespace penumbra::scene {
 namespace {
 
@@ -15,6 +18,7 @@ TriangleMesh part_of(const TriangleMesh& mesh, uint32_t m) {
       part.positions.push_back(mesh.positions[v]);
       if (!mesh.normals.empty()) part.normals.push_back(mesh.normals[v]);
       if (!mesh.colors.empty()) part.colors.push_back(mesh.colors[v]);
+      if (!mesh.texcoords.empty()) part.texcoords.push_back(mesh.texcoords[v]);
     }
     return remap[v];
   };
@@ -27,6 +31,14 @@ TriangleMesh part_of(const TriangleMesh& mesh, uint32_t m) {
 }
 
 }  // namespace
+
+std::shared_ptr<const Texture> albedo_map(Scene& scene, const std::string& path) {
+  for (const Material& m : scene.materials)
+    if (m.albedo_map && m.albedo_map->file == path) return m.albedo_map;
+  auto texture = std::make_shared<const Texture>(Texture::from_image(read_scene_image(path), path));
+  scene.files.push_back(path);
+  return texture;
+}
 
 void add_file_mesh(Scene& scene, SceneMesh mesh, bool use_file_materials) {
   TriangleMesh& m = mesh.mesh;
@@ -47,6 +59,17 @@ void add_file_mesh(Scene& scene, SceneMesh mesh, bool use_file_materials) {
     // Kd is the albedo; a material without one keeps the mesh's own.
     material.albedo = file.has_diffuse ? file.diffuse : scene.materials[mesh.material].albedo;
     material.mirror = file.has_diffuse ? Vec3{0, 0, 0} : scene.materials[mesh.material].mirror;
+    if (!file.diffuse_map.empty() && !m.texcoords.empty()) {
+      try {
+        material.albedo_map = albedo_map(scene, file.diffuse_map);
+      } catch (const InputError& e) {
+        scene.warnings.push_back(std::string(e.what()) + "; material '" + file.name +
+                                 "' keeps its colour without the texture");
+      }
+    } else if (!file.diffuse_map.empty()) {
+      scene.warnings.push_back(mesh.name + ": material '" + file.name +
+                               "' has a texture but the mesh has no texture coordinates");
+    }
     const uint32_t index = scene.add_material(material);
     scene.meshes.push_back({mesh.name + " (" + file.name + ")", part_of(m, i), index});
   }

@@ -17,6 +17,7 @@
 
 #include "../lights/environment.h"
 #include "../lights/light_model.h"
+#include "file_materials.h"
 #include "penumbra/cancel.h"
 #include "penumbra/error.h"
 #include "penumbra/input_file.h"
@@ -25,7 +26,6 @@
 #include "penumbra/scene_loader.h"
 #include "penumbra/stopwatch.h"
 #include "penumbra/text.h"
-#include "file_materials.h"
 #include "transform.h"
 
 namespace penumbra {
@@ -551,10 +551,19 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
     if (!mats.raw().is_object()) mats.fail("expected an object of named materials");
     for (auto it = mats.raw().begin(); it != mats.raw().end(); ++it) {
       Node m(it.value(), name, mats.pointer() + "/" + it.key());
-      m.expect_object({"albedo", "mirror"});
-      Material mat{it.key(), {0.8f, 0.8f, 0.8f}, {0, 0, 0}};
+      m.expect_object({"albedo", "mirror", "albedo_map"});
+      Material mat{it.key(), {0.8f, 0.8f, 0.8f}, {0, 0, 0}, {}};
       if (m.has("albedo")) mat.albedo = m["albedo"].reflectance();
       if (m.has("mirror")) mat.mirror = m["mirror"].reflectance();
+      if (m.has("albedo_map")) {
+        std::filesystem::path file = m["albedo_map"].string();
+        if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
+        try {
+          mat.albedo_map = scene::albedo_map(scene, file.string());
+        } catch (const InputError& e) {
+          m["albedo_map"].fail(e.what());
+        }
+      }
       if (max_component(mat.albedo + mat.mirror) > 1)
         m.fail("albedo + mirror exceeds 1: the material would create energy");
       if (it.key() == "default") {

@@ -58,8 +58,10 @@ void write_exr(const std::string& path, const Image& image,
 /// InputError naming the file.
 Image read_exr(const std::string& path, ExrFileInfo* info = nullptr);
 
-/// Registers the readers scenes use for images they refer to (sky maps): OpenEXR's, for
-/// penumbra::read_scene_image. Call it once before loading such scenes; idempotent.
+/// Registers the readers scenes use for images they refer to (sky maps, textures), for
+/// penumbra::read_scene_image: OpenEXR's (linear as stored), and PNG's, decoded from the colour
+/// space the OCIO config's file rules give the file ($OCIO, else the bundled config; a PNG
+/// without a rule is sRGB) to scene-linear. Call it once before loading such scenes; idempotent.
 void register_image_readers();
 
 /// Reads an EXR's header only (the checks read_exr makes, no pixels). Throws InputError.
