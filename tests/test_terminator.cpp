@@ -94,7 +94,8 @@ TEST_CASE("the terminator fix lights a low-poly sphere as a fine one", "[render]
   CHECK(off > 5);  // the facets' own shadows: a staircase along the terminator
   CHECK(on == 0);
   // A fine sphere barely needs it: the fix moves no pixel of it by more than 1%.
-  const auto &a = fine.at("R").values, &b = render_sphere(dir, 256, false, false).at("R").values;
+  const Image fine_off = render_sphere(dir, 256, false, false);
+  const auto &a = fine.at("R").values, &b = fine_off.at("R").values;
   float worst = 0;
   for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::fabs(a[i] - b[i]));
   INFO("the fine sphere's largest change: " << worst / peak << " of the peak");
