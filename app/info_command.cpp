@@ -103,9 +103,15 @@ int info_command(const std::vector<std::string>& args) {
         const PolygonMesh mesh = read_polygon_mesh(path, &report);
         MeshAnalysis a = analyze_mesh(mesh);
         // The normals the file gives, and those `render` would shade it with by default.
-        const char* given = !mesh.corner_normals.empty() ? "per corner"
-                            : !mesh.normals.empty()      ? "per vertex"
-                                                         : "none";
+        // Per corner, or per face when every face's corners agree (an OM file's face normals).
+        bool per_face = !mesh.corner_normals.empty();
+        for (size_t f = 0; per_face && f < mesh.face_count(); ++f)
+          for (uint32_t c = mesh.face_offsets[f] + 1; per_face && c < mesh.face_offsets[f + 1]; ++c)
+            per_face = mesh.corner_normals[c] == mesh.corner_normals[mesh.face_offsets[f]];
+        const char* given = per_face                       ? "per face"
+                            : !mesh.corner_normals.empty() ? "per corner"
+                            : !mesh.normals.empty()        ? "per vertex"
+                                                           : "none";
         PolygonMesh shaded = mesh;
         const SmoothingReport shading = resolve_normals(shaded);
         // The file's degenerate faces: those the reader left out and those with no area.

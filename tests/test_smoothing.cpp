@@ -287,3 +287,15 @@ TEST_CASE("a face listed twice is left out, so that its vertices' normals do not
   // info and convert keep the file's faces.
   CHECK(read_polygon_mesh(path).face_count() == 3);
 }
+
+TEST_CASE("normals a file gives its faces (OM) shade those faces flat", "[mesh][smoothing]") {
+  // A cylinder whose only normals are per face: its side is faceted, as the file says (auto-
+  // smooth would have rounded it), and its 64 rim vertices are split.
+  MeshFileReport report;
+  const TriangleMesh m = read_mesh(test::data_path("meshes/cylinder_face_normals.om"), {}, &report);
+  CHECK(report.normals == NormalSource::file_corners);
+  CHECK(flatness(m) > 0.9999f);
+  CHECK(m.vertex_count() == 64 + 2 * 64);  // each rim vertex: two side faces and a cap
+  const PolygonMesh poly = read_polygon_mesh(test::data_path("meshes/cylinder_face_normals.om"));
+  CHECK(poly.corner_normals.size() == poly.face_indices.size());
+}

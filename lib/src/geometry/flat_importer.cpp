@@ -55,6 +55,12 @@ void FlatImporter::set_normal(VertexHandle v, const Vec3f& n) {
   set_attribute(mesh_.normals, 3, v, n.data());
 }
 
+void FlatImporter::set_normal(FaceHandle f, const Vec3f& n) {
+  if (!f.is_valid() || size_t(f.idx()) >= mesh_.faces) return;
+  if (mesh_.face_normals.size() < 3 * mesh_.faces) mesh_.face_normals.resize(3 * mesh_.faces);
+  for (int k = 0; k < 3; ++k) mesh_.face_normals[3 * size_t(f.idx()) + size_t(k)] = n[k];
+}
+
 void FlatImporter::set_color(VertexHandle v, const Vec3uc& c) {
   set_color(v, Vec3f(c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f));
 }

@@ -27,9 +27,12 @@ struct FlatMesh {
         normals(memory),
         texcoords(memory),
         colors(memory),
+        face_normals(memory),
         face_sizes(memory),
         indices(memory) {}
   std::pmr::vector<float> positions, normals, texcoords, colors;
+  /// Per face (xyz), or empty: the normals a file gives its faces (OM can), for a flat mesh.
+  std::pmr::vector<float> face_normals;
   /// Each face's vertex count, face after face, once a face is not a triangle (until then
   /// empty: 4 bytes a face that need not be touched).
   std::pmr::vector<uint32_t> face_sizes;
@@ -98,8 +101,8 @@ class FlatImporter final : public OpenMesh::IO::BaseImporter {
   void set_color(EdgeHandle, const Vec3f&) override {}
   void set_color(EdgeHandle, const Vec4f&) override {}
   void set_status(EdgeHandle, const StatusInfo&) override {}
-  void set_normal(FaceHandle, const Vec3f&) override {}
-  void set_normal(FaceHandle, const Vec3d&) override {}
+  void set_normal(FaceHandle f, const Vec3f& n) override;
+  void set_normal(FaceHandle f, const Vec3d& n) override { set_normal(f, Vec3f(n)); }
   void set_color(FaceHandle, const Vec3uc&) override {}
   void set_color(FaceHandle, const Vec4uc&) override {}
   void set_color(FaceHandle, const Vec3f&) override {}

@@ -64,6 +64,7 @@ bool read_through_polymesh(const std::string& path, OpenMesh::IO::Options& optio
   const bool normals = options.check(Options::VertexNormal);
   const bool texcoords = options.check(Options::VertexTexCoord);
   const bool colors = options.check(Options::VertexColor);
+  const bool face_normals = options.check(Options::FaceNormal);
   for (auto v : poly.vertices()) {
     const auto& p = poly.point(v);
     flat.positions.insert(flat.positions.end(), {p[0], p[1], p[2]});
@@ -84,6 +85,10 @@ bool read_through_polymesh(const std::string& path, OpenMesh::IO::Options& optio
     uint32_t size = 0;
     for (auto v : poly.fv_range(f)) flat.indices.push_back(uint32_t(v.idx())), ++size;
     flat.add_face_size(size);
+    if (face_normals) {
+      const auto& n = poly.normal(f);
+      flat.face_normals.insert(flat.face_normals.end(), {n[0], n[1], n[2]});
+    }
   }
   return true;
 }
@@ -93,6 +98,7 @@ HelperResult read_with_openmesh(const std::string& path, bool binary, uint64_t v
                                 uint64_t faces, std::pmr::memory_resource* memory) {
   using Options = OpenMesh::IO::Options;
   Options options = Options::VertexNormal;
+  options += Options::FaceNormal;
   options += Options::VertexTexCoord;
   options += Options::VertexColor;
   if (binary) options += Options::Binary;
@@ -119,6 +125,8 @@ HelperResult read_with_openmesh(const std::string& path, bool binary, uint64_t v
   if (!result.has_normals) mesh.normals.clear();
   if (!options.check(Options::VertexTexCoord)) mesh.texcoords.clear();
   if (!options.check(Options::VertexColor)) mesh.colors.clear();
+  if (!options.check(Options::FaceNormal) || mesh.face_normals.size() != 3 * mesh.faces)
+    mesh.face_normals.clear();
   return result;
 }
 
@@ -330,7 +338,7 @@ RawMesh IsolatedRead::finish() {
   if (!in.valid() || !in.bytes(flags, 4) || !in.text(raw.messages) || !in.text(raw.error) ||
       !in.array(raw.positions) || !in.array(raw.normals) || !in.array(raw.face_sizes) ||
       !(flags[3] ? in.array(raw.triangles) : in.array(raw.indices)) || !in.array(raw.texcoords) ||
-      !in.array(raw.colors) || !in.bytes(&raw.parse_seconds, 8)) {
+      !in.array(raw.colors) || !in.array(raw.face_normals) || !in.bytes(&raw.parse_seconds, 8)) {
     raw.died = true;
     raw.error = "returned an incomplete mesh";
     return raw;
@@ -378,6 +386,7 @@ int mesh_reader_main(int argc, char** argv) {
   out.array(mesh.indices);
   out.array(mesh.texcoords);
   out.array(mesh.colors);
+  out.array(mesh.face_normals);
   out.bytes(&parse_seconds, 8);
   // No destructors: OpenMesh's globals need no tidying in a process about to end.
   ::_exit(out.finish() ? 0 : 3);

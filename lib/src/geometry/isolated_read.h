@@ -24,6 +24,7 @@ struct RawMesh {
   std::vector<Vec3> positions, normals;
   std::vector<TexCoord> texcoords;  ///< per vertex, or empty
   std::vector<Vec3> colors;         ///< rgb in [0, 1] per vertex, or empty
+  std::vector<Vec3> face_normals;   ///< per face, or empty (an OM file can store them)
   /// The faces: in `triangles` when every face is a triangle (a renderer takes them as they
   /// are), else as `face_sizes` and their vertex `indices`, face after face.
   std::vector<std::array<uint32_t, 3>> triangles;

@@ -238,6 +238,14 @@ PolygonMesh polygon_mesh_from(geometry::RawMesh& raw, const std::string& format)
   if (mesh_format_has_colors(format) && raw.colors.size() == vertex_count &&
       std::all_of(raw.colors.begin(), raw.colors.end(), [](Vec3 c) { return is_finite(c); }))
     mesh.colors = std::move(raw.colors);
+  // Normals a file gives its faces (and none to its vertices): every corner of a face has its
+  // face's, a flat mesh as the file means it.
+  if (mesh.normals.empty() && raw.face_normals.size() == faces && faces > 0) {
+    mesh.corner_normals.resize(mesh.face_indices.size());
+    for (size_t f = 0; f < faces; ++f)
+      std::fill(mesh.corner_normals.begin() + mesh.face_offsets[f],
+                mesh.corner_normals.begin() + mesh.face_offsets[f + 1], raw.face_normals[f]);
+  }
   return mesh;
 }
 
