@@ -239,8 +239,10 @@ PolygonMesh polygon_mesh_from(geometry::RawMesh& raw, const std::string& format)
       std::all_of(raw.colors.begin(), raw.colors.end(), [](Vec3 c) { return is_finite(c); }))
     mesh.colors = std::move(raw.colors);
   // Normals a file gives its faces (and none to its vertices): every corner of a face has its
-  // face's, a flat mesh as the file means it.
-  if (mesh.normals.empty() && raw.face_normals.size() == faces && faces > 0) {
+  // face's, a flat mesh as the file means it. Not STL's facet normals, which every STL has
+  // (often zero): an STL is auto-smoothed.
+  if (mesh_format_has_normals(format) && mesh.normals.empty() && raw.face_normals.size() == faces &&
+      faces > 0) {
     mesh.corner_normals.resize(mesh.face_indices.size());
     for (size_t f = 0; f < faces; ++f)
       std::fill(mesh.corner_normals.begin() + mesh.face_offsets[f],
