@@ -7,6 +7,7 @@
 
 #include <fstream>
 
+#include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
 #include "penumbra/mesh_io.h"
 #include "penumbra/render.h"
@@ -123,4 +124,37 @@ TEST_CASE("a malformed or hostile glTF is refused, naming the file and the eleme
   CHECK(m.find("junk.gltf") != std::string::npos);
   // glTF is read, not written.
   CHECK_THROWS(write_mesh(read_polygon_mesh(triangle_gltf(dir, "ok.bin", 3)), dir.file("x.gltf")));
+}
+
+TEST_CASE("a textured glTF from Blender shows its texture, embedded in a .glb or beside a .gltf",
+          "[mesh][gltf][color]") {
+  color::register_image_readers();
+  test::ScratchDir dir;
+  for (const char* file : {"blender_textured.glb", "blender_textured.gltf"}) {
+    INFO(file);
+    // Seen from above under a light above: the plane fills the middle of the image.
+    const std::string scene = dir.file("textured.json");
+    std::ofstream(scene) << R"({
+      "camera": {"position": [0, 4, 0.01], "look_at": [0, 0.5, 0], "fov": 40,
+                 "resolution": [64, 64]},
+      "meshes": [{"file": ")"
+                         << test::data_path(std::string("meshes/") + file) << R"("}],
+      "lights": [{"type": "rect", "corner": [-1, 4, -1], "edge_u": [2, 0, 0],
+                  "edge_v": [0, 0, 2], "radiance": [5, 5, 5]}],
+      "integrator": {"type": "brute", "light_samples": 4, "seed": 1}})";
+    const Scene loaded = load_scene(scene);
+    for (const std::string& w : loaded.warnings) CHECK(w.find("texture") == std::string::npos);
+    const Image img = render(loaded, test::brute_params(64, 64, 4)).image;
+    const auto &R = img.at("R").values, &G = img.at("G").values;
+    // The image's left and right quarters of the plane: red and green (x runs along +x).
+    int red = 0, green = 0;
+    for (int y = 24; y < 40; ++y)
+      for (int x : {14, 16, 47, 49}) {
+        const size_t i = size_t(y * 64 + x);
+        red += R[i] > 0.01f && R[i] > 20 * G[i];
+        green += G[i] > 0.01f && G[i] > 20 * R[i];
+      }
+    CHECK(red == 32);
+    CHECK(green == 32);
+  }
 }

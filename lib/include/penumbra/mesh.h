@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,15 @@ struct MeshMaterial {
   bool has_diffuse = false;        ///< the file gave Kd
   float opacity = 1;               ///< d (1 - Tr)
   std::string diffuse_map;         ///< map_Kd or baseColorTexture: the image file's path
+  /// An image embedded in the file (a .glb's PNG): its encoded bytes, `diffuse_map` naming it.
+  std::shared_ptr<const std::vector<uint8_t>> diffuse_map_data;
+
+  /// A material of that name with nothing from a file: the default grey, opaque.
+  static MeshMaterial named(std::string name) {
+    MeshMaterial m;
+    m.name = std::move(name);
+    return m;
+  }
 };
 
 /// An indexed triangle mesh. `normals` is empty or has one unit normal per position; `colors`

@@ -253,8 +253,11 @@ bool refuse_write(std::string* err, const std::string&, const std::vector<unsign
 }
 
 // Images are not decoded by tinygltf: base colour textures are named by their URI.
-bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                          const unsigned char*, int, void*) {
+// Images are not decoded by tinygltf: their encoded bytes are kept (an image embedded in a .glb
+// or a data: URI has no file to read), for the colour stage's readers.
+bool keep_image_undecoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                          const unsigned char* bytes, int size, void*) {
+  if (image && bytes && size > 0) image->image.assign(bytes, bytes + size);
   return true;
 }
 
@@ -321,10 +324,16 @@ GltfContents read_gltf(const std::string& path) {
       const int source = model.textures[size_t(texture)].source;
       if (source >= 0 && size_t(source) < model.images.size()) {
         const tinygltf::Image& image = model.images[size_t(source)];
-        if (image.uri.empty() || image.uri.rfind("data:", 0) == 0)
-          embedded_textures.push_back(mat.name);
-        else
+        if (!image.uri.empty() && image.uri.rfind("data:", 0) != 0) {
           mat.diffuse_map = (std::filesystem::path(path).parent_path() / image.uri).string();
+        } else if (image.mimeType == "image/png" && !image.image.empty()) {
+          // Embedded: its bytes, named as the file and image they came from.
+          mat.diffuse_map = path + "#image" + std::to_string(source) + ".png";
+          mat.diffuse_map_data =
+              std::make_shared<const std::vector<uint8_t>>(image.image.begin(), image.image.end());
+        } else {
+          embedded_textures.push_back(mat.name + " (" + image.mimeType + ")");
+        }
       }
     }
     mesh.materials.push_back(mat);
@@ -489,8 +498,7 @@ GltfContents read_gltf(const std::string& path) {
   }
   for (int root : roots) visit(root, identity(), 0);
 
-  if (used_default)
-    mesh.materials.push_back(MeshMaterial{"(none)", {0.8f, 0.8f, 0.8f}, false, 1, {}});
+  if (used_default) mesh.materials.push_back(MeshMaterial::named("(none)"));
   if (!all_normals) mesh.normals.clear();
   if (!all_texcoords) mesh.texcoords.clear();
   if (!all_colors) {
@@ -523,8 +531,8 @@ GltfContents read_gltf(const std::string& path) {
                            "rendered: Penumbra's lights are linear and area lights");
   if (!embedded_textures.empty())
     out.warnings.push_back(path +
-                           ": base colour textures embedded in the file are not read yet; these "
-                           "take their base colour factor: " +
+                           ": base colour textures of a type the colour stage cannot read (PNG "
+                           "and EXR it can); these take their base colour factor: " +
                            join(embedded_textures));
   if (!warn.empty()) out.warnings.push_back(path + ": " + warn.substr(0, warn.find('\n')));
   return out;

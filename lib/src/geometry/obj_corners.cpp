@@ -166,7 +166,7 @@ bool apply_obj_corners(const ObjCorners& corners, const std::string& obj_path, P
         mesh.face_materials.end()) {
       for (uint32_t& m : mesh.face_materials)
         if (m == ~0u) m = uint32_t(mesh.materials.size());
-      mesh.materials.push_back(MeshMaterial{"(none)", {0.8f, 0.8f, 0.8f}, false, 1, {}});
+      mesh.materials.push_back(MeshMaterial::named("(none)"));
     }
   }
   return true;

@@ -36,9 +36,7 @@ Library read_library(const std::string& path) {
       std::getline(l >> std::ws, name);
       while (!name.empty() && std::isspace(static_cast<unsigned char>(name.back())))
         name.pop_back();
-      current =
-          &lib.materials.try_emplace(name, MeshMaterial{name, {0.8f, 0.8f, 0.8f}, false, 1, {}})
-               .first->second;
+      current = &lib.materials.try_emplace(name, MeshMaterial::named(name)).first->second;
       continue;
     }
     if (!current) continue;  // before any newmtl: nothing to attach it to
@@ -119,7 +117,7 @@ std::vector<MeshMaterial> obj_materials(const std::string& obj_path,
       if (auto it = lib.materials.find(name); it != lib.materials.end() && !found)
         found = &it->second;
     if (!found) undefined.push_back(name);
-    out.push_back(found ? *found : MeshMaterial{name, {0.8f, 0.8f, 0.8f}, false, 1, {}});
+    out.push_back(found ? *found : MeshMaterial::named(name));
     if (found && found->opacity < 1) translucent.push_back(name);
   }
   if (!undefined.empty())

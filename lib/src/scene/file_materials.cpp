@@ -1,9 +1,16 @@
 #include "file_materials.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 #include "penumbra/error.h"
 #include "penumbra/scene_loader.h"
+#include "penumbra/text.h"
 
 namespace penumbra::scene {
 namespace {
@@ -40,6 +47,37 @@ std::shared_ptr<const Texture> albedo_map(Scene& scene, const std::string& path)
   return texture;
 }
 
+namespace {
+
+// An embedded image (`bytes`, named `name`): the colour stage's readers read files, so it goes
+// to a private temporary file for the read.
+std::shared_ptr<const Texture> embedded_albedo_map(Scene& scene, const std::string& name,
+                                                   const std::vector<uint8_t>& bytes) {
+  for (const Material& m : scene.materials)
+    if (m.albedo_map && m.albedo_map->file == name) return m.albedo_map;
+  static std::atomic<unsigned> counter{0};
+  const std::string tmp = (std::filesystem::temp_directory_path() /
+                           ("penumbra-texture-" + std::to_string(::getpid()) + "-" +
+                            std::to_string(counter++) + "." + file_extension(name)))
+                              .string();
+  struct Removed {
+    std::string path;
+    ~Removed() { std::remove(path.c_str()); }
+  } removed{tmp};
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    if (!out) throw InputError(name, "", "cannot write a temporary copy to read it");
+  }
+  try {
+    return std::make_shared<const Texture>(Texture::from_image(read_scene_image(tmp), name));
+  } catch (const InputError& e) {
+    throw InputError(name, "", e.what());
+  }
+}
+
+}  // namespace
+
 void add_file_mesh(Scene& scene, SceneMesh mesh, bool use_file_materials) {
   TriangleMesh& m = mesh.mesh;
   const bool split = use_file_materials && !m.materials.empty() &&
@@ -61,7 +99,9 @@ void add_file_mesh(Scene& scene, SceneMesh mesh, bool use_file_materials) {
     material.mirror = file.has_diffuse ? Vec3{0, 0, 0} : scene.materials[mesh.material].mirror;
     if (!file.diffuse_map.empty() && !m.texcoords.empty()) {
       try {
-        material.albedo_map = albedo_map(scene, file.diffuse_map);
+        material.albedo_map = file.diffuse_map_data ? embedded_albedo_map(scene, file.diffuse_map,
+                                                                          *file.diffuse_map_data)
+                                                    : albedo_map(scene, file.diffuse_map);
       } catch (const InputError& e) {
         scene.warnings.push_back(std::string(e.what()) + "; material '" + file.name +
                                  "' keeps its colour without the texture");
