@@ -8,26 +8,44 @@ namespace penumbra::geometry {
 
 size_t drop_duplicate_faces(PolygonMesh& mesh) {
   const size_t faces = mesh.face_count();
-  // Each triangle's sorted vertices (other polygons are rare in scans: left alone), sorted so
-  // that equal sets are neighbours; the first of each run is kept.
-  struct Key {
-    std::array<uint32_t, 3> v;
-    uint32_t face;
-  };
-  std::vector<Key> keys;
-  keys.reserve(faces);
-  for (uint32_t f = 0; f < faces; ++f) {
-    if (mesh.face_size(f) != 3) continue;
+  // Triangles (other polygons are rare in scans: left alone) bucketed by their lowest vertex;
+  // a repeat has the same lowest vertex and the same other two, so only a bucket's few entries
+  // (about six) are compared: linear time, where sorting every face took a tenth of a large
+  // mesh's load.
+  std::vector<uint32_t> start(mesh.positions.size() + 1, 0);
+  const auto sorted = [&](uint32_t f) {
     std::array<uint32_t, 3> v = {mesh.face(f)[0], mesh.face(f)[1], mesh.face(f)[2]};
-    std::sort(v.begin(), v.end());
-    keys.push_back({v, f});
+    if (v[0] > v[1]) std::swap(v[0], v[1]);
+    if (v[1] > v[2]) std::swap(v[1], v[2]);
+    if (v[0] > v[1]) std::swap(v[0], v[1]);
+    return v;
+  };
+  for (uint32_t f = 0; f < faces; ++f)
+    if (mesh.face_size(f) == 3) ++start[sorted(f)[0] + 1];
+  for (size_t v = 0; v + 1 < start.size(); ++v) start[v + 1] += start[v];
+  struct Entry {
+    uint32_t mid, high, face;
+  };
+  std::vector<Entry> bucket(start.back());
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (uint32_t f = 0; f < faces; ++f)
+      if (mesh.face_size(f) == 3) {
+        const auto v = sorted(f);
+        bucket[fill[v[0]]++] = {v[1], v[2], f};
+      }
   }
-  std::sort(keys.begin(), keys.end(),
-            [](const Key& a, const Key& b) { return a.v != b.v ? a.v < b.v : a.face < b.face; });
   std::vector<uint8_t> drop(faces, 0);
   size_t dropped = 0;
-  for (size_t i = 1; i < keys.size(); ++i)
-    if (keys[i].v == keys[i - 1].v) drop[keys[i].face] = 1, ++dropped;
+  for (size_t v = 0; v + 1 < start.size(); ++v)
+    for (uint32_t i = start[v] + 1; i < start[v + 1]; ++i)
+      for (uint32_t j = start[v]; j < i; ++j)
+        if (bucket[i].mid == bucket[j].mid && bucket[i].high == bucket[j].high &&
+            !drop[bucket[j].face]) {
+          // Faces were filled in order: the earlier one (j) stays.
+          drop[bucket[i].face] = 1, ++dropped;
+          break;
+        }
   if (!dropped) return 0;
 
   PolygonMesh out;
