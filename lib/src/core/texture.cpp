@@ -22,7 +22,9 @@ Texture Texture::from_image(const Image& image, const std::string& file) {
 Vec3 Texture::lookup(TexCoord c) const {
   if (texels.empty() || !std::isfinite(c.u) || !std::isfinite(c.v)) return {1, 1, 1};
   // Texel centres at half-integers; v = 0 is the bottom row, the image's last.
-  const double x = double(c.u) * width - 0.5, y = (1.0 - double(c.v)) * height - 0.5;
+  // Repeating: only the coordinates' fractions matter (and huge ones cannot overflow below).
+  const double u = double(c.u) - std::floor(double(c.u)), v = double(c.v) - std::floor(double(c.v));
+  const double x = u * width - 0.5, y = (1.0 - v) * height - 0.5;
   const double fx = std::floor(x), fy = std::floor(y);
   const float ax = float(x - fx), ay = float(y - fy);
   const auto wrap = [](double i, int n) {

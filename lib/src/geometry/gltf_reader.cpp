@@ -103,25 +103,27 @@ Matrix normal_matrix(const Matrix& m) {
   return n;
 }
 
-// Reads `accessor` as `width` floats per element (normalised integers mapped to [0, 1]).
-// Throws InputError naming the accessor when it lies outside its buffer.
-std::vector<float> read_floats(const tinygltf::Model& model, int index, int width,
-                               const std::string& path, const std::string& what) {
-  const std::string where = "accessor " + std::to_string(index) + " (" + what + ")";
+// Accessor `index`, which must exist and not be sparse.
+const tinygltf::Accessor& accessor(const tinygltf::Model& model, int index, const std::string& path,
+                                   const std::string& where) {
   if (index < 0 || size_t(index) >= model.accessors.size())
     throw InputError(path, where, "no such accessor");
   const tinygltf::Accessor& a = model.accessors[size_t(index)];
   if (a.sparse.isSparse) throw InputError(path, where, "sparse accessors are not supported");
-  const int components = tinygltf::GetNumComponentsInType(uint32_t(a.type));
-  const int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
-  if (components < width || size <= 0)
-    throw InputError(path, where,
-                     "has " + std::to_string(components) + " components of type " +
-                         std::to_string(a.componentType) + ", " + std::to_string(width) +
-                         " expected");
-  std::vector<float> out(a.count * size_t(width), 0.0f);
-  if (a.count == 0 || a.bufferView < 0) return out;  // no view: all zeros, as the spec says
-  if (size_t(a.bufferView) >= model.bufferViews.size())
+  return a;
+}
+
+// Where accessor `a`'s elements of `element` bytes lie: its first byte and its stride, every
+// element checked to lie inside its buffer view and its buffer. (A count larger than the buffer
+// is refused before anything is multiplied or allocated by it.)
+struct AccessorBytes {
+  const unsigned char* first = nullptr;
+  uint64_t stride = 0;
+};
+
+AccessorBytes accessor_bytes(const tinygltf::Model& model, const tinygltf::Accessor& a,
+                             uint64_t element, const std::string& path, const std::string& where) {
+  if (a.bufferView < 0 || size_t(a.bufferView) >= model.bufferViews.size())
     throw InputError(path, where, "its buffer view does not exist");
   const tinygltf::BufferView& view = model.bufferViews[size_t(a.bufferView)];
   if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
@@ -130,13 +132,34 @@ std::vector<float> read_floats(const tinygltf::Model& model, int index, int widt
   const int stride = a.ByteStride(view);
   if (stride <= 0) throw InputError(path, where, "invalid byte stride");
   const uint64_t begin = uint64_t(view.byteOffset) + a.byteOffset;
-  const uint64_t element = uint64_t(components) * uint64_t(size);
-  const uint64_t end = begin + uint64_t(stride) * (a.count - 1) + element;
-  if (a.byteOffset + uint64_t(stride) * (a.count - 1) + element > view.byteLength ||
-      end > data.size() || begin > data.size())
+  if (a.count > data.size() || begin > data.size())
     throw InputError(path, where, "reaches past the end of its buffer");
+  const uint64_t span = uint64_t(stride) * (a.count - 1) + element;  // a.count >= 1 here
+  if (a.byteOffset + span > view.byteLength || begin + span > data.size())
+    throw InputError(path, where, "reaches past the end of its buffer");
+  return {data.data() + begin, uint64_t(stride)};
+}
+
+// Reads accessor `index` as `width` floats per element (normalised integers mapped to [0, 1]).
+// Throws InputError naming the accessor when it lies outside its buffer.
+std::vector<float> read_floats(const tinygltf::Model& model, int index, int width,
+                               const std::string& path, const std::string& what) {
+  const std::string where = "accessor " + std::to_string(index) + " (" + what + ")";
+  const tinygltf::Accessor& a = accessor(model, index, path, where);
+  const int components = tinygltf::GetNumComponentsInType(uint32_t(a.type));
+  const int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+  if (components < width || size <= 0)
+    throw InputError(path, where,
+                     "has " + std::to_string(components) + " components of type " +
+                         std::to_string(a.componentType) + ", " + std::to_string(width) +
+                         " expected");
+  if (a.count == 0) return {};
+  if (a.bufferView < 0) return std::vector<float>(a.count * size_t(width), 0.0f);  // the spec
+  const AccessorBytes bytes =
+      accessor_bytes(model, a, uint64_t(components) * uint64_t(size), path, where);
+  std::vector<float> out(a.count * size_t(width), 0.0f);
   for (size_t i = 0; i < a.count; ++i) {
-    const unsigned char* p = data.data() + begin + uint64_t(stride) * i;
+    const unsigned char* p = bytes.first + bytes.stride * i;
     for (int k = 0; k < width; ++k) {
       const unsigned char* c = p + size_t(k) * size_t(size);
       float v = 0;
@@ -174,29 +197,16 @@ std::vector<uint32_t> read_indices(const tinygltf::Model& model, const tinygltf:
     return out;
   }
   const std::string where = "accessor " + std::to_string(prim.indices) + " (indices)";
-  if (size_t(prim.indices) >= model.accessors.size())
-    throw InputError(path, where, "no such accessor");
-  const tinygltf::Accessor& a = model.accessors[size_t(prim.indices)];
+  const tinygltf::Accessor& a = accessor(model, prim.indices, path, where);
   if (a.type != TINYGLTF_TYPE_SCALAR) throw InputError(path, where, "indices must be scalars");
-  if (a.sparse.isSparse) throw InputError(path, where, "sparse accessors are not supported");
-  if (a.bufferView < 0 || size_t(a.bufferView) >= model.bufferViews.size())
-    throw InputError(path, where, "its buffer view does not exist");
-  const tinygltf::BufferView& view = model.bufferViews[size_t(a.bufferView)];
-  if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
-    throw InputError(path, where, "its buffer does not exist");
-  const std::vector<unsigned char>& data = model.buffers[size_t(view.buffer)].data;
   const int size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
-  const int stride = view.byteStride ? int(view.byteStride) : size;
   if (size != 1 && size != 2 && size != 4)
     throw InputError(path, where, "index type " + std::to_string(a.componentType) + " is not read");
-  const uint64_t begin = uint64_t(view.byteOffset) + a.byteOffset;
-  if (a.count > 0 &&
-      (a.byteOffset + uint64_t(stride) * (a.count - 1) + uint64_t(size) > view.byteLength ||
-       begin + uint64_t(stride) * (a.count - 1) + uint64_t(size) > data.size()))
-    throw InputError(path, where, "reaches past the end of its buffer");
+  if (a.count == 0) return out;
+  const AccessorBytes bytes = accessor_bytes(model, a, uint64_t(size), path, where);
   out.resize(a.count);
   for (size_t i = 0; i < a.count; ++i) {
-    const unsigned char* p = data.data() + begin + uint64_t(stride) * i;
+    const unsigned char* p = bytes.first + bytes.stride * i;
     uint32_t v = 0;
     if (size == 1) v = *p;
     if (size == 2) v = uint32_t(p[0]) | uint32_t(p[1]) << 8;

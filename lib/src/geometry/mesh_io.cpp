@@ -256,7 +256,10 @@ void add_obj_corners(const std::string& path, const geometry::DeclaredCounts& de
                      PolygonMesh& mesh, MeshFileReport& report) {
   if (report.format != "obj" || !declared.obj_corner_data) return;
   Stopwatch prepare;
-  if (!geometry::apply_obj_corners(geometry::read_obj_corners(path), path, mesh, report.warnings))
+  if (!geometry::apply_obj_corners(
+          geometry::read_obj_corners(path, mesh.face_indices.size(), mesh.face_count(),
+                                     mesh.positions.size()),
+          path, mesh, report.warnings))
     report.warnings.push_back(path +
                               ": its per-corner normals and smoothing groups are not used (its "
                               "faces read differently in a second pass); normals are per vertex");

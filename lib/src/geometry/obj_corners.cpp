@@ -4,6 +4,7 @@
 #include "obj_corners.h"
 
 #include <algorithm>
+#include <cstring>
 #include <fstream>
 #include <string_view>
 
@@ -57,13 +58,38 @@ long long resolve_index(std::string_view text, size_t count) {
   return value - 1;
 }
 
+// Whether every corner of each vertex has the same value (bit for bit).
+template <typename T>
+bool agree_per_vertex(const std::vector<T>& values, const std::vector<uint32_t>& vertices,
+                      size_t vertex_count) {
+  std::vector<uint32_t> first(vertex_count, ~0u);
+  for (uint32_t c = 0; c < vertices.size(); ++c) {
+    uint32_t& f = first[vertices[c]];
+    if (f == ~0u)
+      f = c;
+    else if (std::memcmp(&values[f], &values[c], sizeof(T)) != 0)
+      return false;
+  }
+  return true;
+}
+
 }  // namespace
 
-ObjCorners read_obj_corners(const std::string& path) {
+ObjCorners read_obj_corners(const std::string& path, size_t corners, size_t faces,
+                            size_t vertices) {
   ObjCorners out;
+  // Room for what OpenMesh read (capped: the hints come from a file already read, but a file
+  // can change between two reads).
+  constexpr size_t kMaxReserve = size_t(1) << 28;
+  corners = std::min(corners, kMaxReserve), faces = std::min(faces, kMaxReserve);
+  out.vertices.reserve(corners), out.normals.reserve(corners), out.texcoords.reserve(corners);
+  out.has_texcoord.reserve(corners);
+  out.face_offsets.reserve(faces + 1), out.smoothing_groups.reserve(faces);
+  out.face_materials.reserve(faces);
   std::ifstream in(path, std::ios::binary);
   std::vector<Vec3> normals;
   std::vector<TexCoord> texcoords;
+  normals.reserve(std::min(vertices, kMaxReserve));
   size_t positions = 0, texcoord_lines = 0, normal_lines = 0;
   uint32_t group = 0, material = ~0u;
   std::string line;
@@ -151,10 +177,19 @@ bool apply_obj_corners(const ObjCorners& corners, const std::string& obj_path, P
                        std::vector<std::string>& warnings) {
   if (corners.face_offsets != mesh.face_offsets || corners.vertices != mesh.face_indices)
     return false;
-  if (corners.any_normals) mesh.corner_normals = corners.normals;
+  // Corners that agree at every vertex (a smooth export's `f v//vn` names one normal per vertex)
+  // are what OpenMesh's per-vertex arrays already hold: nothing for resolve_normals to split
+  // (on the 871k dragon written so, 1.6 s of hashing corners saved).
+  if (corners.any_normals &&
+      !(mesh.normals.size() == mesh.positions.size() &&
+        agree_per_vertex(corners.normals, corners.vertices, mesh.positions.size())))
+    mesh.corner_normals = corners.normals;
   // Texture coordinates per corner only when every corner has one (else OpenMesh's stay).
-  if (corners.any_texcoords && std::all_of(corners.has_texcoord.begin(), corners.has_texcoord.end(),
-                                           [](uint8_t h) { return h != 0; }))
+  if (corners.any_texcoords &&
+      std::all_of(corners.has_texcoord.begin(), corners.has_texcoord.end(),
+                  [](uint8_t h) { return h != 0; }) &&
+      !(mesh.texcoords.size() == mesh.positions.size() &&
+        agree_per_vertex(corners.texcoords, corners.vertices, mesh.positions.size())))
     mesh.corner_texcoords = corners.texcoords;
   if (corners.any_smoothing) mesh.smoothing_groups = corners.smoothing_groups;
   if (!corners.material_names.empty()) {

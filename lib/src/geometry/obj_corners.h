@@ -29,8 +29,10 @@ struct ObjCorners {
   bool any_normals = false, any_texcoords = false, any_smoothing = false;
 };
 
-/// Reads `path`'s corners. Never throws for content (read_mesh has checked it already).
-ObjCorners read_obj_corners(const std::string& path);
+/// Reads `path`'s corners. Never throws for content (read_mesh has checked it already). The
+/// counts OpenMesh read (corners, faces, vertices) size the arrays once.
+ObjCorners read_obj_corners(const std::string& path, size_t corners = 0, size_t faces = 0,
+                            size_t vertices = 0);
 
 /// Lays `corners` onto `mesh` (read from the same file by OpenMesh): corner normals, corner
 /// texture coordinates where every corner has one, smoothing groups where the file has them,

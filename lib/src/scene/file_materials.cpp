@@ -39,9 +39,19 @@ TriangleMesh part_of(const TriangleMesh& mesh, uint32_t m) {
 
 }  // namespace
 
-std::shared_ptr<const Texture> albedo_map(Scene& scene, const std::string& path) {
+namespace {
+
+// The texture of that file (or embedded image's name) a material of `scene` already has.
+std::shared_ptr<const Texture> texture_in_use(const Scene& scene, const std::string& file) {
   for (const Material& m : scene.materials)
-    if (m.albedo_map && m.albedo_map->file == path) return m.albedo_map;
+    if (m.albedo_map && m.albedo_map->file == file) return m.albedo_map;
+  return nullptr;
+}
+
+}  // namespace
+
+std::shared_ptr<const Texture> albedo_map(Scene& scene, const std::string& path) {
+  if (auto shared = texture_in_use(scene, path)) return shared;
   auto texture = std::make_shared<const Texture>(Texture::from_image(read_scene_image(path), path));
   scene.files.push_back(path);
   return texture;
@@ -53,8 +63,7 @@ namespace {
 // to a private temporary file for the read.
 std::shared_ptr<const Texture> embedded_albedo_map(Scene& scene, const std::string& name,
                                                    const std::vector<uint8_t>& bytes) {
-  for (const Material& m : scene.materials)
-    if (m.albedo_map && m.albedo_map->file == name) return m.albedo_map;
+  if (auto shared = texture_in_use(scene, name)) return shared;
   static std::atomic<unsigned> counter{0};
   const std::string tmp = (std::filesystem::temp_directory_path() /
                            ("penumbra-texture-" + std::to_string(::getpid()) + "-" +
