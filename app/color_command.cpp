@@ -154,7 +154,7 @@ int color_command(const std::vector<std::string>& args) {
     params.inverse = inverse;
     params.exposure = exposure;
     const color::OutputTransform transform(params);
-    outputs.add_input(transform.config_path());
+    for (const std::string& file : transform.files()) outputs.add_input(file);  // config, LUTs
 
     Image image = in_ext == "exr" ? color::read_exr(in_path, &exr_info) : color::read_png(in_path);
     for (const char* c : {"R", "G", "B"})
@@ -167,10 +167,16 @@ int color_command(const std::vector<std::string>& args) {
           exr_output_metadata(transform, inverse, in_path, in_ext, exr_info);
       const bool as_half = half || (!full_float && in_ext == "exr" &&
                                     exr_info.pixel_type == color::ExrPixelType::half);
-      outputs.write(out_path, [&](const std::string& file) {
-        color::write_exr(file, image,
-                         as_half ? color::ExrPixelType::half : color::ExrPixelType::float32, meta);
-      });
+      if (as_half)
+        if (const size_t clamped = color::clamp_for_half(image); clamped && !quiet)
+          std::fprintf(stderr,
+                       "penumbra color: warning: %zu values beyond half's range clamped to "
+                       "+-65504 (--float keeps them)\n",
+                       clamped);
+      outputs.write(
+          out_path,
+          color::encode_exr(
+              image, as_half ? color::ExrPixelType::half : color::ExrPixelType::float32, meta));
     } else {
       color::PngMetadata meta;
       meta.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
@@ -179,9 +185,7 @@ int color_command(const std::vector<std::string>& args) {
       meta.alpha = image.find("A") != nullptr;  // an RGB input stays RGB
       // The pixels are already encoded for the target: quantise them as they are.
       const std::vector<uint8_t> rgba = color::to_rgba8(image, true);
-      outputs.write(out_path, [&](const std::string& file) {
-        color::write_png(file, image.width, image.height, rgba, meta);
-      });
+      outputs.write(out_path, color::encode_png(image.width, image.height, rgba, meta));
     }
     outputs.commit();
     if (!quiet) {

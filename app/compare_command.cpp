@@ -359,9 +359,7 @@ int compare_command(const std::vector<std::string>& args) {
     if (!o.heatmap.empty()) {
       const std::vector<uint8_t> heatmap =
           f ? false_colour(f->map, 1.0) : error_heatmap(test, reference, o.heatmap_max);
-      outputs.write(o.heatmap, [&](const std::string& file) {
-        color::write_png(file, test.width, test.height, heatmap);
-      });
+      outputs.write(o.heatmap, color::encode_png(test.width, test.height, heatmap));
       outputs.commit();
     }
     std::string why;

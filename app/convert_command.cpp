@@ -111,8 +111,7 @@ int convert_command(const std::vector<std::string>& args) {
     options.binary = !ascii;  // binary unless asked: exact floats, a quarter of the size
     options.write_normals = !mesh.normals.empty();
     MeshWriteReport written;
-    outputs.write(out_path,
-                  [&](const std::string& file) { write_mesh(mesh, file, options, &written); });
+    outputs.write(out_path, encode_mesh(mesh, out_path, options, &written));
     outputs.commit();
     if (!quiet) {
       // The counts the output file holds, and a line for everything it does not.

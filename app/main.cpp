@@ -32,10 +32,23 @@ void print_usage(FILE* out) {
                PENUMBRA_VERSION_STRING);
 }
 
+int run(const std::string& command, const std::vector<std::string>& args) {
+  using namespace penumbra::app;
+  if (command == "render") return render_command(args);
+  if (command == "compare") return compare_command(args);
+  if (command == "color") return color_command(args);
+  if (command == "convert") return convert_command(args);
+  if (command == "info") return info_command(args);
+  std::fprintf(stderr, "penumbra: unknown command '%s'\n\n", command.c_str());
+  print_usage(stderr);
+  return kUsage;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace penumbra::app;
+  guard_standard_descriptors();  // before anything opens a file
   if (argc < 2) {
     print_usage(stderr);
     return kUsage;
@@ -44,11 +57,11 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 2, argv + argc);
   if (command == "--help" || command == "-h" || command == "help") {
     print_usage(stdout);
-    return kOk;
+    return finish_standard_output("help", kOk, kFailure);
   }
   if (command == "--version") {
     std::printf("penumbra %s\n", PENUMBRA_VERSION_STRING);
-    return kOk;
+    return finish_standard_output("--version", kOk, kFailure);
   }
   install_signal_handlers();
   penumbra::color::register_image_readers();  // sky maps
@@ -59,12 +72,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "penumbra: PENUMBRA_PLUGIN_PATH: %s\n", e.what());
     return kFailure;
   }
-  if (command == "render") return render_command(args);
-  if (command == "compare") return compare_command(args);
-  if (command == "color") return color_command(args);
-  if (command == "convert") return convert_command(args);
-  if (command == "info") return info_command(args);
-  std::fprintf(stderr, "penumbra: unknown command '%s'\n\n", command.c_str());
-  print_usage(stderr);
-  return kUsage;
+  // A failed write to stdout fails the command (compare's exit codes are idiff's: 4 is its
+  // error).
+  const int code = run(command, args);
+  return finish_standard_output(command.c_str(), code, command == "compare" ? 4 : kFailure);
 }

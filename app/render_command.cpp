@@ -8,6 +8,7 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -16,11 +17,13 @@
 #include <tuple>
 
 #include "commands.h"
+#include "distributed/same_inputs.h"
 #include "distributed/world.h"
 #include "options.h"
 #include "penumbra/cancel.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/color/output_transform.h"
+#include "penumbra/output_pattern.h"
 #include "penumbra/output_set.h"
 #include "penumbra/penumbra.h"
 #include "penumbra/stopwatch.h"
@@ -196,36 +199,45 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
   return out;
 }
 
-// The first output path given that does not hold `token`, or null.
-const std::string* output_without(const RenderOptions& o, const char* token) {
+// The first output path given (standard output aside) that `has` is false for, or null.
+const std::string* output_without(const RenderOptions& o, bool (*has)(const std::string&)) {
   for (const std::string* path : {&o.exr_path, &o.png_path, &o.stats_path})
-    if (!path->empty() && path->find(token) == std::string::npos) return path;
+    if (!path->empty() && *path != "-" && !has(*path)) return path;
   return nullptr;
 }
 
-// "A:B" or "A:B:STEP": the frames A, A + STEP, ... up to B.
-std::optional<std::vector<int>> parse_frames(const std::string& text) {
-  int a = 0, b = 0, step = 1;
-  char extra = 0;
-  const int n = std::sscanf(text.c_str(), "%d:%d:%d%c", &a, &b, &step, &extra);
-  if (!(n == 3 || (n == 2 && text.find(':') == text.rfind(':'))) || a > b || step < 1 ||
-      (int64_t(b) - a) / step > 1000000)
+// A whole integer in [-kMaxFrameNumber, kMaxFrameNumber], nothing else (no "1e3", no "0x10",
+// no overflow).
+std::optional<int64_t> parse_frame_number(const std::string& text) {
+  if (text.empty() || text.size() > 11) return std::nullopt;
+  const size_t digits = text[0] == '-' || text[0] == '+' ? 1 : 0;
+  if (digits == text.size() || text.find_first_not_of("0123456789", digits) != std::string::npos)
     return std::nullopt;
+  const int64_t v = std::stoll(text);
+  if (v > kMaxFrameNumber || v < -kMaxFrameNumber) return std::nullopt;
+  return v;
+}
+
+// "A:B" or "A:B:STEP": the frames A, A + STEP, ... up to B (at most a million).
+std::optional<std::vector<int>> parse_frames(const std::string& text) {
+  std::vector<std::string> parts{""};
+  for (char c : text)
+    if (c == ':')
+      parts.emplace_back();
+    else
+      parts.back().push_back(c);
+  if (parts.size() != 2 && parts.size() != 3) return std::nullopt;
+  std::vector<int64_t> v;
+  for (const std::string& part : parts)
+    if (const auto n = parse_frame_number(part))
+      v.push_back(*n);
+    else
+      return std::nullopt;
+  const int64_t a = v[0], b = v[1], step = v.size() == 3 ? v[2] : 1;
+  if (a > b || step < 1 || (b - a) / step >= 1000000) return std::nullopt;
   std::vector<int> frames;
   for (int64_t f = a; f <= b; f += step) frames.push_back(int(f));
   return frames;
-}
-
-// `pattern` with its last run of # replaced by `frame`, zero-padded to the run's length.
-std::string frame_path(const std::string& pattern, int frame) {
-  const size_t end = pattern.find_last_of('#');
-  if (end == std::string::npos) return pattern;
-  size_t begin = end;
-  while (begin > 0 && pattern[begin - 1] == '#') --begin;
-  std::string number = std::to_string(std::abs(frame));
-  if (number.size() < end - begin + 1) number.insert(0, end - begin + 1 - number.size(), '0');
-  if (frame < 0) number.insert(0, "-");
-  return pattern.substr(0, begin) + number + pattern.substr(end + 1);
 }
 
 // "AZIMUTH,ELEVATION" in degrees, each in range.
@@ -423,18 +435,19 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   if (vm.count("smooth-angle") && o.flat)
     return usage_error("--smooth-angle and --flat are alternatives");
   if (!o.more_inputs.empty())
-    if (const std::string* path = output_without(o, "{stem}"))
+    if (const std::string* path = output_without(o, pattern_has_stem))
       return usage_error(
           "with several inputs, every output names its input with {stem} "
           "(thumbs/{stem}.png), not '" +
           *path + "'");
   if (vm.count("frames") && !parse_frames(o.frames))
-    return usage_error("--frames must be A:B or A:B:STEP (integers, A <= B, STEP >= 1), not '" +
-                       o.frames + "'");
+    return usage_error("--frames must be A:B or A:B:STEP (integers within +-" +
+                       std::to_string(kMaxFrameNumber) +
+                       ", A <= B, STEP >= 1, at most 1000000 frames), not '" + o.frames + "'");
   if (vm.count("turntable") && (o.turntable < 1 || o.turntable > 1000000))
     return usage_error("--turntable must be in [1, 1000000], not " + std::to_string(o.turntable));
   if (vm.count("frames") && parse_frames(o.frames)->size() > 1)
-    if (const std::string* path = output_without(o, "#"))
+    if (const std::string* path = output_without(o, pattern_has_frame))
       return usage_error(
           "with several --frames, every output names its frame with a run of # "
           "(out_####.exr), not '" +
@@ -500,14 +513,11 @@ SceneLoadOptions scene_load_options(const RenderOptions& o, const po::variables_
   return load_options;
 }
 
-// The options of a batch's input: it, and its stem in the outputs' {stem}.
+// The options of a batch's input: the same patterns, another input.
 RenderOptions batch_options(const RenderOptions& o, const std::string& input) {
   RenderOptions oi = o;
   oi.input = input;
   oi.more_inputs.clear();
-  const std::string stem = std::filesystem::path(input).stem().string();
-  for (std::string* path : {&oi.exr_path, &oi.png_path, &oi.stats_path})
-    for (size_t at; (at = path->find("{stem}")) != std::string::npos;) path->replace(at, 6, stem);
   return oi;
 }
 
@@ -515,15 +525,18 @@ RenderOptions batch_options(const RenderOptions& o, const std::string& input) {
 std::vector<int> frames_of(const RenderOptions& o, const po::variables_map& vm) {
   return vm.count("frames") ? *parse_frames(o.frames) : std::vector<int>{0};
 }
-int first_frame(const RenderOptions& o, const po::variables_map& vm) {
-  return frames_of(o, vm).front();
-}
-// The options of one frame: its outputs' # runs replaced by its number (with --frames).
+// The options of one frame of one input: each output's pattern expanded once (penumbra/
+// output_pattern.h): {stem} is the input's, and with --frames the last run of # the frame's.
 RenderOptions frame_options(const RenderOptions& o, const po::variables_map& vm, int frame) {
   RenderOptions of = o;
-  if (!vm.count("frames")) return of;
-  for (std::string* path : {&of.exr_path, &of.png_path, &of.stats_path})
-    if (!path->empty() && *path != "-") *path = frame_path(*path, frame);
+  std::optional<std::string> stem;
+  const std::optional<int64_t> number =
+      vm.count("frames") ? std::optional<int64_t>(frame) : std::nullopt;
+  for (std::string* path : {&of.exr_path, &of.png_path, &of.stats_path}) {
+    if (path->empty() || *path == "-") continue;
+    if (!stem && pattern_has_stem(*path)) stem = output_stem(o.input);
+    *path = expand_output_pattern(*path, stem, number);
+  }
   return of;
 }
 
@@ -536,12 +549,38 @@ Scene load_render_scene(const RenderOptions& o, const po::variables_map& vm) {
   return scene;
 }
 
+// A failure already said on stderr (rank 0's report of another rank's): the command just ends.
+struct AlreadyReported : std::runtime_error {
+  AlreadyReported() : std::runtime_error("already reported") {}
+};
+
+// Loads the scene on every rank of a distributed render and has the ranks agree on what they
+// loaded (distributed/same_inputs.h): the first rank that failed, or read other contents, is
+// named by rank 0, and every rank ends before rendering. Returns the scene when all agree.
+Scene load_on_every_rank(const RenderOptions& o, const po::variables_map& vm, World& world) {
+  std::optional<Scene> scene;
+  std::string error;
+  try {
+    scene = load_render_scene(o, vm);
+  } catch (const CancelledError&) {
+    throw;
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  const std::string problem =
+      load_disagreement(world.gather_all(load_report(scene ? &*scene : nullptr, error)));
+  if (problem.empty()) return std::move(*scene);
+  if (world.rank() == 0) std::fprintf(stderr, "penumbra render: %s\n", problem.c_str());
+  world.barrier();  // the message is out before any rank ends (mpirun then ends the job)
+  throw AlreadyReported();
+}
+
 // A rank other than 0 of a distributed render: load, render the tiles it is given, send them;
 // rank 0 writes. An error ends the whole job, naming the rank.
 int render_as_rank(const RenderOptions& o, const po::variables_map& vm, RenderParams params,
                    World& world) {
   try {
-    Scene scene = load_render_scene(o, vm);
+    Scene scene = load_on_every_rank(o, vm, world);
     const Camera still = scene.camera;
     for (int frame : frames_of(o, vm)) {  // as rank 0 does, frame by frame
       scene.camera = still;
@@ -549,6 +588,8 @@ int render_as_rank(const RenderOptions& o, const po::variables_map& vm, RenderPa
       world.render(scene, params, nullptr);
     }
     return kOk;
+  } catch (const AlreadyReported&) {
+    return kFailure;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "penumbra render: rank %d: %s\n", world.rank(), e.what());
     return world.abort(dynamic_cast<const CancelledError*>(&e) ? kCancelled : kFailure);
@@ -578,36 +619,72 @@ RenderParams render_params(const RenderOptions& o, const po::variables_map& vm) 
 }
 
 // Every output, checked before any work: a path that cannot be written fails now, not after the
-// render, and no output may replace an input.
-void add_outputs(const RenderOptions& o, OutputSet& outputs) {
+// render, and no output may replace an input. `owner`: the batch input they belong to.
+void add_outputs(const RenderOptions& o, OutputSet& outputs, const std::string& owner = "") {
   outputs.add_input(o.input);
-  outputs.add(o.exr_path);
-  if (!o.png_path.empty()) outputs.add(o.png_path, OutputSet::allow_stdout);
-  if (!o.stats_path.empty()) outputs.add(o.stats_path, OutputSet::allow_stdout);
+  outputs.add(o.exr_path, OutputSet::no_stdout, owner);
+  if (!o.png_path.empty()) outputs.add(o.png_path, OutputSet::allow_stdout, owner);
+  if (!o.stats_path.empty()) outputs.add(o.stats_path, OutputSet::allow_stdout, owner);
 }
 
-// Writes the EXR and the PNG to their temporaries, at the same time (each is compressed on its
-// own: the PNG by zlib on one thread, the EXR by OpenEXR's pool); returns what each part took.
-OutputTimes write_images(const RenderOptions& o, const RenderResult& result,
+// Every output of the run, of every input and every frame, checked against each other and
+// against every input of the run before any work: a batch whose outputs would replace one
+// another, or an input of another item, fails whole, now.
+void check_run_outputs(const RenderOptions& o, const po::variables_map& vm,
+                       const std::vector<std::string>& items,
+                       const std::vector<std::string>& run_inputs) {
+  OutputSet plan;
+  for (const std::string& input : run_inputs) plan.add_input(input);
+  const std::vector<int> frames = frames_of(o, vm);
+  for (const std::string& item : items) {
+    const RenderOptions oi = batch_options(o, item);
+    for (int frame : frames)
+      add_outputs(frame_options(oi, vm, frame), plan, items.size() > 1 ? item : "");
+  }
+}
+
+// The image, checked before anything is written: a value that is not finite means that
+// radiances, each accepted alone, overflowed together; no such image is ever written.
+void require_finite_image(const RenderResult& result, const Scene& scene) {
+  for (const ImageChannel& c : result.image.channels) {
+    size_t bad = 0, first = 0;
+    for (size_t i = 0; i < c.values.size(); ++i)
+      if (!std::isfinite(c.values[i]) && bad++ == 0) first = i;
+    if (!bad) continue;
+    const int w = result.image.width;
+    throw InputError(scene.files.empty() ? std::string("the scene") : scene.files.front(), "",
+                     "the render overflowed: " + std::to_string(bad) + " values of channel " +
+                         c.name + " are not finite (the first at pixel " +
+                         std::to_string(first % size_t(w)) + ", " +
+                         std::to_string(first / size_t(w)) +
+                         "); the lights' or the sky's radiance is too large for float; nothing "
+                         "written");
+  }
+}
+
+// Encodes the EXR and the PNG and writes them to their temporaries, at the same time (each is
+// compressed on its own: the PNG by zlib on one thread, the EXR by OpenEXR's pool); returns
+// what each part took.
+OutputTimes write_images(const RenderOptions& o, const Image& image, const std::string& integrator,
                          const std::optional<color::OutputTransform>& display, OutputSet& outputs) {
   OutputTimes times;
   auto write_exr = [&] {
     const Stopwatch clock;
     color::ExrMetadata meta;
     meta.strings["software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
-    meta.strings["penumbra:integrator"] = result.stats.integrator;
+    meta.strings["penumbra:integrator"] = integrator;
     meta.strings["penumbra:colorspace"] = "Linear Rec.709 (sRGB)";
     meta.compression = *color::exr_compression_named(o.exr_compression);
-    outputs.write(o.exr_path, [&](const std::string& file) {
-      color::write_exr(file, result.image,
-                       o.half ? color::ExrPixelType::half : color::ExrPixelType::float32, meta);
-    });
+    outputs.write(
+        o.exr_path,
+        color::encode_exr(image, o.half ? color::ExrPixelType::half : color::ExrPixelType::float32,
+                          meta));
     times.exr = clock.seconds();
   };
   auto write_png = [&] {
     if (!display) return;
     Stopwatch clock;
-    const std::vector<uint8_t> rgba = display->to_8bit(result.image);
+    const std::vector<uint8_t> rgba = display->to_8bit(image);
     times.transform = clock.seconds();
     clock.restart();
     color::PngMetadata meta;
@@ -616,9 +693,7 @@ OutputTimes write_images(const RenderOptions& o, const RenderResult& result,
     meta.text["penumbra:display"] = display->display();
     meta.text["penumbra:view"] = display->view();
     meta.text["penumbra:transform"] = display->description();
-    outputs.write(o.png_path, [&](const std::string& file) {
-      color::write_png(file, result.image.width, result.image.height, rgba, meta);
-    });
+    outputs.write(o.png_path, color::encode_png(image.width, image.height, rgba, meta));
     times.png = clock.seconds();
   };
   const Stopwatch wall;
@@ -630,14 +705,9 @@ OutputTimes write_images(const RenderOptions& o, const RenderResult& result,
 // Renders one input (every frame of it) and writes its outputs; throws on failure. `world`:
 // the ranks sharing its tiles, or none (a batch's input, rendered here alone).
 void render_input(const RenderOptions& o, const po::variables_map& vm, RenderParams params,
-                  World* world) {
-  {
-    // Every output checked before any work (the first frame's, for a sequence): a path that
-    // cannot be written fails now, and no output may replace an input.
-    OutputSet check;
-    add_outputs(frame_options(o, vm, first_frame(o, vm)), check);
-  }
-  // The display transform next: a bad config, display or view fails before any work.
+                  World* world, const std::vector<std::string>& run_inputs) {
+  // The display transform first (the outputs were checked by check_run_outputs): a bad config,
+  // display or view fails before any work.: a bad config, display or view fails before any work.
   std::optional<color::OutputTransform> display;
   color::OutputTransformParams display_params;
   if (!o.png_path.empty()) {
@@ -650,7 +720,7 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
   }
 
   Stopwatch load;
-  Scene scene = load_render_scene(o, vm);
+  Scene scene = world ? load_on_every_rank(o, vm, *world) : load_render_scene(o, vm);
   // The scene's own exposure (the bare-mesh rig's), unless --exposure says otherwise: the
   // display is built again, which costs milliseconds.
   if (display && !vm.count("exposure") && scene.exposure != 0) {
@@ -668,10 +738,9 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
     scene.camera = still;
     scene.camera = scene.camera_at(frame);
     OutputSet outputs;
-    add_outputs(of, outputs);
-    if (display) outputs.add_input(display->config_path());
-    if (vm.count("sky-map")) outputs.add_input(o.sky_map);
+    for (const std::string& file : run_inputs) outputs.add_input(file);
     for (const std::string& file : scene.files) outputs.add_input(file);
+    add_outputs(of, outputs);
 
     ProgressBar bar(vm.count("frames") ? "frame " + std::to_string(frame) : "rendering",
                     progress_style(o.quiet));
@@ -686,6 +755,13 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
     warnings.insert(warnings.begin(), scene.warnings.begin(), scene.warnings.end());
     const std::vector<std::string> unused = options_without_effect(o, vm, scene);
     warnings.insert(warnings.begin(), unused.begin(), unused.end());
+    require_finite_image(result, scene);
+    // Half floats end at 65504: larger values are clamped, and said, rather than made infinite.
+    if (o.half)
+      if (const size_t clamped = color::clamp_for_half(result.image))
+        warnings.push_back(std::to_string(clamped) +
+                           " values beyond half's range clamped to +-65504 in the --half EXR "
+                           "(drop --half to keep them)");
     for (const std::string& w : warnings)
       if (!o.quiet) std::fprintf(stderr, "penumbra render: warning: %s\n", w.c_str());
     // --strict: a warning fails the run, before any output is written.
@@ -693,14 +769,14 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
       throw Error("--strict: " + std::to_string(warnings.size()) +
                   " warning(s), the first: " + warnings.front());
 
-    const OutputTimes output_times = write_images(of, result, display, outputs);
+    const OutputTimes output_times =
+        write_images(of, result.image, result.stats.integrator, display, outputs);
     if (!of.stats_path.empty()) {
       const std::string text =
           stats_json(result.stats, load_seconds, scene.load_times, output_times, o.input, ranks)
               .dump(2) +
           "\n";
-      outputs.write(of.stats_path,
-                    [&](const std::string& file) { write_text_file_atomically(file, text); });
+      outputs.write(of.stats_path, text);
     }
     outputs.commit();
     // "wrote" goes to stdout, unless stdout is one of the outputs; --quiet drops it.
@@ -759,32 +835,56 @@ int render_command(const std::vector<std::string>& args) {
     return command_failed("render", e);
   }
   World& world = *joined;
+  std::vector<std::string> items{o.input};
+  items.insert(items.end(), o.more_inputs.begin(), o.more_inputs.end());
+  // Every file the run reads: its inputs, the OCIO config and the LUTs it names (a FIFO among
+  // them is refused here: OCIO would block on it), the sky map. No output may replace one.
+  std::vector<std::string> run_inputs = items;
+  try {
+    if (!o.png_path.empty()) {
+      for (const std::string& file : color::config_files(o.config)) run_inputs.push_back(file);
+    } else if (!o.config.empty()) {
+      run_inputs.push_back(o.config);  // not read without --png, but still not an output
+    }
+    if (vm.count("sky-map")) run_inputs.push_back(o.sky_map);
+    // Every output of every input and frame, before any work; only rank 0 says what is wrong.
+    if (!o.more_inputs.empty() || world.rank() == 0) check_run_outputs(o, vm, items, run_inputs);
+  } catch (const std::exception& e) {
+    if (world.rank() != 0) return kFailure;
+    return command_failed("render", e);
+  }
   // A batch: the inputs are the work items (across ranks, every size-th one here), each
-  // rendered by one process; a failing input is said by name and the others go on.
+  // rendered by one process; a failing input is said by name and the others go on. A cancel
+  // ends the batch: the inputs done are kept, "cancelled" is said once, and the exit is 130.
   if (!o.more_inputs.empty()) {
-    std::vector<std::string> inputs{o.input};
-    inputs.insert(inputs.end(), o.more_inputs.begin(), o.more_inputs.end());
     int failed = 0;
-    for (size_t i = size_t(world.rank()); i < inputs.size(); i += size_t(world.size())) {
+    for (size_t i = size_t(world.rank()); i < items.size(); i += size_t(world.size())) {
       try {
-        render_input(batch_options(o, inputs[i]), vm, params, nullptr);
+        render_input(batch_options(o, items[i]), vm, params, nullptr, run_inputs);
       } catch (const std::exception& e) {
-        command_failed("render", e);
+        if (cancel_requested() || dynamic_cast<const CancelledError*>(&e)) break;
+        std::fprintf(stderr, "penumbra render: %s\n", e.what());
         ++failed;
       }
+    }
+    if (cancel_requested()) {
+      std::fprintf(stderr, "\npenumbra render: cancelled; the inputs rendered before are kept\n");
+      return world.abort(kCancelled);
     }
     // Only rank 0 says how it went, once all are done: mpirun ends the whole job as soon as one
     // process exits non-zero, which would cut the others' inputs short.
     const int failures = world.sum(failed);
     if (world.rank() != 0) return kOk;
     if (failures)
-      std::fprintf(stderr, "penumbra render: %d of %zu inputs failed\n", failures, inputs.size());
+      std::fprintf(stderr, "penumbra render: %d of %zu inputs failed\n", failures, items.size());
     return failures ? kFailure : kOk;
   }
   if (world.rank() != 0) return render_as_rank(o, vm, params, world);
   try {
-    render_input(o, vm, params, world.distributed() ? &world : nullptr);
+    render_input(o, vm, params, world.distributed() ? &world : nullptr, run_inputs);
     return kOk;
+  } catch (const AlreadyReported&) {
+    return kFailure;
   } catch (const std::exception& e) {
     // Distributed: the other ranks wait on this one; end the job (mpirun exits non-zero).
     return world.abort(command_failed("render", e));

@@ -16,8 +16,10 @@ file(GLOB PENUMBRA_LIGHT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/s
 add_library(penumbra_scene
   ${PENUMBRA_LIGHT_SOURCES}
   src/core/atomic_file.cpp
+  src/core/file_write.cpp
   src/core/cancel.cpp
   src/core/input_file.cpp
+  src/core/output_pattern.cpp
   src/core/output_set.cpp
   src/core/camera.cpp
   src/core/image.cpp

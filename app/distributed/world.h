@@ -48,6 +48,12 @@ class World {
   /// The sum of `value` over the ranks, on every rank (a barrier: all have got here).
   int sum(int value);
 
+  /// Every rank's `mine`, by rank, on every rank (a barrier too).
+  std::vector<std::string> gather_all(const std::string& mine);
+
+  /// Waits until every rank has got here.
+  void barrier();
+
   /// Ends the whole job after an error on this rank (MPI_Abort): the other ranks stop too, and
   /// mpirun exits non-zero. Returns `code` when not distributed.
   int abort(int code);

@@ -266,6 +266,26 @@ int World::sum(int value) {
   return total;
 }
 
+std::vector<std::string> World::gather_all(const std::string& mine) {
+  if (size_ <= 1) return {mine};
+  const int length = int(mine.size());
+  std::vector<int> lengths(static_cast<size_t>(size_)), offsets(static_cast<size_t>(size_));
+  MPI_Allgather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  int total = 0;
+  for (int r = 0; r < size_; ++r) offsets[size_t(r)] = total, total += lengths[size_t(r)];
+  std::vector<char> all(size_t(std::max(1, total)));
+  MPI_Allgatherv(mine.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(),
+                 MPI_CHAR, MPI_COMM_WORLD);
+  std::vector<std::string> out;
+  for (int r = 0; r < size_; ++r)
+    out.emplace_back(all.data() + offsets[size_t(r)], size_t(lengths[size_t(r)]));
+  return out;
+}
+
+void World::barrier() {
+  if (size_ > 1) MPI_Barrier(MPI_COMM_WORLD);
+}
+
 int World::abort(int code) {
   if (size_ > 1) MPI_Abort(MPI_COMM_WORLD, code);
   return code;

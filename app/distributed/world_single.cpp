@@ -11,6 +11,12 @@ int World::sum(int value) {
   return value;
 }
 
+std::vector<std::string> World::gather_all(const std::string& mine) {
+  return {mine};
+}
+
+void World::barrier() {}
+
 int World::abort(int code) {
   return code;
 }

@@ -8,6 +8,7 @@
 #include <ImfDeepTiledOutputPart.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfInputPart.h>
 #include <ImfMultiPartInputFile.h>
@@ -23,6 +24,8 @@
 #include <half.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <thread>
@@ -40,15 +43,34 @@ namespace {
 
 // A multi-part file: `first` (the image written) and every further part of `source`, copied
 // as it is, whatever its kind (scanline, tiled, deep).
-void write_with_other_parts(const std::string& tmp, Imf::Header first,
-                            const Imf::FrameBuffer& frame, int height, const std::string& source) {
+// An OpenEXR output stream into memory: the file is encoded whole before a byte of it is
+// written, so that the one write function (penumbra/file_write.h) sees every byte.
+class MemoryStream : public Imf::OStream {
+ public:
+  MemoryStream() : Imf::OStream("memory") {}
+  void write(const char c[], int n) override {
+    const size_t end = size_t(position_) + size_t(n);
+    if (end > bytes.size()) bytes.resize(end);
+    std::memcpy(bytes.data() + position_, c, size_t(n));
+    position_ = end;
+  }
+  uint64_t tellp() override { return position_; }
+  void seekp(uint64_t position) override { position_ = position; }
+  std::string bytes;
+
+ private:
+  uint64_t position_ = 0;
+};
+
+void write_with_other_parts(Imf::OStream& tmp, Imf::Header first, const Imf::FrameBuffer& frame,
+                            int height, const std::string& source) {
   Imf::MultiPartInputFile in(source.c_str());
   std::vector<Imf::Header> headers;
   first.setName(in.header(0).hasName() ? in.header(0).name() : std::string("rgba"));
   first.setType(Imf::SCANLINEIMAGE);
   headers.push_back(first);
   for (int k = 1; k < in.parts(); ++k) headers.push_back(in.header(k));
-  Imf::MultiPartOutputFile out(tmp.c_str(), headers.data(), int(headers.size()));
+  Imf::MultiPartOutputFile out(tmp, headers.data(), int(headers.size()));
   Imf::OutputPart part0(out, 0);
   part0.setFrameBuffer(frame);
   part0.writePixels(height);
@@ -78,6 +100,30 @@ std::optional<ExrCompression> exr_compression_named(const std::string& name) {
 
 void write_exr(const std::string& path, const Image& image, ExrPixelType type,
                const ExrMetadata& metadata) {
+  std::string bytes;
+  try {
+    bytes = encode_exr(image, type, metadata);
+  } catch (const CancelledError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(path + ": " + e.what());
+  }
+  write_file_atomically(path, std::move(bytes));
+}
+
+size_t clamp_for_half(Image& image) {
+  constexpr float kHalfMax = 65504.0f;
+  size_t clamped = 0;
+  for (ImageChannel& c : image.channels)
+    for (float& v : c.values)
+      if (std::isfinite(v) && std::fabs(v) > kHalfMax) {
+        v = std::copysign(kHalfMax, v);
+        ++clamped;
+      }
+  return clamped;
+}
+
+std::string encode_exr(const Image& image, ExrPixelType type, const ExrMetadata& metadata) {
   // OpenEXR compresses blocks on its own thread pool: one thread per core, set once. Without
   // it, compression runs on one thread and serialises the end of every render.
   static const bool threads_set = [] {
@@ -85,10 +131,10 @@ void write_exr(const std::string& path, const Image& image, ExrPixelType type,
     return true;
   }();
   (void)threads_set;
-  if (image.width <= 0 || image.height <= 0) throw Error(path + ": cannot write an empty image");
+  if (image.width <= 0 || image.height <= 0) throw Error("cannot write an empty image");
   for (const ImageChannel& c : image.channels)
     if (c.values.size() != image.pixel_count())
-      throw Error(path + ": channel '" + c.name + "' has the wrong number of values");
+      throw Error("channel '" + c.name + "' has the wrong number of values");
 
   const Imath::Box2i data({metadata.data_x, metadata.data_y},
                           {metadata.data_x + image.width - 1, metadata.data_y + image.height - 1});
@@ -142,26 +188,26 @@ void write_exr(const std::string& path, const Image& image, ExrPixelType type,
     base -= (int64_t(data.min.x) + int64_t(data.min.y) * image.width) * int64_t(elem);
     frame.insert(c.name, Imf::Slice(pixel_type, base, elem, elem * size_t(image.width)));
   }
-  write_file_atomically(path, [&](const std::string& tmp) {
-    try {
-      if (!metadata.other_parts_from.empty()) {
-        write_with_other_parts(tmp, header, frame, image.height, metadata.other_parts_from);
-        return;
-      }
-      Imf::OutputFile file(tmp.c_str(), header);
-      file.setFrameBuffer(frame);
-      // In bands, so that a cancel stops a large frame within a fraction of a second; 256
-      // lines are 16 ZIP blocks, enough to keep the thread pool busy.
-      for (int done = 0; done < image.height; done += 256) {
-        if (cancel_requested()) throw CancelledError();
-        file.writePixels(std::min(256, image.height - done));
-      }
-    } catch (const CancelledError&) {
-      throw;
-    } catch (const std::exception& e) {
-      throw Error(path + ": cannot write EXR: " + e.what());
+  MemoryStream stream;
+  try {
+    if (!metadata.other_parts_from.empty()) {
+      write_with_other_parts(stream, header, frame, image.height, metadata.other_parts_from);
+      return std::move(stream.bytes);
     }
-  });
+    Imf::OutputFile file(stream, header);
+    file.setFrameBuffer(frame);
+    // In bands, so that a cancel stops a large frame within a fraction of a second; 256
+    // lines are 16 ZIP blocks, enough to keep the thread pool busy.
+    for (int done = 0; done < image.height; done += 256) {
+      if (cancel_requested()) throw CancelledError();
+      file.writePixels(std::min(256, image.height - done));
+    }
+  } catch (const CancelledError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(std::string("cannot write EXR: ") + e.what());
+  }
+  return std::move(stream.bytes);
 }
 
 namespace {

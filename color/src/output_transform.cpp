@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <climits>
 #include <cmath>
@@ -57,15 +58,75 @@ std::string resolve_config_path(const std::string& explicit_config) {
 
 namespace {
 
-OCIO::ConstConfigRcPtr open_config(const std::string& path) {
+// The files a transform reads (FileTransforms, in groups too), resolved on the config's search
+// path without opening them; a name that does not resolve is left to OCIO to report when used.
+void add_transform_files(const OCIO::ConstConfigRcPtr& config, const OCIO::ConstTransformRcPtr& t,
+                         std::vector<std::string>& files) {
+  if (!t) return;
+  if (auto group = OCIO::DynamicPtrCast<const OCIO::GroupTransform>(t)) {
+    for (int i = 0; i < group->getNumTransforms(); ++i)
+      add_transform_files(config, group->getTransform(i), files);
+  } else if (auto file = OCIO::DynamicPtrCast<const OCIO::FileTransform>(t)) {
+    try {
+      const std::string found = config->getCurrentContext()->resolveFileLocation(file->getSrc());
+      if (std::find(files.begin(), files.end(), found) == files.end()) files.push_back(found);
+    } catch (const OCIO::Exception&) {
+    }
+  }
+}
+
+// Every file the config's transforms may read: colour spaces, looks, view and named transforms.
+std::vector<std::string> transform_files(const OCIO::ConstConfigRcPtr& config) {
+  std::vector<std::string> files;
+  auto add = [&](const OCIO::ConstTransformRcPtr& t) { add_transform_files(config, t, files); };
+  const int spaces =
+      config->getNumColorSpaces(OCIO::SEARCH_REFERENCE_SPACE_ALL, OCIO::COLORSPACE_ALL);
+  for (int i = 0; i < spaces; ++i) {
+    const char* name =
+        config->getColorSpaceNameByIndex(OCIO::SEARCH_REFERENCE_SPACE_ALL, OCIO::COLORSPACE_ALL, i);
+    if (OCIO::ConstColorSpaceRcPtr cs = config->getColorSpace(name)) {
+      add(cs->getTransform(OCIO::COLORSPACE_DIR_TO_REFERENCE));
+      add(cs->getTransform(OCIO::COLORSPACE_DIR_FROM_REFERENCE));
+    }
+  }
+  for (int i = 0; i < config->getNumLooks(); ++i)
+    if (OCIO::ConstLookRcPtr look = config->getLook(config->getLookNameByIndex(i))) {
+      add(look->getTransform());
+      add(look->getInverseTransform());
+    }
+  for (int i = 0; i < config->getNumViewTransforms(); ++i)
+    if (auto vt = config->getViewTransform(config->getViewTransformNameByIndex(i))) {
+      add(vt->getTransform(OCIO::VIEWTRANSFORM_DIR_TO_REFERENCE));
+      add(vt->getTransform(OCIO::VIEWTRANSFORM_DIR_FROM_REFERENCE));
+    }
+  for (int i = 0; i < config->getNumNamedTransforms(OCIO::NAMEDTRANSFORM_ALL); ++i)
+    if (auto nt = config->getNamedTransform(
+            config->getNamedTransformNameByIndex(OCIO::NAMEDTRANSFORM_ALL, i))) {
+      add(nt->getTransform(OCIO::TRANSFORM_DIR_FORWARD));
+      add(nt->getTransform(OCIO::TRANSFORM_DIR_INVERSE));
+    }
+  return files;
+}
+
+// The config, checked; every file its transforms read must be a regular file (OCIO would block
+// opening a FIFO, and ignores signals while it does).
+OCIO::ConstConfigRcPtr open_config(const std::string& path,
+                                   std::vector<std::string>* files = nullptr) {
   if (path.rfind("ocio://", 0) != 0) require_regular_input(path);  // a FIFO would block OCIO
+  OCIO::ConstConfigRcPtr config;
   try {
-    OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(path.c_str());
+    config = OCIO::Config::CreateFromFile(path.c_str());
     config->validate();
-    return config;
   } catch (const OCIO::Exception& e) {
     throw InputError(path, "", std::string("invalid OCIO config: ") + e.what());
   }
+  std::vector<std::string> read = transform_files(config);
+  for (const std::string& file : read) {
+    std::error_code ec;
+    if (fs::exists(fs::status(file, ec))) require_regular_input(file);
+  }
+  if (files) *files = std::move(read);
+  return config;
 }
 
 std::vector<std::string> color_space_names(const OCIO::ConstConfigRcPtr& config) {
@@ -256,6 +317,7 @@ OCIO::TransformRcPtr exposure_transform(double stops) {
 
 struct OutputTransform::Impl {
   std::string config_path, input_space, display, view, output_space;
+  std::vector<std::string> files;  // the config and the files its transforms read
   std::vector<std::string> looks;
   bool inverse = false;
   double exposure = 0;
@@ -272,7 +334,8 @@ OutputTransform::OutputTransform(const OutputTransformParams& params)
   if (!is_valid_exposure(params.exposure))
     throw InputError("exposure " + std::to_string(params.exposure) +
                      " stops: must be finite and within +-64");
-  OCIO::ConstConfigRcPtr config = open_config(m.config_path);
+  OCIO::ConstConfigRcPtr config = open_config(m.config_path, &m.files);
+  if (m.config_path.rfind("ocio://", 0) != 0) m.files.insert(m.files.begin(), m.config_path);
 
   // Names are checked here, not left to OCIO, so the error lists the choices.
   m.input_space = params.input_space.empty() ? OCIO::ROLE_SCENE_LINEAR : params.input_space;
@@ -377,6 +440,18 @@ OutputTransform& OutputTransform::operator=(OutputTransform&&) noexcept = defaul
 
 const std::string& OutputTransform::config_path() const {
   return impl_->config_path;
+}
+
+const std::vector<std::string>& OutputTransform::files() const {
+  return impl_->files;
+}
+
+std::vector<std::string> config_files(const std::string& config) {
+  const std::string path = resolve_config_path(config);
+  std::vector<std::string> files;
+  open_config(path, &files);
+  if (path.rfind("ocio://", 0) != 0) files.insert(files.begin(), path);
+  return files;
 }
 const std::string& OutputTransform::input_space() const {
   return impl_->input_space;

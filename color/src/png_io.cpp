@@ -54,7 +54,12 @@ struct FileCloser {
 using FilePtr = std::unique_ptr<FILE, FileCloser>;
 
 // Returns false with sink.message set when libpng failed.
-bool write_png_file(FILE* fp, int width, int height, const uint8_t* rgba, png_text* texts,
+void append_png_bytes(png_structp png, png_bytep data, png_size_t n) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<char*>(data), n);
+}
+void flush_nothing(png_structp) {}
+
+bool write_png_file(std::string& out, int width, int height, const uint8_t* rgba, png_text* texts,
                     int text_count, const PngMetadata& metadata, ErrorSink& sink) {
   png_structp png =
       png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, on_png_error, on_png_warning);
@@ -64,7 +69,7 @@ bool write_png_file(FILE* fp, int width, int height, const uint8_t* rgba, png_te
     png_destroy_write_struct(&png, &info);
     return false;
   }
-  png_init_io(png, fp);
+  png_set_write_fn(png, &out, append_png_bytes, flush_nothing);
   png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8,
                metadata.alpha ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
@@ -126,8 +131,19 @@ bool read_png_file(FILE* fp, ReadResult& out, ErrorSink& sink, png_structp& png,
 
 void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba,
                const PngMetadata& metadata) {
+  std::string bytes;
+  try {
+    bytes = encode_png(width, height, rgba, metadata);
+  } catch (const std::exception& e) {
+    throw Error(path + ": " + e.what());
+  }
+  write_file_atomically(path, std::move(bytes));
+}
+
+std::string encode_png(int width, int height, const std::vector<uint8_t>& rgba,
+                       const PngMetadata& metadata) {
   if (width <= 0 || height <= 0 || rgba.size() != size_t(width) * size_t(height) * 4)
-    throw Error(path + ": PNG pixel buffer does not match " + std::to_string(width) + "x" +
+    throw Error("PNG pixel buffer does not match " + std::to_string(width) + "x" +
                 std::to_string(height));
   std::vector<png_text> texts;
   for (const auto& [key, value] : metadata.text) {
@@ -138,15 +154,12 @@ void write_png(const std::string& path, int width, int height, const std::vector
     t.text_length = value.size();
     texts.push_back(t);
   }
-  write_file_atomically(path, [&](const std::string& tmp) {
-    FilePtr fp(std::fopen(tmp.c_str(), "wb"));
-    if (!fp) throw Error(path + ": cannot write: " + std::strerror(errno));
-    ErrorSink sink;
-    if (!write_png_file(fp.get(), width, height, rgba.data(), texts.data(), int(texts.size()),
-                        metadata, sink))
-      throw Error(path + ": cannot write PNG: " + sink.message);
-    if (std::fflush(fp.get()) != 0) throw Error(path + ": cannot write: " + std::strerror(errno));
-  });
+  std::string bytes;
+  ErrorSink sink;
+  if (!write_png_file(bytes, width, height, rgba.data(), texts.data(), int(texts.size()), metadata,
+                      sink))
+    throw Error(std::string("cannot write PNG: ") + sink.message);
+  return bytes;
 }
 
 namespace {

@@ -6,7 +6,9 @@
 //
 // The input, line by line: "f NAME", "d NAME", "l NAME TARGET" build the tree (in a scratch
 // directory; names are made of [a-z0-9._/-], never absolute, never ".."); "i NAME" marks an
-// input; "o NAME" adds an output; "x NAME" adds an output whose write fails; "c" ends the list.
+// input; "o NAME" adds an output; "x NAME" adds an output whose write fails part way (the disk
+// full after a few bytes: penumbra/file_write.h); "h NAME TARGET" makes a hard link (an output
+// written in place); "w N" lets the commit write only N bytes; "c" ends the list.
 // (Names never start a component with a dot: those are the temporaries looked for.)
 
 #include <sys/stat.h>
@@ -17,11 +19,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "penumbra/error.h"
+#include "penumbra/file_write.h"
 #include "penumbra/output_set.h"
 
 namespace fs = std::filesystem;
@@ -88,6 +92,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   };
   std::vector<std::string> inputs;
   std::vector<Output> outputs;
+  std::optional<uint64_t> commit_room;
   std::istringstream lines(std::string(reinterpret_cast<const char*>(data), size));
   int count = 0;
   for (std::string line; std::getline(lines, line) && count < 24; ++count) {
@@ -96,12 +101,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     words >> op >> a >> b;
     const std::string name = clean_name(a), target = clean_name(b);
     if (op == "c") break;
+    if (op == "w") commit_room = std::strtoull(a.c_str(), nullptr, 10) % 64;
     if (name.empty()) continue;
     const fs::path at = root / name;
     if (op == "f" || op == "d" || op == "l") fs::create_directories(at.parent_path(), ec);
     if (op == "f") std::ofstream(at) << "old " << name;
     if (op == "d") fs::create_directories(at, ec);
     if (op == "l" && !target.empty()) fs::create_symlink(target, at, ec);
+    if (op == "h" && !target.empty()) fs::create_hard_link(root / target, at, ec);
     if (op == "i") inputs.push_back(name);
     if (op == "o" || op == "x") outputs.push_back({name, op == "x"});
   }
@@ -121,16 +128,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           continue;  // refused: it must not be written
         }
         const std::string bytes = "new " + o.name;
-        set.write(path, [&](const std::string& file) {
-          if (o.fails) throw penumbra::Error("a write that fails");
-          std::ofstream(file, std::ios::binary) << bytes;
-        });
+        if (o.fails) penumbra::set_write_limit_for_testing(o.name.size() % 4);
+        struct Reset {
+          ~Reset() { penumbra::set_write_limit_for_testing(std::nullopt); }
+        } reset;
+        set.write(path, bytes);
         written.push_back({path, bytes});
       }
+      penumbra::set_write_limit_for_testing(commit_room);
       set.commit();
       committed = true;
     } catch (const penumbra::Error&) {
     }
+    penumbra::set_write_limit_for_testing(std::nullopt);
   }
   const std::map<std::string, std::string> after = snapshot(root);
   for (const auto& [name, what] : after)  // a temporary left behind

@@ -4,19 +4,18 @@
 // symlink through to its target; a FIFO or device directly). A failed write never touches an
 // existing file.
 
-#include <functional>
 #include <string>
 
 namespace penumbra {
 
-/// Checks `path` as an output (InputError when it cannot be written), calls write(tmp_path)
-/// with a temporary path that keeps the target's extension, then puts the result in place. When
-/// write throws, the temporary file is removed and the exception propagates; Error when putting
-/// it in place fails, CancelledError after a cancel request.
-void write_file_atomically(const std::string& path,
-                           const std::function<void(const std::string& tmp_path)>& write);
+/// Checks `path` as an output (InputError when it cannot be written), writes `bytes` to a
+/// temporary beside it and puts it in place. Error when writing or putting it in place fails,
+/// CancelledError after a cancel request; the target is untouched then.
+void write_file_atomically(const std::string& path, std::string bytes);
 
-/// Writes `contents` to `path` atomically.
-void write_text_file_atomically(const std::string& path, const std::string& contents);
+/// Writes `contents` to `path` atomically (the same, for text).
+inline void write_text_file_atomically(const std::string& path, const std::string& contents) {
+  write_file_atomically(path, contents);
+}
 
 }  // namespace penumbra

@@ -78,6 +78,10 @@ void write_mesh(const TriangleMesh& mesh, const std::string& path,
 /// holds only triangles: its faces are fan-triangulated.
 void write_mesh(const PolygonMesh& mesh, const std::string& path,
                 const MeshWriteOptions& options = {}, MeshWriteReport* report = nullptr);
+/// The file write_mesh writes, as bytes (for an OutputSet); `path` gives the format and the
+/// name in messages. Throws Error.
+std::string encode_mesh(const PolygonMesh& mesh, const std::string& path,
+                        const MeshWriteOptions& options = {}, MeshWriteReport* report = nullptr);
 
 /// Whether a format stores vertex normals (OBJ, PLY, OFF, OM; not STL).
 bool mesh_format_has_normals(const std::string& extension);

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <mutex>
 #include <optional>
+#include <sstream>
 
 #include "declared_counts.h"
 #include "duplicate_faces.h"
@@ -406,8 +407,13 @@ void write_mesh(const TriangleMesh& mesh, const std::string& path,
   write_mesh(to_polygon_mesh(mesh), path, options);
 }
 
-void write_mesh(const PolygonMesh& input, const std::string& path, const MeshWriteOptions& options,
+void write_mesh(const PolygonMesh& mesh, const std::string& path, const MeshWriteOptions& options,
                 MeshWriteReport* report) {
+  write_file_atomically(path, encode_mesh(mesh, path, options, report));
+}
+
+std::string encode_mesh(const PolygonMesh& input, const std::string& path,
+                        const MeshWriteOptions& options, MeshWriteReport* report) {
   const std::string format = require_mesh_format(path);
   // STL holds triangles only; OpenMesh's STL writer would skip the other faces.
   std::optional<PolygonMesh> triangles;
@@ -488,14 +494,18 @@ void write_mesh(const PolygonMesh& input, const std::string& path, const MeshWri
   else if (have_colors)
     written.lost.push_back("vertex colours (." + format + " has none)");
 
-  write_file_atomically(path, [&](const std::string& tmp) {
+  // Encoded in memory first: OpenMesh's writers do not check their stream, so a full disk would
+  // leave a truncated file that reads as complete. The bytes then go through the one checked
+  // write (penumbra/file_write.h).
+  std::ostringstream encoded(std::ios::out | std::ios::binary);
+  {
     std::lock_guard<std::mutex> lock(geometry::omerr_mutex);
     geometry::OmerrCapture capture;
     // 9 significant digits: every float survives an ascii round trip (6 lose small meshes).
-    if (!OpenMesh::IO::write_mesh(out, tmp, write_options, 9))
+    if (!OpenMesh::IO::write_mesh(out, encoded, format, write_options, 9) || !encoded)
       throw Error(path + ": cannot write " + format +
                   " file: " + geometry::first_line(capture.text()));
-  });
+  }
   if (report) {
     written.faces = out.n_faces();
     written.split_vertices = out.n_vertices() - mesh.positions.size();
@@ -504,6 +514,7 @@ void write_mesh(const PolygonMesh& input, const std::string& path, const MeshWri
     written.vertices = format == "stl" ? 3 * out.n_faces() : out.n_vertices();
     *report = std::move(written);
   }
+  return encoded.str();
 }
 
 }  // namespace penumbra

@@ -50,9 +50,17 @@ struct ExrFileInfo {
   int parts = 1;  ///< parts of a multi-part file; read_exr reads the first
 };
 
-/// Writes every channel of `image` (ZIP compressed). Throws Error.
+/// Writes every channel of `image` (ZIP compressed), atomically. Throws Error.
 void write_exr(const std::string& path, const Image& image,
                ExrPixelType type = ExrPixelType::float32, const ExrMetadata& metadata = {});
+
+/// The EXR write_exr writes, as bytes (for an OutputSet). Throws Error, CancelledError.
+std::string encode_exr(const Image& image, ExrPixelType type = ExrPixelType::float32,
+                       const ExrMetadata& metadata = {});
+
+/// Makes `image` fit half floats: finite values beyond +-65504 (half's largest) become +-65504
+/// instead of infinities. Returns how many values were clamped (for a warning).
+size_t clamp_for_half(Image& image);
 
 /// Reads every channel of an EXR as float (of a multi-part file, the first part). Throws
 /// InputError naming the file.
@@ -89,6 +97,10 @@ std::vector<uint8_t> to_rgba8(const Image& image, bool keep_alpha);
 /// metadata.alpha. Throws Error.
 void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba,
                const PngMetadata& metadata = {});
+
+/// The PNG write_png writes, as bytes (for an OutputSet). Throws Error.
+std::string encode_png(int width, int height, const std::vector<uint8_t>& rgba,
+                       const PngMetadata& metadata = {});
 
 /// Reads a PNG (any bit depth or colour type) as channels R, G, B, A in [0, 1], still
 /// display-encoded. Throws InputError naming the file.

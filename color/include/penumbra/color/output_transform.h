@@ -38,6 +38,12 @@ bool is_valid_exposure(double stops);
 /// The config path OutputTransform would use for `explicit_config` (see above).
 std::string resolve_config_path(const std::string& explicit_config);
 
+/// The files a run with this config reads: the config itself (unless built in, ocio://) and
+/// every file its transforms name (LUTs on its search path), resolved. They are inputs: no
+/// output may replace them. Throws InputError naming the config, or a file that is not a
+/// regular file (a FIFO would block OCIO).
+std::vector<std::string> config_files(const std::string& config);
+
 /// A config's contents, for listings (`penumbra color --list`).
 struct ConfigSummary {
   struct Display {
@@ -99,6 +105,8 @@ class OutputTransform {
   OutputTransform& operator=(OutputTransform&&) noexcept;
 
   const std::string& config_path() const;
+  /// The files the transform's config reads (config_files()).
+  const std::vector<std::string>& files() const;
   const std::string& input_space() const;
   const std::string& display() const;
   const std::string& view() const;
