@@ -72,8 +72,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "penumbra: PENUMBRA_PLUGIN_PATH: %s\n", e.what());
     return kFailure;
   }
-  // A failed write to stdout fails the command (compare's exit codes are idiff's: 4 is its
-  // error).
+  // A failed write to stdout is said. It fails the commands whose result is what they print
+  // (info, compare: 4 is its error, as idiff's); render, color and convert print only "wrote"
+  // lines there, their results are files (and "-" outputs are checked where written).
   const int code = run(command, args);
-  return finish_standard_output(command.c_str(), code, command == "compare" ? 4 : kFailure);
+  const bool prints_result = command == "info" || command == "compare";
+  return finish_standard_output(command.c_str(), code,
+                                command == "compare" ? 4
+                                : prints_result      ? kFailure
+                                                     : code);
 }

@@ -140,6 +140,27 @@ rc=$?
 [ "$rc" -ne 0 ] && pass || fail "SIGINT to mpirun exited 0"
 [ -z "$(ls -A "$work/int")" ] && pass || fail "SIGINT left files: $(ls -A "$work/int")"
 
+# W11 (docs/RELIABILITY.md): ranks that read other contents under the same name (shared storage
+# out of sync) fail before rendering, naming the rank and the file; a rank's bad input is said
+# as that rank's error, not as a cancel of rank 0. Each rank runs in a directory of its own.
+mkdir -p "$work/rank0" "$work/rank1"
+cp "$data/meshes/bunny.obj" "$work/rank0/m.obj"
+cp "$data/meshes/teapot.obj" "$work/rank1/m.obj"
+per_rank() {
+  mpirun -n 2 --oversubscribe sh -c 'cd "$0/rank$OMPI_COMM_WORLD_RANK" && exec "$1" render m.obj -o out.exr --width 16 --threads 1 -q' \
+    "$work" "$bin" 2>"$work/stderr"
+}
+per_rank && fail "W11: ranks with different meshes exited 0" || pass
+grep -q "rank 1 read other contents than rank 0 under the name m.obj" "$work/stderr" && pass \
+  || fail "W11: the rank and file are not named: $(head -c 600 "$work/stderr")"
+[ ! -e "$work/rank0/out.exr" ] && pass || fail "W11: an image was written"
+printf 'v 0 0 0\nv 1 0 0\nf 1 2 7\n' >"$work/rank1/m.obj"
+per_rank && fail "W11: a rank's bad input exited 0" || pass
+grep -q "rank 1: .*m.obj" "$work/stderr" && ! grep -q cancelled "$work/stderr" && pass \
+  || fail "W11: rank 1's bad input is not said as its error: $(head -c 600 "$work/stderr")"
+cp "$data/meshes/bunny.obj" "$work/rank1/m.obj"
+per_rank && [ -s "$work/rank0/out.exr" ] && pass || fail "W11: ranks with the same mesh failed: $(head -c 600 "$work/stderr")"
+
 if [ "$failures" -gt 0 ]; then
   echo "$failures failure(s)"
   exit 1

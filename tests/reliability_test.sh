@@ -40,7 +40,7 @@ refused() {
   [ $rc -ne 0 ] || { fail "$name: exit code 0"; return; }
   grep -qF -- "$message" stderr || { fail "$name: stderr lacks '$message': $(cat stderr)"; return; }
   [ "$(cat keep.exr)$(cat keep.png)" = goodgood ] || { fail "$name: an existing output was replaced"; return; }
-  ls -a | grep -q '\.tmp-' && { fail "$name: temporary file left behind"; return; }
+  ls -a | grep -q 'penumbra-tmp-\|\.tmp-' && { fail "$name: temporary file left behind"; return; }
   pass
 }
 
@@ -147,7 +147,7 @@ refused "M3 a PNG claiming 60000x60000" "60000x60000 pixels cannot be held in a 
 
 # --- numbers -----------------------------------------------------------------------------
 printf 'solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1e39 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n' >big.stl
-refused "N1 an ascii STL vertex beyond float" "beyond +-1e18" render big.stl -o keep.exr "${small[@]}"
+refused "N1 an ascii STL vertex beyond float" "beyond +-1e17" render big.stl -o keep.exr "${small[@]}"
 printf 'v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n' >big.obj
 refused "N2 an OBJ vertex beyond float" "big.obj: line 2: vertex coordinate 1e+39 is beyond" render big.obj -o keep.exr "${small[@]}"
 sed "s#\.\./meshes/#$data/meshes/#g" "$data/scenes/default.json" >scene-ok.json
@@ -312,6 +312,214 @@ EOF2
 interrupt $! 3
 [ $rc -eq 130 ] && pass || fail "S3: a render with 50,000 lights under SIGINT exits $rc, not 130"
 [ $took -lt 1000 ] && pass || fail "S3: a render with 50,000 lights took $took ms to stop"
+
+# --- wave 3: batches, frames, patterns, configs, full disks, descriptors ------------------
+# Each case is named W<n> after its defect in docs/RELIABILITY.md ("Wave 3").
+mkdir -p w3 && cd w3 || exit 1
+cp "$bunny" b.obj
+tiny=(--width 8 --height 8 -q)
+# W1: coordinates near the limit, and a camera framed out of Embree's range: errors, not aborts.
+printf 'v 9e17 0 0\nv 0 9e17 0\nv 0 0 9e17\nf 1 2 3\n' >e17.obj
+refused "W1 a vertex at 9e17" "beyond +-1e17" render e17.obj -o keep.exr "${tiny[@]}"
+printf 'v 9e16 0 0\nv 0 9e16 0\nv 0 0 9e16\nf 1 2 3\n' >e16.obj
+timeout 20 "$bin" render e16.obj -o e16.exr "${tiny[@]}" 2>stderr && [ -s e16.exr ] && pass \
+  || fail "W1: a mesh at 9e16 does not render: $(cat stderr)"
+refused "W1 a camera framed beyond Embree's range" "the scene is too large to frame" \
+  render e16.obj -o keep.exr --fov 0.1 --fit 100 "${tiny[@]}"
+printf '{"camera": {"frame": {"fit": 100}, "fov": 0.1}, "meshes": [{"file": "e16.obj"}],\n "lights": [{"type": "rect", "corner": [0, 1e16, 0], "edge_u": [1e15, 0, 0], "edge_v": [0, 0, 1e15], "radiance": [1, 1, 1]}]}\n' >e16.json
+"$bin" render e16.json -o keep.exr "${tiny[@]}" >/dev/null 2>stderr
+rc=$?
+[ $rc -eq 1 ] || [ $rc -eq 0 ] && pass || fail "W1: a framed JSON camera exits $rc: $(cat stderr)"
+# W2, W17, W18: one pattern expander; substituted text is never scanned again.
+cp b.obj '{stem}.obj' && cp b.obj 'x{stem}.obj' && cp b.obj 'h#.obj'
+mkdir -p out
+timeout -k 2 20 "$bin" render '{stem}.obj' 'x{stem}.obj' b.obj -o 'out/{stem}.exr' "${tiny[@]}" 2>stderr
+rc=$?
+[ $rc -eq 0 ] && [ -s 'out/{stem}.exr' ] && [ -s 'out/x{stem}.exr' ] && [ -s out/b.exr ] && pass \
+  || fail "W2: an input named with the pattern exits $rc (124: a hang): $(ls out) $(cat stderr)"
+rm -rf out && mkdir out
+"$bin" render b.obj -o 'out/{stem}.exr' "${tiny[@]}" && [ -s out/b.exr ] && pass \
+  || fail "W17: one input takes {stem} literally: $(ls out)"
+"$bin" render 'h#.obj' -o 'out/##_{stem}.exr' --frames 0:1 --turntable 4 "${tiny[@]}" \
+  && [ -s 'out/00_h#.exr' ] && [ -s 'out/01_h#.exr' ] && pass || fail "W18: a # in a stem took the frame: $(ls out)"
+cp b.obj '...obj'
+refused "W18 a stem of '..'" "its stem '..' cannot name an output" render '...obj' -o 'out/{stem}/x.exr' "${tiny[@]}"
+# W3, W9: the files a config reads are inputs; a FIFO among them is refused, not waited on.
+cat >lut.ocio <<'EOF2'
+ocio_profile_version: 1
+search_path: "."
+strictparsing: true
+roles: {default: linear, scene_linear: linear, color_picking: linear, color_timing: linear,
+        compositing_log: linear, data: linear, matte_paint: linear, texture_paint: linear}
+displays:
+  sRGB:
+    - !<View> {name: Curve, colorspace: curve}
+active_displays: [sRGB]
+active_views: [Curve]
+colorspaces:
+  - !<ColorSpace> {name: linear, bitdepth: 32f}
+  - !<ColorSpace>
+    name: curve
+    bitdepth: 32f
+    from_reference: !<FileTransform> {src: lut.spi1d, interpolation: linear}
+EOF2
+printf 'Version 1\nFrom 0.0 1.0\nLength 2\nComponents 1\n{\n0.0\n1.0\n}\n' >lut.spi1d
+cp lut.spi1d lut.before
+sed 's/lut.spi1d/fifo.spi1d/' lut.ocio >fifo.ocio && mkfifo fifo.spi1d
+refused "W3 a FIFO LUT in render --png" "fifo.spi1d: not a regular file (a FIFO)" \
+  render b.obj -o keep.exr --png keep.png --config fifo.ocio "${tiny[@]}"
+"$bin" render b.obj -o lin.exr "${tiny[@]}"
+refused "W3 a FIFO LUT in color" "fifo.spi1d: not a regular file (a FIFO)" \
+  color lin.exr keep.png --config fifo.ocio --display sRGB
+refused "W9 stats over a config's LUT" "lut.spi1d: is an input of this run" \
+  render b.obj -o keep.exr --png keep.png --config lut.ocio --stats lut.spi1d "${tiny[@]}"
+cmp -s lut.spi1d lut.before && pass || fail "W9: the LUT was replaced"
+# W8: a config given without --png is still an input.
+cp lut.ocio config.before
+refused "W8 stats over an unused config" "lut.ocio: is an input of this run" \
+  render b.obj -o keep.exr --config lut.ocio --stats lut.ocio "${tiny[@]}"
+cmp -s lut.ocio config.before && pass || fail "W8: the config was replaced"
+# W4, W7: every output of every batch item against every input and each other, before work.
+"$bin" convert b.obj m.ply -q && cp b.obj m.obj && cp m.obj m.before
+refused "W4 a batch item's stats over another item" "m.obj: is an input of this run" \
+  render m.ply m.obj -o '{stem}.exr' --stats '{stem}.obj' "${tiny[@]}"
+cmp -s m.obj m.before && pass || fail "W4: the input m.obj was replaced"
+[ ! -e m.exr ] && pass || fail "W4: the batch rendered before failing"
+mkdir -p a b out7 && cp b.obj a/m.obj && cp b.obj b/m.obj
+refused "W7 two batch items, one output" "is the output of both a/m.obj and b/m.obj" \
+  render a/m.obj b/m.obj -o 'out7/{stem}.exr' "${tiny[@]}"
+[ -z "$(ls out7)" ] && pass || fail "W7: the batch wrote $(ls out7)"
+# W10: one new file named two ways.
+rm -f x.exr y.png
+refused "W10 an output by its absolute path" "also given as output" render b.obj -o x.exr --stats "$PWD/x.exr" "${tiny[@]}"
+ln -sfn . self
+refused "W10 an output through a link to its directory" "also given as output" \
+  render b.obj -o keep.exr --png y.png --stats self/y.png "${tiny[@]}"
+[ ! -e x.exr ] && [ ! -e y.png ] && pass || fail "W10: a file was written"
+# W5, W6: a full disk (the one checked write, made to fail) leaves every output as it was.
+"$bin" render b.obj -o x.exr "${tiny[@]}" && ln -f x.exr x_link.exr && cp x.exr x.before
+PENUMBRA_TEST_WRITE_LIMIT=1000 "$bin" render b.obj -o x.exr --width 256 -q 2>stderr
+rc=$?
+[ $rc -eq 1 ] && grep -q "No space left on device" stderr && pass || fail "W5: a full disk exits $rc: $(cat stderr)"
+cmp -s x.exr x.before && cmp -s x_link.exr x.before && pass || fail "W5: the hard-linked output was changed"
+"$bin" convert "$data/meshes/dragon_vrip_res4.ply" d.ply -q && cp d.ply d.before
+for out in d.ply d.obj; do
+  [ -e $out ] || printf 'good' >$out
+  cp $out out.before
+  encoding=$([ $out = d.ply ] && echo --ascii)
+  PENUMBRA_TEST_WRITE_LIMIT=4096 "$bin" convert "$data/meshes/dragon_vrip_res4.ply" $out $encoding -q 2>stderr
+  rc=$?
+  [ $rc -eq 1 ] && grep -q "No space left on device" stderr && pass || fail "W6: convert to $out on a full disk exits $rc"
+  cmp -s $out out.before && pass || fail "W6: $out was replaced by a truncated file"
+done
+ls -a | grep -q 'penumbra-tmp-' && fail "W5/W6: a temporary was left behind" || pass
+# W11 is in mpi_test.sh (ranks that read different files under one name).
+# W12: a failed write to stdout is an error.
+"$bin" info b.obj --json >&- 2>stderr
+rc=$?
+[ $rc -eq 1 ] && grep -q "cannot write to standard output" stderr && pass || fail "W12: info >&- exits $rc"
+"$bin" compare lin.exr lin.exr --json >&- 2>/dev/null
+rc=$?
+[ $rc -eq 4 ] && pass || fail "W12: compare >&- exits $rc, not 4"
+if [ "$(id -u)" = 0 ]; then
+  mknod full c 1 7  # a private /dev/full
+  "$bin" info --json b.obj >full 2>/dev/null
+  rc=$?
+  [ $rc -eq 1 ] && pass || fail "W12: info > a full device exits $rc"
+  "$bin" compare lin.exr lin.exr --json >full 2>/dev/null
+  rc=$?
+  [ $rc -eq 4 ] && pass || fail "W12: compare > a full device exits $rc"
+fi
+# W13: radiances that overflow together are refused, naming what; no NaN or Inf is written.
+sed "s#\.\./meshes/#$data/meshes/#g" "$data/scenes/default.json" >scene.json
+python3 - <<'EOF2'
+import json
+s = json.load(open("scene.json"))
+bright = json.loads(json.dumps(s))
+bright["lights"][0]["radiance"] = [3e38, 3e38, 3e38]
+json.dump(bright, open("bright.json", "w"))
+sky = json.loads(json.dumps(s))
+sky["sky"] = [3e38, 3e38, 3e38]
+json.dump(sky, open("sky.json", "w"))
+EOF2
+refused "W13 rect radiance 3e38" "bright.json: /lights/0/radiance" render bright.json -o keep.exr "${tiny[@]}"
+refused "W13 a sky of 3e38" "sky.json: /sky" render sky.json -o keep.exr "${tiny[@]}"
+make_exr big-sky.exr 8 4 3e38 3e38 3e38 && make_exr e10-sky.exr 8 4 1e10 1e10 1e10
+refused "W13 a sky map of 3e38 texels" "the sky map's largest texel" render b.obj -o keep.exr --sky-map big-sky.exr "${tiny[@]}"
+refused "W13 --sky 1e30 times a map of 1e10" "beyond 1e30" render b.obj -o keep.exr --sky 1e30 --sky-map e10-sky.exr "${tiny[@]}"
+# W14: ascii STL tokens as strict as OBJ's.
+stl() { printf 'solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex %s\nvertex 0 1 0\n%bendloop\nendfacet\nendsolid t\n' "$1" "$2" >"$3"; }
+stl "nan 0 0" "" nan.stl && refused "W14 an STL vertex 'nan'" "nan.stl: line 5: vertex coordinate 'nan' is not a finite number" render nan.stl -o keep.exr "${tiny[@]}"
+stl "inf 0 0" "" inf.stl && refused "W14 an STL vertex 'inf'" "line 5: vertex coordinate 'inf'" render inf.stl -o keep.exr "${tiny[@]}"
+stl "abc 0 0" "" abc.stl && refused "W14 an STL vertex 'abc'" "line 5: vertex coordinate 'abc'" render abc.stl -o keep.exr "${tiny[@]}"
+stl "0.5x 0 0" "" half.stl && refused "W14 an STL vertex '0.5x'" "line 5: vertex coordinate '0.5x'" render half.stl -o keep.exr "${tiny[@]}"
+stl "1 0 0" "vertex 1 1 0\n" quad.stl && refused "W14 a facet of 4 vertices" "quad.stl: line 8: a facet's loop has 4 vertices" render quad.stl -o keep.exr "${tiny[@]}"
+# W15: frame numbers beyond int are refused, not wrapped.
+for frames in 4294967295:4294967296 99999999999999999999:99999999999999999999 -2147483648:-2147483648 1e3:2000 0x10:20; do
+  "$bin" render b.obj -o 'frame_#.exr' --frames $frames "${tiny[@]}" >/dev/null 2>stderr
+  rc=$?
+  [ $rc -eq 2 ] && pass || fail "W15: --frames $frames exits $rc, not 2: $(cat stderr)"
+done
+ls frame_* >/dev/null 2>&1 && fail "W15: a frame was written: $(ls frame_*)" || pass
+# W16: --half clamps values beyond 65504 and says how many; no infinity is written.
+"$bin" render b.obj -o half.exr --half --sky 1e6 --width 8 --height 8 2>stderr >/dev/null
+grep -q "values beyond half's range clamped to +-65504" stderr && pass || fail "W16: no warning: $(cat stderr)"
+"$bin" compare half.exr half.exr --fail 0 >/dev/null && pass || fail "W16: the half EXR holds infinities"
+"$bin" render b.obj -o keep.exr --half --sky 1e6 --strict "${tiny[@]}" 2>/dev/null && fail "W16: --strict passed the clamp" || pass
+# W19: closed standard descriptors: every mesh read still works.
+for redirect in '<&-' '>&-' '2>&-'; do
+  rm -f y.exr
+  eval "\"$bin\" render b.obj -o y.exr ${tiny[*]} $redirect" 2>/dev/null
+  rc=$?
+  [ $rc -eq 0 ] && [ -s y.exr ] && pass || fail "W19: render with $redirect exits $rc"
+  eval "\"$bin\" convert b.obj y.ply -q $redirect" 2>/dev/null && [ -s y.ply ] && pass || fail "W19: convert with $redirect"
+  rm -f y.ply
+done
+"$bin" info b.obj <&- 2>stderr | grep -q "faces 3674" && pass || fail "W19: info with <&-: $(cat stderr)"
+# W20: Ctrl-C in a batch: 130, said once, the finished inputs kept.
+printf '#!/bin/sh\nexec sleep 60\n' >slow-reader && chmod +x slow-reader
+mkdir -p out20 && cp "$data/meshes/blender_scene.glb" first.glb  # glTF: not read by the helper
+PENUMBRA_MESH_READER=$PWD/slow-reader "$bin" render first.glb b.obj m.obj -o 'out20/{stem}.exr' "${tiny[@]}" 2>stderr &
+interrupt $! 2
+[ $rc -eq 130 ] && pass || fail "W20: a cancelled batch exits $rc, not 130"
+[ "$(grep -c cancelled stderr)" -eq 1 ] && pass || fail "W20: 'cancelled' said $(grep -c cancelled stderr) times"
+[ -s out20/first.exr ] && [ ! -e out20/b.exr ] && pass || fail "W20: the finished input's output was not kept: $(ls out20)"
+# W21: SIGHUP and SIGQUIT as SIGTERM; a killed run's temporaries are removed by the next run.
+for signal in HUP QUIT TERM; do
+  printf 'good' >keep.obj
+  PENUMBRA_MESH_READER=$PWD/slow-reader "$bin" convert "$data/meshes/dragon_vrip_res4.ply" keep.obj -q 2>stderr &
+  pid=$!
+  sleep 0.5
+  kill -$signal $pid
+  wait $pid
+  rc=$?
+  [ $rc -eq 130 ] && pass || fail "W21: convert under SIG$signal exits $rc, not 130"
+  sleep 0.2
+  pgrep -f "$PWD/slow-reader" >/dev/null && { fail "W21: SIG$signal left the reader running"; pkill -f "$PWD/slow-reader"; } || pass
+  [ "$(cat keep.obj)" = good ] && pass || fail "W21: SIG$signal touched the output"
+done
+host=$(python3 -c 'import socket
+h = 2166136261
+for c in socket.gethostname().encode(): h = ((h ^ c) * 16777619) & 0xffffffff
+print("%08x" % h)')
+dead=999999
+while kill -0 $dead 2>/dev/null; do dead=$((dead + 1)); done
+mkdir -p stale && printf 'partial' >"stale/.out.penumbra-tmp-$host-$dead-0.exr" && printf 'other' >stale/.notes
+"$bin" render b.obj -o stale/out.exr "${tiny[@]}"
+[ ! -e "stale/.out.penumbra-tmp-$host-$dead-0.exr" ] && [ -e stale/.notes ] && pass \
+  || fail "W21: a killed run's temporary was not removed: $(ls -a stale)"
+# W22: a path whose temporary would not fit PATH_MAX is refused at the start.
+deep=$PWD
+while [ ${#deep} -lt 3900 ]; do deep=$deep/$(printf 'd%.0s' $(seq 1 200)); mkdir -p "$deep"; done
+long=$deep/$(printf 'n%.0s' $(seq 1 $((4076 - ${#deep})))).exr
+start=$(now_ms)
+refused "W22 a path whose temporary is too long" "its temporary file's path" render b.obj -o "$long" --integrator brute --spp 100000 -q
+[ $(($(now_ms) - start)) -lt 3000 ] && pass || fail "W22: the long path was found only after rendering"
+# Also found: a sky map that is not 2:1 is said.
+make_exr square-sky.exr 8 8 1 1 1
+"$bin" render b.obj -o sky.exr --sky-map square-sky.exr --width 8 --height 8 2>stderr >/dev/null
+grep -q "not 2:1" stderr && pass || fail "A1: a square sky map is not said: $(cat stderr)"
+cd ..
 
 echo "$passes passed, $failures failed"
 [ $failures -eq 0 ]

@@ -208,7 +208,12 @@ TEST_CASE("light defects are found", "[irradiance][errors]") {
       light_defect(Light(PolygonLight{{{0, 0, 0}, {2, 0, 0}, {1, 0, 0.2f}, {1, 0, 2}}, {1, 1, 1}}))
           .find("not convex") != std::string::npos);
   CHECK(light_defect(Light(PolygonLight{{{0, 0, 0}, {1, 0, 0}, {0, 0, 1}}, {-1, 1, 1}}))
-            .find("non-negative") != std::string::npos);
+            .find("within [0, 1e30]") != std::string::npos);
+  // Each radiance alone a float, but too large to sum with others: refused.
+  CHECK(light_defect(Light(RectLight{{0, 0, 0}, {1, 0, 0}, {0, 0, 1}, {3e38f, 1, 1}}))
+            .find("within [0, 1e30]") != std::string::npos);
+  CHECK(light_defect(Light(LinearLight{{0, 0, 0}, {1, 0, 0}, {1, 2e30f, 1}}))
+            .find("within [0, 1e30]") != std::string::npos);
   CHECK(light_defect(Light(RectLight{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {1, 1, 1}}))
             .find("zero-area") != std::string::npos);
   CHECK(light_defect(Light(LinearLight{{0, 0, 0}, {0, 0, 0}, {1, 1, 1}})).find("zero-length") !=

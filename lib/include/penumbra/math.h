@@ -83,9 +83,13 @@ inline bool is_finite(Vec3 a) {
 }
 
 /// The largest coordinate a scene may have. Products of two coordinates then stay finite in
-/// float (1e18 squared is 1e36, below float's 3.4e38), so every distance, normal and ray the
-/// renderer forms from them is finite; Embree refuses rays that are not.
-constexpr float kMaxCoordinate = 1e18f;
+/// float (1e17 squared is 1e34, below float's 3.4e38), and the difference of two points (a
+/// shadow ray's direction) stays within the +-1.844e18 Embree's ray setup accepts.
+constexpr float kMaxCoordinate = 1e17f;
+
+/// The largest coordinate a camera may have, after framing: a camera ray starts there, and
+/// Embree refuses a ray whose origin is beyond +-1.844e18.
+constexpr float kMaxCameraCoordinate = 1e18f;
 
 /// A position with every component within +-kMaxCoordinate (false for NaN and infinities).
 inline bool is_valid_point(Vec3 a) {
@@ -96,6 +100,16 @@ inline bool is_valid_point(Vec3 a) {
 /// A colour (radiance, intensity) whose components are finite and >= 0.
 inline bool is_nonnegative_colour(Vec3 c) {
   return is_finite(c) && c.x >= 0 && c.y >= 0 && c.z >= 0;
+}
+
+/// The largest radiance (or intensity) component a light or the sky may have: the render sums
+/// many lights' contributions, each up to pi times it, and float ends at 3.4e38.
+constexpr float kMaxRadiance = 1e30f;
+
+/// A colour within [0, kMaxRadiance] in every component.
+inline bool is_valid_radiance(Vec3 c) {
+  return is_nonnegative_colour(c) && c.x <= kMaxRadiance && c.y <= kMaxRadiance &&
+         c.z <= kMaxRadiance;
 }
 /// Rec.709 luminance of a linear RGB colour.
 constexpr float luminance(Vec3 rgb) {

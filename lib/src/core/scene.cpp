@@ -40,7 +40,7 @@ SceneMesh& Scene::add_mesh(TriangleMesh mesh, uint32_t material, const std::stri
   for (size_t i = 0; i < mesh.positions.size(); ++i)
     if (!is_valid_point(mesh.positions[i]))
       throw InputError(name, "vertex " + std::to_string(i),
-                       "position not finite or beyond +-1e18 (the range a scene may use)");
+                       "position not finite or beyond +-1e17 (the range a scene may use)");
   for (size_t t = 0; t < mesh.triangles.size(); ++t)
     for (uint32_t v : mesh.triangles[t])
       if (v >= mesh.positions.size())

@@ -381,10 +381,10 @@ DeclaredCounts read_obj(const std::string& path) {
               (*end && !std::isspace(static_cast<unsigned char>(*end))))
             throw InputError(path, "line " + std::to_string(line_no),
                              "vertex coordinate is not a finite number");
-          if (!(std::fabs(x) <= kMaxCoordinate))
+          if (!(std::fabs(float(x)) <= kMaxCoordinate))
             throw InputError(path, "line " + std::to_string(line_no),
                              "vertex coordinate " + shortest_text(x) +
-                                 " is beyond +-1e18, the range a scene may use");
+                                 " is beyond +-1e17, the range a scene may use");
           p = end;
         }
       } else if (line[i] == 'f') {
@@ -452,11 +452,47 @@ DeclaredCounts read_stl(const std::string& path, uint64_t size) {
     }
   }
   if (size >= 5 && std::string(head.data(), 5) == "solid") {
+    // OpenMesh's ascii STL reader takes "nan", "abc" and "0.5x" as numbers and a loop of any
+    // length as a triangle: every vertex is read here first, as OBJ's, PLY's and OFF's are.
     in.seekg(0);
     uint64_t facets = 0;
-    std::string word;
-    while (in >> word)
-      if (word == "endfacet") ++facets;
+    int loop_vertices = -1;  // in a loop: its vertices so far
+    std::string line;
+    for (uint64_t line_no = 1; std::getline(in, line); ++line_no) {
+      std::istringstream words(line);
+      std::string word;
+      if (!(words >> word)) continue;
+      const std::string where = "line " + std::to_string(line_no);
+      if (word == "outer") {
+        loop_vertices = 0;
+      } else if (word == "endloop") {
+        if (loop_vertices != 3)
+          throw InputError(path, where,
+                           "a facet's loop has " + std::to_string(std::max(0, loop_vertices)) +
+                               " vertices; STL facets are triangles (3)");
+        loop_vertices = -1;
+      } else if (word == "endfacet") {
+        ++facets;
+      } else if (word == "vertex") {
+        if (loop_vertices < 0) throw InputError(path, where, "a vertex outside a facet's loop");
+        ++loop_vertices;
+        for (int k = 0; k < 3; ++k) {
+          std::string token;
+          if (!(words >> token)) throw InputError(path, where, "a vertex needs 3 coordinates");
+          double x = 0;
+          const char* end = parse_double(token.c_str(), token.c_str() + token.size(), x);
+          if (end != token.c_str() + token.size() || !std::isfinite(x))
+            throw InputError(path, where,
+                             "vertex coordinate '" + token + "' is not a finite number");
+          if (!(std::fabs(float(x)) <= kMaxCoordinate))
+            throw InputError(path, where,
+                             "vertex coordinate " + shortest_text(x) +
+                                 " is beyond +-1e17, the range a scene may use");
+        }
+        if (std::string extra; words >> extra)
+          throw InputError(path, where, "a vertex has more than 3 coordinates ('" + extra + "')");
+      }
+    }
     counts.faces = facets;
     return counts;
   }

@@ -193,11 +193,30 @@ std::string helper_path() {
 pid_t spawn_helper(const std::string& path, const ReadHints& hints, int out_fd, int unused_fd,
                    int data_fd) {
   const std::string program = helper_path();
+  // The actions below put descriptors at 1, 2 and 3: one that already has such a number (a
+  // program started with its standard streams closed hands them out) would be overwritten, or
+  // keep its close-on-exec flag, before it is moved. Such ones are lifted above 3 first.
+  std::vector<int> lifted;
+  const auto lift = [&lifted](int fd) {
+    if (fd > kMeshFd) return fd;
+    const int high = ::fcntl(fd, F_DUPFD_CLOEXEC, kMeshFd + 1);
+    if (high < 0) throw Error(std::string("cannot move a descriptor: ") + std::strerror(errno));
+    lifted.push_back(high);
+    return high;
+  };
+  struct CloseLifted {
+    std::vector<int>& fds;
+    ~CloseLifted() {
+      for (int fd : fds) ::close(fd);
+    }
+  } close_lifted{lifted};
+  out_fd = lift(out_fd), data_fd = lift(data_fd);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, out_fd, 1);
   posix_spawn_file_actions_adddup2(&actions, data_fd, kMeshFd);
-  posix_spawn_file_actions_addclose(&actions, unused_fd);
+  // (The pipe's other end is close-on-exec too; closing a low number here could hit fd 3.)
+  if (unused_fd > kMeshFd) posix_spawn_file_actions_addclose(&actions, unused_fd);
   posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
   // The caller's handlers and masks (a sanitizer's, a fuzzer's) must not reach the helper.
   posix_spawnattr_t attributes;

@@ -67,7 +67,7 @@ void check_vertices(const std::vector<Vec3>& positions, const std::string& path)
   for (size_t i = 0; i < positions.size(); ++i)
     if (!is_valid_point(positions[i]))
       throw InputError(path, "vertex " + std::to_string(i + 1),
-                       "coordinate not finite or beyond +-1e18 (the range a scene may use)");
+                       "coordinate not finite or beyond +-1e17 (the range a scene may use)");
 }
 
 void check_face(size_t f, const uint32_t* indices, size_t count, size_t vertex_count,

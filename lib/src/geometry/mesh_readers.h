@@ -10,7 +10,7 @@ namespace penumbra::geometry {
 /// The reader registered for `extension` (lower case, no dot), or an empty function.
 MeshReader registered_mesh_reader(const std::string& extension);
 
-/// Every position finite and within +-1e18; throws InputError naming `path` and the vertex.
+/// Every position finite and within +-1e17; throws InputError naming `path` and the vertex.
 void check_vertices(const std::vector<Vec3>& positions, const std::string& path);
 /// Face `f` (0-based) has at least 3 vertices, each below `vertex_count`; throws InputError.
 void check_face(size_t f, const uint32_t* indices, size_t count, size_t vertex_count,

@@ -140,7 +140,7 @@ class LightFields {
 };
 
 /// The defect of a light with a coordinate that is not a valid point (is_valid_point).
-constexpr const char* kBadCoordinates = "coordinates must be finite and within +-1e18";
+constexpr const char* kBadCoordinates = "coordinates must be finite and within +-1e17";
 
 /// Tags a light type where no light value is at hand (reading one).
 template <class L>

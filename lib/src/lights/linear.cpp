@@ -115,7 +115,7 @@ const char* type_name(const LinearLight&) {
 
 std::string defect(const LinearLight& l) {
   if (!is_valid_point(l.a) || !is_valid_point(l.b)) return kBadCoordinates;
-  if (!is_nonnegative_colour(l.intensity)) return "intensity must be finite and non-negative";
+  if (!is_valid_radiance(l.intensity)) return "intensity must be finite and within [0, 1e30]";
   if (!(l.length() > 0)) return "zero-length linear light (a equals b)";
   return {};
 }

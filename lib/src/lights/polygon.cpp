@@ -177,7 +177,7 @@ std::string defect(const PolygonLight& p) {
            " vertices, not " + std::to_string(n);
   for (Vec3 v : p.vertices)
     if (!is_valid_point(v)) return kBadCoordinates;
-  if (!is_nonnegative_colour(p.radiance)) return "radiance must be finite and non-negative";
+  if (!is_valid_radiance(p.radiance)) return "radiance must be finite and within [0, 1e30]";
   float size = 0;
   for (Vec3 v : p.vertices) size = std::max(size, length(v - p.vertices[0]));
   const Vec3 area2 = vector_area2(p.vertices);

@@ -96,7 +96,7 @@ const char* type_name(const RectLight&) {
 std::string defect(const RectLight& r) {
   if (!is_valid_point(r.corner) || !is_valid_point(r.edge_u) || !is_valid_point(r.edge_v))
     return kBadCoordinates;
-  if (!is_nonnegative_colour(r.radiance)) return "radiance must be finite and non-negative";
+  if (!is_valid_radiance(r.radiance)) return "radiance must be finite and within [0, 1e30]";
   const float scale = std::max(length(r.edge_u), length(r.edge_v));
   if (!(scale > 0) || !(r.area() > 1e-10f * scale * scale))
     return "zero-area rect light (edge_u and edge_v are zero or parallel)";

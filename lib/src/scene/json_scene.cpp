@@ -118,12 +118,14 @@ class Node {
     for (size_t i = 0; i < 3; ++i)
       if (!(std::fabs((&p.x)[i]) <= kMaxCoordinate))
         at(i).fail("coordinate " + at(i).raw().dump() +
-                   " is beyond +-1e18, the range a scene may use");
+                   " is beyond +-1e17, the range a scene may use");
     return p;
   }
   Vec3 nonnegative_rgb() const {
     Vec3 c = vec3();
     if (c.x < 0 || c.y < 0 || c.z < 0) fail("colour components must be >= 0");
+    if (!is_valid_radiance(c))
+      fail("colour components must be at most 1e30 (the largest radiance)");
     return c;
   }
   Vec3 reflectance() const {
@@ -290,6 +292,12 @@ void read_sky_map(const std::string& path, Scene& scene) {
                   negative, double(largest));
     scene.warnings.push_back(path + ": sky map: " + text);
   }
+  // A latitude-longitude map spans 360 by 180 degrees: any other shape stretches the sky.
+  if (scene.sky_map.width != 2 * scene.sky_map.height)
+    scene.warnings.push_back(path + ": sky map: " + std::to_string(scene.sky_map.width) + "x" +
+                             std::to_string(scene.sky_map.height) +
+                             " is not 2:1, the shape of a latitude-longitude map (it is "
+                             "stretched over the sphere)");
   try {
     lights::Environment(Vec3{1, 1, 1}, scene.sky_map);  // its checks
   } catch (const InputError& e) {
@@ -613,7 +621,7 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
       for (size_t v = 0; v < sm.mesh.positions.size(); ++v)
         if (!is_valid_point(sm.mesh.positions[v]))
           m["transform"].fail("moves vertex " + std::to_string(v + 1) +
-                              " beyond +-1e18, the range a scene may use");
+                              " beyond +-1e17, the range a scene may use");
     }
     if (m.has("material")) {
       std::string mat = m["material"].string();
