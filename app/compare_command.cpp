@@ -30,9 +30,13 @@ struct CompareOptions {
   std::string test, reference, heatmap, penumbra_from, metric = "rmse";
   double heatmap_max = 0.2;
   std::optional<double> fail, warn;
+  bool default_threshold = false;  // no --fail or --warn: idiff's default --fail
   bool as_json = false;
   std::optional<FlipOptions> flip;  // FLIP is measured (and is the heatmap) when set
 };
+
+// idiff's default failure threshold.
+constexpr double kDefaultFail = 1e-6;
 
 bool is_flip_metric(const std::string& metric) {
   return metric == "flip" || metric == "flip-penumbra";
@@ -70,10 +74,13 @@ CompareExit verdict(const ImageMetrics& m, const std::optional<FlipResult>& f,
     why = "the reference has no penumbra mask for --metric " + o.metric;
     return kFail;
   }
-  char text[160];
+  char text[256];
   if (o.fail && !(*value <= *o.fail)) {
-    std::snprintf(text, sizeof text, "%s %.6g is above --fail %.6g", o.metric.c_str(), *value,
-                  *o.fail);
+    std::snprintf(text, sizeof text, "%s %.6g is above --fail %.6g%s", o.metric.c_str(), *value,
+                  *o.fail,
+                  o.default_threshold ? " (idiff's default: give --fail or --warn to judge "
+                                        "by another threshold)"
+                                      : "");
     why = text;
     return kFail;
   }
@@ -247,7 +254,9 @@ std::optional<int> parse_compare_options(const std::vector<std::string>& args, C
   add("help,h", "show this help");
   add("json", po::bool_switch(&o.as_json),
       "print one JSON object: rmse, relmse, ssim, max_error, penumbra_rmse, result, ...");
-  add("fail", po::value<double>(), "fail (exit 2) when the metric is above this");
+  add("fail", po::value<double>(),
+      "fail (exit 2) when the metric is above this (default, with neither --fail nor --warn: "
+      "1e-6 on the largest difference, as idiff)");
   add("warn", po::value<double>(), "warn (exit 1) when the metric is above this");
   add("metric", po::value(&o.metric),
       "what --fail and --warn apply to: rmse (default), relmse, max, penumbra (relative), flip "
@@ -294,6 +303,13 @@ std::optional<int> parse_compare_options(const std::vector<std::string>& args, C
         return usage(std::string("--") + flag + " must be a finite number >= 0");
       (flag[0] == 'f' ? o.fail : o.warn) = t;
     }
+  // No threshold given: idiff's default, a pixel that differs by more than 1e-6 fails (on the
+  // largest difference, unless --metric says which measure).
+  if (!o.fail && !o.warn) {
+    o.fail = kDefaultFail;
+    o.default_threshold = true;
+    if (!vm.count("metric")) o.metric = "max";
+  }
   return std::nullopt;
 }
 

@@ -643,25 +643,6 @@ void check_run_outputs(const RenderOptions& o, const po::variables_map& vm,
   }
 }
 
-// The image, checked before anything is written: a value that is not finite means that
-// radiances, each accepted alone, overflowed together; no such image is ever written.
-void require_finite_image(const RenderResult& result, const Scene& scene) {
-  for (const ImageChannel& c : result.image.channels) {
-    size_t bad = 0, first = 0;
-    for (size_t i = 0; i < c.values.size(); ++i)
-      if (!std::isfinite(c.values[i]) && bad++ == 0) first = i;
-    if (!bad) continue;
-    const int w = result.image.width;
-    throw InputError(scene.files.empty() ? std::string("the scene") : scene.files.front(), "",
-                     "the render overflowed: " + std::to_string(bad) + " values of channel " +
-                         c.name + " are not finite (the first at pixel " +
-                         std::to_string(first % size_t(w)) + ", " +
-                         std::to_string(first / size_t(w)) +
-                         "); the lights' or the sky's radiance is too large for float; nothing "
-                         "written");
-  }
-}
-
 // Encodes the EXR and the PNG and writes them to their temporaries, at the same time (each is
 // compressed on its own: the PNG by zlib on one thread, the EXR by OpenEXR's pool); returns
 // what each part took.
@@ -755,7 +736,9 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
     warnings.insert(warnings.begin(), scene.warnings.begin(), scene.warnings.end());
     const std::vector<std::string> unused = options_without_effect(o, vm, scene);
     warnings.insert(warnings.begin(), unused.begin(), unused.end());
-    require_finite_image(result, scene);
+    // Rank 0's render checked its tiles; the image gathered from every rank is checked again.
+    require_finite_image(result.image,
+                         scene.files.empty() ? std::string("the scene") : scene.files.front());
     // Half floats end at 65504: larger values are clamped, and said, rather than made infinite.
     if (o.half)
       if (const size_t clamped = color::clamp_for_half(result.image))

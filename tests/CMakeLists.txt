@@ -73,6 +73,10 @@ endif()
 add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh
                                   $<TARGET_FILE:penumbra_app> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(reliability PROPERTIES ENVIRONMENT "OCIO=")
+# A real full disk on a small tmpfs: root only (CI runs as root), skipped elsewhere.
+add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh
+                                $<TARGET_FILE:penumbra_app> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(full_disk PROPERTIES ENVIRONMENT "OCIO=" SKIP_RETURN_CODE 77)
 
 # The benchmark suite's quick mode on one scene (metrics sane, table and pictures produced).
 add_test(NAME bench_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_quick_test.sh

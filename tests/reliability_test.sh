@@ -209,6 +209,9 @@ grep -q "64 pixels of the test are NaN or infinite" stdout && pass || fail "C1: 
 compare_exit "C1 an all-NaN reference fails" 2 grey.exr nan.exr
 grep -q "no pixel is finite in both images" stdout && pass || fail "C1: 'no pixel' is not said"
 compare_exit "C2 within --fail" 0 lighter.exr grey.exr --fail 0.1
+compare_exit "C9 no threshold: idiff's default fails a difference" 2 lighter.exr grey.exr
+grep -q "idiff's default" stdout && pass || fail "C9: the default threshold is not said: $(cat stdout)"
+compare_exit "C9 no threshold: the same image passes" 0 grey.exr grey.exr
 compare_exit "C2 above --warn" 1 lighter.exr grey.exr --warn 0.01 --fail 0.1
 compare_exit "C2 above --fail" 2 lighter.exr grey.exr --fail 0.01
 compare_exit "C2 --metric max" 2 lighter.exr grey.exr --metric max --fail 0.09
@@ -220,9 +223,9 @@ compare_exit "C5 --heatmap x.jpg" 4 lighter.exr grey.exr --heatmap x.jpg
 compare_exit "C7 FLIP of an image with itself passes --fail 0" 0 grey.exr grey.exr --metric flip --fail 0
 compare_exit "C7 FLIP above --fail" 2 lighter.exr grey.exr --metric flip --fail 0.001
 grep -q "HDR-FLIP" stdout && grep -q "penumbra FLIP" stdout && pass || fail "C7: no FLIP report: $(cat stdout)"
-compare_exit "C7 LDR-FLIP, JSON" 0 lighter.exr grey.exr --flip ldr --json
+compare_exit "C7 LDR-FLIP, JSON" 0 lighter.exr grey.exr --flip ldr --json --fail 1
 grep -q '"flip":{' stdout && grep -q '"mode":"ldr"' stdout && pass || fail "C7: no FLIP in the JSON: $(cat stdout)"
-compare_exit "C7 the FLIP map" 0 lighter.exr grey.exr --metric flip --heatmap flipmap.png
+compare_exit "C7 the FLIP map" 0 lighter.exr grey.exr --metric flip --heatmap flipmap.png --fail 1
 [ -s flipmap.png ] && pass || fail "C7: no FLIP heatmap"
 compare_exit "C7 PNG inputs" 0 flipmap.png flipmap.png --flip ldr --fail 0
 compare_exit "C8 --flip sideways" 4 lighter.exr grey.exr --flip sideways

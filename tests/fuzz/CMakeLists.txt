@@ -3,13 +3,15 @@
 # inputs kept in tests/fuzz/regressions/<target>/ (a ctest each).
 set(PENUMBRA_FUZZ_TARGETS scene_json mesh_obj mesh_ply mesh_off mesh_stl mesh_om mesh_gltf mesh_glb
     image_exr image_png
-    output_paths)
+    output_paths output_pattern)
 
 function(penumbra_fuzz_target name)
   if(name STREQUAL "scene_json")
     set(source fuzz_scene_json.cpp)
   elseif(name STREQUAL "output_paths")
     set(source fuzz_output_paths.cpp)
+  elseif(name STREQUAL "output_pattern")
+    set(source fuzz_output_pattern.cpp)
   elseif(name MATCHES "^mesh_(.*)")
     set(source fuzz_mesh.cpp)
     set(extension ".${CMAKE_MATCH_1}")

@@ -36,4 +36,9 @@ struct Image {
   const ImageChannel& at(const std::string& name) const;
 };
 
+/// Throws InputError naming `source` when a value of `image` is NaN or infinite: radiances,
+/// each accepted alone, that overflowed together. Every render checks its image so (no image
+/// with NaN or Inf is returned, or written, silently).
+void require_finite_image(const Image& image, const std::string& source);
+
 }  // namespace penumbra

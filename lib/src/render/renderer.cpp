@@ -542,6 +542,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   stats.estimate_thread_seconds = std::max(0.0, busy_seconds - stats.trace_thread_seconds);
   if (local)
     if (auto black = black_image_warning(img)) stats.warnings.push_back(*black);
+  require_finite_image(img, scene.files.empty() ? std::string("the scene") : scene.files.front());
   return result;
 }
 
