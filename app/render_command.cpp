@@ -635,7 +635,11 @@ void check_run_outputs(const RenderOptions& o, const po::variables_map& vm,
                        const std::vector<std::string>& run_inputs) {
   OutputSet plan;
   for (const std::string& input : run_inputs) plan.add_input(input);
-  const std::vector<int> frames = frames_of(o, vm);
+  std::vector<int> frames = frames_of(o, vm);
+  // A sequence of a million frames would hold millions of paths here: beyond the first
+  // kPlannedFrames, each frame's outputs are checked when it starts (its own set).
+  constexpr size_t kPlannedFrames = 10000;
+  if (frames.size() > kPlannedFrames) frames.resize(kPlannedFrames);
   for (const std::string& item : items) {
     const RenderOptions oi = batch_options(o, item);
     for (int frame : frames)
@@ -823,6 +827,10 @@ int render_command(const std::vector<std::string>& args) {
   // Every file the run reads: its inputs, the OCIO config and the LUTs it names (a FIFO among
   // them is refused here: OCIO would block on it), the sky map. No output may replace one.
   std::vector<std::string> run_inputs = items;
+  // Every output of every input and frame, before any work. Every rank checks, only rank 0
+  // says what is wrong, and the ranks end together when any failed (a rank that went on alone
+  // would wait for the others forever).
+  int plan_failed = 0;
   try {
     if (!o.png_path.empty()) {
       for (const std::string& file : color::config_files(o.config)) run_inputs.push_back(file);
@@ -830,12 +838,12 @@ int render_command(const std::vector<std::string>& args) {
       run_inputs.push_back(o.config);  // not read without --png, but still not an output
     }
     if (vm.count("sky-map")) run_inputs.push_back(o.sky_map);
-    // Every output of every input and frame, before any work; only rank 0 says what is wrong.
-    if (!o.more_inputs.empty() || world.rank() == 0) check_run_outputs(o, vm, items, run_inputs);
+    check_run_outputs(o, vm, items, run_inputs);
   } catch (const std::exception& e) {
-    if (world.rank() != 0) return kFailure;
-    return command_failed("render", e);
+    plan_failed = world.rank() == 0 ? command_failed("render", e) : kFailure;
   }
+  if (world.sum(plan_failed ? 1 : 0) > 0)
+    return world.rank() == 0 && plan_failed ? plan_failed : kFailure;
   // A batch: the inputs are the work items (across ranks, every size-th one here), each
   // rendered by one process; a failing input is said by name and the others go on. A cancel
   // ends the batch: the inputs done are kept, "cancelled" is said once, and the exit is 130.

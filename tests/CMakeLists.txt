@@ -22,6 +22,7 @@ add_executable(penumbra_tests
   test_many_lights.cpp
   test_integrator_parts.cpp
   test_robustness.cpp
+  test_output_pattern.cpp
   test_output_set.cpp
   test_color.cpp
   test_quality.cpp)
@@ -73,6 +74,12 @@ endif()
 add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh
                                   $<TARGET_FILE:penumbra_app> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(reliability PROPERTIES ENVIRONMENT "OCIO=")
+# A hostile pass of generated command lines over batches, frames, sky maps, configs, full disks
+# and signals: no crash, hang, lost file, false success or temporary left (60 of them here;
+# tests/hostile_pass.py --runs 480 --mpi for the full pass).
+add_test(NAME hostile_pass COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile_pass.py
+                                   $<TARGET_FILE:penumbra_app> ${PROJECT_SOURCE_DIR}/data --runs 60 --seed 11)
+set_tests_properties(hostile_pass PROPERTIES ENVIRONMENT "OCIO=" TIMEOUT 900)
 # A real full disk on a small tmpfs: root only (CI runs as root), skipped elsewhere.
 add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.sh
                                 $<TARGET_FILE:penumbra_app> ${PROJECT_SOURCE_DIR}/data)

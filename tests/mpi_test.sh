@@ -159,6 +159,11 @@ per_rank && fail "W11: a rank's bad input exited 0" || pass
 grep -q "rank 1: .*m.obj" "$work/stderr" && ! grep -q cancelled "$work/stderr" && pass \
   || fail "W11: rank 1's bad input is not said as its error: $(head -c 600 "$work/stderr")"
 cp "$data/meshes/bunny.obj" "$work/rank1/m.obj"
+# An output that fails its check on rank 0 ends every rank (rank 1 once waited for it forever).
+timeout -k 5 60 mpirun -n 2 --oversubscribe "$bin" render "$data/meshes/bunny.obj" -o "$work/nodir/o.exr" -q 2>"$work/stderr"
+rc=$?
+[ $rc -ne 0 ] && [ $rc -ne 124 ] && [ $rc -ne 137 ] && grep -q "does not exist" "$work/stderr" && pass \
+  || fail "a failed output check under mpirun exits $rc (124: a hang): $(head -c 300 "$work/stderr")"
 per_rank && [ -s "$work/rank0/out.exr" ] && pass || fail "W11: ranks with the same mesh failed: $(head -c 600 "$work/stderr")"
 
 if [ "$failures" -gt 0 ]; then

@@ -49,10 +49,16 @@ class MemoryStream : public Imf::OStream {
  public:
   MemoryStream() : Imf::OStream("memory") {}
   void write(const char c[], int n) override {
-    const size_t end = size_t(position_) + size_t(n);
-    if (end > bytes.size()) bytes.resize(end);
-    std::memcpy(bytes.data() + position_, c, size_t(n));
-    position_ = end;
+    // Appends as the file grows (no zero fill), overwrites where OpenEXR went back (its offset
+    // table, written last).
+    const size_t at = size_t(position_), count = size_t(n);
+    const size_t inside = at < bytes.size() ? std::min(count, bytes.size() - at) : 0;
+    if (inside) std::memcpy(bytes.data() + at, c, inside);
+    if (inside < count) {
+      if (at > bytes.size()) bytes.resize(at);
+      bytes.append(c + inside, count - inside);
+    }
+    position_ = at + count;
   }
   uint64_t tellp() override { return position_; }
   void seekp(uint64_t position) override { position_ = position; }
