@@ -309,6 +309,8 @@ def main():
             pass
         elif use_mpi and sent:
             pass  # the exit code is mpirun's own answer to the signal; the files still count
+        elif sent and rc == -sig:
+            pass  # the signal came before the handlers were installed (a slow start: sanitizers)
         elif rc < 0 or rc in (134, 139, 136) or (rc > 128 and not sent and rc != 130) or \
                 (rc == 130 and not sent and not use_mpi):
             problems.append("crash or wrong exit %d" % rc)

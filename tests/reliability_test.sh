@@ -120,11 +120,15 @@ refused "I1 a FIFO OCIO config" "config.ocio: not a regular file (a FIFO)" \
 [ $(($(now_ms) - start)) -lt 10000 ] && pass || fail "I1: the FIFO inputs took too long"
 
 # --- memory -------------------------------------------------------------------------------
-(
-  ulimit -v 3000000
-  refused "M1 a frame beyond RLIMIT_AS" "this process may use (RLIMIT_AS)" \
-    render "$bunny" -o keep.exr --width 16384 --height 16384 -q
-)
+# (Not under AddressSanitizer, which cannot start under an address-space limit: its shadow
+# memory alone is terabytes of address space.)
+if ! ldd "$bin" 2>/dev/null | grep -q libasan; then
+  (
+    ulimit -v 3000000
+    refused "M1 a frame beyond RLIMIT_AS" "this process may use (RLIMIT_AS)" \
+      render "$bunny" -o keep.exr --width 16384 --height 16384 -q
+  )
+fi
 python3 - ref.exr huge.exr <<'EOF'
 import struct, sys
 b = bytearray(open(sys.argv[1], 'rb').read())

@@ -463,7 +463,8 @@ std::string encode_mesh(const PolygonMesh& input, const std::string& path,
     ++non_manifold;
     for (auto& h : face) {
       const auto original = h;
-      h = out.add_vertex(out.point(original));
+      const PolyMesh::Point point = out.point(original);  // a copy: add_vertex may move the array
+      h = out.add_vertex(point);
       out.set_normal(h, out.normal(original));
       out.set_texcoord2D(h, out.texcoord2D(original));
       out.set_color(h, out.color(original));
