@@ -364,7 +364,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   add("seed", po::value(&o.seed), "sampler seed (default: the scene's, else 0)");
   add("light", po::value(&o.light), "default light of a bare mesh: rect (default) or linear");
   add("up", po::value(&o.up),
-      "a bare mesh's up axis: x, y (default), z (Blender's: -y faces the viewer), -x, -y, -z");
+      "a bare mesh's up axis: x, y (default), z (Blender's: -y faces the viewer), -x, -y, -z "
+      "(either case)");
   add("smooth-angle", po::value(&o.smooth_angle),
       "meshes without normals of their own: edges bending by more than DEG degrees stay sharp "
       "(0: flat, 180: smooth everywhere; default auto: 30 where that separates the mesh's "

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <string>
 
 #include "commands.h"
 #include "penumbra/cancel.h"
@@ -69,6 +70,14 @@ int command_failed(const char* command, const std::exception& e) {
     return kCancelled;
   }
   std::fprintf(stderr, "penumbra %s: %s\n", command, e.what());
+  // The benchmark scenes' meshes are downloaded, not in git: say how.
+  const std::string what = e.what();
+  if (what.find("bench/assets/") != std::string::npos &&
+      what.find("no such file") != std::string::npos)
+    std::fprintf(stderr,
+                 "penumbra %s: the benchmark meshes are not in the repository: bench/fetch-assets "
+                 "downloads them\n",
+                 command);
   return kFailure;
 }
 

@@ -144,6 +144,12 @@ sed -i "s#\.\./meshes/#$data/meshes/#g" "$work/sphere.json"
 expect_failure "unknown light type" "/lights/0/type: unknown light type 'sphere'" render "$work/sphere.json" -o "$work/out.exr" --png "$work/out.png"
 expect_failure "zero resolution" "--width must be in [1, 16384], not 0" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --width 0 --height 48
 expect_failure "absurd resolution" "--width must be in [1, 16384], not 100000" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --width 100000
+expect_failure "a typo in an option" "unrecognised option '--widht' (did you mean --width?)" render "$data/meshes/bunny.obj" -o "$work/out.exr" --widht 16
+expect_failure "a typo in a short option" "(did you mean --png?)" render "$data/meshes/bunny.obj" -o "$work/out.exr" --pgn "$work/out.png"
+"$bin" render "$data/meshes/bunny.obj" -o "$work/upz.exr" --up Z --width 16 -q && pass || fail "--up Z (upper case) is refused"
+mkdir -p "$work/data/scenes/bench"
+printf '{"camera": {"position": [0, 2, 6], "look_at": [0, 0, 0]}, "meshes": [{"file": "../../../bench/assets/none.ply"}], "lights": [{"type": "rect", "corner": [0, 5, 0], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": [1, 1, 1]}]}\n' >"$work/data/scenes/bench/x.json"
+expect_failure "a bench scene without its meshes" "bench/fetch-assets downloads them" render "$work/data/scenes/bench/x.json" -o "$work/out.exr"
 expect_failure "bad view" "unknown view 'Nope'" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --view Nope
 expect_failure "bad config" "nonexistent.ocio" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --config "$work/nonexistent.ocio"
 expect_failure "bad orbit" "--orbit must be AZIMUTH,ELEVATION" render "$data/meshes/bunny.obj" -o "$work/out.exr" --orbit 30

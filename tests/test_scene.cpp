@@ -249,6 +249,8 @@ TEST_CASE("a bare mesh's up axis is turned to y by an exact rotation (--up)", "[
     CHECK(cross(x, y) == turn_up_to_y({0, 0, 1}, axis));
   }
   CHECK(up_axis_named("-z") == UpAxis::minus_z);
+  CHECK(up_axis_named("Z") == UpAxis::z);  // as Blender writes it
+  CHECK(up_axis_named("-Y") == UpAxis::minus_y);
   CHECK_FALSE(up_axis_named("up"));
   // Blender's convention: a z-up mesh with --up z is the y-up mesh, vertex for vertex, so it
   // renders the same picture.

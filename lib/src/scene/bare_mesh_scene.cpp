@@ -7,6 +7,7 @@
 #include "penumbra/error.h"
 #include "penumbra/irradiance.h"
 #include "penumbra/scene_loader.h"
+#include "penumbra/text.h"
 
 namespace penumbra {
 
@@ -14,8 +15,9 @@ std::optional<UpAxis> up_axis_named(const std::string& name) {
   static const std::pair<const char*, UpAxis> names[] = {
       {"x", UpAxis::x},        {"y", UpAxis::y},        {"z", UpAxis::z},
       {"-x", UpAxis::minus_x}, {"-y", UpAxis::minus_y}, {"-z", UpAxis::minus_z}};
+  const std::string lower = to_lower(name);  // "Z" as Blender's menus write it
   for (const auto& [text, axis] : names)
-    if (name == text) return axis;
+    if (lower == text) return axis;
   return std::nullopt;
 }
 
