@@ -306,6 +306,11 @@ void add_integrator_options(po::options_description_easy_init& add, RenderOption
     std::string help = join(users) + ": " + info.help;
     if (info.kind == ParameterKind::choice) help += " (" + join(info.choices, ", ") + ")";
     if (info.kind == ParameterKind::boolean) help += " (on, off)";
+    if (info.kind == ParameterKind::integer)
+      help += " (" + std::to_string(int64_t(info.min)) + " to " +
+              std::to_string(int64_t(info.max)) + ")";
+    if (info.kind == ParameterKind::real)
+      help += " (" + text_number(info.min) + " to " + text_number(info.max) + ")";
     help += " (default " + info.default_text + ")";
     RenderOptions::ParameterOption& option = o.parameters[key];
     option.flag = info.flag();
@@ -335,12 +340,16 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   add("output,o", po::value(&o.exr_path), "linear OpenEXR output (R G B A + AOVs)");
   add("png", po::value(&o.png_path), "display-encoded 8-bit PNG output");
   add("stats", po::value(&o.stats_path), "write render statistics as JSON");
+  const std::string sides = "1 to " + std::to_string(RenderLimits::kMaxResolution);
   add("width", po::value(&o.width),
-      "image width (default: the scene's; given alone, the height keeps the aspect ratio)");
-  add("height", po::value(&o.height), "image height (default: the scene's; alone, likewise)");
+      ("image width (" + sides +
+       "; default: the scene's; given alone, the height keeps the aspect ratio)")
+          .c_str());
+  add("height", po::value(&o.height),
+      ("image height (" + sides + "; default: the scene's; alone, likewise)").c_str());
   add("pixel-samples", po::value(&o.pixel_samples),
-      ("camera samples in a pixel on an edge (adaptive anti-aliasing, box filter; 1: off; "
-       "default " +
+      ("camera samples in a pixel on an edge (adaptive anti-aliasing, box filter; 1 to " +
+       std::to_string(RenderParams::kMaxPixelSamples) + "; 1: off; default " +
        std::to_string(RenderParams::kDefaultPixelSamples) + ")")
           .c_str());
   add("terminator-offset", po::value(&o.terminator),
@@ -359,8 +368,13 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
       "apart, come on top); a pilot sets the quality parameter as --target-error does, and the "
       "render keeps to the budget in waves of tiles");
   add_integrator_options(add, o);
-  add("reflection-depth", po::value(&o.reflection_depth), "mirror bounces (default 1)");
-  add("threads", po::value(&o.threads), "render threads (default: all cores)");
+  add("reflection-depth", po::value(&o.reflection_depth),
+      ("mirror bounces (0 to " + std::to_string(RenderLimits::kMaxReflectionDepth) + "; default 1)")
+          .c_str());
+  add("threads", po::value(&o.threads),
+      ("render threads (0 to " + std::to_string(RenderParams::kMaxThreads) +
+       "; default 0: all cores)")
+          .c_str());
   add("seed", po::value(&o.seed), "sampler seed (default: the scene's, else 0)");
   add("light", po::value(&o.light), "default light of a bare mesh: rect (default) or linear");
   add("up", po::value(&o.up),

@@ -34,6 +34,9 @@ expect_failure() {
 # --help on every command
 "$bin" --help | grep -q "render" && pass || fail "penumbra --help"
 "$bin" render --help | grep -q -- "--light-samples" && pass || fail "penumbra render --help"
+# Ranges are in the help, not only in the error.
+"$bin" render --help | grep -A1 -- "--sky-rings" | grep -q "(1 to 8)" && "$bin" render --help | grep -q "image width (1 to 16384" \
+  && pass || fail "render --help does not show the ranges"
 # --spp is the old name of --light-samples: it still works, and says so.
 "$bin" render "$data/meshes/bunny.obj" -o "$work/spp.exr" --integrator brute --spp 2 --width 16 >/dev/null 2>"$work/stderr" \
   && grep -q "warning: --spp is the old name of --light-samples" "$work/stderr" && pass \
