@@ -31,34 +31,15 @@ inline int usage_error(const char* command, const std::string& what) {
   return kUsage;
 }
 
-/// The option of `visible` closest to the unknown `given` ("--widht" -> "width"): at most two
-/// edits away (one for names of up to four letters; a swap of neighbours is one), else empty.
+/// The option of `visible` closest to the unknown `given` ("--widht" -> "width"), or empty
+/// (penumbra::nearest_name).
 inline std::string nearest_option(const boost::program_options::options_description& visible,
                                   std::string given) {
   while (!given.empty() && given[0] == '-') given.erase(0, 1);
   given = given.substr(0, given.find('='));
-  // Edits between two names, a swap of neighbours counting as one ("pgn" -> "png").
-  const auto distance = [](const std::string& a, const std::string& b) {
-    std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
-    for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-    for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-    for (size_t i = 1; i <= a.size(); ++i)
-      for (size_t j = 1; j <= b.size(); ++j) {
-        d[i][j] = std::min(
-            {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1] ? 1 : 0)});
-        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-          d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-      }
-    return d[a.size()][b.size()];
-  };
-  std::string best;
-  size_t best_distance = given.size() <= 4 ? 2 : 3;
-  for (const auto& option : visible.options()) {
-    const std::string name = option->long_name();
-    const size_t d = distance(given, name);
-    if (!name.empty() && d < best_distance) best = name, best_distance = d;
-  }
-  return best;
+  std::vector<std::string> names;
+  for (const auto& option : visible.options()) names.push_back(option->long_name());
+  return nearest_name(given, names);
 }
 
 /// Parses `args` against `visible` options and `positional` arguments into `vm`. Returns the

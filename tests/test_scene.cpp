@@ -80,7 +80,8 @@ TEST_CASE("scene errors name the file and the JSON element", "[scene][errors]") 
   check_errors({
       {"{ \"camera\": ", "bad.json: line 1"},
       {"[1, 2]", "bad.json: /: expected an object"},
-      {edit(R"("fov": 40)", R"("fov": 40, "fvo": 3)"), "/camera/fvo: unknown key 'fvo'"},
+      {edit(R"("fov": 40)", R"("fov": 40, "fvo": 3)"),
+       "/camera/fvo: unknown key 'fvo' (did you mean 'fov'?)"},
       {edit(R"("type": "rect")", R"("type": "sphere")"),
        "/lights/0/type: unknown light type 'sphere'"},
       {edit(R"("edge_v": [0, 0, 1])", R"("edge_v": [2, 0, 0])"),

@@ -49,4 +49,32 @@ std::string join(const Names& names, const char* separator = ", ") {
   return s;
 }
 
+/// The name of `names` closest to a mistyped `given` ("widht" -> "width"), for a "did you
+/// mean" line: at most two edits away (one for names of up to four letters; a swap of
+/// neighbours is one edit), else empty.
+template <class Names>
+std::string nearest_name(const std::string& given, const Names& names) {
+  const auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+    for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (size_t i = 1; i <= a.size(); ++i)
+      for (size_t j = 1; j <= b.size(); ++j) {
+        d[i][j] = std::min(
+            {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1] ? 1 : 0)});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+          d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    return d[a.size()][b.size()];
+  };
+  std::string best;
+  size_t best_distance = given.size() <= 4 ? 2 : 3;
+  for (const auto& candidate : names) {
+    const std::string name(candidate);
+    const size_t d = distance(given, name);
+    if (!name.empty() && d < best_distance) best = name, best_distance = d;
+  }
+  return best;
+}
+
 }  // namespace penumbra

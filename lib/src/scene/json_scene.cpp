@@ -59,8 +59,11 @@ class Node {
       bool ok = false;
       for (const char* k : allowed) ok = ok || it.key() == k;
       if (!ok) {
+        const std::string near = nearest_name(it.key(), allowed);
         Node(it.value(), file_, pointer_ + "/" + it.key())
-            .fail("unknown key '" + it.key() + "' (allowed: " + join(allowed) + ")");
+            .fail("unknown key '" + it.key() + "'" +
+                  (near.empty() ? std::string() : " (did you mean '" + near + "'?)") +
+                  " (allowed: " + join(allowed) + ")");
       }
     }
   }
