@@ -92,6 +92,7 @@ int color_command(const std::vector<std::string>& args) {
   std::vector<std::string> looks;
   double exposure = 0;
   bool list = false, half = false, full_float = false, inverse = false, quiet = false;
+  std::string alpha = "flatten";
   po::options_description opts(
       "usage: penumbra color IN OUT [--from CS] (--to CS | --display D --view V) [--look L]...\n"
       "       penumbra color --list [--config C]\n\n"
@@ -112,6 +113,9 @@ int color_command(const std::vector<std::string>& args) {
       "exposure in stops, in scene-linear before the view or --to space (default 0)");
   add("inverse", po::bool_switch(&inverse), "apply the inverse: from the target to --from");
   add("half", po::bool_switch(&half), "EXR output as half floats (default: as the input)");
+  add("alpha", po::value(&alpha),
+      "a PNG's alpha: flatten (default, as render --png: opaque, the background as rendered) or "
+      "keep (the image's A channel: the background transparent)");
   add("float", po::bool_switch(&full_float), "EXR output as 32-bit floats");
   add("list", po::bool_switch(&list),
       "list the config's displays, views, colour spaces, roles and looks");
@@ -133,6 +137,8 @@ int color_command(const std::vector<std::string>& args) {
     if (!to.empty() && (!display.empty() || !view.empty()))
       return usage("--to and --display/--view are alternatives: give one");
     if (half && full_float) return usage("--half and --float are alternatives");
+    if (alpha != "flatten" && alpha != "keep")
+      return usage("--alpha must be flatten or keep, not '" + alpha + "'");
     if (!color::is_valid_exposure(exposure))
       return usage("--exposure must be a finite number of stops within +-64");
 
@@ -184,7 +190,7 @@ int color_command(const std::vector<std::string>& args) {
       meta.srgb = transform.output_space().empty() && transform.display() == "sRGB" && !inverse;
       meta.alpha = image.find("A") != nullptr;  // an RGB input stays RGB
       // The pixels are already encoded for the target: quantise them as they are.
-      const std::vector<uint8_t> rgba = color::to_rgba8(image, true);
+      const std::vector<uint8_t> rgba = color::to_rgba8(image, alpha == "keep");
       outputs.write(out_path, color::encode_png(image.width, image.height, rgba, meta));
     }
     outputs.commit();

@@ -57,7 +57,8 @@ struct RenderOptions {
   std::string seed;
   bool half = false, quiet = false, flat = false;
   std::string terminator = "on";
-  double smooth_angle = -1;  // given: in [0, 180]
+  std::string alpha = "flatten";  // the PNG's alpha: flatten or keep
+  double smooth_angle = -1;       // given: in [0, 180]
   // Integrator parameters by key: the flag that sets one, and its text when given.
   struct ParameterOption {
     std::string flag, text;
@@ -186,7 +187,7 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
   if (vm.count("fit") && vm.count("distance"))
     out.push_back("--fit has no effect with --distance (the distance places the camera)");
   if (o.png_path.empty())
-    for (const char* flag : {"display", "view", "look", "exposure", "config"})
+    for (const char* flag : {"display", "view", "look", "exposure", "config", "alpha"})
       if (vm.count(flag))
         out.push_back(std::string("--") + flag +
                       " has no effect without --png (the EXR is scene-linear)");
@@ -416,6 +417,9 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
       "exposure of the PNG in stops, in scene-linear before the view (the EXR stays as "
       "rendered; default 0)");
   add("half", po::bool_switch(&o.half), "write the EXR as half floats (default float)");
+  add("alpha", po::value(&o.alpha),
+      "the PNG's alpha: flatten (default: opaque, the background as rendered) or keep (the "
+      "render's coverage: the background transparent); as color's --alpha");
   add("exr-compression", po::value(&o.exr_compression),
       "EXR compression: none, zip (default), piz, dwaa (lossy)");
   add("bvh-quality", po::value(&o.bvh_quality),
@@ -443,6 +447,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
                        "'");
   if (!up_axis_named(o.up))
     return usage_error("--up must be x, y, z, -x, -y or -z, not '" + o.up + "'");
+  if (o.alpha != "flatten" && o.alpha != "keep")
+    return usage_error("--alpha must be flatten or keep, not '" + o.alpha + "'");
   if (o.terminator != "on" && o.terminator != "off")
     return usage_error("--terminator-offset must be on or off, not '" + o.terminator + "'");
   if (vm.count("smooth-angle") && !(o.smooth_angle >= 0 && o.smooth_angle <= 180))
@@ -684,7 +690,7 @@ OutputTimes write_images(const RenderOptions& o, const Image& image, const std::
   auto write_png = [&] {
     if (!display) return;
     Stopwatch clock;
-    const std::vector<uint8_t> rgba = display->to_8bit(image);
+    const std::vector<uint8_t> rgba = display->to_8bit(image, o.alpha == "keep");
     times.transform = clock.seconds();
     clock.restart();
     color::PngMetadata meta;

@@ -153,6 +153,18 @@ expect_failure "a typo in a short option" "(did you mean --png?)" render "$data/
 mkdir -p "$work/data/scenes/bench"
 printf '{"camera": {"position": [0, 2, 6], "look_at": [0, 0, 0]}, "meshes": [{"file": "../../../bench/assets/none.ply"}], "lights": [{"type": "rect", "corner": [0, 5, 0], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1], "radiance": [1, 1, 1]}]}\n' >"$work/data/scenes/bench/x.json"
 expect_failure "a bench scene without its meshes" "bench/fetch-assets downloads them" render "$work/data/scenes/bench/x.json" -o "$work/out.exr"
+# Alpha as asked, and the same in render --png and color (the top-left pixel is background).
+here=$(cd "$(dirname "$0")" && pwd)
+"$bin" render "$data/scenes/default.json" -o "$work/al.exr" --png "$work/al.png" --width 32 -q \
+  && "$bin" color "$work/al.exr" "$work/al-color.png" --display sRGB -q \
+  && "$bin" render "$data/scenes/default.json" -o "$work/al.exr" --png "$work/alk.png" --width 32 -q --alpha keep \
+  && "$bin" color "$work/al.exr" "$work/alk-color.png" --display sRGB -q --alpha keep || fail "--alpha renders"
+px() { python3 "$here/png_pixel.py" "$1"; }
+[ "$(px "$work/al.png")" = "$(px "$work/al-color.png")" ] && [ "$(px "$work/al.png" | cut -d' ' -f4)" = 255 ] \
+  && pass || fail "--alpha flatten differs: render $(px "$work/al.png"), color $(px "$work/al-color.png")"
+[ "$(px "$work/alk.png")" = "$(px "$work/alk-color.png")" ] && [ "$(px "$work/alk.png" | cut -d' ' -f4)" = 0 ] \
+  && pass || fail "--alpha keep differs: render $(px "$work/alk.png"), color $(px "$work/alk-color.png")"
+expect_failure "a bad --alpha" "--alpha must be flatten or keep" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --alpha none
 expect_failure "bad view" "unknown view 'Nope'" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --view Nope
 expect_failure "bad config" "nonexistent.ocio" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --config "$work/nonexistent.ocio"
 expect_failure "bad orbit" "--orbit must be AZIMUTH,ELEVATION" render "$data/meshes/bunny.obj" -o "$work/out.exr" --orbit 30
