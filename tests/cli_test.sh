@@ -165,6 +165,11 @@ px() { python3 "$here/png_pixel.py" "$1"; }
 [ "$(px "$work/alk.png")" = "$(px "$work/alk-color.png")" ] && [ "$(px "$work/alk.png" | cut -d' ' -f4)" = 0 ] \
   && pass || fail "--alpha keep differs: render $(px "$work/alk.png"), color $(px "$work/alk-color.png")"
 expect_failure "a bad --alpha" "--alpha must be flatten or keep" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --alpha none
+# A budget out of reach at the coarsest setting is known after one trial, and rendered there.
+"$bin" render "$data/scenes/bench/office.json" -o "$work/office.exr" --width 96 --budget 2 --stats "$work/office.json" -q 2>/dev/null \
+  && python3 -c "import json, sys; s = json.load(open(sys.argv[1])); p = s['pilot']
+sys.exit(0 if len(p['trials']) == 1 and 'out of reach' in ' '.join(s['warnings']) else 1)" "$work/office.json" \
+  && pass || fail "a budget out of reach took more than one trial: $(head -c 400 "$work/office.json")"
 expect_failure "bad view" "unknown view 'Nope'" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --view Nope
 expect_failure "bad config" "nonexistent.ocio" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --config "$work/nonexistent.ocio"
 expect_failure "bad orbit" "--orbit must be AZIMUTH,ELEVATION" render "$data/meshes/bunny.obj" -o "$work/out.exr" --orbit 30

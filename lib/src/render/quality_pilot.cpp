@@ -255,7 +255,7 @@ void choose_for_budget(const integrator::QualityKnob& knob, const QualityGoal& g
                        uint64_t seed, QualityChoice& c) {
   const double target = goal.value;
   std::vector<Point> points;
-  double v = search.clamp(knob.start);
+  double v = search.clamp(knob.tests_exponent < 0 ? INFINITY : -INFINITY);  // the coarsest
   for (int k = 0; k < kMaxTrials; ++k) {
     const PilotImage p = search.render(v, seed);
     const PilotTrial t{v, search.tests_per_pixel(p), -1};
@@ -263,6 +263,13 @@ void choose_for_budget(const integrator::QualityKnob& knob, const QualityGoal& g
     points.push_back({v, t.tests_per_pixel});
     c.value = v, c.predicted = t.tests_per_pixel;
     if (std::fabs(t.tests_per_pixel / target - 1) <= kTestsTolerance) return;
+    // The first trial is the coarsest setting, the cheapest one: a budget below its cost is out
+    // of reach at once (the office's tests hardly fall with the knob: four trials once learnt
+    // it, and the pilot cost more than the render), and one above it is bracketed from below.
+    if (k == 0 && t.tests_per_pixel < target) {
+      v = search.clamp(knob.start);
+      if (v != points.back().value) continue;
+    }
     const double next = next_value(points, target, knob.tests_exponent, search);
     if (next == v) {
       c.warnings.push_back("the budget of " + number(target) +
