@@ -713,7 +713,7 @@ OutputTimes write_images(const RenderOptions& o, const Image& image, const std::
 void render_input(const RenderOptions& o, const po::variables_map& vm, RenderParams params,
                   World* world, const std::vector<std::string>& run_inputs) {
   // The display transform first (the outputs were checked by check_run_outputs): a bad config,
-  // display or view fails before any work.: a bad config, display or view fails before any work.
+  // display or view fails before any work.
   std::optional<color::OutputTransform> display;
   color::OutputTransformParams display_params;
   if (!o.png_path.empty()) {
@@ -761,9 +761,10 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
     warnings.insert(warnings.begin(), scene.warnings.begin(), scene.warnings.end());
     const std::vector<std::string> unused = options_without_effect(o, vm, scene);
     warnings.insert(warnings.begin(), unused.begin(), unused.end());
-    // Rank 0's render checked its tiles; the image gathered from every rank is checked again.
-    require_finite_image(result.image,
-                         scene.files.empty() ? std::string("the scene") : scene.files.front());
+    // render() checked its own tiles; the image gathered from the other ranks is checked too.
+    if (world)
+      require_finite_image(result.image,
+                           scene.files.empty() ? std::string("the scene") : scene.files.front());
     // Half floats end at 65504: larger values are clamped, and said, rather than made infinite.
     if (o.half)
       if (const size_t clamped = color::clamp_for_half(result.image))
@@ -875,7 +876,7 @@ int render_command(const std::vector<std::string>& args) {
         render_input(batch_options(o, items[i]), vm, params, nullptr, run_inputs);
       } catch (const std::exception& e) {
         if (cancel_requested() || dynamic_cast<const CancelledError*>(&e)) break;
-        std::fprintf(stderr, "penumbra render: %s\n", e.what());
+        command_failed("render", e);
         ++failed;
       }
     }

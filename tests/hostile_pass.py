@@ -23,7 +23,6 @@ import os
 import random
 import shutil
 import signal
-import struct
 import subprocess
 import sys
 import tempfile
@@ -31,51 +30,15 @@ import threading
 import time
 
 TIMEOUT = 30
+HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def make_exr(path, width, height, rgb):
-    """An uncompressed float RGB EXR of one colour (as tests/make_exr.py)."""
-    def attribute(name, kind, data):
-        return name.encode() + b"\0" + kind.encode() + b"\0" + struct.pack("<i", len(data)) + data
-    channels = b"".join(c + b"\0" + struct.pack("<iBBBBii", 2, 0, 0, 0, 0, 1, 1)
-                        for c in (b"B", b"G", b"R")) + b"\0"
-    head = b"".join([
-        attribute("channels", "chlist", channels),
-        attribute("compression", "compression", b"\0"),
-        attribute("dataWindow", "box2i", struct.pack("<4i", 0, 0, width - 1, height - 1)),
-        attribute("displayWindow", "box2i", struct.pack("<4i", 0, 0, width - 1, height - 1)),
-        attribute("lineOrder", "lineOrder", b"\0"),
-        attribute("pixelAspectRatio", "float", struct.pack("<f", 1)),
-        attribute("screenWindowCenter", "v2f", struct.pack("<2f", 0, 0)),
-        attribute("screenWindowWidth", "float", struct.pack("<f", 1))]) + b"\0"
-    out = struct.pack("<ii", 20000630, 2) + head
-    offset = len(out) + 8 * height
-    table, lines = b"", b""
-    for y in range(height):
-        row = b"".join(struct.pack("<f", v) for v in (rgb[2], rgb[1], rgb[0]) for _ in range(width))
-        data = struct.pack("<ii", y, len(row)) + row
-        table += struct.pack("<Q", offset + len(lines))
-        lines += data
-    open(path, "wb").write(out + table + lines)
+    """An uncompressed float RGB EXR of one colour, by tests/make_exr.py."""
+    subprocess.run([sys.executable, os.path.join(HERE, "make_exr.py"), path, str(width),
+                    str(height)] + [repr(v) for v in rgb], check=True)
 
 
-LUT_CONFIG = """ocio_profile_version: 1
-search_path: "."
-strictparsing: true
-roles: {default: linear, scene_linear: linear, color_picking: linear, color_timing: linear,
-        compositing_log: linear, data: linear, matte_paint: linear, texture_paint: linear}
-displays:
-  sRGB:
-    - !<View> {name: Curve, colorspace: curve}
-active_displays: [sRGB]
-active_views: [Curve]
-colorspaces:
-  - !<ColorSpace> {name: linear, bitdepth: 32f}
-  - !<ColorSpace>
-    name: curve
-    bitdepth: 32f
-    from_reference: !<FileTransform> {src: LUT, interpolation: linear}
-"""
 
 
 def setup(work, data):
@@ -104,10 +67,10 @@ def setup(work, data):
     make_exr(os.path.join(work, "square-sky.exr"), 8, 8, (0.5, 0.6, 0.7))
     make_exr(os.path.join(work, "big-sky.exr"), 16, 8, (3e38, 3e38, 3e38))
     make_exr(os.path.join(work, "e10-sky.exr"), 16, 8, (1e10, 1e10, 1e10))
-    open(os.path.join(work, "lut.spi1d"), "w").write(
-        "Version 1\nFrom 0.0 1.0\nLength 2\nComponents 1\n{\n0.0\n1.0\n}\n")
-    open(os.path.join(work, "lut.ocio"), "w").write(LUT_CONFIG.replace("LUT", "lut.spi1d"))
-    open(os.path.join(work, "fifo.ocio"), "w").write(LUT_CONFIG.replace("LUT", "fifo.spi1d"))
+    for name in ("lut.ocio", "lut.spi1d"):
+        shutil.copy(os.path.join(HERE, "ocio", name), os.path.join(work, name))
+    config = open(os.path.join(work, "lut.ocio")).read()
+    open(os.path.join(work, "fifo.ocio"), "w").write(config.replace("lut.spi1d", "fifo.spi1d"))
     for fifo in ["fifo.spi1d", "fifo.exr", "fifo.json"]:
         os.mkfifo(os.path.join(work, fifo))
     os.makedirs(os.path.join(work, "out"), exist_ok=True)

@@ -352,25 +352,7 @@ rm -rf out && mkdir out
 cp b.obj '...obj'
 refused "W18 a stem of '..'" "its stem '..' cannot name an output" render '...obj' -o 'out/{stem}/x.exr' "${tiny[@]}"
 # W3, W9: the files a config reads are inputs; a FIFO among them is refused, not waited on.
-cat >lut.ocio <<'EOF2'
-ocio_profile_version: 1
-search_path: "."
-strictparsing: true
-roles: {default: linear, scene_linear: linear, color_picking: linear, color_timing: linear,
-        compositing_log: linear, data: linear, matte_paint: linear, texture_paint: linear}
-displays:
-  sRGB:
-    - !<View> {name: Curve, colorspace: curve}
-active_displays: [sRGB]
-active_views: [Curve]
-colorspaces:
-  - !<ColorSpace> {name: linear, bitdepth: 32f}
-  - !<ColorSpace>
-    name: curve
-    bitdepth: 32f
-    from_reference: !<FileTransform> {src: lut.spi1d, interpolation: linear}
-EOF2
-printf 'Version 1\nFrom 0.0 1.0\nLength 2\nComponents 1\n{\n0.0\n1.0\n}\n' >lut.spi1d
+cp "$here/ocio/lut.ocio" "$here/ocio/lut.spi1d" .
 cp lut.spi1d lut.before
 sed 's/lut.spi1d/fifo.spi1d/' lut.ocio >fifo.ocio && mkfifo fifo.spi1d
 refused "W3 a FIFO LUT in render --png" "fifo.spi1d: not a regular file (a FIFO)" \

@@ -91,10 +91,14 @@ constexpr float kMaxCoordinate = 1e17f;
 /// Embree refuses a ray whose origin is beyond +-1.844e18.
 constexpr float kMaxCameraCoordinate = 1e18f;
 
+/// A position with every component within +-limit (false for NaN and infinities).
+inline bool is_within(Vec3 a, float limit) {
+  return std::fabs(a.x) <= limit && std::fabs(a.y) <= limit && std::fabs(a.z) <= limit;
+}
+
 /// A position with every component within +-kMaxCoordinate (false for NaN and infinities).
 inline bool is_valid_point(Vec3 a) {
-  return std::fabs(a.x) <= kMaxCoordinate && std::fabs(a.y) <= kMaxCoordinate &&
-         std::fabs(a.z) <= kMaxCoordinate;
+  return is_within(a, kMaxCoordinate);
 }
 
 /// A colour (radiance, intensity) whose components are finite and >= 0.

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
@@ -48,12 +49,11 @@ void write_all(int fd, std::string_view bytes, const std::string& shown) {
     const size_t n = allowed(left);
     if (n == 0) throw Error(shown + ": cannot write: " + std::strerror(ENOSPC));
     const ssize_t w = ::write(fd, at, n);
-    if (w < 0 && errno == EINTR) {
-      if (g_bytes_left.load() != UINT64_MAX) g_bytes_left += n;
-      continue;
-    }
-    if (w < 0) throw Error(shown + ": cannot write: " + std::strerror(errno));
-    if (g_bytes_left.load() != UINT64_MAX) g_bytes_left += n - size_t(w);  // a short write
+    const int err = errno;
+    // What was allowed but not written (a short write, an interrupted one) is given back.
+    if (g_bytes_left.load() != UINT64_MAX) g_bytes_left += n - size_t(std::max<ssize_t>(w, 0));
+    if (w < 0 && err == EINTR) continue;
+    if (w < 0) throw Error(shown + ": cannot write: " + std::strerror(err));
     at += w;
     left -= size_t(w);
   }

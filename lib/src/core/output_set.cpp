@@ -233,9 +233,9 @@ struct OutputSet::Impl {
     }
     if (!cached->second.empty()) throw InputError(out.path, "", cached->second);
     const std::string name = target.filename().string();
-    if (long(name.size()) > name_max(shown))
+    if (const long limit = name_max(shown); long(name.size()) > limit)
       throw InputError(out.path, "",
-                       "file name is longer than the " + std::to_string(name_max(shown)) +
+                       "file name is longer than the " + std::to_string(limit) +
                            " bytes the file system allows");
     const size_t longest = temporary_for(target, UINT64_MAX).size();
     if (longest >= PATH_MAX)
@@ -441,9 +441,8 @@ bool OutputSet::writes_stdout() const {
 }
 
 std::string OutputSet::temporary_path(const std::string& path) const {
-  for (const Output& o : impl_->outputs)
-    if (o.path == path) return o.temporary;
-  return {};
+  const auto it = impl_->by_path.find(path);
+  return it == impl_->by_path.end() ? std::string() : impl_->outputs[it->second].temporary;
 }
 
 }  // namespace penumbra

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "penumbra/error.h"
+#include "penumbra/text.h"
 
 namespace penumbra::lights {
 namespace {
@@ -33,6 +34,7 @@ Environment::Environment(Vec3 radiance, const Image& map) : scale_(radiance) {
     if (!map.find(c)) throw InputError("", "", std::string("the sky map has no ") + c + " channel");
   Level fine{map.width, map.height, std::vector<Vec3>(map.pixel_count())};
   const auto &R = map.at("R").values, &G = map.at("G").values, &B = map.at("B").values;
+  float largest = 0;
   for (size_t i = 0; i < fine.texels.size(); ++i) {
     fine.texels[i] = {R[i], G[i], B[i]};
     if (!(std::isfinite(R[i]) && std::isfinite(G[i]) && std::isfinite(B[i])) || R[i] < 0 ||
@@ -40,7 +42,17 @@ Environment::Environment(Vec3 radiance, const Image& map) : scale_(radiance) {
       throw InputError("", "",
                        "the sky map's pixel (" + std::to_string(i % size_t(map.width)) + ", " +
                            std::to_string(i / size_t(map.width)) + ") is negative or not finite");
+    largest = std::max(largest, max_component(fine.texels[i]));
   }
+  // The radiance is the scale times a texel: each accepted alone, the product may be too large
+  // for float.
+  const double brightest = double(max_component(scale_)) * double(largest);
+  if (!(brightest <= double(kMaxRadiance)))
+    throw InputError("the sky", "",
+                     "its radiance " + shortest_text(max_component(scale_)) +
+                         " times the sky map's largest texel " + shortest_text(largest) + " is " +
+                         shortest_text(brightest) +
+                         ", beyond 1e30, the largest radiance a light may have");
   // Projection on the harmonics: each texel weighs its solid angle, the rows' midpoint rule
   // scaled to sum to the sphere's 4 pi (so that a constant map is exactly the uniform sky).
   double rows = 0;

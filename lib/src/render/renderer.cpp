@@ -98,28 +98,10 @@ Resolved resolve(const Scene& scene, const RenderParams& p) {
   check(p.threads >= 0 && p.threads <= RenderParams::kMaxThreads,
         "thread count out of range (0.." + std::to_string(RenderParams::kMaxThreads) + ")");
   check(!scene.lights.empty() || scene.has_sky(), "the scene has no lights and no sky");
-  // The sky map's texels times the sky's scale: each factor accepted alone, the product too
-  // large for float.
-  if (scene.sky_map.width > 0 && scene.has_sky()) {
-    float texel = 0;
-    for (const char* c : {"R", "G", "B"})
-      if (const ImageChannel* channel = scene.sky_map.find(c))
-        for (float v : channel->values) texel = std::max(texel, v);
-    const double radiance = double(max_component(scene.sky)) * double(texel);
-    if (!(radiance <= double(kMaxRadiance)))
-      throw InputError("the sky", "",
-                       "its radiance " + shortest_text(max_component(scene.sky)) +
-                           " times the sky map's largest texel " + shortest_text(texel) + " is " +
-                           shortest_text(radiance) +
-                           ", beyond 1e30, the largest radiance a light may have");
-  }
   // A framed camera is as far from the scene as its size asks: a scene near the coordinate
   // limit framed from afar puts it where no ray can start.
-  const auto within = [](Vec3 p) {
-    return std::fabs(p.x) <= kMaxCameraCoordinate && std::fabs(p.y) <= kMaxCameraCoordinate &&
-           std::fabs(p.z) <= kMaxCameraCoordinate;
-  };
-  if (!within(camera.position) || !within(camera.look_at) || !is_finite(camera.up))
+  if (!is_within(camera.position, kMaxCameraCoordinate) ||
+      !is_within(camera.look_at, kMaxCameraCoordinate) || !is_finite(camera.up))
     throw InputError(scene.files.empty() ? std::string("the scene") : scene.files.front(), "camera",
                      "the camera is at (" + shortest_text(camera.position.x) + ", " +
                          shortest_text(camera.position.y) + ", " +
