@@ -193,8 +193,11 @@ TEST_CASE("a budget's waves end at growing stretches of the tiles, the last at a
 
 TEST_CASE("a budget's waves correct the pilot's misjudged cost", "[quality]") {
   // Tests per pixel of a wave: 10 v^-0.35 times the waves' own factor (tiles differ), while
-  // the pilot measured 0.7 of it: the first wave overspends; the rest must make up for it.
-  const integrator::QualityKnob knob = made_up_knob();
+  // the pilot measured 0.7 of it: the first wave overspends; the rest must make up for it. The
+  // knob's errors are small here (a value of 0.2 is 0.2% of the light), so the waves may take
+  // any value they need (the test below holds them where the errors are large).
+  integrator::QualityKnob knob = made_up_knob();
+  knob.for_error = [](double e) { return 100 * e; };
   const double budget = 12;
   const uint64_t image = 1 << 20, wave_pixels[] = {1 << 17, 1 << 17, 1 << 18, 1 << 18, 1 << 18};
   const double factor[] = {1.0, 1.1, 0.95, 1.05, 1.0};
@@ -269,6 +272,40 @@ TEST_CASE("a budget's waves correct the pilot's misjudged cost", "[quality]") {
   pooled.record(image / 32, uint64_t(4) * (image / 32));
   CHECK(pooled.value() < 0.1);  // finer, to spend more
   CHECK(pooled.value() > 0.1 / 1.5);
+}
+
+TEST_CASE("a budget's waves show no tiles: where the error is large their values stay close",
+          "[quality]") {
+  // The pilot took the image for 3x dearer than it is, at a coarse value (errors of 5% and
+  // less, by the knob's mapping): after the two free waves, each next value is within 1.4 of
+  // the last, so that tiles of different waves, side by side, do not differ in error by more
+  // than the eye takes for noise. At a fine value (errors near 0.1%) the same misjudgement may
+  // be made up in larger steps: the errors differ by less than 1% of the light.
+  const integrator::QualityKnob knob = made_up_knob();
+  const uint64_t image = 1 << 20;
+  for (double start : {0.05, 0.001}) {
+    const double pilot_cost = kCost * std::pow(start, -0.35);
+    renderer::BudgetWaves waves(knob, pilot_cost, image, start, {{start, pilot_cost}}, 16 * 1024);
+    const double shares[] = {1.0 / 32, 1.0 / 32, 1.0 / 16, 0.125, 0.25, 0.25, 0.125};
+    double largest_later_step = 1, least = start, most = start;
+    for (int k = 0; k < 7; ++k) {
+      const double before = waves.value();
+      const uint64_t pixels = uint64_t(shares[k] * double(image));
+      waves.record(pixels, uint64_t(kCost * std::pow(before, -0.35) / 3 * double(pixels)));
+      if (k >= 1)
+        largest_later_step =
+            std::max({largest_later_step, waves.value() / before, before / waves.value()});
+      least = std::min(least, waves.value()), most = std::max(most, waves.value());
+    }
+    INFO("start " << start << ": values " << least << " to " << most);
+    CHECK(least < start / 2);  // finer, to spend the budget the pilot thought too small
+    if (start == 0.05) {
+      CHECK(largest_later_step <= 1.4 + 1e-9);
+    } else {
+      CHECK(largest_later_step > 2);  // free to go far: the errors stay within 1%
+      CHECK(most - least < 0.01 + 1e-9);
+    }
+  }
 }
 
 TEST_CASE("the pilot's tiles are spread over the image, one from each cell of a grid",

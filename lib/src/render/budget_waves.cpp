@@ -13,6 +13,32 @@ constexpr size_t kMinWaveTiles = 16;
 constexpr double kMaxStep = 4;
 // Values tried for the next wave, over the knob's range in log steps.
 constexpr int kSearchSteps = 512;
+// Every wave's tiles lie beside every other's, so after the first kFreeWaves (a 16th of the
+// image, where the pilot's misjudgement is found) a wave's value is within kSmallStep of the
+// last (1.4: 1.6 let stippled tiles show again), or else its error (the knob's at that value,
+// relative to the light: QualityKnob::for_error) within kSeamless of every wave's so far. Where the
+// error is small a wave may then take any value within kMaxStep, where it is large only a near one:
+// values 18x apart at --budget 1.2 on the default scene (errors of 5% and more) put smooth tiles
+// beside stippled ones, while 4x at a tolerance of 0.001 (errors of 0.1% and 0.3%) is invisible
+// even with the levels stretched (docs/BENCHMARKS.md).
+constexpr size_t kFreeWaves = 2;
+constexpr double kSmallStep = 1.4;
+constexpr double kSeamless = 0.01;
+
+// The error the knob's for_error maps to `value` (it is monotonic), or NaN without a mapping.
+double error_at(const integrator::QualityKnob& knob, double value) {
+  if (!knob.for_error) return NAN;
+  double lo = std::log(1e-7), hi = std::log(10.0);
+  const bool rising = knob.for_error(1e-3) < knob.for_error(1e-2);
+  for (int i = 0; i < 60; ++i) {
+    const double mid = (lo + hi) / 2;
+    if ((knob.for_error(std::exp(mid)) < value) == rising)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return std::exp((lo + hi) / 2);
+}
 
 }  // namespace
 
@@ -83,12 +109,22 @@ void BudgetWaves::record(uint64_t pixels, uint64_t tests) {
   // What is left of the budget, per pixel that is left, in the pilot's tests.
   const double want = (budget_ * double(image_pixels_) - double(done_tests)) /
                       double(image_pixels_ - done_pixels) / factor;
-  // The value within a step whose pilot cost is closest to it; of equals, the nearest.
+  // The value within a step (and, after the free waves, a small one or one whose error is
+  // within kSeamless of every wave's) whose pilot cost is closest to it; of equals, the nearest.
+  double least_error = INFINITY, most_error = -INFINITY;
+  for (const Wave& w : waves_) {
+    const double e = error_at(knob_, w.value);
+    least_error = std::min(least_error, e), most_error = std::max(most_error, e);
+  }
   const double lo = std::max(knob_.min, value_ / kMaxStep),
                hi = std::min(knob_.max, value_ * kMaxStep);
   double best = value_, best_miss = INFINITY;
   for (int i = 0; i <= kSearchSteps; ++i) {
     const double v = lo * std::pow(hi / lo, double(i) / kSearchSteps);
+    const double e = error_at(knob_, v);
+    if (waves_.size() >= kFreeWaves && std::fabs(std::log(v / value_)) > std::log(kSmallStep) &&
+        std::max(most_error, e) - std::min(least_error, e) > kSeamless)
+      continue;
     const double cost = pilot_cost(v);
     const double miss = want > 0 ? std::fabs(std::log(cost / want)) : cost;
     const bool nearer = std::fabs(std::log(v / value_)) < std::fabs(std::log(best / value_));
