@@ -1,6 +1,8 @@
 // penumbra: render meshes and scenes with soft shadows from linear and area lights.
 // One subcommand per job; `penumbra SUBCOMMAND --help` documents each.
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -64,6 +66,12 @@ int main(int argc, char** argv) {
     return finish_standard_output("--version", kOk, kFailure);
   }
   install_signal_handlers();
+  // A tile's buffers (its shading points, its anti-aliasing layers) are freed when it is done
+  // and asked for again by the next: glibc gave the top of the heap back to the system at
+  // every free and took page faults to fill it again, 22% of a 32-pixel-tile render of the
+  // bunny on its ground (docs/BENCHMARKS.md). Kept instead, up to these sizes.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 128 << 20);
   penumbra::color::register_image_readers();  // sky maps
   // Plugins first: their formats are then known to every command.
   try {

@@ -479,12 +479,7 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
             }
             wave_tests += counters.estimator.queries.visibility_tests;
             std::lock_guard<std::mutex> lock(totals_mutex);
-            totals.estimator.queries.add(counters.estimator.queries);
-            for (int c = 0; c < integrator::EstimatorCounters::kMaxNamed; ++c)
-              totals.estimator.named[c] += counters.estimator.named[c];
-            totals.reflection_rays += counters.reflection_rays;
-            totals.supersampled_pixels += counters.supersampled_pixels;
-            totals.extra_shaded_points += counters.extra_shaded_points;
+            totals.add(counters);
             busy_seconds += busy.seconds();
           });
     });

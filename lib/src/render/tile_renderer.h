@@ -44,6 +44,14 @@ struct TileCounters {
   uint64_t reflection_rays = 0;
   uint64_t supersampled_pixels = 0;  ///< pixels that took pixel_samples camera rays
   uint64_t extra_shaded_points = 0;  ///< surfaces shaded beyond each pixel's centre
+  void add(const TileCounters& other) {
+    estimator.queries.add(other.estimator.queries);
+    for (int c = 0; c < integrator::EstimatorCounters::kMaxNamed; ++c)
+      estimator.named[c] += other.estimator.named[c];
+    reflection_rays += other.reflection_rays;
+    supersampled_pixels += other.supersampled_pixels;
+    extra_shaded_points += other.extra_shaded_points;
+  }
 };
 
 /// What shades a hit: its material, and the albedo there (the material's, tinted by the mesh's
