@@ -269,17 +269,14 @@ TEST_CASE("with many lights, proofs leave every other point's packet as it was",
   check_same_pixels(r, {"R", "G", "B", "visibility.fraction"});
 }
 
-TEST_CASE("shaft culling is on by default where the scene is large enough for it to pay",
+TEST_CASE("shaft culling is on by default wherever its tree's build pays",
           "[adaptive][shaft]") {
   using integrator::AdaptiveParams;
-  CHECK_FALSE(AdaptiveParams::shafts_pay(3000, 1 << 20, 1, false));  // rays cheaper than shafts
-  CHECK(AdaptiveParams::shafts_pay(10000, 1 << 20, 1, false));
-  CHECK_FALSE(AdaptiveParams::shafts_pay(871000, 384 * 384, 1, false));  // the tree outweighs
-  CHECK(AdaptiveParams::shafts_pay(871000, 1 << 20, 1, false));
-  // A budget counts tests: every proof frees some for the penumbra, however small the scene.
-  CHECK(AdaptiveParams::shafts_pay(26, 1 << 20, 1, true));
-  CHECK(AdaptiveParams::shafts_pay(10000, 1 << 20, 1, true));
-  CHECK_FALSE(AdaptiveParams::shafts_pay(871000, 384 * 384, 1, true));
+  CHECK(AdaptiveParams::shafts_pay(26, 1 << 20, 1));  // however few the triangles
+  CHECK(AdaptiveParams::shafts_pay(3000, 1 << 20, 1));
+  CHECK_FALSE(AdaptiveParams::shafts_pay(871000, 384 * 384, 1));  // the tree outweighs
+  CHECK(AdaptiveParams::shafts_pay(871000, 384 * 384, 4));        // shared by four lights
+  CHECK(AdaptiveParams::shafts_pay(871000, 1 << 20, 1));
   // The choice made is the one the statistics report; a scene file's true still means on.
   const Scene pebbles =
       load_scene(PENUMBRA_TEST_DATA_DIR "/scenes/bench/pebbles-small-light.json");  // 32k
@@ -291,10 +288,9 @@ TEST_CASE("shaft culling is on by default where the scene is large enough for it
   CHECK(test::used_parameter(render(pebbles, p).stats, "shaft_culling") == "off");
   const Scene bunny = load_scene(PENUMBRA_TEST_DATA_DIR "/meshes/bunny.obj");  // 3.7k
   p.width = 192, p.height = 192;
+  CHECK(test::used_parameter(render(bunny, p).stats, "shaft_culling") == "on");
+  p.width = 32, p.height = 32;  // 2 x 1024 pixels < 3.7k triangles
   CHECK(test::used_parameter(render(bunny, p).stats, "shaft_culling") == "off");
-  RenderParams budget = p;
-  budget.settings.goal = QualityGoal{QualityGoal::Kind::budget, 8, "--budget"};
-  CHECK(test::used_parameter(render(bunny, budget).stats, "shaft_culling") == "on");
   p.settings.set("shaft_culling", true);
   CHECK(test::used_parameter(render(bunny, p).stats, "shaft_culling") == "on");
 }

@@ -1308,7 +1308,7 @@ const Integrator& adaptive_integrator() {
         if (p.shaft_effort == 0) p.shaft_effort = AdaptiveParams::shaft_effort_for(c.budget);
         if (p.shaft_culling == ShaftCulling::automatic)
           p.shaft_culling = AdaptiveParams::shafts_pay(c.scene.triangle_count(), c.pixels,
-                                                       c.scene.lights.size(), c.budget)
+                                                       c.scene.lights.size())
                                 ? ShaftCulling::on
                                 : ShaftCulling::off;
         return std::make_unique<AdaptiveEstimator>(c.scene, c.rays, p, c.sky, c.cache);

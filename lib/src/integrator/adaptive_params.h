@@ -15,7 +15,7 @@ namespace penumbra::integrator {
 
 /// Whether blocks are proven lit by shafts (shaft.h) before any ray.
 enum class ShaftCulling {
-  automatic,  ///< where the scene is large enough for it to pay (AdaptiveParams::shafts_pay)
+  automatic,  ///< where the occluder tree's build pays (AdaptiveParams::shafts_pay)
   on,
   off
 };
@@ -160,17 +160,17 @@ struct AdaptiveParams : LightSelectionParams {
   /// The smallest regions shafts try to prove, in pixels a side (32, 16, 8, 4 or 1: single
   /// points, a 4x4 block's corners first).
   int shaft_smallest = 1;
-  /// The automatic choice. By time, shafts pay where rays are dear, in scenes of many
-  /// triangles, and where the tree's build (linear in the triangles) is shared by enough points
-  /// and lights (measured in docs/BENCHMARKS.md: from 6k to 11k triangles between 2% faster and
-  /// 4% slower, the default scene the same within 1%, for 29-90% fewer tests on lit pixels;
-  /// faster or within 5% from 32k; the 26-triangle grille 4% slower; at 384x384 the 871k
-  /// dragon's tree costs more than its proofs save). A budget counts visibility tests, not
-  /// time: there every proof frees tests for the penumbra, whatever the scene's size.
-  static constexpr uint64_t kShaftsFromTriangles = 5000;
-  static bool shafts_pay(uint64_t triangles, uint64_t pixels, size_t lights, bool budget) {
-    return (budget || triangles >= kShaftsFromTriangles) &&
-           triangles <= 2 * pixels * std::max<uint64_t>(1, lights);
+  /// The automatic choice: wherever the occluder tree's build, linear in the triangles, is
+  /// shared by enough points and lights (at 384x384 the 871k dragon's tree costs more than its
+  /// proofs save). Measured with the command at 512 and 1024 wide (docs/BENCHMARKS.md, "Shafts
+  /// on small scenes"), a render with them takes -9% to +4% of the time without, for 12-71%
+  /// fewer tests; the 26-triangle grille, whose rays are the cheapest, +2.4%. (Until a tile's
+  /// freed buffers were kept, shafts' 32-pixel tiles paid page faults, 22% of a small scene's
+  /// render, and they were off below 5,000 triangles.) Not a function of the scene's size
+  /// below that: a bunny of 3,700 triangles on its ground has its lit pixels at 0.63 tests
+  /// with them, 7.93 without, in the same time.
+  static bool shafts_pay(uint64_t triangles, uint64_t pixels, size_t lights) {
+    return triangles <= 2 * pixels * std::max<uint64_t>(1, lights);
   }
   /// How far shafts search a crowded region before leaving its points to the rays (1-64; 0:
   /// chosen by shaft_effort_for). A region's list of possible occluders may hold 256 times this
