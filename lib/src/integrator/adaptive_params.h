@@ -258,8 +258,8 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
                    {"on", ShaftCulling::on},
                    {"off", ShaftCulling::off}},
                   "prove regions lit without rays where their shaft to a light is empty "
-                  "(auto: in scenes of 5,000 triangles or more or with a budget, at most "
-                  "twice the pixels times the lights)")
+                  "(auto: where the scene has at most twice the pixels times the lights "
+                  "in triangles, so that the tree's build pays)")
           .integer("shaft_smallest", &P::shaft_smallest, 1, 32,
                    "the smallest regions shafts prove, pixels a side: 1 (single points), 4, 8, 16 "
                    "or 32")
