@@ -38,6 +38,7 @@ namespace {
 // What the command line asks for.
 struct RenderOptions {
   std::string input, exr_path, png_path, stats_path, integrator, config, display, view, light;
+  std::string light_from = "camera";
   std::string up = "y";
   std::string orbit;  // "AZIMUTH,ELEVATION"
   std::string sky;    // "L" or "R,G,B"
@@ -178,6 +179,8 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
   std::vector<std::string> out;
   if (vm.count("light") && file_extension(o.input) == "json")
     out.push_back("--light has no effect on a JSON scene (it picks a bare mesh's default light)");
+  if (vm.count("light-from") && file_extension(o.input) == "json")
+    out.push_back("--light-from has no effect on a JSON scene (it places a bare mesh's light)");
   if (vm.count("up") && file_extension(o.input) == "json")
     out.push_back("--up has no effect on a JSON scene (it turns a bare mesh)");
   if (vm.count("frames") && !scene.has_camera_path())
@@ -378,6 +381,10 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
           .c_str());
   add("seed", po::value(&o.seed), "sampler seed (default: the scene's, else 0)");
   add("light", po::value(&o.light), "default light of a bare mesh: rect (default) or linear");
+  add("light-from", po::value(&o.light_from),
+      "where a bare mesh's light stands: camera (default: it turns with --orbit's azimuth, "
+      "above and to the camera's right, so the side the camera sees is lit) or fixed (to the "
+      "mesh, as --orbit -30 puts it)");
   add("up", po::value(&o.up),
       "a bare mesh's up axis: x, y (default), z (Blender's: -y faces the viewer), -x, -y, -z "
       "(either case)");
@@ -488,6 +495,8 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
                          text_number(hi) + "], not " + text_number(value));
   if (!o.light.empty() && o.light != "rect" && o.light != "linear")
     return usage_error("--light must be rect or linear, not '" + o.light + "'");
+  if (o.light_from != "camera" && o.light_from != "fixed")
+    return usage_error("--light-from must be camera or fixed, not '" + o.light_from + "'");
   // Every value is checked here, so that a bad one is a usage error (exit 2) before any work.
   const int max_side = RenderLimits::kMaxResolution;
   for (auto [flag, value, lo, hi] :
@@ -517,6 +526,7 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
 SceneLoadOptions scene_load_options(const RenderOptions& o, const po::variables_map& vm) {
   SceneLoadOptions load_options;
   load_options.default_light = o.light == "linear" ? DefaultLight::linear : DefaultLight::rect;
+  load_options.light_from = o.light_from == "fixed" ? LightFrom::fixed : LightFrom::camera;
   load_options.up = *up_axis_named(o.up);  // checked by parse_render_options
   if (vm.count("smooth-angle")) load_options.smoothing.smooth_angle_degrees = float(o.smooth_angle);
   load_options.smoothing.flat = o.flat;

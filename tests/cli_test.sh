@@ -89,6 +89,16 @@ else
 fi
 "$bin" render "$data/meshes/bunny.obj" -o "$work/line.exr" --light linear --width 32 --height 24 --light-samples 4 -q \
   && pass || fail "render --light linear"
+# The rig's light turns with the orbit by default: --light-from fixed keeps it, and so renders
+# another picture of the same orbit; a bad value is a usage error that names the option.
+"$bin" render "$data/meshes/bunny.obj" -o "$work/from_camera.exr" --orbit 150,20 --width 48 \
+  --pixel-samples 1 -q && "$bin" render "$data/meshes/bunny.obj" -o "$work/from_fixed.exr" \
+  --orbit 150,20 --light-from fixed --width 48 --pixel-samples 1 -q \
+  && ! cmp -s "$work/from_camera.exr" "$work/from_fixed.exr" && pass \
+  || fail "--light-from fixed made the same picture as the default"
+"$bin" render "$data/meshes/bunny.obj" -o "$work/x.exr" --light-from above -q 2>"$work/err"
+[ $? -eq 2 ] && grep -q -- "--light-from must be camera or fixed" "$work/err" && pass \
+  || fail "--light-from above: $(cat "$work/err")"
 
 # Camera options: each changes the picture of a bare mesh and of a JSON scene.
 for input in "$data/meshes/bunny.obj" "$data/scenes/default.json"; do

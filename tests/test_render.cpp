@@ -449,7 +449,8 @@ TEST_CASE("registered mesh formats and plugins render through every entry point"
   CHECK(std::count(exts.begin(), exts.end(), "tri") == 1);
 
   Scene scene = load_scene(tri);  // a bare mesh: ground, camera, light
-  CHECK(scene.triangle_count() == 4 + 2);
+  REQUIRE(scene.meshes.size() == 2);
+  CHECK(scene.meshes[1].mesh.triangle_count() == 4);
   RenderParams params;
   params.width = 48;
   params.height = 36;

@@ -211,8 +211,13 @@ TEST_CASE("a bare mesh is a scene with a ground, a camera that sees it and a def
   REQUIRE(s.lights.size() == 1);
   CHECK(std::holds_alternative<RectLight>(s.lights[0]));
   Bounds3 mesh = s.meshes[1].mesh.bounds();
-  // The ground is at the bottom of the mesh and the light above it.
-  CHECK(s.meshes[0].mesh.bounds().hi.y == Approx(mesh.lo.y));
+  // The ground is just below the mesh (a ten-thousandth of its radius: a flat mesh lying on it
+  // does not fight it for pixels), wide enough to end at a horizon, and the light above it.
+  const Bounds3 ground = s.meshes[0].mesh.bounds();
+  CHECK(ground.hi.y < mesh.lo.y);
+  CHECK(ground.hi.y > mesh.lo.y - 1e-3f * mesh.radius());
+  CHECK(ground.lo.y == ground.hi.y);
+  CHECK(ground.hi.x - ground.lo.x > 100 * mesh.radius());
   CHECK(std::get<RectLight>(s.lights[0]).corner.y > mesh.hi.y);
   // The camera looks at the mesh from outside it.
   Vec3 to_centre = normalize(mesh.center() - s.camera.position);
@@ -223,6 +228,55 @@ TEST_CASE("a bare mesh is a scene with a ground, a camera that sees it and a def
   linear.default_light = DefaultLight::linear;
   Scene l = load_scene(data_path("meshes/bunny.obj"), linear);
   REQUIRE(std::holds_alternative<LinearLight>(l.lights[0]));
+}
+
+TEST_CASE("the bare-mesh rig's light turns with the camera, and its ground ends at a horizon",
+          "[scene]") {
+  // The light keeps its place relative to the camera: above and to its right, whatever the
+  // orbit (the armadillo faces -z: an orbit of 150 degrees shows its front, which must be lit).
+  auto azimuth_of = [](Vec3 v, Vec3 c) { return std::atan2(v.x - c.x, v.z - c.z); };
+  auto light_centre = [](const Scene& s) {
+    const RectLight& l = std::get<RectLight>(s.lights[0]);
+    return l.corner + (l.edge_u + l.edge_v) * 0.5f;
+  };
+  const Scene front = load_scene(data_path("meshes/bunny.obj"));
+  const Vec3 c = front.meshes[1].mesh.bounds().center();
+  const float default_gap =
+      azimuth_of(light_centre(front), c) - azimuth_of(front.camera.position, c);
+  for (float azimuth : {150.0f, 60.0f, -120.0f}) {
+    SceneLoadOptions o;
+    o.framing.azimuth_degrees = azimuth;
+    const Scene turned = load_scene(data_path("meshes/bunny.obj"), o);
+    float gap = azimuth_of(light_centre(turned), c) - azimuth_of(turned.camera.position, c);
+    gap = std::remainder(gap - default_gap, 2 * float(kPi));
+    INFO("orbit " << azimuth << ": the light's azimuth from the camera's moved by " << gap);
+    CHECK(std::fabs(gap) < 1e-3f);
+    CHECK(light_centre(turned).y == Approx(light_centre(front).y));
+    // Fixed: where the default orbit puts it, whatever the camera.
+    o.light_from = LightFrom::fixed;
+    const Scene fixed = load_scene(data_path("meshes/bunny.obj"), o);
+    CHECK(length(light_centre(fixed) - light_centre(front)) < 1e-4f * c.y + 1e-6f);
+  }
+  // The ground's rim is a horizon: from every orbit it is seen within 2.5 degrees of the
+  // horizontal (1 from the default elevation of 20), where a view shows sky beyond it or does
+  // not reach; the square of 10 radii had its edge 10-20 degrees below, in most views.
+  for (float azimuth : {0.0f, 90.0f, 180.0f, 270.0f})
+    for (float elevation : {5.0f, 20.0f, 60.0f}) {
+      SceneLoadOptions o;
+      o.framing.azimuth_degrees = azimuth, o.framing.elevation_degrees = elevation;
+      const Scene s = load_scene(data_path("meshes/bunny.obj"), o);
+      float steepest = 0;
+      for (const Vec3& p : s.meshes[0].mesh.positions) {
+        const Vec3 d = p - s.camera.position;
+        const float horizontal = std::sqrt(d.x * d.x + d.z * d.z);
+        if (horizontal > 50 * s.meshes[1].mesh.bounds().radius())  // a rim vertex
+          steepest = std::max(steepest, std::atan2(-d.y, horizontal));
+      }
+      INFO("orbit " << azimuth << "," << elevation);
+      CHECK(steepest * 180 / float(kPi) < 2.5f);
+    }
+  // 16:9, so that one side alone gives the other as a screen has it.
+  CHECK(front.camera.width * 9 == front.camera.height * 16);
 }
 
 TEST_CASE("programs can register their own scene loaders", "[scene]") {
@@ -236,7 +290,9 @@ TEST_CASE("programs can register their own scene loaders", "[scene]") {
   auto exts = scene_loader_extensions();
   CHECK(std::find(exts.begin(), exts.end(), "testfmt") != exts.end());
   Scene s = load_scene("anything.TESTFMT");
-  CHECK(s.triangle_count() == 3);
+  REQUIRE(s.meshes.size() == 2);  // the rig's ground, then the file's triangle
+  CHECK(s.meshes[0].name == "ground");
+  CHECK(s.meshes[1].mesh.triangle_count() == 1);
 }
 
 TEST_CASE("a bare mesh's up axis is turned to y by an exact rotation (--up)", "[scene]") {

@@ -18,6 +18,9 @@ namespace penumbra {
 
 /// The default light a bare-mesh scene gets.
 enum class DefaultLight { rect, linear };
+/// Where a bare-mesh scene's light stands: turned with the camera's azimuth (so an orbit to
+/// any side keeps the key light above and to the camera's right), or fixed to the mesh.
+enum class LightFrom { camera, fixed };
 
 /// Options for loading a scene.
 /// Which way is up in a mesh file: the bare-mesh rig turns that axis to +y (the ground goes
@@ -46,6 +49,7 @@ struct FramingOptions {
 
 struct SceneLoadOptions {
   DefaultLight default_light = DefaultLight::rect;  ///< bare meshes only
+  LightFrom light_from = LightFrom::camera;         ///< bare meshes only
   UpAxis up = UpAxis::y;                            ///< bare meshes only
   FramingOptions framing;
   /// The sky's radiance over the scene's (zero turns it off); a bare mesh's default is dim.

@@ -48,6 +48,26 @@ CameraFraming FramingOptions::over(CameraFraming how) const {
   return how;
 }
 
+namespace {
+
+// A disk of `radius` about `centre` in the plane y = centre.y, facing +y: a fan of triangles.
+TriangleMesh make_ground_disk(Vec3 centre, float radius) {
+  constexpr int kSegments = 96;
+  TriangleMesh disk;
+  disk.positions.push_back(centre);
+  for (int k = 0; k < kSegments; ++k) {
+    const double a = 2 * kPi * k / kSegments;
+    disk.positions.push_back(
+        {centre.x + radius * float(std::sin(a)), centre.y, centre.z + radius * float(std::cos(a))});
+  }
+  disk.normals.assign(disk.positions.size(), Vec3{0, 1, 0});
+  for (uint32_t k = 0; k < kSegments; ++k)  // counter-clockwise seen from above: facing +y
+    disk.triangles.push_back({0, 1 + k, 1 + (k + 1) % kSegments});
+  return disk;
+}
+
+}  // namespace
+
 Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
                            const SceneLoadOptions& options) {
   if (options.up != UpAxis::y) {
@@ -64,29 +84,44 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
   scene.materials = {Material{"mesh", {0.8f, 0.8f, 0.8f}, {0, 0, 0}, {}},
                      Material{"ground", {0.7f, 0.7f, 0.7f}, {0, 0, 0}, {}}};
 
-  // Ground: a square 10 radii wide under the mesh, facing +y (meshes are taken as y-up).
-  const float half = 5 * r;
-  Vec3 ground_corner{c.x - half, b.lo.y, c.z - half};
-  scene.meshes.push_back(
-      {"ground", make_quad_mesh(ground_corner, {0, 0, 2 * half}, {2 * half, 0, 0}), 1});
+  // Ground: a disk under the mesh, facing +y (meshes are taken as y-up), so wide that its rim
+  // is a horizon in every orbit, never an edge or a corner (a square 10 radii wide showed its
+  // far edge in most views, and its corners swept round in a turntable). 100 radii: the ray
+  // origins' offsets, which grow with the scene's extent past a hundredth of it, stay as they
+  // were for the mesh.
+  // A ten-thousandth of the radius below the mesh's lowest point, more than a ray origin's
+  // offset there: a flat mesh lying on it (a plan, a decal) does not fight it for the pixels.
+  scene.meshes.push_back({"ground", make_ground_disk({c.x, b.lo.y - 1e-4f * r, c.z}, 100 * r), 1});
   scene::add_file_mesh(scene, {name, std::move(mesh), 0}, true);
 
   // Camera: a three-quarter view from the front-left and above (CameraFraming's defaults),
-  // unless the caller says otherwise.
-  scene.camera = Camera::framing(b, 640, 480, options.framing.over({}));
+  // unless the caller says otherwise; 16:9, so that --width 1920 alone is 1920x1080.
+  const CameraFraming framing = options.framing.over({});
+  scene.camera = Camera::framing(b, 800, 450, framing);
 
   // Light: above, in front and to the right, so the shadow falls left and back, on
   // ground the default camera (front-left) sees beside the mesh, and the mesh's lit and shaded
   // sides both face the camera. Its size makes a penumbra about as wide as the mesh is thin.
+  // With the light from the camera, the whole rig turns about the up axis with the camera's
+  // azimuth from the default one: an orbit to the armadillo's front (150) lights its front.
   const float size = 0.9f * r;
-  const Vec3 centre{c.x + 0.9f * r, b.hi.y + 2.2f * r, c.z + 1.1f * r};
+  const float turn =
+      options.light_from == LightFrom::camera
+          ? float(kPi / 180) * (framing.azimuth_degrees - CameraFraming{}.azimuth_degrees)
+          : 0.0f;
+  const auto turned = [&](Vec3 offset) {  // about +y, as the camera's azimuth turns
+    return Vec3{offset.x * std::cos(turn) + offset.z * std::sin(turn), offset.y,
+                offset.z * std::cos(turn) - offset.x * std::sin(turn)};
+  };
+  const Vec3 centre = Vec3{c.x, 0, c.z} + turned({0.9f * r, b.hi.y + 2.2f * r, 1.1f * r});
   const Vec3 ground_point{c.x, b.lo.y, c.z};
   const Vec3 up{0, 1, 0};
   const Vec3 top{c.x, b.hi.y, c.z};
   float peak_irradiance = 0;
   if (options.default_light == DefaultLight::rect) {
     // cross(edge_u, edge_v) = (1,0,0) x (0,0,1) = -y: it shines down.
-    RectLight light{centre - Vec3{size / 2, 0, size / 2}, {size, 0, 0}, {0, 0, size}, {1, 1, 1}};
+    const Vec3 u = turned({size, 0, 0}), v = turned({0, 0, size});
+    RectLight light{centre - (u + v) * 0.5f, u, v, {1, 1, 1}};
     // Radiance that makes the unoccluded irradiance under the mesh pi, so the white ground
     // shows its albedo there.
     float e = luminance(rect_irradiance(light, ground_point, up));
@@ -96,7 +131,8 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
   } else {
     // A tube of about the rect's diagonal, along x, scaled to the same irradiance.
     const float len = 1.4f * size;
-    LinearLight light{centre - Vec3{len / 2, 0, 0}, centre + Vec3{len / 2, 0, 0}, {1, 1, 1}};
+    const Vec3 half_length = turned({len / 2, 0, 0});
+    LinearLight light{centre - half_length, centre + half_length, {1, 1, 1}};
     float e = luminance(linear_irradiance(light, ground_point, up));
     light.intensity = Vec3{1.0f, 0.96f, 0.9f} * float(kPi / e);
     scene.lights.push_back(light);
