@@ -58,6 +58,9 @@ endif()
 message(STATUS "Penumbra: MPI ${PENUMBRA_MPI}")
 # OpenColorIO's CMake config is broken on Debian 12 (include path "/include"): use pkg-config.
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
+# TIFF, JPEG, Radiance HDR and 16-bit PNG display images. By pkg-config: Debian's CMake config
+# of OpenImageIO names its command-line tools, which live in another package (openimageio-tools).
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 
 include(GNUInstallDirs)
 # The installed program finds its shared libraries beside it, wherever the prefix is moved.

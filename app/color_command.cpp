@@ -4,11 +4,13 @@
 
 #include <boost/program_options.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
 #include "commands.h"
 #include "options.h"
+#include "penumbra/color/display_image.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/color/output_transform.h"
 #include "penumbra/error.h"
@@ -92,12 +94,15 @@ int color_command(const std::vector<std::string>& args) {
   std::vector<std::string> looks;
   double exposure = 0;
   bool list = false, half = false, full_float = false, inverse = false, quiet = false;
-  std::string alpha = "flatten";
+  std::string alpha = "flatten", dither = "on";
+  int bit_depth = 8;
   po::options_description opts(
       "usage: penumbra color IN OUT [--from CS] (--to CS | --display D --view V) [--look L]...\n"
       "       penumbra color --list [--config C]\n\n"
-      "Applies an OpenColorIO transform to an OpenEXR (half or float) or PNG image; OUT is EXR or\n"
-      "PNG by its extension. An EXR output keeps every channel other than R, G, B unchanged.\n"
+      "Applies an OpenColorIO transform to an OpenEXR (half or float) or PNG image; OUT is EXR,\n"
+      "PNG, TIFF, JPEG or Radiance HDR by its extension (.exr, .png, .tif, .jpg, .hdr). An EXR\n"
+      "output keeps every channel other than R, G, B unchanged; the others hold R, G, B (and A)\n"
+      "as transformed.\n"
       "The config is --config, else $OCIO, else Penumbra's bundled config.\n\noptions");
   auto add = opts.add_options();
   add("help,h", "show this help");
@@ -117,6 +122,11 @@ int color_command(const std::vector<std::string>& args) {
       "a PNG's alpha: flatten (default, as render --png: opaque, the background as rendered) or "
       "keep (the image's A channel: the background transparent)");
   add("float", po::bool_switch(&full_float), "EXR output as 32-bit floats");
+  add("bit-depth", po::value(&bit_depth),
+      "bits a channel of a PNG or TIFF output: 8 (default) or 16; a JPEG holds 8");
+  add("dither", po::value(&dither),
+      "8-bit outputs: on (default: a fine deterministic noise of a step, so gradients show no "
+      "contours) or off");
   add("list", po::bool_switch(&list),
       "list the config's displays, views, colour spaces, roles and looks");
   add("quiet,q", po::bool_switch(&quiet), "no summary line");
@@ -132,8 +142,25 @@ int color_command(const std::vector<std::string>& args) {
     }
     if (in_path.empty() || out_path.empty()) return usage("need an input and an output image");
     const std::string in_ext = file_extension(in_path), out_ext = file_extension(out_path);
-    for (const auto& [path, ext] : {std::pair{in_path, in_ext}, std::pair{out_path, out_ext}})
-      if (ext != "exr" && ext != "png") return usage(path + ": the image must be .exr or .png");
+    if (in_ext != "exr" && in_ext != "png")
+      return usage(in_path + ": the input must be .exr or .png");
+    const std::optional<color::DisplayFormat> out_format = color::display_format_of(out_path);
+    if (out_ext != "exr" && !out_format)
+      return usage(out_path + ": the output must be .exr or " + color::display_format_list());
+    if (dither != "on" && dither != "off")
+      return usage("--dither must be on or off, not '" + dither + "'");
+    if (out_format) {
+      const std::vector<int> depths = color::bit_depths_of(*out_format);
+      if (vm.count("bit-depth") &&
+          std::find(depths.begin(), depths.end(), bit_depth) == depths.end())
+        return usage(std::string("--bit-depth ") + std::to_string(bit_depth) + ": a " +
+                     color::display_format_name(*out_format) + " output holds " +
+                     (depths.empty()       ? "floats (RGBE)"
+                      : depths.size() == 1 ? "8 bits"
+                                           : "8 or 16 bits"));
+    } else if (vm.count("bit-depth")) {
+      return usage("--bit-depth is for PNG and TIFF outputs (an EXR has --half and --float)");
+    }
     if (!to.empty() && (!display.empty() || !view.empty()))
       return usage("--to and --display/--view are alternatives: give one");
     if (half && full_float) return usage("--half and --float are alternatives");
@@ -184,14 +211,16 @@ int color_command(const std::vector<std::string>& args) {
           color::encode_exr(
               image, as_half ? color::ExrPixelType::half : color::ExrPixelType::float32, meta));
     } else {
-      color::PngMetadata meta;
-      meta.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
-      meta.text["penumbra:transform"] = transform.description();
-      meta.srgb = transform.output_space().empty() && transform.display() == "sRGB" && !inverse;
-      meta.alpha = image.find("A") != nullptr;  // an RGB input stays RGB
-      // The pixels are already encoded for the target: quantise them as they are.
-      const std::vector<uint8_t> rgba = color::to_rgba8(image, alpha == "keep");
-      outputs.write(out_path, color::encode_png(image.width, image.height, rgba, meta));
+      color::DisplayImageOptions options;
+      options.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
+      options.text["penumbra:transform"] = transform.description();
+      options.srgb = transform.output_space().empty() && transform.display() == "sRGB" && !inverse;
+      options.bit_depth = bit_depth;
+      options.dither = dither == "on";
+      // The pixels are already encoded for the target: quantised as they are. The input's
+      // alpha with --alpha keep (an RGB input stays RGB), else opaque.
+      color::DisplayPixels pixels = color::display_pixels_of(image, alpha == "keep");
+      outputs.write(out_path, color::encode_display_image(*out_format, pixels, options));
     }
     outputs.commit();
     if (!quiet) {
@@ -202,7 +231,7 @@ int color_command(const std::vector<std::string>& args) {
         std::fprintf(
             stderr, "penumbra color: %s has %d parts: the first transformed, %s\n", in_path.c_str(),
             exr_info.parts,
-            out_ext == "exr" ? "the others copied unchanged" : "the others not in the PNG");
+            out_ext == "exr" ? "the others copied unchanged" : "the others not in the output");
     }
     return kOk;
   } catch (const std::exception& e) {

@@ -8,6 +8,7 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -21,6 +22,7 @@
 #include "distributed/world.h"
 #include "options.h"
 #include "penumbra/cancel.h"
+#include "penumbra/color/display_image.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/color/output_transform.h"
 #include "penumbra/output_pattern.h"
@@ -39,6 +41,8 @@ namespace {
 struct RenderOptions {
   std::string input, exr_path, png_path, stats_path, integrator, config, display, view, light;
   std::string light_from = "camera";
+  std::string dither = "on";
+  int bit_depth = 8;
   std::string up = "y";
   std::string orbit;  // "AZIMUTH,ELEVATION"
   std::string sky;    // "L" or "R,G,B"
@@ -190,10 +194,21 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
   if (vm.count("fit") && vm.count("distance"))
     out.push_back("--fit has no effect with --distance (the distance places the camera)");
   if (o.png_path.empty())
-    for (const char* flag : {"display", "view", "look", "exposure", "config", "alpha"})
+    for (const char* flag : {"display", "view", "look", "exposure", "config", "alpha", "dither"})
       if (vm.count(flag))
         out.push_back(std::string("--") + flag +
                       " has no effect without --png (the EXR is scene-linear)");
+  if (o.exr_path.empty())
+    for (const char* flag : {"half", "exr-compression"})
+      if (vm.count(flag) && !vm[flag].defaulted())
+        out.push_back(std::string("--") + flag + " has no effect: -o " + o.png_path +
+                      " writes no EXR");
+  if (!o.png_path.empty() && o.png_path != "-" &&
+      color::is_scene_linear(*color::display_format_of(o.png_path)))
+    for (const char* flag : {"display", "view", "look", "exposure", "dither"})
+      if (vm.count(flag))
+        out.push_back(std::string("--") + flag + " has no effect on " + o.png_path +
+                      " (a Radiance HDR holds the light as rendered)");
   if (scene.lights.empty() && !scene.has_sky())
     out.push_back("the scene has no lights: only the background shows");
   if (!scene.has_sky())
@@ -336,13 +351,23 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   po::options_description opts(
       "usage: penumbra render SCENE_OR_MESH... -o OUT.exr [options]\n\n"
       "Renders a JSON scene or a bare mesh (OBJ, PLY, OFF, STL, OM, glTF: auto-framed camera or\n"
-      "the glTF's, ground plane, default light) to a linear scene-referred OpenEXR, optionally a "
-      "display "
-      "PNG.\n\noptions");
+      "the glTF's, ground plane, default light) to a linear scene-referred OpenEXR and, with\n"
+      "--png, a display image (PNG, TIFF, JPEG or Radiance HDR); or, with -o OUT.png, to the\n"
+      "display image alone.\n\noptions");
   auto add = opts.add_options();
   add("help,h", "show this help");
-  add("output,o", po::value(&o.exr_path), "linear OpenEXR output (R G B A + AOVs)");
-  add("png", po::value(&o.png_path), "display-encoded 8-bit PNG output");
+  add("output,o", po::value(&o.exr_path),
+      "the output: a linear OpenEXR (.exr: R G B A + AOVs), or a display image alone (.png, "
+      ".tif, .jpg through the view; .hdr scene-linear)");
+  add("png", po::value(&o.png_path),
+      "a display image beside the EXR: .png, .tif or .jpg (through the view) or .hdr "
+      "(scene-linear), by its extension; - is a PNG on standard output");
+  add("display-image", po::value(&o.png_path), "the same as --png (its name says more)");
+  add("bit-depth", po::value(&o.bit_depth),
+      "bits a channel of a PNG or TIFF display image: 8 (default) or 16; a JPEG holds 8");
+  add("dither", po::value(&o.dither),
+      "8-bit display images: on (default: a fine deterministic noise of a step, so gradients "
+      "show no contours) or off");
   add("stats", po::value(&o.stats_path), "write render statistics as JSON");
   const std::string sides = "1 to " + std::to_string(RenderLimits::kMaxResolution);
   add("width", po::value(&o.width),
@@ -440,10 +465,39 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
   auto usage_error = [](const std::string& what) { return app::usage_error("render", what); };
   if (o.input.empty()) return usage_error("no scene or mesh file given");
   if (o.exr_path.empty()) return usage_error("no output given (-o OUT.exr)");
-  if (file_extension(o.exr_path) != "exr")
-    return usage_error("-o must name an .exr file: " + o.exr_path);
-  if (!o.png_path.empty() && o.png_path != "-" && file_extension(o.png_path) != "png")
-    return usage_error("--png must name a .png file (or - for standard output): " + o.png_path);
+  if (vm.count("png") && vm.count("display-image"))
+    return usage_error("--png and --display-image are the same option: give one");
+  if (file_extension(o.exr_path) != "exr") {
+    // -o OUT.png: the display image alone, no EXR.
+    if (!color::display_format_of(o.exr_path))
+      return usage_error(std::string("-o must name an .exr file or a display image (") +
+                         color::display_format_list() + "): " + o.exr_path);
+    if (!o.png_path.empty())
+      return usage_error("-o " + o.exr_path +
+                         " is the display image; --png names another: give one of them");
+    o.png_path = o.exr_path;
+    o.exr_path.clear();
+  }
+  if (!o.png_path.empty() && o.png_path != "-" && !color::display_format_of(o.png_path))
+    return usage_error(std::string("--png must name a display image (") +
+                       color::display_format_list() +
+                       ", or - for a PNG on standard output): " + o.png_path);
+  if (o.dither != "on" && o.dither != "off")
+    return usage_error("--dither must be on or off, not '" + o.dither + "'");
+  if (vm.count("bit-depth")) {
+    const color::DisplayFormat format = o.png_path == "-" || o.png_path.empty()
+                                            ? color::DisplayFormat::png
+                                            : *color::display_format_of(o.png_path);
+    const std::vector<int> depths = color::bit_depths_of(format);
+    if (o.png_path.empty())
+      return usage_error("--bit-depth is for a display image (--png, or -o OUT.png)");
+    if (std::find(depths.begin(), depths.end(), o.bit_depth) == depths.end())
+      return usage_error("--bit-depth " + std::to_string(o.bit_depth) + ": a " +
+                         color::display_format_name(format) + " holds " +
+                         (depths.empty()       ? std::string("floats (RGBE)")
+                          : depths.size() == 1 ? std::string("8 bits")
+                                               : std::string("8 or 16 bits")));
+  }
   if (!color::exr_compression_named(o.exr_compression))
     return usage_error("--exr-compression must be none, zip, piz or dwaa, not '" +
                        o.exr_compression + "'");
@@ -653,7 +707,7 @@ RenderParams render_params(const RenderOptions& o, const po::variables_map& vm) 
 // render, and no output may replace an input. `owner`: the batch input they belong to.
 void add_outputs(const RenderOptions& o, OutputSet& outputs, const std::string& owner = "") {
   outputs.add_input(o.input);
-  outputs.add(o.exr_path, OutputSet::no_stdout, owner);
+  if (!o.exr_path.empty()) outputs.add(o.exr_path, OutputSet::no_stdout, owner);
   if (!o.png_path.empty()) outputs.add(o.png_path, OutputSet::allow_stdout, owner);
   if (!o.stats_path.empty()) outputs.add(o.stats_path, OutputSet::allow_stdout, owner);
 }
@@ -685,6 +739,7 @@ OutputTimes write_images(const RenderOptions& o, const Image& image, const std::
                          const std::optional<color::OutputTransform>& display, OutputSet& outputs) {
   OutputTimes times;
   auto write_exr = [&] {
+    if (o.exr_path.empty()) return;  // -o OUT.png: the display image alone
     const Stopwatch clock;
     color::ExrMetadata meta;
     meta.strings["software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
@@ -700,16 +755,26 @@ OutputTimes write_images(const RenderOptions& o, const Image& image, const std::
   auto write_png = [&] {
     if (!display) return;
     Stopwatch clock;
-    const std::vector<uint8_t> rgba = display->to_8bit(image, o.alpha == "keep");
+    const color::DisplayFormat format =
+        o.png_path == "-" ? color::DisplayFormat::png : *color::display_format_of(o.png_path);
+    const bool keep_alpha = o.alpha == "keep";
+    // An HDR holds the light as rendered; the others the view's display-encoded pixels.
+    const color::DisplayPixels pixels = color::is_scene_linear(format)
+                                            ? color::display_pixels_of(image, keep_alpha)
+                                            : display->to_display(image, keep_alpha);
     times.transform = clock.seconds();
     clock.restart();
-    color::PngMetadata meta;
-    meta.srgb = display->display() == "sRGB";
-    meta.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
-    meta.text["penumbra:display"] = display->display();
-    meta.text["penumbra:view"] = display->view();
-    meta.text["penumbra:transform"] = display->description();
-    outputs.write(o.png_path, color::encode_png(image.width, image.height, rgba, meta));
+    color::DisplayImageOptions options;
+    options.srgb = display->display() == "sRGB" && !color::is_scene_linear(format);
+    options.bit_depth = o.bit_depth;
+    options.dither = o.dither == "on";
+    options.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
+    if (!color::is_scene_linear(format)) {
+      options.text["penumbra:display"] = display->display();
+      options.text["penumbra:view"] = display->view();
+      options.text["penumbra:transform"] = display->description();
+    }
+    outputs.write(o.png_path, color::encode_display_image(format, pixels, options));
     times.png = clock.seconds();
   };
   const Stopwatch wall;

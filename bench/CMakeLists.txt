@@ -33,3 +33,8 @@ target_compile_definitions(many_lights PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SO
 # Lit, umbra and penumbra pixels: where each variant's visibility tests go.
 add_executable(visibility_classes visibility_classes.cpp)
 target_link_libraries(visibility_classes PRIVATE penumbra penumbra_color)
+
+# Display image encoders: every format's time, and libpng's 8-bit PNG against OpenImageIO's.
+add_executable(display_formats display_formats.cpp)
+target_link_libraries(display_formats PRIVATE penumbra penumbra_color PkgConfig::OIIO)
+target_compile_definitions(display_formats PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,13 +1,15 @@
-# The colour stage: OCIO output transforms and image IO (OpenEXR, libpng). Only here.
+# The colour stage: OCIO output transforms and image IO (OpenEXR, libpng, OpenImageIO for the
+# other display formats). Only here.
 add_library(penumbra_color
   src/output_transform.cpp
+  src/display_image.cpp
   src/exr_io.cpp
   src/image_readers.cpp
   src/png_io.cpp)
 target_include_directories(penumbra_color PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(penumbra_color PUBLIC penumbra_scene
-  PRIVATE PkgConfig::OCIO OpenEXR::OpenEXR PNG::PNG TBB::tbb)
+  PRIVATE PkgConfig::OCIO OpenEXR::OpenEXR PNG::PNG PkgConfig::OIIO TBB::tbb)
 target_compile_definitions(penumbra_color PRIVATE
   PENUMBRA_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   PENUMBRA_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/penumbra")

@@ -170,7 +170,8 @@ here=$(cd "$(dirname "$0")" && pwd)
   && "$bin" render "$data/scenes/default.json" -o "$work/al.exr" --png "$work/alk.png" --width 32 -q --alpha keep \
   && "$bin" color "$work/al.exr" "$work/alk-color.png" --display sRGB -q --alpha keep || fail "--alpha renders"
 px() { python3 "$here/png_pixel.py" "$1"; }
-[ "$(px "$work/al.png")" = "$(px "$work/al-color.png")" ] && [ "$(px "$work/al.png" | cut -d' ' -f4)" = 255 ] \
+# Flattened: an opaque RGB PNG (three values), the same from both.
+[ "$(px "$work/al.png")" = "$(px "$work/al-color.png")" ] && [ "$(px "$work/al.png" | wc -w)" = 3 ] \
   && pass || fail "--alpha flatten differs: render $(px "$work/al.png"), color $(px "$work/al-color.png")"
 [ "$(px "$work/alk.png")" = "$(px "$work/alk-color.png")" ] && [ "$(px "$work/alk.png" | cut -d' ' -f4)" = 0 ] \
   && pass || fail "--alpha keep differs: render $(px "$work/alk.png"), color $(px "$work/alk-color.png")"
@@ -192,7 +193,26 @@ expect_failure "bad fov" "--fov must be in [0.1, 179], not 180" render "$data/me
 expect_failure "bad integrator" "unknown integrator 'magic'" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --integrator magic
 expect_failure "bad spp" "--spp: value 0 out of range [1, 1048576]" render "$data/meshes/bunny.obj" -o "$work/out.exr" --png "$work/out.png" --spp 0
 expect_failure "no output" "no output given" render "$data/meshes/bunny.obj"
-expect_failure "output not exr" "-o must name an .exr file" render "$data/meshes/bunny.obj" -o "$work/out.png"
+expect_failure "output neither exr nor an image" "-o must name an .exr file or a display image" render "$data/meshes/bunny.obj" -o "$work/out.txt"
+expect_failure "two display images" "give one of them" render "$data/meshes/bunny.obj" -o "$work/out.png" --png "$work/b.png"
+expect_failure "16-bit JPEG" "a JPEG holds 8 bits" render "$data/meshes/bunny.obj" -o "$work/out.jpg" --bit-depth 16
+expect_failure "color to a 16-bit JPEG" "a JPEG output holds 8 bits" color "$work/al.exr" "$work/out.jpg" --bit-depth 16
+# Every display format from -o (alone, no EXR), from --png beside the EXR, and from color: the
+# file is of its kind (its magic bytes), 16 bits where asked; -o x.png is --png's image.
+magic() { head -c "$2" "$1" | od -An -tx1 | tr -d ' \n'; }
+"$bin" render "$data/scenes/default.json" -o "$work/fmt.exr" --png "$work/fmt-beside.png" --width 48 -q \
+  && "$bin" render "$data/scenes/default.json" -o "$work/fmt-alone.png" --width 48 -q \
+  && cmp -s "$work/fmt-beside.png" "$work/fmt-alone.png" && [ ! -e "$work/fmt-alone.exr" ] && pass \
+  || fail "-o x.png differs from --png x.png"
+for f in png:89504e47 tif:49492a00 jpg:ffd8ff hdr:233f5241; do
+  ext=${f%%:*} want=${f#*:}
+  "$bin" render "$data/scenes/default.json" -o "$work/fmt.$ext" --width 48 -q \
+    && [ "$(magic "$work/fmt.$ext" $((${#want} / 2)))" = "$want" ] && pass || fail "render -o x.$ext"
+  "$bin" color "$work/fmt.exr" "$work/fmt-color.$ext" -q \
+    && [ "$(magic "$work/fmt-color.$ext" $((${#want} / 2)))" = "$want" ] && pass || fail "color to x.$ext"
+done
+"$bin" render "$data/scenes/default.json" -o "$work/fmt16.png" --bit-depth 16 --width 48 -q \
+  && [ "$(od -An -tu1 -j24 -N1 "$work/fmt16.png" | tr -d ' ')" = 16 ] && pass || fail "a 16-bit PNG"
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 99\n' >"$work/bad.obj"
 expect_failure "dropped face" "declares 2 faces" render "$work/bad.obj" -o "$work/out.exr" --png "$work/out.png"
 expect_failure "unknown option" "unrecognised option" render "$data/meshes/bunny.obj" -o "$work/out.exr" --frobnicate

@@ -505,9 +505,12 @@ void OutputTransform::apply(Image& image) const {
     for (size_t i = 0; i < n; ++i) (*channels[c])[i] = rgb[3 * i + size_t(c)];
 }
 
-std::vector<uint8_t> OutputTransform::to_8bit(const Image& image, bool keep_alpha) const {
-  // In one parallel pass over chunks of pixels: interleave, transform, quantise (a copy of the
-  // image and two serial passes took a fifth of a default render's time).
+// The image's R, G, B through the processor, in one parallel pass over chunks of pixels
+// (interleave, transform, hand over): a copy of the image and two serial passes took a fifth of
+// a default render's time. `put(i, rgb, alpha)` takes pixel i's transformed values.
+template <class Put>
+void transform_pixels(const OCIO::ConstCPUProcessorRcPtr& cpu, const Image& image, bool keep_alpha,
+                      const Put& put) {
   const char* names[3] = {"R", "G", "B"};
   const std::vector<float>* channels[3];
   for (int c = 0; c < 3; ++c) {
@@ -517,22 +520,39 @@ std::vector<uint8_t> OutputTransform::to_8bit(const Image& image, bool keep_alph
   }
   const ImageChannel* alpha = keep_alpha ? image.find("A") : nullptr;
   const size_t n = image.pixel_count();
-  std::vector<uint8_t> out(4 * n);
   constexpr size_t kChunk = 4096;
-  tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, n, kChunk), [&](const tbb::blocked_range<size_t>& r) {
-        std::vector<float> rgb(3 * r.size());
-        for (size_t i = r.begin(); i < r.end(); ++i)
-          for (int c = 0; c < 3; ++c) rgb[3 * (i - r.begin()) + size_t(c)] = (*channels[c])[i];
-        OCIO::PackedImageDesc desc(rgb.data(), long(r.size()), 1, 3);
-        impl_->cpu->apply(desc);
-        for (size_t i = r.begin(); i < r.end(); ++i) {
-          for (int c = 0; c < 3; ++c)
-            out[4 * i + size_t(c)] = quantise_to_8bit(rgb[3 * (i - r.begin()) + size_t(c)]);
-          out[4 * i + 3] = alpha ? quantise_to_8bit(alpha->values[i]) : 255;
-        }
-      });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kChunk),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      std::vector<float> rgb(3 * r.size());
+                      for (size_t i = r.begin(); i < r.end(); ++i)
+                        for (int c = 0; c < 3; ++c)
+                          rgb[3 * (i - r.begin()) + size_t(c)] = (*channels[c])[i];
+                      OCIO::PackedImageDesc desc(rgb.data(), long(r.size()), 1, 3);
+                      cpu->apply(desc);
+                      for (size_t i = r.begin(); i < r.end(); ++i)
+                        put(i, &rgb[3 * (i - r.begin())], alpha ? alpha->values[i] : 1.0f);
+                    });
+}
+
+std::vector<uint8_t> OutputTransform::to_8bit(const Image& image, bool keep_alpha) const {
+  std::vector<uint8_t> out(4 * image.pixel_count());
+  transform_pixels(impl_->cpu, image, keep_alpha, [&](size_t i, const float* rgb, float a) {
+    for (int c = 0; c < 3; ++c) out[4 * i + size_t(c)] = quantise_to_8bit(rgb[c]);
+    out[4 * i + 3] = quantise_to_8bit(a);
+  });
   return out;
+}
+
+DisplayPixels OutputTransform::to_display(const Image& image, bool keep_alpha) const {
+  DisplayPixels p;
+  p.width = image.width, p.height = image.height, p.alpha = keep_alpha && image.find("A");
+  const size_t channels = p.alpha ? 4 : 3;
+  p.values.resize(channels * image.pixel_count());
+  transform_pixels(impl_->cpu, image, p.alpha, [&](size_t i, const float* rgb, float a) {
+    for (size_t c = 0; c < 3; ++c) p.values[channels * i + c] = rgb[c];
+    if (p.alpha) p.values[channels * i + 3] = a;
+  });
+  return p;
 }
 
 }  // namespace penumbra::color

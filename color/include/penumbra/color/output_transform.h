@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "penumbra/color/display_image.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/image.h"
 
@@ -123,6 +124,9 @@ class OutputTransform {
   /// The image's R, G, B through the transform, quantised to 8-bit RGBA. Alpha is the image's A
   /// channel when `keep_alpha` (and it has one), else opaque.
   std::vector<uint8_t> to_8bit(const Image& image, bool keep_alpha = false) const;
+  /// The image's R, G, B through the transform as floats, with its A when `keep_alpha` (and it
+  /// has one), for encode_display_image (display_image.h).
+  DisplayPixels to_display(const Image& image, bool keep_alpha = false) const;
 
  private:
   struct Impl;

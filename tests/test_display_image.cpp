@@ -1,0 +1,151 @@
+// Display images in every format: a render through the view, encoded, read back (OpenImageIO)
+// and compared with the view's pixels within the format's precision.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+
+#include "penumbra/color/display_image.h"
+#include "penumbra/color/output_transform.h"
+#include "penumbra/render.h"
+#include "penumbra/scene_loader.h"
+#include "test_util.h"
+
+using namespace penumbra;
+using namespace penumbra::color;
+
+namespace {
+
+// The default scene, small, rendered once: its view pixels and its linear light.
+const RenderResult& small_render() {
+  static const RenderResult r = [] {
+    RenderParams p;
+    p.width = 64, p.height = 48;
+    p.pixel_samples = 1;
+    return render(load_scene(PENUMBRA_TEST_DATA_DIR "/scenes/default.json"), p);
+  }();
+  return r;
+}
+
+struct Errors {
+  double largest = 0, mean = 0;  // of decoded - expected, over every channel value
+};
+
+Errors compare(const DisplayPixels& expected, const DisplayPixels& decoded, bool relative) {
+  REQUIRE(decoded.width == expected.width);
+  REQUIRE(decoded.height == expected.height);
+  REQUIRE(decoded.alpha == expected.alpha);
+  REQUIRE(decoded.values.size() == expected.values.size());
+  Errors e;
+  for (size_t i = 0; i < expected.values.size(); ++i) {
+    const double want = std::clamp(double(expected.values[i]), 0.0, relative ? 1e30 : 1.0);
+    double d = double(decoded.values[i]) - want;
+    if (relative) d /= std::max(want, 1e-3);
+    e.largest = std::max(e.largest, std::fabs(d));
+    e.mean += d;
+  }
+  e.mean /= double(expected.values.size());
+  return e;
+}
+
+DisplayPixels round_trip(const std::string& name, DisplayFormat format, const DisplayPixels& p,
+                         const DisplayImageOptions& options) {
+  test::ScratchDir dir;
+  const std::string bytes = encode_display_image(format, p, options);
+  std::ofstream(dir.file(name), std::ios::binary) << bytes;
+  return read_display_image(dir.file(name));
+}
+
+}  // namespace
+
+TEST_CASE("display image formats are known by extension, in any case", "[color][io]") {
+  CHECK(display_format_of("a/b.PNG") == DisplayFormat::png);
+  CHECK(display_format_of("x.tiff") == DisplayFormat::tiff);
+  CHECK(display_format_of("x.tif") == DisplayFormat::tiff);
+  CHECK(display_format_of("x.JPEG") == DisplayFormat::jpeg);
+  CHECK(display_format_of("x.hdr") == DisplayFormat::hdr);
+  CHECK_FALSE(display_format_of("x.exr"));
+  CHECK_FALSE(display_format_of("dir.png/x"));
+  CHECK(bit_depths_of(DisplayFormat::jpeg) == std::vector<int>{8});
+  DisplayImageOptions sixteen;
+  sixteen.bit_depth = 16;
+  CHECK_THROWS_WITH(
+      encode_display_image(DisplayFormat::jpeg, DisplayPixels{1, 1, false, {0, 0, 0}}, sixteen),
+      Catch::Contains("holds 8 bits, not 16"));
+}
+
+TEST_CASE("a render's view pixels survive every display format within its precision",
+          "[color][io]") {
+  const OutputTransform view({});
+  const DisplayPixels pixels = view.to_display(small_render().image);
+  DisplayImageOptions plain;
+  plain.dither = false;
+  SECTION("PNG, 8 bits, undithered: rounded, within half a step") {
+    const Errors e = compare(pixels, round_trip("a.png", DisplayFormat::png, pixels, plain), false);
+    CHECK(e.largest <= 0.5 / 255 + 1e-6);
+  }
+  SECTION("PNG, 8 bits, dithered: within 1.5 steps, and no bias") {
+    const Errors e = compare(pixels, round_trip("a.png", DisplayFormat::png, pixels, {}), false);
+    CHECK(e.largest <= 1.5 / 255 + 1e-6);
+    CHECK(std::fabs(e.mean) < 0.05 / 255);
+  }
+  SECTION("PNG, 16 bits") {
+    DisplayImageOptions o;
+    o.bit_depth = 16;
+    const Errors e = compare(pixels, round_trip("a.png", DisplayFormat::png, pixels, o), false);
+    CHECK(e.largest <= 0.5 / 65535 + 1e-6);
+  }
+  SECTION("TIFF, 8 bits") {
+    const Errors e =
+        compare(pixels, round_trip("a.tif", DisplayFormat::tiff, pixels, plain), false);
+    CHECK(e.largest <= 0.5 / 255 + 1e-6);
+  }
+  SECTION("TIFF, 16 bits") {
+    DisplayImageOptions o;
+    o.bit_depth = 16;
+    const Errors e = compare(pixels, round_trip("a.tif", DisplayFormat::tiff, pixels, o), false);
+    CHECK(e.largest <= 0.5 / 65535 + 1e-6);
+  }
+  SECTION("JPEG (lossy, quality 95): close on average") {
+    const Errors e = compare(pixels, round_trip("a.jpg", DisplayFormat::jpeg, pixels, {}), false);
+    CHECK(std::fabs(e.mean) < 1.0 / 255);
+    CHECK(e.largest < 0.25);
+  }
+}
+
+TEST_CASE("a Radiance HDR holds the render's light as rendered, to RGBE's precision",
+          "[color][io]") {
+  const DisplayPixels linear = display_pixels_of(small_render().image, false);
+  const DisplayPixels back = round_trip("a.hdr", DisplayFormat::hdr, linear, {});
+  // RGBE: an 8-bit mantissa shared by the largest channel: within 1/128 of that channel.
+  double largest = 0;
+  for (size_t i = 0; i < linear.values.size(); i += 3) {
+    const float top = std::max({linear.values[i], linear.values[i + 1], linear.values[i + 2]});
+    for (size_t c = 0; c < 3; ++c)
+      if (top > 1e-6f)
+        largest =
+            std::max(largest, double(std::fabs(back.values[i + c] - linear.values[i + c]) / top));
+  }
+  CHECK(largest <= 1.0 / 128);
+}
+
+TEST_CASE("8-bit dither: deterministic, black and white stay exact, gradients lose their steps",
+          "[color]") {
+  CHECK(quantise_8bit(0.0f, 7, 0, true) == 0);
+  CHECK(quantise_8bit(1.0f, 7, 0, true) == 255);
+  CHECK(quantise_8bit(0.3f, 7, 1, true) == quantise_8bit(0.3f, 7, 1, true));
+  // A value a third of the way between two steps comes out as a mix whose mean is the value.
+  const float v = (100 + 1.0f / 3) / 255;
+  double sum = 0;
+  int distinct_low = 0;
+  for (uint64_t i = 0; i < 30000; ++i) {
+    const int q = quantise_8bit(v, i, 0, true);
+    CHECK(std::abs(q - 100) <= 2);
+    sum += q;
+    distinct_low += q == 100;
+  }
+  CHECK(sum / 30000 == Approx(100 + 1.0 / 3).margin(0.02));
+  CHECK(distinct_low < 30000);
+  CHECK(quantise_8bit(v, 5, 0, false) == 100);  // undithered: rounded
+}
