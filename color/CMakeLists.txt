@@ -9,10 +9,19 @@ add_library(penumbra_color
 target_include_directories(penumbra_color PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(penumbra_color PUBLIC penumbra_scene
-  PRIVATE PkgConfig::OCIO OpenEXR::OpenEXR PNG::PNG PkgConfig::OIIO TBB::tbb)
+  PRIVATE PkgConfig::OCIO OpenEXR::OpenEXR PNG::PNG TBB::tbb ${CMAKE_DL_LIBS})
 target_compile_definitions(penumbra_color PRIVATE
   PENUMBRA_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-  PENUMBRA_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/penumbra")
+  PENUMBRA_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/penumbra"
+  PENUMBRA_BUILD_MODULE_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  PENUMBRA_INSTALL_MODULE_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/penumbra")
+
+# OpenImageIO in a module of its own, loaded when a TIFF, JPEG, HDR or 16-bit PNG is written
+# (src/oiio_module.h: linked in, its dependencies took 0.5 s from every command's start).
+add_library(penumbra_oiio MODULE src/oiio_module.cpp)
+target_link_libraries(penumbra_oiio PRIVATE PkgConfig::OIIO)
+add_dependencies(penumbra_color penumbra_oiio)
+install(TARGETS penumbra_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/penumbra)
 add_library(Penumbra::color ALIAS penumbra_color)
 set_target_properties(penumbra_color PROPERTIES EXPORT_NAME color)
 install(TARGETS penumbra_color EXPORT PenumbraTargets

@@ -1,16 +1,19 @@
-// Display images through OpenImageIO (all but the 8-bit PNG, which libpng writes): encoded
-// into memory by an IOVecOutput proxy, so no temporary file is made.
+// Display images through OpenImageIO (all but the 8-bit PNG, which libpng writes), in the
+// penumbra_oiio module loaded on first use (oiio_module.h says why): encoded into memory, so no
+// temporary file is made.
 
 #include "penumbra/color/display_image.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <mutex>
 
+#include "oiio_module.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
 #include "penumbra/text.h"
@@ -58,50 +61,90 @@ std::vector<T> quantised(const DisplayPixels& p, bool dither) {
   return out;
 }
 
+// The module's functions, loaded once: from the installed library folder, else the build's.
+struct OiioModule {
+  decltype(&penumbra_oiio_encode) encode = nullptr;
+  decltype(&penumbra_oiio_read) read = nullptr;
+  decltype(&penumbra_oiio_free) free = nullptr;
+  std::string error;
+};
+
+const OiioModule& oiio_module() {
+  static const OiioModule module = [] {
+    OiioModule m;
+    std::string tried;
+    for (const char* dir : {PENUMBRA_INSTALL_MODULE_DIR, PENUMBRA_BUILD_MODULE_DIR}) {
+      const std::string path = std::string(dir) + "/libpenumbra_oiio.so";
+      if (!std::filesystem::exists(path)) {
+        tried += (tried.empty() ? "" : ", ") + path;
+        continue;
+      }
+      void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!handle) {
+        m.error = path + ": " + ::dlerror();
+        return m;
+      }
+      m.encode = reinterpret_cast<decltype(m.encode)>(::dlsym(handle, "penumbra_oiio_encode"));
+      m.read = reinterpret_cast<decltype(m.read)>(::dlsym(handle, "penumbra_oiio_read"));
+      m.free = reinterpret_cast<decltype(m.free)>(::dlsym(handle, "penumbra_oiio_free"));
+      if (!m.encode || !m.read || !m.free) m.error = path + ": not Penumbra's OpenImageIO module";
+      return m;
+    }
+    m.error = "Penumbra's OpenImageIO module is not installed (looked for " + tried + ")";
+    return m;
+  }();
+  if (!module.error.empty()) throw Error(module.error);
+  return module;
+}
+
 std::string encode_with_oiio(DisplayFormat format, const DisplayPixels& p,
                              const DisplayImageOptions& o) {
-  const std::string name = std::string("image.") + extension_of(format);
-  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(name);
-  if (!out)
-    throw Error(std::string("OpenImageIO has no ") + display_format_name(format) + " writer");
-  const int channels = p.alpha ? 4 : 3;
   const bool hdr = format == DisplayFormat::hdr;
-  const OIIO::TypeDesc type = hdr                 ? OIIO::TypeDesc::FLOAT
-                              : o.bit_depth == 16 ? OIIO::TypeDesc::UINT16
-                                                  : OIIO::TypeDesc::UINT8;
-  OIIO::ImageSpec spec(p.width, p.height, hdr ? 3 : channels, type);
-  if (p.alpha && !hdr) spec.alpha_channel = 3;
-  for (const auto& [key, value] : o.text) spec.attribute(key, value);
+  const int channels = hdr ? 3 : p.alpha ? 4 : 3;
+  std::vector<std::string> keys, values;
+  for (const auto& [key, value] : o.text) keys.push_back(key), values.push_back(value);
   // Not on a TIFF: OpenImageIO writes its colour space as an Exif directory, which through a
   // memory proxy came out broken (readers found no ImageLength).
-  if (!hdr && o.srgb && format != DisplayFormat::tiff) spec.attribute("oiio:ColorSpace", "sRGB");
+  if (!hdr && o.srgb && format != DisplayFormat::tiff)
+    keys.push_back("oiio:ColorSpace"), values.push_back("sRGB");
   if (format == DisplayFormat::jpeg)
-    spec.attribute("Compression", "jpeg:" + std::to_string(o.jpeg_quality));
-  std::vector<unsigned char> bytes;
-  OIIO::Filesystem::IOVecOutput proxy(bytes);
-  OIIO::Filesystem::IOProxy* proxy_pointer = &proxy;
-  spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy_pointer);
-  bool ok = out->open(name, spec);
-  if (ok && hdr) {
-    std::vector<float> rgb(size_t(p.width) * size_t(p.height) * 3);
+    keys.push_back("Compression"), values.push_back("jpeg:" + std::to_string(o.jpeg_quality));
+  std::vector<const char*> key_pointers, value_pointers;
+  for (size_t k = 0; k < keys.size(); ++k)
+    key_pointers.push_back(keys[k].c_str()), value_pointers.push_back(values[k].c_str());
+  std::vector<float> rgb;
+  std::vector<uint16_t> sixteen;
+  std::vector<uint8_t> eight;
+  const void* data = nullptr;
+  int type = kOiioUint8;
+  if (hdr) {
+    const size_t k = p.alpha ? 4 : 3;
+    rgb.resize(size_t(p.width) * size_t(p.height) * 3);
     for (size_t i = 0; i < rgb.size() / 3; ++i)
       for (size_t c = 0; c < 3; ++c) {
-        const float v = p.values[i * size_t(channels) + c];
+        const float v = p.values[i * k + c];
         rgb[3 * i + c] = std::isfinite(v) && v > 0 ? v : 0.0f;  // RGBE holds no negatives
       }
-    ok = out->write_image(OIIO::TypeDesc::FLOAT, rgb.data());
-  } else if (ok && o.bit_depth == 16) {
-    const std::vector<uint16_t> q = quantised<uint16_t>(p, false);
-    ok = out->write_image(OIIO::TypeDesc::UINT16, q.data());
-  } else if (ok) {
-    const std::vector<uint8_t> q = quantised<uint8_t>(p, o.dither);
-    ok = out->write_image(OIIO::TypeDesc::UINT8, q.data());
+    data = rgb.data(), type = kOiioFloat;
+  } else if (o.bit_depth == 16) {
+    sixteen = quantised<uint16_t>(p, false);
+    data = sixteen.data(), type = kOiioUint16;
+  } else {
+    eight = quantised<uint8_t>(p, o.dither);
+    data = eight.data();
   }
-  ok = out->close() && ok;
-  if (!ok || bytes.empty())
+  const OiioModule& module = oiio_module();
+  char* bytes = nullptr;
+  size_t size = 0;
+  char error[512] = {0};
+  if (module.encode(extension_of(format), p.width, p.height, channels, type, data,
+                    key_pointers.data(), value_pointers.data(), int(keys.size()), &bytes, &size,
+                    error, sizeof error) != 0)
     throw Error(std::string("cannot encode the ") + display_format_name(format) +
-                " image: " + out->geterror());
-  return std::string(bytes.begin(), bytes.end());
+                " image: " + error);
+  std::string out(bytes, size);
+  module.free(bytes);
+  return out;
 }
 
 }  // namespace
@@ -216,16 +259,18 @@ DisplayPixels display_pixels_of(const Image& image, bool keep_alpha) {
 }
 
 DisplayPixels read_display_image(const std::string& path) {
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path, "", "cannot read the image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.nchannels < 3 || spec.nchannels > 4 || spec.width <= 0 || spec.height <= 0)
-    throw InputError(path, "", "not an RGB or RGBA image");
+  const OiioModule& module = oiio_module();
+  int width = 0, height = 0, channels = 0;
+  float* values = nullptr;
+  char error[512] = {0};
+  if (module.read(path.c_str(), &width, &height, &channels, &values, error, sizeof error) != 0)
+    throw InputError(path, "", std::string("cannot read the image: ") + error);
   DisplayPixels p;
-  p.width = spec.width, p.height = spec.height, p.alpha = spec.nchannels == 4;
-  p.values.resize(size_t(p.width) * size_t(p.height) * size_t(spec.nchannels));
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, p.values.data()))
-    throw InputError(path, "", "cannot read the image: " + in->geterror());
+  p.width = width, p.height = height, p.alpha = channels == 4;
+  const size_t n = size_t(width) * size_t(height) * size_t(channels);
+  p.values.assign(values, values + n);
+  module.free(values);
+  if (channels < 3 || channels > 4) throw InputError(path, "", "not an RGB or RGBA image");
   return p;
 }
 
