@@ -26,6 +26,7 @@ add_executable(penumbra_tests
   test_output_set.cpp
   test_color.cpp
   test_display_image.cpp
+  test_docs.cpp
   test_quality.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra penumbra_color Catch2::Catch2WithMain
                       hwy::hwy)  # the shaft kernel's test runs every compiled target
