@@ -4,7 +4,6 @@
 
 #include <boost/program_options.hpp>
 
-#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -149,18 +148,12 @@ int color_command(const std::vector<std::string>& args) {
       return usage(out_path + ": the output must be .exr or " + color::display_format_list());
     if (dither != "on" && dither != "off")
       return usage("--dither must be on or off, not '" + dither + "'");
-    if (out_format) {
-      const std::vector<int> depths = color::bit_depths_of(*out_format);
-      if (vm.count("bit-depth") &&
-          std::find(depths.begin(), depths.end(), bit_depth) == depths.end())
-        return usage(std::string("--bit-depth ") + std::to_string(bit_depth) + ": a " +
-                     color::display_format_name(*out_format) + " output holds " +
-                     (depths.empty()       ? "floats (RGBE)"
-                      : depths.size() == 1 ? "8 bits"
-                                           : "8 or 16 bits"));
-    } else if (vm.count("bit-depth")) {
+    if (vm.count("bit-depth") && !out_format)
       return usage("--bit-depth is for PNG and TIFF outputs (an EXR has --half and --float)");
-    }
+    if (vm.count("bit-depth") && !color::holds_bit_depth(*out_format, bit_depth))
+      return usage("--bit-depth " + std::to_string(bit_depth) + ": a " +
+                   color::display_format_name(*out_format) + " output holds " +
+                   color::bit_depths_text(*out_format));
     if (!to.empty() && (!display.empty() || !view.empty()))
       return usage("--to and --display/--view are alternatives: give one");
     if (half && full_float) return usage("--half and --float are alternatives");

@@ -176,6 +176,12 @@ nlohmann::json stats_json(const RenderStats& s, double load, const LoadTimes& lo
   return j;
 }
 
+// The format of the display image (--png, or -o OUT.png): by its extension, checked when the
+// options were read; a PNG on standard output.
+color::DisplayFormat display_image_format(const RenderOptions& o) {
+  return o.png_path == "-" ? color::DisplayFormat::png : *color::display_format_of(o.png_path);
+}
+
 // Options given that do nothing for this input and these outputs: said, since a user who gives
 // one expects it to matter.
 std::vector<std::string> options_without_effect(const RenderOptions& o, const po::variables_map& vm,
@@ -203,8 +209,7 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
       if (vm.count(flag) && !vm[flag].defaulted())
         out.push_back(std::string("--") + flag + " has no effect: -o " + o.png_path +
                       " writes no EXR");
-  if (!o.png_path.empty() && o.png_path != "-" &&
-      color::is_scene_linear(*color::display_format_of(o.png_path)))
+  if (!o.png_path.empty() && color::is_scene_linear(display_image_format(o)))
     for (const char* flag : {"display", "view", "look", "exposure", "dither"})
       if (vm.count(flag))
         out.push_back(std::string("--") + flag + " has no effect on " + o.png_path +
@@ -484,20 +489,12 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
                        ", or - for a PNG on standard output): " + o.png_path);
   if (o.dither != "on" && o.dither != "off")
     return usage_error("--dither must be on or off, not '" + o.dither + "'");
-  if (vm.count("bit-depth")) {
-    const color::DisplayFormat format = o.png_path == "-" || o.png_path.empty()
-                                            ? color::DisplayFormat::png
-                                            : *color::display_format_of(o.png_path);
-    const std::vector<int> depths = color::bit_depths_of(format);
-    if (o.png_path.empty())
-      return usage_error("--bit-depth is for a display image (--png, or -o OUT.png)");
-    if (std::find(depths.begin(), depths.end(), o.bit_depth) == depths.end())
-      return usage_error("--bit-depth " + std::to_string(o.bit_depth) + ": a " +
-                         color::display_format_name(format) + " holds " +
-                         (depths.empty()       ? std::string("floats (RGBE)")
-                          : depths.size() == 1 ? std::string("8 bits")
-                                               : std::string("8 or 16 bits")));
-  }
+  if (vm.count("bit-depth") && o.png_path.empty())
+    return usage_error("--bit-depth is for a display image (--png, or -o OUT.png)");
+  if (vm.count("bit-depth") && !color::holds_bit_depth(display_image_format(o), o.bit_depth))
+    return usage_error("--bit-depth " + std::to_string(o.bit_depth) + ": a " +
+                       color::display_format_name(display_image_format(o)) + " holds " +
+                       color::bit_depths_text(display_image_format(o)));
   if (!color::exr_compression_named(o.exr_compression))
     return usage_error("--exr-compression must be none, zip, piz or dwaa, not '" +
                        o.exr_compression + "'");
@@ -755,8 +752,7 @@ OutputTimes write_images(const RenderOptions& o, const Image& image, const std::
   auto write_png = [&] {
     if (!display) return;
     Stopwatch clock;
-    const color::DisplayFormat format =
-        o.png_path == "-" ? color::DisplayFormat::png : *color::display_format_of(o.png_path);
+    const color::DisplayFormat format = display_image_format(o);
     const bool keep_alpha = o.alpha == "keep";
     // An HDR holds the light as rendered; the others the view's display-encoded pixels.
     const color::DisplayPixels pixels = color::is_scene_linear(format)

@@ -32,16 +32,14 @@ struct Errors {
   double largest = 0, mean = 0;  // of decoded - expected, over every channel value
 };
 
-Errors compare(const DisplayPixels& expected, const DisplayPixels& decoded, bool relative) {
+Errors compare(const DisplayPixels& expected, const DisplayPixels& decoded) {
   REQUIRE(decoded.width == expected.width);
   REQUIRE(decoded.height == expected.height);
   REQUIRE(decoded.alpha == expected.alpha);
   REQUIRE(decoded.values.size() == expected.values.size());
   Errors e;
   for (size_t i = 0; i < expected.values.size(); ++i) {
-    const double want = std::clamp(double(expected.values[i]), 0.0, relative ? 1e30 : 1.0);
-    double d = double(decoded.values[i]) - want;
-    if (relative) d /= std::max(want, 1e-3);
+    const double d = double(decoded.values[i]) - std::clamp(double(expected.values[i]), 0.0, 1.0);
     e.largest = std::max(e.largest, std::fabs(d));
     e.mean += d;
   }
@@ -82,33 +80,32 @@ TEST_CASE("a render's view pixels survive every display format within its precis
   DisplayImageOptions plain;
   plain.dither = false;
   SECTION("PNG, 8 bits, undithered: rounded, within half a step") {
-    const Errors e = compare(pixels, round_trip("a.png", DisplayFormat::png, pixels, plain), false);
+    const Errors e = compare(pixels, round_trip("a.png", DisplayFormat::png, pixels, plain));
     CHECK(e.largest <= 0.5 / 255 + 1e-6);
   }
   SECTION("PNG, 8 bits, dithered: within 1.5 steps, and no bias") {
-    const Errors e = compare(pixels, round_trip("a.png", DisplayFormat::png, pixels, {}), false);
+    const Errors e = compare(pixels, round_trip("a.png", DisplayFormat::png, pixels, {}));
     CHECK(e.largest <= 1.5 / 255 + 1e-6);
     CHECK(std::fabs(e.mean) < 0.05 / 255);
   }
   SECTION("PNG, 16 bits") {
     DisplayImageOptions o;
     o.bit_depth = 16;
-    const Errors e = compare(pixels, round_trip("a.png", DisplayFormat::png, pixels, o), false);
+    const Errors e = compare(pixels, round_trip("a.png", DisplayFormat::png, pixels, o));
     CHECK(e.largest <= 0.5 / 65535 + 1e-6);
   }
   SECTION("TIFF, 8 bits") {
-    const Errors e =
-        compare(pixels, round_trip("a.tif", DisplayFormat::tiff, pixels, plain), false);
+    const Errors e = compare(pixels, round_trip("a.tif", DisplayFormat::tiff, pixels, plain));
     CHECK(e.largest <= 0.5 / 255 + 1e-6);
   }
   SECTION("TIFF, 16 bits") {
     DisplayImageOptions o;
     o.bit_depth = 16;
-    const Errors e = compare(pixels, round_trip("a.tif", DisplayFormat::tiff, pixels, o), false);
+    const Errors e = compare(pixels, round_trip("a.tif", DisplayFormat::tiff, pixels, o));
     CHECK(e.largest <= 0.5 / 65535 + 1e-6);
   }
   SECTION("JPEG (lossy, quality 95): close on average") {
-    const Errors e = compare(pixels, round_trip("a.jpg", DisplayFormat::jpeg, pixels, {}), false);
+    const Errors e = compare(pixels, round_trip("a.jpg", DisplayFormat::jpeg, pixels, {}));
     CHECK(std::fabs(e.mean) < 1.0 / 255);
     CHECK(e.largest < 0.25);
   }

@@ -11,51 +11,55 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <mutex>
+#include <limits>
 
 #include "oiio_module.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
+#include "penumbra/math.h"
 #include "penumbra/text.h"
 
 namespace penumbra::color {
 namespace {
 
-// A 64-bit mix (splitmix64's finaliser): the dither's noise from a pixel and channel.
-uint64_t mix(uint64_t x) {
-  x ^= x >> 30;
-  x *= 0xbf58476d1ce4e5b9ull;
-  x ^= x >> 27;
-  x *= 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
+// The formats: extensions (the first is what OpenImageIO is given), names, bit depths.
+struct FormatInfo {
+  DisplayFormat format;
+  std::vector<std::string> extensions;
+  const char* name;
+  std::vector<int> bit_depths;
+};
+
+const std::vector<FormatInfo>& formats() {
+  static const std::vector<FormatInfo> all = {
+      {DisplayFormat::png, {"png"}, "PNG", {8, 16}},
+      {DisplayFormat::tiff, {"tif", "tiff"}, "TIFF", {8, 16}},
+      {DisplayFormat::jpeg, {"jpg", "jpeg"}, "JPEG", {8}},
+      {DisplayFormat::hdr, {"hdr"}, "Radiance HDR", {}}};
+  return all;
 }
 
-const char* extension_of(DisplayFormat format) {
-  switch (format) {
-    case DisplayFormat::png:
-      return "png";
-    case DisplayFormat::tiff:
-      return "tif";
-    case DisplayFormat::jpeg:
-      return "jpg";
-    default:
-      return "hdr";
-  }
+const FormatInfo& info(DisplayFormat format) {
+  for (const FormatInfo& f : formats())
+    if (f.format == format) return f;
+  return formats().front();
 }
 
-// The pixels quantised to `bits` (8 or 16), the dither at 8.
+// The pixels quantised to T's 8 or 16 bits, the dither at 8 (not on alpha); with `rgba`, four
+// channels whatever the pixels have (an opaque alpha where they have none: encode_png's input).
 template <class T>
-std::vector<T> quantised(const DisplayPixels& p, bool dither) {
-  const size_t channels = p.alpha ? 4 : 3, n = size_t(p.width) * size_t(p.height);
-  std::vector<T> out(n * channels);
+std::vector<T> quantised(const DisplayPixels& p, bool dither, bool rgba = false) {
+  const size_t in = p.alpha ? 4 : 3, out_channels = rgba ? 4 : in;
+  const size_t n = size_t(p.width) * size_t(p.height);
+  std::vector<T> out(n * out_channels, std::numeric_limits<T>::max());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const auto& r) {
     for (size_t i = r.begin(); i < r.end(); ++i)
-      for (size_t c = 0; c < channels; ++c) {
-        const float v = p.values[i * channels + c];
+      for (size_t c = 0; c < in; ++c) {
+        const float v = p.values[i * in + c];
         if constexpr (sizeof(T) == 1)
-          out[i * channels + c] = quantise_8bit(v, i, int(c), dither && c < 3);
+          out[i * out_channels + c] = quantise_8bit(v, i, int(c), dither && c < 3);
         else
-          out[i * channels + c] = quantise_16bit(v);
+          out[i * out_channels + c] = quantise_16bit(v);
       }
   });
   return out;
@@ -137,9 +141,9 @@ std::string encode_with_oiio(DisplayFormat format, const DisplayPixels& p,
   char* bytes = nullptr;
   size_t size = 0;
   char error[512] = {0};
-  if (module.encode(extension_of(format), p.width, p.height, channels, type, data,
-                    key_pointers.data(), value_pointers.data(), int(keys.size()), &bytes, &size,
-                    error, sizeof error) != 0)
+  if (module.encode(info(format).extensions.front().c_str(), p.width, p.height, channels, type,
+                    data, key_pointers.data(), value_pointers.data(), int(keys.size()), &bytes,
+                    &size, error, sizeof error) != 0)
     throw Error(std::string("cannot encode the ") + display_format_name(format) +
                 " image: " + error);
   std::string out(bytes, size);
@@ -150,14 +154,10 @@ std::string encode_with_oiio(DisplayFormat format, const DisplayPixels& p,
 }  // namespace
 
 std::optional<DisplayFormat> display_format_of(const std::string& path) {
-  const size_t dot = path.find_last_of('.');
-  const size_t slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return std::nullopt;
-  const std::string ext = to_lower(path.substr(dot + 1));
-  if (ext == "png") return DisplayFormat::png;
-  if (ext == "tif" || ext == "tiff") return DisplayFormat::tiff;
-  if (ext == "jpg" || ext == "jpeg") return DisplayFormat::jpeg;
-  if (ext == "hdr") return DisplayFormat::hdr;
+  const std::string ext = file_extension(path);
+  for (const FormatInfo& f : formats())
+    if (std::find(f.extensions.begin(), f.extensions.end(), ext) != f.extensions.end())
+      return f.format;
   return std::nullopt;
 }
 
@@ -166,46 +166,34 @@ const char* display_format_list() {
 }
 
 const char* display_format_name(DisplayFormat format) {
-  switch (format) {
-    case DisplayFormat::png:
-      return "PNG";
-    case DisplayFormat::tiff:
-      return "TIFF";
-    case DisplayFormat::jpeg:
-      return "JPEG";
-    default:
-      return "Radiance HDR";
-  }
+  return info(format).name;
 }
 
 bool is_scene_linear(DisplayFormat format) {
   return format == DisplayFormat::hdr;
 }
 
-std::vector<int> bit_depths_of(DisplayFormat format) {
-  switch (format) {
-    case DisplayFormat::png:
-    case DisplayFormat::tiff:
-      return {8, 16};
-    case DisplayFormat::jpeg:
-      return {8};
-    default:
-      return {};
-  }
+const std::vector<int>& bit_depths_of(DisplayFormat format) {
+  return info(format).bit_depths;
+}
+
+bool holds_bit_depth(DisplayFormat format, int bits) {
+  const std::vector<int>& depths = bit_depths_of(format);
+  return std::find(depths.begin(), depths.end(), bits) != depths.end();
+}
+
+const char* bit_depths_text(DisplayFormat format) {
+  const std::vector<int>& depths = bit_depths_of(format);
+  return depths.empty() ? "floats (RGBE)" : depths.size() == 1 ? "8 bits" : "8 or 16 bits";
 }
 
 uint8_t quantise_8bit(float value, uint64_t pixel, int channel, bool dither) {
-  if (!(value > 0)) return 0;  // also NaN
-  if (value >= 1) return 255;
-  float step = value * 255.0f + 0.5f;
-  if (dither) {
-    // Triangular noise in (-1, 1) steps: the sum of two uniforms, less one.
-    const uint64_t h = mix(pixel * 4 + uint64_t(channel) + 0x9e3779b97f4a7c15ull);
-    const float u = float(h >> 40) * (1.0f / 16777216.0f),
-                v = float(h & 0xffffff) * (1.0f / 16777216.0f);
-    step += u + v - 1.0f;
-  }
-  return uint8_t(std::clamp(step, 0.0f, 255.0f));
+  if (!dither || !(value > 0) || value >= 1) return quantise_to_8bit(value);
+  // Triangular noise in (-1, 1) steps: the sum of two uniforms, less one.
+  const uint64_t h = mix64(pixel * 4 + uint64_t(channel) + 0x9e3779b97f4a7c15ull);
+  const float u = float(h >> 40) * (1.0f / 16777216.0f),
+              v = float(h & 0xffffff) * (1.0f / 16777216.0f);
+  return uint8_t(std::clamp(value * 255.0f + 0.5f + u + v - 1.0f, 0.0f, 255.0f));
 }
 
 uint16_t quantise_16bit(float value) {
@@ -218,28 +206,16 @@ std::string encode_display_image(DisplayFormat format, const DisplayPixels& pixe
                                  const DisplayImageOptions& options) {
   if (pixels.values.size() != size_t(pixels.width) * size_t(pixels.height) * (pixels.alpha ? 4 : 3))
     throw Error("display image: the pixel buffer does not match its size");
-  const std::vector<int> depths = bit_depths_of(format);
-  if (!depths.empty() && std::find(depths.begin(), depths.end(), options.bit_depth) == depths.end())
+  if (!bit_depths_of(format).empty() && !holds_bit_depth(format, options.bit_depth))
     throw Error(std::string("a ") + display_format_name(format) + " holds " +
-                (depths.size() == 1 ? "8 bits" : "8 or 16 bits") + ", not " +
-                std::to_string(options.bit_depth));
+                bit_depths_text(format) + ", not " + std::to_string(options.bit_depth));
   if (format == DisplayFormat::png && options.bit_depth == 8) {
     PngMetadata meta;
     meta.text = options.text;
     meta.srgb = options.srgb;
     meta.alpha = pixels.alpha;
-    const size_t n = size_t(pixels.width) * size_t(pixels.height), channels = pixels.alpha ? 4 : 3;
-    std::vector<uint8_t> rgba(4 * n);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const auto& r) {
-      for (size_t i = r.begin(); i < r.end(); ++i) {
-        for (size_t c = 0; c < 3; ++c)
-          rgba[4 * i + c] =
-              quantise_8bit(pixels.values[i * channels + c], i, int(c), options.dither);
-        rgba[4 * i + 3] =
-            pixels.alpha ? quantise_8bit(pixels.values[i * channels + 3], i, 3, false) : 255;
-      }
-    });
-    return encode_png(pixels.width, pixels.height, rgba, meta);
+    return encode_png(pixels.width, pixels.height, quantised<uint8_t>(pixels, options.dither, true),
+                      meta);
   }
   return encode_with_oiio(format, pixels, options);
 }
@@ -267,10 +243,10 @@ DisplayPixels read_display_image(const std::string& path) {
     throw InputError(path, "", std::string("cannot read the image: ") + error);
   DisplayPixels p;
   p.width = width, p.height = height, p.alpha = channels == 4;
-  const size_t n = size_t(width) * size_t(height) * size_t(channels);
-  p.values.assign(values, values + n);
+  if (channels == 3 || channels == 4)
+    p.values.assign(values, values + size_t(width) * size_t(height) * size_t(channels));
   module.free(values);
-  if (channels < 3 || channels > 4) throw InputError(path, "", "not an RGB or RGBA image");
+  if (p.values.empty()) throw InputError(path, "", "not an RGB or RGBA image");
   return p;
 }
 

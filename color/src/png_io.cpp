@@ -16,23 +16,6 @@
 #include "penumbra/input_file.h"
 
 namespace penumbra::color {
-
-std::vector<uint8_t> to_rgba8(const Image& image, bool keep_alpha) {
-  const size_t n = image.pixel_count();
-  const auto& R = image.at("R").values;
-  const auto& G = image.at("G").values;
-  const auto& B = image.at("B").values;
-  const ImageChannel* A = keep_alpha ? image.find("A") : nullptr;
-  const auto quantise = quantise_to_8bit;
-  std::vector<uint8_t> out(4 * n);
-  for (size_t i = 0; i < n; ++i) {
-    out[4 * i + 0] = quantise(R[i]);
-    out[4 * i + 1] = quantise(G[i]);
-    out[4 * i + 2] = quantise(B[i]);
-    out[4 * i + 3] = A ? quantise(A->values[i]) : 255;
-  }
-  return out;
-}
 namespace {
 
 struct ErrorSink {

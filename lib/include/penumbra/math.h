@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace penumbra {
 
@@ -90,6 +91,17 @@ constexpr float kMaxCoordinate = 1e17f;
 /// The largest coordinate a camera may have, after framing: a camera ray starts there, and
 /// Embree refuses a ray whose origin is beyond +-1.844e18.
 constexpr float kMaxCameraCoordinate = 1e18f;
+
+/// A 64-bit mix with good avalanche (the SplitMix64 finaliser): the samplers' scrambles, the
+/// tiles' order, a display image's dither.
+inline uint64_t mix64(uint64_t x) {
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ull;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebull;
+  x ^= x >> 31;
+  return x;
+}
 
 /// A position with every component within +-limit (false for NaN and infinities).
 inline bool is_within(Vec3 a, float limit) {

@@ -7,17 +7,11 @@
 
 #include <cstdint>
 
+#include "penumbra/math.h"
+
 namespace penumbra::integrator {
 
-/// A 64-bit mix with good avalanche (the SplitMix64 finaliser).
-inline uint64_t mix64(uint64_t x) {
-  x ^= x >> 30;
-  x *= 0xbf58476d1ce4e5b9ull;
-  x ^= x >> 27;
-  x *= 0x94d049bb133111ebull;
-  x ^= x >> 31;
-  return x;
-}
+using penumbra::mix64;  // the SplitMix64 finaliser (penumbra/math.h)
 
 /// A seed for one purpose (light index, bounce) at one pixel.
 inline uint64_t pixel_seed(uint64_t seed, uint32_t px, uint32_t py, uint32_t purpose) {

@@ -121,10 +121,10 @@ void BudgetWaves::record(uint64_t pixels, uint64_t tests) {
   double best = value_, best_miss = INFINITY;
   for (int i = 0; i <= kSearchSteps; ++i) {
     const double v = lo * std::pow(hi / lo, double(i) / kSearchSteps);
-    const double e = error_at(knob_, v);
-    if (waves_.size() >= kFreeWaves && std::fabs(std::log(v / value_)) > std::log(kSmallStep) &&
-        std::max(most_error, e) - std::min(least_error, e) > kSeamless)
-      continue;
+    if (waves_.size() >= kFreeWaves && std::fabs(std::log(v / value_)) > std::log(kSmallStep)) {
+      const double e = error_at(knob_, v);  // a bisection: only for the steps that need it
+      if (std::max(most_error, e) - std::min(least_error, e) > kSeamless) continue;
+    }
     const double cost = pilot_cost(v);
     const double miss = want > 0 ? std::fabs(std::log(cost / want)) : cost;
     const bool nearer = std::fabs(std::log(v / value_)) < std::fabs(std::log(best / value_));

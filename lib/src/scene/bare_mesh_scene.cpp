@@ -88,9 +88,9 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
   // is a horizon in every orbit, never an edge or a corner (a square 10 radii wide showed its
   // far edge in most views, and its corners swept round in a turntable). 100 radii: the ray
   // origins' offsets, which grow with the scene's extent past a hundredth of it, stay as they
-  // were for the mesh.
-  // A ten-thousandth of the radius below the mesh's lowest point, more than a ray origin's
-  // offset there: a flat mesh lying on it (a plan, a decal) does not fight it for the pixels.
+  // were for the mesh. It lies a ten-thousandth of the radius below the mesh's lowest point,
+  // more than a ray origin's offset there, so a flat mesh lying on it (a plan, a decal) does
+  // not fight it for the pixels.
   scene.meshes.push_back({"ground", make_ground_disk({c.x, b.lo.y - 1e-4f * r, c.z}, 100 * r), 1});
   scene::add_file_mesh(scene, {name, std::move(mesh), 0}, true);
 

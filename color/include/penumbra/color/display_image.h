@@ -29,8 +29,13 @@ const char* display_format_list();
 const char* display_format_name(DisplayFormat format);
 /// Whether the format stores scene-linear light (HDR) rather than display-encoded pixels.
 bool is_scene_linear(DisplayFormat format);
-/// The bit depths the format takes (8 and 16, or 8 alone; HDR's RGBE is neither: 0).
-std::vector<int> bit_depths_of(DisplayFormat format);
+/// The bit depths the format takes (8 and 16, or 8 alone; HDR's RGBE is neither: empty).
+const std::vector<int>& bit_depths_of(DisplayFormat format);
+/// Whether `bits` is one of them (never, for HDR: encode_display_image ignores its bit depth,
+/// but a command asked for one says so).
+bool holds_bit_depth(DisplayFormat format, int bits);
+/// For messages: "8 bits", "8 or 16 bits", "floats (RGBE)".
+const char* bit_depths_text(DisplayFormat format);
 
 /// Pixels to encode: interleaved R, G, B (and A) floats, display-encoded in [0, 1] (values
 /// beyond are clamped, NaN is 0) or, for HDR, scene-linear.

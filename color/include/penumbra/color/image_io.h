@@ -89,10 +89,6 @@ inline uint8_t quantise_to_8bit(float v) {
   return uint8_t(v * 255.0f + 0.5f);
 }
 
-/// The image's R, G, B (and A when `keep_alpha` and it has one, else opaque) quantised as they
-/// are to 8-bit RGBA (quantise_to_8bit).
-std::vector<uint8_t> to_rgba8(const Image& image, bool keep_alpha);
-
 /// Writes 8-bit RGBA pixels (width*height*4 bytes) as an RGBA PNG, or an RGB one without
 /// metadata.alpha. Throws Error.
 void write_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgba,
