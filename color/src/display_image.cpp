@@ -193,7 +193,8 @@ uint8_t quantise_8bit(float value, uint64_t pixel, int channel, bool dither) {
   const uint64_t h = mix64(pixel * 4 + uint64_t(channel) + 0x9e3779b97f4a7c15ull);
   const float u = float(h >> 40) * (1.0f / 16777216.0f),
               v = float(h & 0xffffff) * (1.0f / 16777216.0f);
-  return uint8_t(std::clamp(value * 255.0f + 0.5f + u + v - 1.0f, 0.0f, 255.0f));
+  const float step = value * 255.0f + 0.5f;
+  return uint8_t(std::clamp(step + (u + v - 1.0f), 0.0f, 255.0f));
 }
 
 uint16_t quantise_16bit(float value) {
