@@ -19,6 +19,13 @@ option(BUILD_SHARED_LIBS "Build the stage libraries as shared libraries" OFF)
 option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PENUMBRA_WERROR "Treat warnings as errors" OFF)
 option(PENUMBRA_FUZZ "Build the libFuzzer targets (clang; implies ASan+UBSan)" OFF)
+# Off under sanitizers: a Python interpreter does not load an instrumented extension.
+if(PENUMBRA_SANITIZE OR PENUMBRA_FUZZ)
+  set(python_default OFF)
+else()
+  set(python_default ON)
+endif()
+option(PENUMBRA_PYTHON "Build the Python module (pybind11)" ${python_default})
 
 add_compile_options(-Wall -Wextra)
 if(PENUMBRA_WERROR)
@@ -61,6 +68,16 @@ pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO>=2.1)
 # TIFF, JPEG, Radiance HDR and 16-bit PNG display images. By pkg-config: Debian's CMake config
 # of OpenImageIO names its command-line tools, which live in another package (openimageio-tools).
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
+if(PENUMBRA_PYTHON)
+  # The system interpreter, whose NumPy is Debian's (python3-numpy): a pyenv or virtualenv
+  # python3 earlier on PATH may have none. -DPython_EXECUTABLE=... chooses another.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 CONFIG REQUIRED)  # finds Python (Interpreter, Development.Module)
+  message(STATUS "Penumbra: Python module for ${Python_EXECUTABLE} (${Python_VERSION})")
+endif()
 
 include(GNUInstallDirs)
 # The installed program finds its shared libraries beside it, wherever the prefix is moved.
@@ -72,6 +89,9 @@ configure_file(lib/include/penumbra/version.h.in
 add_subdirectory(lib)
 add_subdirectory(color)
 add_subdirectory(app)
+if(PENUMBRA_PYTHON)
+  add_subdirectory(python)
+endif()
 add_subdirectory(bench)
 add_subdirectory(cmake)
 

@@ -6,7 +6,6 @@
 
 #include <tbb/parallel_invoke.h>
 #include <boost/program_options.hpp>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +27,7 @@
 #include "penumbra/output_pattern.h"
 #include "penumbra/output_set.h"
 #include "penumbra/penumbra.h"
+#include "penumbra/render_report.h"
 #include "penumbra/stopwatch.h"
 #include "progress.h"
 #include "signals.h"
@@ -71,110 +71,11 @@ struct RenderOptions {
   std::map<std::string, ParameterOption> parameters;
 };
 
-nlohmann::json parameter_json(const ParameterValue& v) {
-  return std::visit([](const auto& x) { return nlohmann::json(x); }, v);
-}
-
 // Where the output time went: the display transform, and encoding and writing each file.
 struct OutputTimes {
   double transform = 0, exr = 0, png = 0;  // each part's own time
   double wall = 0;                         // all of them, side by side
 };
-
-nlohmann::json stats_json(const RenderStats& s, double load, const LoadTimes& load_parts,
-                          const OutputTimes& output, const std::string& scene,
-                          const std::vector<RankStats>& ranks) {
-  nlohmann::json j = {
-      {"scene", scene},
-      {"integrator", s.integrator},
-      {"width", s.width},
-      {"height", s.height},
-      {"seed", s.seed},
-      {"reflection_depth", s.reflection_depth},
-      {"threads", s.threads},
-      {"triangles", s.triangles},
-      {"bvh_quality", s.bvh_quality},
-      {"visibility_tests", s.visibility_tests},
-      {"visibility_tests_per_pixel", double(s.visibility_tests) / (double(s.width) * s.height)},
-      {"camera_rays", s.camera_rays},
-      {"reflection_rays", s.reflection_rays},
-      {"pixel_samples", s.pixel_samples},
-      {"supersampled_pixels", s.supersampled_pixels},
-      {"extra_shaded_points", s.extra_shaded_points},
-      {"seconds",
-       {{"load", load},
-        {"load_parts",
-         {{"parse", load_parts.parse},
-          {"checks", load_parts.checks},
-          {"transfer", load_parts.transfer},
-          {"prepare", load_parts.prepare}}},
-        {"build", s.build_seconds},
-        {"render", s.render_seconds},
-        {"output", output.wall},
-        {"output_parts",
-         {{"display_transform", output.transform}, {"exr", output.exr}, {"png", output.png}}}}},
-      {"thread_seconds",
-       {{"tracing", s.trace_thread_seconds},
-        {"shadow_rays", s.shadow_thread_seconds},
-        {"estimating", s.estimate_thread_seconds},
-        {"shafts", double(s.counter("shaft_nanoseconds")) * 1e-9}}},
-      {"ns_per_visibility_test", s.ns_per_visibility_test()},
-      {"warnings", s.warnings}};
-  // Occlusion queries by width, and how full they went out.
-  nlohmann::json& widths = j["occlusion_queries"] = nlohmann::json::array();
-  for (const QueryWidthStats& w : s.query_widths)
-    widths.push_back({{"width", w.width},
-                      {"queries", w.queries},
-                      {"active_lanes", w.active_lanes},
-                      {"lane_occupancy", w.occupancy()}});
-  // A distributed render's ranks: what each did, waited and sent.
-  if (!ranks.empty()) {
-    nlohmann::json& list = j["ranks"] = nlohmann::json::array();
-    for (const RankStats& r : ranks)
-      list.push_back({{"rank", r.rank},
-                      {"tiles", r.tiles},
-                      {"busy_seconds", r.busy_seconds},
-                      {"waiting_seconds", r.waiting_seconds},
-                      {"starting_seconds", r.starting_seconds},
-                      {"bytes_sent", r.bytes_sent},
-                      {"messages_sent", r.messages_sent}});
-  }
-  // The quality pilot: the goal, what it chose, its trials.
-  if (s.pilot) {
-    const QualityPilotStats& p = *s.pilot;
-    nlohmann::json trials = nlohmann::json::array();
-    for (const QualityPilotStats::Trial& t : p.trials) {
-      nlohmann::json trial = {{p.parameter, t.value}, {"tests_per_pixel", t.tests_per_pixel}};
-      if (t.error >= 0) trial["error"] = t.error;
-      trials.push_back(trial);
-    }
-    j["pilot"] = {
-        {"goal", p.goal},
-        {"goal_value", p.goal_value},
-        {"parameter", p.parameter},
-        {"value", p.value},
-        {"predicted", p.predicted},
-        {"tiles", p.tiles},
-        {"pixels", p.pixels},
-        {"visibility_tests", p.visibility_tests},
-        {"visibility_tests_per_pixel", double(p.visibility_tests) / (double(s.width) * s.height)},
-        {"seconds", p.seconds},
-        {"trials", trials}};
-    if (!p.waves.empty()) {
-      nlohmann::json& waves = j["pilot"]["waves"] = nlohmann::json::array();
-      for (const QualityPilotStats::Wave& w : p.waves)
-        waves.push_back({{p.parameter, w.value},
-                         {"pixels", w.pixels},
-                         {"visibility_tests", w.visibility_tests},
-                         {"tests_per_pixel", double(w.visibility_tests) / double(w.pixels)}});
-    }
-  }
-  // The integrator's parameters and counters, under its name.
-  nlohmann::json& own = j[s.integrator] = nlohmann::json::object();
-  for (const auto& [key, value] : s.parameters) own[key] = parameter_json(value);
-  for (const auto& [name, value] : s.counters) own[name] = value;
-  return j;
-}
 
 // The format of the display image (--png, or -o OUT.png): by its extension, checked when the
 // options were read; a PNG on standard output.
@@ -852,11 +753,16 @@ void render_input(const RenderOptions& o, const po::variables_map& vm, RenderPar
     const OutputTimes output_times =
         write_images(of, result.image, result.stats.integrator, display, outputs);
     if (!of.stats_path.empty()) {
-      const std::string text =
-          stats_json(result.stats, load_seconds, scene.load_times, output_times, o.input, ranks)
-              .dump(2) +
-          "\n";
-      outputs.write(of.stats_path, text);
+      RunReport run;
+      run.scene = o.input;
+      run.load_seconds = load_seconds;
+      run.load_parts = scene.load_times;
+      run.output_seconds = output_times.wall;
+      run.display_transform_seconds = output_times.transform;
+      run.exr_seconds = output_times.exr;
+      run.display_image_seconds = output_times.png;
+      run.ranks = ranks;
+      outputs.write(of.stats_path, render_stats_json(result.stats, run));
     }
     outputs.commit();
     // "wrote" goes to stdout, unless stdout is one of the outputs; --quiet drops it.

@@ -14,7 +14,8 @@ target_compile_definitions(penumbra_color PRIVATE
   PENUMBRA_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   PENUMBRA_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/penumbra"
   PENUMBRA_BUILD_MODULE_DIR="${CMAKE_CURRENT_BINARY_DIR}"
-  PENUMBRA_INSTALL_MODULE_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/penumbra")
+  PENUMBRA_INSTALL_MODULE_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/penumbra"
+  PENUMBRA_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 
 # OpenImageIO in a module of its own, loaded when a TIFF, JPEG, HDR or 16-bit PNG is written
 # (src/oiio_module.h: linked in, its dependencies took 0.5 s from every command's start).

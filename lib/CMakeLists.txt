@@ -82,10 +82,12 @@ add_library(penumbra_render
   src/integrator/monte_carlo.cpp
   src/render/renderer.cpp
   src/render/budget_waves.cpp
+  src/render/render_report.cpp
   src/render/quality_pilot.cpp
   src/render/tile_renderer.cpp
   src/render/supersampled_reference.cpp)
-target_link_libraries(penumbra_render PUBLIC penumbra_scene PRIVATE penumbra_backend TBB::tbb hwy::hwy)
+target_link_libraries(penumbra_render PUBLIC penumbra_scene PRIVATE penumbra_backend TBB::tbb hwy::hwy
+  nlohmann_json::nlohmann_json)
 # Highway's per-target recompilation includes shaft_kernel.cpp by its path under src/.
 target_include_directories(penumbra_render PRIVATE src)
 

@@ -90,6 +90,14 @@ add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.
                                 $<TARGET_FILE:penumbra_app> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(full_disk PROPERTIES ENVIRONMENT "OCIO=" SKIP_RETURN_CODE 77)
 
+# The Python module (tests/python/), with the interpreter it was built for, from the build tree.
+if(PENUMBRA_PYTHON)
+  add_test(NAME python COMMAND ${Python_EXECUTABLE} -m unittest discover -v
+                               -s ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "OCIO=;PYTHONPATH=${PROJECT_BINARY_DIR}/python;PENUMBRA_CLI=$<TARGET_FILE:penumbra_app>;PENUMBRA_DATA=${PROJECT_SOURCE_DIR}/data")
+endif()
+
 # The benchmark suite's quick mode on one scene (metrics sane, table and pictures produced).
 add_test(NAME bench_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_quick_test.sh
                                  $<TARGET_FILE:penumbra_bench> $<TARGET_FILE:penumbra_app> ${PROJECT_SOURCE_DIR})
@@ -101,6 +109,7 @@ set_tests_properties(bench_quick PROPERTIES ENVIRONMENT "OCIO=")
 if(NOT PENUMBRA_SANITIZE)
   add_test(NAME installed_package
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
-                   ${PROJECT_SOURCE_DIR})
+                   ${PROJECT_SOURCE_DIR} "$<$<BOOL:${PENUMBRA_PYTHON}>:${Python_EXECUTABLE}>"
+                   "${PENUMBRA_PYTHON_DIR}")
   set_tests_properties(installed_package PROPERTIES ENVIRONMENT "OCIO=" TIMEOUT 600)
 endif()

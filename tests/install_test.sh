@@ -2,10 +2,14 @@
 # The installed package works for its users: install the build into a temporary prefix, build
 # examples/embed against it with find_package(Penumbra) and run it, and build a tiny program
 # with pkg-config.
-# usage: install_test.sh BUILD_DIR SOURCE_DIR
+# With PYTHON (the interpreter the module was built for), the Python package imports from the
+# prefix and renders the installed default scene, with the build tree moved out of its way.
+# usage: install_test.sh BUILD_DIR SOURCE_DIR [PYTHON PYTHON_DIR]
 set -euo pipefail
 build=$1
 src=$2
+python=${3:-}
+python_dir=${4:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 prefix=$work/prefix
@@ -53,4 +57,24 @@ static=--static
 # shellcheck disable=SC2046
 c++ -O1 "$work/tiny.cpp" -o "$work/tiny" $(pkg-config --cflags --libs $static penumbra) -Wl,-rpath,"$prefix/lib"
 "$work/tiny"
+# The Python package from the prefix: the helper program, the OpenImageIO module and the
+# bundled config found relative to it (the paths compiled in name another prefix).
+if [ -n "$python" ]; then
+  mv "$prefix" "$work/moved"
+  prefix=$work/moved
+  (cd "$work" && env -u PENUMBRA_MESH_READER -u PENUMBRA_DATA_DIR -u PENUMBRA_MODULE_DIR \
+     PYTHONPATH="$prefix/$python_dir" "$python" - "$prefix" <<'PY'
+import os, sys
+import penumbra
+prefix = sys.argv[1]
+assert penumbra.__file__.startswith(prefix), penumbra.__file__
+r = penumbra.render(penumbra.load_scene(prefix + "/share/penumbra/scenes/default.json"), width=80)
+print(r.image.shape, r.stats["visibility_tests"])
+assert r.image.shape == (60, 80, 7) and r.stats["visibility_tests"] > 0
+assert os.environ["PENUMBRA_MESH_READER"].startswith(prefix), os.environ["PENUMBRA_MESH_READER"]
+penumbra.color.write_image("x.tif", penumbra.color.transform(r), bit_depth=16)
+assert penumbra.color.read_image("x.tif").shape == (60, 80, 3)
+PY
+  ) || { echo "FAIL: the installed Python package"; exit 1; }
+fi
 echo "installed package OK"

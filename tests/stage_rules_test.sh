@@ -12,7 +12,7 @@ cd "$root" || exit 1
 rules=(
   "OpenMesh/|lib/src/geometry/"
   "tiny_gltf|lib/src/geometry/gltf_reader.cpp"
-  "nlohmann/|lib/src/scene/ app/"
+  "nlohmann/|lib/src/scene/ lib/src/render/render_report.cpp app/"
   "embree3/|lib/src/backend/"
   "hwy/|lib/src/integrator/shaft_kernel.cpp"
   "OpenColorIO/|color/src/"

@@ -12,19 +12,12 @@
 #include <vector>
 
 #include "penumbra/render.h"
+#include "penumbra/render_report.h"
 
 namespace penumbra::app {
 
 /// What a rank did in a distributed render (rank 0's statistics list them all).
-struct RankStats {
-  int rank = 0;
-  size_t tiles = 0;
-  double busy_seconds = 0;      ///< its tiles' phase (wall clock, after its build)
-  double waiting_seconds = 0;   ///< asking rank 0 for tiles (in its tiles' phase)
-  double starting_seconds = 0;  ///< waiting, after its build, for the others to finish theirs
-  uint64_t bytes_sent = 0;      ///< to rank 0: requests and pixels (rank 0: replies)
-  uint64_t messages_sent = 0;
-};
+using RankStats = RankReport;
 
 /// This process's place among the ranks: one when not run by mpirun (or built without MPI).
 class World {

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 
@@ -77,8 +78,21 @@ const OiioModule& oiio_module() {
   static const OiioModule module = [] {
     OiioModule m;
     std::string tried;
-    for (const char* dir : {PENUMBRA_INSTALL_MODULE_DIR, PENUMBRA_BUILD_MODULE_DIR}) {
-      const std::string path = std::string(dir) + "/libpenumbra_oiio.so";
+    // $PENUMBRA_MODULE_DIR (the Python package of a moved prefix sets it), then the install
+    // prefix's library folder as seen from this code's file (bin/ or lib/), then the prefix
+    // configured, then the build tree.
+    std::vector<std::string> dirs;
+    if (const char* env = std::getenv("PENUMBRA_MODULE_DIR"); env && *env) dirs.push_back(env);
+    Dl_info info{};
+    if (::dladdr(reinterpret_cast<void*>(&oiio_module), &info) && info.dli_fname) {
+      const std::filesystem::path here = std::filesystem::path(info.dli_fname).parent_path();
+      dirs.push_back((here / "penumbra").string());
+      dirs.push_back((here / "../" PENUMBRA_INSTALL_LIBDIR "/penumbra").string());
+    }
+    dirs.push_back(PENUMBRA_INSTALL_MODULE_DIR);
+    dirs.push_back(PENUMBRA_BUILD_MODULE_DIR);
+    for (const std::string& dir : dirs) {
+      const std::string path = dir + "/libpenumbra_oiio.so";
       if (!std::filesystem::exists(path)) {
         tried += (tried.empty() ? "" : ", ") + path;
         continue;

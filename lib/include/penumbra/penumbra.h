@@ -16,6 +16,7 @@
 #include "penumbra/metrics.h"
 #include "penumbra/plugin.h"
 #include "penumbra/render.h"
+#include "penumbra/render_report.h"
 #include "penumbra/scene.h"
 #include "penumbra/scene_loader.h"
 #include "penumbra/version.h"

@@ -80,6 +80,10 @@ struct Scene {
   SceneMesh& add_mesh(TriangleMesh mesh, uint32_t material = 0, const std::string& name = "mesh");
   /// Adds a light. Throws InputError for a degenerate or non-emitting light.
   void add_light(const Light& light);
+  /// Checks a scene edited in place (its fields set directly, as the Python module does) as
+  /// add_material, add_mesh and add_light check what they add, and that every mesh has one
+  /// normal per vertex. Throws InputError naming the mesh, material or light.
+  void check() const;
 };
 
 }  // namespace penumbra

@@ -22,19 +22,21 @@ bool in_unit(Vec3 c) {
   return is_finite(c) && c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x <= 1 && c.y <= 1 && c.z <= 1;
 }
 
-}  // namespace
-
-uint32_t Scene::add_material(const Material& material) {
+void check_material(const Material& material) {
   if (!in_unit(material.albedo) || !in_unit(material.mirror) ||
       max_component(material.albedo + material.mirror) > 1)
     throw InputError("material '" + material.name +
                      "': albedo and mirror must be in [0, 1] and sum to at most 1");
-  materials.push_back(material);
-  return uint32_t(materials.size() - 1);
 }
 
-SceneMesh& Scene::add_mesh(TriangleMesh mesh, uint32_t material, const std::string& name) {
-  if (material >= materials.size())
+void check_light(const Light& light) {
+  if (std::string defect = light_defect(light); !defect.empty())
+    throw InputError(std::string(light_type_name(light)) + " light: " + defect);
+}
+
+void check_scene_mesh(const TriangleMesh& mesh, uint32_t material, size_t materials,
+                      const std::string& name) {
+  if (material >= materials)
     throw InputError(name, "", "material index " + std::to_string(material) + " out of range");
   if (mesh.triangles.empty()) throw InputError(name, "", "mesh has no triangles");
   for (size_t i = 0; i < mesh.positions.size(); ++i)
@@ -46,20 +48,62 @@ SceneMesh& Scene::add_mesh(TriangleMesh mesh, uint32_t material, const std::stri
       if (v >= mesh.positions.size())
         throw InputError(name, "triangle " + std::to_string(t),
                          "index " + std::to_string(v) + " out of range");
-  if (mesh.normals.size() != mesh.positions.size()) mesh.normals = compute_vertex_normals(mesh);
-  if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size())
-    throw InputError(name, "", "vertex colours do not match the vertices one to one");
+  const auto one_to_one = [&](size_t count, const char* what) {
+    if (count != 0 && count != mesh.positions.size())
+      throw InputError(name, "",
+                       std::string(what) + " do not match the vertices one to one (" +
+                           std::to_string(count) + " for " + std::to_string(mesh.positions.size()) +
+                           " vertices)");
+  };
+  one_to_one(mesh.colors.size(), "vertex colours");
+  one_to_one(mesh.texcoords.size(), "texture coordinates");
   for (size_t i = 0; i < mesh.colors.size(); ++i)
     if (!in_unit(mesh.colors[i]))
       throw InputError(name, "vertex " + std::to_string(i), "colour outside [0, 1]");
+  if (!mesh.triangle_materials.empty()) {
+    if (mesh.triangle_materials.size() != mesh.triangles.size())
+      throw InputError(name, "", "the triangles' materials do not match the triangles one to one");
+    for (size_t t = 0; t < mesh.triangle_materials.size(); ++t)
+      if (mesh.triangle_materials[t] >= mesh.materials.size())
+        throw InputError(
+            name, "triangle " + std::to_string(t),
+            "material " + std::to_string(mesh.triangle_materials[t]) + " out of range");
+  }
+}
+
+}  // namespace
+
+uint32_t Scene::add_material(const Material& material) {
+  check_material(material);
+  materials.push_back(material);
+  return uint32_t(materials.size() - 1);
+}
+
+SceneMesh& Scene::add_mesh(TriangleMesh mesh, uint32_t material, const std::string& name) {
+  check_scene_mesh(mesh, material, materials.size(), name);
+  if (mesh.normals.size() != mesh.positions.size()) mesh.normals = compute_vertex_normals(mesh);
   meshes.push_back({name, std::move(mesh), material});
   return meshes.back();
 }
 
 void Scene::add_light(const Light& light) {
-  if (std::string defect = light_defect(light); !defect.empty())
-    throw InputError(std::string(light_type_name(light)) + " light: " + defect);
+  check_light(light);
   lights.push_back(light);
+}
+
+void Scene::check() const {
+  if (materials.empty()) throw InputError("the scene has no material");
+  for (const Material& m : materials) check_material(m);
+  for (const SceneMesh& m : meshes) {
+    check_scene_mesh(m.mesh, m.material, materials.size(), m.name);
+    if (m.mesh.normals.size() != m.mesh.positions.size())
+      throw InputError(m.name, "",
+                       "normals do not match the vertices one to one (" +
+                           std::to_string(m.mesh.normals.size()) + " for " +
+                           std::to_string(m.mesh.positions.size()) +
+                           " vertices; empty them to have them computed)");
+  }
+  for (const Light& l : lights) check_light(l);
 }
 
 }  // namespace penumbra
