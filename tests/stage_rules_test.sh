@@ -23,8 +23,9 @@ rules=(
   "mpi.h|app/distributed/"
   "boost/|app/"
   "tbb/|lib/src/render/ color/src/ app/"
+  "pybind11/|python/src/"
 )
-sources=$(find lib app color -name '*.cpp' -o -name '*.h' | sort)
+sources=$(find lib app color python -name '*.cpp' -o -name '*.h' | sort)
 for rule in "${rules[@]}"; do
   prefix=${rule%%|*} allowed=${rule#*|}
   for file in $(grep -l "#include <$prefix" $sources); do
@@ -42,9 +43,9 @@ for file in $(find lib/include color/include -name '*.h'); do
     grep -q "#include <$prefix" "$file" && { echo "FAIL: public header $file includes <$prefix...>"; failures=$((failures + 1)); }
   done
 done
-# The app uses the public API only.
-if grep -n '#include "\(\.\./\)*lib/src\|#include "\.\./\(lib\|color\)' $(find app -name '*.cpp' -o -name '*.h'); then
-  echo "FAIL: the app includes private headers (above)"; failures=$((failures + 1))
+# The app and the Python module use the public API only.
+if grep -n '#include "\(\.\./\)*lib/src\|#include "\.\./\(lib\|color\)' $(find app python -name '*.cpp' -o -name '*.h'); then
+  echo "FAIL: the app or the Python module includes private headers (above)"; failures=$((failures + 1))
 fi
 [ $failures -eq 0 ] && echo "stage rules: all hold" || echo "$failures failure(s)"
 [ $failures -eq 0 ]
