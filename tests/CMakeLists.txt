@@ -96,6 +96,10 @@ if(PENUMBRA_PYTHON)
                                -s ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python PROPERTIES TIMEOUT 600 ENVIRONMENT
     "OCIO=;PYTHONPATH=${PROJECT_BINARY_DIR}/python;PENUMBRA_CLI=$<TARGET_FILE:penumbra_app>;PENUMBRA_DATA=${PROJECT_SOURCE_DIR}/data")
+  # The example script runs as the README says, small.
+  add_test(NAME python_example COMMAND bash -c
+    "out=$(mktemp -d) && ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/render_mesh.py ${PROJECT_SOURCE_DIR}/data/meshes/bunny.obj $out/bunny --width 96 && test -s $out/bunny.exr && test -s $out/bunny.png; status=$?; rm -rf $out; exit $status")
+  set_tests_properties(python_example PROPERTIES ENVIRONMENT "OCIO=;PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endif()
 
 # The benchmark suite's quick mode on one scene (metrics sane, table and pictures produced).
