@@ -117,16 +117,22 @@ struct Packet {
 
 class AdaptiveEstimator final : public DirectLightEstimator {
  public:
+  static constexpr int kMinorInitialPatches = 4, kMinorMaxDepth = 2;
+
   AdaptiveEstimator(const Scene& scene, const backend::RayQueries& rays, const AdaptiveParams& p,
                     const lights::Environment* sky, EstimatorCache* cache)
       : rays_(rays), params_(p), sky_(sky) {
     for (const Light& l : scene.lights) lights_.push_back(lights::make_light_model(l));
     selector_ = std::make_unique<LightSelector>(lights_, params_);
-    // Minor lights: one initial patch, one split, no thin-occluder guard.
+    // Minor lights: four initial patches, two splits, no thin-occluder guard. One patch and one
+    // split left a minor light's penumbra (up to tail_share of a point's light) in blotches that
+    // HDR-FLIP weighed at 2.2-3.7x brute-100's on every many-light scene (grid-4, grid-16, the
+    // corridor, the office); four and two bring them to 0.65-1.8x for 1.0-1.3x the time
+    // (docs/BENCHMARKS.md, "Minor lights").
     coarse_ = params_;
-    coarse_.initial_patches = 1;
+    coarse_.initial_patches = kMinorInitialPatches;
     coarse_.illumination_threshold = 0;
-    coarse_.max_depth = 1;
+    coarse_.max_depth = kMinorMaxDepth;
     coarse_.noise_extra_depth = 0;
     coarse_.complex_samples = 0;
     coarse_.split_tolerance = 0;
@@ -1307,10 +1313,10 @@ const Integrator& adaptive_integrator() {
         // Decided once per render from the scene and the image, never per tile or rank.
         if (p.shaft_effort == 0) p.shaft_effort = AdaptiveParams::shaft_effort_for(c.budget);
         if (p.shaft_culling == ShaftCulling::automatic)
-          p.shaft_culling = AdaptiveParams::shafts_pay(c.scene.triangle_count(), c.pixels,
-                                                       c.scene.lights.size())
-                                ? ShaftCulling::on
-                                : ShaftCulling::off;
+          p.shaft_culling =
+              AdaptiveParams::shafts_pay(c.scene.triangle_count(), c.pixels, c.scene.lights.size())
+                  ? ShaftCulling::on
+                  : ShaftCulling::off;
         return std::make_unique<AdaptiveEstimator>(c.scene, c.rays, p, c.sky, c.cache);
       },
       // Tolerance mode's share of the light; the default's (max_depth 4 below 9 patches) is

@@ -9,7 +9,7 @@
 //  - ranked by their share of the point's unoccluded total, the leading lights are "major" until
 //    the rest hold at most `tail_share` of it; the integrator solves the major ones with its own
 //    method (adaptive subdivision, or brute force);
-//  - the minor lights are solved one by one at the integrator's coarsest setting (default), and
+//  - the minor lights are solved one by one at the integrator's coarse setting (default), and
 //    each cluster through a representative: its exact unoccluded light, interpolated over the
 //    block, times the visible share of its light nearest the cluster's power-weighted centre.
 //  - Or, asked for (stochastic_minor, stochastic_clusters), they form an unbiased tail estimated
@@ -37,7 +37,7 @@ struct LightSelectionParams {
   /// The largest combined share of a point's unoccluded light left to the minor lights.
   double tail_share = 0.1;
   /// How the minor lights are solved: one by one at the integrator's coarsest setting
-  /// (deterministic: the adaptive integrator's single patch and one split, brute force's
+  /// (deterministic: the adaptive integrator's four patches and two splits, brute force's
   /// samples / 8), or in the stochastic tail with the clusters.
   bool stochastic_minor = false;
   /// How the clusters of the light tree are solved: as their representative (the cluster's exact
