@@ -25,7 +25,7 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEFAULT_SCENES = ["dragon-rect", "bunny-teapot-linear", "armadillo-mixed-mirror", "grille-rect",
                   "pebbles-small-light", "teapot-two-rects", "dragon-small-two-lights",
-                  "cube-large-light", "bunny-ground", "teapot-tube"]
+                  "cube-large-light", "bunny-ground", "teapot-tube", "bunny-teapot-three-lights"]
 
 
 def scene_path(name):
