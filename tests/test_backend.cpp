@@ -6,6 +6,7 @@
 #include <random>
 
 #include "backend/ray_queries.h"
+#include "penumbra/mesh_io.h"
 #include "square_scene.h"
 
 using namespace penumbra;
@@ -105,4 +106,47 @@ TEST_CASE("a blend of vertex normals that cannot shade its triangle gives way to
   auto tilted = smooth.intersect(Ray{{0.9f, 0, 0.9f}, {0, 1, 0}, 0, INFINITY}, c);
   REQUIRE(tilted);
   CHECK(tilted->shading_normal.x > 0.05f);
+}
+
+TEST_CASE("closest hits in packets are the single rays' hits, to the bit", "[backend]") {
+  // The bunny, hit, grazed and missed by rays from around it; counts of 1 to 40 rays (packets
+  // of 16, a part-filled one, several).
+  Scene s;
+  s.add_mesh(read_mesh(std::string(PENUMBRA_TEST_DATA_DIR) + "/meshes/bunny.obj"));
+  const Bounds3 b = s.bounds();
+  const Vec3 c = (b.lo + b.hi) * 0.5f;
+  const float r = length(b.hi - b.lo);
+  RayQueries rays(s);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> U(-1, 1);
+  int hits = 0, misses = 0;
+  for (int count : {1, 5, 16, 17, 40}) {
+    std::vector<Ray> batch;
+    for (int i = 0; i < count; ++i) {
+      const Vec3 from = c + normalize(Vec3{U(rng), U(rng), U(rng)}) * r;
+      const Vec3 to = c + Vec3{U(rng), U(rng), U(rng)} * (0.15f * r);
+      batch.push_back(Ray{from, normalize(to - from), 0, i % 7 == 3 ? 0.5f * r : INFINITY});
+    }
+    std::vector<std::optional<SurfaceHit>> packed(static_cast<size_t>(count));
+    QueryCounters counters;
+    rays.intersect(batch.data(), count, packed.data(), counters);
+    CHECK(counters.closest_hit_queries == uint64_t(count));
+    for (int i = 0; i < count; ++i) {
+      QueryCounters single;
+      const std::optional<SurfaceHit> one = rays.intersect(batch[size_t(i)], single);
+      REQUIRE(bool(one) == bool(packed[size_t(i)]));
+      if (!one) {
+        ++misses;
+        continue;
+      }
+      ++hits;
+      const SurfaceHit& p = *packed[size_t(i)];
+      CHECK(p.t == one->t);
+      CHECK(p.position == one->position);
+      CHECK(p.shading_normal == one->shading_normal);
+      CHECK(p.mesh == one->mesh);
+    }
+  }
+  CHECK(hits > 30);
+  CHECK(misses > 3);
 }

@@ -151,32 +151,14 @@ RayQueries::RayQueries(const Scene& scene, BvhQuality quality) : impl_(std::make
 
 RayQueries::~RayQueries() = default;
 
-std::optional<SurfaceHit> RayQueries::intersect(const Ray& ray, QueryCounters& counters) const {
-  ++counters.closest_hit_queries;
-  const uint64_t c0 = __rdtsc();
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRayHit rh;
-  rh.ray.org_x = ray.origin.x, rh.ray.org_y = ray.origin.y, rh.ray.org_z = ray.origin.z;
-  rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y, rh.ray.dir_z = ray.direction.z;
-  rh.ray.tnear = ray.tnear;
-  rh.ray.tfar = ray.tfar;
-  rh.ray.time = 0;
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->scene, &context, &rh);
-  counters.intersect_cycles += __rdtsc() - c0;
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-
-  const Impl::MeshData& md = impl_->meshes[rh.hit.geomID];
-  const auto& tri = md.mesh->triangles[rh.hit.primID];
-  const float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
+// The hit's surface from Embree's answer: triangle `prim` of mesh `geom` at barycentrics (u, v).
+SurfaceHit RayQueries::surface_hit(uint32_t geom, uint32_t prim, float u, float v, float t) const {
+  const Impl::MeshData& md = impl_->meshes[geom];
+  const auto& tri = md.mesh->triangles[prim];
+  const float w = 1 - u - v;
   const auto& P = md.mesh->positions;
   SurfaceHit hit;
-  hit.t = rh.ray.tfar;
+  hit.t = t;
   // The barycentric position lies on the triangle; origin + t*dir can be off it by the
   // ray's rounding, which matters for the shadow rays spawned here.
   hit.position = P[tri[0]] * w + P[tri[1]] * u + P[tri[2]] * v;
@@ -213,9 +195,68 @@ std::optional<SurfaceHit> RayQueries::intersect(const Ray& ray, QueryCounters& c
   if (const auto& T = md.mesh->texcoords; !T.empty())
     hit.texcoord = {T[tri[0]].u * w + T[tri[1]].u * u + T[tri[2]].u * v,
                     T[tri[0]].v * w + T[tri[1]].v * u + T[tri[2]].v * v};
-  hit.mesh = rh.hit.geomID;
+  hit.mesh = geom;
   hit.material = md.material;
   return hit;
+}
+
+std::optional<SurfaceHit> RayQueries::intersect(const Ray& ray, QueryCounters& counters) const {
+  ++counters.closest_hit_queries;
+  const uint64_t c0 = __rdtsc();
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  rh.ray.org_x = ray.origin.x, rh.ray.org_y = ray.origin.y, rh.ray.org_z = ray.origin.z;
+  rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y, rh.ray.dir_z = ray.direction.z;
+  rh.ray.tnear = ray.tnear;
+  rh.ray.tfar = ray.tfar;
+  rh.ray.time = 0;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &context, &rh);
+  counters.intersect_cycles += __rdtsc() - c0;
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return surface_hit(rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, rh.ray.tfar);
+}
+
+void RayQueries::intersect(const Ray* rays, int count, std::optional<SurfaceHit>* hits,
+                           QueryCounters& counters) const {
+  for (int start = 0; start < count; start += 16) {
+    const int n = std::min(16, count - start);
+    counters.closest_hit_queries += uint64_t(n);
+    const uint64_t c0 = __rdtsc();
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);  // coherent: a pixel's samples, a row of pixels
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    for (int i = 0; i < 16; ++i) {
+      const Ray& ray = rays[start + std::min(i, n - 1)];
+      valid[i] = i < n ? -1 : 0;
+      rh.ray.org_x[i] = ray.origin.x, rh.ray.org_y[i] = ray.origin.y,
+      rh.ray.org_z[i] = ray.origin.z;
+      rh.ray.dir_x[i] = ray.direction.x, rh.ray.dir_y[i] = ray.direction.y,
+      rh.ray.dir_z[i] = ray.direction.z;
+      rh.ray.tnear[i] = ray.tnear;
+      rh.ray.tfar[i] = ray.tfar;
+      rh.ray.time[i] = 0;
+      rh.ray.mask[i] = 0xFFFFFFFFu;
+      rh.ray.id[i] = unsigned(i);
+      rh.ray.flags[i] = 0;
+      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, impl_->scene, &context, &rh);
+    counters.intersect_cycles += __rdtsc() - c0;
+    for (int i = 0; i < n; ++i)
+      hits[start + i] =
+          rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID
+              ? std::nullopt
+              : std::optional<SurfaceHit>(surface_hit(rh.hit.geomID[i], rh.hit.primID[i],
+                                                      rh.hit.u[i], rh.hit.v[i], rh.ray.tfar[i]));
+  }
 }
 
 bool RayQueries::occluded(const Ray& ray, QueryCounters& counters) const {

@@ -96,6 +96,10 @@ class RayQueries {
   RayQueries& operator=(const RayQueries&) = delete;
 
   std::optional<SurfaceHit> intersect(const Ray& ray, QueryCounters& counters) const;
+  /// The closest hits of `count` rays, traced 16 at a time as a packet (a pixel's camera
+  /// samples, a row of pixels: coherent rays share their traversal).
+  void intersect(const Ray* rays, int count, std::optional<SurfaceHit>* hits,
+                 QueryCounters& counters) const;
   bool occluded(const Ray& ray, QueryCounters& counters) const;
   void occluded(ShadowPacket<4>& packet, QueryCounters& counters) const;
   void occluded(ShadowPacket<8>& packet, QueryCounters& counters) const;
@@ -106,6 +110,7 @@ class RayQueries {
   float origin_offset(Vec3 p) const;
 
  private:
+  SurfaceHit surface_hit(uint32_t geom, uint32_t prim, float u, float v, float t) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

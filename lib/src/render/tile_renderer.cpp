@@ -88,14 +88,31 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
   out.tests.assign(n, 0);
   out.key.assign(n, SurfaceKey{});
 
-  for (size_t i = 0; i < n; ++i) {
-    if (active && !(*active)[i]) continue;
-    if (trace(backend::Ray{settings_.camera.position, direction[i], 0, INFINITY}, points[i],
-              material[i], counters))
-      out.alpha[i] = 1;
-    else
-      out.radiance[i] = escaped(direction[i]);
-    out.key[i].primary = key_hit(points[i]);
+  // Camera rays in packets of 16 (a row of the tile: coherent).
+  std::vector<size_t> traced;
+  traced.reserve(n);
+  for (size_t i = 0; i < n; ++i)
+    if (!active || (*active)[i]) traced.push_back(i);
+  for (size_t start = 0; start < traced.size(); start += 16) {
+    const int count = int(std::min<size_t>(16, traced.size() - start));
+    backend::Ray rays[16];
+    integrator::ShadingPoint hit_points[16];
+    SurfaceMaterial hit_materials[16];
+    bool hit[16];
+    for (int k = 0; k < count; ++k)
+      rays[k] = backend::Ray{settings_.camera.position, direction[traced[start + size_t(k)]], 0,
+                             INFINITY};
+    trace(rays, count, hit_points, hit_materials, hit, counters);
+    for (int k = 0; k < count; ++k) {
+      const size_t i = traced[start + size_t(k)];
+      points[i] = hit_points[k];
+      material[i] = hit_materials[k];
+      if (hit[k])
+        out.alpha[i] = 1;
+      else
+        out.radiance[i] = escaped(direction[i]);
+      out.key[i].primary = key_hit(points[i]);
+    }
   }
 
   for (int bounce = 0;; ++bounce) {
@@ -146,16 +163,28 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
   auto at = [&](int x, int y) -> std::optional<SurfaceKey>& {
     return ring[size_t(y + R) * size_t(rw) + size_t(x + R)];
   };
+  std::vector<Vec3> ring_directions;
+  std::vector<std::pair<int, int>> ring_pixels;
   for (int y = -R; y < h + R; ++y)
     for (int x = -R; x < w + R; ++x) {
       const int px = x0 + x, py = y0 + y;
       if (px < 0 || py < 0 || px >= camera.width || py >= camera.height) continue;
-      std::optional<SurfaceKey>& k = at(x, y);
-      if (x >= 0 && y >= 0 && x < w && y < h)
-        k = centre.key[size_t(y) * size_t(w) + size_t(x)];
-      else
-        k = trace_key(camera.ray_direction(float(px) + 0.5f, float(py) + 0.5f), counters);
+      if (x >= 0 && y >= 0 && x < w && y < h) {
+        at(x, y) = centre.key[size_t(y) * size_t(w) + size_t(x)];
+        continue;
+      }
+      ring_directions.push_back(camera.ray_direction(float(px) + 0.5f, float(py) + 0.5f));
+      ring_pixels.push_back({x, y});
     }
+  {  // the ring's camera rays in packets, along its rows and columns
+    const size_t m = ring_directions.size();
+    std::vector<SurfaceKey> keys(m);
+    std::vector<integrator::ShadingPoint> points(m);
+    std::vector<SurfaceMaterial> materials(m);
+    trace_keys(ring_directions.data(), int(m), counters, keys.data(), points.data(),
+               materials.data());
+    for (size_t k = 0; k < m; ++k) at(ring_pixels[k].first, ring_pixels[k].second) = keys[k];
+  }
 
   // Each edge pixel's samples: where they look, what they hit, and the layer that shades each.
   const int N = settings_.pixel_samples;
@@ -171,6 +200,10 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
     std::vector<Sample> samples;
   };
   std::vector<EdgePixel> edges;
+  std::vector<Vec3> sample_directions;
+  std::vector<SurfaceKey> sample_keys;
+  std::vector<integrator::ShadingPoint> sample_points;
+  std::vector<SurfaceMaterial> sample_materials;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const SurfaceKey& here = *at(x, y);
@@ -186,11 +219,23 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
       EdgePixel e{size_t(y) * size_t(w) + size_t(x), std::vector<Sample>(size_t(N))};
       const uint64_t seed =
           integrator::pixel_seed(settings_.seed, uint32_t(px), uint32_t(py), kPixelSamplePurpose);
+      // The pixel's samples traced together: a packet of coherent rays.
+      sample_directions.resize(size_t(N));
+      sample_keys.resize(size_t(N));
+      sample_points.resize(size_t(N));
+      sample_materials.resize(size_t(N));
+      for (int s = 0; s < N; ++s) {
+        const integrator::Sample2 u = integrator::sobol2(uint32_t(s), seed);
+        sample_directions[size_t(s)] = camera.ray_direction(float(px) + u.u, float(py) + u.v);
+      }
+      trace_keys(sample_directions.data(), N, counters, sample_keys.data(), sample_points.data(),
+                 sample_materials.data());
       for (int s = 0; s < N; ++s) {
         Sample& sample = e.samples[size_t(s)];
-        const integrator::Sample2 u = integrator::sobol2(uint32_t(s), seed);
-        sample.direction = camera.ray_direction(float(px) + u.u, float(py) + u.v);
-        sample.key = trace_key(sample.direction, counters, &sample.point, &sample.material);
+        sample.direction = sample_directions[size_t(s)];
+        sample.key = sample_keys[size_t(s)];
+        sample.point = sample_points[size_t(s)];
+        sample.material = sample_materials[size_t(s)];
         if (same_surface(sample.key, here)) sample.layer = 0;
       }
       edges.push_back(std::move(e));
@@ -271,28 +316,57 @@ Vec3 TileRenderer::unoccluded_light(const integrator::ShadingPoint& p) const {
   return sum;
 }
 
-SurfaceKey TileRenderer::trace_key(Vec3 direction, TileCounters& counters,
-                                   integrator::ShadingPoint* primary,
-                                   SurfaceMaterial* primary_material) const {
-  SurfaceKey key;
-  integrator::ShadingPoint p;
-  SurfaceMaterial material;
-  trace(backend::Ray{settings_.camera.position, direction, 0, INFINITY}, p, material, counters);
-  key.primary = key_hit(p);
-  if (primary) *primary = p, *primary_material = material;
-  Vec3 reflected;
-  if (p.valid && settings_.reflection_depth > 0 && is_mirror(material.index) &&
-      reflect(p, direction, reflected)) {
-    ++counters.reflection_rays;
-    trace(backend::Ray{p.shadow_origin, reflected, 0, INFINITY}, p, material, counters);
-    key.reflected = key_hit(p);
+void TileRenderer::trace_keys(const Vec3* directions, int count, TileCounters& counters,
+                              SurfaceKey* keys, integrator::ShadingPoint* primary,
+                              SurfaceMaterial* primary_material) const {
+  for (int start = 0; start < count; start += 16) {
+    const int n = std::min(16, count - start);
+    backend::Ray rays[16];
+    bool hit[16];
+    for (int i = 0; i < n; ++i)
+      rays[i] = backend::Ray{settings_.camera.position, directions[start + i], 0, INFINITY};
+    trace(rays, n, primary + start, primary_material + start, hit, counters);
+    // The mirrors' reflections, as shade() traces them, in a packet of their own.
+    int reflecting[16], m = 0;
+    for (int i = 0; i < n; ++i) {
+      const integrator::ShadingPoint& p = primary[start + i];
+      keys[start + i] = SurfaceKey{};
+      keys[start + i].primary = key_hit(p);
+      Vec3 reflected;
+      if (p.valid && settings_.reflection_depth > 0 &&
+          is_mirror(primary_material[start + i].index) &&
+          reflect(p, directions[start + i], reflected)) {
+        ++counters.reflection_rays;
+        rays[m] = backend::Ray{p.shadow_origin, reflected, 0, INFINITY};
+        reflecting[m++] = i;
+      }
+    }
+    if (m == 0) continue;
+    integrator::ShadingPoint seen[16];
+    SurfaceMaterial seen_material[16];
+    trace(rays, m, seen, seen_material, hit, counters);
+    for (int j = 0; j < m; ++j) keys[start + reflecting[j]].reflected = key_hit(seen[j]);
   }
-  return key;
 }
 
 bool TileRenderer::trace(const backend::Ray& ray, integrator::ShadingPoint& sp,
                          SurfaceMaterial& material, TileCounters& counters) const {
-  std::optional<backend::SurfaceHit> hit = rays_.intersect(ray, counters.estimator.queries);
+  return take_hit(ray, rays_.intersect(ray, counters.estimator.queries), sp, material);
+}
+
+void TileRenderer::trace(const backend::Ray* rays, int count, integrator::ShadingPoint* sp,
+                         SurfaceMaterial* material, bool* hit, TileCounters& counters) const {
+  std::optional<backend::SurfaceHit> hits[16];
+  for (int start = 0; start < count; start += 16) {
+    const int n = std::min(16, count - start);
+    rays_.intersect(rays + start, n, hits, counters.estimator.queries);
+    for (int i = 0; i < n; ++i)
+      hit[start + i] = take_hit(rays[start + i], hits[i], sp[start + i], material[start + i]);
+  }
+}
+
+bool TileRenderer::take_hit(const backend::Ray& ray, const std::optional<backend::SurfaceHit>& hit,
+                            integrator::ShadingPoint& sp, SurfaceMaterial& material) const {
   sp.valid = bool(hit);
   if (!hit) return false;
   sp.position = hit->position;

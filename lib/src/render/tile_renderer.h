@@ -98,15 +98,20 @@ class TileRenderer {
              TileCounters& counters) const;
   // Supersamples the pixels on edges; replaces their radiance, alpha and tests in `centre`.
   void antialias(int x0, int y0, int w, int h, Layer& centre, TileCounters& counters) const;
-  // The key of a camera ray, tracing exactly what shade() traces for it (no shading); the
-  // camera ray's hit in `primary` when asked.
-  SurfaceKey trace_key(Vec3 direction, TileCounters& counters,
-                       integrator::ShadingPoint* primary = nullptr,
-                       SurfaceMaterial* primary_material = nullptr) const;
+  // The keys of `count` camera rays, tracing exactly what shade() traces for them (no
+  // shading), in packets of 16; the camera rays' hits in `primary`.
+  void trace_keys(const Vec3* directions, int count, TileCounters& counters, SurfaceKey* keys,
+                  integrator::ShadingPoint* primary, SurfaceMaterial* primary_material) const;
   // Every light's and the sky's irradiance at `p` as if nothing stood between (closed forms).
   Vec3 unoccluded_light(const integrator::ShadingPoint& p) const;
   bool trace(const backend::Ray& ray, integrator::ShadingPoint& sp, SurfaceMaterial& material,
              TileCounters& counters) const;
+  // `count` rays traced in packets of 16: hit[i] says whether ray i hit.
+  void trace(const backend::Ray* rays, int count, integrator::ShadingPoint* sp,
+             SurfaceMaterial* material, bool* hit, TileCounters& counters) const;
+  // The shading point and material of a ray's hit (false: it hit nothing).
+  bool take_hit(const backend::Ray& ray, const std::optional<backend::SurfaceHit>& hit,
+                integrator::ShadingPoint& sp, SurfaceMaterial& material) const;
   // The mirror direction at `p` for a ray along `d`, or none when the shading normal bends it
   // below the surface.
   bool reflect(const integrator::ShadingPoint& p, Vec3 d, Vec3& reflected) const;
