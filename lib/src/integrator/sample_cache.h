@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
-#include <deque>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -25,8 +25,8 @@ struct Sample {
 
 // A table of entries found by their exact light position (entries with members s and t), open
 // addressing over a flat array of slots: what the cache below and a block's perimeter table
-// (ring_samples.h) both are. `Storage` keeps the entries (a deque where pointers into them must
-// stay valid while more are added).
+// (ring_samples.h) both are. `Storage` keeps the entries (a StableVector where pointers into them
+// must stay valid while more are added).
 template <class Entry, class Storage = std::vector<Entry>>
 class PositionTable {
  public:
@@ -90,7 +90,27 @@ class PositionTable {
   Storage entries_;
 };
 
-// A deque: queued rays hold pointers to samples' masks while more samples are added.
-using SampleCache = PositionTable<Sample, std::deque<Sample>>;
+// Entries in chunks of fixed size that are kept when cleared: their addresses stay valid while
+// more are added (queued rays hold pointers to samples' masks), and a packet's samples reuse the
+// memory of the packet before (a deque freed and allocated its blocks again at every packet).
+template <class T, size_t kChunk = 256>
+class StableVector {
+ public:
+  void push_back(const T& value) {
+    if (size_ == chunks_.size() * kChunk) chunks_.push_back(std::make_unique<T[]>(kChunk));
+    chunks_[size_ / kChunk][size_ % kChunk] = value;
+    ++size_;
+  }
+  void clear() { size_ = 0; }
+  size_t size() const { return size_; }
+  T& operator[](size_t i) { return chunks_[i / kChunk][i % kChunk]; }
+  const T& operator[](size_t i) const { return chunks_[i / kChunk][i % kChunk]; }
+
+ private:
+  std::vector<std::unique_ptr<T[]>> chunks_;
+  size_t size_ = 0;
+};
+
+using SampleCache = PositionTable<Sample, StableVector<Sample>>;
 
 }  // namespace penumbra::integrator
