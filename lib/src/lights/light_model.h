@@ -51,9 +51,17 @@ class LightModel {
   /// Points whose convex hull holds the whole light (its corners, ends or vertices): what a
   /// shaft from a receiver to the light is built on.
   virtual std::vector<Vec3> hull() const = 0;
-  /// The same light point always has the same parameters (a polygon's centre and seam would
-  /// otherwise be sampled twice).
-  virtual std::array<double, 2> canonical(double s, double t) const { return {s, t}; }
+  /// The same light point always has the same parameters: a light parametrised in polar form
+  /// (s the share of the radius, t the angle: polygons) has one centre for every t and its seam
+  /// at t = 0 and 1, which would otherwise be sampled twice. Not virtual: it is asked for every
+  /// corner of every patch of every packet.
+  std::array<double, 2> canonical(double s, double t) const {
+    if (polar_) {
+      if (s == 0) return {0, 0};
+      if (t == 1) return {s, 0};
+    }
+    return {s, t};
+  }
   /// The unoccluded factor of a patch at (x, n): form factor for areas, the line integral G for
   /// lines. Irradiance = factor * irradiance_scale().
   virtual double factor(Vec3 x, Vec3 n, const ParamRect& p) const = 0;
@@ -85,11 +93,12 @@ class LightModel {
                       LightSample* out) const = 0;
 
  protected:
-  LightModel(Vec3 irradiance_scale, Vec3 emission)
-      : scale_(irradiance_scale), emission_(emission) {}
+  LightModel(Vec3 irradiance_scale, Vec3 emission, bool polar = false)
+      : scale_(irradiance_scale), emission_(emission), polar_(polar) {}
 
  private:
   Vec3 scale_, emission_;
+  bool polar_;
 };
 
 /// The base of a light type's model: implements the batch sampler with the type's own

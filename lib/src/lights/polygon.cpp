@@ -63,7 +63,7 @@ class PolygonModel final : public LightModelOf<PolygonModel> {
  public:
   using LightModel::sample;
   explicit PolygonModel(const PolygonLight& light)
-      : LightModelOf(light.radiance * float(kPi), light.radiance),
+      : LightModelOf(light.radiance * float(kPi), light.radiance, /*polar=*/true),
         light_(light),
         normal_(light.normal()),
         centre_(light.centroid()),
@@ -91,11 +91,6 @@ class PolygonModel final : public LightModelOf<PolygonModel> {
     return centre_ + (boundary(t) - centre_) * float(s);
   }
   std::vector<Vec3> hull() const override { return light_.vertices; }
-  std::array<double, 2> canonical(double s, double t) const override {
-    if (s == 0) return {0, 0};
-    if (t == 1) return {s, 0};
-    return {s, t};
-  }
   double factor(Vec3 x, Vec3 n, const ParamRect& p) const override {
     if (dot(x - centre_, normal_) <= 0) return 0;  // behind the emitting side
     thread_local std::vector<Vec3> poly;
