@@ -54,9 +54,7 @@ class Items(MutableSequence):
         n = len(self)
         i = index + n if index < 0 else index
         if not 0 <= i < n:
-            raise IndexError(f"{self._name} index {index} out of range ({n} {self._name}es)"
-                             if self._name == "mesh" else
-                             f"{self._name} index {index} out of range ({n} {self._name}s)")
+            raise IndexError(f"{self._name} index {index} out of range (the list holds {n})")
         return i
 
     def __len__(self):

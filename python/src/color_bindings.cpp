@@ -125,9 +125,7 @@ void bind_color(py::module_& m) {
         p.input_space = input_space;
         p.output_space = output_space;
         p.inverse = inverse;
-        if (!color::is_valid_exposure(exposure))
-          throw InputError("exposure=" + std::to_string(exposure) + ": out of range [-64, 64]");
-        return transform(image, p);
+        return transform(image, p);  // OutputTransform checks the exposure and the names
       },
       py::arg("image"), py::arg("config"), py::arg("display"), py::arg("view"), py::arg("looks"),
       py::arg("exposure"), py::arg("input_space"), py::arg("output_space"), py::arg("inverse"));

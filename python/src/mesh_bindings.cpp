@@ -34,16 +34,17 @@ std::vector<T> rows_of(const py::object& array, size_t columns, const char* what
 }
 
 std::vector<std::array<uint32_t, 3>> triangles_of(const py::object& array) {
-  // Indices may come as any integer type; negative ones are refused before the cast.
-  if (!array.is_none()) {
-    const auto a = py::array_t<int64_t, py::array::forcecast>::ensure(array);
-    if (!a) throw InputError("indices: not an array of integers");
-    const int64_t* v = a.data();
-    for (py::ssize_t i = 0; i < a.size(); ++i)
-      if (v[i] < 0 || v[i] > int64_t(UINT32_MAX))
-        throw InputError("indices: index " + std::to_string(v[i]) + " out of range");
-  }
-  return rows_of<std::array<uint32_t, 3>, uint32_t>(array, 3, "indices");
+  // Indices may come as any integer type: read as int64, negative and too large ones refused.
+  const auto wide = rows_of<std::array<int64_t, 3>, int64_t>(array, 3, "indices");
+  std::vector<std::array<uint32_t, 3>> out(wide.size());
+  for (size_t t = 0; t < wide.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int64_t v = wide[t][size_t(k)];
+      if (v < 0 || v > int64_t(UINT32_MAX))
+        throw InputError("indices: index " + std::to_string(v) + " out of range");
+      out[t][size_t(k)] = uint32_t(v);
+    }
+  return out;
 }
 
 TriangleMesh make_mesh(const py::object& positions, const py::object& indices,

@@ -84,14 +84,8 @@ RenderParams render_params(const std::string& integrator, const py::dict& keywor
     else
       p.settings.set(key, parameter_value(v, key), "", origin);
   }
-  if (p.pixel_samples < 1 || p.pixel_samples > RenderParams::kMaxPixelSamples)
-    throw InputError("pixel_samples=" + std::to_string(p.pixel_samples) + ": out of range [1, " +
-                     std::to_string(RenderParams::kMaxPixelSamples) + "]");
-  if (p.threads < 0 || p.threads > RenderParams::kMaxThreads)
-    throw InputError("threads=" + std::to_string(p.threads) + ": out of range [0, " +
-                     std::to_string(RenderParams::kMaxThreads) + "]");
-  if (p.tile_size < 1 || p.tile_size > 1024)
-    throw InputError("tile_size=" + std::to_string(p.tile_size) + ": out of range [1, 1024]");
+  // Ranges (pixel samples, threads, tile size, the goal) are render()'s to check: it throws
+  // InputError before any work, as for the command line.
   return p;
 }
 

@@ -5,7 +5,6 @@
 
 #include <pybind11/stl.h>
 
-#include "array_views.h"
 #include "bindings.h"
 #include "mesh_access.h"
 #include "penumbra/error.h"

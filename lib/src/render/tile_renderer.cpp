@@ -1,6 +1,7 @@
 #include "tile_renderer.h"
 
 #include <algorithm>
+#include <cassert>
 #include <optional>
 
 #include "../integrator/sampler.h"
@@ -356,13 +357,10 @@ bool TileRenderer::trace(const backend::Ray& ray, integrator::ShadingPoint& sp,
 
 void TileRenderer::trace(const backend::Ray* rays, int count, integrator::ShadingPoint* sp,
                          SurfaceMaterial* material, bool* hit, TileCounters& counters) const {
+  assert(count <= 16);
   std::optional<backend::SurfaceHit> hits[16];
-  for (int start = 0; start < count; start += 16) {
-    const int n = std::min(16, count - start);
-    rays_.intersect(rays + start, n, hits, counters.estimator.queries);
-    for (int i = 0; i < n; ++i)
-      hit[start + i] = take_hit(rays[start + i], hits[i], sp[start + i], material[start + i]);
-  }
+  rays_.intersect(rays, count, hits, counters.estimator.queries);
+  for (int i = 0; i < count; ++i) hit[i] = take_hit(rays[i], hits[i], sp[i], material[i]);
 }
 
 bool TileRenderer::take_hit(const backend::Ray& ray, const std::optional<backend::SurfaceHit>& hit,

@@ -106,7 +106,7 @@ class TileRenderer {
   Vec3 unoccluded_light(const integrator::ShadingPoint& p) const;
   bool trace(const backend::Ray& ray, integrator::ShadingPoint& sp, SurfaceMaterial& material,
              TileCounters& counters) const;
-  // `count` rays traced in packets of 16: hit[i] says whether ray i hit.
+  // At most 16 rays traced as one packet: hit[i] says whether ray i hit.
   void trace(const backend::Ray* rays, int count, integrator::ShadingPoint* sp,
              SurfaceMaterial* material, bool* hit, TileCounters& counters) const;
   // The shading point and material of a ray's hit (false: it hit nothing).
