@@ -71,15 +71,13 @@ install(TARGETS penumbra_read_mesh RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDI
 add_library(penumbra_backend src/backend/ray_queries.cpp src/backend/occluder_tree.cpp)
 target_link_libraries(penumbra_backend PUBLIC penumbra_scene PRIVATE embree)
 
+# The integrator stage likewise: an estimator is one file of src/integrator/ and its line in the
+# registry (docs/DESIGN.md, "How to add an integrator").
+file(GLOB PENUMBRA_INTEGRATOR_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/integrator/*.cpp)
+
 add_library(penumbra_render
-  src/integrator/adaptive.cpp
-  src/integrator/shaft.cpp
-  src/integrator/shaft_kernel.cpp
-  src/integrator/light_selection.cpp
-  src/integrator/sky.cpp
-  src/integrator/integrators.cpp
-  src/integrator/parameter_table.cpp
-  src/integrator/monte_carlo.cpp
+  ${PENUMBRA_INTEGRATOR_SOURCES}
   src/render/renderer.cpp
   src/render/budget_waves.cpp
   src/render/render_report.cpp

@@ -33,7 +33,7 @@
 #include "../lights/light_model.h"
 #include "adaptive_params.h"
 #include "direct_light_estimator.h"
-#include "light_selection.h"
+#include "light_set_estimator.h"
 #include "penumbra/stopwatch.h"
 #include "ray_batch.h"
 #include "ring_samples.h"
@@ -46,8 +46,6 @@ namespace penumbra::integrator {
 namespace {
 
 constexpr int kMaxLanes = 16;
-// Lights solved together (the workspace holds a result per point and light of a chunk).
-constexpr size_t kLightChunk = 64;
 
 // What the estimator counts, reported by name in the render statistics.
 enum Counter {
@@ -99,7 +97,6 @@ struct LightResult {
   bool preset = false;   // `total` was given by the light selection
   bool proven = false;   // a shaft proved it lit: its rays are not traced (they would all pass)
   bool coarse = false;   // a minor light of the selection: solved at the coarsest setting
-  int32_t rep = -1;      // the representative of a cluster: its index in Selection::rep
 };
 
 struct Patch {
@@ -115,15 +112,13 @@ struct Packet {
   int point[kMaxLanes];  // indices into the grid
 };
 
-class AdaptiveEstimator final : public DirectLightEstimator {
+class AdaptiveEstimator final : public LightEstimator {
  public:
   static constexpr int kMinorInitialPatches = 4, kMinorMaxDepth = 2;
 
-  AdaptiveEstimator(const Scene& scene, const backend::RayQueries& rays, const AdaptiveParams& p,
-                    const lights::Environment* sky, EstimatorCache* cache)
-      : rays_(rays), params_(p), sky_(sky) {
-    for (const Light& l : scene.lights) lights_.push_back(lights::make_light_model(l));
-    selector_ = std::make_unique<LightSelector>(lights_, params_);
+  AdaptiveEstimator(const Scene& scene, const LightModels& lights, const backend::RayQueries& rays,
+                    const AdaptiveParams& p, EstimatorCache* cache)
+      : rays_(rays), params_(p), lights_(lights) {
     // Minor lights: four initial patches, two splits, no thin-occluder guard. One patch and one
     // split left a minor light's penumbra (up to tail_share of a point's light) in blotches that
     // HDR-FLIP weighed at 2.2-3.7x brute-100's on every many-light scene (grid-4, grid-16, the
@@ -144,96 +139,74 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     }
   }
 
-  void estimate(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
-                DirectLight* out) const override {
-    const size_t L = lights_.size();
-    const int points = grid.width * grid.height;
-    for (int i = 0; i < points; ++i) out[i] = DirectLight{};
-    // Many lights: each point solves its major lights here, the selection estimated the rest.
-    thread_local Selection selection;  // reused: its lists keep their capacity
-    const bool select = selector_->active();
-    if (select) selector_->select(grid, seed, &counters.named[kCounterCount], selection);
-    // Lights are solved a chunk at a time: the workspace holds a result per point and light,
-    // which with thousands of lights would take gigabytes a tile. Each light's result does
-    // not depend on the others', and the sums run in light order: chunks change nothing.
-    for (size_t first = 0; first < L; first += kLightChunk) {
-      if (grid.cancelled()) return;
-      Workspace ws(grid, first, std::min(kLightChunk, L - first), seed, counters, select);
-      if (select) take_selection(ws, selection);
-      // Only the pixels' centres: reflected points scatter, so their shafts are wide and rarely
-      // empty, and an anti-aliased pixel's other surfaces are few to a region, along edges
-      // (measured on the default scene: 0.013 thread-seconds for 0.03 tests a pixel).
-      if (shafts() && grid.bounce == 0 && grid.layer == 0) {
-        const Stopwatch clock;
-        prove_lit_regions(ws);
-        counters.named[kShaftNanoseconds] += uint64_t(clock.seconds() * 1e9);
-      }
-      const int B = params_.block_size > 0 ? params_.block_size : 4;
-      for (int by = 0; by < grid.height; by += B)
-        for (int bx = 0; bx < grid.width; bx += B) {
-          if (grid.cancelled()) return;
-          solve_block(ws, bx, by, std::min(B, grid.width - bx), std::min(B, grid.height - by));
-        }
-      for (int i = 0; i < points; ++i) {
-        if (!grid.points[i].valid) continue;
-        DirectLight& d = out[i];
-        for (size_t l = ws.first; l < ws.end; ++l) {
-          const LightResult& r = ws.result(i, l);
-          if (r.rep >= 0) {
-            const float seen = r.total > 0 ? float(std::clamp(r.visible / r.total, 0.0, 1.0)) : 1;
-            add_cluster(selection.rep_unoccluded[size_t(r.rep)], seen, d);
-            continue;
-          }
-          const Vec3 scale = lights_[l]->irradiance_scale();
-          d.irradiance += scale * float(r.visible);
-          d.unoccluded += luminance(scale) * float(r.total);
-          d.visible += luminance(scale) * float(r.visible);
-          d.noise = std::max(d.noise, r.noise);
-        }
-        d.visibility_tests += ws.tests[size_t(i)];
-      }
+  void solve(const LightJob& job) const override {
+    const PointGrid& grid = job.grid;
+    Workspace ws(grid, job.first, job.end - job.first, job.seed, job.counters);
+    open_tasks(ws, job);
+    // Only the pixels' centres: reflected points scatter, so their shafts are wide and rarely
+    // empty, and an anti-aliased pixel's other surfaces are few to a region, along edges
+    // (measured on the default scene: 0.013 thread-seconds for 0.03 tests a pixel).
+    if (shafts() && grid.bounce == 0 && grid.layer == 0) {
+      const Stopwatch clock;
+      prove_lit_regions(ws);
+      job.counters.named[kShaftNanoseconds] += uint64_t(clock.seconds() * 1e9);
     }
-    if (select)
-      for (int i = 0; i < points; ++i)
-        if (grid.points[i].valid)
-          selector_->add_tail(grid.points[i], size_t(i), selection, rays_, counters.queries,
-                              &counters.named[kCounterCount], out[i]);
-    if (sky_) solve_sky(grid, seed, counters, out);
+    const int B = params_.block_size > 0 ? params_.block_size : 4;
+    for (int by = 0; by < grid.height; by += B)
+      for (int bx = 0; bx < grid.width; bx += B) {
+        if (grid.cancelled()) return;
+        solve_block(ws, bx, by, std::min(B, grid.width - bx), std::min(B, grid.height - by));
+      }
+    const int points = grid.width * grid.height;
+    for (int i = 0; i < points; ++i) {
+      for (uint32_t k = job.offset[i]; k < job.offset[i + 1]; ++k) {
+        const size_t l = job.tasks[k].light;
+        const LightResult& r = ws.result(i, l);
+        LightEstimate& e = job.estimates[k];
+        if (job.tasks[k].representative) {
+          e.seen = r.total > 0 ? float(std::clamp(r.visible / r.total, 0.0, 1.0)) : 1;
+          continue;
+        }
+        const Vec3 scale = lights_[l]->irradiance_scale();
+        e.irradiance = scale * float(r.visible);
+        e.unoccluded = luminance(scale) * float(r.total);
+        e.visible = luminance(scale) * float(r.visible);
+        e.noise = r.noise;
+      }
+      job.tests[i] += ws.tests[size_t(i)];
+    }
   }
 
-  // The sky at every point, after the lights: where they outshine it, its error weighs less in
-  // the pixel, so the point gets fewer patches (sky_scaling): rings and sectors by the square
-  // root of the sky's share of what reaches the point. A ratio of two estimates, so it does not
-  // depend on absolute intensity.
-  void solve_sky(const PointGrid& grid, uint64_t seed, EstimatorCounters& counters,
-                 DirectLight* out) const {
-    const SkyPatches full = params_.sky();
-    const bool sampled = params_.sky_sampled(sky_->uniform());
-    for (int i = 0; i < grid.width * grid.height; ++i) {
-      if (grid.cancelled()) return;
-      if (!grid.points[i].valid) continue;
-      const uint64_t point_seed =
-          pixel_seed(seed, uint32_t(grid.x0 + i % grid.width), uint32_t(grid.y0 + i / grid.width),
-                     uint32_t(grid.seed_stream() * 64)) ^
-          0x5c1e5c1eu;
-      double share = 1;
-      if (params_.sky_scaling) {
-        const double sky = luminance(sky_->irradiance(grid.points[i].normal));
-        share = sky / (sky + std::max(0.0f, out[i].visible));
-      }
-      if (sampled) {  // samples in proportion to the sky's share: the variance it adds, weighed
-        const int n = std::max(16, int(std::lround(params_.sky_samples * share)));
-        sampled_sky(grid.points[i], *sky_, n, point_seed, rays_, counters.queries, out[i]);
-        continue;
-      }
-      SkyPatches patches = full;
-      if (params_.sky_scaling) {
-        const double scale = std::sqrt(share);
-        patches.rings = std::max(2, int(std::lround(full.rings * scale)));
-        patches.sectors = std::max(4, int(std::lround(full.sectors * scale)));
-      }
-      adaptive_sky(grid.points[i], *sky_, patches, point_seed, rays_, counters.queries, out[i]);
+  // The sky, after the lights: where they outshine it, its error weighs less in the pixel, so
+  // the point gets fewer patches (sky_scaling): rings and sectors by the square root of the
+  // sky's share of what reaches the point. A ratio of two estimates, so it does not depend on
+  // absolute intensity.
+  void solve_sky(const PointGrid& grid, int i, uint64_t seed, const lights::Environment& sky,
+                 EstimatorCounters& counters, DirectLight& out) const override {
+    const uint64_t point_seed =
+        pixel_seed(seed, uint32_t(grid.x0 + i % grid.width), uint32_t(grid.y0 + i / grid.width),
+                   uint32_t(grid.seed_stream() * 64)) ^
+        0x5c1e5c1eu;
+    const ShadingPoint& p = grid.points[i];
+    double share = 1;
+    if (params_.sky_scaling) {
+      const double open = luminance(sky.irradiance(p.normal));
+      share = open / (open + std::max(0.0f, out.visible));
     }
+    if (params_.sky_sampled(sky.uniform())) {
+      // Samples in proportion to the sky's share: the variance it adds, weighed.
+      const int n = std::max(16, int(std::lround(params_.sky_samples * share)));
+      sampled_sky(p, sky, n, point_seed, rays_, counters.queries, out);
+      return;
+    }
+    const SkyPatches full = params_.sky();
+    SkyPatches patches = full;
+    if (params_.sky_scaling) {
+      const double scale = std::sqrt(share);
+      patches.rings = std::max(2, int(std::lround(full.rings * scale)));
+      patches.sectors = std::max(4, int(std::lround(full.sectors * scale)));
+    }
+    adaptive_sky(p, sky, patches, point_seed, rays_, counters.queries, out);
   }
 
   // Shaft culling's regions are 32x32 in image coordinates: tiles hold them whole.
@@ -241,9 +214,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     return std::max({4, params_.block_size, shafts() ? kShaftRegion : 0});
   }
   std::vector<std::string> counter_names() const override {
-    std::vector<std::string> names(std::begin(kCounterNames), std::end(kCounterNames));
-    names.insert(names.end(), std::begin(kSelectionCounterNames), std::end(kSelectionCounterNames));
-    return names;
+    return {std::begin(kCounterNames), std::end(kCounterNames)};
   }
   std::vector<ParameterSetting> parameters() const override {
     return adaptive_parameters().values(params_);
@@ -252,10 +223,10 @@ class AdaptiveEstimator final : public DirectLightEstimator {
  private:
   // The lights first .. end - 1 of a tile's points: their results and the scratch space.
   struct Workspace {
-    // With the light selection, every result starts solved (a light not chosen for a point is
-    // the tail's); the chosen ones are opened by take_selection.
+    // Every result starts solved (a light not asked for at a point is another's, the tail's or
+    // none); open_tasks opens those asked for.
     Workspace(const PointGrid& g, size_t first_light, size_t lights, uint64_t s,
-              EstimatorCounters& c, bool selection)
+              EstimatorCounters& c)
         : grid(g),
           first(first_light),
           end(first_light + lights),
@@ -265,7 +236,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
           results(result_storage()),
           tests(size_t(g.width) * size_t(g.height), 0) {
       LightResult start;
-      start.solved = selection;
+      start.solved = true;
       results.assign(size_t(g.width) * size_t(g.height) * lights, start);
     }
     // The results' storage, reused from call to call on each thread (a tile's results are
@@ -312,33 +283,23 @@ class AdaptiveEstimator final : public DirectLightEstimator {
     uint8_t shaft_may[kShaftBatch];  // which of a batch may block the shaft
   };
 
-  // The lights of the chunk that are not major at a point are solved already (they are the
-  // tail's); the major ones start from the factor the selection computed.
-  void take_selection(Workspace& ws, const Selection& selection) const {
+  // Opens the job's tasks for solving; the factors the selection computed are taken as they
+  // are.
+  static void open_tasks(Workspace& ws, const LightJob& job) {
     const int points = ws.grid.width * ws.grid.height;
-    // Opens light l of point i for solving, from the factor the selection computed.
-    auto open = [&](int i, size_t l, double total, bool coarse, int32_t rep) {
-      if (l < ws.first || l >= ws.end) return;
-      LightResult& r = ws.result(i, l);
-      // A representative below the horizon stays solved: its cluster counts as seen.
-      r.solved = rep >= 0 && !(total > 0);
-      r.preset = true;
-      r.coarse = coarse;
-      r.total = std::max(0.0, total);
-      r.rep = rep;
-    };
-    for (int i = 0; i < points; ++i) {
-      if (!ws.point(i).valid) continue;
-      const size_t p = size_t(i);
-      for (uint32_t k = selection.offset[p]; k < selection.offset[p + 1]; ++k)
-        open(i, selection.light[k], selection.factor[k], false, -1);
-      for (uint32_t k = selection.minor_offset[p]; k < selection.minor_offset[p + 1]; ++k)
-        open(i, selection.minor[k], selection.minor_factor[k], true, -1);
-      // Representatives at the coarsest setting: solving them in full measured no better, the
-      // representative's view standing for the cluster's is the larger error.
-      for (uint32_t k = selection.rep_offset[p]; k < selection.rep_offset[p + 1]; ++k)
-        open(i, selection.rep[k], selection.rep_factor[k], true, int32_t(k));
-    }
+    for (int i = 0; i < points; ++i)
+      for (uint32_t k = job.offset[i]; k < job.offset[i + 1]; ++k) {
+        const LightTask& task = job.tasks[k];
+        LightResult& r = ws.result(i, task.light);
+        // Minor lights and representatives at the coarsest setting: solving representatives in
+        // full measured no better, the representative's view standing for the cluster's is the
+        // larger error.
+        r.coarse = task.coarse;
+        // A representative below the horizon stays solved: its cluster counts as seen.
+        r.solved = task.representative && !(task.factor > 0);
+        r.preset = task.has_factor;
+        if (task.has_factor) r.total = std::max(0.0, task.factor);
+      }
   }
 
   // ---- shafts -------------------------------------------------------------------------------
@@ -1293,9 +1254,7 @@ class AdaptiveEstimator final : public DirectLightEstimator {
   const backend::RayQueries& rays_;
   AdaptiveParams params_;
   AdaptiveParams coarse_;  // the minor lights' (light selection)
-  const lights::Environment* sky_;
-  std::vector<std::unique_ptr<lights::LightModel>> lights_;
-  std::unique_ptr<LightSelector> selector_;
+  const LightModels& lights_;
   bool shafts() const { return occluders_ != nullptr; }
   std::shared_ptr<const backend::OccluderTree> occluders_;  // when shaft culling is on
   std::vector<std::vector<Vec3>> hulls_;                    // each light's hull, for its shafts
@@ -1317,7 +1276,9 @@ const Integrator& adaptive_integrator() {
               AdaptiveParams::shafts_pay(c.scene.triangle_count(), c.pixels, c.scene.lights.size())
                   ? ShaftCulling::on
                   : ShaftCulling::off;
-        return std::make_unique<AdaptiveEstimator>(c.scene, c.rays, p, c.sky, c.cache);
+        return make_light_set_estimator(c, p, [&](const LightModels& models) {
+          return std::make_unique<AdaptiveEstimator>(c.scene, models, c.rays, p, c.cache);
+        });
       },
       // Tolerance mode's share of the light; the default's (max_depth 4 below 9 patches) is
       // 1/144. Bench fits (docs/BENCHMARKS.md): error about the tolerance, falling as its 3/4

@@ -140,4 +140,8 @@ struct Integrator {
 /// The integrator called `name`, or nullptr.
 const Integrator* find_integrator(const std::string& name);
 
+/// Adds `integrator` (which must outlive every render) to the registry, after the built-in
+/// ones; before any render or thread reads it. A name taken already is a logic_error.
+void register_integrator(const Integrator& integrator);
+
 }  // namespace penumbra::integrator

@@ -1,5 +1,8 @@
-// The registry of integrators: one line each. Adding an integrator is its own file, a line
-// here and one in lib/CMakeLists.txt (docs/DESIGN.md, "How to add an integrator").
+// The registry of integrators: one line each. Adding an integrator is its own file and a line
+// here (docs/DESIGN.md §6.2); a library's user, or a test, registers one with
+// register_integrator.
+
+#include <stdexcept>
 
 #include "direct_light_estimator.h"
 #include "parameter_table.h"
@@ -16,9 +19,9 @@ const Integrator& ratio_integrator();     // monte_carlo.cpp
 
 namespace {
 
-const std::vector<const Integrator*>& registry() {
-  static const std::vector<const Integrator*> all = {&adaptive_integrator(), &brute_integrator(),
-                                                     &ratio_integrator()};
+std::vector<const Integrator*>& registry() {
+  static std::vector<const Integrator*> all = {&adaptive_integrator(), &brute_integrator(),
+                                               &ratio_integrator()};
   return all;
 }
 
@@ -39,6 +42,12 @@ const Integrator* find_integrator(const std::string& name) {
   for (const Integrator* i : registry())
     if (i->name == name) return i;
   return nullptr;
+}
+
+void register_integrator(const Integrator& integrator) {
+  if (find_integrator(integrator.name))
+    throw std::logic_error("an integrator called '" + integrator.name + "' is registered already");
+  registry().push_back(&integrator);
 }
 
 }  // namespace integrator
