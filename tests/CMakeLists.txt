@@ -27,7 +27,9 @@ add_executable(penumbra_tests
   test_color.cpp
   test_display_image.cpp
   test_docs.cpp
-  test_quality.cpp)
+  test_quality.cpp
+  test_estimator_conformance.cpp
+  estimators/plain_ratio.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra penumbra_color Catch2::Catch2WithMain
                       hwy::hwy)  # the shaft kernel's test runs every compiled target
 # The plugin test loads a plugin that resolves Penumbra's functions against the test program.
@@ -57,7 +59,7 @@ target_include_directories(public_headers_compile_alone PRIVATE ${PROJECT_SOURCE
                            ${PROJECT_SOURCE_DIR}/color/include ${PROJECT_BINARY_DIR}/generated)
 add_dependencies(penumbra_tests public_headers_compile_alone)
 # Tests also reach into the stages' private headers (samplers, light sampling).
-target_include_directories(penumbra_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+target_include_directories(penumbra_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(penumbra_tests PRIVATE PENUMBRA_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # A user's $OCIO must not change what the tests see. (Sanitizer options, which need a second
 # variable, are set by scripts/run-tests: catch_discover_tests cannot pass a list here.)

@@ -135,6 +135,9 @@ struct Integrator {
                                                       const GivenParameters&)>
       make;
   QualityKnob quality;
+  /// Its unoccluded light is the closed form, not an estimate: where nothing blocks a light the
+  /// image is exact (the conformance suite, tests/test_estimator_conformance.cpp, holds it to).
+  bool unoccluded_exact = true;
 };
 
 /// The integrator called `name`, or nullptr.

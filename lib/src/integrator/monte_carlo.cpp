@@ -136,7 +136,8 @@ Integrator monte_carlo_integrator(const char* name, const char* summary, bool ra
            100,
            [](double e) { return 100 * std::pow(0.02 / e, 4.0 / 3.0); },
            true,
-           {}}};
+           {}},
+          ratio};
 }
 
 }  // namespace
