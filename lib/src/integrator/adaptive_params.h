@@ -140,7 +140,7 @@ struct AdaptiveParams : LightSelectionParams {
   bool ring_inference = true;
   /// Leaf dither: a patch accepted while mixed for a point takes one more sample for that point,
   /// at the point's own random position, correcting the corners' bilinear estimate there
-  /// (adaptive.cpp, leaf_dither). Unbiased; the corners' quantised shares, the same for
+  /// (adaptive_patches.cpp, leaf_dither). Unbiased; the corners' quantised shares, the same for
   /// neighbouring points, became bands along straight shadow edges, and are noise instead.
   /// Corner samples with one sample per side only.
   bool leaf_dither = true;

@@ -1,0 +1,98 @@
+// The thin-occluder guard: probes from the pivot check the initial patches' corners, which can
+// miss an occluder thinner than a patch; where they disagree, the points take the ratio
+// estimator's fallback (complex_samples scrambled-Sobol' samples).
+
+#include "adaptive_estimator.h"
+
+namespace penumbra::integrator::adaptive {
+
+// The fallback for light l at one point: the ratio estimator (analytic unoccluded factor times
+// the sampled visible fraction), seeded by the pixel so images do not depend on threads.
+// `total` is the point's unoccluded factor when the caller already has it (< 0: compute it).
+void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double total) const {
+  const ShadingPoint& p = ws.point(point);
+  LightResult& r = ws.result(point, l);
+  r.total = total >= 0 ? total : factor_total(l, p);
+  r.solved = r.complex = true;
+  r.status = Status::none;
+  r.visible = 0;
+  if (!(r.total > 0)) return;
+  if (r.proven) {  // every sample would pass: the ratio estimate is the closed form
+    r.visible = r.total;
+    r.status = Status::lit;
+    ++ws.counters.named[kComplexPoints];
+    return;
+  }
+  const uint64_t seed = mix64(pixel_seed(ws.seed, uint32_t(ws.grid.x0 + point % ws.grid.width),
+                                         uint32_t(ws.grid.y0 + point / ws.grid.width),
+                                         uint32_t(ws.grid.seed_stream() * 64 + l)) ^
+                              0x9e3779b97f4a7c15ull);
+  const uint64_t before = ws.counters.queries.visibility_tests;
+  const SampledVisibility v =
+      sample_visibility(*lights_[l], p, seed, params_.fallback_samples(lights_[l]->is_area()),
+                        rays_, ws.counters.queries, &ws.tests[size_t(point)]);
+  ws.counters.named[kTestsFallback] += ws.counters.queries.visibility_tests - before;
+  const double f = v.fraction();
+  r.visible = r.total * f;
+  r.status = f >= 1 ? Status::lit : (f <= 0 ? Status::umbra : Status::mixed);
+  ++ws.counters.named[kComplexPoints];
+}
+
+// Lanes for which a probe (a scrambled-Sobol' point of the light) disagrees with the initial
+// patch it falls in: occluded where every corner is visible, or the reverse. The pivot's
+// probes are kept (PacketSolve::probe_*) for the leaves' check in tolerance mode.
+LaneMask AdaptiveEstimator::probe_disagreements(Workspace& ws, PacketSolve& ps) const {
+  const lights::LightModel& light = *ps.light;
+  const LaneMask active = LaneMask(1u << ps.pivot);
+  const int count = params_.complex_probes;
+  const int nu = int(ps.su.size()) - 1, nv = int(ps.tv.size()) - 1;
+  LaneMask seen[16] = {}, all[16], none[16];
+  const uint64_t probe_seed = mix64(ps.seed ^ 0x5bd1e995u);
+  // Only tolerance mode checks the leaves against the probes; otherwise a probe in a patch
+  // whose corners disagree for the pivot can contradict nothing, and takes no ray.
+  const bool for_leaves = ps.params->split_tolerance > 0;
+  for (int q = 0; q < count; ++q) {
+    const Sample2 u = sobol2(uint32_t(q), probe_seed);
+    const double s = u.u, t = light.is_area() ? double(u.v) : 0.0;
+    const int i = std::clamp(
+        int(std::upper_bound(ps.su.begin(), ps.su.end(), s) - ps.su.begin()) - 1, 0, nu - 1);
+    const int j = std::clamp(
+        int(std::upper_bound(ps.tv.begin(), ps.tv.end(), t) - ps.tv.begin()) - 1, 0, nv - 1);
+    const size_t patch = size_t(light.is_area() ? j * nu + i : i);
+    const uint32_t* idx = &ws.patch_samples[patch * size_t(ps.per_patch)];
+    all[q] = none[q] = active;
+    for (int c = 0; c < ps.per_patch; ++c) {
+      all[q] &= ws.cache[idx[c]].visible;
+      none[q] &= LaneMask(~ws.cache[idx[c]].visible);
+    }
+    ps.probe_s[q] = s, ps.probe_t[q] = t;
+    if (for_leaves || (all[q] | none[q]))
+      queue_sample(ws, *ps.packet, active, ps.proven, light.point(s, t), &seen[q], ps.batch);
+  }
+  ps.batch.flush();
+  ps.probes = for_leaves ? count : 0;  // the leaves' check reads only probes that were traced
+  LaneMask disagree = 0;
+  for (int q = 0; q < count; ++q) {
+    ps.probe_seen[q] = seen[q] & active;
+    disagree |= LaneMask((all[q] & ~seen[q]) | (none[q] & seen[q]));
+  }
+  return LaneMask(disagree & active);
+}
+
+// Tolerance mode's guard on the leaves: a patch accepted as lit (or dark) for the pivot that
+// holds a probe which was occluded (or saw the light) hides an occluder between its corners.
+// With few initial patches most are mixed at first, so the first level's check alone would
+// let thin occluders through in their halves (measured on the grille, docs/BENCHMARKS.md).
+bool AdaptiveEstimator::leaf_contradicts_probes(const PacketSolve& ps, const Patch& patch,
+                                                LaneMask all, LaneMask none) const {
+  const LaneMask pivot = LaneMask(1u << ps.pivot);
+  if (!((all | none) & pivot)) return false;  // mixed for the pivot: nothing to contradict
+  const bool lit = all & pivot;
+  for (int q = 0; q < ps.probes; ++q)
+    if (ps.probe_seen[q] != lit && ps.probe_s[q] >= patch.r.s0 && ps.probe_s[q] <= patch.r.s1 &&
+        (!ps.light->is_area() || (ps.probe_t[q] >= patch.r.t0 && ps.probe_t[q] <= patch.r.t1)))
+      return true;
+  return false;
+}
+
+}  // namespace penumbra::integrator::adaptive
