@@ -278,15 +278,17 @@ float encode(float v) {
 
 }  // namespace
 
-GltfContents read_gltf(const std::string& path) {
-  require_regular_input(path);
-  GltfContents out;
+namespace {
+
+// Reads the file into tinygltf's model: a .glb's header checked first, tinygltf's exceptions as
+// InputErrors.
+tinygltf::Model load_model(const std::string& path, GltfContents& out, std::string& warn) {
   tinygltf::TinyGLTF loader;
   FileAccess access{path, &out.files};
   loader.SetFsCallbacks({&file_exists, &same_path, &read_whole_file, &refuse_write, &access});
   loader.SetImageLoader(&keep_image_undecoded, nullptr);
   tinygltf::Model model;
-  std::string err, warn;
+  std::string err;
   const bool binary = file_extension(path) == "glb";
   {
     // A .glb begins with its 12-byte header ("glTF", version, length); tinygltf 2.7 reads an
@@ -313,238 +315,257 @@ GltfContents read_gltf(const std::string& path) {
     while (!err.empty() && std::isspace(static_cast<unsigned char>(err.back()))) err.pop_back();
     throw InputError(path, "", "cannot read glTF: " + (err.empty() ? "malformed" : err));
   }
+  return model;
+}
 
-  PolygonMesh& mesh = out.mesh;
-  std::vector<std::string> embedded_textures;  // in the .glb's buffer or a data: URI
-  // Materials: one per glTF material, and a default for primitives without one.
-  for (size_t i = 0; i < model.materials.size(); ++i) {
-    const tinygltf::Material& m = model.materials[i];
-    MeshMaterial mat;
-    mat.name = m.name.empty() ? "material " + std::to_string(i) : m.name;
-    const auto& f = m.pbrMetallicRoughness.baseColorFactor;
-    if (f.size() == 4) {
-      const Vec3 c{float(f[0]), float(f[1]), float(f[2])};
-      mat.diffuse =
-          is_finite(c) ? min(max(c, Vec3{0, 0, 0}), Vec3{1, 1, 1}) : Vec3{0.8f, 0.8f, 0.8f};
-      mat.opacity = std::isfinite(f[3]) ? float(std::clamp(f[3], 0.0, 1.0)) : 1.0f;
-    }
-    mat.has_diffuse = true;
-    const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
-    if (texture >= 0 && size_t(texture) < model.textures.size()) {
-      const int source = model.textures[size_t(texture)].source;
-      if (source >= 0 && size_t(source) < model.images.size()) {
-        const tinygltf::Image& image = model.images[size_t(source)];
-        if (!image.uri.empty() && image.uri.rfind("data:", 0) != 0) {
-          mat.diffuse_map = (std::filesystem::path(path).parent_path() / image.uri).string();
-        } else if (image.mimeType == "image/png" && !image.image.empty()) {
-          // Embedded: its bytes, named as the file and image they came from.
-          mat.diffuse_map = path + "#image" + std::to_string(source) + ".png";
-          mat.diffuse_map_data =
-              std::make_shared<const std::vector<uint8_t>>(image.image.begin(), image.image.end());
-        } else {
-          embedded_textures.push_back(mat.name + " (" + image.mimeType + ")");
-        }
-      }
-    }
-    mesh.materials.push_back(mat);
+// A glTF material as the mesh's: base colour factor and opacity, and its base colour texture
+// (a file beside it, or an embedded PNG; other embedded types are listed in `unreadable`).
+MeshMaterial read_material(const tinygltf::Model& model, size_t i, const std::string& path,
+                           std::vector<std::string>& unreadable) {
+  const tinygltf::Material& m = model.materials[i];
+  MeshMaterial mat;
+  mat.name = m.name.empty() ? "material " + std::to_string(i) : m.name;
+  const auto& f = m.pbrMetallicRoughness.baseColorFactor;
+  if (f.size() == 4) {
+    const Vec3 c{float(f[0]), float(f[1]), float(f[2])};
+    mat.diffuse = is_finite(c) ? min(max(c, Vec3{0, 0, 0}), Vec3{1, 1, 1}) : Vec3{0.8f, 0.8f, 0.8f};
+    mat.opacity = std::isfinite(f[3]) ? float(std::clamp(f[3], 0.0, 1.0)) : 1.0f;
   }
-  const uint32_t default_material = uint32_t(mesh.materials.size());
-  bool used_default = false;
+  mat.has_diffuse = true;
+  const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
+  if (texture < 0 || size_t(texture) >= model.textures.size()) return mat;
+  const int source = model.textures[size_t(texture)].source;
+  if (source < 0 || size_t(source) >= model.images.size()) return mat;
+  const tinygltf::Image& image = model.images[size_t(source)];
+  if (!image.uri.empty() && image.uri.rfind("data:", 0) != 0) {
+    mat.diffuse_map = (std::filesystem::path(path).parent_path() / image.uri).string();
+  } else if (image.mimeType == "image/png" && !image.image.empty()) {
+    // Embedded: its bytes, named as the file and image they came from.
+    mat.diffuse_map = path + "#image" + std::to_string(source) + ".png";
+    mat.diffuse_map_data =
+        std::make_shared<const std::vector<uint8_t>>(image.image.begin(), image.image.end());
+  } else {
+    unreadable.push_back(mat.name + " (" + image.mimeType + ")");
+  }
+  return mat;
+}
 
-  size_t points = 0, lines = 0, cameras_unused = 0;
-  bool all_normals = true, all_texcoords = true, all_colors = true;
-  struct Part {
-    size_t first_vertex;
-    bool normals, texcoords, colors;
-  };
-  std::vector<Part> parts;
-  std::map<std::string, std::pair<size_t, size_t>> vertex_sets;  // key: (first vertex, count)
-  std::function<void(int, const Matrix&, int)> visit = [&](int node_index, const Matrix& parent,
-                                                           int depth) {
-    if (node_index < 0 || size_t(node_index) >= model.nodes.size() || depth > 64)
-      throw InputError(path, "node " + std::to_string(node_index),
+// The nodes a scene starts from: the default scene's, or without one every node no other node
+// has as a child.
+std::vector<int> root_nodes(const tinygltf::Model& model) {
+  const int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
+  if (size_t(scene) < model.scenes.size()) return model.scenes[size_t(scene)].nodes;
+  std::vector<int> roots;
+  std::vector<bool> child(model.nodes.size(), false);
+  for (const auto& n : model.nodes)
+    for (int c : n.children)
+      if (c >= 0 && size_t(c) < child.size()) child[size_t(c)] = true;
+  for (size_t i = 0; i < model.nodes.size(); ++i)
+    if (!child[i]) roots.push_back(int(i));
+  return roots;
+}
+
+// The walk of the node tree into one mesh in world space.
+class NodeWalk {
+ public:
+  NodeWalk(const tinygltf::Model& model, const std::string& path, GltfContents& out)
+      : model_(model), path_(path), out_(out), mesh_(out.mesh) {
+    default_material_ = uint32_t(mesh_.materials.size());
+  }
+
+  void visit(int node_index, const Matrix& parent, int depth) {
+    if (node_index < 0 || size_t(node_index) >= model_.nodes.size() || depth > 64)
+      throw InputError(path_, "node " + std::to_string(node_index),
                        depth > 64 ? "nodes nest deeper than 64 (a cycle?)" : "no such node");
-    const tinygltf::Node& node = model.nodes[size_t(node_index)];
+    const tinygltf::Node& node = model_.nodes[size_t(node_index)];
     const Matrix world = multiply(parent, local_transform(node));
     for (double x : world)
       if (!std::isfinite(x))
-        throw InputError(path, "node " + std::to_string(node_index), "transform is not finite");
-    if (node.camera >= 0 && size_t(node.camera) < model.cameras.size()) {
-      const tinygltf::Camera& c = model.cameras[size_t(node.camera)];
-      if (!out.camera && c.type == "perspective" && c.perspective.yfov > 0) {
-        // A glTF camera looks along its -z with +y up.
-        GltfCamera cam;
-        cam.position = transform_point(world, {0, 0, 0});
-        cam.look_at = cam.position + normalize(transform_vector(world, {0, 0, -1}));
-        cam.up = normalize(transform_vector(world, {0, 1, 0}));
-        cam.vertical_fov_degrees = float(c.perspective.yfov * 180 / kPi);
-        cam.aspect_ratio = float(c.perspective.aspectRatio);
-        out.camera = cam;
-      } else {
-        ++cameras_unused;
-      }
-    }
+        throw InputError(path_, "node " + std::to_string(node_index), "transform is not finite");
+    if (node.camera >= 0 && size_t(node.camera) < model_.cameras.size())
+      take_camera(model_.cameras[size_t(node.camera)], world);
     if (node.mesh >= 0) {
-      if (size_t(node.mesh) >= model.meshes.size())
-        throw InputError(path, "node " + std::to_string(node_index), "its mesh does not exist");
-      const Matrix normals = normal_matrix(world);
-      const bool mirrored = determinant3(world) < 0;
-      const tinygltf::Mesh& m = model.meshes[size_t(node.mesh)];
-      for (size_t pi = 0; pi < m.primitives.size(); ++pi) {
-        const tinygltf::Primitive& prim = m.primitives[pi];
-        const std::string what =
-            "mesh " + std::to_string(node.mesh) + " primitive " + std::to_string(pi);
-        if (prim.mode == TINYGLTF_MODE_POINTS) {
-          ++points;
-          continue;
-        }
-        if (prim.mode == TINYGLTF_MODE_LINE || prim.mode == TINYGLTF_MODE_LINE_LOOP ||
-            prim.mode == TINYGLTF_MODE_LINE_STRIP) {
-          ++lines;
-          continue;
-        }
-        const auto pos = prim.attributes.find("POSITION");
-        if (pos == prim.attributes.end()) throw InputError(path, what, "has no POSITION");
-        // Primitives of one node that share their vertex accessors (one per material, as
-        // Blender writes them) share their vertices.
-        std::string key = std::to_string(node_index);
-        for (const char* name : {"POSITION", "NORMAL", "TEXCOORD_0", "COLOR_0"}) {
-          const auto a = prim.attributes.find(name);
-          key += " " + std::to_string(a == prim.attributes.end() ? -1 : a->second);
-        }
-        const auto shared = vertex_sets.find(key);
-        const std::vector<float> p =
-            shared != vertex_sets.end()
-                ? std::vector<float>()
-                : read_floats(model, pos->second, 3, path, what + " POSITION");
-        const size_t n = shared != vertex_sets.end() ? shared->second.second : p.size() / 3;
-        const size_t base =
-            shared != vertex_sets.end() ? shared->second.first : mesh.positions.size();
-        if (shared == vertex_sets.end()) {
-          vertex_sets[key] = {base, n};
-          if (base + n > 0xFFFFFFF0ull) throw InputError(path, what, "too many vertices");
-          Part part{base, false, false, false};
-          for (size_t i = 0; i < n; ++i)
-            mesh.positions.push_back(
-                transform_point(world, {p[3 * i], p[3 * i + 1], p[3 * i + 2]}));
-          if (auto a = prim.attributes.find("NORMAL"); a != prim.attributes.end()) {
-            const std::vector<float> v = read_floats(model, a->second, 3, path, what + " NORMAL");
-            if (v.size() == 3 * n) {
-              for (size_t i = 0; i < n; ++i) {
-                const Vec3 t = transform_vector(normals, {v[3 * i], v[3 * i + 1], v[3 * i + 2]});
-                const float l = length(t);
-                mesh.normals.push_back(l > 0 ? t / l : Vec3{0, 0, 0});
-              }
-              part.normals = true;
-            }
-          }
-          if (auto a = prim.attributes.find("TEXCOORD_0"); a != prim.attributes.end()) {
-            const std::vector<float> v =
-                read_floats(model, a->second, 2, path, what + " TEXCOORD_0");
-            if (v.size() == 2 * n) {
-              // glTF's v runs down the image; the other formats' (OBJ's) up.
-              for (size_t i = 0; i < n; ++i) mesh.texcoords.push_back({v[2 * i], 1 - v[2 * i + 1]});
-              part.texcoords = true;
-            }
-          }
-          if (auto a = prim.attributes.find("COLOR_0"); a != prim.attributes.end()) {
-            const std::vector<float> v = read_floats(model, a->second, 3, path, what + " COLOR_0");
-            if (v.size() == 3 * n) {
-              for (size_t i = 0; i < n; ++i)
-                mesh.colors.push_back(
-                    {encode(v[3 * i]), encode(v[3 * i + 1]), encode(v[3 * i + 2])});
-              part.colors = true;
-            }
-          }
-          all_normals &= part.normals, all_texcoords &= part.texcoords, all_colors &= part.colors;
-          // Arrays stay aligned with the positions while every primitive so far has them.
-          if (!all_normals) mesh.normals.resize(mesh.positions.size());
-          if (!all_texcoords) mesh.texcoords.resize(mesh.positions.size());
-          if (!all_colors) mesh.colors.resize(mesh.positions.size(), Vec3{1, 1, 1});
-          parts.push_back(part);
-        }
-
-        const std::vector<uint32_t> idx = read_indices(model, prim, n, path);
-        uint32_t material = default_material;
-        if (prim.material >= 0 && size_t(prim.material) < model.materials.size())
-          material = uint32_t(prim.material);
-        else
-          used_default = true;
-        const auto add = [&](uint32_t a, uint32_t b, uint32_t c) {
-          if (a == b || b == c || a == c) return;  // degenerate (strips' joins)
-          uint32_t f[3] = {uint32_t(base) + a, uint32_t(base) + (mirrored ? c : b),
-                           uint32_t(base) + (mirrored ? b : c)};
-          mesh.add_face(f, 3);
-          mesh.face_materials.push_back(material);
-        };
-        if (prim.mode == TINYGLTF_MODE_TRIANGLES || prim.mode == -1) {
-          if (idx.size() % 3) throw InputError(path, what, "index count is not a multiple of 3");
-          for (size_t i = 0; i + 2 < idx.size(); i += 3) add(idx[i], idx[i + 1], idx[i + 2]);
-        } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-          for (size_t i = 0; i + 2 < idx.size(); ++i)
-            i % 2 ? add(idx[i + 1], idx[i], idx[i + 2]) : add(idx[i], idx[i + 1], idx[i + 2]);
-        } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_FAN) {
-          for (size_t i = 1; i + 1 < idx.size(); ++i) add(idx[0], idx[i], idx[i + 1]);
-        } else {
-          throw InputError(path, what, "unknown primitive mode " + std::to_string(prim.mode));
-        }
-      }
+      if (size_t(node.mesh) >= model_.meshes.size())
+        throw InputError(path_, "node " + std::to_string(node_index), "its mesh does not exist");
+      const tinygltf::Mesh& m = model_.meshes[size_t(node.mesh)];
+      for (size_t pi = 0; pi < m.primitives.size(); ++pi)
+        add_primitive(m.primitives[pi], node_index, world,
+                      "mesh " + std::to_string(node.mesh) + " primitive " + std::to_string(pi));
     }
     for (int child : node.children) visit(child, world, depth + 1);
-  };
-
-  std::vector<int> roots;
-  const int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
-  if (size_t(scene) < model.scenes.size()) {
-    roots = model.scenes[size_t(scene)].nodes;
-  } else {
-    // No scene: every node no other node has as a child.
-    std::vector<bool> child(model.nodes.size(), false);
-    for (const auto& n : model.nodes)
-      for (int c : n.children)
-        if (c >= 0 && size_t(c) < child.size()) child[size_t(c)] = true;
-    for (size_t i = 0; i < model.nodes.size(); ++i)
-      if (!child[i]) roots.push_back(int(i));
   }
-  for (int root : roots) visit(root, identity(), 0);
 
-  if (used_default) mesh.materials.push_back(MeshMaterial::named("(none)"));
-  if (!all_normals) mesh.normals.clear();
-  if (!all_texcoords) mesh.texcoords.clear();
-  if (!all_colors) {
+  // What not every primitive filled is dropped; the warnings of what was not rendered.
+  void finish(const std::string& warn, const std::vector<std::string>& unreadable) {
+    if (used_default_) mesh_.materials.push_back(MeshMaterial::named("(none)"));
+    if (!all_normals_) mesh_.normals.clear();
+    if (!all_texcoords_) mesh_.texcoords.clear();
     // Some primitives have colours: the others are white, so every face shows its own.
-    bool any = false;
-    for (const Part& part : parts) any |= part.colors;
-    if (!any) mesh.colors.clear();
+    if (!all_colors_ && !any_colors_) mesh_.colors.clear();
+    if (mesh_.positions.empty() || mesh_.face_count() == 0)
+      throw InputError(path_, "",
+                       "the scene has no triangles" +
+                           std::string(points_ || lines_ ? " (only points or lines)" : ""));
+    // A normal of zero length (a broken file's) means the file's normals are not usable.
+    for (Vec3 n : mesh_.normals)
+      if (!(length(n) > 0.5f)) {
+        mesh_.normals.clear();
+        out_.warnings.push_back(path_ + ": some normals have no length; normals are computed");
+        break;
+      }
+    if (points_ || lines_)
+      out_.warnings.push_back(path_ + ": " + std::to_string(points_ + lines_) +
+                              " primitives of points or lines are not rendered");
+    if (cameras_unused_)
+      out_.warnings.push_back(path_ + ": " + std::to_string(cameras_unused_) +
+                              " camera(s) not used (the first perspective one is)");
+    if (!model_.lights.empty())
+      out_.warnings.push_back(path_ + ": its " + std::to_string(model_.lights.size()) +
+                              " KHR_lights_punctual light(s) (point, spot, directional) are not "
+                              "rendered: Penumbra's lights are linear and area lights");
+    if (!unreadable.empty())
+      out_.warnings.push_back(path_ +
+                              ": base colour textures of a type the colour stage cannot read "
+                              "(PNG and EXR it can); these take their base colour factor: " +
+                              join(unreadable));
+    if (!warn.empty()) out_.warnings.push_back(path_ + ": " + warn.substr(0, warn.find('\n')));
   }
-  if (mesh.positions.empty() || mesh.face_count() == 0)
-    throw InputError(path, "",
-                     "the scene has no triangles" +
-                         std::string(points || lines ? " (only points or lines)" : ""));
-  // A normal of zero length (a broken file's) means the file's normals are not usable.
-  for (Vec3 n : mesh.normals)
-    if (!(length(n) > 0.5f)) {
-      mesh.normals.clear();
-      out.warnings.push_back(path + ": some normals have no length; normals are computed");
-      break;
-    }
 
-  if (points || lines)
-    out.warnings.push_back(path + ": " + std::to_string(points + lines) +
-                           " primitives of points or lines are not rendered");
-  if (cameras_unused)
-    out.warnings.push_back(path + ": " + std::to_string(cameras_unused) +
-                           " camera(s) not used (the first perspective one is)");
-  if (!model.lights.empty())
-    out.warnings.push_back(path + ": its " + std::to_string(model.lights.size()) +
-                           " KHR_lights_punctual light(s) (point, spot, directional) are not "
-                           "rendered: Penumbra's lights are linear and area lights");
-  if (!embedded_textures.empty())
-    out.warnings.push_back(path +
-                           ": base colour textures of a type the colour stage cannot read (PNG "
-                           "and EXR it can); these take their base colour factor: " +
-                           join(embedded_textures));
-  if (!warn.empty()) out.warnings.push_back(path + ": " + warn.substr(0, warn.find('\n')));
+ private:
+  // The first perspective camera; a glTF camera looks along its -z with +y up.
+  void take_camera(const tinygltf::Camera& c, const Matrix& world) {
+    if (out_.camera || c.type != "perspective" || !(c.perspective.yfov > 0)) {
+      ++cameras_unused_;
+      return;
+    }
+    GltfCamera cam;
+    cam.position = transform_point(world, {0, 0, 0});
+    cam.look_at = cam.position + normalize(transform_vector(world, {0, 0, -1}));
+    cam.up = normalize(transform_vector(world, {0, 1, 0}));
+    cam.vertical_fov_degrees = float(c.perspective.yfov * 180 / kPi);
+    cam.aspect_ratio = float(c.perspective.aspectRatio);
+    out_.camera = cam;
+  }
+
+  void add_primitive(const tinygltf::Primitive& prim, int node_index, const Matrix& world,
+                     const std::string& what) {
+    if (prim.mode == TINYGLTF_MODE_POINTS) {
+      ++points_;
+      return;
+    }
+    if (prim.mode == TINYGLTF_MODE_LINE || prim.mode == TINYGLTF_MODE_LINE_LOOP ||
+        prim.mode == TINYGLTF_MODE_LINE_STRIP) {
+      ++lines_;
+      return;
+    }
+    const auto pos = prim.attributes.find("POSITION");
+    if (pos == prim.attributes.end()) throw InputError(path_, what, "has no POSITION");
+    // Primitives of one node that share their vertex accessors (one per material, as Blender
+    // writes them) share their vertices.
+    std::string key = std::to_string(node_index);
+    for (const char* name : {"POSITION", "NORMAL", "TEXCOORD_0", "COLOR_0"}) {
+      const auto a = prim.attributes.find(name);
+      key += " " + std::to_string(a == prim.attributes.end() ? -1 : a->second);
+    }
+    auto shared = vertex_sets_.find(key);
+    if (shared == vertex_sets_.end())
+      shared = vertex_sets_.emplace(key, add_vertices(prim, pos->second, world, what)).first;
+    const auto [base, n] = shared->second;
+    add_faces(prim, base, n, determinant3(world) < 0, what);
+  }
+
+  // A primitive's vertices in world space, with their normals, texture coordinates and colours
+  // where it has them: (first vertex, count).
+  std::pair<size_t, size_t> add_vertices(const tinygltf::Primitive& prim, int position,
+                                         const Matrix& world, const std::string& what) {
+    const std::vector<float> p = read_floats(model_, position, 3, path_, what + " POSITION");
+    const size_t n = p.size() / 3, base = mesh_.positions.size();
+    if (base + n > 0xFFFFFFF0ull) throw InputError(path_, what, "too many vertices");
+    for (size_t i = 0; i < n; ++i)
+      mesh_.positions.push_back(transform_point(world, {p[3 * i], p[3 * i + 1], p[3 * i + 2]}));
+    auto attribute = [&](const char* name, int size) {
+      const auto a = prim.attributes.find(name);
+      if (a == prim.attributes.end()) return std::vector<float>();
+      std::vector<float> v = read_floats(model_, a->second, size, path_, what + " " + name);
+      return v.size() == size_t(size) * n ? v : std::vector<float>();
+    };
+    const Matrix normals = normal_matrix(world);
+    const std::vector<float> nv = attribute("NORMAL", 3), tv = attribute("TEXCOORD_0", 2),
+                             cv = attribute("COLOR_0", 3);
+    for (size_t i = 0; i < n && !nv.empty(); ++i) {
+      const Vec3 t = transform_vector(normals, {nv[3 * i], nv[3 * i + 1], nv[3 * i + 2]});
+      const float l = length(t);
+      mesh_.normals.push_back(l > 0 ? t / l : Vec3{0, 0, 0});
+    }
+    // glTF's v runs down the image; the other formats' (OBJ's) up.
+    for (size_t i = 0; i < n && !tv.empty(); ++i)
+      mesh_.texcoords.push_back({tv[2 * i], 1 - tv[2 * i + 1]});
+    for (size_t i = 0; i < n && !cv.empty(); ++i)
+      mesh_.colors.push_back({encode(cv[3 * i]), encode(cv[3 * i + 1]), encode(cv[3 * i + 2])});
+    all_normals_ &= !nv.empty(), all_texcoords_ &= !tv.empty(), all_colors_ &= !cv.empty();
+    any_colors_ |= !cv.empty();
+    // Arrays stay aligned with the positions while every primitive so far has them.
+    if (!all_normals_) mesh_.normals.resize(mesh_.positions.size());
+    if (!all_texcoords_) mesh_.texcoords.resize(mesh_.positions.size());
+    if (!all_colors_) mesh_.colors.resize(mesh_.positions.size(), Vec3{1, 1, 1});
+    return {base, n};
+  }
+
+  // A primitive's triangles (lists, strips or fans) over its vertices from `base`, wound the
+  // other way under a mirroring transform.
+  void add_faces(const tinygltf::Primitive& prim, size_t base, size_t n, bool mirrored,
+                 const std::string& what) {
+    const std::vector<uint32_t> idx = read_indices(model_, prim, n, path_);
+    uint32_t material = default_material_;
+    if (prim.material >= 0 && size_t(prim.material) < model_.materials.size())
+      material = uint32_t(prim.material);
+    else
+      used_default_ = true;
+    const auto add = [&](uint32_t a, uint32_t b, uint32_t c) {
+      if (a == b || b == c || a == c) return;  // degenerate (strips' joins)
+      uint32_t f[3] = {uint32_t(base) + a, uint32_t(base) + (mirrored ? c : b),
+                       uint32_t(base) + (mirrored ? b : c)};
+      mesh_.add_face(f, 3);
+      mesh_.face_materials.push_back(material);
+    };
+    if (prim.mode == TINYGLTF_MODE_TRIANGLES || prim.mode == -1) {
+      if (idx.size() % 3) throw InputError(path_, what, "index count is not a multiple of 3");
+      for (size_t i = 0; i + 2 < idx.size(); i += 3) add(idx[i], idx[i + 1], idx[i + 2]);
+    } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+      for (size_t i = 0; i + 2 < idx.size(); ++i)
+        i % 2 ? add(idx[i + 1], idx[i], idx[i + 2]) : add(idx[i], idx[i + 1], idx[i + 2]);
+    } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+      for (size_t i = 1; i + 1 < idx.size(); ++i) add(idx[0], idx[i], idx[i + 1]);
+    } else {
+      throw InputError(path_, what, "unknown primitive mode " + std::to_string(prim.mode));
+    }
+  }
+
+  const tinygltf::Model& model_;
+  const std::string& path_;
+  GltfContents& out_;
+  PolygonMesh& mesh_;
+  uint32_t default_material_ = 0;
+  bool used_default_ = false;
+  size_t points_ = 0, lines_ = 0, cameras_unused_ = 0;
+  bool all_normals_ = true, all_texcoords_ = true, all_colors_ = true, any_colors_ = false;
+  std::map<std::string, std::pair<size_t, size_t>> vertex_sets_;  // key: (first vertex, count)
+};
+
+}  // namespace
+
+GltfContents read_gltf(const std::string& path) {
+  require_regular_input(path);
+  GltfContents out;
+  std::string warn;
+  const tinygltf::Model model = load_model(path, out, warn);
+  std::vector<std::string> unreadable;  // embedded textures of other types than PNG
+  // Materials: one per glTF material, and a default for primitives without one.
+  for (size_t i = 0; i < model.materials.size(); ++i)
+    out.mesh.materials.push_back(read_material(model, i, path, unreadable));
+  NodeWalk walk(model, path, out);
+  for (int root : root_nodes(model)) walk.visit(root, identity(), 0);
+  walk.finish(warn, unreadable);
   return out;
 }
 

@@ -92,6 +92,62 @@ std::vector<Vec3> usable_normals(geometry::RawMesh& raw, const std::string& form
   return std::move(raw.normals);
 }
 
+// What the helper gave, checked: it did not fail, read every face the file declares (but the
+// degenerate ones OpenMesh drops by design: returns whether it dropped those), and its counts,
+// positions and indices are sound.
+bool check_read(const geometry::RawMesh& raw, const std::string& path, const std::string& format,
+                const geometry::DeclaredCounts& declared, bool faces_needed) {
+  if (raw.died)
+    throw InputError(
+        path, "",
+        "OpenMesh's " + format + " reader " + raw.error + " on this file: it is malformed");
+  if (raw.bad_alloc) throw InputError(path, "", "not enough memory to read it (corrupt counts?)");
+  if (!raw.error.empty()) throw InputError(path, "", "cannot read: " + raw.error);
+  const std::string& messages = raw.messages;
+  if (!raw.ok)
+    throw InputError(path, "",
+                     "cannot read " + format + " file" +
+                         (messages.empty() ? "" : ": " + geometry::first_line(messages)));
+
+  const uint64_t faces_read = raw.face_count();
+  // Degenerate faces (a vertex used twice) are what OpenMesh drops by design: skipped, said.
+  const bool only_degenerate_dropped = declared.faces && declared.degenerate_faces > 0 &&
+                                       faces_read + declared.degenerate_faces == *declared.faces;
+  if (declared.faces && faces_read != *declared.faces && !only_degenerate_dropped) {
+    std::string why = !declared.suspect_face.empty()
+                          ? ": " + declared.suspect_face
+                          : (messages.empty() ? "" : " (" + geometry::first_line(messages) + ")");
+    throw InputError(path, "",
+                     "the file declares " + std::to_string(*declared.faces) + " faces but only " +
+                         std::to_string(faces_read) + " could be read" + why);
+  }
+  // Counts, finiteness and index ranges: the checks every reader gets.
+  if (raw.positions.empty()) throw InputError(path, "", "mesh has no vertices");
+  if (faces_read == 0 && faces_needed)
+    throw InputError(path, "",
+                     raw.positions.empty()
+                         ? "mesh has no faces"
+                         : "a point cloud (" + std::to_string(raw.positions.size()) +
+                               " vertices, no faces): rendering needs faces (info and convert "
+                               "read it)");
+  geometry::check_vertices(raw.positions, path);
+  if (!raw.triangles.empty()) {
+    for (size_t f = 0; f < faces_read; ++f)
+      geometry::check_face(f, raw.triangles[f].data(), 3, raw.positions.size(), path);
+  } else {
+    uint64_t at = 0;
+    for (size_t f = 0; f < faces_read; at += raw.face_sizes[f], ++f) {
+      if (at + raw.face_sizes[f] > raw.indices.size())
+        throw InputError(path, "", "inconsistent faces");
+      geometry::check_face(f, raw.indices.data() + at, raw.face_sizes[f], raw.positions.size(),
+                           path);
+    }
+    if (at != raw.indices.size()) throw InputError(path, "", "inconsistent faces");
+  }
+
+  return only_degenerate_dropped;
+}
+
 // Reads `path` in the helper process with every check a file gets before and after (declared
 // counts, memory, faces lost, vertex and index ranges); fills `report`, times included.
 // `faces_needed`: a file without faces (a point cloud) is an error, else it is read.
@@ -151,54 +207,8 @@ geometry::RawMesh read_checked(const std::string& path, MeshFileReport& report,
   const double beside = early ? std::max(raw.parse_seconds, times.checks) : raw.parse_seconds;
   times.transfer = std::max(0.0, helper_life.seconds() - beside);
   checks.restart();
-  if (raw.died)
-    throw InputError(
-        path, "",
-        "OpenMesh's " + format + " reader " + raw.error + " on this file: it is malformed");
-  if (raw.bad_alloc) throw InputError(path, "", "not enough memory to read it (corrupt counts?)");
-  if (!raw.error.empty()) throw InputError(path, "", "cannot read: " + raw.error);
-  const std::string& messages = raw.messages;
-  if (!raw.ok)
-    throw InputError(path, "",
-                     "cannot read " + format + " file" +
-                         (messages.empty() ? "" : ": " + geometry::first_line(messages)));
-
+  const bool only_degenerate_dropped = check_read(raw, path, format, declared, faces_needed);
   const uint64_t faces_read = raw.face_count();
-  // Degenerate faces (a vertex used twice) are what OpenMesh drops by design: skipped, said.
-  const bool only_degenerate_dropped = declared.faces && declared.degenerate_faces > 0 &&
-                                       faces_read + declared.degenerate_faces == *declared.faces;
-  if (declared.faces && faces_read != *declared.faces && !only_degenerate_dropped) {
-    std::string why = !declared.suspect_face.empty()
-                          ? ": " + declared.suspect_face
-                          : (messages.empty() ? "" : " (" + geometry::first_line(messages) + ")");
-    throw InputError(path, "",
-                     "the file declares " + std::to_string(*declared.faces) + " faces but only " +
-                         std::to_string(faces_read) + " could be read" + why);
-  }
-  // Counts, finiteness and index ranges: the checks every reader gets.
-  if (raw.positions.empty()) throw InputError(path, "", "mesh has no vertices");
-  if (faces_read == 0 && faces_needed)
-    throw InputError(path, "",
-                     raw.positions.empty()
-                         ? "mesh has no faces"
-                         : "a point cloud (" + std::to_string(raw.positions.size()) +
-                               " vertices, no faces): rendering needs faces (info and convert "
-                               "read it)");
-  geometry::check_vertices(raw.positions, path);
-  if (!raw.triangles.empty()) {
-    for (size_t f = 0; f < faces_read; ++f)
-      geometry::check_face(f, raw.triangles[f].data(), 3, raw.positions.size(), path);
-  } else {
-    uint64_t at = 0;
-    for (size_t f = 0; f < faces_read; at += raw.face_sizes[f], ++f) {
-      if (at + raw.face_sizes[f] > raw.indices.size())
-        throw InputError(path, "", "inconsistent faces");
-      geometry::check_face(f, raw.indices.data() + at, raw.face_sizes[f], raw.positions.size(),
-                           path);
-    }
-    if (at != raw.indices.size()) throw InputError(path, "", "inconsistent faces");
-  }
-
   report.format = format;
   report.file_faces = faces_read;
   report.skipped_faces = only_degenerate_dropped ? declared.degenerate_faces : 0;
@@ -412,37 +422,12 @@ void write_mesh(const PolygonMesh& mesh, const std::string& path, const MeshWrit
   write_file_atomically(path, encode_mesh(mesh, path, options, report));
 }
 
-std::string encode_mesh(const PolygonMesh& input, const std::string& path,
-                        const MeshWriteOptions& options, MeshWriteReport* report) {
-  const std::string format = require_mesh_format(path);
-  // STL holds triangles only; OpenMesh's STL writer would skip the other faces.
-  std::optional<PolygonMesh> triangles;
-  if (!mesh_format_has_polygons(format) && !input.is_triangles()) triangles = triangulated(input);
-  const PolygonMesh& mesh = triangles ? *triangles : input;
+namespace {
 
-  PolyMesh out;
-  out.request_vertex_normals();
-  out.request_face_normals();
-  out.request_vertex_texcoords2D();
-  out.request_vertex_colors();
-  std::vector<PolyMesh::VertexHandle> handles;
-  handles.reserve(mesh.positions.size());
-  for (Vec3 p : mesh.positions) handles.push_back(out.add_vertex({p.x, p.y, p.z}));
-  const bool have_normals = mesh.normals.size() == mesh.positions.size();
-  const bool have_texcoords = mesh.texcoords.size() == mesh.positions.size();
-  const bool have_colors = mesh.colors.size() == mesh.positions.size();
-  for (size_t i = 0; i < handles.size(); ++i) {
-    if (have_normals)
-      out.set_normal(handles[i], {mesh.normals[i].x, mesh.normals[i].y, mesh.normals[i].z});
-    if (have_texcoords) out.set_texcoord2D(handles[i], {mesh.texcoords[i].u, mesh.texcoords[i].v});
-    if (have_colors) {
-      auto byte = [](float c) {
-        return (unsigned char)(std::clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f);
-      };
-      out.set_color(handles[i],
-                    {byte(mesh.colors[i].x), byte(mesh.colors[i].y), byte(mesh.colors[i].z)});
-    }
-  }
+// The mesh's faces into OpenMesh's; returns how many were non-manifold there, and took copies
+// of their vertices.
+size_t add_faces(const PolygonMesh& mesh, const std::vector<PolyMesh::VertexHandle>& handles,
+                 const std::string& path, PolyMesh& out) {
   size_t rejected = 0, non_manifold = 0;
   std::vector<PolyMesh::VertexHandle> face;
   // OpenMesh says "PolyMeshT::add_face: complex edge" for every non-manifold face (1,104 lines
@@ -476,6 +461,43 @@ std::string encode_mesh(const PolygonMesh& input, const std::string& path,
   if (rejected)
     throw Error(path + ": " + std::to_string(rejected) +
                 " degenerate faces (a vertex used twice) cannot be written by OpenMesh");
+  return non_manifold;
+}
+
+}  // namespace
+
+std::string encode_mesh(const PolygonMesh& input, const std::string& path,
+                        const MeshWriteOptions& options, MeshWriteReport* report) {
+  const std::string format = require_mesh_format(path);
+  // STL holds triangles only; OpenMesh's STL writer would skip the other faces.
+  std::optional<PolygonMesh> triangles;
+  if (!mesh_format_has_polygons(format) && !input.is_triangles()) triangles = triangulated(input);
+  const PolygonMesh& mesh = triangles ? *triangles : input;
+
+  PolyMesh out;
+  out.request_vertex_normals();
+  out.request_face_normals();
+  out.request_vertex_texcoords2D();
+  out.request_vertex_colors();
+  std::vector<PolyMesh::VertexHandle> handles;
+  handles.reserve(mesh.positions.size());
+  for (Vec3 p : mesh.positions) handles.push_back(out.add_vertex({p.x, p.y, p.z}));
+  const bool have_normals = mesh.normals.size() == mesh.positions.size();
+  const bool have_texcoords = mesh.texcoords.size() == mesh.positions.size();
+  const bool have_colors = mesh.colors.size() == mesh.positions.size();
+  for (size_t i = 0; i < handles.size(); ++i) {
+    if (have_normals)
+      out.set_normal(handles[i], {mesh.normals[i].x, mesh.normals[i].y, mesh.normals[i].z});
+    if (have_texcoords) out.set_texcoord2D(handles[i], {mesh.texcoords[i].u, mesh.texcoords[i].v});
+    if (have_colors) {
+      auto byte = [](float c) {
+        return (unsigned char)(std::clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f);
+      };
+      out.set_color(handles[i],
+                    {byte(mesh.colors[i].x), byte(mesh.colors[i].y), byte(mesh.colors[i].z)});
+    }
+  }
+  const size_t non_manifold = add_faces(mesh, handles, path, out);
   out.update_face_normals();
 
   OpenMesh::IO::Options write_options;

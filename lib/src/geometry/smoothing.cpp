@@ -220,6 +220,70 @@ void join_smooth_corners(const PolygonMesh& mesh, const std::vector<uint32_t>& f
   }
 }
 
+// The file's corner normals, normalised, each keyed by its bits (equal normals share a key,
+// with the top bit set); those of no length get kNoKey. Returns whether any had none.
+bool key_file_corner_normals(const PolygonMesh& mesh, std::vector<Vec3>& normal,
+                             std::vector<CornerKey>& keys) {
+  const size_t corners = mesh.face_indices.size();
+  bool need_smoothing = false;
+  std::unordered_map<VertexKey, uint64_t, VertexKeyHash> normal_ids;  // by the normal's bits
+  for (uint32_t c = 0; c < corners; ++c) {
+    const Vec3 n = mesh.corner_normals[c];
+    const float l = length(n);
+    if (!(l > 1e-6f) || !std::isfinite(l)) {
+      need_smoothing = true;
+      keys[c].normal = kNoKey;
+      continue;
+    }
+    normal[c] = n / l;
+    VertexKey bits{};
+    std::memcpy(&bits.vertex, &normal[c].x, 4);
+    uint32_t y, z;
+    std::memcpy(&y, &normal[c].y, 4), std::memcpy(&z, &normal[c].z, 4);
+    bits.key = {uint64_t(y), uint64_t(z)};
+    keys[c].normal =
+        (uint64_t(1) << 63) | normal_ids.emplace(bits, normal_ids.size()).first->second;
+  }
+  return need_smoothing;
+}
+
+// One vertex per (vertex, key) of its corners, with the corner's normal; the first key a vertex
+// meets keeps its index. Texture coordinates and colours follow the copies.
+void split_vertices_by_key(PolygonMesh& mesh, const std::vector<Vec3>& normal,
+                           const std::vector<CornerKey>& keys, bool corner_texcoords) {
+  const Vec3 up{0, 1, 0};
+  const size_t corners = mesh.face_indices.size();
+  const size_t n = mesh.positions.size();
+  std::vector<CornerKey> first(n, CornerKey{kNoKey, kNoKey});
+  std::vector<uint8_t> seen(n, 0);
+  std::unordered_map<VertexKey, uint32_t, VertexKeyHash> copies;
+  std::vector<Vec3> normals(n, up);
+  const bool texcoords = mesh.texcoords.size() == n;
+  const bool colors = mesh.colors.size() == n;
+  if (corner_texcoords && !texcoords) mesh.texcoords.assign(n, TexCoord{});
+  for (uint32_t c = 0; c < corners; ++c) {
+    const uint32_t v = mesh.face_indices[c];
+    uint32_t out = v;
+    if (!seen[v]) {
+      seen[v] = 1, first[v] = keys[c];
+      normals[v] = normal[c];
+      if (corner_texcoords) mesh.texcoords[v] = mesh.corner_texcoords[c];
+    } else if (!(first[v] == keys[c])) {
+      auto [it, added] = copies.try_emplace(VertexKey{v, keys[c]}, uint32_t(mesh.positions.size()));
+      out = it->second;
+      if (added) {
+        mesh.positions.push_back(mesh.positions[v]);
+        normals.push_back(normal[c]);
+        if (texcoords || corner_texcoords)
+          mesh.texcoords.push_back(corner_texcoords ? mesh.corner_texcoords[c] : mesh.texcoords[v]);
+        if (colors) mesh.colors.push_back(mesh.colors[v]);
+      }
+    }
+    mesh.face_indices[c] = out;
+  }
+  mesh.normals = std::move(normals);
+}
+
 }  // namespace
 
 SmoothingReport resolve_normals(PolygonMesh& mesh, const SmoothingOptions& options) {
@@ -292,26 +356,7 @@ SmoothingReport resolve_normals(PolygonMesh& mesh, const SmoothingOptions& optio
     // The file's corner normals (equal ones share a key); the corners without one take rule 3
     // or 4's, whose keys are corner indices (below 2^32, so never equal to a normal's).
     bool need_smoothing = !corner_normals;
-    std::unordered_map<VertexKey, uint64_t, VertexKeyHash> normal_ids;  // by the normal's bits
-    if (corner_normals) {
-      for (uint32_t c = 0; c < corners; ++c) {
-        const Vec3 n = mesh.corner_normals[c];
-        const float l = length(n);
-        if (!(l > 1e-6f) || !std::isfinite(l)) {
-          need_smoothing = true;
-          keys[c].normal = kNoKey;
-          continue;
-        }
-        normal[c] = n / l;
-        VertexKey bits{};
-        std::memcpy(&bits.vertex, &normal[c].x, 4);
-        uint32_t y, z;
-        std::memcpy(&y, &normal[c].y, 4), std::memcpy(&z, &normal[c].z, 4);
-        bits.key = {uint64_t(y), uint64_t(z)};
-        keys[c].normal =
-            (uint64_t(1) << 63) | normal_ids.emplace(bits, normal_ids.size()).first->second;
-      }
-    }
+    if (corner_normals) need_smoothing = key_file_corner_normals(mesh, normal, keys);
     if (need_smoothing) {
       CornerSets sets(corners);
       if (!edges) {
@@ -333,38 +378,10 @@ SmoothingReport resolve_normals(PolygonMesh& mesh, const SmoothingOptions& optio
   if (corner_texcoords)
     for (uint32_t c = 0; c < corners; ++c) keys[c].texcoord = bits_of(mesh.corner_texcoords[c]);
 
-  // One vertex per (vertex, key); the first key a vertex meets keeps its index.
   const size_t n = mesh.positions.size();
-  std::vector<CornerKey> first(n, CornerKey{kNoKey, kNoKey});
-  std::vector<uint8_t> seen(n, 0);
-  std::unordered_map<VertexKey, uint32_t, VertexKeyHash> copies;
-  std::vector<Vec3> normals(n, up);
-  const bool texcoords = mesh.texcoords.size() == n;
-  const bool colors = mesh.colors.size() == n;
-  if (corner_texcoords && !texcoords) mesh.texcoords.assign(n, TexCoord{});
-  for (uint32_t c = 0; c < corners; ++c) {
-    const uint32_t v = mesh.face_indices[c];
-    uint32_t out = v;
-    if (!seen[v]) {
-      seen[v] = 1, first[v] = keys[c];
-      normals[v] = normal[c];
-      if (corner_texcoords) mesh.texcoords[v] = mesh.corner_texcoords[c];
-    } else if (!(first[v] == keys[c])) {
-      auto [it, added] = copies.try_emplace(VertexKey{v, keys[c]}, uint32_t(mesh.positions.size()));
-      out = it->second;
-      if (added) {
-        mesh.positions.push_back(mesh.positions[v]);
-        normals.push_back(normal[c]);
-        if (texcoords || corner_texcoords)
-          mesh.texcoords.push_back(corner_texcoords ? mesh.corner_texcoords[c] : mesh.texcoords[v]);
-        if (colors) mesh.colors.push_back(mesh.colors[v]);
-      }
-    }
-    mesh.face_indices[c] = out;
-  }
+  split_vertices_by_key(mesh, normal, keys, corner_texcoords);
   report.smooth_angle_degrees = crease;
   report.split_vertices = mesh.positions.size() - n;
-  mesh.normals = std::move(normals);
   mesh.corner_normals.clear(), mesh.corner_texcoords.clear(), mesh.smoothing_groups.clear();
   return report;
 }

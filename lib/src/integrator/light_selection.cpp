@@ -77,49 +77,14 @@ void LightSelector::select(const PointGrid& grid, uint64_t seed, uint64_t* named
       const size_t b = size_t(by) * size_t(bw) + size_t(bx);
       if (!receivers.empty()) tree_->cut(receivers, params_.cluster_share, lights[b], clusters[b]);
     }
-  // Representative clusters: each cluster's unoccluded light at every point of its block, from
-  // its exact sum at the block's corners where the block is one smooth surface (a far cluster's
-  // light changes slowly across 4 pixels), else at every point.
+  // Representative clusters: each cluster's unoccluded light at every point of its block.
   if (!params_.stochastic_clusters)
     for (int by = 0; by < bh; ++by)
       for (int bx = 0; bx < bw; ++bx) {
         if (grid.cancelled()) return;
         const size_t b = size_t(by) * size_t(bw) + size_t(bx);
         if (clusters[b].empty()) continue;
-        const int x0 = bx * kBlock, y0 = by * kBlock;
-        const int w = std::min(kBlock, grid.width - x0), h = std::min(kBlock, grid.height - y0);
-        const size_t K = clusters[b].size();
-        std::vector<Vec3>& light = cluster_light[b];
-        light.assign(size_t(kBlock * kBlock) * K, Vec3{});
-        auto at = [&](int x, int y) -> const ShadingPoint& {
-          return grid.points[(y0 + y) * grid.width + x0 + x];
-        };
-        bool smooth = w == kBlock && h == kBlock;
-        for (int y = 0; y < h && smooth; ++y)
-          for (int x = 0; x < w && smooth; ++x)
-            smooth = at(x, y).valid && at(x, y).mesh == at(0, 0).mesh &&
-                     dot(at(x, y).normal, at(0, 0).normal) >= 0.9f;
-        for (size_t k = 0; k < K; ++k) {
-          if (smooth) {
-            const int e = kBlock - 1;
-            const Vec3 c00 = cluster_irradiance(clusters[b][k], at(0, 0), named),
-                       c10 = cluster_irradiance(clusters[b][k], at(e, 0), named),
-                       c01 = cluster_irradiance(clusters[b][k], at(0, e), named),
-                       c11 = cluster_irradiance(clusters[b][k], at(e, e), named);
-            for (int y = 0; y < h; ++y)
-              for (int x = 0; x < w; ++x) {
-                const float u = float(x) / e, v = float(y) / e;
-                light[size_t(y * kBlock + x) * K + k] =
-                    (c00 * (1 - u) + c10 * u) * (1 - v) + (c01 * (1 - u) + c11 * u) * v;
-              }
-          } else {
-            for (int y = 0; y < h; ++y)
-              for (int x = 0; x < w; ++x)
-                if (at(x, y).valid)
-                  light[size_t(y * kBlock + x) * K + k] =
-                      cluster_irradiance(clusters[b][k], at(x, y), named);
-          }
-        }
+        block_cluster_light(grid, bx, by, clusters[b], named, cluster_light[b]);
       }
   thread_local std::vector<TailCandidate> scratch;
   for (int y = 0; y < grid.height; ++y) {
@@ -141,6 +106,47 @@ void LightSelector::select(const PointGrid& grid, uint64_t seed, uint64_t* named
       out.minor_offset[i + 1] = uint32_t(out.minor.size());
       out.rep_offset[i + 1] = uint32_t(out.rep.size());
       out.tail_offset[i + 1] = uint32_t(out.tail.size());
+    }
+  }
+}
+
+// Each cluster's unoccluded light at every point of block (bx, by), from its exact sum at the
+// block's corners where the block is one smooth surface (a far cluster's light changes slowly
+// across 4 pixels), else at every point: light[point * clusters + k].
+void LightSelector::block_cluster_light(const PointGrid& grid, int bx, int by,
+                                        const std::vector<int>& clusters, uint64_t* named,
+                                        std::vector<Vec3>& light) const {
+  const int x0 = bx * kBlock, y0 = by * kBlock;
+  const int w = std::min(kBlock, grid.width - x0), h = std::min(kBlock, grid.height - y0);
+  const size_t K = clusters.size();
+  light.assign(size_t(kBlock * kBlock) * K, Vec3{});
+  auto at = [&](int x, int y) -> const ShadingPoint& {
+    return grid.points[(y0 + y) * grid.width + x0 + x];
+  };
+  bool smooth = w == kBlock && h == kBlock;
+  for (int y = 0; y < h && smooth; ++y)
+    for (int x = 0; x < w && smooth; ++x)
+      smooth = at(x, y).valid && at(x, y).mesh == at(0, 0).mesh &&
+               dot(at(x, y).normal, at(0, 0).normal) >= 0.9f;
+  for (size_t k = 0; k < K; ++k) {
+    if (smooth) {
+      const int e = kBlock - 1;
+      const Vec3 c00 = cluster_irradiance(clusters[k], at(0, 0), named),
+                 c10 = cluster_irradiance(clusters[k], at(e, 0), named),
+                 c01 = cluster_irradiance(clusters[k], at(0, e), named),
+                 c11 = cluster_irradiance(clusters[k], at(e, e), named);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const float u = float(x) / e, v = float(y) / e;
+          light[size_t(y * kBlock + x) * K + k] =
+              (c00 * (1 - u) + c10 * u) * (1 - v) + (c01 * (1 - u) + c11 * u) * v;
+        }
+    } else {
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          if (at(x, y).valid)
+            light[size_t(y * kBlock + x) * K + k] =
+                cluster_irradiance(clusters[k], at(x, y), named);
     }
   }
 }

@@ -145,6 +145,8 @@ class LightSelector {
                     const std::vector<int>& clusters, const Vec3* cluster_light, uint64_t* named,
                     std::vector<TailCandidate>& scratch, Selection& out) const;
   Vec3 cluster_irradiance(int cluster, const ShadingPoint& p, uint64_t* named) const;
+  void block_cluster_light(const PointGrid& grid, int bx, int by, const std::vector<int>& clusters,
+                           uint64_t* named, std::vector<Vec3>& light) const;
 
   const std::vector<std::unique_ptr<lights::LightModel>>& models_;
   LightSelectionParams params_;

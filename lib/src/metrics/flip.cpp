@@ -311,6 +311,58 @@ double weighted_percentile(const std::vector<float>& sorted, double total, doubl
   return sorted.empty() ? 0.0 : sorted.back();
 }
 
+// HDR-FLIP's automatic exposure range: from the exposure that brings the reference's brightest
+// pixel to the tone curve's target to the one that brings its median there.
+std::pair<double, double> automatic_exposures(const Plane* const* rc, const std::vector<bool>& used,
+                                              double x_at_target) {
+  const size_t n = used.size();
+  std::vector<double> lum;
+  lum.reserve(n);
+  for (size_t i = 0; i < n; ++i)
+    if (used[i]) lum.push_back(std::max(0.0, luminance_of((*rc[0])[i], (*rc[1])[i], (*rc[2])[i])));
+  double start = 0, stop = 0;
+  if (lum.empty()) return {start, stop};
+  const double hi = *std::max_element(lum.begin(), lum.end());
+  std::nth_element(lum.begin(), lum.begin() + lum.size() / 2, lum.end());
+  double lo = lum[lum.size() / 2];
+  // A median of black (a mostly empty frame) leaves the range open: take the dimmest lit pixel
+  // instead, and a black reference one exposure.
+  if (!(lo > 0)) {
+    lo = hi;
+    for (double v : lum)
+      if (v > 0) lo = std::min(lo, v);
+  }
+  if (hi > 0) start = std::log2(x_at_target / hi), stop = std::log2(x_at_target / lo);
+  return {start, stop};
+}
+
+// The map's mean (over the pixels finite in both images), its penumbra's mean, and its
+// weighted quartiles; pixels not used are NaN in the map.
+void summarise(const std::vector<bool>& used, const std::vector<float>* fraction,
+               FlipResult& result) {
+  const size_t n = used.size();
+  std::vector<float> values;
+  double sum = 0, penumbra_sum = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!used[i]) {
+      result.map[i] = std::numeric_limits<float>::quiet_NaN();
+      continue;
+    }
+    values.push_back(result.map[i]);
+    sum += result.map[i];
+    if (fraction && (*fraction)[i] > 0.01f && (*fraction)[i] < 0.99f)
+      penumbra_sum += result.map[i], ++result.penumbra_pixels;
+  }
+  if (values.empty()) throw Error("no pixel is finite in both images");
+  result.mean = sum / double(values.size());
+  if (fraction && result.penumbra_pixels)
+    result.penumbra_mean = penumbra_sum / double(result.penumbra_pixels);
+  std::sort(values.begin(), values.end());
+  result.weighted_q1 = weighted_percentile(values, sum, 0.25);
+  result.weighted_median = weighted_percentile(values, sum, 0.5);
+  result.weighted_q3 = weighted_percentile(values, sum, 0.75);
+}
+
 }  // namespace
 
 double flip_pixels_per_degree(double distance, double width, int resolution_x) {
@@ -369,25 +421,7 @@ FlipResult flip(const Image& test, const Image& reference, const FlipOptions& o,
   } else {
     const auto curve = tone_curve(o.tone_mapper);
     const double x_at_target = tone_inverse(curve, kExposureTarget);
-    std::vector<double> lum;
-    lum.reserve(n);
-    for (size_t i = 0; i < n; ++i)
-      if (used[i])
-        lum.push_back(std::max(0.0, luminance_of((*rc[0])[i], (*rc[1])[i], (*rc[2])[i])));
-    double start = 0, stop = 0;
-    if (!lum.empty()) {
-      const double hi = *std::max_element(lum.begin(), lum.end());
-      std::nth_element(lum.begin(), lum.begin() + lum.size() / 2, lum.end());
-      double lo = lum[lum.size() / 2];
-      // A median of black (a mostly empty frame) leaves the range open: take the dimmest lit
-      // pixel instead, and a black reference one exposure.
-      if (!(lo > 0)) {
-        lo = hi;
-        for (double v : lum)
-          if (v > 0) lo = std::min(lo, v);
-      }
-      if (hi > 0) start = std::log2(x_at_target / hi), stop = std::log2(x_at_target / lo);
-    }
+    auto [start, stop] = automatic_exposures(rc, used, x_at_target);
     if (o.start_exposure) start = *o.start_exposure;
     if (o.stop_exposure) stop = *o.stop_exposure;
     if (!(stop >= start) || !std::isfinite(start) || !std::isfinite(stop))
@@ -404,26 +438,7 @@ FlipResult flip(const Image& test, const Image& reference, const FlipOptions& o,
     result.start_exposure = start, result.stop_exposure = stop, result.exposures = count;
   }
 
-  std::vector<float> values;
-  double sum = 0, penumbra_sum = 0;
-  for (size_t i = 0; i < n; ++i) {
-    if (!used[i]) {
-      result.map[i] = std::numeric_limits<float>::quiet_NaN();
-      continue;
-    }
-    values.push_back(result.map[i]);
-    sum += result.map[i];
-    if (fraction && (*fraction)[i] > 0.01f && (*fraction)[i] < 0.99f)
-      penumbra_sum += result.map[i], ++result.penumbra_pixels;
-  }
-  if (values.empty()) throw Error("no pixel is finite in both images");
-  result.mean = sum / double(values.size());
-  if (fraction && result.penumbra_pixels)
-    result.penumbra_mean = penumbra_sum / double(result.penumbra_pixels);
-  std::sort(values.begin(), values.end());
-  result.weighted_q1 = weighted_percentile(values, sum, 0.25);
-  result.weighted_median = weighted_percentile(values, sum, 0.5);
-  result.weighted_q3 = weighted_percentile(values, sum, 0.75);
+  summarise(used, fraction, result);
   return result;
 }
 

@@ -6,11 +6,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
-#include <x86intrin.h>
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <mutex>
 #include <optional>
@@ -20,6 +18,7 @@
 #include "../backend/ray_queries.h"
 #include "../integrator/direct_light_estimator.h"
 #include "../integrator/sampler.h"
+#include "../lights/light_model.h"
 #include "budget_waves.h"
 #include "penumbra/error.h"
 #include "penumbra/input_file.h"
@@ -29,6 +28,7 @@
 #include "penumbra/text.h"
 #include "quality_pilot.h"
 #include "tile_renderer.h"
+#include "tile_run.h"
 
 namespace penumbra {
 namespace {
@@ -211,17 +211,6 @@ struct Pilot {
   }
 };
 
-// TSC cycles per second, measured once, to report cycle counts as seconds.
-double tsc_per_second() {
-  static const double rate = [] {
-    Stopwatch clock;
-    uint64_t c0 = __rdtsc();
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    return double(__rdtsc() - c0) / clock.seconds();
-  }();
-  return rate;
-}
-
 // Area lights that face away from every corner of the scene's bounds light nothing the camera
 // can see: almost always edges given in the wrong order. Said, not silently rendered black.
 std::vector<bool> warn_lights_facing_away(const Scene& scene, std::vector<std::string>& warnings) {
@@ -229,12 +218,11 @@ std::vector<bool> warn_lights_facing_away(const Scene& scene, std::vector<std::s
   const Bounds3 b = scene.bounds();
   if (b.empty()) return said;
   for (size_t l = 0; l < scene.lights.size(); ++l) {
-    std::optional<std::pair<Vec3, Vec3>> plane;  // a point of the light and its front normal
-    if (const auto* r = std::get_if<RectLight>(&scene.lights[l]))
-      plane = {{r->corner, r->normal()}};
-    if (const auto* p = std::get_if<PolygonLight>(&scene.lights[l]))
-      plane = {{p->centroid(), p->normal()}};
-    if (!plane) continue;  // lines shine all around
+    // One-sided lights have a front normal; lines shine all around.
+    const std::unique_ptr<lights::LightModel> model = lights::make_light_model(scene.lights[l]);
+    const Vec3 front = model->normal();
+    if (max_abs_component(front) == 0) continue;
+    const std::optional<std::pair<Vec3, Vec3>> plane{{model->hull().front(), front}};
     bool any_in_front = false;
     for (int c = 0; c < 8 && !any_in_front; ++c) {
       const Vec3 corner{c & 1 ? b.hi.x : b.lo.x, c & 2 ? b.hi.y : b.lo.y, c & 4 ? b.hi.z : b.lo.z};
@@ -341,10 +329,10 @@ BvhQuality choose_bvh_quality(uint64_t triangles, uint64_t pixels, size_t lights
                                                                 : BvhQuality::medium;
 }
 
-RenderResult render(const Scene& scene, const RenderParams& params) {
-  const Resolved r = resolve(scene, params);
-  RenderResult result;
-  RenderStats& stats = result.stats;
+namespace {
+
+// What the parameters decide, before any work.
+void start_stats(const Scene& scene, const Resolved& r, RenderStats& stats) {
   stats.integrator = r.integrator->name;
   stats.width = r.tile.camera.width;
   stats.height = r.tile.camera.height;
@@ -354,18 +342,50 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   stats.threads = r.threads;
   stats.triangles = scene.triangle_count();
   stats.warnings = r.warnings;
-  const std::vector<bool> facing_away = warn_lights_facing_away(scene, stats.warnings);
+}
 
-  tbb::task_arena arena(r.threads);
-  std::unique_ptr<backend::RayQueries> rays;
-  Stopwatch build;
+// The BVH at the quality asked for, or at the one the scene and image pay for.
+std::unique_ptr<backend::RayQueries> build_rays(const Scene& scene, const RenderParams& params,
+                                                tbb::task_arena& arena, RenderStats& stats) {
   const BvhQuality quality =
       params.bvh_quality != BvhQuality::automatic
           ? params.bvh_quality
           : choose_bvh_quality(stats.triangles, uint64_t(stats.width) * uint64_t(stats.height),
                                scene.lights.size());
   stats.bvh_quality = bvh_quality_name(quality);
+  std::unique_ptr<backend::RayQueries> rays;
   arena.execute([&] { rays = std::make_unique<backend::RayQueries>(scene, quality); });
+  return rays;
+}
+
+// A budget's waves (budget_waves.h), from the pilot's trials.
+std::optional<renderer::BudgetWaves> budget_waves(const Resolved& r, const RenderStats& stats) {
+  if (!r.settings.goal || r.settings.goal->kind != QualityGoal::Kind::budget) return std::nullopt;
+  std::vector<renderer::BudgetWaves::Trial> trials;
+  for (const QualityPilotStats::Trial& t : stats.pilot->trials)
+    trials.push_back({t.value, t.tests_per_pixel});
+  return renderer::BudgetWaves(r.integrator->quality, r.settings.goal->value,
+                               uint64_t(stats.width) * uint64_t(stats.height), stats.pilot->value,
+                               std::move(trials), stats.pilot->pixels);
+}
+
+// Tiles are a multiple of 8 pixels and of the estimator's blocks.
+int aligned_tile_size(int asked, int alignment) {
+  return ((asked + 7) / 8 * 8 + alignment - 1) / alignment * alignment;
+}
+
+}  // namespace
+
+RenderResult render(const Scene& scene, const RenderParams& params) {
+  const Resolved r = resolve(scene, params);
+  RenderResult result;
+  RenderStats& stats = result.stats;
+  start_stats(scene, r, stats);
+  const std::vector<bool> facing_away = warn_lights_facing_away(scene, stats.warnings);
+
+  tbb::task_arena arena(r.threads);
+  Stopwatch build;
+  const std::unique_ptr<backend::RayQueries> rays = build_rays(scene, params, arena, stats);
   // The sky's model (a map's pyramid and harmonics), once for the estimator and the tiles.
   std::optional<lights::Environment> sky;
   if (scene.has_sky()) sky.emplace(scene.sky, scene.sky_map);
@@ -378,120 +398,39 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
       uint64_t(stats.width) * uint64_t(stats.height),
       &cache,
       r.settings.goal && r.settings.goal->kind == QualityGoal::Kind::budget};
-  const integrator::QualityKnob& knob = r.integrator->quality;
-  std::optional<renderer::BudgetWaves> waves;  // a budget's
   if (r.settings.goal) {
     stats.build_seconds = build.seconds();
     stats.pilot =
         run_pilot(scene, *rays, r, context, sky ? &*sky : nullptr, arena, params, stats.warnings);
-    if (r.settings.goal->kind == QualityGoal::Kind::budget) {
-      std::vector<renderer::BudgetWaves::Trial> trials;
-      for (const QualityPilotStats::Trial& t : stats.pilot->trials)
-        trials.push_back({t.value, t.tests_per_pixel});
-      waves.emplace(knob, r.settings.goal->value, uint64_t(stats.width) * uint64_t(stats.height),
-                    stats.pilot->value, std::move(trials), stats.pilot->pixels);
-    }
     build = Stopwatch();
   }
+  std::optional<renderer::BudgetWaves> waves = budget_waves(r, stats);
   // The estimator's own structures (the adaptive one's occluder tree) count as build time.
   std::unique_ptr<integrator::DirectLightEstimator> estimator = make_estimator(
       r, context, stats.pilot ? std::optional<double>(stats.pilot->value) : std::nullopt);
   stats.build_seconds += build.seconds();
   warn_lights_reaching_nothing_seen(scene, *rays, r.tile.camera, stats.warnings, facing_away);
   stats.parameters = estimator->parameters();
-  const std::vector<std::string> counter_names = estimator->counter_names();
-  // Tiles are a multiple of 8 pixels and of the estimator's blocks.
-  const int align = estimator->tile_alignment();
-  const int tile = ((params.tile_size + 7) / 8 * 8 + align - 1) / align * align;
+  stats.tile_size = aligned_tile_size(params.tile_size, estimator->tile_alignment());
   renderer::TileSettings tile_settings = r.tile;
   tile_settings.sky = sky ? &*sky : nullptr;
 
-  const int W = r.tile.camera.width, H = r.tile.camera.height, T = tile;
-  Image& img = result.image;
-  img = Image(W, H);
-  const renderer::TileRenderer::Output out = renderer::TileRenderer::Output::channels_of(img);
-
-  const int tiles_x = (W + T - 1) / T, tiles_y = (H + T - 1) / T;
-  const size_t tile_count = size_t(tiles_x) * size_t(tiles_y);
-  // Tiles go in tile_order, not in rows: the tiles done at any moment are spread over all of
-  // the image, so that the share done is the share of the work done (a sky of cheap tiles
-  // first would make the ETA a fraction of the truth), and each of a budget's waves, a stretch
-  // of that order, is a stratified sample of the whole. (A golden-ratio stride over the tiles
-  // in rows was 16% off the dragon's mean cost in its first eighth.) Images do not depend on
-  // the order.
-  const std::vector<size_t> order = tile_order(tiles_x, tiles_y);
-  auto tile_at = [&](size_t place) { return order[place]; };
+  result.image = Image(stats.width, stats.height);
+  renderer::TileRun run(params, arena, r.threads, stats, result.image);
   const std::vector<size_t> wave_ends =
-      waves ? renderer::budget_wave_ends(tile_count) : std::vector<size_t>{tile_count};
-  std::atomic<size_t> tiles_done{0};
-  std::atomic<bool> cancelled{false};
-  std::mutex totals_mutex;
-  renderer::TileCounters totals;
-  double busy_seconds = 0;
-
-  stats.tile_size = T;
-  stats.tile_count = tile_count;
-  std::mutex tiles_mutex;  // stats.tiles, with a tile source
-  const bool local = !params.tile_source;
-  auto stopped = [&] {
-    if (cancelled.load(std::memory_order_relaxed) ||
-        (params.cancel && params.cancel->load(std::memory_order_relaxed)))
-      return cancelled = true;
-    return false;
-  };
-
+      waves ? renderer::budget_wave_ends(run.tile_count()) : std::vector<size_t>{run.tile_count()};
   if (params.tile_source) params.tile_source->start();
   Stopwatch rendering;
-  if (params.progress && local) params.progress(0, tile_count);  // the tiles start: ETAs' zero
-  for (size_t wave = 0, begin = 0; wave < wave_ends.size() && !stopped(); ++wave) {
+  if (params.progress && !params.tile_source) params.progress(0, run.tile_count());
+  for (size_t wave = 0, begin = 0; wave < wave_ends.size() && !run.stopped(); ++wave) {
     const size_t end = wave_ends[wave];
     if (wave > 0) estimator = make_estimator(r, context, waves->value());
     const renderer::TileRenderer tiles(scene, *rays, *estimator, tile_settings, params.cancel);
-    std::atomic<uint64_t> wave_tests{0};
-    // The wave's tiles here (in tile_order), or those the source gives, one task a thread
-    // pulling them.
-    const size_t tasks = local ? end - begin : size_t(r.threads);
-    arena.execute([&] {
-      tbb::parallel_for(
-          tbb::blocked_range<size_t>(0, tasks, 1), [&](const tbb::blocked_range<size_t>& range) {
-            backend::enable_fast_float_mode();
-            Stopwatch busy;
-            renderer::TileCounters counters;
-            auto render_tile = [&](size_t at) {
-              const TileRect t = tile_rect(stats, at);
-              tiles.render(t.x0, t.y0, t.width, t.height, out, counters);
-            };
-            for (size_t task = range.begin(); task != range.end() && !stopped(); ++task) {
-              if (local) {
-                render_tile(tile_at(begin + task));
-                const size_t done = ++tiles_done;
-                if (params.progress) params.progress(done, tile_count);
-                continue;
-              }
-              while (!stopped()) {
-                const std::optional<size_t> place = params.tile_source->next(tile_count, end);
-                if (!place) break;
-                if (*place >= end) throw Error("the tile source gave a tile out of range");
-                render_tile(tile_at(*place));
-                std::lock_guard<std::mutex> lock(tiles_mutex);
-                stats.tiles.push_back(tile_at(*place));
-              }
-            }
-            wave_tests += counters.estimator.queries.visibility_tests;
-            std::lock_guard<std::mutex> lock(totals_mutex);
-            totals.add(counters);
-            busy_seconds += busy.seconds();
-          });
-    });
-    if (waves && !stopped()) {
+    const uint64_t tests = run.render_wave(tiles, begin, end);
+    if (waves && !run.stopped()) {
       // Every process's tests of the wave choose the next one's value, the same everywhere.
-      const uint64_t all =
-          params.tile_source ? params.tile_source->end_wave(wave_tests) : wave_tests.load();
-      uint64_t pixels = 0;
-      for (size_t place = begin; place < end; ++place) {
-        const TileRect t = tile_rect(stats, tile_at(place));
-        pixels += uint64_t(t.width) * uint64_t(t.height);
-      }
+      const uint64_t all = params.tile_source ? params.tile_source->end_wave(tests) : tests;
+      const uint64_t pixels = run.pixels(begin, end);
       stats.pilot->waves.push_back({waves->value(), pixels, all});
       waves->record(pixels, all);
     }
@@ -499,27 +438,12 @@ RenderResult render(const Scene& scene, const RenderParams& params) {
   }
   stats.render_seconds = rendering.seconds();
   // A cancel during the last tiles left them unfinished: the image is not returned.
-  if (cancelled || (params.cancel && params.cancel->load())) throw CancelledError();
-
-  const backend::QueryCounters& queries = totals.estimator.queries;
-  stats.visibility_tests = queries.visibility_tests;
-  stats.reflection_rays = totals.reflection_rays;
-  stats.camera_rays = queries.closest_hit_queries - totals.reflection_rays;
-  stats.supersampled_pixels = totals.supersampled_pixels;
-  stats.extra_shaded_points = totals.extra_shaded_points;
-  for (size_t c = 0; c < counter_names.size(); ++c)
-    stats.counters.emplace_back(counter_names[c], totals.estimator.named[c]);
-  stats.shadow_thread_seconds = double(queries.occlusion_cycles) / tsc_per_second();
-  stats.trace_thread_seconds =
-      stats.shadow_thread_seconds + double(queries.intersect_cycles) / tsc_per_second();
-  for (int w = 0; w < 4; ++w)
-    if (queries.queries_by_width[w])
-      stats.query_widths.push_back({backend::QueryCounters::kWidths[w], queries.queries_by_width[w],
-                                    queries.active_by_width[w]});
-  stats.estimate_thread_seconds = std::max(0.0, busy_seconds - stats.trace_thread_seconds);
-  if (local)
-    if (auto black = black_image_warning(img)) stats.warnings.push_back(*black);
-  require_finite_image(img, scene.files.empty() ? std::string("the scene") : scene.files.front());
+  if (run.stopped() || (params.cancel && params.cancel->load())) throw CancelledError();
+  run.report(estimator->counter_names());
+  if (!params.tile_source)
+    if (auto black = black_image_warning(result.image)) stats.warnings.push_back(*black);
+  require_finite_image(result.image,
+                       scene.files.empty() ? std::string("the scene") : scene.files.front());
   return result;
 }
 
