@@ -46,6 +46,7 @@ add_library(penumbra_scene
   src/scene/bare_mesh_scene.cpp
   src/scene/file_materials.cpp
   src/scene/json_scene.cpp
+  src/scene/json_document.cpp
   src/scene/loader_registry.cpp
   src/scene/transform.cpp)
 target_include_directories(penumbra_scene PUBLIC ${PENUMBRA_PUBLIC_INCLUDE})

@@ -313,9 +313,8 @@ OCIO::TransformRcPtr exposure_transform(double stops) {
   return t;
 }
 
-}  // namespace
-
-struct OutputTransform::Impl {
+// What a transform is made of: the names it was built from and OCIO's processor.
+struct TransformState {
   std::string config_path, input_space, display, view, output_space;
   std::vector<std::string> files;  // the config and the files its transforms read
   std::vector<std::string> looks;
@@ -323,6 +322,111 @@ struct OutputTransform::Impl {
   double exposure = 0;
   OCIO::ConstCPUProcessorRcPtr cpu;
 };
+
+}  // namespace
+
+struct OutputTransform::Impl : TransformState {};
+
+namespace {
+
+// From the input space (through scene-linear, scaled, with an exposure) to an output colour
+// space, through the looks when there are any.
+OCIO::ConstCPUProcessorRcPtr colour_space_processor(const OCIO::ConstConfigRcPtr& config,
+                                                    const TransformState& m,
+                                                    const OutputTransformParams& params,
+                                                    OCIO::TransformDirection direction) {
+  try {
+    // With an exposure: to scene-linear, scaled there, then on to the target.
+    const std::string from = params.exposure != 0 ? OCIO::ROLE_SCENE_LINEAR : m.input_space;
+    OCIO::TransformRcPtr to_target;
+    if (params.looks.empty()) {
+      auto t = OCIO::ColorSpaceTransform::Create();
+      t->setSrc(from.c_str());
+      t->setDst(m.output_space.c_str());
+      to_target = t;
+    } else {
+      auto t = OCIO::LookTransform::Create();
+      t->setSrc(from.c_str());
+      t->setDst(m.output_space.c_str());
+      t->setLooks(join(params.looks).c_str());
+      to_target = t;
+    }
+    OCIO::ConstProcessorRcPtr processor;
+    if (params.exposure == 0) {
+      processor = config->getProcessor(to_target, direction);
+    } else {
+      auto to_linear = OCIO::ColorSpaceTransform::Create();
+      to_linear->setSrc(m.input_space.c_str());
+      to_linear->setDst(OCIO::ROLE_SCENE_LINEAR);
+      auto group = OCIO::GroupTransform::Create();
+      group->appendTransform(to_linear);
+      group->appendTransform(exposure_transform(params.exposure));
+      group->appendTransform(to_target);
+      processor = config->getProcessor(group, direction);
+    }
+    return processor->getDefaultCPUProcessor();
+  } catch (const OCIO::Exception& e) {
+    throw InputError(m.config_path, "",
+                     std::string("cannot build the colour space transform: ") + e.what());
+  }
+}
+
+// The display and view asked for, or the config's defaults; each checked against its choices.
+void choose_display_and_view(const OCIO::ConstConfigRcPtr& config,
+                             const OutputTransformParams& params, TransformState& m) {
+  std::vector<std::string> displays;
+  for (int i = 0; i < config->getNumDisplays(); ++i) displays.push_back(config->getDisplay(i));
+  m.display = params.display.empty() ? config->getDefaultDisplay() : params.display;
+  if (std::find(displays.begin(), displays.end(), m.display) == displays.end())
+    throw InputError(m.config_path, "",
+                     "unknown display '" + m.display + "' (choices: " + join(displays) + ")");
+
+  std::vector<std::string> views;
+  for (int i = 0; i < config->getNumViews(m.display.c_str()); ++i)
+    views.push_back(config->getView(m.display.c_str(), i));
+  m.view = params.view.empty() ? config->getDefaultView(m.display.c_str()) : params.view;
+  if (std::find(views.begin(), views.end(), m.view) == views.end())
+    throw InputError(m.config_path, "",
+                     "unknown view '" + m.view + "' for display '" + m.display +
+                         "' (choices: " + join(views) + ")");
+}
+
+// From the input space to the display's view, through OCIO's viewing pipeline when there are
+// looks or an exposure.
+template <class Impl>
+OCIO::ConstCPUProcessorRcPtr display_processor(const OCIO::ConstConfigRcPtr& config, const Impl& m,
+                                               const OutputTransformParams& params,
+                                               OCIO::TransformDirection direction) {
+  try {
+    auto dvt = OCIO::DisplayViewTransform::Create();
+    dvt->setSrc(m.input_space.c_str());
+    dvt->setDisplay(m.display.c_str());
+    dvt->setView(m.view.c_str());
+    OCIO::ConstProcessorRcPtr processor;
+    if (params.looks.empty() && params.exposure == 0) {
+      processor = config->getProcessor(dvt, direction);
+    } else {
+      // OCIO's viewing pipeline: looks, and the exposure as its scene-linear correction.
+      auto pipeline = OCIO::LegacyViewingPipeline::Create();
+      pipeline->setDisplayViewTransform(dvt);
+      if (!params.looks.empty()) {
+        pipeline->setLooksOverrideEnabled(true);
+        pipeline->setLooksOverride(join(params.looks).c_str());
+      }
+      if (params.exposure != 0) pipeline->setLinearCC(exposure_transform(params.exposure));
+      processor = pipeline->getProcessor(config, config->getCurrentContext());
+      // The legacy pipeline has no direction of its own: invert the transforms it built.
+      if (params.inverse)
+        processor = config->getProcessor(processor->createGroupTransform(), direction);
+    }
+    return processor->getDefaultCPUProcessor();
+  } catch (const OCIO::Exception& e) {
+    throw InputError(m.config_path, "",
+                     std::string("cannot build the display transform: ") + e.what());
+  }
+}
+
+}  // namespace
 
 OutputTransform::OutputTransform(const OutputTransformParams& params)
     : impl_(std::make_unique<Impl>()) {
@@ -352,86 +456,11 @@ OutputTransform::OutputTransform(const OutputTransformParams& params)
   if (!params.output_space.empty()) {
     m.output_space = params.output_space;
     require_color_space(config, m.config_path, m.output_space);
-    try {
-      // With an exposure: to scene-linear, scaled there, then on to the target.
-      const std::string from = params.exposure != 0 ? OCIO::ROLE_SCENE_LINEAR : m.input_space;
-      OCIO::TransformRcPtr to_target;
-      if (params.looks.empty()) {
-        auto t = OCIO::ColorSpaceTransform::Create();
-        t->setSrc(from.c_str());
-        t->setDst(m.output_space.c_str());
-        to_target = t;
-      } else {
-        auto t = OCIO::LookTransform::Create();
-        t->setSrc(from.c_str());
-        t->setDst(m.output_space.c_str());
-        t->setLooks(join(params.looks).c_str());
-        to_target = t;
-      }
-      OCIO::ConstProcessorRcPtr processor;
-      if (params.exposure == 0) {
-        processor = config->getProcessor(to_target, direction);
-      } else {
-        auto to_linear = OCIO::ColorSpaceTransform::Create();
-        to_linear->setSrc(m.input_space.c_str());
-        to_linear->setDst(OCIO::ROLE_SCENE_LINEAR);
-        auto group = OCIO::GroupTransform::Create();
-        group->appendTransform(to_linear);
-        group->appendTransform(exposure_transform(params.exposure));
-        group->appendTransform(to_target);
-        processor = config->getProcessor(group, direction);
-      }
-      m.cpu = processor->getDefaultCPUProcessor();
-    } catch (const OCIO::Exception& e) {
-      throw InputError(m.config_path, "",
-                       std::string("cannot build the colour space transform: ") + e.what());
-    }
+    m.cpu = colour_space_processor(config, m, params, direction);
     return;
   }
-
-  std::vector<std::string> displays;
-  for (int i = 0; i < config->getNumDisplays(); ++i) displays.push_back(config->getDisplay(i));
-  m.display = params.display.empty() ? config->getDefaultDisplay() : params.display;
-  if (std::find(displays.begin(), displays.end(), m.display) == displays.end())
-    throw InputError(m.config_path, "",
-                     "unknown display '" + m.display + "' (choices: " + join(displays) + ")");
-
-  std::vector<std::string> views;
-  for (int i = 0; i < config->getNumViews(m.display.c_str()); ++i)
-    views.push_back(config->getView(m.display.c_str(), i));
-  m.view = params.view.empty() ? config->getDefaultView(m.display.c_str()) : params.view;
-  if (std::find(views.begin(), views.end(), m.view) == views.end())
-    throw InputError(m.config_path, "",
-                     "unknown view '" + m.view + "' for display '" + m.display +
-                         "' (choices: " + join(views) + ")");
-
-  try {
-    auto dvt = OCIO::DisplayViewTransform::Create();
-    dvt->setSrc(m.input_space.c_str());
-    dvt->setDisplay(m.display.c_str());
-    dvt->setView(m.view.c_str());
-    OCIO::ConstProcessorRcPtr processor;
-    if (params.looks.empty() && params.exposure == 0) {
-      processor = config->getProcessor(dvt, direction);
-    } else {
-      // OCIO's viewing pipeline: looks, and the exposure as its scene-linear correction.
-      auto pipeline = OCIO::LegacyViewingPipeline::Create();
-      pipeline->setDisplayViewTransform(dvt);
-      if (!params.looks.empty()) {
-        pipeline->setLooksOverrideEnabled(true);
-        pipeline->setLooksOverride(join(params.looks).c_str());
-      }
-      if (params.exposure != 0) pipeline->setLinearCC(exposure_transform(params.exposure));
-      processor = pipeline->getProcessor(config, config->getCurrentContext());
-      // The legacy pipeline has no direction of its own: invert the transforms it built.
-      if (params.inverse)
-        processor = config->getProcessor(processor->createGroupTransform(), direction);
-    }
-    m.cpu = processor->getDefaultCPUProcessor();
-  } catch (const OCIO::Exception& e) {
-    throw InputError(m.config_path, "",
-                     std::string("cannot build the display transform: ") + e.what());
-  }
+  choose_display_and_view(config, params, m);
+  m.cpu = display_processor(config, m, params, direction);
 }
 
 OutputTransform::~OutputTransform() = default;

@@ -153,12 +153,10 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
   }
 }
 
-void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
-                             TileCounters& counters) const {
+std::vector<std::optional<SurfaceKey>> TileRenderer::key_ring(int x0, int y0, int w, int h,
+                                                              const Layer& centre,
+                                                              TileCounters& counters) const {
   const Camera& camera = settings_.camera;
-  const size_t n = size_t(w) * size_t(h);
-  // The centre keys of the tile and of the ring of pixels around it (traced here, unshaded), so
-  // that a pixel on the tile's edge compares with all its neighbours, as anywhere else.
   const int R = kEdgeReach, rw = w + 2 * R;
   std::vector<std::optional<SurfaceKey>> ring(size_t(rw) * size_t(h + 2 * R));
   auto at = [&](int x, int y) -> std::optional<SurfaceKey>& {
@@ -177,34 +175,30 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
       ring_directions.push_back(camera.ray_direction(float(px) + 0.5f, float(py) + 0.5f));
       ring_pixels.push_back({x, y});
     }
-  {  // the ring's camera rays in packets, along its rows and columns
-    const size_t m = ring_directions.size();
-    std::vector<SurfaceKey> keys(m);
-    std::vector<integrator::ShadingPoint> points(m);
-    std::vector<SurfaceMaterial> materials(m);
-    trace_keys(ring_directions.data(), int(m), counters, keys.data(), points.data(),
-               materials.data());
-    for (size_t k = 0; k < m; ++k) at(ring_pixels[k].first, ring_pixels[k].second) = keys[k];
-  }
+  // The ring's camera rays in packets, along its rows and columns.
+  const size_t m = ring_directions.size();
+  std::vector<SurfaceKey> keys(m);
+  std::vector<integrator::ShadingPoint> points(m);
+  std::vector<SurfaceMaterial> materials(m);
+  trace_keys(ring_directions.data(), int(m), counters, keys.data(), points.data(),
+             materials.data());
+  for (size_t k = 0; k < m; ++k) at(ring_pixels[k].first, ring_pixels[k].second) = keys[k];
+  return ring;
+}
 
-  // Each edge pixel's samples: where they look, what they hit, and the layer that shades each.
-  const int N = settings_.pixel_samples;
-  struct Sample {
-    Vec3 direction;
-    SurfaceKey key;
-    integrator::ShadingPoint point;  // the camera ray's hit
-    SurfaceMaterial material;
-    int layer = -1;  // -1 until a shaded surface matches
-  };
-  struct EdgePixel {
-    size_t index;
-    std::vector<Sample> samples;
+std::vector<TileRenderer::EdgePixel> TileRenderer::edge_pixels(
+    int x0, int y0, int w, int h, const std::vector<std::optional<SurfaceKey>>& ring,
+    TileCounters& counters) const {
+  const Camera& camera = settings_.camera;
+  const int R = kEdgeReach, rw = w + 2 * R, N = settings_.pixel_samples;
+  auto at = [&](int x, int y) -> const std::optional<SurfaceKey>& {
+    return ring[size_t(y + R) * size_t(rw) + size_t(x + R)];
   };
   std::vector<EdgePixel> edges;
-  std::vector<Vec3> sample_directions;
-  std::vector<SurfaceKey> sample_keys;
-  std::vector<integrator::ShadingPoint> sample_points;
-  std::vector<SurfaceMaterial> sample_materials;
+  std::vector<Vec3> directions(static_cast<size_t>(N));
+  std::vector<SurfaceKey> keys(static_cast<size_t>(N));
+  std::vector<integrator::ShadingPoint> points(static_cast<size_t>(N));
+  std::vector<SurfaceMaterial> materials(static_cast<size_t>(N));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const SurfaceKey& here = *at(x, y);
@@ -215,43 +209,39 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
           edge = there && !same_surface(here, *there);
         }
       if (!edge) continue;
-      if (cancelled()) return;
+      if (cancelled()) return edges;
       const int px = x0 + x, py = y0 + y;
-      EdgePixel e{size_t(y) * size_t(w) + size_t(x), std::vector<Sample>(size_t(N))};
+      EdgePixel e{size_t(y) * size_t(w) + size_t(x), std::vector<EdgeSample>(size_t(N))};
       const uint64_t seed =
           integrator::pixel_seed(settings_.seed, uint32_t(px), uint32_t(py), kPixelSamplePurpose);
       // The pixel's samples traced together: a packet of coherent rays.
-      sample_directions.resize(size_t(N));
-      sample_keys.resize(size_t(N));
-      sample_points.resize(size_t(N));
-      sample_materials.resize(size_t(N));
       for (int s = 0; s < N; ++s) {
         const integrator::Sample2 u = integrator::sobol2(uint32_t(s), seed);
-        sample_directions[size_t(s)] = camera.ray_direction(float(px) + u.u, float(py) + u.v);
+        directions[size_t(s)] = camera.ray_direction(float(px) + u.u, float(py) + u.v);
       }
-      trace_keys(sample_directions.data(), N, counters, sample_keys.data(), sample_points.data(),
-                 sample_materials.data());
+      trace_keys(directions.data(), N, counters, keys.data(), points.data(), materials.data());
       for (int s = 0; s < N; ++s) {
-        Sample& sample = e.samples[size_t(s)];
-        sample.direction = sample_directions[size_t(s)];
-        sample.key = sample_keys[size_t(s)];
-        sample.point = sample_points[size_t(s)];
-        sample.material = sample_materials[size_t(s)];
+        EdgeSample& sample = e.samples[size_t(s)];
+        sample.direction = directions[size_t(s)];
+        sample.key = keys[size_t(s)];
+        sample.point = points[size_t(s)];
+        sample.material = materials[size_t(s)];
         if (same_surface(sample.key, here)) sample.layer = 0;
       }
       edges.push_back(std::move(e));
     }
-  counters.supersampled_pixels += edges.size();
-  if (edges.empty()) return;
+  return edges;
+}
 
-  // Layers: each pixel's first sample on a surface not yet shaded, all shaded at once.
-  std::vector<Layer> layers(1 + kMaxExtraLayers);
+void TileRenderer::shade_layers(int x0, int y0, int w, int h, std::vector<EdgePixel>& edges,
+                                std::vector<Layer>& layers, TileCounters& counters) const {
+  const size_t n = size_t(w) * size_t(h);
   for (int l = 1; l <= kMaxExtraLayers; ++l) {
     std::vector<uint8_t> active(n, 0);
     std::vector<Vec3> directions(n);
     bool any = false;
     for (const EdgePixel& e : edges)
-      for (const Sample& sample : e.samples)
+      for (const EdgeSample& sample : e.samples)
         if (sample.layer < 0) {
           active[e.index] = 1, directions[e.index] = sample.direction, any = true;
           ++counters.extra_shaded_points;
@@ -261,27 +251,31 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
     shade(x0, y0, w, h, directions, &active, l, layers[size_t(l)], counters);
     for (EdgePixel& e : edges) {
       if (!active[e.index]) continue;
-      for (Sample& sample : e.samples)
+      for (EdgeSample& sample : e.samples)
         if (sample.layer < 0 && same_surface(sample.key, layers[size_t(l)].key[e.index]))
           sample.layer = l;
     }
   }
+}
 
-  // The box filter: the mean of the samples' shading. A sample on a shaded surface takes that
-  // shading with its own unoccluded direct light (the closed forms, no rays) times the shaded
-  // point's visible fraction: the visibility estimate is shared, the light's falloff and the
-  // surface's curvature across the pixel are not lost.
+// The box filter: the mean of the samples' shading. A sample on a shaded surface takes that
+// shading with its own unoccluded direct light (the closed forms, no rays) times the shaded
+// point's visible fraction: the visibility estimate is shared, the light's falloff and the
+// surface's curvature across the pixel are not lost.
+void TileRenderer::filter(const std::vector<EdgePixel>& edges, const std::vector<Layer>& layers,
+                          Layer& centre) const {
+  const int N = settings_.pixel_samples;
   const Layer* shaded[1 + kMaxExtraLayers] = {&centre};
   int count = 1;
   for (int l = 1; l <= kMaxExtraLayers && !layers[size_t(l)].key.empty(); ++l)
     shaded[count++] = &layers[size_t(l)];
-  for (EdgePixel& e : edges) {
+  for (const EdgePixel& e : edges) {
     if (cancelled()) return;  // the tile is thrown away
     const size_t i = e.index;
     for (int l = 1; l < count; ++l) centre.tests[i] += shaded[l]->tests[i];
     Vec3 sum;
     float alpha = 0;
-    for (const Sample& sample : e.samples) {
+    for (const EdgeSample& sample : e.samples) {
       int l = sample.layer;
       const bool matched = l >= 0;
       if (!matched) {  // nearest shaded surface
@@ -304,6 +298,21 @@ void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
     centre.radiance[i] = sum * (1.0f / float(N));
     centre.alpha[i] = alpha / float(N);
   }
+}
+
+void TileRenderer::antialias(int x0, int y0, int w, int h, Layer& centre,
+                             TileCounters& counters) const {
+  // The centre keys of the tile and of the ring of pixels around it (traced here, unshaded), so
+  // that a pixel on the tile's edge compares with all its neighbours, as anywhere else.
+  const std::vector<std::optional<SurfaceKey>> ring = key_ring(x0, y0, w, h, centre, counters);
+  std::vector<EdgePixel> edges = edge_pixels(x0, y0, w, h, ring, counters);
+  if (cancelled()) return;
+  counters.supersampled_pixels += edges.size();
+  if (edges.empty()) return;
+  // Layers: each pixel's first sample on a surface not yet shaded, all shaded at once.
+  std::vector<Layer> layers(1 + kMaxExtraLayers);
+  shade_layers(x0, y0, w, h, edges, layers, counters);
+  filter(edges, layers, centre);
 }
 
 Vec3 TileRenderer::escaped(Vec3 d) const {

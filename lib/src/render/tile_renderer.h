@@ -98,6 +98,31 @@ class TileRenderer {
              TileCounters& counters) const;
   // Supersamples the pixels on edges; replaces their radiance, alpha and tests in `centre`.
   void antialias(int x0, int y0, int w, int h, Layer& centre, TileCounters& counters) const;
+  // An edge pixel's samples: where they look, what they hit, and the layer that shades each.
+  struct EdgeSample {
+    Vec3 direction;
+    SurfaceKey key;
+    integrator::ShadingPoint point;  // the camera ray's hit
+    SurfaceMaterial material;
+    int layer = -1;  // -1 until a shaded surface matches
+  };
+  struct EdgePixel {
+    size_t index;
+    std::vector<EdgeSample> samples;
+  };
+  // The keys of the tile's pixels and of a ring of kEdgeReach pixels around it (traced, not
+  // shaded), by (x + kEdgeReach, y + kEdgeReach) in rows of w + 2 kEdgeReach.
+  std::vector<std::optional<SurfaceKey>> key_ring(int x0, int y0, int w, int h, const Layer& centre,
+                                                  TileCounters& counters) const;
+  // The pixels whose neighbours within kEdgeReach see another surface, with their samples.
+  std::vector<EdgePixel> edge_pixels(int x0, int y0, int w, int h,
+                                     const std::vector<std::optional<SurfaceKey>>& ring,
+                                     TileCounters& counters) const;
+  // Shades layer after layer the first sample of each pixel on a surface no layer has yet.
+  void shade_layers(int x0, int y0, int w, int h, std::vector<EdgePixel>& edges,
+                    std::vector<Layer>& layers, TileCounters& counters) const;
+  void filter(const std::vector<EdgePixel>& edges, const std::vector<Layer>& layers,
+              Layer& centre) const;
   // The keys of `count` camera rays, tracing exactly what shade() traces for them (no
   // shading), in packets of 16; the camera rays' hits in `primary`.
   void trace_keys(const Vec3* directions, int count, TileCounters& counters, SurfaceKey* keys,

@@ -18,6 +18,8 @@
 #include "../lights/environment.h"
 #include "../lights/light_model.h"
 #include "file_materials.h"
+#include "json_document.h"
+#include "json_node.h"
 #include "penumbra/cancel.h"
 #include "penumbra/error.h"
 #include "penumbra/input_file.h"
@@ -31,122 +33,8 @@
 namespace penumbra {
 namespace {
 
-using nlohmann::json;
-
-// A JSON value with the file and pointer it came from, and typed, checked accessors.
-class Node {
- public:
-  Node(const json& value, std::string file, std::string pointer)
-      : value_(value), file_(std::move(file)), pointer_(std::move(pointer)) {}
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(file_, pointer_.empty() ? "/" : pointer_, what);
-  }
-  const json& raw() const { return value_; }
-  const std::string& pointer() const { return pointer_; }
-
-  bool has(const char* key) const { return value_.is_object() && value_.contains(key); }
-  Node operator[](const char* key) const {
-    if (!has(key)) fail(std::string("missing required key '") + key + "'");
-    return Node(value_.at(key), file_, pointer_ + "/" + key);
-  }
-  Node at(size_t i) const { return Node(value_.at(i), file_, pointer_ + "/" + std::to_string(i)); }
-  size_t size() const { return value_.size(); }
-
-  void expect_object(std::initializer_list<const char*> allowed) const {
-    if (!value_.is_object()) fail("expected an object");
-    for (auto it = value_.begin(); it != value_.end(); ++it) {
-      bool ok = false;
-      for (const char* k : allowed) ok = ok || it.key() == k;
-      if (!ok) {
-        const std::string near = nearest_name(it.key(), allowed);
-        Node(it.value(), file_, pointer_ + "/" + it.key())
-            .fail("unknown key '" + it.key() + "'" +
-                  (near.empty() ? std::string() : " (did you mean '" + near + "'?)") +
-                  " (allowed: " + join(allowed) + ")");
-      }
-    }
-  }
-  void expect_array() const {
-    if (!value_.is_array()) fail("expected an array");
-  }
-  double number() const {
-    if (!value_.is_number()) fail("expected a number");
-    double v = value_.get<double>();
-    if (!std::isfinite(v)) fail("expected a finite number");
-    return v;
-  }
-  double number_in(double lo, double hi) const {
-    double v = number();
-    if (v < lo || v > hi)
-      fail("value " + value_.dump() + " out of range [" + fmt(lo) + ", " + fmt(hi) + "]");
-    return v;
-  }
-  int64_t integer_in(int64_t lo, int64_t hi) const {
-    if (!value_.is_number_integer()) fail("expected an integer");
-    int64_t v = value_.get<int64_t>();
-    if (v < lo || v > hi)
-      fail("value " + std::to_string(v) + " out of range [" + std::to_string(lo) + ", " +
-           std::to_string(hi) + "]");
-    return v;
-  }
-  /// Any integer in [0, 2^64 - 1] (a seed).
-  uint64_t unsigned_integer() const {
-    if (value_.is_number_unsigned()) return value_.get<uint64_t>();
-    if (!value_.is_number_integer()) fail("expected an integer");
-    fail("value " + value_.dump() + " out of range [0, 18446744073709551615]");
-  }
-  bool boolean() const {
-    if (!value_.is_boolean()) fail("expected true or false");
-    return value_.get<bool>();
-  }
-  std::string string() const {
-    if (!value_.is_string()) fail("expected a string");
-    return value_.get<std::string>();
-  }
-  /// A number that fits in a float (the renderer's type): 1e39 is a finite double, not a float.
-  float float_number() const {
-    const double v = number();
-    if (std::fabs(v) > double(std::numeric_limits<float>::max()))
-      fail("value " + value_.dump() + " does not fit in a 32-bit float (at most 3.4e38)");
-    return float(v);
-  }
-  Vec3 vec3() const {
-    if (!value_.is_array() || value_.size() != 3) fail("expected an array of 3 numbers");
-    return {at(0).float_number(), at(1).float_number(), at(2).float_number()};
-  }
-  /// A position: every coordinate within +-kMaxCoordinate, so that distances stay finite.
-  Vec3 point() const {
-    const Vec3 p = vec3();
-    for (size_t i = 0; i < 3; ++i)
-      if (!(std::fabs((&p.x)[i]) <= kMaxCoordinate))
-        at(i).fail("coordinate " + at(i).raw().dump() +
-                   " is beyond +-1e17, the range a scene may use");
-    return p;
-  }
-  Vec3 nonnegative_rgb() const {
-    Vec3 c = vec3();
-    if (c.x < 0 || c.y < 0 || c.z < 0) fail("colour components must be >= 0");
-    if (!is_valid_radiance(c))
-      fail("colour components must be at most 1e30 (the largest radiance)");
-    return c;
-  }
-  Vec3 reflectance() const {
-    Vec3 c = nonnegative_rgb();
-    if (c.x > 1 || c.y > 1 || c.z > 1) fail("reflectance components must be in [0, 1]");
-    return c;
-  }
-
- private:
-  static std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  }
-  const json& value_;
-  std::string file_;
-  std::string pointer_;
-};
+using scene::json;
+using Node = scene::JsonNode;
 
 // A camera with "position" and "look_at", or one framed on the scene's bounds: "orbit"
 // [azimuth, elevation], "fit" or "distance", and "frame" (the meshes to frame by name). A framed
@@ -417,79 +305,111 @@ void read_integrator(const Node& node, const std::string& file, IntegratorSettin
 
 // nlohmann keeps the last of two equal keys silently ("fov": 35, "fov": 170): a mistake in a
 // scene file. A SAX pass over the text follows the containers it opens, to name the key's place.
-// (Not the DOM parser's callback: it rescans the parent at every object's end, quadratic in a
-// list of 100,000 lights.)
-class DuplicateKeyCheck final : public nlohmann::json_sax<json> {
- public:
-  explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
+// The sky: a radiance, or an object of a radiance and a map (relative to the scene's folder).
+// It lights the scene, and is what rays that leave it see unless a background is given.
+void read_sky(const Node& sky, const std::string& base_dir, Scene& scene) {
+  if (sky.raw().is_object()) {
+    sky.expect_object({"radiance", "map"});
+    scene.sky = sky.has("radiance") ? sky["radiance"].nonnegative_rgb() : Vec3{1, 1, 1};
+    if (sky.has("map")) {
+      std::filesystem::path file = sky["map"].string();
+      if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
+      scene.files.push_back(file.string());
+      try {
+        read_sky_map(file.string(), scene);
+      } catch (const InputError& e) {
+        sky["map"].fail(e.what());
+      }
+    }
+  } else {
+    scene.sky = sky.nonnegative_rgb();
+  }
+}
 
-  bool null() override { return value(); }
-  bool boolean(bool) override { return value(); }
-  bool number_integer(number_integer_t) override { return value(); }
-  bool number_unsigned(number_unsigned_t) override { return value(); }
-  bool number_float(number_float_t, const string_t&) override { return value(); }
-  bool string(string_t&) override { return value(); }
-  bool binary(binary_t&) override { return value(); }
-  bool start_object(std::size_t) override { return open(false); }
-  bool start_array(std::size_t) override { return open(true); }
-  bool end_object() override { return close(); }
-  bool end_array() override { return close(); }
-  bool key(string_t& key) override {
-    Frame& top = stack_.back();
-    if (!top.keys.insert(key).second)
-      throw InputError(file_, pointer() + "/" + key,
-                       "duplicate key '" + key + "' (the object already has one)");
-    top.child = key;
-    return true;
-  }
-  // Syntax errors are the DOM parser's to report, with their line.
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
-    return false;
-  }
-
- private:
-  struct Frame {
-    bool array = false;
-    size_t count = 0;
-    std::set<std::string> keys;
-    std::string child;  // the key or index of the value being read
-  };
-  bool value() {
-    if (++values_ % 65536 == 0 && cancel_requested()) throw CancelledError();  // large scenes
-    if (!stack_.empty() && stack_.back().array)
-      stack_.back().child = std::to_string(stack_.back().count++);
-    return true;
-  }
-  bool open(bool array) {
-    value();
-    stack_.push_back(Frame{array, 0, {}, {}});
-    return true;
-  }
-  bool close() {
-    stack_.pop_back();
-    return true;
-  }
-  std::string pointer() const {  // of the innermost open container
-    std::string p;
-    for (size_t i = 0; i + 1 < stack_.size(); ++i) p += "/" + stack_[i].child;
-    return p;
-  }
-  const std::string& file_;
-  std::vector<Frame> stack_;
-  size_t values_ = 0;
-};
-
-std::string line_and_column(const std::string& text, size_t byte) {
-  size_t line = 1, col = 1;
-  for (size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
+// The named materials ("default" replaces the default); returns the id of each name.
+std::map<std::string, uint32_t> read_materials(const Node& mats, const std::string& base_dir,
+                                               Scene& scene) {
+  std::map<std::string, uint32_t> material_ids{{"default", 0}};
+  if (!mats.raw().is_object()) mats.fail("expected an object of named materials");
+  for (auto it = mats.raw().begin(); it != mats.raw().end(); ++it) {
+    Node m(it.value(), mats.file(), mats.pointer() + "/" + it.key());
+    m.expect_object({"albedo", "mirror", "albedo_map"});
+    Material mat{it.key(), {0.8f, 0.8f, 0.8f}, {0, 0, 0}, {}};
+    if (m.has("albedo")) mat.albedo = m["albedo"].reflectance();
+    if (m.has("mirror")) mat.mirror = m["mirror"].reflectance();
+    if (m.has("albedo_map")) {
+      std::filesystem::path file = m["albedo_map"].string();
+      if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
+      try {
+        mat.albedo_map = scene::albedo_map(scene, file.string());
+      } catch (const InputError& e) {
+        m["albedo_map"].fail(e.what());
+      }
+    }
+    if (max_component(mat.albedo + mat.mirror) > 1)
+      m.fail("albedo + mirror exceeds 1: the material would create energy");
+    if (it.key() == "default") {
+      scene.materials[0] = mat;
     } else {
-      ++col;
+      material_ids[it.key()] = uint32_t(scene.materials.size());
+      scene.materials.push_back(mat);
     }
   }
-  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+  return material_ids;
+}
+
+// One element of "meshes": a file (read with its smoothing options) or a quad, its name,
+// transform and material.
+void read_mesh_node(const Node& m, const std::string& base_dir, const SceneLoadOptions& options,
+                    const std::map<std::string, uint32_t>& material_ids, Scene& scene,
+                    LoadTimes& times) {
+  m.expect_object({"file", "quad", "material", "transform", "name", "smooth_angle", "flat"});
+  SceneMesh sm;
+  if (m.has("file") == m.has("quad")) m.fail("a mesh needs exactly one of 'file' or 'quad'");
+  if (m.has("file")) {
+    std::filesystem::path file = m["file"].string();
+    if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
+    sm.name = file.string();
+    scene.files.push_back(sm.name);
+    MeshReadOptions read_options;
+    read_options.smoothing = options.smoothing;
+    if (m.has("smooth_angle"))
+      read_options.smoothing.smooth_angle_degrees = float(m["smooth_angle"].number_in(0, 180));
+    if (m.has("flat")) read_options.smoothing.flat = m["flat"].boolean();
+    try {
+      MeshFileReport report;
+      sm.mesh = read_mesh(sm.name, read_options, &report);
+      for (const std::string& w : report.warnings) scene.warnings.push_back(w);
+      times += report.times;
+    } catch (const InputError& e) {
+      m["file"].fail(e.what());
+    }
+  } else {
+    if (m.has("smooth_angle") || m.has("flat"))
+      m.fail("'smooth_angle' and 'flat' apply to a mesh read from a file");
+    sm.mesh = read_quad(m["quad"]);
+    sm.name = "quad";
+  }
+  if (m.has("name")) sm.name = m["name"].string();
+  if (m.has("transform")) {
+    scene::apply_transform(read_transform(m["transform"]), sm.mesh);
+    for (size_t v = 0; v < sm.mesh.positions.size(); ++v)
+      if (!is_valid_point(sm.mesh.positions[v]))
+        m["transform"].fail("moves vertex " + std::to_string(v + 1) +
+                            " beyond +-1e17, the range a scene may use");
+  }
+  if (m.has("material")) {
+    std::string mat = m["material"].string();
+    auto it = material_ids.find(mat);
+    if (it == material_ids.end()) {
+      std::vector<std::string> known;
+      for (const auto& entry : material_ids) known.push_back(entry.first);
+      m["material"].fail("unknown material '" + mat + "' (defined: " + join(known) + ")");
+    }
+    sm.material = it->second;
+  }
+  // The scene's material for the mesh wins over the file's own.
+  scene::add_file_mesh(scene, std::move(sm), !m.has("material"));
 }
 
 }  // namespace
@@ -498,30 +418,7 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
                        const std::string& base_dir, const SceneLoadOptions& options) {
   Stopwatch total;
   LoadTimes times;
-  json doc;
-  try {
-    Stopwatch parse;
-    doc = json::parse(text);
-    times.parse = parse.seconds();
-    Stopwatch checks;
-    DuplicateKeyCheck duplicates(name);
-    json::sax_parse(text, &duplicates);
-    times.checks = checks.seconds();
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    // nlohmann's text is "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
-    size_t colon = what.find(": ");
-    throw InputError(
-        name, line_and_column(text, e.byte),
-        "malformed JSON: " + (colon == std::string::npos ? what : what.substr(colon + 2)));
-  } catch (const json::exception& e) {
-    // e.g. out_of_range 406: a number too large for a double
-    std::string what = e.what();
-    const size_t bracket = what.find("] ");
-    throw InputError(
-        name, "",
-        "malformed JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
-  }
+  const json doc = scene::parse_json_document(text, name, times);
   Node root(doc, name, "");
   root.expect_object(
       {"camera", "materials", "meshes", "lights", "integrator", "background", "sky", "comment"});
@@ -530,115 +427,22 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
   scene.source = name;
   const CameraNode camera =
       read_camera(root["camera"], scene.camera, scene.turntable, options.framing);
-  // The sky lights the scene, and is what rays that leave it see unless a background is given.
-  if (root.has("sky")) {
-    const Node sky = root["sky"];
-    if (sky.raw().is_object()) {
-      sky.expect_object({"radiance", "map"});
-      scene.sky = sky.has("radiance") ? sky["radiance"].nonnegative_rgb() : Vec3{1, 1, 1};
-      if (sky.has("map")) {
-        std::filesystem::path file = sky["map"].string();
-        if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
-        scene.files.push_back(file.string());
-        try {
-          read_sky_map(file.string(), scene);
-        } catch (const InputError& e) {
-          sky["map"].fail(e.what());
-        }
-      }
-    } else {
-      scene.sky = sky.nonnegative_rgb();
-    }
-  }
+  if (root.has("sky")) read_sky(root["sky"], base_dir, scene);
   if (options.sky) scene.sky = *options.sky;
   if (!options.sky_map.empty()) read_sky_map(options.sky_map, scene);
   scene.background = scene.sky;
   scene.background_is_sky = scene.has_sky() && !root.has("background");
   if (root.has("background")) scene.background = root["background"].nonnegative_rgb();
 
-  std::map<std::string, uint32_t> material_ids{{"default", 0}};
-  if (root.has("materials")) {
-    Node mats = root["materials"];
-    if (!mats.raw().is_object()) mats.fail("expected an object of named materials");
-    for (auto it = mats.raw().begin(); it != mats.raw().end(); ++it) {
-      Node m(it.value(), name, mats.pointer() + "/" + it.key());
-      m.expect_object({"albedo", "mirror", "albedo_map"});
-      Material mat{it.key(), {0.8f, 0.8f, 0.8f}, {0, 0, 0}, {}};
-      if (m.has("albedo")) mat.albedo = m["albedo"].reflectance();
-      if (m.has("mirror")) mat.mirror = m["mirror"].reflectance();
-      if (m.has("albedo_map")) {
-        std::filesystem::path file = m["albedo_map"].string();
-        if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
-        try {
-          mat.albedo_map = scene::albedo_map(scene, file.string());
-        } catch (const InputError& e) {
-          m["albedo_map"].fail(e.what());
-        }
-      }
-      if (max_component(mat.albedo + mat.mirror) > 1)
-        m.fail("albedo + mirror exceeds 1: the material would create energy");
-      if (it.key() == "default") {
-        scene.materials[0] = mat;
-      } else {
-        material_ids[it.key()] = uint32_t(scene.materials.size());
-        scene.materials.push_back(mat);
-      }
-    }
-  }
+  const std::map<std::string, uint32_t> material_ids =
+      root.has("materials") ? read_materials(root["materials"], base_dir, scene)
+                            : std::map<std::string, uint32_t>{{"default", 0}};
 
   Node meshes = root["meshes"];
   meshes.expect_array();
   if (meshes.size() == 0) meshes.fail("a scene needs at least one mesh");
-  for (size_t i = 0; i < meshes.size(); ++i) {
-    Node m = meshes.at(i);
-    m.expect_object({"file", "quad", "material", "transform", "name", "smooth_angle", "flat"});
-    SceneMesh sm;
-    if (m.has("file") == m.has("quad")) m.fail("a mesh needs exactly one of 'file' or 'quad'");
-    if (m.has("file")) {
-      std::filesystem::path file = m["file"].string();
-      if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
-      sm.name = file.string();
-      scene.files.push_back(sm.name);
-      MeshReadOptions read_options;
-      read_options.smoothing = options.smoothing;
-      if (m.has("smooth_angle"))
-        read_options.smoothing.smooth_angle_degrees = float(m["smooth_angle"].number_in(0, 180));
-      if (m.has("flat")) read_options.smoothing.flat = m["flat"].boolean();
-      try {
-        MeshFileReport report;
-        sm.mesh = read_mesh(sm.name, read_options, &report);
-        for (const std::string& w : report.warnings) scene.warnings.push_back(w);
-        times += report.times;
-      } catch (const InputError& e) {
-        m["file"].fail(e.what());
-      }
-    } else {
-      if (m.has("smooth_angle") || m.has("flat"))
-        m.fail("'smooth_angle' and 'flat' apply to a mesh read from a file");
-      sm.mesh = read_quad(m["quad"]);
-      sm.name = "quad";
-    }
-    if (m.has("name")) sm.name = m["name"].string();
-    if (m.has("transform")) {
-      scene::apply_transform(read_transform(m["transform"]), sm.mesh);
-      for (size_t v = 0; v < sm.mesh.positions.size(); ++v)
-        if (!is_valid_point(sm.mesh.positions[v]))
-          m["transform"].fail("moves vertex " + std::to_string(v + 1) +
-                              " beyond +-1e17, the range a scene may use");
-    }
-    if (m.has("material")) {
-      std::string mat = m["material"].string();
-      auto it = material_ids.find(mat);
-      if (it == material_ids.end()) {
-        std::vector<std::string> known;
-        for (const auto& entry : material_ids) known.push_back(entry.first);
-        m["material"].fail("unknown material '" + mat + "' (defined: " + join(known) + ")");
-      }
-      sm.material = it->second;
-    }
-    // The scene's material for the mesh wins over the file's own.
-    scene::add_file_mesh(scene, std::move(sm), !m.has("material"));
-  }
+  for (size_t i = 0; i < meshes.size(); ++i)
+    read_mesh_node(meshes.at(i), base_dir, options, material_ids, scene, times);
 
   // A sky alone lights a scene too.
   if (root.has("lights") || !scene.has_sky()) {
