@@ -1,4 +1,4 @@
-add_executable(penumbra_app main.cpp render_command.cpp compare_command.cpp color_command.cpp
+add_executable(penumbra_app main.cpp render_command.cpp render_options.cpp compare_command.cpp color_command.cpp
   convert_command.cpp info_command.cpp progress.cpp signals.cpp distributed/same_inputs.cpp
   $<IF:$<BOOL:${PENUMBRA_MPI}>,distributed/world_mpi.cpp,distributed/world_single.cpp>)
 set_target_properties(penumbra_app PROPERTIES OUTPUT_NAME penumbra)

@@ -88,13 +88,109 @@ color::ExrMetadata exr_output_metadata(const color::OutputTransform& transform, 
 
 }  // namespace
 
-int color_command(const std::vector<std::string>& args) {
+namespace {
+
+// What the command line asks for.
+struct ColorOptions {
   std::string in_path, out_path, config, from, to, display, view;
   std::vector<std::string> looks;
   double exposure = 0;
   bool list = false, half = false, full_float = false, inverse = false, quiet = false;
   std::string alpha = "flatten", dither = "on";
   int bit_depth = 8;
+};
+
+void describe_color_options(po::options_description_easy_init& add, ColorOptions& o) {
+  add("help,h", "show this help");
+  add("config", po::value(&o.config), "OCIO config (default: $OCIO, else the bundled config)");
+  add("from", po::value(&o.from),
+      "input colour space (default: scene_linear for EXR; the file rules' choice, else the "
+      "config's sRGB texture space, for PNG)");
+  add("to", po::value(&o.to), "output colour space (instead of a display and view)");
+  add("display", po::value(&o.display), "output display (default: the config's)");
+  add("view", po::value(&o.view), "output view (default: the display's)");
+  add("look", po::value(&o.looks)->composing(), "look to apply (repeatable, in order)");
+  add("exposure", po::value(&o.exposure),
+      "exposure in stops, in scene-linear before the view or --to space (default 0)");
+  add("inverse", po::bool_switch(&o.inverse), "apply the inverse: from the target to --from");
+  add("half", po::bool_switch(&o.half), "EXR output as half floats (default: as the input)");
+  add("alpha", po::value(&o.alpha),
+      "a PNG's alpha: flatten (default, as render --png: opaque, the background as rendered) or "
+      "keep (the image's A channel: the background transparent)");
+  add("float", po::bool_switch(&o.full_float), "EXR output as 32-bit floats");
+  add("bit-depth", po::value(&o.bit_depth),
+      "bits a channel of a PNG or TIFF output: 8 (default) or 16; a JPEG holds 8");
+  add("dither", po::value(&o.dither),
+      "8-bit outputs: on (default: a fine deterministic noise of a step, so gradients show no "
+      "contours) or off");
+  add("list", po::bool_switch(&o.list),
+      "list the config's displays, views, colour spaces, roles and looks");
+  add("quiet,q", po::bool_switch(&o.quiet), "no summary line");
+}
+
+// Every value checked before any file is read; the exit code when one is wrong.
+std::optional<int> check_color_options(const ColorOptions& o, const po::variables_map& vm) {
+  auto usage = [](const std::string& what) { return usage_error("color", what); };
+  if (o.in_path.empty() || o.out_path.empty()) return usage("need an input and an output image");
+  const std::string in_ext = file_extension(o.in_path), out_ext = file_extension(o.out_path);
+  if (in_ext != "exr" && in_ext != "png")
+    return usage(o.in_path + ": the input must be .exr or .png");
+  const std::optional<color::DisplayFormat> out_format = color::display_format_of(o.out_path);
+  if (out_ext != "exr" && !out_format)
+    return usage(o.out_path + ": the output must be .exr or " + color::display_format_list());
+  if (o.dither != "on" && o.dither != "off")
+    return usage("--dither must be on or off, not '" + o.dither + "'");
+  if (vm.count("bit-depth") && !out_format)
+    return usage("--bit-depth is for PNG and TIFF outputs (an EXR has --half and --float)");
+  if (vm.count("bit-depth") && !color::holds_bit_depth(*out_format, o.bit_depth))
+    return usage("--bit-depth " + std::to_string(o.bit_depth) + ": a " +
+                 color::display_format_name(*out_format) + " output holds " +
+                 color::bit_depths_text(*out_format));
+  if (!o.to.empty() && (!o.display.empty() || !o.view.empty()))
+    return usage("--to and --display/--view are alternatives: give one");
+  if (o.half && o.full_float) return usage("--half and --float are alternatives");
+  if (o.alpha != "flatten" && o.alpha != "keep")
+    return usage("--alpha must be flatten or keep, not '" + o.alpha + "'");
+  if (!color::is_valid_exposure(o.exposure))
+    return usage("--exposure must be a finite number of stops within +-64");
+  return std::nullopt;
+}
+
+// The transformed image as the output's bytes: an EXR (half as asked, or as the input was) or
+// a display image of the pixels as they are (already encoded for the target).
+std::string encode_output(const ColorOptions& o, Image& image,
+                          const color::OutputTransform& transform,
+                          const color::ExrFileInfo& exr_info) {
+  const std::string in_ext = file_extension(o.in_path);
+  if (file_extension(o.out_path) == "exr") {
+    const color::ExrMetadata meta =
+        exr_output_metadata(transform, o.inverse, o.in_path, in_ext, exr_info);
+    const bool as_half = o.half || (!o.full_float && in_ext == "exr" &&
+                                    exr_info.pixel_type == color::ExrPixelType::half);
+    if (as_half)
+      if (const size_t clamped = color::clamp_for_half(image); clamped && !o.quiet)
+        std::fprintf(stderr,
+                     "penumbra color: warning: %zu values beyond half's range clamped to "
+                     "+-65504 (--float keeps them)\n",
+                     clamped);
+    return color::encode_exr(
+        image, as_half ? color::ExrPixelType::half : color::ExrPixelType::float32, meta);
+  }
+  color::DisplayImageOptions options;
+  options.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
+  options.text["penumbra:transform"] = transform.description();
+  options.srgb = transform.output_space().empty() && transform.display() == "sRGB" && !o.inverse;
+  options.bit_depth = o.bit_depth;
+  options.dither = o.dither == "on";
+  // The input's alpha with --alpha keep (an RGB input stays RGB), else opaque.
+  const color::DisplayPixels pixels = color::display_pixels_of(image, o.alpha == "keep");
+  return color::encode_display_image(*color::display_format_of(o.out_path), pixels, options);
+}
+
+}  // namespace
+
+int color_command(const std::vector<std::string>& args) {
+  ColorOptions o;
   po::options_description opts(
       "usage: penumbra color IN OUT [--from CS] (--to CS | --display D --view V) [--look L]...\n"
       "       penumbra color --list [--config C]\n\n"
@@ -104,127 +200,55 @@ int color_command(const std::vector<std::string>& args) {
       "as transformed.\n"
       "The config is --config, else $OCIO, else Penumbra's bundled config.\n\noptions");
   auto add = opts.add_options();
-  add("help,h", "show this help");
-  add("config", po::value(&config), "OCIO config (default: $OCIO, else the bundled config)");
-  add("from", po::value(&from),
-      "input colour space (default: scene_linear for EXR; the file rules' choice, else the "
-      "config's sRGB texture space, for PNG)");
-  add("to", po::value(&to), "output colour space (instead of a display and view)");
-  add("display", po::value(&display), "output display (default: the config's)");
-  add("view", po::value(&view), "output view (default: the display's)");
-  add("look", po::value(&looks)->composing(), "look to apply (repeatable, in order)");
-  add("exposure", po::value(&exposure),
-      "exposure in stops, in scene-linear before the view or --to space (default 0)");
-  add("inverse", po::bool_switch(&inverse), "apply the inverse: from the target to --from");
-  add("half", po::bool_switch(&half), "EXR output as half floats (default: as the input)");
-  add("alpha", po::value(&alpha),
-      "a PNG's alpha: flatten (default, as render --png: opaque, the background as rendered) or "
-      "keep (the image's A channel: the background transparent)");
-  add("float", po::bool_switch(&full_float), "EXR output as 32-bit floats");
-  add("bit-depth", po::value(&bit_depth),
-      "bits a channel of a PNG or TIFF output: 8 (default) or 16; a JPEG holds 8");
-  add("dither", po::value(&dither),
-      "8-bit outputs: on (default: a fine deterministic noise of a step, so gradients show no "
-      "contours) or off");
-  add("list", po::bool_switch(&list),
-      "list the config's displays, views, colour spaces, roles and looks");
-  add("quiet,q", po::bool_switch(&quiet), "no summary line");
+  describe_color_options(add, o);
   po::variables_map vm;
   if (auto exit =
-          parse_command_line("color", args, opts, {{"in", &in_path}, {"out", &out_path}}, vm))
+          parse_command_line("color", args, opts, {{"in", &o.in_path}, {"out", &o.out_path}}, vm))
     return *exit;
-  auto usage = [](const std::string& what) { return usage_error("color", what); };
   try {
-    if (list) {
-      print_config(color::describe_config(config));
+    if (o.list) {
+      print_config(color::describe_config(o.config));
       return kOk;
     }
-    if (in_path.empty() || out_path.empty()) return usage("need an input and an output image");
-    const std::string in_ext = file_extension(in_path), out_ext = file_extension(out_path);
-    if (in_ext != "exr" && in_ext != "png")
-      return usage(in_path + ": the input must be .exr or .png");
-    const std::optional<color::DisplayFormat> out_format = color::display_format_of(out_path);
-    if (out_ext != "exr" && !out_format)
-      return usage(out_path + ": the output must be .exr or " + color::display_format_list());
-    if (dither != "on" && dither != "off")
-      return usage("--dither must be on or off, not '" + dither + "'");
-    if (vm.count("bit-depth") && !out_format)
-      return usage("--bit-depth is for PNG and TIFF outputs (an EXR has --half and --float)");
-    if (vm.count("bit-depth") && !color::holds_bit_depth(*out_format, bit_depth))
-      return usage("--bit-depth " + std::to_string(bit_depth) + ": a " +
-                   color::display_format_name(*out_format) + " output holds " +
-                   color::bit_depths_text(*out_format));
-    if (!to.empty() && (!display.empty() || !view.empty()))
-      return usage("--to and --display/--view are alternatives: give one");
-    if (half && full_float) return usage("--half and --float are alternatives");
-    if (alpha != "flatten" && alpha != "keep")
-      return usage("--alpha must be flatten or keep, not '" + alpha + "'");
-    if (!color::is_valid_exposure(exposure))
-      return usage("--exposure must be a finite number of stops within +-64");
-
+    if (auto exit = check_color_options(o, vm)) return *exit;
+    const std::string in_ext = file_extension(o.in_path);
     OutputSet outputs;  // checked first; the output may not replace the input or the config
-    outputs.add_input(in_path);
-    outputs.add(out_path);
+    outputs.add_input(o.in_path);
+    outputs.add(o.out_path);
     // The processor next: a bad name fails before any pixel is read.
     color::ExrFileInfo exr_info;
-    if (in_ext == "exr") exr_info = color::read_exr_info(in_path);
+    if (in_ext == "exr") exr_info = color::read_exr_info(o.in_path);
     std::string space_source;
     color::OutputTransformParams params;
-    params.config = config;
-    params.input_space =
-        input_space_of(config, from, in_path, in_ext == "exr" ? &exr_info : nullptr, space_source);
-    params.output_space = to;
-    params.display = display;
-    params.view = view;
-    params.looks = looks;
-    params.inverse = inverse;
-    params.exposure = exposure;
+    params.config = o.config;
+    params.input_space = input_space_of(o.config, o.from, o.in_path,
+                                        in_ext == "exr" ? &exr_info : nullptr, space_source);
+    params.output_space = o.to;
+    params.display = o.display;
+    params.view = o.view;
+    params.looks = o.looks;
+    params.inverse = o.inverse;
+    params.exposure = o.exposure;
     const color::OutputTransform transform(params);
     for (const std::string& file : transform.files()) outputs.add_input(file);  // config, LUTs
 
-    Image image = in_ext == "exr" ? color::read_exr(in_path, &exr_info) : color::read_png(in_path);
+    Image image =
+        in_ext == "exr" ? color::read_exr(o.in_path, &exr_info) : color::read_png(o.in_path);
     for (const char* c : {"R", "G", "B"})
       if (!image.find(c))
-        throw InputError(in_path, "", std::string("has no ") + c + " channel to transform");
+        throw InputError(o.in_path, "", std::string("has no ") + c + " channel to transform");
     transform.apply(image);
-
-    if (out_ext == "exr") {
-      const color::ExrMetadata meta =
-          exr_output_metadata(transform, inverse, in_path, in_ext, exr_info);
-      const bool as_half = half || (!full_float && in_ext == "exr" &&
-                                    exr_info.pixel_type == color::ExrPixelType::half);
-      if (as_half)
-        if (const size_t clamped = color::clamp_for_half(image); clamped && !quiet)
-          std::fprintf(stderr,
-                       "penumbra color: warning: %zu values beyond half's range clamped to "
-                       "+-65504 (--float keeps them)\n",
-                       clamped);
-      outputs.write(
-          out_path,
-          color::encode_exr(
-              image, as_half ? color::ExrPixelType::half : color::ExrPixelType::float32, meta));
-    } else {
-      color::DisplayImageOptions options;
-      options.text["Software"] = std::string("penumbra ") + PENUMBRA_VERSION_STRING;
-      options.text["penumbra:transform"] = transform.description();
-      options.srgb = transform.output_space().empty() && transform.display() == "sRGB" && !inverse;
-      options.bit_depth = bit_depth;
-      options.dither = dither == "on";
-      // The pixels are already encoded for the target: quantised as they are. The input's
-      // alpha with --alpha keep (an RGB input stays RGB), else opaque.
-      color::DisplayPixels pixels = color::display_pixels_of(image, alpha == "keep");
-      outputs.write(out_path, color::encode_display_image(*out_format, pixels, options));
-    }
+    outputs.write(o.out_path, encode_output(o, image, transform, exr_info));
     outputs.commit();
-    if (!quiet) {
-      std::fprintf(stderr, "%s: %dx%d, %s -> %s (input space from %s)\n", out_path.c_str(),
-                   image.width, image.height, in_path.c_str(), transform.description().c_str(),
+    if (!o.quiet) {
+      std::fprintf(stderr, "%s: %dx%d, %s -> %s (input space from %s)\n", o.out_path.c_str(),
+                   image.width, image.height, o.in_path.c_str(), transform.description().c_str(),
                    space_source.c_str());
       if (exr_info.parts > 1)
-        std::fprintf(
-            stderr, "penumbra color: %s has %d parts: the first transformed, %s\n", in_path.c_str(),
-            exr_info.parts,
-            out_ext == "exr" ? "the others copied unchanged" : "the others not in the output");
+        std::fprintf(stderr, "penumbra color: %s has %d parts: the first transformed, %s\n",
+                     o.in_path.c_str(), exr_info.parts,
+                     file_extension(o.out_path) == "exr" ? "the others copied unchanged"
+                                                         : "the others not in the output");
     }
     return kOk;
   } catch (const std::exception& e) {

@@ -16,6 +16,81 @@
 namespace penumbra::app {
 namespace po = boost::program_options;
 
+namespace {
+
+// The mesh's normals as the output will hold them: dropped, recomputed (as render shades a mesh
+// without normals), or the file's, per-corner ones made per-vertex by splitting vertices; what
+// no writer keeps goes to `dropped`. Returns what became of them, for the summary.
+std::string prepare_normals(PolygonMesh& mesh, bool no_normals, bool recompute,
+                            std::vector<std::string>& dropped) {
+  std::string normals;
+  const bool normals_in = !mesh.normals.empty() || !mesh.corner_normals.empty();
+  const auto split_note = [](const SmoothingReport& r) {
+    return r.split_vertices
+               ? ", " + std::to_string(r.split_vertices) + " vertices split so that each holds one"
+               : std::string();
+  };
+  if (no_normals) {
+    normals = normals_in ? "dropped (--no-normals)" : "none";
+    mesh.normals.clear(), mesh.corner_normals.clear();
+  } else if (recompute) {
+    // As `render` shades a mesh without normals (smoothing.h).
+    mesh.normals.clear(), mesh.corner_normals.clear();
+    const SmoothingReport r = resolve_normals(mesh);
+    normals = std::string("recomputed, ") + describe(r.source) +
+              (r.smooth_angle_degrees < 180 ? " at 30 degrees" : "") + split_note(r);
+  } else if (!mesh.corner_normals.empty()) {
+    normals = "kept per corner" + split_note(resolve_normals(mesh));
+  } else {
+    normals = mesh.normals.empty() ? "none in the input" : "kept";
+  }
+  if (!mesh.corner_texcoords.empty()) {
+    // Texture seams: corners of one vertex that name different coordinates.
+    const bool had_normals = !mesh.normals.empty();
+    resolve_normals(mesh);
+    if (!had_normals) mesh.normals.clear();
+  }
+  if (!mesh.smoothing_groups.empty() && mesh.normals.empty())
+    dropped.push_back("smoothing groups (s)");
+  // No writer keeps materials (OpenMesh's OBJ writer writes no .mtl).
+  if (!mesh.materials.empty()) dropped.push_back("materials (mtllib, usemtl)");
+  mesh.smoothing_groups.clear();
+  return normals;
+}
+
+// The counts the output file holds, and a line for everything it does not.
+void print_conversion(const std::string& in_path, const std::string& out_path,
+                      const MeshFileReport& report, const MeshWriteReport& written,
+                      const PolygonMesh& mesh, const MeshWriteOptions& options,
+                      const std::string& polygons, const std::string& normals,
+                      const std::vector<std::string>& dropped) {
+  const std::string out_format = file_extension(out_path);
+  const std::string encoding =
+      mesh_format_has_encodings(out_format) ? (options.binary ? " binary" : " ascii") : "";
+  std::printf("%s (%s) -> %s (%s%s): %zu vertices, %zu faces; %s; normals %s\n", in_path.c_str(),
+              report.format.c_str(), out_path.c_str(), out_format.c_str(), encoding.c_str(),
+              written.vertices, written.faces, polygons.c_str(), normals.c_str());
+  std::vector<std::string> kept;
+  if (!mesh.texcoords.empty() && mesh_format_has_texcoords(out_format))
+    kept.push_back("texture coordinates");
+  if (!mesh.colors.empty() && mesh_format_has_colors(out_format)) kept.push_back("vertex colours");
+  if (!kept.empty()) std::printf("  kept: %s\n", join(kept).c_str());
+  std::vector<std::string> lost = report.not_read;
+  lost.insert(lost.end(), dropped.begin(), dropped.end());
+  lost.insert(lost.end(), written.lost.begin(), written.lost.end());
+  if (!lost.empty()) std::printf("  not kept: %s\n", join(lost).c_str());
+  if (out_format == "stl")
+    std::printf("  STL shares no vertices: each triangle stores its own three\n");
+  if (written.split_vertices)
+    std::printf(
+        "  %zu vertices copied so that %zu non-manifold faces (at a complex edge or vertex) "
+        "could be written\n",
+        written.split_vertices, written.non_manifold_faces);
+  for (const std::string& w : report.warnings) std::printf("  note: %s\n", w.c_str());
+}
+
+}  // namespace
+
 int convert_command(const std::vector<std::string>& args) {
   std::string in_path, out_path;
   bool binary = false, ascii = false, recompute = false, no_normals = false,
@@ -62,39 +137,8 @@ int convert_command(const std::vector<std::string>& args) {
     const size_t faces_in = mesh.face_count();
 
     // Normals first: per-corner data become per-vertex (split vertices) before faces change.
-    std::string normals;
     std::vector<std::string> dropped;
-    const bool normals_in = !mesh.normals.empty() || !mesh.corner_normals.empty();
-    const auto split_note = [](const SmoothingReport& r) {
-      return r.split_vertices ? ", " + std::to_string(r.split_vertices) +
-                                    " vertices split so that each holds one"
-                              : std::string();
-    };
-    if (no_normals) {
-      normals = normals_in ? "dropped (--no-normals)" : "none";
-      mesh.normals.clear(), mesh.corner_normals.clear();
-    } else if (recompute) {
-      // As `render` shades a mesh without normals (smoothing.h).
-      mesh.normals.clear(), mesh.corner_normals.clear();
-      const SmoothingReport r = resolve_normals(mesh);
-      normals = std::string("recomputed, ") + describe(r.source) +
-                (r.smooth_angle_degrees < 180 ? " at 30 degrees" : "") + split_note(r);
-    } else if (!mesh.corner_normals.empty()) {
-      normals = "kept per corner" + split_note(resolve_normals(mesh));
-    } else {
-      normals = mesh.normals.empty() ? "none in the input" : "kept";
-    }
-    if (!mesh.corner_texcoords.empty()) {
-      // Texture seams: corners of one vertex that name different coordinates.
-      const bool had_normals = !mesh.normals.empty();
-      resolve_normals(mesh);
-      if (!had_normals) mesh.normals.clear();
-    }
-    if (!mesh.smoothing_groups.empty() && mesh.normals.empty())
-      dropped.push_back("smoothing groups (s)");
-    // No writer keeps materials (OpenMesh's OBJ writer writes no .mtl).
-    if (!mesh.materials.empty()) dropped.push_back("materials (mtllib, usemtl)");
-    mesh.smoothing_groups.clear();
+    std::string normals = prepare_normals(mesh, no_normals, recompute, dropped);
 
     std::string polygons = mesh.is_triangles() ? "triangles" : "polygons kept";
     if (!mesh.is_triangles() && (triangulate_faces || !mesh_format_has_polygons(out_format))) {
@@ -113,33 +157,9 @@ int convert_command(const std::vector<std::string>& args) {
     MeshWriteReport written;
     outputs.write(out_path, encode_mesh(mesh, out_path, options, &written));
     outputs.commit();
-    if (!quiet) {
-      // The counts the output file holds, and a line for everything it does not.
-      const std::string encoding =
-          mesh_format_has_encodings(out_format) ? (options.binary ? " binary" : " ascii") : "";
-      std::printf("%s (%s) -> %s (%s%s): %zu vertices, %zu faces; %s; normals %s\n",
-                  in_path.c_str(), report.format.c_str(), out_path.c_str(), out_format.c_str(),
-                  encoding.c_str(), written.vertices, written.faces, polygons.c_str(),
-                  normals.c_str());
-      std::vector<std::string> kept;
-      if (!mesh.texcoords.empty() && mesh_format_has_texcoords(out_format))
-        kept.push_back("texture coordinates");
-      if (!mesh.colors.empty() && mesh_format_has_colors(out_format))
-        kept.push_back("vertex colours");
-      if (!kept.empty()) std::printf("  kept: %s\n", join(kept).c_str());
-      std::vector<std::string> lost = report.not_read;
-      lost.insert(lost.end(), dropped.begin(), dropped.end());
-      lost.insert(lost.end(), written.lost.begin(), written.lost.end());
-      if (!lost.empty()) std::printf("  not kept: %s\n", join(lost).c_str());
-      if (out_format == "stl")
-        std::printf("  STL shares no vertices: each triangle stores its own three\n");
-      if (written.split_vertices)
-        std::printf(
-            "  %zu vertices copied so that %zu non-manifold faces (at a complex edge or vertex) "
-            "could be written\n",
-            written.split_vertices, written.non_manifold_faces);
-      for (const std::string& w : report.warnings) std::printf("  note: %s\n", w.c_str());
-    }
+    if (!quiet)
+      print_conversion(in_path, out_path, report, written, mesh, options, polygons, normals,
+                       dropped);
     return kOk;
   } catch (const std::exception& e) {
     return command_failed("convert", e);

@@ -76,6 +76,98 @@ bool is_mesh_file(const std::string& path) {
   return std::find(known.begin(), known.end(), ext) != known.end();
 }
 
+// A mesh file: its analysis, the normals it gives and those render would shade it with.
+void describe_mesh_file(const std::string& path, bool as_json, nlohmann::json& j) {
+  MeshFileReport report;
+  const PolygonMesh mesh = read_polygon_mesh(path, &report);
+  MeshAnalysis a = analyze_mesh(mesh);
+  // The normals the file gives, and those `render` would shade it with by default.
+  // Per corner, or per face when every face's corners agree (an OM file's face normals).
+  bool per_face = !mesh.corner_normals.empty();
+  for (size_t f = 0; per_face && f < mesh.face_count(); ++f)
+    for (uint32_t c = mesh.face_offsets[f] + 1; per_face && c < mesh.face_offsets[f + 1]; ++c)
+      per_face = mesh.corner_normals[c] == mesh.corner_normals[mesh.face_offsets[f]];
+  const char* given = per_face                       ? "per face"
+                      : !mesh.corner_normals.empty() ? "per corner"
+                      : !mesh.normals.empty()        ? "per vertex"
+                                                     : "none";
+  PolygonMesh shaded = mesh;
+  const SmoothingReport shading = resolve_normals(shaded);
+  // The file's degenerate faces: those the reader left out and those with no area.
+  a.degenerate_faces += report.skipped_faces;
+  a.faces += report.skipped_faces;
+  j["kind"] = "mesh";
+  j["format"] = report.format;
+  j.update(mesh_json(a));
+  j["skipped_faces"] = report.skipped_faces;
+  j["normals"] = given;
+  j["smoothing_groups"] = !mesh.smoothing_groups.empty();
+  j["shading"] = {{"normals", describe(shading.source)},
+                  {"split_vertices", shading.split_vertices},
+                  {"sharp_edges", shading.sharp_edges}};
+  if (shading.source == NormalSource::auto_smooth) {
+    j["shading"]["smooth_angle"] = shading.smooth_angle_degrees;
+    j["shading"]["edges_near_crease"] = shading.near_crease;
+  }
+  if (!as_json) {
+    std::printf("%s: %s mesh\n", path.c_str(), report.format.c_str());
+    print_mesh(a, "  ");
+    std::printf("  normals: %s%s; shaded %s", given,
+                mesh.smoothing_groups.empty() ? "" : ", smoothing groups",
+                describe(shading.source));
+    if (shading.source == NormalSource::auto_smooth)
+      std::printf(shading.smooth_angle_degrees < 180
+                      ? " at %g degrees"
+                      : " (every edge: %.1f%% of the edges bend by 15-45 degrees)",
+                  shading.smooth_angle_degrees < 180 ? double(shading.smooth_angle_degrees)
+                                                     : 100 * shading.near_crease);
+    std::printf(", %zu sharp edges, %zu vertices split\n", shading.sharp_edges,
+                shading.split_vertices);
+    for (const std::string& w : report.warnings) std::printf("  note: %s\n", w.c_str());
+  }
+}
+
+// A scene file: its camera, bounds, meshes and lights.
+void describe_scene_file(const std::string& path, bool as_json, nlohmann::json& j) {
+  const Scene scene = load_scene(path);
+  j["kind"] = "scene";
+  j["format"] = file_extension(path);
+  j["triangles"] = scene.triangle_count();
+  const Camera& c = scene.camera;
+  j["camera"] = {{"position", vec(c.position)},
+                 {"look_at", vec(c.look_at)},
+                 {"up", vec(c.up)},
+                 {"fov", c.vertical_fov_degrees},
+                 {"resolution", {c.width, c.height}}};
+  const Bounds3 b = scene.bounds();
+  j["bounds"] = {{"min", vec(b.lo)}, {"max", vec(b.hi)}};
+  j["meshes"] = nlohmann::json::array();
+  j["lights"] = nlohmann::json::array();
+  if (!as_json)
+    std::printf(
+        "%s: scene, %zu meshes, %zu triangles, %zu lights\n  camera at [%g %g %g] "
+        "looking at [%g %g %g], fov %g, %dx%d\n",
+        path.c_str(), scene.meshes.size(), scene.triangle_count(), scene.lights.size(),
+        c.position.x, c.position.y, c.position.z, c.look_at.x, c.look_at.y, c.look_at.z,
+        c.vertical_fov_degrees, c.width, c.height);
+  for (const SceneMesh& m : scene.meshes) {
+    const MeshAnalysis a = analyze_mesh(to_polygon_mesh(m.mesh));
+    nlohmann::json mj = {{"name", m.name}, {"material", scene.materials[m.material].name}};
+    mj.update(mesh_json(a));
+    j["meshes"].push_back(mj);
+    if (!as_json) {
+      std::printf("  mesh %s (material %s)\n", m.name.c_str(),
+                  scene.materials[m.material].name.c_str());
+      print_mesh(a, "    ");
+    }
+  }
+  for (const Light& l : scene.lights) {
+    nlohmann::json lj = light_json(l);
+    j["lights"].push_back(lj);
+    if (!as_json) std::printf("  light %s\n", lj.dump().c_str());
+  }
+}
+
 }  // namespace
 
 int info_command(const std::vector<std::string>& args) {
@@ -98,93 +190,10 @@ int info_command(const std::vector<std::string>& args) {
   for (const std::string& path : files) {
     try {
       nlohmann::json j = {{"file", path}};
-      if (is_mesh_file(path)) {
-        MeshFileReport report;
-        const PolygonMesh mesh = read_polygon_mesh(path, &report);
-        MeshAnalysis a = analyze_mesh(mesh);
-        // The normals the file gives, and those `render` would shade it with by default.
-        // Per corner, or per face when every face's corners agree (an OM file's face normals).
-        bool per_face = !mesh.corner_normals.empty();
-        for (size_t f = 0; per_face && f < mesh.face_count(); ++f)
-          for (uint32_t c = mesh.face_offsets[f] + 1; per_face && c < mesh.face_offsets[f + 1]; ++c)
-            per_face = mesh.corner_normals[c] == mesh.corner_normals[mesh.face_offsets[f]];
-        const char* given = per_face                       ? "per face"
-                            : !mesh.corner_normals.empty() ? "per corner"
-                            : !mesh.normals.empty()        ? "per vertex"
-                                                           : "none";
-        PolygonMesh shaded = mesh;
-        const SmoothingReport shading = resolve_normals(shaded);
-        // The file's degenerate faces: those the reader left out and those with no area.
-        a.degenerate_faces += report.skipped_faces;
-        a.faces += report.skipped_faces;
-        j["kind"] = "mesh";
-        j["format"] = report.format;
-        j.update(mesh_json(a));
-        j["skipped_faces"] = report.skipped_faces;
-        j["normals"] = given;
-        j["smoothing_groups"] = !mesh.smoothing_groups.empty();
-        j["shading"] = {{"normals", describe(shading.source)},
-                        {"split_vertices", shading.split_vertices},
-                        {"sharp_edges", shading.sharp_edges}};
-        if (shading.source == NormalSource::auto_smooth) {
-          j["shading"]["smooth_angle"] = shading.smooth_angle_degrees;
-          j["shading"]["edges_near_crease"] = shading.near_crease;
-        }
-        if (!as_json) {
-          std::printf("%s: %s mesh\n", path.c_str(), report.format.c_str());
-          print_mesh(a, "  ");
-          std::printf("  normals: %s%s; shaded %s", given,
-                      mesh.smoothing_groups.empty() ? "" : ", smoothing groups",
-                      describe(shading.source));
-          if (shading.source == NormalSource::auto_smooth)
-            std::printf(shading.smooth_angle_degrees < 180
-                            ? " at %g degrees"
-                            : " (every edge: %.1f%% of the edges bend by 15-45 degrees)",
-                        shading.smooth_angle_degrees < 180 ? double(shading.smooth_angle_degrees)
-                                                           : 100 * shading.near_crease);
-          std::printf(", %zu sharp edges, %zu vertices split\n", shading.sharp_edges,
-                      shading.split_vertices);
-          for (const std::string& w : report.warnings) std::printf("  note: %s\n", w.c_str());
-        }
-      } else {
-        const Scene scene = load_scene(path);
-        j["kind"] = "scene";
-        j["format"] = file_extension(path);
-        j["triangles"] = scene.triangle_count();
-        const Camera& c = scene.camera;
-        j["camera"] = {{"position", vec(c.position)},
-                       {"look_at", vec(c.look_at)},
-                       {"up", vec(c.up)},
-                       {"fov", c.vertical_fov_degrees},
-                       {"resolution", {c.width, c.height}}};
-        const Bounds3 b = scene.bounds();
-        j["bounds"] = {{"min", vec(b.lo)}, {"max", vec(b.hi)}};
-        j["meshes"] = nlohmann::json::array();
-        j["lights"] = nlohmann::json::array();
-        if (!as_json)
-          std::printf(
-              "%s: scene, %zu meshes, %zu triangles, %zu lights\n  camera at [%g %g %g] "
-              "looking at [%g %g %g], fov %g, %dx%d\n",
-              path.c_str(), scene.meshes.size(), scene.triangle_count(), scene.lights.size(),
-              c.position.x, c.position.y, c.position.z, c.look_at.x, c.look_at.y, c.look_at.z,
-              c.vertical_fov_degrees, c.width, c.height);
-        for (const SceneMesh& m : scene.meshes) {
-          const MeshAnalysis a = analyze_mesh(to_polygon_mesh(m.mesh));
-          nlohmann::json mj = {{"name", m.name}, {"material", scene.materials[m.material].name}};
-          mj.update(mesh_json(a));
-          j["meshes"].push_back(mj);
-          if (!as_json) {
-            std::printf("  mesh %s (material %s)\n", m.name.c_str(),
-                        scene.materials[m.material].name.c_str());
-            print_mesh(a, "    ");
-          }
-        }
-        for (const Light& l : scene.lights) {
-          nlohmann::json lj = light_json(l);
-          j["lights"].push_back(lj);
-          if (!as_json) std::printf("  light %s\n", lj.dump().c_str());
-        }
-      }
+      if (is_mesh_file(path))
+        describe_mesh_file(path, as_json, j);
+      else
+        describe_scene_file(path, as_json, j);
       out.push_back(j);
     } catch (const std::exception& e) {
       status = command_failed("info", e);

@@ -65,10 +65,13 @@ target_compile_definitions(penumbra_tests PRIVATE PENUMBRA_TEST_DATA_DIR="${PROJ
 # variable, are set by scripts/run-tests: catch_discover_tests cannot pass a list here.)
 catch_discover_tests(penumbra_tests PROPERTIES ENVIRONMENT "OCIO=")
 
-# The command line, end to end: exit codes, messages, files written or left alone.
 # docs/DESIGN.md's stage table against the sources' includes.
 add_test(NAME stage_rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stage_rules_test.sh
          ${PROJECT_SOURCE_DIR})
+# No function over 100 lines and no file over 600 in lib/, color/ and app/ (scripts/check-sizes).
+add_test(NAME sizes COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check-sizes --root
+         ${PROJECT_SOURCE_DIR})
+# The command line, end to end: exit codes, messages, files written or left alone.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:penumbra_app>
                                  ${PROJECT_SOURCE_DIR}/data $<TARGET_FILE:penumbra_test_plugin>)
 set_tests_properties(cli PROPERTIES ENVIRONMENT "OCIO=")
