@@ -194,10 +194,12 @@ int color_command(const std::vector<std::string>& args) {
   po::options_description opts(
       "usage: penumbra color IN OUT [--from CS] (--to CS | --display D --view V) [--look L]...\n"
       "       penumbra color --list [--config C]\n\n"
-      "Applies an OpenColorIO transform to an OpenEXR (half or float) or PNG image; OUT is EXR,\n"
-      "PNG, TIFF, JPEG or Radiance HDR by its extension (.exr, .png, .tif, .jpg, .hdr). An EXR\n"
-      "output keeps every channel other than R, G, B unchanged; the others hold R, G, B (and A)\n"
-      "as transformed.\n"
+      "Applies an OpenColorIO transform to an OpenEXR (half or float) or PNG image; OUT is an\n"
+      "EXR, or a display image by its extension: " +
+      color::display_format_names() + "\n(" + color::display_format_list() +
+      ").\n"
+      "An EXR output keeps every channel other than R, G, B unchanged; the others hold R, G, B\n"
+      "(and A) as transformed.\n"
       "The config is --config, else $OCIO, else Penumbra's bundled config.\n\noptions");
   auto add = opts.add_options();
   describe_color_options(add, o);

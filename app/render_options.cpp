@@ -84,7 +84,7 @@ void add_integrator_options(po::options_description_easy_init& add, RenderOption
 // The format of the display image (--png, or -o OUT.png): by its extension, checked when the
 // options were read; a PNG on standard output.
 color::DisplayFormat display_image_format(const RenderOptions& o) {
-  return o.png_path == "-" ? color::DisplayFormat::png : *color::display_format_of(o.png_path);
+  return *color::display_format_of(o.png_path == "-" ? "out.png" : o.png_path);
 }
 
 // Options given that do nothing for this input and these outputs: said, since a user who gives
@@ -198,12 +198,16 @@ namespace {
 
 // The outputs: the EXR, the display image, the statistics.
 void add_output_options(po::options_description_easy_init& add, RenderOptions& o) {
+  const std::string through_view = color::display_format_list(false),
+                    linear = color::display_format_list(true);
   add("output,o", po::value(&o.exr_path),
-      "the output: a linear OpenEXR (.exr: R G B A + AOVs), or a display image alone (.png, "
-      ".tif, .jpg through the view; .hdr scene-linear)");
+      ("the output: a linear OpenEXR (.exr: R G B A + AOVs), or a display image alone (" +
+       through_view + " through the view; " + linear + " scene-linear)")
+          .c_str());
   add("png", po::value(&o.png_path),
-      "a display image beside the EXR: .png, .tif or .jpg (through the view) or .hdr "
-      "(scene-linear), by its extension; - is a PNG on standard output");
+      ("a display image beside the EXR: " + through_view + " (through the view) or " + linear +
+       " (scene-linear), by its extension; - is a PNG on standard output")
+          .c_str());
   add("display-image", po::value(&o.png_path), "the same as --png (its name says more)");
   add("bit-depth", po::value(&o.bit_depth),
       "bits a channel of a PNG or TIFF display image: 8 (default) or 16; a JPEG holds 8");
@@ -447,7 +451,9 @@ std::optional<int> parse_render_options(const std::vector<std::string>& args, Re
       "usage: penumbra render SCENE_OR_MESH... -o OUT.exr [options]\n\n"
       "Renders a JSON scene or a bare mesh (OBJ, PLY, OFF, STL, OM, glTF: auto-framed camera or\n"
       "the glTF's, ground plane, default light) to a linear scene-referred OpenEXR and, with\n"
-      "--png, a display image (PNG, TIFF, JPEG or Radiance HDR); or, with -o OUT.png, to the\n"
+      "--png, a display image (" +
+      color::display_format_names() +
+      "); or, with -o OUT.png, to the\n"
       "display image alone.\n\noptions");
   auto add = opts.add_options();
   add("help,h", "show this help");

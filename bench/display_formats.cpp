@@ -77,11 +77,11 @@ int main(int argc, char** argv) {
       return color::encode_display_image(f, px, o).size();
     };
   };
-  row("PNG 8-bit, libpng (dithered)", ours(color::DisplayFormat::png, 8, pixels));
+  row("PNG 8-bit, libpng (dithered)", ours(*color::display_format_named("png"), 8, pixels));
   row("PNG 8-bit, libpng, --dither off", [&] {
     color::DisplayImageOptions o;
     o.dither = false;
-    return color::encode_display_image(color::DisplayFormat::png, pixels, o).size();
+    return color::encode_display_image(*color::display_format_named("png"), pixels, o).size();
   });
   row("PNG 8-bit, OpenImageIO", [&] {
     std::vector<uint8_t> rgb(pixels.values.size());
@@ -98,10 +98,10 @@ int main(int argc, char** argv) {
     out->close();
     return bytes.size();
   });
-  row("PNG 16-bit, OpenImageIO", ours(color::DisplayFormat::png, 16, pixels));
-  row("TIFF 8-bit, OpenImageIO", ours(color::DisplayFormat::tiff, 8, pixels));
-  row("TIFF 16-bit, OpenImageIO", ours(color::DisplayFormat::tiff, 16, pixels));
-  row("JPEG quality 95, OpenImageIO", ours(color::DisplayFormat::jpeg, 8, pixels));
-  row("Radiance HDR, OpenImageIO", ours(color::DisplayFormat::hdr, 8, linear));
+  row("PNG 16-bit, OpenImageIO", ours(*color::display_format_named("png"), 16, pixels));
+  row("TIFF 8-bit, OpenImageIO", ours(*color::display_format_named("tiff"), 8, pixels));
+  row("TIFF 16-bit, OpenImageIO", ours(*color::display_format_named("tiff"), 16, pixels));
+  row("JPEG quality 95, OpenImageIO", ours(*color::display_format_named("jpeg"), 8, pixels));
+  row("Radiance HDR, OpenImageIO", ours(*color::display_format_named("hdr"), 8, linear));
   return 0;
 }

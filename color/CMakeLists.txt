@@ -1,8 +1,14 @@
 # The colour stage: OCIO output transforms and image IO (OpenEXR, libpng, OpenImageIO for the
 # other display formats). Only here.
+# A display image format is one file of src/formats/ and its line in src/display_writers.cpp
+# (docs/DESIGN.md §6.5): the folder is its registration in the build.
+file(GLOB PENUMBRA_DISPLAY_FORMATS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/formats/*.cpp)
+
 add_library(penumbra_color
+  ${PENUMBRA_DISPLAY_FORMATS}
   src/output_transform.cpp
   src/display_image.cpp
+  src/display_writers.cpp
   src/exr_io.cpp
   src/image_readers.cpp
   src/png_io.cpp)

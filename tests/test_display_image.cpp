@@ -58,19 +58,47 @@ DisplayPixels round_trip(const std::string& name, DisplayFormat format, const Di
 }  // namespace
 
 TEST_CASE("display image formats are known by extension, in any case", "[color][io]") {
-  CHECK(display_format_of("a/b.PNG") == DisplayFormat::png);
-  CHECK(display_format_of("x.tiff") == DisplayFormat::tiff);
-  CHECK(display_format_of("x.tif") == DisplayFormat::tiff);
-  CHECK(display_format_of("x.JPEG") == DisplayFormat::jpeg);
-  CHECK(display_format_of("x.hdr") == DisplayFormat::hdr);
+  CHECK(display_format_of("a/b.PNG") == *display_format_named("png"));
+  CHECK(display_format_of("x.tiff") == *display_format_named("tiff"));
+  CHECK(display_format_of("x.tif") == *display_format_named("tiff"));
+  CHECK(display_format_of("x.JPEG") == *display_format_named("jpeg"));
+  CHECK(display_format_of("x.hdr") == *display_format_named("hdr"));
   CHECK_FALSE(display_format_of("x.exr"));
   CHECK_FALSE(display_format_of("dir.png/x"));
-  CHECK(bit_depths_of(DisplayFormat::jpeg) == std::vector<int>{8});
+  CHECK(bit_depths_of(*display_format_named("jpeg")) == std::vector<int>{8});
   DisplayImageOptions sixteen;
   sixteen.bit_depth = 16;
-  CHECK_THROWS_WITH(
-      encode_display_image(DisplayFormat::jpeg, DisplayPixels{1, 1, false, {0, 0, 0}}, sixteen),
-      Catch::Contains("holds 8 bits, not 16"));
+  CHECK_THROWS_WITH(encode_display_image(*display_format_named("jpeg"),
+                                         DisplayPixels{1, 1, false, {0, 0, 0}}, sixteen),
+                    Catch::Contains("holds 8 bits, not 16"));
+}
+
+TEST_CASE("every registered display format is listed, found by its extension, and round-trips",
+          "[color][io]") {
+  // The list is made from the registry of writers: each entry is a format the readers know.
+  const std::string list = display_format_list();
+  std::vector<std::string> extensions;
+  for (size_t at = list.find('.'); at != std::string::npos; at = list.find('.', at + 1))
+    extensions.push_back(list.substr(at + 1, list.find_first_of(", ", at) - at - 1));
+  REQUIRE(extensions.size() >= 4);
+  CHECK(display_format_list(true) + display_format_list(false) != "");
+  // One colour (JPEG's chroma is shared between neighbours).
+  const DisplayPixels grey{2, 1, false, {0.25f, 0.5f, 0.75f, 0.25f, 0.5f, 0.75f}};
+  for (const std::string& ext : extensions) {
+    INFO(ext);
+    const std::optional<DisplayFormat> format = display_format_of("x." + ext);
+    REQUIRE(format);
+    CHECK(display_format_names().find(display_format_name(*format)) != std::string::npos);
+    CHECK(list.find("." + ext) != std::string::npos);
+    DisplayImageOptions o;
+    o.dither = false;
+    const DisplayPixels back = round_trip("a." + ext, *format, grey, o);
+    REQUIRE(back.width == 2);
+    REQUIRE(back.height == 1);
+    const size_t k = back.alpha ? 4 : 3;
+    for (size_t c = 0; c < 3; ++c) CHECK(back.values[c] == Approx(grey.values[c]).margin(0.02));
+    CHECK(back.values[k + 2] == Approx(0.75f).margin(0.02));
+  }
 }
 
 TEST_CASE("a render's view pixels survive every display format within its precision",
@@ -80,32 +108,35 @@ TEST_CASE("a render's view pixels survive every display format within its precis
   DisplayImageOptions plain;
   plain.dither = false;
   SECTION("PNG, 8 bits, undithered: rounded, within half a step") {
-    const Errors e = compare(pixels, round_trip("a.png", DisplayFormat::png, pixels, plain));
+    const Errors e =
+        compare(pixels, round_trip("a.png", *display_format_named("png"), pixels, plain));
     CHECK(e.largest <= 0.5 / 255 + 1e-6);
   }
   SECTION("PNG, 8 bits, dithered: within 1.5 steps, and no bias") {
-    const Errors e = compare(pixels, round_trip("a.png", DisplayFormat::png, pixels, {}));
+    const Errors e = compare(pixels, round_trip("a.png", *display_format_named("png"), pixels, {}));
     CHECK(e.largest <= 1.5 / 255 + 1e-6);
     CHECK(std::fabs(e.mean) < 0.05 / 255);
   }
   SECTION("PNG, 16 bits") {
     DisplayImageOptions o;
     o.bit_depth = 16;
-    const Errors e = compare(pixels, round_trip("a.png", DisplayFormat::png, pixels, o));
+    const Errors e = compare(pixels, round_trip("a.png", *display_format_named("png"), pixels, o));
     CHECK(e.largest <= 0.5 / 65535 + 1e-6);
   }
   SECTION("TIFF, 8 bits") {
-    const Errors e = compare(pixels, round_trip("a.tif", DisplayFormat::tiff, pixels, plain));
+    const Errors e =
+        compare(pixels, round_trip("a.tif", *display_format_named("tiff"), pixels, plain));
     CHECK(e.largest <= 0.5 / 255 + 1e-6);
   }
   SECTION("TIFF, 16 bits") {
     DisplayImageOptions o;
     o.bit_depth = 16;
-    const Errors e = compare(pixels, round_trip("a.tif", DisplayFormat::tiff, pixels, o));
+    const Errors e = compare(pixels, round_trip("a.tif", *display_format_named("tiff"), pixels, o));
     CHECK(e.largest <= 0.5 / 65535 + 1e-6);
   }
   SECTION("JPEG (lossy, quality 95): close on average") {
-    const Errors e = compare(pixels, round_trip("a.jpg", DisplayFormat::jpeg, pixels, {}));
+    const Errors e =
+        compare(pixels, round_trip("a.jpg", *display_format_named("jpeg"), pixels, {}));
     CHECK(std::fabs(e.mean) < 1.0 / 255);
     CHECK(e.largest < 0.25);
   }
@@ -114,7 +145,7 @@ TEST_CASE("a render's view pixels survive every display format within its precis
 TEST_CASE("a Radiance HDR holds the render's light as rendered, to RGBE's precision",
           "[color][io]") {
   const DisplayPixels linear = display_pixels_of(small_render().image, false);
-  const DisplayPixels back = round_trip("a.hdr", DisplayFormat::hdr, linear, {});
+  const DisplayPixels back = round_trip("a.hdr", *display_format_named("hdr"), linear, {});
   // RGBE: an 8-bit mantissa shared by the largest channel: within 1/128 of that channel.
   double largest = 0;
   for (size_t i = 0; i < linear.values.size(); i += 3) {

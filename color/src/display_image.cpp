@@ -1,6 +1,7 @@
-// Display images through OpenImageIO (all but the 8-bit PNG, which libpng writes), in the
-// penumbra_oiio module loaded on first use (oiio_module.h says why): encoded into memory, so no
-// temporary file is made.
+// Display images: the formats of the writers' registry (display_writer.h), the quantising they
+// share, and OpenImageIO (for all but the 8-bit PNG, which libpng writes) in the penumbra_oiio
+// module loaded on first use (oiio_module.h says why): encoded into memory, so no temporary file
+// is made.
 
 #include "penumbra/color/display_image.h"
 
@@ -14,6 +15,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "display_writer.h"
 #include "oiio_module.h"
 #include "penumbra/color/image_io.h"
 #include "penumbra/error.h"
@@ -22,29 +24,6 @@
 
 namespace penumbra::color {
 namespace {
-
-// The formats: extensions (the first is what OpenImageIO is given), names, bit depths.
-struct FormatInfo {
-  DisplayFormat format;
-  std::vector<std::string> extensions;
-  const char* name;
-  std::vector<int> bit_depths;
-};
-
-const std::vector<FormatInfo>& formats() {
-  static const std::vector<FormatInfo> all = {
-      {DisplayFormat::png, {"png"}, "PNG", {8, 16}},
-      {DisplayFormat::tiff, {"tif", "tiff"}, "TIFF", {8, 16}},
-      {DisplayFormat::jpeg, {"jpg", "jpeg"}, "JPEG", {8}},
-      {DisplayFormat::hdr, {"hdr"}, "Radiance HDR", {}}};
-  return all;
-}
-
-const FormatInfo& info(DisplayFormat format) {
-  for (const FormatInfo& f : formats())
-    if (f.format == format) return f;
-  return formats().front();
-}
 
 // The pixels quantised to T's 8 or 16 bits, the dither at 8 (not on alpha); with `rgba`, four
 // channels whatever the pixels have (an opaque alpha where they have none: encode_png's input).
@@ -115,80 +94,102 @@ const OiioModule& oiio_module() {
   return module;
 }
 
-std::string encode_with_oiio(DisplayFormat format, const DisplayPixels& p,
-                             const DisplayImageOptions& o) {
-  const bool hdr = format == DisplayFormat::hdr;
-  const int channels = hdr ? 3 : p.alpha ? 4 : 3;
-  std::vector<std::string> keys, values;
-  for (const auto& [key, value] : o.text) keys.push_back(key), values.push_back(value);
-  // Not on a TIFF: OpenImageIO writes its colour space as an Exif directory, which through a
-  // memory proxy came out broken (readers found no ImageLength).
-  if (!hdr && o.srgb && format != DisplayFormat::tiff)
-    keys.push_back("oiio:ColorSpace"), values.push_back("sRGB");
-  if (format == DisplayFormat::jpeg)
-    keys.push_back("Compression"), values.push_back("jpeg:" + std::to_string(o.jpeg_quality));
-  std::vector<const char*> key_pointers, value_pointers;
-  for (size_t k = 0; k < keys.size(); ++k)
-    key_pointers.push_back(keys[k].c_str()), value_pointers.push_back(values[k].c_str());
-  std::vector<float> rgb;
-  std::vector<uint16_t> sixteen;
-  std::vector<uint8_t> eight;
-  const void* data = nullptr;
-  int type = kOiioUint8;
-  if (hdr) {
-    const size_t k = p.alpha ? 4 : 3;
-    rgb.resize(size_t(p.width) * size_t(p.height) * 3);
-    for (size_t i = 0; i < rgb.size() / 3; ++i)
-      for (size_t c = 0; c < 3; ++c) {
-        const float v = p.values[i * k + c];
-        rgb[3 * i + c] = std::isfinite(v) && v > 0 ? v : 0.0f;  // RGBE holds no negatives
-      }
-    data = rgb.data(), type = kOiioFloat;
-  } else if (o.bit_depth == 16) {
-    sixteen = quantised<uint16_t>(p, false);
-    data = sixteen.data(), type = kOiioUint16;
-  } else {
-    eight = quantised<uint8_t>(p, o.dither);
-    data = eight.data();
-  }
+}  // namespace
+
+std::vector<uint8_t> quantised_8bit(const DisplayPixels& pixels, bool dither, bool rgba) {
+  return quantised<uint8_t>(pixels, dither, rgba);
+}
+
+std::vector<uint16_t> quantised_16bit(const DisplayPixels& pixels) {
+  return quantised<uint16_t>(pixels, false);
+}
+
+std::vector<std::pair<std::string, std::string>> oiio_attributes(const DisplayImageOptions& options,
+                                                                 bool srgb) {
+  std::vector<std::pair<std::string, std::string>> attributes(options.text.begin(),
+                                                              options.text.end());
+  if (srgb) attributes.push_back({"oiio:ColorSpace", "sRGB"});
+  return attributes;
+}
+
+std::string encode_with_oiio(const char* format_name, const std::string& extension, int width,
+                             int height, int channels, int type, const void* data,
+                             const std::vector<std::pair<std::string, std::string>>& attributes) {
+  std::vector<const char*> keys, values;
+  for (const auto& [key, value] : attributes)
+    keys.push_back(key.c_str()), values.push_back(value.c_str());
   const OiioModule& module = oiio_module();
   char* bytes = nullptr;
   size_t size = 0;
   char error[512] = {0};
-  if (module.encode(info(format).extensions.front().c_str(), p.width, p.height, channels, type,
-                    data, key_pointers.data(), value_pointers.data(), int(keys.size()), &bytes,
-                    &size, error, sizeof error) != 0)
-    throw Error(std::string("cannot encode the ") + display_format_name(format) +
-                " image: " + error);
+  if (module.encode(extension.c_str(), width, height, channels, type, data, keys.data(),
+                    values.data(), int(keys.size()), &bytes, &size, error, sizeof error) != 0)
+    throw Error(std::string("cannot encode the ") + format_name + " image: " + error);
   std::string out(bytes, size);
   module.free(bytes);
   return out;
 }
 
+namespace {
+
+const DisplayImageWriter& writer(DisplayFormat format) {
+  const auto& all = display_image_writers();
+  if (format.id < 0 || size_t(format.id) >= all.size()) throw Error("no such display format");
+  return *all[size_t(format.id)];
+}
+
 }  // namespace
 
 std::optional<DisplayFormat> display_format_of(const std::string& path) {
-  const std::string ext = file_extension(path);
-  for (const FormatInfo& f : formats())
-    if (std::find(f.extensions.begin(), f.extensions.end(), ext) != f.extensions.end())
-      return f.format;
+  return display_format_named(file_extension(path));
+}
+
+std::optional<DisplayFormat> display_format_named(const std::string& extension) {
+  const std::string ext = to_lower(extension);
+  const auto& all = display_image_writers();
+  for (size_t i = 0; i < all.size(); ++i)
+    if (std::find(all[i]->extensions.begin(), all[i]->extensions.end(), ext) !=
+        all[i]->extensions.end())
+      return DisplayFormat{int(i)};
   return std::nullopt;
 }
 
-const char* display_format_list() {
-  return ".png, .tif, .jpg or .hdr";
+namespace {
+
+// "a, b or c".
+std::string listed(const std::vector<std::string>& items) {
+  std::string list;
+  for (size_t i = 0; i < items.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == items.size() ? " or " : ", ") + items[i];
+  return list;
+}
+
+}  // namespace
+
+std::string display_format_list(std::optional<bool> scene_linear) {
+  std::vector<std::string> first;
+  for (const DisplayImageWriter* w : display_image_writers())
+    if (!scene_linear || w->scene_linear == *scene_linear)
+      first.push_back("." + w->extensions.front());
+  return listed(first);
+}
+
+std::string display_format_names() {
+  std::vector<std::string> names;
+  for (const DisplayImageWriter* w : display_image_writers()) names.push_back(w->name);
+  return listed(names);
 }
 
 const char* display_format_name(DisplayFormat format) {
-  return info(format).name;
+  return writer(format).name;
 }
 
 bool is_scene_linear(DisplayFormat format) {
-  return format == DisplayFormat::hdr;
+  return writer(format).scene_linear;
 }
 
 const std::vector<int>& bit_depths_of(DisplayFormat format) {
-  return info(format).bit_depths;
+  return writer(format).bit_depths;
 }
 
 bool holds_bit_depth(DisplayFormat format, int bits) {
@@ -198,7 +199,9 @@ bool holds_bit_depth(DisplayFormat format, int bits) {
 
 const char* bit_depths_text(DisplayFormat format) {
   const std::vector<int>& depths = bit_depths_of(format);
-  return depths.empty() ? "floats (RGBE)" : depths.size() == 1 ? "8 bits" : "8 or 16 bits";
+  if (depths.empty()) return "floats (RGBE)";
+  if (depths.size() == 1) return depths[0] == 8 ? "8 bits" : "16 bits";
+  return "8 or 16 bits";
 }
 
 uint8_t quantise_8bit(float value, uint64_t pixel, int channel, bool dither) {
@@ -224,15 +227,7 @@ std::string encode_display_image(DisplayFormat format, const DisplayPixels& pixe
   if (!bit_depths_of(format).empty() && !holds_bit_depth(format, options.bit_depth))
     throw Error(std::string("a ") + display_format_name(format) + " holds " +
                 bit_depths_text(format) + ", not " + std::to_string(options.bit_depth));
-  if (format == DisplayFormat::png && options.bit_depth == 8) {
-    PngMetadata meta;
-    meta.text = options.text;
-    meta.srgb = options.srgb;
-    meta.alpha = pixels.alpha;
-    return encode_png(pixels.width, pixels.height, quantised<uint8_t>(pixels, options.dither, true),
-                      meta);
-  }
-  return encode_with_oiio(format, pixels, options);
+  return writer(format).encode(pixels, options);
 }
 
 DisplayPixels display_pixels_of(const Image& image, bool keep_alpha) {

@@ -19,12 +19,23 @@
 
 namespace penumbra::color {
 
-enum class DisplayFormat { png, tiff, jpeg, hdr };
+/// A display image format: one of the registered writers (PNG, TIFF, JPEG and Radiance HDR are
+/// built in; docs/DESIGN.md §6.5 adds one). Found by display_format_of or display_format_named.
+struct DisplayFormat {
+  int id = 0;  ///< the writer's place in the registry
+  bool operator==(const DisplayFormat& other) const { return id == other.id; }
+  bool operator!=(const DisplayFormat& other) const { return id != other.id; }
+};
 
-/// The format a path's extension names (any case): png, tif or tiff, jpg or jpeg, hdr.
+/// The format a path's extension names (any case): png, tif or tiff, jpg or jpeg, hdr, ...
 std::optional<DisplayFormat> display_format_of(const std::string& path);
-/// For messages: ".png, .tif, .jpg or .hdr".
-const char* display_format_list();
+/// The format an extension names (any case, without the dot: "png", "tiff").
+std::optional<DisplayFormat> display_format_named(const std::string& extension);
+/// For messages: ".png, .tif, .jpg or .hdr"; with `scene_linear`, only the formats that do (or
+/// do not) hold the light as rendered.
+std::string display_format_list(std::optional<bool> scene_linear = std::nullopt);
+/// For help texts: "PNG, TIFF, JPEG or Radiance HDR".
+std::string display_format_names();
 /// "PNG", "TIFF", "JPEG", "Radiance HDR".
 const char* display_format_name(DisplayFormat format);
 /// Whether the format stores scene-linear light (HDR) rather than display-encoded pixels.
