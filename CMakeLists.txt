@@ -19,8 +19,9 @@ option(BUILD_SHARED_LIBS "Build the stage libraries as shared libraries" OFF)
 option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PENUMBRA_WERROR "Treat warnings as errors" OFF)
 option(PENUMBRA_FUZZ "Build the libFuzzer targets (clang; implies ASan+UBSan)" OFF)
+option(PENUMBRA_COVERAGE "Build with gcov instrumentation (scripts/coverage)" OFF)
 # Off under sanitizers: a Python interpreter does not load an instrumented extension.
-if(PENUMBRA_SANITIZE OR PENUMBRA_FUZZ)
+if(PENUMBRA_SANITIZE OR PENUMBRA_FUZZ OR PENUMBRA_COVERAGE)
   set(python_default OFF)
 else()
   set(python_default ON)
@@ -43,6 +44,13 @@ endif()
 if(PENUMBRA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(PENUMBRA_COVERAGE)
+  # Every line counted where it is (-O0 would make the suite's renders several times slower;
+  # -O1 keeps lines apart enough for a line report).
+  # Atomic counters: the render threads update them at once (plain ones went negative).
+  add_compile_options(--coverage -fprofile-update=atomic -O1 -fno-inline)
+  add_link_options(--coverage)
 endif()
 
 # --- third-party packages (Debian 12; see docs/DEPENDENCIES.md for their quirks) -------------

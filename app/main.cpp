@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   // A tile's buffers (its shading points, its anti-aliasing layers) are freed when it is done
   // and asked for again by the next: glibc gave the top of the heap back to the system at
   // every free and took page faults to fill it again, 22% of a 32-pixel-tile render of the
-  // bunny on its ground (docs/BENCHMARKS.md). Kept instead, up to these sizes.
+  // bunny on its ground (docs/BENCHMARKS_HISTORY.md). Kept instead, up to these sizes.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 128 << 20);
   penumbra::color::register_image_readers();  // sky maps

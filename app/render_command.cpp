@@ -130,7 +130,7 @@ Scene load_on_every_rank(const RenderOptions& o, const po::variables_map& vm, Wo
 
 // A rank other than 0 of a distributed render: load, render the tiles it is given, send them;
 // rank 0 writes. An error ends the whole job, naming the rank.
-int render_as_rank(const RenderOptions& o, const po::variables_map& vm, RenderParams params,
+int render_as_rank(const RenderOptions& o, const po::variables_map& vm, const RenderParams& params,
                    World& world) {
   try {
     Scene scene = load_on_every_rank(o, vm, world);
@@ -155,18 +155,12 @@ RenderParams render_params(const RenderOptions& o, const po::variables_map& vm) 
   IntegratorSettings& set = params.settings;
   if (vm.count("integrator")) set.type = o.integrator, set.type_origin = "--integrator";
   if (vm.count("seed")) set.seed = std::stoull(o.seed);  // checked by parse_render_options
-  if (vm.count("reflection-depth")) set.reflection_depth = o.reflection_depth;
   if (vm.count("target-error"))
     set.goal = QualityGoal{QualityGoal::Kind::target_error, o.target_error, "--target-error"};
   if (vm.count("budget")) set.goal = QualityGoal{QualityGoal::Kind::budget, o.budget, "--budget"};
   for (const auto& [key, option] : o.parameters)
     if (vm.count(option.flag)) set.set(key, option.text, "", "--" + option.flag);
-  if (vm.count("width")) params.width = o.width;
-  params.bvh_quality = *bvh_quality_named(o.bvh_quality);  // checked by parse_render_options
-  if (vm.count("height")) params.height = o.height;
-  params.threads = o.threads;
-  params.pixel_samples = o.pixel_samples;
-  params.terminator_offset = o.terminator == "on";
+  apply_render_settings(o, vm, params);  // checked by parse_render_options
   params.cancel = &cancel_flag();
   return params;
 }

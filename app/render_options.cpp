@@ -14,6 +14,7 @@
 #include "penumbra/color/output_transform.h"
 #include "penumbra/output_pattern.h"
 #include "penumbra/penumbra.h"
+#include "penumbra/render_settings.h"
 
 namespace penumbra::app {
 namespace {
@@ -44,6 +45,28 @@ bool is_unsigned_integer(const std::string& text) {
   return text.size() < 20 || text <= "18446744073709551615";
 }
 
+// A parameter's or render setting's --help line: its help, range and default.
+std::string option_help(const ParameterInfo& info, const std::string& prefix = "") {
+  std::string help = prefix + info.help;
+  if (info.kind == ParameterKind::choice) help += " (" + join(info.choices, ", ") + ")";
+  if (info.kind == ParameterKind::boolean) help += " (on, off)";
+  if (info.kind == ParameterKind::integer)
+    help +=
+        " (" + std::to_string(int64_t(info.min)) + " to " + std::to_string(int64_t(info.max)) + ")";
+  if (info.kind == ParameterKind::real)
+    help += " (" + text_number(info.min) + " to " + text_number(info.max) + ")";
+  return help + " (default " + info.default_text + ")";
+}
+
+// Render setting `key` (penumbra/render_settings.h) as an option.
+void add_render_setting(po::options_description_easy_init& add, RenderOptions& o,
+                        const std::string& key) {
+  const ParameterInfo& info = *find_render_setting(key);
+  RenderOptions::ParameterOption& option = o.settings[key];
+  option.flag = info.flag();
+  add(option.flag.c_str(), po::value(&option.text), option_help(info).c_str());
+}
+
 // Every integrator's parameters as options; a key several integrators share is one option.
 void add_integrator_options(po::options_description_easy_init& add, RenderOptions& o) {
   std::vector<std::string> keys;
@@ -56,15 +79,7 @@ void add_integrator_options(po::options_description_easy_init& add, RenderOption
     }
   for (const std::string& key : keys) {
     const auto& [info, users] = by_key.at(key);
-    std::string help = join(users) + ": " + info.help;
-    if (info.kind == ParameterKind::choice) help += " (" + join(info.choices, ", ") + ")";
-    if (info.kind == ParameterKind::boolean) help += " (on, off)";
-    if (info.kind == ParameterKind::integer)
-      help += " (" + std::to_string(int64_t(info.min)) + " to " +
-              std::to_string(int64_t(info.max)) + ")";
-    if (info.kind == ParameterKind::real)
-      help += " (" + text_number(info.min) + " to " + text_number(info.max) + ")";
-    help += " (default " + info.default_text + ")";
+    const std::string help = option_help(info, join(users) + ": ");
     RenderOptions::ParameterOption& option = o.parameters[key];
     option.flag = info.flag();
     add(option.flag.c_str(), po::value(&option.text), help.c_str());
@@ -219,21 +234,8 @@ void add_output_options(po::options_description_easy_init& add, RenderOptions& o
 
 // The image: its size, its pixel samples, the shadow rays' start.
 void add_image_options(po::options_description_easy_init& add, RenderOptions& o) {
-  const std::string sides = "1 to " + std::to_string(RenderLimits::kMaxResolution);
-  add("width", po::value(&o.width),
-      ("image width (" + sides +
-       "; default: the scene's; given alone, the height keeps the aspect ratio)")
-          .c_str());
-  add("height", po::value(&o.height),
-      ("image height (" + sides + "; default: the scene's; alone, likewise)").c_str());
-  add("pixel-samples", po::value(&o.pixel_samples),
-      ("camera samples in a pixel on an edge (adaptive anti-aliasing, box filter; 1 to " +
-       std::to_string(RenderParams::kMaxPixelSamples) + "; 1: off; default " +
-       std::to_string(RenderParams::kDefaultPixelSamples) + ")")
-          .c_str());
-  add("terminator-offset", po::value(&o.terminator),
-      "on (default): shadow rays start on the smooth surface the vertex normals describe, so "
-      "low-poly smooth meshes show no faceted self-shadow (Hanika 2021); off: on the triangles");
+  for (const char* key : {"width", "height", "pixel_samples", "terminator_offset"})
+    add_render_setting(add, o, key);
 }
 
 // The integrator, its quality goal and parameters, and the render's own settings.
@@ -251,13 +253,8 @@ void add_quality_options(po::options_description_easy_init& add, RenderOptions& 
       "apart, come on top); a pilot sets the quality parameter as --target-error does, and the "
       "render keeps to the budget in waves of tiles");
   add_integrator_options(add, o);
-  add("reflection-depth", po::value(&o.reflection_depth),
-      ("mirror bounces (0 to " + std::to_string(RenderLimits::kMaxReflectionDepth) + "; default 1)")
-          .c_str());
-  add("threads", po::value(&o.threads),
-      ("render threads (0 to " + std::to_string(RenderParams::kMaxThreads) +
-       "; default 0: all cores)")
-          .c_str());
+  for (const char* key : {"reflection_depth", "threads", "tile_size"})
+    add_render_setting(add, o, key);
   add("seed", po::value(&o.seed), "sampler seed (default: the scene's, else 0)");
 }
 
@@ -316,11 +313,46 @@ void add_colour_options(po::options_description_easy_init& add, RenderOptions& o
       "render's coverage: the background transparent); as color's --alpha");
   add("exr-compression", po::value(&o.exr_compression),
       "EXR compression: none, zip (default), piz, dwaa (lossy)");
-  add("bvh-quality", po::value(&o.bvh_quality),
-      "BVH build: auto (default: low when the triangles outnumber half the pixels times the "
-      "lights, else medium), low, medium, high");
+  add_render_setting(add, o, "bvh_quality");
   add("strict", po::bool_switch(&o.strict), "treat warnings as errors (no output is written)");
   add("quiet,q", po::bool_switch(&o.quiet), "no progress output, no \"wrote\" lines");
+}
+
+// What is wrong with a render setting's text, in the words of the other checks ("--width must
+// be in [1, 16384], not 0"), or none.
+std::optional<std::string> setting_error(const ParameterInfo& info,
+                                         const RenderOptions::ParameterOption& option) {
+  const std::string flag = "--" + option.flag, &text = option.text;
+  switch (info.kind) {
+    case ParameterKind::integer: {
+      const std::string range =
+          "[" + std::to_string(int64_t(info.min)) + ", " + std::to_string(int64_t(info.max)) + "]";
+      const size_t digits = text.find_first_not_of("+-") == 1 ? 1 : 0;
+      if (text.empty() || text.size() > 12 || digits == text.size() ||
+          text.find_first_not_of("0123456789", digits) != std::string::npos)
+        return flag + " must be an integer in " + range + ", not '" + text + "'";
+      const int64_t v = std::stoll(text);
+      if (v < info.min || v > info.max)
+        return flag + " must be in " + range + ", not " + std::to_string(v);
+      return std::nullopt;
+    }
+    case ParameterKind::boolean:
+      if (text == "on" || text == "off" || text == "true" || text == "false") return std::nullopt;
+      return flag + " must be on or off, not '" + text + "'";
+    case ParameterKind::choice:
+      for (const std::string& c : info.choices)
+        if (c == text) return std::nullopt;
+      return flag + " must be " + join(info.choices) + ", not '" + text + "'";
+    case ParameterKind::real:
+      break;
+  }
+  RenderParams scratch;
+  try {
+    set_render_setting(scratch, info.key, text, flag);
+  } catch (const InputError& e) {
+    return std::string(e.what());
+  }
+  return std::nullopt;
 }
 
 // The outputs and the formats the options name.
@@ -358,9 +390,6 @@ std::optional<int> check_output_options(RenderOptions& o, const po::variables_ma
                        o.exr_compression + "'");
   if (!color::is_valid_exposure(o.exposure))
     return usage_error("--exposure must be a finite number of stops within +-64");
-  if (!bvh_quality_named(o.bvh_quality))
-    return usage_error("--bvh-quality must be auto, low, medium or high, not '" + o.bvh_quality +
-                       "'");
   return std::nullopt;
 }
 
@@ -371,8 +400,6 @@ std::optional<int> check_choice_options(const RenderOptions& o, const po::variab
     return usage_error("--up must be x, y, z, -x, -y or -z, not '" + o.up + "'");
   if (o.alpha != "flatten" && o.alpha != "keep")
     return usage_error("--alpha must be flatten or keep, not '" + o.alpha + "'");
-  if (o.terminator != "on" && o.terminator != "off")
-    return usage_error("--terminator-offset must be on or off, not '" + o.terminator + "'");
   if (vm.count("smooth-angle") && !(o.smooth_angle >= 0 && o.smooth_angle <= 180))
     return usage_error("--smooth-angle must be in [0, 180] degrees");
   if (vm.count("smooth-angle") && o.flat)
@@ -419,15 +446,10 @@ std::optional<int> check_choice_options(const RenderOptions& o, const po::variab
 std::optional<int> check_number_options(const RenderOptions& o, const po::variables_map& vm) {
   auto usage_error = [](const std::string& what) { return app::usage_error("render", what); };
   // Every value is checked here, so that a bad one is a usage error (exit 2) before any work.
-  const int max_side = RenderLimits::kMaxResolution;
-  for (auto [flag, value, lo, hi] :
-       {std::tuple{"--width", o.width, 1, max_side}, std::tuple{"--height", o.height, 1, max_side},
-        std::tuple{"--threads", o.threads, 0, RenderParams::kMaxThreads},
-        std::tuple{"--pixel-samples", o.pixel_samples, 1, RenderParams::kMaxPixelSamples},
-        std::tuple{"--reflection-depth", o.reflection_depth, 0, RenderLimits::kMaxReflectionDepth}})
-    if (vm.count(flag + 2) && (value < lo || value > hi))
-      return usage_error(std::string(flag) + " must be in [" + std::to_string(lo) + ", " +
-                         std::to_string(hi) + "], not " + std::to_string(value));
+  for (const auto& [key, option] : o.settings)
+    if (vm.count(option.flag))
+      if (const std::optional<std::string> error = setting_error(*find_render_setting(key), option))
+        return usage_error(*error);
   if (vm.count("target-error") && vm.count("budget"))
     return usage_error("give --target-error or --budget, not both");
   for (auto [flag, value, lo, hi] :
@@ -444,6 +466,12 @@ std::optional<int> check_number_options(const RenderOptions& o, const po::variab
 }
 
 }  // namespace
+
+void apply_render_settings(const RenderOptions& o, const po::variables_map& vm,
+                           RenderParams& params) {
+  for (const auto& [key, option] : o.settings)
+    if (vm.count(option.flag)) set_render_setting(params, key, option.text, "--" + option.flag);
+}
 
 std::optional<int> parse_render_options(const std::vector<std::string>& args, RenderOptions& o,
                                         po::variables_map& vm) {

@@ -32,16 +32,12 @@ struct RenderOptions {
   int turntable = 0;
   double fov = 0, fit = 0, distance = 0;
   std::string exr_compression = "zip";
-  std::string bvh_quality = "auto";
   std::vector<std::string> looks;
   double exposure = 0;
   double target_error = 0, budget = 0;
   bool strict = false;
-  int width = 0, height = 0, threads = 0, reflection_depth = -1;
-  int pixel_samples = RenderParams::kDefaultPixelSamples;
   std::string seed;
   bool half = false, quiet = false, flat = false;
-  std::string terminator = "on";
   std::string alpha = "flatten";  // the PNG's alpha: flatten or keep
   double smooth_angle = -1;       // given: in [0, 180]
   // Integrator parameters by key: the flag that sets one, and its text when given.
@@ -49,7 +45,13 @@ struct RenderOptions {
     std::string flag, text;
   };
   std::map<std::string, ParameterOption> parameters;
+  /// The render settings (penumbra/render_settings.h) by key, likewise.
+  std::map<std::string, ParameterOption> settings;
 };
+
+/// The render settings given on the command line, set in `params` (checked already).
+void apply_render_settings(const RenderOptions& o, const po::variables_map& vm,
+                           RenderParams& params);
 
 /// Parses and checks the command line; returns the exit code when the command should stop now
 /// (--help, or a usage error already said).

@@ -1,4 +1,4 @@
-# Benchmarks: programs, never timed unit tests (docs/BENCHMARKS.md says how to run them).
+# Benchmarks: programs, never timed unit tests (docs/BENCHMARKS_HISTORY.md says how to run them).
 add_executable(penumbra_bench penumbra_bench.cpp)
 target_link_libraries(penumbra_bench PRIVATE penumbra penumbra_color)
 target_compile_definitions(penumbra_bench PRIVATE PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

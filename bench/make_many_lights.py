@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the many-lights scenes (docs/BENCHMARKS.md, "Many lights"); their files are in the
+"""Writes the many-lights scenes (docs/BENCHMARKS_HISTORY.md, "Many lights"); their files are in the
 repository, this is how they were made and how to change them.
 
   data/scenes/bench/office.json     a 20 x 12 m office floor: 96 tube lights in rows and 24

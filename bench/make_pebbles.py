@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the small-occluder bench scene (docs/BENCHMARKS.md, "Lit, umbra, penumbra"); its files
+"""Writes the small-occluder bench scene (docs/BENCHMARKS_HISTORY.md, "Lit, umbra, penumbra"); its files
 are in the repository, this is how they were made and how to change them.
 
   data/scenes/bench/pebbles-small-light.json  a field of 400 pebbles (flattened icospheres,

@@ -1,4 +1,4 @@
-// Many lights at equal error (docs/BENCHMARKS.md, "Many lights"). Per scene: a reference (the ratio
+// Many lights at equal error (docs/BENCHMARKS_HISTORY.md, "Many lights"). Per scene: a reference (the ratio
 // estimator, every light, --reference samples each: exact where lit, its noise only in penumbrae;
 // cached in bench/cache; its own noise measured by a render at a quarter of the samples and taken
 // out of every error), then two ladders of settings: the per-light adaptive estimate (light

@@ -5,13 +5,17 @@ scene, run back to back through the `penumbra` command exactly as a user calls i
 
     bench/quality_by_default.py [--size 512] [--scenes a,b,...] [--variant NAME='ARGS']...
                                 [--binary build/app/penumbra] [--cache bench/cache/quality]
-                                [--rounds 3] [--markdown]
+                                [--rounds 3] [--summary docs/BENCHMARKS.md]
 
 Scenes are names under data/scenes/bench/ or paths of scenes and meshes. Each is rendered at
 --size pixels wide with: the defaults, brute force at 100 and 16 light samples, and every
 --variant (extra render arguments). Times are the render's own (`--stats` seconds.render), the
 median of --rounds renders taken in turn; the error of each (deterministic) is measured once.
 The reference is cached by scene, size and the scene file's contents.
+
+With --summary FILE it also writes FILE: the current summary of docs/BENCHMARKS.md, made anew
+from this run (the machine, the build, the command, a row per scene and the count of scenes
+that meet the bars); what was tried before is in docs/BENCHMARKS_HISTORY.md.
 """
 import argparse
 import hashlib
@@ -20,7 +24,9 @@ import os
 import statistics
 import subprocess
 import sys
+import platform
 import tempfile
+import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEFAULT_SCENES = ["dragon-rect", "bunny-teapot-linear", "armadillo-mixed-mirror", "grille-rect",
@@ -73,7 +79,9 @@ def main():
                     help="more arguments for every render, the reference's too (--sky-map M)")
     ap.add_argument("--whole", action="store_true",
                     help="FLIP and RMSE over the whole image, not the penumbra (a sky's shadows)")
+    ap.add_argument("--summary", help="write the current summary (docs/BENCHMARKS.md) to this file")
     o = ap.parse_args()
+    summary = []
     EXTRA.extend(o.args.split())
     variants = [("defaults", [])]
     if not o.no_brute:
@@ -125,7 +133,77 @@ def main():
                 "%.2f" % (f / brute_flip) if f is not None and brute_flip else "",
                 ("%.4g" % rel if o.whole else "%.2f%%" % (100 * rel)) if rel is not None else "n/a", t,
                 "%.2f" % (t / brute_time) if brute_time else ""))
+        if "brute-100" in rows and "brute-16" in rows:
+            d = lambda v: rows[v][1]["flip"][which]
+            summary.append((base, rows["defaults"][0], d("defaults") / d("brute-100"),
+                            d("defaults") / d("brute-16"),
+                            statistics.median(times["defaults"]) / brute_time))
         sys.stdout.flush()
+    if o.summary:
+        write_summary(o, summary)
+
+
+def machine():
+    cpu = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    memory = ""
+    try:
+        with open("/proc/meminfo") as f:
+            memory = ", %.0f GiB" % (int(f.readline().split()[1]) / 2**20)
+    except (OSError, ValueError, IndexError):
+        pass
+    return "%d cores (%s)%s, %s" % (os.cpu_count() or 0, cpu, memory, platform.platform())
+
+
+def write_summary(o, rows):
+    commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
+                            capture_output=True, text=True).stdout.strip() or "unknown"
+    flip_ok = sum(1 for r in rows if r[2] <= 1)
+    time_ok = sum(1 for r in rows if r[4] <= 0.5)
+    both = sum(1 for r in rows if r[2] <= 1 and r[4] <= 0.5)
+    lines = [
+        "# Benchmarks: the current summary",
+        "",
+        "Made by `bench/quality_by_default.py --summary docs/BENCHMARKS.md` at today's defaults; "
+        "run it again after a change that moves them. What was tried, measured and changed "
+        "before, section by section, is in [BENCHMARKS_HISTORY.md](BENCHMARKS_HISTORY.md) "
+        "(the ray throughput, the outputs, where the time goes, the sky, many lights, MPI, the "
+        "full suite).",
+        "",
+        "**Machine**: %s. **Build**: `%s`, Release (`scripts/build`). **Date**: %s." % (
+            machine(), commit, time.strftime("%Y-%m-%d")),
+        "",
+        "**Command**: `bench/quality_by_default.py --size %d --rounds %d --summary "
+        "docs/BENCHMARKS.md` (references: brute force at %d samples, cached in "
+        "`bench/cache/quality`)." % (o.size, o.rounds, o.reference_samples),
+        "",
+        "Each scene at its defaults against brute force at 100 and 16 light samples, rendered "
+        "in turn through the `penumbra` command; the error is HDR-FLIP over the penumbra "
+        "(`penumbra compare --metric flip-penumbra`), the time the median render time of the "
+        "rounds. The bars of issue #31: FLIP at most brute-100's, in at most half its time.",
+        "",
+        "| scene | defaults' tests/px | HDR-FLIP over the penumbra, x brute-100's | x brute-16's "
+        "| render time, x brute-100's |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for base, tests, f100, f16, t in rows:
+        lines.append("| %s | %.2f | %.2f | %.2f | %.3f |" % (base, tests, f100, f16, t))
+    lines += [
+        "",
+        "At or below brute-100's HDR-FLIP on %d of %d scenes; in at most half its time on %d; "
+        "both on %d." % (flip_ok, len(rows), time_ok, both),
+        "",
+    ]
+    with open(o.summary, "w") as f:
+        f.write("\n".join(lines))
+    print("quality_by_default: wrote %s" % o.summary, file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-// Where the visibility tests go (docs/BENCHMARKS.md, "Lit, umbra, penumbra"). Per bench scene, a
+// Where the visibility tests go (docs/BENCHMARKS_HISTORY.md, "Lit, umbra, penumbra"). Per bench scene, a
 // reference (brute force, --reference samples per light, cached in bench/cache) sorts the
 // pixels into classes by its visible fraction: lit (every sample saw the light), umbra (none
 // did), penumbra (between) and unlit (the light is behind the surface, or nothing was hit).
@@ -204,7 +204,7 @@ void bench_scene(const std::string& name, const Options& o) {
 }
 
 // ---- the seed's hybrid: an oracle's choice per tile between the adaptive and the ratio
-// estimator (docs/BENCHMARKS.md, "The seed's hybrid") ----------------------------------------
+// estimator (docs/BENCHMARKS_HISTORY.md, "The seed's hybrid") ----------------------------------------
 
 // Deals the tiles in order to one render thread and notes when each ends: the time between two
 // calls of next() is a tile's.

@@ -85,6 +85,7 @@ add_library(penumbra_render
   src/render/quality_pilot.cpp
   src/render/tile_renderer.cpp
   src/render/tile_run.cpp
+  src/render/render_settings.cpp
   src/render/supersampled_reference.cpp)
 target_link_libraries(penumbra_render PUBLIC penumbra_scene PRIVATE penumbra_backend TBB::tbb hwy::hwy
   nlohmann_json::nlohmann_json)

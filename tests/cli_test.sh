@@ -35,7 +35,8 @@ expect_failure() {
 "$bin" --help | grep -q "render" && pass || fail "penumbra --help"
 "$bin" render --help | grep -q -- "--light-samples" && pass || fail "penumbra render --help"
 # Ranges are in the help, not only in the error.
-"$bin" render --help | grep -A1 -- "--sky-rings" | grep -q "(1 to 8)" && "$bin" render --help | grep -q "image width (1 to 16384" \
+"$bin" render --help | grep -A1 -- "--sky-rings" | grep -q "(1 to 8)" \
+  && "$bin" render --help | tr -s ' \n' ' ' | grep -q -- "--width arg image width .*(1 to 16384) (default the scene's)" \
   && pass || fail "render --help does not show the ranges"
 # --spp is the old name of --light-samples: it still works, and says so.
 "$bin" render "$data/meshes/bunny.obj" -o "$work/spp.exr" --integrator brute --spp 2 --width 16 >/dev/null 2>"$work/stderr" \

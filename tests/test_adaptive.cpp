@@ -421,7 +421,7 @@ TEST_CASE("a block's interior takes from its perimeter what every perimeter poin
     CHECK(off.stats.counter("ring_inferred") == 0);
     CHECK(on.stats.counter("ring_inferred") > 0);
     // Each inferred sample is a ray less (up to the horizon's, which count as lit either way):
-    // 3-4% at this size (at 1024x1024 on the bench's scenes 11-24%, docs/BENCHMARKS.md).
+    // 3-4% at this size (at 1024x1024 on the bench's scenes 11-24%, docs/BENCHMARKS_HISTORY.md).
     CHECK(on.stats.visibility_tests < off.stats.visibility_tests * 98 / 100);
     CHECK(on.stats.visibility_tests + on.stats.counter("ring_inferred") >=
           off.stats.visibility_tests * 98 / 100);

@@ -392,7 +392,7 @@ TEST_CASE("a budget is spent as asked, and the image does not depend on threads"
     // Within the promised 10%: with four waves the last quarter's misjudgement stays (here the
     // cost steps between tolerances of 0.029 and 0.038, where a block's perimeter starts to
     // agree on its interior's samples: 8.56 for 8, 16.54 for 16; 7.72 and 16.70 before ring
-    // inference). The bench's images have eight waves (docs/BENCHMARKS.md).
+    // inference). The bench's images have eight waves (docs/BENCHMARKS_HISTORY.md).
     CHECK(std::fabs(tests / budget - 1) < 0.10);
     CHECK(compare_images(one.image, three.image).max_error == 0);
     CHECK(one.stats.pilot->value == three.stats.pilot->value);

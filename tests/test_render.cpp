@@ -16,6 +16,7 @@
 #include "penumbra/mesh_io.h"
 #include "penumbra/plugin.h"
 #include "penumbra/render.h"
+#include "penumbra/render_settings.h"
 #include "penumbra/scene_loader.h"
 #include "test_util.h"
 
@@ -528,4 +529,44 @@ TEST_CASE("Blender's cube, its per-corner normals merged, renders its faces with
   INFO(covered << " covered pixels, " << speckles << " speckles");
   REQUIRE(covered > 300);
   CHECK(speckles <= covered / 100);  // a crease between two faces may cross a 3x3 window
+}
+
+TEST_CASE("render settings come from one table, each set and checked by its row", "[render]") {
+  std::set<std::string> keys;
+  for (const ParameterInfo& s : render_settings()) {
+    INFO(s.key);
+    CHECK(keys.insert(s.key).second);
+    CHECK(find_render_setting(s.key) == &s);
+    CHECK_FALSE(s.help.empty());
+    CHECK_FALSE(s.default_text.empty());
+  }
+  for (const char* key : {"width", "height", "pixel_samples", "threads", "tile_size",
+                          "reflection_depth", "terminator_offset", "bvh_quality"})
+    CHECK(keys.count(key));
+  RenderParams p;
+  set_render_setting(p, "width", int64_t(320), "width=");
+  set_render_setting(p, "height", std::string("200"), "--height");
+  set_render_setting(p, "pixel_samples", int64_t(4), "pixel_samples=");
+  set_render_setting(p, "threads", int64_t(3), "threads=");
+  set_render_setting(p, "tile_size", int64_t(32), "tile_size=");
+  set_render_setting(p, "reflection_depth", int64_t(2), "reflection_depth=");
+  set_render_setting(p, "terminator_offset", std::string("off"), "--terminator-offset");
+  set_render_setting(p, "bvh_quality", std::string("high"), "bvh_quality=");
+  CHECK(p.width == 320);
+  CHECK(p.height == 200);
+  CHECK(p.pixel_samples == 4);
+  CHECK(p.threads == 3);
+  CHECK(p.tile_size == 32);
+  CHECK(p.settings.reflection_depth == 2);
+  CHECK_FALSE(p.terminator_offset);
+  CHECK(p.bvh_quality == BvhQuality::high);
+  // Out of range, of another kind, or no such setting: errors naming where the value was given.
+  CHECK_THROWS_WITH(set_render_setting(p, "pixel_samples", int64_t(0), "pixel_samples="),
+                    Catch::Contains("pixel_samples=") && Catch::Contains("out of range"));
+  CHECK_THROWS_WITH(set_render_setting(p, "width", std::string("wide"), "--width"),
+                    Catch::Contains("--width") && Catch::Contains("expected an integer"));
+  CHECK_THROWS_WITH(set_render_setting(p, "bvh_quality", std::string("best"), "bvh_quality="),
+                    Catch::Contains("best"));
+  CHECK_THROWS_AS(set_render_setting(p, "widht", int64_t(1), "widht="), InputError);
+  CHECK(p.width == 320);  // a refused value changes nothing
 }

@@ -48,6 +48,7 @@ from ._penumbra import (
     integrator_names,
     integrator_parameters,
     read_mesh,
+    render_settings,
     write_mesh,
 )
 from . import color
@@ -57,7 +58,7 @@ __all__ = [
     "Camera", "CancelledError", "CancelToken", "Error", "InputError", "LinearLight", "Material",
     "Mesh", "PolygonLight", "RectLight", "RenderResult", "RenderWarning", "Scene", "SceneMesh",
     "color", "integrator_names", "integrator_parameters", "load_scene", "read_mesh", "render",
-    "write_mesh",
+    "render_settings", "write_mesh",
 ]
 
 
@@ -131,12 +132,8 @@ class RenderResult:
                 f"{self.stats['visibility_tests_per_pixel']:.2f} visibility tests/pixel>")
 
 
-_RENDER_KEYS = ("width", "height", "pixel_samples", "threads", "tile_size", "seed",
-                "reflection_depth", "terminator_offset", "bvh_quality", "target_error", "budget")
-
-
 def _check_keys(integrator, parameters):
-    known = set(_RENDER_KEYS)
+    known = {s["key"] for s in render_settings()} | {"seed", "target_error", "budget"}
     for name in integrator_names():
         known.update(p["key"] for p in integrator_parameters(name))
     for key in parameters:

@@ -19,10 +19,31 @@
 #include "penumbra/error.h"
 #include "penumbra/render.h"
 #include "penumbra/render_report.h"
+#include "penumbra/render_settings.h"
 #include "python_scene.h"
 
 namespace penumbra::python {
 namespace {
+
+// Parameters or settings as dicts of key, kind, range or choices, default and help.
+py::list parameter_dicts(const std::vector<ParameterInfo>& rows) {
+  py::list out;
+  for (const ParameterInfo& p : rows) {
+    py::dict d;
+    d["key"] = p.key;
+    static const char* kinds[] = {"integer", "real", "boolean", "choice"};
+    d["kind"] = kinds[int(p.kind)];
+    if (p.kind == ParameterKind::integer || p.kind == ParameterKind::real) {
+      d["min"] = p.min;
+      d["max"] = p.max;
+    }
+    if (p.kind == ParameterKind::choice) d["choices"] = p.choices;
+    d["default"] = p.default_text;
+    d["help"] = p.help;
+    out.append(d);
+  }
+  return out;
+}
 
 // A flag any thread may raise to stop the renders it was given to.
 struct CancelToken {
@@ -56,36 +77,19 @@ RenderParams render_params(const std::string& integrator, const py::dict& keywor
   for (const auto& [k, v] : keywords) {
     const std::string key = k.cast<std::string>();
     const std::string origin = key + "=";
-    if (key == "width")
-      p.width = value_of<int>(v, key, "an integer");
-    else if (key == "height")
-      p.height = value_of<int>(v, key, "an integer");
-    else if (key == "pixel_samples")
-      p.pixel_samples = value_of<int>(v, key, "an integer");
-    else if (key == "threads")
-      p.threads = value_of<int>(v, key, "an integer");
-    else if (key == "tile_size")
-      p.tile_size = value_of<int>(v, key, "an integer");
+    if (find_render_setting(key))
+      set_render_setting(p, key, parameter_value(v, key), origin);
     else if (key == "seed")
       p.settings.seed = value_of<uint64_t>(v, key, "an integer >= 0");
-    else if (key == "reflection_depth")
-      p.settings.reflection_depth = value_of<int>(v, key, "an integer");
-    else if (key == "terminator_offset")
-      p.terminator_offset = value_of<bool>(v, key, "a boolean");
-    else if (key == "bvh_quality") {
-      const std::string name = value_of<std::string>(v, key, "a string");
-      const std::optional<BvhQuality> q = bvh_quality_named(name);
-      if (!q) throw InputError(origin + "'" + name + "': auto, low, medium or high");
-      p.bvh_quality = *q;
-    } else if (key == "target_error" || key == "budget")
+    else if (key == "target_error" || key == "budget")
       p.settings.goal =
           QualityGoal{key == "budget" ? QualityGoal::Kind::budget : QualityGoal::Kind::target_error,
                       value_of<double>(v, key, "a number"), origin};
     else
       p.settings.set(key, parameter_value(v, key), "", origin);
   }
-  // Ranges (pixel samples, threads, tile size, the goal) are render()'s to check: it throws
-  // InputError before any work, as for the command line.
+  // The render settings' ranges are their table's (penumbra/render_settings.h); the goal's and
+  // the parameters' are render()'s to check: it throws InputError before any work.
   return p;
 }
 
@@ -208,26 +212,13 @@ void bind_render(py::module_& m) {
         "The integrators by name, the default first: adaptive, brute, ratio.");
   m.def(
       "integrator_parameters",
-      [](const std::string& name) {
-        py::list out;
-        for (const ParameterInfo& p : integrator_parameters(name)) {
-          py::dict d;
-          d["key"] = p.key;
-          static const char* kinds[] = {"integer", "real", "boolean", "choice"};
-          d["kind"] = kinds[int(p.kind)];
-          if (p.kind == ParameterKind::integer || p.kind == ParameterKind::real) {
-            d["min"] = p.min;
-            d["max"] = p.max;
-          }
-          if (p.kind == ParameterKind::choice) d["choices"] = p.choices;
-          d["default"] = p.default_text;
-          d["help"] = p.help;
-          out.append(d);
-        }
-        return out;
-      },
+      [](const std::string& name) { return parameter_dicts(integrator_parameters(name)); },
       py::arg("integrator") = kDefaultIntegrator,
       "The integrator's parameters: dicts of key, kind, range or choices, default and help.");
+  m.def(
+      "render_settings", [] { return parameter_dicts(render_settings()); },
+      "The render's own settings (width, pixel_samples, threads, ...), as integrator_parameters "
+      "gives an integrator's: render() takes each as a keyword.");
 }
 
 }  // namespace penumbra::python

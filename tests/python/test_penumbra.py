@@ -144,6 +144,21 @@ class Errors(Tmp):
         with self.assertRaisesRegex(penumbra.InputError, "unknown integrator"):
             penumbra.render(scene, integrator="photon")
 
+    def test_render_settings_come_from_the_table(self):
+        settings = {s["key"]: s for s in penumbra.render_settings()}
+        for key in ("width", "height", "pixel_samples", "threads", "tile_size",
+                    "reflection_depth", "terminator_offset", "bvh_quality"):
+            self.assertIn(key, settings)
+        self.assertEqual(settings["pixel_samples"]["kind"], "integer")
+        self.assertEqual(settings["bvh_quality"]["choices"], ["auto", "low", "medium", "high"])
+        scene = penumbra.load_scene(DEFAULT)
+        with self.assertRaisesRegex(penumbra.InputError, "did you mean pixel_samples"):
+            penumbra.render(scene, pixel_sample=4)
+        with self.assertRaisesRegex(penumbra.InputError, "pixel_samples=.*out of range"):
+            penumbra.render(scene, pixel_samples=0)
+        with self.assertRaisesRegex(penumbra.InputError, "bvh_quality=.*best"):
+            penumbra.render(scene, bvh_quality="best")
+
     def test_a_bad_mesh_is_refused(self):
         positions, indices = ground_and_box()
         with self.assertRaisesRegex(penumbra.InputError, "vertex 100 of 28"):

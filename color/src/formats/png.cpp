@@ -1,5 +1,5 @@
 // PNG at 8 bits (libpng: encode_png writes the text chunks and the sRGB tag, and is 2-3x faster
-// than OpenImageIO's; docs/BENCHMARKS.md) or 16 (OpenImageIO).
+// than OpenImageIO's; docs/BENCHMARKS_HISTORY.md) or 16 (OpenImageIO).
 
 #include "../display_writer.h"
 #include "../oiio_module.h"

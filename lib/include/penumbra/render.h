@@ -43,7 +43,7 @@ struct RenderLimits {
 /// How much time the acceleration structure's build spends to make rays cheaper. `automatic`
 /// chooses `low` (a Morton build: about 2.5x faster to build, rays about 12% dearer) when the
 /// scene has more triangles than half its pixels times its lights, where the build is the
-/// larger part of the time (docs/BENCHMARKS.md measured the crossover), else `medium`.
+/// larger part of the time (docs/BENCHMARKS_HISTORY.md measured the crossover), else `medium`.
 enum class BvhQuality { automatic, low, medium, high };
 
 /// "auto", "low", "medium", "high".

@@ -70,7 +70,7 @@ std::string nearest_name(const std::string& given, const Names& names) {
   std::string best;
   size_t best_distance = given.size() <= 4 ? 2 : 3;
   for (const auto& candidate : names) {
-    const std::string name(candidate);
+    const std::string& name = candidate;  // a const char* becomes a string here
     const size_t d = distance(given, name);
     if (!name.empty() && d < best_distance) best = name, best_distance = d;
   }

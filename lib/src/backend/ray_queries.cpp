@@ -285,7 +285,7 @@ namespace {
 // Shadow packets use the incoherent context: measured faster than the coherent one here
 // (docs/DESIGN.md §5), for brute force's packets (one point to 16 light points) and for the
 // adaptive integrator's (16 points of a block to one light point) alike: the coherent context
-// made them 20-35% dearer (docs/BENCHMARKS.md, "where the time goes").
+// made them 20-35% dearer (docs/BENCHMARKS_HISTORY.md, "where the time goes").
 template <int N, typename RTCRayN, typename OccludedFn>
 void occluded_packet(RTCScene scene, ShadowPacket<N>& packet, QueryCounters& counters,
                      OccludedFn occluded_fn) {

@@ -17,7 +17,7 @@ AdaptiveEstimator::AdaptiveEstimator(const Scene& scene, const LightModels& ligh
   // split left a minor light's penumbra (up to tail_share of a point's light) in blotches that
   // HDR-FLIP weighed at 2.2-3.7x brute-100's on every many-light scene (grid-4, grid-16, the
   // corridor, the office); four and two bring them to 0.65-1.8x for 1.0-1.3x the time
-  // (docs/BENCHMARKS.md, "Minor lights").
+  // (docs/BENCHMARKS_HISTORY.md, "Minor lights").
   coarse_ = params_;
   coarse_.initial_patches = kMinorInitialPatches;
   coarse_.illumination_threshold = 0;
@@ -159,7 +159,7 @@ const Integrator& adaptive_integrator() {
         });
       },
       // Tolerance mode's share of the light; the default's (max_depth 4 below 9 patches) is
-      // 1/144. Bench fits (docs/BENCHMARKS.md): error about the tolerance, falling as its 3/4
+      // 1/144. Bench fits (docs/BENCHMARKS_HISTORY.md): error about the tolerance, falling as its 3/4
       // power; tests as its -0.35 power.
       {"split_tolerance",
        AdaptiveParams::kFinestTolerance,

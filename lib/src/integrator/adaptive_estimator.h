@@ -319,7 +319,7 @@ class AdaptiveEstimator final : public LightEstimator {
   // Tolerance mode's guard on the leaves: a patch accepted as lit (or dark) for the pivot that
   // holds a probe which was occluded (or saw the light) hides an occluder between its corners.
   // With few initial patches most are mixed at first, so the first level's check alone would
-  // let thin occluders through in their halves (measured on the grille, docs/BENCHMARKS.md).
+  // let thin occluders through in their halves (measured on the grille, docs/BENCHMARKS_HISTORY.md).
   bool leaf_contradicts_probes(const PacketSolve& ps, const Patch& patch, LaneMask all,
                                LaneMask none) const;
 

@@ -82,7 +82,7 @@ LaneMask AdaptiveEstimator::probe_disagreements(Workspace& ws, PacketSolve& ps) 
 // Tolerance mode's guard on the leaves: a patch accepted as lit (or dark) for the pivot that
 // holds a probe which was occluded (or saw the light) hides an occluder between its corners.
 // With few initial patches most are mixed at first, so the first level's check alone would
-// let thin occluders through in their halves (measured on the grille, docs/BENCHMARKS.md).
+// let thin occluders through in their halves (measured on the grille, docs/BENCHMARKS_HISTORY.md).
 bool AdaptiveEstimator::leaf_contradicts_probes(const PacketSolve& ps, const Patch& patch,
                                                 LaneMask all, LaneMask none) const {
   const LaneMask pivot = LaneMask(1u << ps.pivot);

@@ -1,6 +1,6 @@
 #pragma once
 // The adaptive integrator's parameters: the typed struct its hot loop reads (member initialisers
-// are the defaults measured best, docs/BENCHMARKS.md) and the table that binds each to its key.
+// are the defaults measured best, docs/BENCHMARKS_HISTORY.md) and the table that binds each to its key.
 // Adding a parameter is a member here and its row below (docs/DESIGN.md, "How to add an
 // integrator parameter").
 
@@ -74,7 +74,7 @@ struct AdaptiveParams : LightSelectionParams {
   /// so that its error keeps pace with the subdivision's (2% of the penumbra with 100 samples
   /// on an area light, about the error of a 0.02 tolerance; its Sobol' error falls about as
   /// fast as the tolerance's), so that no few packets hold most of the error (measured in
-  /// docs/BENCHMARKS.md, "Quality as the one knob"). A line's fallback takes fewer samples
+  /// docs/BENCHMARKS_HISTORY.md, "Quality as the one knob"). A line's fallback takes fewer samples
   /// (kLineFallbackShare): Sobol' points on a segment converge faster. The fallback follows
   /// the tolerance over the knob's whole range (20,000 samples at the finest): capped at 4,096
   /// it stopped growing below a tolerance of 5e-4, and where the fallback is most of a
@@ -135,7 +135,7 @@ struct AdaptiveParams : LightSelectionParams {
   /// without a ray; the block must be one smooth surface, as for classification. A shadow
   /// that at that light position reaches none of the perimeter points and yet falls inside is
   /// smaller than the block: the risk classification takes, per position instead of per light
-  /// (measured in docs/BENCHMARKS.md: 11-24% fewer tests on soft shadows, the same errors). Corner
+  /// (measured in docs/BENCHMARKS_HISTORY.md: 11-24% fewer tests on soft shadows, the same errors). Corner
   /// samples only.
   bool ring_inference = true;
   /// Leaf dither: a patch accepted while mixed for a point takes one more sample for that point,
@@ -162,7 +162,7 @@ struct AdaptiveParams : LightSelectionParams {
   int shaft_smallest = 1;
   /// The automatic choice: wherever the occluder tree's build, linear in the triangles, is
   /// shared by enough points and lights (at 384x384 the 871k dragon's tree costs more than its
-  /// proofs save). Measured with the command at 512 and 1024 wide (docs/BENCHMARKS.md, "Shafts
+  /// proofs save). Measured with the command at 512 and 1024 wide (docs/BENCHMARKS_HISTORY.md, "Shafts
   /// on small scenes"), a render with them takes -9% to +4% of the time without, for 12-71%
   /// fewer tests; the 26-triangle grille, whose rays are the cheapest, +2.4%. (Until a tile's
   /// freed buffers were kept, shafts' 32-pixel tiles paid page faults, 22% of a small scene's
@@ -178,7 +178,7 @@ struct AdaptiveParams : LightSelectionParams {
   /// crowded 8x8 regions try their 4x4 blocks, from 16 crowded 4x4 blocks their points. More
   /// effort proves more points lit for more shaft tests, and the rays it saves are the cheapest
   /// there are (unblocked): by time 1 pays best, by tests the most (measured in
-  /// docs/BENCHMARKS.md: at 16 the dragon's lit pixels cost 0.61 tests instead of 3.33, and
+  /// docs/BENCHMARKS_HISTORY.md: at 16 the dragon's lit pixels cost 0.61 tests instead of 3.33, and
   /// the render 1.37x the time).
   int shaft_effort = 0;
   /// By time without a budget, by tests with one (a budget counts tests: a proof frees them for
@@ -195,7 +195,7 @@ struct AdaptiveParams : LightSelectionParams {
   /// Whether the sky is sampled: as asked, or automatically patches for a uniform sky and
   /// samples for a map. On Blender's studio-light maps, 256 samples beat the patches by FLIP
   /// in less time (the maps' detail needs more patches than a uniform sky's shadows do, and
-  /// the patches' corners leave their polygons in the shadows; docs/BENCHMARKS.md, "Sky maps
+  /// the patches' corners leave their polygons in the shadows; docs/BENCHMARKS_HISTORY.md, "Sky maps
   /// as shipped").
   bool sky_sampled(bool uniform) const {
     if (sky_method != SkyMethod::automatic) return sky_method == SkyMethod::sampled;

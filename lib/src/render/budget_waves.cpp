@@ -20,7 +20,7 @@ constexpr int kSearchSteps = 512;
 // error is small a wave may then take any value within kMaxStep, where it is large only a near one:
 // values 18x apart at --budget 1.2 on the default scene (errors of 5% and more) put smooth tiles
 // beside stippled ones, while 4x at a tolerance of 0.001 (errors of 0.1% and 0.3%) is invisible
-// even with the levels stretched (docs/BENCHMARKS.md).
+// even with the levels stretched (docs/BENCHMARKS_HISTORY.md).
 constexpr size_t kFreeWaves = 2;
 constexpr double kSmallStep = 1.4;
 constexpr double kSeamless = 0.01;
@@ -93,7 +93,7 @@ void BudgetWaves::record(uint64_t pixels, uint64_t tests) {
   // Geometric, not a ratio of sums: where a few tiles cost several times the rest (the bunny's
   // self-shadowed facets under a line light), a wave that holds them made the ratio of sums
   // take the image for dearer than it was, the waves after it went coarse, and the last ones
-  // reached the knob's finest value with a tenth of the budget unspent (docs/BENCHMARKS.md).
+  // reached the knob's finest value with a tenth of the budget unspent (docs/BENCHMARKS_HISTORY.md).
   double log_ratios = 0, weight = double(pilot_pixels_);
   uint64_t done_pixels = 0, done_tests = 0;
   for (const Wave& w : waves_) {

@@ -3,7 +3,7 @@
 // JPEG at 8, all display-encoded through the OCIO view; and Radiance HDR (RGBE), scene-linear
 // as rendered (the EXR's R, G, B without its AOVs). Encoded in memory, for an OutputSet: an
 // 8-bit PNG by libpng (encode_png, image_io.h: it writes the text chunks and the sRGB tag, and
-// is 2-3x faster than OpenImageIO's; docs/BENCHMARKS.md), the others by OpenImageIO.
+// is 2-3x faster than OpenImageIO's; docs/BENCHMARKS_HISTORY.md), the others by OpenImageIO.
 //
 // Quantising to 8 bits is dithered by default: a deterministic triangular noise of +-1 step per
 // pixel and channel (a hash of the pixel's index), so that gradients (a sky, a penumbra) show
