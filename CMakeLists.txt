@@ -46,10 +46,10 @@ if(PENUMBRA_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(PENUMBRA_COVERAGE)
-  # Every line counted where it is (-O0 would make the suite's renders several times slower;
-  # -O1 keeps lines apart enough for a line report).
-  # Atomic counters: the render threads update them at once (plain ones went negative).
-  add_compile_options(--coverage -fprofile-update=atomic -O1 -fno-inline)
+  # Optimised as the Release build is (at -O1 without inlining the suite took 10 minutes, at -O2
+  # a few); counters atomic, since the render threads update them at once (plain ones went
+  # negative).
+  add_compile_options(--coverage -fprofile-update=atomic -O2)
   add_link_options(--coverage)
 endif()
 

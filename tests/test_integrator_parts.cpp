@@ -17,6 +17,7 @@
 #include "integrator/sample_cache.h"
 #include "integrator/sampler.h"
 #include "integrator/shaft.h"
+#include "lights/light_model.h"
 #include "penumbra/scene_loader.h"
 #include "square_scene.h"
 
@@ -460,4 +461,32 @@ TEST_CASE("the shaft tests a run of triangles in SIMD lanes as it tests each alo
   INFO(kept << " kept, " << culled << " culled");
   CHECK(kept > 100);
   CHECK(culled > 100);
+}
+
+TEST_CASE("a light's parameter domain: the square for areas, the segment for lines", "[sampler]") {
+  const lights::ParamDomain square =
+      lights::make_light_model(RectLight{{0, 1, 0}, {1, 0, 0}, {0, 0, 1}, {1, 1, 1}})->domain();
+  const lights::ParamDomain triangle =
+      lights::make_light_model(PolygonLight{{{0, 1, 0}, {1, 1, 0}, {0, 1, 1}}, {1, 1, 1}})
+          ->domain();
+  const lights::ParamDomain segment =
+      lights::make_light_model(LinearLight{{0, 1, 0}, {1, 1, 0}, {1, 1, 1}})->domain();
+  CHECK(square.axes == 2);
+  CHECK(triangle.axes == 2);
+  CHECK(segment.axes == 1);
+  CHECK(square.has_axis(1));
+  CHECK_FALSE(segment.has_axis(1));
+  CHECK(segment.has_axis(0));
+  // A patch's lattice of 3 points a side: 3 x 3 on the square, 3 on the segment.
+  CHECK(square.samples(3) == 9);
+  CHECK(segment.samples(3) == 3);
+  CHECK(segment.rows(3) == 1);
+  CHECK(segment.t(0.7) == 0.0);
+  CHECK(square.t(0.7) == 0.7);
+  const lights::ParamRect upper{0, 1, 0.5, 1};
+  CHECK(square.covers_t(upper, 0.75));
+  CHECK_FALSE(square.covers_t(upper, 0.25));
+  CHECK(segment.covers_t(upper, 0.25));
+  CHECK(square.pair_share() == 0.5f);
+  CHECK(segment.pair_share() == 1.0f);
 }

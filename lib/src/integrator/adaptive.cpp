@@ -159,8 +159,8 @@ const Integrator& adaptive_integrator() {
         });
       },
       // Tolerance mode's share of the light; the default's (max_depth 4 below 9 patches) is
-      // 1/144. Bench fits (docs/BENCHMARKS_HISTORY.md): error about the tolerance, falling as its 3/4
-      // power; tests as its -0.35 power.
+      // 1/144. Bench fits (docs/BENCHMARKS_HISTORY.md): error about the tolerance, falling as its
+      // 3/4 power; tests as its -0.35 power.
       {"split_tolerance",
        AdaptiveParams::kFinestTolerance,
        1,

@@ -292,6 +292,7 @@ class AdaptiveEstimator final : public LightEstimator {
     PacketSolve(const backend::RayQueries& rays, backend::QueryCounters& counters)
         : batch(rays, counters) {}
     const lights::LightModel* light = nullptr;
+    lights::ParamDomain domain;              // the light's (start_packet)
     const AdaptiveParams* params = nullptr;  // the estimator's, or the coarse ones (minor lights)
     const Packet* packet = nullptr;
     size_t l = 0;
@@ -319,7 +320,8 @@ class AdaptiveEstimator final : public LightEstimator {
   // Tolerance mode's guard on the leaves: a patch accepted as lit (or dark) for the pivot that
   // holds a probe which was occluded (or saw the light) hides an occluder between its corners.
   // With few initial patches most are mixed at first, so the first level's check alone would
-  // let thin occluders through in their halves (measured on the grille, docs/BENCHMARKS_HISTORY.md).
+  // let thin occluders through in their halves (measured on the grille,
+  // docs/BENCHMARKS_HISTORY.md).
   bool leaf_contradicts_probes(const PacketSolve& ps, const Patch& patch, LaneMask all,
                                LaneMask none) const;
 
@@ -473,11 +475,10 @@ inline std::array<double, 2> AdaptiveEstimator::sample_position(const PacketSolv
   } else {
     const uint64_t h = mix64(ps.seed ^ (uint64_t(patch.id) << 16) ^ uint64_t(b * ps.lattice + a));
     s = patch.r.s0 + (patch.r.s1 - patch.r.s0) * (a + to_unit_float(uint32_t(h))) / ps.lattice;
-    t = ps.light->is_area() ? patch.r.t0 + (patch.r.t1 - patch.r.t0) *
-                                               (b + to_unit_float(uint32_t(h >> 32))) / ps.lattice
-                            : 0;
+    t = patch.r.t0 +
+        (patch.r.t1 - patch.r.t0) * (b + to_unit_float(uint32_t(h >> 32))) / ps.lattice;
   }
-  if (!ps.light->is_area()) t = 0;
+  t = ps.domain.t(t);
   return {s, t};
 }
 
@@ -515,10 +516,9 @@ inline void AdaptiveEstimator::add_discontinuities(const Workspace& ws, const Pa
     for (differ &= ps.active; differ; differ &= LaneMask(differ - 1))
       ++per_lane[__builtin_ctz(differ)];
   };
-  const int rows = ps.light->is_area() ? ps.lattice : 1;
-  for (int b = 0; b < rows; ++b)
+  for (int b = 0; b < ps.domain.rows(ps.lattice); ++b)
     for (int a = 0; a + 1 < ps.lattice; ++a) count(LaneMask(mask(a, b) ^ mask(a + 1, b)));
-  if (ps.light->is_area())
+  if (ps.domain.has_axis(1))
     for (int b = 0; b + 1 < ps.lattice; ++b)
       for (int a = 0; a < ps.lattice; ++a) count(LaneMask(mask(a, b) ^ mask(a, b + 1)));
 }
@@ -531,7 +531,7 @@ inline void AdaptiveEstimator::corner_noise(const Workspace& ws, const PacketSol
                                             uint32_t distinct, float* level_noise) const {
   int d[kMaxLanes] = {};
   for (size_t pi = 0; pi < ws.level.size(); ++pi) add_discontinuities(ws, ps, pi, d);
-  const float share = ps.light->is_area() ? 0.5f : 1.0f;
+  const float share = ps.domain.pair_share();
   for (int k = 0; k < ps.n; ++k)
     level_noise[k] = distinct ? share * float(d[k]) / float(distinct) : 0.0f;
 }

@@ -29,8 +29,8 @@ void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double
                               0x9e3779b97f4a7c15ull);
   const uint64_t before = ws.counters.queries.visibility_tests;
   const SampledVisibility v =
-      sample_visibility(*lights_[l], p, seed, params_.fallback_samples(lights_[l]->is_area()),
-                        rays_, ws.counters.queries, &ws.tests[size_t(point)]);
+      sample_visibility(*lights_[l], p, seed, params_.fallback_samples(lights_[l]->domain()), rays_,
+                        ws.counters.queries, &ws.tests[size_t(point)]);
   ws.counters.named[kTestsFallback] += ws.counters.queries.visibility_tests - before;
   const double f = v.fraction();
   r.visible = r.total * f;
@@ -53,12 +53,12 @@ LaneMask AdaptiveEstimator::probe_disagreements(Workspace& ws, PacketSolve& ps) 
   const bool for_leaves = ps.params->split_tolerance > 0;
   for (int q = 0; q < count; ++q) {
     const Sample2 u = sobol2(uint32_t(q), probe_seed);
-    const double s = u.u, t = light.is_area() ? double(u.v) : 0.0;
+    const double s = u.u, t = ps.domain.t(u.v);
     const int i = std::clamp(
         int(std::upper_bound(ps.su.begin(), ps.su.end(), s) - ps.su.begin()) - 1, 0, nu - 1);
     const int j = std::clamp(
         int(std::upper_bound(ps.tv.begin(), ps.tv.end(), t) - ps.tv.begin()) - 1, 0, nv - 1);
-    const size_t patch = size_t(light.is_area() ? j * nu + i : i);
+    const size_t patch = size_t(ps.domain.has_axis(1) ? j * nu + i : i);
     const uint32_t* idx = &ws.patch_samples[patch * size_t(ps.per_patch)];
     all[q] = none[q] = active;
     for (int c = 0; c < ps.per_patch; ++c) {
@@ -90,7 +90,7 @@ bool AdaptiveEstimator::leaf_contradicts_probes(const PacketSolve& ps, const Pat
   const bool lit = all & pivot;
   for (int q = 0; q < ps.probes; ++q)
     if (ps.probe_seen[q] != lit && ps.probe_s[q] >= patch.r.s0 && ps.probe_s[q] <= patch.r.s1 &&
-        (!ps.light->is_area() || (ps.probe_t[q] >= patch.r.t0 && ps.probe_t[q] <= patch.r.t1)))
+        ps.domain.covers_t(patch.r, ps.probe_t[q]))
       return true;
   return false;
 }

@@ -152,7 +152,8 @@ void AdaptiveEstimator::start_packet(Workspace& ws, const Packet& packet, size_t
   ps.corner = params_.patch_samples == PatchSamples::corner;
   ps.k_side = params_.samples_per_patch;
   ps.lattice = ps.corner ? (ps.k_side + 1) : ps.k_side;
-  ps.per_patch = ps.light->is_area() ? ps.lattice * ps.lattice : ps.lattice;
+  ps.domain = ps.light->domain();
+  ps.per_patch = ps.domain.samples(ps.lattice);
 }
 
 // Writes every lane's result.

@@ -1,7 +1,7 @@
 #pragma once
 // The adaptive integrator's parameters: the typed struct its hot loop reads (member initialisers
-// are the defaults measured best, docs/BENCHMARKS_HISTORY.md) and the table that binds each to its key.
-// Adding a parameter is a member here and its row below (docs/DESIGN.md, "How to add an
+// are the defaults measured best, docs/BENCHMARKS_HISTORY.md) and the table that binds each to its
+// key. Adding a parameter is a member here and its row below (docs/DESIGN.md, "How to add an
 // integrator parameter").
 
 #include <algorithm>
@@ -101,8 +101,8 @@ struct AdaptiveParams : LightSelectionParams {
   }
   bool fallback_from_tolerance = false;  // complex_samples was set by the tolerance
   /// The fallback's samples for a light.
-  int fallback_samples(bool area) const {
-    if (area || !fallback_from_tolerance) return complex_samples;
+  int fallback_samples(const lights::ParamDomain& domain) const {
+    if (domain.has_axis(1) || !fallback_from_tolerance) return complex_samples;
     return std::max(16, int(std::ceil(kLineFallbackShare * complex_samples / 16)) * 16);
   }
   /// The initial grid shifted by this share of a patch (midpoint splits): a lattice of corner
@@ -135,8 +135,8 @@ struct AdaptiveParams : LightSelectionParams {
   /// without a ray; the block must be one smooth surface, as for classification. A shadow
   /// that at that light position reaches none of the perimeter points and yet falls inside is
   /// smaller than the block: the risk classification takes, per position instead of per light
-  /// (measured in docs/BENCHMARKS_HISTORY.md: 11-24% fewer tests on soft shadows, the same errors). Corner
-  /// samples only.
+  /// (measured in docs/BENCHMARKS_HISTORY.md: 11-24% fewer tests on soft shadows, the same errors).
+  /// Corner samples only.
   bool ring_inference = true;
   /// Leaf dither: a patch accepted while mixed for a point takes one more sample for that point,
   /// at the point's own random position, correcting the corners' bilinear estimate there
@@ -162,8 +162,8 @@ struct AdaptiveParams : LightSelectionParams {
   int shaft_smallest = 1;
   /// The automatic choice: wherever the occluder tree's build, linear in the triangles, is
   /// shared by enough points and lights (at 384x384 the 871k dragon's tree costs more than its
-  /// proofs save). Measured with the command at 512 and 1024 wide (docs/BENCHMARKS_HISTORY.md, "Shafts
-  /// on small scenes"), a render with them takes -9% to +4% of the time without, for 12-71%
+  /// proofs save). Measured with the command at 512 and 1024 wide (docs/BENCHMARKS_HISTORY.md,
+  /// "Shafts on small scenes"), a render with them takes -9% to +4% of the time without, for 12-71%
   /// fewer tests; the 26-triangle grille, whose rays are the cheapest, +2.4%. (Until a tile's
   /// freed buffers were kept, shafts' 32-pixel tiles paid page faults, 22% of a small scene's
   /// render, and they were off below 5,000 triangles.) Not a function of the scene's size
@@ -195,8 +195,8 @@ struct AdaptiveParams : LightSelectionParams {
   /// Whether the sky is sampled: as asked, or automatically patches for a uniform sky and
   /// samples for a map. On Blender's studio-light maps, 256 samples beat the patches by FLIP
   /// in less time (the maps' detail needs more patches than a uniform sky's shadows do, and
-  /// the patches' corners leave their polygons in the shadows; docs/BENCHMARKS_HISTORY.md, "Sky maps
-  /// as shipped").
+  /// the patches' corners leave their polygons in the shadows; docs/BENCHMARKS_HISTORY.md, "Sky
+  /// maps as shipped").
   bool sky_sampled(bool uniform) const {
     if (sky_method != SkyMethod::automatic) return sky_method == SkyMethod::sampled;
     return !uniform;

@@ -17,7 +17,7 @@ void AdaptiveEstimator::make_initial_patches(Workspace& ws, PacketSolve& ps) con
         int(std::ceil(light.apparent_size(pv.position, pv.normal) / params.illumination_threshold)),
         1, AdaptiveParams::kMaxInitialPatches);
   int nu = count, nv = 1;
-  if (light.is_area()) {
+  if (ps.domain.has_axis(1)) {
     const lights::ParamRect whole;
     const double aspect = light.extent(whole, 0) / light.extent(whole, 1);
     nu = std::max(1, int(std::lround(std::sqrt(count * aspect))));
@@ -46,7 +46,7 @@ uint32_t AdaptiveEstimator::trace_level_samples(Workspace& ws, PacketSolve& ps,
       ws.ring_reading && ps.corner ? &(*ws.ring_reading)[ps.l - ws.first] : nullptr;
   for (size_t pi = 0; pi < ws.level.size(); ++pi) {
     const Patch& patch = ws.level[pi];
-    for (int b = 0; b < (light.is_area() ? ps.lattice : 1); ++b)
+    for (int b = 0; b < ps.domain.rows(ps.lattice); ++b)
       for (int a = 0; a < ps.lattice; ++a) {
         const auto [s, t] = sample_position(ps, patch, a, b);
         const auto key = light.canonical(s, t);
@@ -153,11 +153,11 @@ AdaptiveEstimator::Workspace::LeafDither AdaptiveEstimator::leaf_dither(
   const double x = to_unit_float(uint32_t(h)), y = to_unit_float(uint32_t(h >> 32));
   auto v = [&](int q) { return double((ws.cache[idx[q]].visible >> k) & 1); };
   // Corners in lattice order: (s0, t0), (s1, t0) and, on an area light, (s0, t1), (s1, t1).
-  const double bilinear =
-      ps.light->is_area() ? (1 - y) * ((1 - x) * v(0) + x * v(1)) + y * ((1 - x) * v(2) + x * v(3))
-                          : (1 - x) * v(0) + x * v(1);
+  const double bilinear = ps.domain.has_axis(1) ? (1 - y) * ((1 - x) * v(0) + x * v(1)) +
+                                                      y * ((1 - x) * v(2) + x * v(3))
+                                                : (1 - x) * v(0) + x * v(1);
   const double s = patch.r.s0 + (patch.r.s1 - patch.r.s0) * x;
-  const double t = ps.light->is_area() ? patch.r.t0 + (patch.r.t1 - patch.r.t0) * y : 0.0;
+  const double t = ps.domain.t(patch.r.t0 + (patch.r.t1 - patch.r.t0) * y);
   return {k, factor, share - bilinear, s, t};
 }
 
@@ -200,7 +200,7 @@ std::vector<double> AdaptiveEstimator::initial_cuts(const lights::LightModel& li
   std::vector<double> cuts(size_t(count) + 1);
   for (int i = 0; i <= count; ++i) cuts[size_t(i)] = double(i) / count;
   if (params_.lattice_offset > 0 && params_.split == PatchSplit::midpoint &&
-      (axis == 0 || light.is_area())) {
+      light.domain().has_axis(axis)) {
     // The grid shifted by the offset of a patch: count + 1 patches, the first and last
     // partial (a lattice none of whose points the unshifted one has).
     cuts.assign(1, 0.0);
@@ -238,7 +238,8 @@ std::vector<double> AdaptiveEstimator::initial_cuts(const lights::LightModel& li
 void AdaptiveEstimator::split(const lights::LightModel& light, const ShadingPoint& pivot,
                               const Patch& patch, uint32_t& next_id,
                               std::vector<Patch>& out) const {
-  const int axis = light.is_area() && light.extent(patch.r, 1) > light.extent(patch.r, 0) ? 1 : 0;
+  const int axis =
+      light.domain().has_axis(1) && light.extent(patch.r, 1) > light.extent(patch.r, 0) ? 1 : 0;
   const double lo = axis == 0 ? patch.r.s0 : patch.r.t0, hi = axis == 0 ? patch.r.s1 : patch.r.t1;
   const double cut = params_.split == PatchSplit::even
                          ? light.even_split(pivot.position, pivot.normal, patch.r, axis)

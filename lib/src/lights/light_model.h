@@ -39,13 +39,37 @@ struct LightSample {
   float geometry = 0;  ///< 0 when the point is behind x's horizon or x is behind the light
 };
 
+/// The parameter domain a light's patches tile, as the integrators walk it: the segment [0, 1]
+/// (a line: one axis, s) or the square [0, 1]^2 (a rect or a polygon: s and t). Where an
+/// estimator's steps differ between the two (a patch's lattice rows, the axes it splits along, a
+/// sample's t, how lattice pairs are shared), it asks this rather than the light's type.
+struct ParamDomain {
+  int axes = 2;  ///< 1 or 2
+  bool has_axis(int axis) const { return axis < axes; }
+  /// Rows of a patch's lattice of `lattice` points a side: along t only on the square.
+  int rows(int lattice) const { return has_axis(1) ? lattice : 1; }
+  /// The points of such a lattice.
+  int samples(int lattice) const { return lattice * rows(lattice); }
+  /// A t as the domain has it: 0 on the segment.
+  double t(double value) const { return has_axis(1) ? value : 0.0; }
+  /// Whether t lies in r's range of t (always, on the segment).
+  bool covers_t(const ParamRect& r, double t) const {
+    return !has_axis(1) || (t >= r.t0 && t <= r.t1);
+  }
+  /// The share of a pair of adjacent lattice points each patch that has it counts: on the
+  /// square an interior pair belongs to two patches, on the segment to one.
+  float pair_share() const { return has_axis(1) ? 0.5f : 1.0f; }
+};
+
 /// One light, ready for the integrators: built once per render, evaluated per point and patch.
 class LightModel {
  public:
   virtual ~LightModel() = default;
 
-  /// Rects and polygons: two parameters; lines: one.
-  virtual bool is_area() const = 0;
+  /// Rects and polygons: the square of two parameters; lines: the segment of one.
+  virtual ParamDomain domain() const = 0;
+  /// Whether the light has an area (two parameters), for what only counts dimensions.
+  bool is_area() const { return domain().axes == 2; }
   /// The point of the light at parameters (s, t).
   virtual Vec3 point(double s, double t) const = 0;
   /// Points whose convex hull holds the whole light (its corners, ends or vertices): what a
@@ -115,7 +139,7 @@ class LightModelOf : public LightModel {
   }
   double approximate_factor(Vec3 x, Vec3 n, const ParamRect& r) const final {
     const Model& m = static_cast<const Model&>(*this);
-    if (m.Model::is_area()) {
+    if (m.Model::domain().axes == 2) {
       const double ds = m.Model::extent(r, 0), dt = m.Model::extent(r, 1);
       const Vec3 c = m.Model::point(0.5 * (r.s0 + r.s1), 0.5 * (r.t0 + r.t1));
       const Vec3 d = c - x;

@@ -58,7 +58,7 @@ class LinearModel final : public LightModelOf<LinearModel> {
   explicit LinearModel(const LinearLight& light)
       : LightModelOf(light.intensity, light.intensity), light_(light), length_(light.length()) {}
 
-  bool is_area() const override { return false; }
+  ParamDomain domain() const override { return {1}; }
   Vec3 point(double s, double) const override {
     return light_.a + (light_.b - light_.a) * float(s);
   }

@@ -86,7 +86,7 @@ class PolygonModel final : public LightModelOf<PolygonModel> {
     perimeter_ = perimeter;
   }
 
-  bool is_area() const override { return true; }
+  ParamDomain domain() const override { return {2}; }
   Vec3 point(double s, double t) const override {
     return centre_ + (boundary(t) - centre_) * float(s);
   }

@@ -50,7 +50,7 @@ class RectModel final : public LightModelOf<RectModel> {
         area_(light.area()),
         normal_(light.normal()) {}
 
-  bool is_area() const override { return true; }
+  ParamDomain domain() const override { return {2}; }
   Vec3 point(double s, double t) const override {
     return light_.corner + light_.edge_u * float(s) + light_.edge_v * float(t);
   }
