@@ -45,6 +45,24 @@ bool is_unsigned_integer(const std::string& text) {
   return text.size() < 20 || text <= "18446744073709551615";
 }
 
+// Each integrator's quality parameter, integrators that share one together: "adaptive:
+// split_tolerance; brute, ratio: light_samples".
+std::string quality_parameters() {
+  std::vector<std::pair<std::string, std::vector<std::string>>> by_parameter;
+  for (const std::string& name : integrator_names()) {
+    const std::string parameter = integrator_quality_parameter(name);
+    if (parameter.empty()) continue;
+    auto it = std::find_if(by_parameter.begin(), by_parameter.end(),
+                           [&](const auto& e) { return e.first == parameter; });
+    if (it == by_parameter.end()) it = by_parameter.insert(by_parameter.end(), {parameter, {}});
+    it->second.push_back(name);
+  }
+  std::string text;
+  for (const auto& [parameter, names] : by_parameter)
+    text += (text.empty() ? "" : "; ") + join(names) + ": " + parameter;
+  return text;
+}
+
 // A parameter's or render setting's --help line: its help, range and default.
 std::string option_help(const ParameterInfo& info, const std::string& prefix = "") {
   std::string help = prefix + info.help;
@@ -245,9 +263,10 @@ void add_quality_options(po::options_description_easy_init& add, RenderOptions& 
        kDefaultIntegrator + ")")
           .c_str());
   add("target-error", po::value(&o.target_error),
-      "quality as the one knob: the penumbra's relative RMSE to reach (0.01 = 1%); a pilot "
-      "of the image's tiles sets the integrator's quality parameter (adaptive: "
-      "split_tolerance; brute, ratio: light_samples)");
+      ("quality as the one knob: the penumbra's relative RMSE to reach (0.01 = 1%); a pilot "
+       "of the image's tiles sets the integrator's quality parameter (" +
+       quality_parameters() + ")")
+          .c_str());
   add("budget", po::value(&o.budget),
       "quality by cost: the render's mean visibility tests per pixel (the pilot's, reported "
       "apart, come on top); a pilot sets the quality parameter as --target-error does, and the "

@@ -71,6 +71,10 @@ const std::vector<ParameterInfo>& integrator_parameters(const std::string& name)
 /// A one-line description of the integrator `name`, for --help.
 std::string integrator_summary(const std::string& name);
 
+/// The parameter a quality goal (--target-error, --budget) turns for the integrator `name`
+/// ("split_tolerance", "light_samples"), or empty when it takes no goal.
+std::string integrator_quality_parameter(const std::string& name);
+
 /// `value` as text ("0.5", "on", "corner"), as --help and messages print it.
 std::string parameter_text(const ParameterValue& value);
 

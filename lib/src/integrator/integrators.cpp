@@ -66,6 +66,10 @@ std::string integrator_summary(const std::string& name) {
   return integrator::require(name).summary;
 }
 
+std::string integrator_quality_parameter(const std::string& name) {
+  return integrator::require(name).quality.parameter;
+}
+
 // Every given value is checked against its row. A parameter of another integrator has no effect
 // (a warning); one no integrator has is an error naming where it was given.
 std::vector<std::string> check_settings(const IntegratorSettings& settings) {
