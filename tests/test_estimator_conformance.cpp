@@ -189,7 +189,9 @@ TEST_CASE("every estimator stops on a cancel and counts what it traced", "[confo
     for (float t : channel(r.image, "visibility.tests")) per_pixel += t;
     CHECK(uint64_t(per_pixel) == r.stats.visibility_tests);
     CHECK(r.stats.visibility_tests > 0);
+    // ... and none is named as a parameter (--stats puts both under the integrator's name).
     std::set<std::string> names;
     for (const auto& c : r.stats.counters) CHECK(names.insert(c.first).second);
+    for (const auto& p : r.stats.parameters) CHECK_FALSE(names.count(p.first));
   }
 }

@@ -249,12 +249,12 @@ TEST_CASE("with many lights the selection spends fewer tests for the same pictur
   const RenderResult clustered = render(scene, p);
   const double e_clustered = compare_images(clustered.image, reference).rmse;
   auto one_by_one = [](const RenderResult& r) {
-    return r.stats.counter("major_lights") + r.stats.counter("minor_lights");
+    return r.stats.counter("major_lights") + r.stats.counter("minor_lights_coarse");
   };
   INFO("clustered: rmse " << e_clustered << ", lights solved one by one " << one_by_one(clustered)
                           << " vs " << one_by_one(selected) << ", clusters "
-                          << clustered.stats.counter("clusters"));
-  CHECK(clustered.stats.counter("clusters") > 0);
+                          << clustered.stats.counter("clusters_represented"));
+  CHECK(clustered.stats.counter("clusters_represented") > 0);
   CHECK(one_by_one(clustered) * 2 < one_by_one(selected));
   CHECK(e_clustered < 0.02 * mean);
 }

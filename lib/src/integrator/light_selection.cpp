@@ -8,7 +8,8 @@
 namespace penumbra::integrator {
 
 const char* const kSelectionCounterNames[kSelectionCounterCount] = {
-    "lights_evaluated", "major_lights", "minor_lights", "clusters", "tail_picks", "cluster_picks"};
+    "lights_evaluated",     "major_lights", "minor_lights_coarse",
+    "clusters_represented", "tail_picks",   "cluster_picks"};
 
 namespace {
 // The tail's own seed purpose, apart from the estimators' per-light streams.
