@@ -45,6 +45,15 @@ bool is_unsigned_integer(const std::string& text) {
   return text.size() < 20 || text <= "18446744073709551615";
 }
 
+// Whether integrator parameter `key` changes only how the sky is estimated (for any integrator
+// that has it).
+bool needs_sky(const std::string& key) {
+  for (const std::string& name : integrator_names())
+    for (const ParameterInfo& p : integrator_parameters(name))
+      if (p.key == key && p.needs_sky) return true;
+  return false;
+}
+
 // Each integrator's quality parameter, integrators that share one together: "adaptive:
 // split_tolerance; brute, ratio: light_samples".
 std::string quality_parameters() {
@@ -156,7 +165,7 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
     out.push_back("the scene has no lights: only the background shows");
   if (!scene.has_sky())
     for (const auto& [key, option] : o.parameters)
-      if (key.rfind("sky_", 0) == 0 && vm.count(option.flag))
+      if (needs_sky(key) && vm.count(option.flag))
         out.push_back("--" + option.flag + " has no effect: the scene has no sky (--sky)");
   return out;
 }

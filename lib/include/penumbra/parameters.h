@@ -38,6 +38,9 @@ struct ParameterInfo {
   std::vector<std::string> choices;  ///< choice
   std::string default_text;          ///< the default, as text
   std::string help;
+  /// It changes only how the sky is estimated: without a sky it has no effect (the command
+  /// line says so).
+  bool needs_sky = false;
   /// The command-line flag: the key with dashes ("noise-threshold").
   std::string flag() const;
 };

@@ -268,18 +268,24 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
                    "nodes a point, from 4 (16) crowded 8x8 (4x4) regions go on down; 0 = 1, or "
                    "16 with a budget")
           .integer("sky_rings", &P::sky_rings, 1, 8, "sky: initial patches from zenith to horizon")
+          .needing_sky()
           .integer("sky_sectors", &P::sky_sectors, 1, 32, "sky: initial patches around the normal")
+          .needing_sky()
           .integer("sky_depth", &P::sky_depth, 0, 5, "sky: 2x2 splits of a partly open patch")
+          .needing_sky()
           .boolean("sky_scaling", &P::sky_scaling,
                    "sky: fewer patches where the lights outshine the sky")
+          .needing_sky()
           .choice("sky_method", &P::sky_method,
                   {{"auto", SkyMethod::automatic},
                    {"patches", SkyMethod::patches},
                    {"sampled", SkyMethod::sampled}},
                   "sky: adaptive patches or cosine-weighted samples (auto: patches for a "
                   "uniform sky, samples for a map)")
+          .needing_sky()
           .integer("sky_samples", &P::sky_samples, 1, 4096,
                    "sky: cosine-weighted directions a point when sampled (default 256)")
+          .needing_sky()
 
           .derive([](P& p, const std::set<std::string>& given) {
             if (!given.count("samples_per_patch") && p.patch_samples == PatchSamples::jittered)

@@ -29,7 +29,8 @@ const ParameterTable<MonteCarloParams>& monte_carlo_parameters() {
           .integer("light_samples", &MonteCarloParams::samples, 1,
                    RenderLimits::kMaxSamplesPerPixel, "light samples per point per light")
           .integer("sky_samples", &MonteCarloParams::sky_samples, 1,
-                   RenderLimits::kMaxSamplesPerPixel, "sky: cosine-weighted directions per point");
+                   RenderLimits::kMaxSamplesPerPixel, "sky: cosine-weighted directions per point")
+          .needing_sky();
   return table;
 }
 

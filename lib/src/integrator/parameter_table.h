@@ -117,6 +117,12 @@ class ParameterTable {
     return out;
   }
 
+  /// The row added last changes only how the sky is estimated (ParameterInfo::needs_sky).
+  ParameterTable& needing_sky() {
+    info_.back().needs_sky = true;
+    return *this;
+  }
+
  private:
   using Setter = std::function<void(Params&, const ParameterInfo&, const GivenParameter&)>;
   using Getter = std::function<ParameterValue(const Params&)>;
