@@ -205,88 +205,96 @@ struct AdaptiveParams : LightSelectionParams {
   bool sky_scaling = true;
 };
 
+/// The adaptive sky's rows (each changes only how the sky is estimated).
+inline ParameterTable<AdaptiveParams> add_sky_rows(ParameterTable<AdaptiveParams> table) {
+  using P = AdaptiveParams;
+  table.integer("sky_rings", &P::sky_rings, 1, 8, "sky: initial patches from zenith to horizon")
+      .needing_sky()
+      .integer("sky_sectors", &P::sky_sectors, 1, 32, "sky: initial patches around the normal")
+      .needing_sky()
+      .integer("sky_depth", &P::sky_depth, 0, 5, "sky: 2x2 splits of a partly open patch")
+      .needing_sky()
+      .boolean("sky_scaling", &P::sky_scaling,
+               "sky: fewer patches where the lights outshine the sky")
+      .needing_sky()
+      .choice("sky_method", &P::sky_method,
+              {{"auto", SkyMethod::automatic},
+               {"patches", SkyMethod::patches},
+               {"sampled", SkyMethod::sampled}},
+              "sky: adaptive patches or cosine-weighted samples (auto: patches for a "
+              "uniform sky, samples for a map)")
+      .needing_sky()
+      .integer("sky_samples", &P::sky_samples, 1, 4096,
+               "sky: cosine-weighted directions a point when sampled (default 256)")
+      .needing_sky();
+  return table;
+}
+
 /// One row per parameter: key, member, range or choices, help.
 inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
   using P = AdaptiveParams;
   static const ParameterTable<P> table =
-      add_light_selection_rows(ParameterTable<P>())
-          .choice("patch_samples", &P::patch_samples,
-                  {{"corner", PatchSamples::corner}, {"jittered", PatchSamples::jittered}},
-                  "visibility samples on the patch lattice (corner) or jittered inside")
-          .choice("split", &P::split,
-                  {{"midpoint", PatchSplit::midpoint}, {"even", PatchSplit::even}},
-                  "split at the midpoint or evenly for the pivot (equal angle / form factor)")
-          .integer("initial_patches", &P::initial_patches, 1, P::kMaxInitialPatches,
-                   "initial patches per light")
-          .real("illumination_threshold", &P::illumination_threshold, 0, 1,
-                "form factor per initial patch; > 0 replaces initial_patches")
-          .real("noise_threshold", &P::noise_threshold, 0, 4,
-                "past max_depth, more bisections while discontinuities/sample exceed this")
-          .real("split_tolerance", &P::split_tolerance, 0, 1,
-                "when > 0: mixed patches split while their share of the light exceeds this "
-                "(the continuous max_depth; --target-error and --budget set it)")
-          .real("lattice_offset", &P::lattice_offset, 0, 0.99,
-                "the initial grid shifted by this share of a patch (a lattice of other points)")
-          .integer("max_depth", &P::max_depth, 0, 16,
-                   "bisections of a partly visible patch below its initial size")
-          .integer("samples_per_patch", &P::samples_per_patch, 1, 4,
-                   "samples per patch side (corner: 1 = the corners; jittered: default 2)")
-          .boolean("packets", &P::packets, "4x4 points share decisions, traced as 16-wide packets")
-          .choice("blocks", &P::block_size, {{"4", 4}, {"8", 8}, {"16", 16}, {"off", 0}},
-                  "block classification size: a block's perimeter decides its interior")
-          .boolean("edge_inference", &P::edge_inference,
-                   "a split's new corner takes its edge's value where the edge's ends agree, "
-                   "per lane, instead of a ray")
-          .integer("edge_inference_depth", &P::edge_inference_depth, 1, 16,
-                   "edge inference for splits this deep and deeper (1: every split; default 3)")
-          .boolean("ring_inference", &P::ring_inference,
-                   "a block's interior takes the sample positions its perimeter saw all lit or "
-                   "all dark without rays")
-          .boolean("leaf_dither", &P::leaf_dither,
-                   "a mixed leaf patch takes one more sample per point at its own random "
-                   "position (bands become noise)")
-          .boolean("boundary_value", &P::boundary_value,
-                   "boundary-value illumination of the inner 2x2 points of a 4x4 block")
-          .integer("complex_samples", &P::complex_samples, 0, P::kMaxFallbackSamples,
-                   "samples of the ratio-estimator fallback where corners can miss thin "
-                   "occluders; 0 = off")
-          .integer("complex_probes", &P::complex_probes, 0, 16,
-                   "Sobol' probes per packet (from its pivot) that check the corners' "
-                   "classification")
-          .choice("shaft_culling", &P::shaft_culling,
-                  {{"auto", ShaftCulling::automatic},
-                   {"on", ShaftCulling::on},
-                   {"off", ShaftCulling::off}},
-                  "prove regions lit without rays where their shaft to a light is empty "
-                  "(auto: where the scene has at most twice the pixels times the lights "
-                  "in triangles, so that the tree's build pays)")
-          .integer("shaft_smallest", &P::shaft_smallest, 1, 32,
-                   "the smallest regions shafts prove, pixels a side: 1 (single points), 4, 8, 16 "
-                   "or 32")
-          .integer("shaft_effort", &P::shaft_effort, 0, 64,
-                   "how far shafts search crowded regions: 256 x E candidate triangles, E tree "
-                   "nodes a point, from 4 (16) crowded 8x8 (4x4) regions go on down; 0 = 1, or "
-                   "16 with a budget")
-          .integer("sky_rings", &P::sky_rings, 1, 8, "sky: initial patches from zenith to horizon")
-          .needing_sky()
-          .integer("sky_sectors", &P::sky_sectors, 1, 32, "sky: initial patches around the normal")
-          .needing_sky()
-          .integer("sky_depth", &P::sky_depth, 0, 5, "sky: 2x2 splits of a partly open patch")
-          .needing_sky()
-          .boolean("sky_scaling", &P::sky_scaling,
-                   "sky: fewer patches where the lights outshine the sky")
-          .needing_sky()
-          .choice("sky_method", &P::sky_method,
-                  {{"auto", SkyMethod::automatic},
-                   {"patches", SkyMethod::patches},
-                   {"sampled", SkyMethod::sampled}},
-                  "sky: adaptive patches or cosine-weighted samples (auto: patches for a "
-                  "uniform sky, samples for a map)")
-          .needing_sky()
-          .integer("sky_samples", &P::sky_samples, 1, 4096,
-                   "sky: cosine-weighted directions a point when sampled (default 256)")
-          .needing_sky()
-
+      add_sky_rows(
+          add_light_selection_rows(ParameterTable<P>())
+              .choice("patch_samples", &P::patch_samples,
+                      {{"corner", PatchSamples::corner}, {"jittered", PatchSamples::jittered}},
+                      "visibility samples on the patch lattice (corner) or jittered inside")
+              .choice("split", &P::split,
+                      {{"midpoint", PatchSplit::midpoint}, {"even", PatchSplit::even}},
+                      "split at the midpoint or evenly for the pivot (equal angle / form factor)")
+              .integer("initial_patches", &P::initial_patches, 1, P::kMaxInitialPatches,
+                       "initial patches per light")
+              .real("illumination_threshold", &P::illumination_threshold, 0, 1,
+                    "form factor per initial patch; > 0 replaces initial_patches")
+              .real("noise_threshold", &P::noise_threshold, 0, 4,
+                    "past max_depth, more bisections while discontinuities/sample exceed this")
+              .real("split_tolerance", &P::split_tolerance, 0, 1,
+                    "when > 0: mixed patches split while their share of the light exceeds this "
+                    "(the continuous max_depth; --target-error and --budget set it)")
+              .real("lattice_offset", &P::lattice_offset, 0, 0.99,
+                    "the initial grid shifted by this share of a patch (a lattice of other points)")
+              .integer("max_depth", &P::max_depth, 0, 16,
+                       "bisections of a partly visible patch below its initial size")
+              .integer("samples_per_patch", &P::samples_per_patch, 1, 4,
+                       "samples per patch side (corner: 1 = the corners; jittered: default 2)")
+              .boolean("packets", &P::packets,
+                       "4x4 points share decisions, traced as 16-wide packets")
+              .choice("blocks", &P::block_size, {{"4", 4}, {"8", 8}, {"16", 16}, {"off", 0}},
+                      "block classification size: a block's perimeter decides its interior")
+              .boolean("edge_inference", &P::edge_inference,
+                       "a split's new corner takes its edge's value where the edge's ends agree, "
+                       "per lane, instead of a ray")
+              .integer("edge_inference_depth", &P::edge_inference_depth, 1, 16,
+                       "edge inference for splits this deep and deeper (1: every split; default 3)")
+              .boolean("ring_inference", &P::ring_inference,
+                       "a block's interior takes the sample positions its perimeter saw all lit or "
+                       "all dark without rays")
+              .boolean("leaf_dither", &P::leaf_dither,
+                       "a mixed leaf patch takes one more sample per point at its own random "
+                       "position (bands become noise)")
+              .boolean("boundary_value", &P::boundary_value,
+                       "boundary-value illumination of the inner 2x2 points of a 4x4 block")
+              .integer("complex_samples", &P::complex_samples, 0, P::kMaxFallbackSamples,
+                       "samples of the ratio-estimator fallback where corners can miss thin "
+                       "occluders; 0 = off")
+              .integer("complex_probes", &P::complex_probes, 0, 16,
+                       "Sobol' probes per packet (from its pivot) that check the corners' "
+                       "classification")
+              .choice("shaft_culling", &P::shaft_culling,
+                      {{"auto", ShaftCulling::automatic},
+                       {"on", ShaftCulling::on},
+                       {"off", ShaftCulling::off}},
+                      "prove regions lit without rays where their shaft to a light is empty "
+                      "(auto: where the scene has at most twice the pixels times the lights "
+                      "in triangles, so that the tree's build pays)")
+              .integer(
+                  "shaft_smallest", &P::shaft_smallest, 1, 32,
+                  "the smallest regions shafts prove, pixels a side: 1 (single points), 4, 8, 16 "
+                  "or 32")
+              .integer("shaft_effort", &P::shaft_effort, 0, 64,
+                       "how far shafts search crowded regions: 256 x E candidate triangles, E tree "
+                       "nodes a point, from 4 (16) crowded 8x8 (4x4) regions go on down; 0 = 1, or "
+                       "16 with a budget"))
           .derive([](P& p, const std::set<std::string>& given) {
             if (!given.count("samples_per_patch") && p.patch_samples == PatchSamples::jittered)
               p.samples_per_patch = 2;
