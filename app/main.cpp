@@ -14,10 +14,6 @@
 #include "penumbra/version.h"
 #include "signals.h"
 
-#if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/lsan_interface.h>
-#endif
-
 namespace {
 
 void print_usage(FILE* out) {
@@ -89,14 +85,8 @@ int main(int argc, char** argv) {
   // lines there, their results are files (and "-" outputs are checked where written).
   const int code = run(command, args);
   const bool prints_result = command == "info" || command == "compare";
-  const int result = finish_standard_output(command.c_str(), code,
-                                            command == "compare" ? 4
-                                            : prints_result      ? kFailure
-                                                                 : code);
-#if defined(__SANITIZE_ADDRESS__)
-  // Now, while Embree's and OpenImageIO's worker threads sleep: at exit their teardown races
-  // LeakSanitizer's tracer, which then crashes (tests/main.cpp says more).
-  __lsan_do_leak_check();
-#endif
-  return result;
+  return finish_standard_output(command.c_str(), code,
+                                command == "compare" ? 4
+                                : prints_result      ? kFailure
+                                                     : code);
 }

@@ -4,7 +4,6 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 add_executable(penumbra_tests
-  main.cpp
   test_backend.cpp
   test_irradiance.cpp
   test_mesh_io.cpp
@@ -31,7 +30,7 @@ add_executable(penumbra_tests
   test_quality.cpp
   test_estimator_conformance.cpp
   estimators/plain_ratio.cpp)
-target_link_libraries(penumbra_tests PRIVATE penumbra penumbra_color Catch2::Catch2
+target_link_libraries(penumbra_tests PRIVATE penumbra penumbra_color Catch2::Catch2WithMain
                       hwy::hwy)  # the shaft kernel's test runs every compiled target
 # The plugin test loads a plugin that resolves Penumbra's functions against the test program.
 set_target_properties(penumbra_tests PROPERTIES ENABLE_EXPORTS ON)
