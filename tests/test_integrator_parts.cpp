@@ -20,6 +20,7 @@
 #include "lights/light_model.h"
 #include "penumbra/scene_loader.h"
 #include "square_scene.h"
+#include "test_util.h"
 
 using namespace penumbra;
 using namespace penumbra::integrator;
@@ -290,19 +291,8 @@ TEST_CASE("the occluder tree finds a triangle in a region, and only there", "[sh
 
 namespace {
 
-// Does the segment from o to l cross triangle (a, b, c)? (Moller-Trumbore.)
 bool segment_hits(Vec3 o, Vec3 l, Vec3 a, Vec3 b, Vec3 c) {
-  const Vec3 d = l - o, e1 = b - a, e2 = c - a, p = cross(d, e2);
-  const float det = dot(e1, p);
-  if (std::fabs(det) < 1e-12f) return false;
-  const Vec3 t = o - a;
-  const float u = dot(t, p) / det;
-  if (u < 0 || u > 1) return false;
-  const Vec3 q = cross(t, e1);
-  const float v = dot(d, q) / det;
-  if (v < 0 || u + v > 1) return false;
-  const float s = dot(e2, q) / det;
-  return s > 0 && s < 1;
+  return test::segment_crosses(o, l, a, b, c);
 }
 
 }  // namespace

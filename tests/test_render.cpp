@@ -414,7 +414,7 @@ TEST_CASE("bad render parameters are errors", "[render][errors]") {
   p.settings.type = "magic";
   CHECK_THROWS_WITH(
       render(scene, p),
-      Catch::Contains("unknown integrator 'magic' (choices: adaptive, brute, ratio)"));
+      Catch::Contains("unknown integrator 'magic' (choices: adaptive, brute, ratio, exact)"));
   p = {};
   p.width = RenderLimits::kMaxResolution + 1;
   CHECK_THROWS_WITH(render(scene, p), Catch::Contains("out of range"));

@@ -209,7 +209,7 @@ void bind_render(py::module_& m) {
   m.def("_render", &render_scene, py::arg("scene"), py::arg("integrator"), py::arg("keywords"),
         py::arg("progress"), py::arg("status"), py::arg("cancel"));
   m.def("integrator_names", &integrator_names,
-        "The integrators by name, the default first: adaptive, brute, ratio.");
+        "The integrators by name, the default first: adaptive, brute, ratio, exact.");
   m.def(
       "integrator_parameters",
       [](const std::string& name) { return parameter_dicts(integrator_parameters(name)); },

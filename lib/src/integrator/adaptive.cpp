@@ -25,10 +25,14 @@ AdaptiveEstimator::AdaptiveEstimator(const Scene& scene, const LightModels& ligh
   coarse_.noise_extra_depth = 0;
   coarse_.complex_samples = 0;
   coarse_.split_tolerance = 0;
-  if (params_.shaft_culling == ShaftCulling::on) {
+  const bool exact = params_.complex_samples > 0 && params_.complex_exact > 0;
+  if (params_.shaft_culling == ShaftCulling::on || exact) {
     auto build = [&] { return std::make_unique<backend::OccluderTree>(scene); };
-    occluders_ = cache ? cache->get<backend::OccluderTree>("occluder tree", build)
-                       : std::shared_ptr<const backend::OccluderTree>(build());
+    std::shared_ptr<const backend::OccluderTree> tree =
+        cache ? cache->get<backend::OccluderTree>("occluder tree", build)
+              : std::shared_ptr<const backend::OccluderTree>(build());
+    if (params_.shaft_culling == ShaftCulling::on) occluders_ = tree;
+    if (exact) exact_occluders_ = tree;
     for (const auto& light : lights_) hulls_.push_back(light->hull());
   }
 }

@@ -77,6 +77,7 @@ enum Counter {
   kProven1,             // ... by their own
   kRingInferred,        // samples x points a block's perimeter decided for its interior
   kTestsDither,         // visibility tests of the mixed leaves' own samples (leaf_dither)
+  kComplexExact,        // of the complex points, those solved exactly (complex_exact)
   kCounterCount
 };
 inline const char* const kCounterNames[] = {
@@ -85,7 +86,7 @@ inline const char* const kCounterNames[] = {
     "proven_lit_points",   "shaft_nodes",       "shaft_nanoseconds", "tests_initial",
     "tests_split",         "tests_noise",       "tests_probes",      "tests_fallback",
     "proven_by_32x32",     "proven_by_16x16",   "proven_by_8x8",     "proven_by_4x4",
-    "proven_by_point",     "ring_inferred",     "tests_dither"};
+    "proven_by_point",     "ring_inferred",     "tests_dither",      "complex_exact_points"};
 static_assert(std::size(kCounterNames) == kCounterCount, "a name for every counter");
 static_assert(kCounterCount + kSelectionCounterCount <= EstimatorCounters::kMaxNamed);
 
@@ -421,6 +422,9 @@ class AdaptiveEstimator final : public LightEstimator {
   bool shafts() const { return occluders_ != nullptr; }
   std::shared_ptr<const backend::OccluderTree> occluders_;  // when shaft culling is on
   std::vector<std::vector<Vec3>> hulls_;                    // each light's hull, for its shafts
+  // The exact solve of complex points (complex_exact): the same tree, shafts on or off.
+  std::shared_ptr<const backend::OccluderTree> exact_occluders_;
+  bool solve_exactly(Workspace& ws, const ShadingPoint& p, size_t l, LightResult& r) const;
 };
 
 // The small steps every part takes per sample: here, so that they inline into each.

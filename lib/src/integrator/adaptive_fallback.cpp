@@ -3,6 +3,7 @@
 // estimator's fallback (complex_samples scrambled-Sobol' samples).
 
 #include "adaptive_estimator.h"
+#include "exact_visibility.h"
 
 namespace penumbra::integrator::adaptive {
 
@@ -23,6 +24,10 @@ void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double
     ++ws.counters.named[kComplexPoints];
     return;
   }
+  if (exact_occluders_ && solve_exactly(ws, p, l, r)) {
+    ++ws.counters.named[kComplexPoints];
+    return;
+  }
   const uint64_t seed = mix64(pixel_seed(ws.seed, uint32_t(ws.grid.x0 + point % ws.grid.width),
                                          uint32_t(ws.grid.y0 + point / ws.grid.width),
                                          uint32_t(ws.grid.seed_stream() * 64 + l)) ^
@@ -36,6 +41,28 @@ void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double
   r.visible = r.total * f;
   r.status = f >= 1 ? Status::lit : (f <= 0 ? Status::umbra : Status::mixed);
   ++ws.counters.named[kComplexPoints];
+}
+
+// The complex point's light in closed form from the triangles its shaft holds, where they are
+// at most complex_exact (exact_visibility.h). False where they are more, or their shadows cut
+// the light too finely: the point is then sampled.
+bool AdaptiveEstimator::solve_exactly(Workspace& ws, const ShadingPoint& p, size_t l,
+                                      LightResult& r) const {
+  thread_local Shaft shaft;
+  thread_local backend::TriangleList candidates;
+  thread_local std::vector<const ShadingPoint*> one(1);
+  one[0] = &p;
+  shaft.reset(one, hulls_[l]);
+  const size_t cap = size_t(params_.complex_exact);
+  if (!exact_occluders_->collect(shaft, cap, 64 * cap, candidates, &ws.counters.named[kShaftNodes]))
+    return false;
+  const ExactVisibility v = exact_visibility(*lights_[l], p, candidates);
+  if (!v.solved) return false;
+  r.visible = std::min(r.total, v.factor);
+  const double f = r.visible / r.total;
+  r.status = f >= 1 - 1e-9 ? Status::lit : (f <= 0 ? Status::umbra : Status::mixed);
+  ++ws.counters.named[kComplexExact];
+  return true;
 }
 
 // Lanes for which a probe (a scrambled-Sobol' point of the light) disagrees with the initial

@@ -152,6 +152,12 @@ struct AdaptiveParams : LightSelectionParams {
   int complex_samples = 64;
   static constexpr int kMaxFallbackSamples = 20000;
   int complex_probes = 16;
+  /// Those points are solved exactly instead (exact_visibility.h: the light less the shadows of
+  /// the triangles in the point's shaft, no samples) where the shaft holds at most this many
+  /// triangles; 0 = always sampled. A thin occluder's penumbra is where sampling is noisiest
+  /// and a few triangles cast it.
+  int complex_exact = 64;
+  static constexpr int kMaxExactCandidates = 65536;
   /// Shaft culling: a region whose shaft to a light holds no triangle is lit by all of it,
   /// proven without a ray (32x32 regions down to single points, shaft.h). It changes no pixel,
   /// only what they cost. Automatic: on where the occluder tree's build and the shaft tests
@@ -277,6 +283,9 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
               .integer("complex_samples", &P::complex_samples, 0, P::kMaxFallbackSamples,
                        "samples of the ratio-estimator fallback where corners can miss thin "
                        "occluders; 0 = off")
+              .integer("complex_exact", &P::complex_exact, 0, P::kMaxExactCandidates,
+                       "the fallback's points are solved exactly where their shaft to the light "
+                       "holds at most this many triangles; 0 = always sampled")
               .integer("complex_probes", &P::complex_probes, 0, 16,
                        "Sobol' probes per packet (from its pivot) that check the corners' "
                        "classification")

@@ -16,12 +16,13 @@ namespace integrator {
 const Integrator& adaptive_integrator();  // adaptive.cpp
 const Integrator& brute_integrator();     // monte_carlo.cpp
 const Integrator& ratio_integrator();     // monte_carlo.cpp
+const Integrator& exact_integrator();     // exact.cpp
 
 namespace {
 
 std::vector<const Integrator*>& registry() {
   static std::vector<const Integrator*> all = {&adaptive_integrator(), &brute_integrator(),
-                                               &ratio_integrator()};
+                                               &ratio_integrator(), &exact_integrator()};
   return all;
 }
 

@@ -9,8 +9,8 @@
 #include "parameter_table.h"
 #include "penumbra/error.h"
 #include "penumbra/irradiance.h"
+#include "pointwise_estimator.h"
 #include "sampled_visibility.h"
-#include "sky.h"
 
 namespace penumbra::integrator {
 namespace {
@@ -34,46 +34,24 @@ const ParameterTable<MonteCarloParams>& monte_carlo_parameters() {
   return table;
 }
 
-class MonteCarloEstimator final : public LightEstimator {
+class MonteCarloEstimator final : public PointwiseEstimator {
  public:
   MonteCarloEstimator(const Scene& scene, const LightModels& models,
                       const backend::RayQueries& rays, const MonteCarloParams& params, bool ratio)
-      : lights_(scene.lights), models_(models), rays_(rays), params_(params), ratio_(ratio) {}
-
-  void solve(const LightJob& job) const override {
-    const PointGrid& grid = job.grid;
-    for (int y = 0; y < grid.height; ++y)
-      for (int x = 0; x < grid.width; ++x) {
-        if (grid.cancelled()) return;
-        const size_t i = size_t(y) * size_t(grid.width) + size_t(x);
-        const uint64_t point_seed = seed_of(grid, x, y, job.seed);
-        for (uint32_t k = job.offset[i]; k < job.offset[i + 1]; ++k)
-          job.estimates[k] =
-              estimate_light(grid.points[i], point_seed, job.tasks[k], job.counters, job.tests[i]);
-      }
-  }
-
-  void solve_sky(const PointGrid& grid, int i, uint64_t seed, const lights::Environment& sky,
-                 EstimatorCounters& counters, DirectLight& out) const override {
-    // The ratio estimator's sky is the same: its unoccluded part, pi times the radiance, is
-    // exact for both.
-    const uint64_t point_seed = seed_of(grid, i % grid.width, i / grid.width, seed);
-    sampled_sky(grid.points[i], sky, params_.sky_samples, mix64(point_seed ^ 0x5c1e5c1eu), rays_,
-                counters.queries, out);
-  }
+      : PointwiseEstimator(rays, params.sky_samples),
+        lights_(scene.lights),
+        models_(models),
+        params_(params),
+        ratio_(ratio) {}
 
   std::vector<ParameterSetting> parameters() const override {
     return monte_carlo_parameters().values(params_);
   }
 
  private:
-  static uint64_t seed_of(const PointGrid& grid, int x, int y, uint64_t seed) {
-    return pixel_seed(seed, uint32_t(grid.x0 + x), uint32_t(grid.y0 + y), grid.seed_stream());
-  }
-
   // Minor lights and representatives at the coarsest setting: an eighth of the samples.
-  LightEstimate estimate_light(const ShadingPoint& p, uint64_t seed, const LightTask& task,
-                               EstimatorCounters& counters, uint32_t& tests) const {
+  LightEstimate estimate(const ShadingPoint& p, uint64_t seed, const LightTask& task,
+                         EstimatorCounters& counters, uint32_t& tests) const override {
     LightEstimate out;
     const size_t l = task.light;
     const int samples = task.coarse ? std::max(1, params_.samples / 8) : params_.samples;
@@ -108,7 +86,6 @@ class MonteCarloEstimator final : public LightEstimator {
 
   const std::vector<Light>& lights_;
   const LightModels& models_;
-  const backend::RayQueries& rays_;
   MonteCarloParams params_;
   bool ratio_;
 };
