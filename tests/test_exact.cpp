@@ -79,7 +79,7 @@ TEST_CASE("exact visibility: a square's shadow over half a rect light leaves the
   const double half = polygon_form_factor(
       {0, 0, 0}, {0, 0, 1}, {{-0.5f, -0.5f, 2}, {0, -0.5f, 2}, {0, 0.5f, 2}, {-0.5f, 0.5f, 2}});
   CHECK(v.factor == Approx(half).epsilon(1e-9));
-  CHECK(v.shadows == 1);  // the square's second triangle: the first one's shadow misses the light
+  CHECK(v.shadows == 1);  // the square's two triangles cut the light as one quad
   // Nothing in the way: the whole light, as its closed form has it.
   const integrator::ExactVisibility open =
       integrator::exact_visibility(*light, p, backend::TriangleList());
@@ -157,4 +157,13 @@ TEST_CASE("the exact integrator renders the grille as brute force at 4096 sample
   CHECK(*compare_images(with.image, reference.image, &fraction).penumbra_relative_rmse <
         *compare_images(without.image, reference.image, &fraction).penumbra_relative_rmse);
   CHECK(with.stats.visibility_tests < without.stats.visibility_tests);
+  // Exact first: every packet solved before any ray (the grille's 26 triangles are fewer than
+  // complex_exact's 64), as close as the exact integrator.
+  adaptive.settings.set("complex_exact", 64);
+  adaptive.settings.set("exact_first", std::string("auto"));
+  const RenderResult first = render(scene, adaptive);
+  CHECK(first.stats.visibility_tests == 0);
+  CHECK(test::used_parameter(first.stats, "exact_first") == "on");
+  CHECK(*compare_images(first.image, reference.image, &fraction).penumbra_relative_rmse <
+        0.5 * *brute.penumbra_relative_rmse);
 }

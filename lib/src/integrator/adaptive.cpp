@@ -25,7 +25,7 @@ AdaptiveEstimator::AdaptiveEstimator(const Scene& scene, const LightModels& ligh
   coarse_.noise_extra_depth = 0;
   coarse_.complex_samples = 0;
   coarse_.split_tolerance = 0;
-  const bool exact = params_.complex_samples > 0 && params_.complex_exact > 0;
+  const bool exact = params_.complex_samples > 0 && params_.complex_exact > 0 && params_.exact_tree;
   if (params_.shaft_culling == ShaftCulling::on || exact) {
     auto build = [&] { return std::make_unique<backend::OccluderTree>(scene); };
     std::shared_ptr<const backend::OccluderTree> tree =
@@ -153,11 +153,14 @@ const Integrator& adaptive_integrator() {
         AdaptiveParams p = adaptive_parameters().read(given);
         // Decided once per render from the scene and the image, never per tile or rank.
         if (p.shaft_effort == 0) p.shaft_effort = AdaptiveParams::shaft_effort_for(c.budget);
+        const bool tree_pays =
+            AdaptiveParams::shafts_pay(c.scene.triangle_count(), c.pixels, c.scene.lights.size());
         if (p.shaft_culling == ShaftCulling::automatic)
-          p.shaft_culling =
-              AdaptiveParams::shafts_pay(c.scene.triangle_count(), c.pixels, c.scene.lights.size())
-                  ? ShaftCulling::on
-                  : ShaftCulling::off;
+          p.shaft_culling = tree_pays ? ShaftCulling::on : ShaftCulling::off;
+        p.exact_tree = tree_pays || p.shaft_culling == ShaftCulling::on;
+        if (p.exact_first == ExactFirst::automatic)
+          p.exact_first = c.scene.triangle_count() <= uint64_t(p.complex_exact) ? ExactFirst::on
+                                                                                : ExactFirst::off;
         return make_light_set_estimator(c, p, [&](const LightModels& models) {
           return std::make_unique<adaptive::AdaptiveEstimator>(c.scene, models, c.rays, p, c.cache);
         });

@@ -269,7 +269,17 @@ class AdaptiveEstimator final : public LightEstimator {
   // The fallback for light l at one point: the ratio estimator (analytic unoccluded factor times
   // the sampled visible fraction), seeded by the pixel so images do not depend on threads.
   // `total` is the point's unoccluded factor when the caller already has it (< 0: compute it).
-  void solve_complex(Workspace& ws, int point, size_t l, double total = -1) const;
+  // The fallback for light l at one point. Solved exactly (complex_exact) from `candidates`
+  // when given, else from the triangles of its own shaft when `own_shaft`, else sampled.
+  void solve_complex(Workspace& ws, int point, size_t l, double total = -1,
+                     const backend::TriangleList* candidates = nullptr,
+                     bool own_shaft = true) const;
+  // The fallback for every point of a packet (totals: their unoccluded factors): the exact
+  // solve's triangles collected once, from the packet's shaft.
+  void solve_complex_packet(Workspace& ws, const Packet& packet, size_t l,
+                            const double* totals) const;
+  bool solve_packet_exactly(Workspace& ws, const Packet& packet, size_t l,
+                            const double* totals) const;
 
   // ---- packets ------------------------------------------------------------------------------
 
@@ -424,7 +434,10 @@ class AdaptiveEstimator final : public LightEstimator {
   std::vector<std::vector<Vec3>> hulls_;                    // each light's hull, for its shafts
   // The exact solve of complex points (complex_exact): the same tree, shafts on or off.
   std::shared_ptr<const backend::OccluderTree> exact_occluders_;
-  bool solve_exactly(Workspace& ws, const ShadingPoint& p, size_t l, LightResult& r) const;
+  bool solve_exactly(Workspace& ws, const ShadingPoint& p, size_t l,
+                     const backend::TriangleList& candidates, LightResult& r) const;
+  bool collect_exact(Workspace& ws, const std::vector<const ShadingPoint*>& points, size_t l,
+                     backend::TriangleList& out) const;
 };
 
 // The small steps every part takes per sample: here, so that they inline into each.

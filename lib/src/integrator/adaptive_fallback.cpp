@@ -10,7 +10,9 @@ namespace penumbra::integrator::adaptive {
 // The fallback for light l at one point: the ratio estimator (analytic unoccluded factor times
 // the sampled visible fraction), seeded by the pixel so images do not depend on threads.
 // `total` is the point's unoccluded factor when the caller already has it (< 0: compute it).
-void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double total) const {
+void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double total,
+                                      const backend::TriangleList* candidates,
+                                      bool own_shaft) const {
   const ShadingPoint& p = ws.point(point);
   LightResult& r = ws.result(point, l);
   r.total = total >= 0 ? total : factor_total(l, p);
@@ -24,9 +26,15 @@ void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double
     ++ws.counters.named[kComplexPoints];
     return;
   }
-  if (exact_occluders_ && solve_exactly(ws, p, l, r)) {
-    ++ws.counters.named[kComplexPoints];
-    return;
+  if (exact_occluders_) {
+    thread_local backend::TriangleList own;
+    thread_local std::vector<const ShadingPoint*> one(1);
+    one[0] = &p;
+    if (!candidates && own_shaft && collect_exact(ws, one, l, own)) candidates = &own;
+    if (candidates && solve_exactly(ws, p, l, *candidates, r)) {
+      ++ws.counters.named[kComplexPoints];
+      return;
+    }
   }
   const uint64_t seed = mix64(pixel_seed(ws.seed, uint32_t(ws.grid.x0 + point % ws.grid.width),
                                          uint32_t(ws.grid.y0 + point / ws.grid.width),
@@ -43,19 +51,53 @@ void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double
   ++ws.counters.named[kComplexPoints];
 }
 
-// The complex point's light in closed form from the triangles its shaft holds, where they are
-// at most complex_exact (exact_visibility.h). False where they are more, or their shadows cut
-// the light too finely: the point is then sampled.
-bool AdaptiveEstimator::solve_exactly(Workspace& ws, const ShadingPoint& p, size_t l,
-                                      LightResult& r) const {
+void AdaptiveEstimator::solve_complex_packet(Workspace& ws, const Packet& packet, size_t l,
+                                             const double* totals) const {
+  thread_local backend::TriangleList shared;
+  thread_local std::vector<const ShadingPoint*> points;
+  bool collected = false;
+  if (exact_occluders_) {
+    points.clear();
+    for (int k = 0; k < packet.count; ++k)
+      if (ws.point(packet.point[k]).valid) points.push_back(&ws.point(packet.point[k]));
+    collected = !points.empty() && collect_exact(ws, points, l, shared);
+  }
+  // Where the packet's shaft is crowded, so are its points': they are sampled.
+  for (int k = 0; k < packet.count; ++k)
+    solve_complex(ws, packet.point[k], l, totals[k], collected ? &shared : nullptr, false);
+}
+
+// Exact first (exact_first): every point of the packet solved exactly from the triangles of
+// the packet's shaft, before any ray; false where they are more than complex_exact.
+bool AdaptiveEstimator::solve_packet_exactly(Workspace& ws, const Packet& packet, size_t l,
+                                             const double* totals) const {
+  thread_local backend::TriangleList shared;
+  thread_local std::vector<const ShadingPoint*> points;
+  points.clear();
+  for (int k = 0; k < packet.count; ++k)
+    if (ws.point(packet.point[k]).valid) points.push_back(&ws.point(packet.point[k]));
+  if (points.empty() || !collect_exact(ws, points, l, shared)) return false;
+  for (int k = 0; k < packet.count; ++k)
+    solve_complex(ws, packet.point[k], l, totals[k], &shared, false);
+  return true;
+}
+
+// The triangles that may block light l from `points`, at most complex_exact of them, found
+// within kExactNodes of the occluder tree's nodes; false where there are more.
+bool AdaptiveEstimator::collect_exact(Workspace& ws, const std::vector<const ShadingPoint*>& points,
+                                      size_t l, backend::TriangleList& out) const {
   thread_local Shaft shaft;
-  thread_local backend::TriangleList candidates;
-  thread_local std::vector<const ShadingPoint*> one(1);
-  one[0] = &p;
-  shaft.reset(one, hulls_[l]);
-  const size_t cap = size_t(params_.complex_exact);
-  if (!exact_occluders_->collect(shaft, cap, 64 * cap, candidates, &ws.counters.named[kShaftNodes]))
-    return false;
+  shaft.reset(points, hulls_[l]);
+  return exact_occluders_->collect(shaft, size_t(params_.complex_exact),
+                                   AdaptiveParams::kExactNodes, out,
+                                   &ws.counters.named[kShaftNodes]);
+}
+
+// The complex point's light in closed form from `candidates` (exact_visibility.h). False where
+// their shadows cut the light too finely: the point is then sampled.
+bool AdaptiveEstimator::solve_exactly(Workspace& ws, const ShadingPoint& p, size_t l,
+                                      const backend::TriangleList& candidates,
+                                      LightResult& r) const {
   const ExactVisibility v = exact_visibility(*lights_[l], p, candidates);
   if (!v.solved) return false;
   r.visible = std::min(r.total, v.factor);

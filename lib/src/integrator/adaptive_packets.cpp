@@ -80,6 +80,11 @@ void AdaptiveEstimator::solve_packet(Workspace& ws, const Packet& packet, size_t
   PacketSolve ps(rays_, ws.counters.queries);
   start_packet(ws, packet, l, ps);
   if (!ps.active) return finish_packet(ws, ps, false);
+  if (ps.params->exact_first == ExactFirst::on && exact_occluders_ &&
+      solve_packet_exactly(ws, packet, l, ps.total)) {
+    if (ws.ring_recording) (*ws.ring_recording)[l - ws.first].spoil();
+    return;
+  }
   make_initial_patches(ws, ps);
   uint64_t& tests = ws.counters.queries.visibility_tests;
   for (uint32_t level = 1; !ws.level.empty(); ++level) {
@@ -97,7 +102,7 @@ void AdaptiveEstimator::solve_packet(Workspace& ws, const Packet& packet, size_t
     if (level == 1 && ps.corner && ps.params->complex_samples > 0 &&
         ps.params->complex_probes > 0 && probe_disagreements(ws, ps)) {
       ws.counters.named[kTestsProbes] += tests - before_probes;
-      for (int k = 0; k < ps.n; ++k) solve_complex(ws, packet.point[k], l, ps.total[k]);
+      solve_complex_packet(ws, packet, l, ps.total);
       if (ws.ring_recording) (*ws.ring_recording)[l - ws.first].spoil();
       return;
     }
@@ -105,7 +110,7 @@ void AdaptiveEstimator::solve_packet(Workspace& ws, const Packet& packet, size_t
     float level_noise[kMaxLanes] = {};
     if (ps.corner) corner_noise(ws, ps, distinct, level_noise);
     if (!classify_level(ws, ps, level_noise)) {
-      for (int k = 0; k < ps.n; ++k) solve_complex(ws, packet.point[k], l, ps.total[k]);
+      solve_complex_packet(ws, packet, l, ps.total);
       if (ws.ring_recording) (*ws.ring_recording)[l - ws.first].spoil();
       return;
     }

@@ -20,6 +20,9 @@ enum class ShaftCulling {
   off
 };
 
+/// Whether packets are solved exactly before any ray (AdaptiveParams::exact_first).
+enum class ExactFirst { automatic, on, off };
+
 /// Where the adaptive integrator's visibility samples sit in a patch.
 enum class PatchSamples {
   corner,   ///< on a lattice including the patch corners, shared with neighbouring patches
@@ -158,6 +161,23 @@ struct AdaptiveParams : LightSelectionParams {
   /// and a few triangles cast it.
   int complex_exact = 64;
   static constexpr int kMaxExactCandidates = 65536;
+  /// The occluder-tree nodes the search for a point's triangles may visit: where they are many
+  /// and scattered, finding them costs more than the samples they save (the armadillo's
+  /// render took 1.49 s instead of 0.58 s with 4,096 nodes a point, for 13% of its complex
+  /// points solved exactly; with 16, 0.59 s: docs/BENCHMARKS_HISTORY.md, "Exact visibility").
+  static constexpr uint64_t kExactNodes = 16;
+  /// Packets solved exactly before any ray, where their shaft to the light holds at most
+  /// complex_exact triangles; automatic: on where the whole scene holds at most that many (a
+  /// box, a grille: every packet is then solved, with no error, no bands and no rays: the
+  /// grille's render 0.262 s instead of 0.285, the cube's 0.123 instead of 0.143, at 512 px).
+  /// Off by default: on a scene of more triangles, trying each packet's shaft cost more than it
+  /// saved (the bunny on its ground +3%, the teapot by its tube +6%), and the default stays the
+  /// adaptive method the paper describes (docs/BENCHMARKS_HISTORY.md, "Exact visibility").
+  ExactFirst exact_first = ExactFirst::off;
+  /// Whether the occluder tree is built for them when shafts are off: where its build pays, by
+  /// shafts_pay (the 871k dragon at 512 px solved 65 of its 3,335 complex points exactly).
+  /// Set by the integrator from the scene and image, not a parameter.
+  bool exact_tree = true;
   /// Shaft culling: a region whose shaft to a light holds no triangle is lit by all of it,
   /// proven without a ray (32x32 regions down to single points, shaft.h). It changes no pixel,
   /// only what they cost. Automatic: on where the occluder tree's build and the shaft tests
@@ -286,6 +306,13 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
               .integer("complex_exact", &P::complex_exact, 0, P::kMaxExactCandidates,
                        "the fallback's points are solved exactly where their shaft to the light "
                        "holds at most this many triangles; 0 = always sampled")
+              .choice("exact_first", &P::exact_first,
+                      {{"auto", ExactFirst::automatic},
+                       {"on", ExactFirst::on},
+                       {"off", ExactFirst::off}},
+                      "solve packets exactly before any ray where their shaft to the light holds "
+                      "at most complex_exact triangles (auto: where the whole scene does; "
+                      "default off)")
               .integer("complex_probes", &P::complex_probes, 0, 16,
                        "Sobol' probes per packet (from its pivot) that check the corners' "
                        "classification")

@@ -125,6 +125,28 @@ bool subtract(const Polygon2& piece, const Polygon2& shadow, double tiny, PieceL
   return true;
 }
 
+// The union of two convex counter-clockwise shadows that share an edge, when it is convex: the
+// two triangles of a quad (mesh files keep a quad's triangles one after the other, and their
+// shared corners project to the same points), so that a quad cuts the pieces once, not twice.
+bool merge_convex(const Polygon2& a, const Polygon2& b, Polygon2& out) {
+  const size_t na = a.size(), nb = b.size();
+  auto same = [](P2 p, P2 q) { return p.u == q.u && p.v == q.v; };
+  for (size_t i = 0; i < na; ++i)
+    for (size_t j = 0; j < nb; ++j) {
+      // Edge a[i] -> a[i + 1] is b's edge b[j + 1] -> b[j]: the two go round it in turn.
+      if (!same(a[i], b[(j + 1) % nb]) || !same(a[(i + 1) % na], b[j])) continue;
+      out.clear();
+      for (size_t k = 0; k < na; ++k) out.push_back(a[(i + 1 + k) % na]);  // a[i + 1] .. a[i]
+      for (size_t k = 2; k < nb; ++k) out.push_back(b[(j + k) % nb]);      // b[j + 2] .. b[j - 1]
+      const size_t n = out.size();
+      const double scale = std::fabs(signed_area(out));
+      for (size_t k = 0; k < n; ++k)
+        if (side(out[k], out[(k + 1) % n], out[(k + 2) % n]) < -1e-12 * scale) return false;
+      return true;
+    }
+  return false;
+}
+
 ExactVisibility polygon_visibility(const lights::LightModel& light, const ShadingPoint& p,
                                    const backend::TriangleList& triangles) {
   ExactVisibility r;
@@ -146,7 +168,7 @@ ExactVisibility polygon_visibility(const lights::LightModel& light, const Shadin
     const D3 d = lights::sub(q, c);
     return P2{lights::ddot(d, e1), lights::ddot(d, e2)};
   };
-  thread_local Polygon2 whole, shadow;
+  thread_local Polygon2 whole;
   whole.clear();
   for (const D3& q : clipped) whole.push_back(flat(q));
   if (signed_area(whole) < 0) std::reverse(whole.begin(), whole.end());
@@ -157,13 +179,14 @@ ExactVisibility polygon_visibility(const lights::LightModel& light, const Shadin
   // Each triangle's shadow: clipped to the slab where shadow rays run, projected from o.
   const double lo = (1 - kRayEnd) * d_o, hi = (1 - kRayStart) * d_o;
   thread_local std::vector<D3> tri(3), slab, cut;
-  for (size_t k = 0; k < triangles.size() && !pieces.empty(); ++k) {
+  // The shadow of triangle k on the light's plane, counter-clockwise; false when it casts none.
+  auto shadow_of = [&](size_t k, Polygon2& shadow) {
     const backend::Triangle t = triangles[k];
     tri.assign({lights::to_d(t.a), lights::to_d(t.b), lights::to_d(t.c)});
     for (D3& v : tri) v = lights::sub(v, c);  // distances along nl from the light's plane
     clip_to_plane(tri, nl, lo, slab);
     clip_to_plane(slab, lights::scale(nl, -1), -hi, cut);
-    if (cut.size() < 3) continue;
+    if (cut.size() < 3) return false;
     shadow.clear();
     for (const D3& v : cut) {
       const D3 w = lights::add(v, c), from_o = lights::sub(w, o);
@@ -171,22 +194,41 @@ ExactVisibility polygon_visibility(const lights::LightModel& light, const Shadin
       shadow.push_back(flat(lights::add(o, lights::scale(from_o, d_o / (d_o - dv)))));
     }
     const double area = signed_area(shadow);
-    if (std::fabs(area) <= tiny) continue;
+    if (std::fabs(area) <= tiny) return false;
     if (area < 0) std::reverse(shadow.begin(), shadow.end());
+    return true;
+  };
+  // Cuts every piece the shadow overlaps.
+  auto cast = [&](const Polygon2& shadow) {
     const Box2 box(shadow);
     next.clear();
-    bool cast = false;
+    bool cut_any = false;
     for (size_t i = 0; i < pieces.size(); ++i) {
       if (!Box2(pieces[i]).overlaps(box)) {
         next.add(pieces[i]);
         continue;
       }
-      cast |= subtract(pieces[i], shadow, tiny, next);
+      cut_any |= subtract(pieces[i], shadow, tiny, next);
     }
     pieces.swap(next);
-    r.shadows += cast;
+    r.shadows += cut_any;
+  };
+  thread_local Polygon2 pending, current, merged;
+  bool has_pending = false;
+  for (size_t k = 0; k < triangles.size() && !pieces.empty(); ++k) {
+    if (!shadow_of(k, current)) continue;
+    if (has_pending && merge_convex(pending, current, merged)) {
+      cast(merged);
+      has_pending = false;
+    } else {
+      if (has_pending) cast(pending);
+      std::swap(pending, current);
+      has_pending = true;
+    }
     if (pieces.size() > size_t(kMaxExactPieces)) return {0, false, int(pieces.size()), r.shadows};
   }
+  if (has_pending && !pieces.empty()) cast(pending);
+  if (pieces.size() > size_t(kMaxExactPieces)) return {0, false, int(pieces.size()), r.shadows};
   // The pieces' form factors, seen from the point.
   const D3 x = lights::to_d(p.position), n = lights::to_d(p.normal);
   D3 rel[lights::kMaxFormFactorVertices];
