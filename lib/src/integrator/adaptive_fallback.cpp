@@ -98,7 +98,7 @@ bool AdaptiveEstimator::collect_exact(Workspace& ws, const std::vector<const Sha
 bool AdaptiveEstimator::solve_exactly(Workspace& ws, const ShadingPoint& p, size_t l,
                                       const backend::TriangleList& candidates,
                                       LightResult& r) const {
-  const ExactVisibility v = exact_visibility(*lights_[l], p, candidates);
+  const ExactVisibility v = exact_visibility(*lights_[l], hulls_[l], p, candidates);
   if (!v.solved) return false;
   r.visible = std::min(r.total, v.factor);
   const double f = r.visible / r.total;

@@ -84,7 +84,7 @@ class ExactEstimator final : public PointwiseEstimator {
     uint64_t* nodes = &counters.named[kOccluderNodes];
     const size_t cap = size_t(params_.max_candidates);
     if (cap > 0 && occluders_->collect(shaft, cap, 64 * cap, candidates, nodes)) {
-      const ExactVisibility v = exact_visibility(model, p, candidates);
+      const ExactVisibility v = exact_visibility(model, hulls_[task.light], p, candidates);
       if (v.solved) {
         ++counters.named[kSolvedTasks];
         counters.named[kCandidates] += candidates.size();

@@ -42,22 +42,7 @@ double signed_area(const Polygon2& p) {
   return 0.5 * s;
 }
 
-// Sutherland-Hodgman: the part of `in` on the left of a -> b (`left`), or on its right.
-void clip_to_line(const Polygon2& in, P2 a, P2 b, bool left, Polygon2& out) {
-  out.clear();
-  const double sign = left ? 1 : -1;
-  for (size_t i = 0, n = in.size(); i < n; ++i) {
-    const P2 p = in[i], q = in[(i + 1) % n];
-    const double dp = sign * side(a, b, p), dq = sign * side(a, b, q);
-    if (dp >= 0) out.push_back(p);
-    if ((dp >= 0) != (dq >= 0)) {
-      const double t = dp / (dp - dq);
-      out.push_back({p.u + (q.u - p.u) * t, p.v + (q.v - p.v) * t});
-    }
-  }
-}
-
-// The same in 3-D, against the plane dot(n, q) >= d.
+// Sutherland-Hodgman: the part of `in` where dot(n, q) >= d.
 void clip_to_plane(const std::vector<D3>& in, D3 n, double d, std::vector<D3>& out) {
   out.clear();
   for (size_t i = 0, count = in.size(); i < count; ++i) {
@@ -102,6 +87,28 @@ class PieceList {
   size_t count_ = 0;
 };
 
+// Both parts of `in` at once: on the left of a -> b (`left`) and on its right (`right`); a
+// point on the line goes to both. One side() a vertex instead of two clips' two.
+void split_by_line(const Polygon2& in, P2 a, P2 b, Polygon2& left, Polygon2& right) {
+  left.clear();
+  right.clear();
+  const size_t n = in.size();
+  double dp = side(a, b, in[0]);
+  for (size_t i = 0; i < n; ++i) {
+    const P2 p = in[i], q = in[(i + 1) % n];
+    const double dq = side(a, b, q);
+    if (dp >= 0) left.push_back(p);
+    if (dp <= 0) right.push_back(p);
+    if ((dp > 0 && dq < 0) || (dp < 0 && dq > 0)) {
+      const double t = dp / (dp - dq);
+      const P2 x{p.u + (q.u - p.u) * t, p.v + (q.v - p.v) * t};
+      left.push_back(x);
+      right.push_back(x);
+    }
+    dp = dq;
+  }
+}
+
 // Appends `piece` less the convex counter-clockwise `shadow` to `out`: one convex piece per edge
 // of the shadow, the part outside that edge and inside the ones before it. Returns whether the
 // shadow took anything from the piece.
@@ -110,10 +117,8 @@ bool subtract(const Polygon2& piece, const Polygon2& shadow, double tiny, PieceL
   inside = piece;
   const size_t first = out.size();
   for (size_t i = 0, n = shadow.size(); i < n && inside.size() >= 3; ++i) {
-    const P2 a = shadow[i], b = shadow[(i + 1) % n];
-    clip_to_line(inside, a, b, false, outside);
+    split_by_line(inside, shadow[i], shadow[(i + 1) % n], rest, outside);
     if (outside.size() >= 3 && std::fabs(signed_area(outside)) > tiny) out.add(outside);
-    clip_to_line(inside, a, b, true, rest);
     std::swap(inside, rest);
   }
   // What is left inside every edge lies in the shadow. Nothing left: the piece was outside.
@@ -147,11 +152,10 @@ bool merge_convex(const Polygon2& a, const Polygon2& b, Polygon2& out) {
   return false;
 }
 
-ExactVisibility polygon_visibility(const lights::LightModel& light, const ShadingPoint& p,
-                                   const backend::TriangleList& triangles) {
+ExactVisibility polygon_visibility(const lights::LightModel& light, const std::vector<Vec3>& hull,
+                                   const ShadingPoint& p, const backend::TriangleList& triangles) {
   ExactVisibility r;
   r.solved = true;
-  const std::vector<Vec3> hull = light.hull();
   const D3 nl = unit(lights::to_d(light.normal())), c = lights::to_d(hull[0]);
   const D3 o = lights::to_d(p.shadow_origin);
   const double d_o = lights::ddot(nl, lights::sub(o, c));
@@ -301,11 +305,10 @@ bool hidden_interval(D3 o, D3 A, D3 B, D3 m, const backend::Triangle& t, Interva
   return out.first < out.second;
 }
 
-ExactVisibility linear_visibility(const lights::LightModel& light, const ShadingPoint& p,
-                                  const backend::TriangleList& triangles) {
+ExactVisibility linear_visibility(const lights::LightModel& light, const std::vector<Vec3>& ends,
+                                  const ShadingPoint& p, const backend::TriangleList& triangles) {
   ExactVisibility r;
   r.solved = true;
-  const std::vector<Vec3> ends = light.hull();
   const D3 a = lights::to_d(ends[0]), b = lights::to_d(ends[1]);
   const D3 o = lights::to_d(p.shadow_origin);
   const D3 A = lights::sub(a, o), B = lights::sub(b, a);
@@ -340,10 +343,10 @@ ExactVisibility linear_visibility(const lights::LightModel& light, const Shading
 
 }  // namespace
 
-ExactVisibility exact_visibility(const lights::LightModel& light, const ShadingPoint& p,
-                                 const backend::TriangleList& triangles) {
-  return light.domain().axes == 2 ? polygon_visibility(light, p, triangles)
-                                  : linear_visibility(light, p, triangles);
+ExactVisibility exact_visibility(const lights::LightModel& light, const std::vector<Vec3>& hull,
+                                 const ShadingPoint& p, const backend::TriangleList& triangles) {
+  return light.domain().axes == 2 ? polygon_visibility(light, hull, p, triangles)
+                                  : linear_visibility(light, hull, p, triangles);
 }
 
 }  // namespace penumbra::integrator

@@ -24,6 +24,8 @@
 // so exact and sampled agree on what touches the light. The list must hold every triangle that
 // can block (a shaft's candidates: shaft.h); more only cost time.
 
+#include <vector>
+
 #include "../backend/triangle_list.h"
 #include "../lights/light_model.h"
 #include "direct_light_estimator.h"
@@ -41,8 +43,13 @@ struct ExactVisibility {
 /// Past this many visible pieces a light's region is given up (a dense mesh's fine shadow).
 constexpr int kMaxExactPieces = 512;
 
-/// The visible factor of `light` at `p` with `triangles` the only possible occluders.
-ExactVisibility exact_visibility(const lights::LightModel& light, const ShadingPoint& p,
-                                 const backend::TriangleList& triangles);
+/// The visible factor of `light` at `p` with `triangles` the only possible occluders; `hull`
+/// is light.hull(), which callers that solve many points keep.
+ExactVisibility exact_visibility(const lights::LightModel& light, const std::vector<Vec3>& hull,
+                                 const ShadingPoint& p, const backend::TriangleList& triangles);
+inline ExactVisibility exact_visibility(const lights::LightModel& light, const ShadingPoint& p,
+                                        const backend::TriangleList& triangles) {
+  return exact_visibility(light, light.hull(), p, triangles);
+}
 
 }  // namespace penumbra::integrator
