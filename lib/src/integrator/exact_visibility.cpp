@@ -161,11 +161,15 @@ ExactVisibility polygon_visibility(const lights::LightModel& light, const std::v
   const double d_o = lights::ddot(nl, lights::sub(o, c));
   if (!(d_o > 0)) return r;  // behind the emitting side
   // The light above the horizon plane, in a frame of its own plane.
-  thread_local std::vector<D3> light3, clipped;
+  thread_local std::vector<D3> light3, cut_light, clipped;
   light3.clear();
   for (const Vec3& v : hull) light3.push_back(lights::to_d(v));
-  const D3 hn = lights::to_d(p.horizon_normal);
-  clip_to_plane(light3, hn, lights::ddot(hn, lights::to_d(p.horizon_point)), clipped);
+  // Cut by the horizon plane, and by the plane of the point's normal, below which the form
+  // factor has no share: every piece then lies wholly above it (contour_sum_above).
+  const D3 hn = lights::to_d(p.horizon_normal), n = lights::to_d(p.normal);
+  const D3 x = lights::to_d(p.position);
+  clip_to_plane(light3, hn, lights::ddot(hn, lights::to_d(p.horizon_point)), cut_light);
+  clip_to_plane(cut_light, n, lights::ddot(n, x), clipped);
   if (clipped.size() < 3) return r;
   const D3 e1 = unit(lights::sub(lights::to_d(hull[1]), c)), e2 = lights::dcross(nl, e1);
   auto flat = [&](D3 q) {
@@ -233,9 +237,9 @@ ExactVisibility polygon_visibility(const lights::LightModel& light, const std::v
   }
   if (has_pending && !pieces.empty()) cast(pending);
   if (pieces.size() > size_t(kMaxExactPieces)) return {0, false, int(pieces.size()), r.shadows};
-  // The pieces' form factors, seen from the point.
-  const D3 x = lights::to_d(p.position), n = lights::to_d(p.normal);
+  // The pieces' contour sums, seen from the point: all wound alike, so they add up.
   D3 rel[lights::kMaxFormFactorVertices];
+  double sum = 0;
   for (size_t k = 0; k < pieces.size(); ++k) {
     const Polygon2& piece = pieces[k];
     if (piece.size() > size_t(lights::kMaxFormFactorVertices))
@@ -244,8 +248,9 @@ ExactVisibility polygon_visibility(const lights::LightModel& light, const std::v
       rel[i] = lights::sub(
           lights::add(c, lights::add(lights::scale(e1, piece[i].u), lights::scale(e2, piece[i].v))),
           x);
-    r.factor += lights::form_factor_relative(rel, int(piece.size()), n);
+    sum += lights::contour_sum_above(rel, int(piece.size()), n);
   }
+  r.factor = std::fabs(sum) / (2 * kPi);
   r.pieces = int(pieces.size());
   return r;
 }

@@ -12,6 +12,15 @@ namespace penumbra {
 namespace lights {
 namespace {
 
+// One edge's term of Lambert's contour integral, between the unit directions a and b.
+double edge_term(D3 a, D3 b, D3 n) {
+  const D3 c = dcross(a, b);
+  const double s = dlen(c);
+  if (s <= 0) return 0;
+  // atan2 keeps the angle accurate for tiny edges, where acos loses all digits.
+  return std::atan2(s, ddot(a, b)) * ddot(n, c) / s;
+}
+
 // Lambert's contour integral over a polygon given relative to x (x at the origin), already
 // clipped to the upper hemisphere of n. Returns the signed sum; |sum| / (2 pi) is the form factor.
 double contour_sum(const D3* v, int count, D3 n) {
@@ -20,14 +29,7 @@ double contour_sum(const D3* v, int count, D3 n) {
     D3 a = v[i], b = v[(i + 1) % count];
     double la = dlen(a), lb = dlen(b);
     if (la <= 0 || lb <= 0) continue;
-    a = scale(a, 1 / la);
-    b = scale(b, 1 / lb);
-    D3 c = dcross(a, b);
-    double s = dlen(c);
-    if (s <= 0) continue;
-    // atan2 keeps the angle accurate for tiny edges, where acos loses all digits.
-    double theta = std::atan2(s, ddot(a, b));
-    sum += theta * ddot(n, c) / s;
+    sum += edge_term(scale(a, 1 / la), scale(b, 1 / lb), n);
   }
   return sum;
 }
@@ -49,6 +51,17 @@ int clip_to_hemisphere(const D3* in, int count, D3 n, D3* out) {
 }
 
 }  // namespace
+
+double contour_sum_above(const D3* rel, int count, D3 n) {
+  D3 unit[kMaxFormFactorVertices];
+  for (int i = 0; i < count; ++i) {
+    const double l = dlen(rel[i]);
+    unit[i] = l > 0 ? scale(rel[i], 1 / l) : rel[i];
+  }
+  double sum = 0;
+  for (int i = 0; i < count; ++i) sum += edge_term(unit[i], unit[(i + 1) % count], n);
+  return sum;
+}
 
 double form_factor_relative(const D3* rel, int count, D3 n) {
   D3 clipped[kMaxFormFactorVertices + 1];

@@ -40,4 +40,9 @@ constexpr int kMaxFormFactorVertices = 63;
 /// either winding) seen from a point with unit normal n, clipped to its upper hemisphere.
 double form_factor_relative(const D3* rel, int count, D3 n);
 
+/// Lambert's contour sum, signed, of a polygon wholly on the upper side of n (no clip), each
+/// vertex's direction normalised once: polygons of one light's plane, wound alike, add up, and
+/// |sum| / (2 pi) is their form factor (exact_visibility.h's pieces).
+double contour_sum_above(const D3* rel, int count, D3 n);
+
 }  // namespace penumbra::lights
