@@ -152,6 +152,25 @@ bool merge_convex(const Polygon2& a, const Polygon2& b, Polygon2& out) {
   return false;
 }
 
+// The form factor of the pieces (in the light's plane: corner c, axes e1 and e2) from x with
+// normal n; false where a piece has more vertices than the contour integral takes.
+bool pieces_factor(const PieceList& pieces, D3 c, D3 e1, D3 e2, D3 x, D3 n, double& factor) {
+  // All wound alike and above the point's plane: their contour sums add up.
+  D3 rel[lights::kMaxFormFactorVertices];
+  double sum = 0;
+  for (size_t k = 0; k < pieces.size(); ++k) {
+    const Polygon2& piece = pieces[k];
+    if (piece.size() > size_t(lights::kMaxFormFactorVertices)) return false;
+    for (size_t i = 0; i < piece.size(); ++i)
+      rel[i] = lights::sub(
+          lights::add(c, lights::add(lights::scale(e1, piece[i].u), lights::scale(e2, piece[i].v))),
+          x);
+    sum += lights::contour_sum_above(rel, int(piece.size()), n);
+  }
+  factor = std::fabs(sum) / (2 * kPi);
+  return true;
+}
+
 ExactVisibility polygon_visibility(const lights::LightModel& light, const std::vector<Vec3>& hull,
                                    const ShadingPoint& p, const backend::TriangleList& triangles) {
   ExactVisibility r;
@@ -237,20 +256,8 @@ ExactVisibility polygon_visibility(const lights::LightModel& light, const std::v
   }
   if (has_pending && !pieces.empty()) cast(pending);
   if (pieces.size() > size_t(kMaxExactPieces)) return {0, false, int(pieces.size()), r.shadows};
-  // The pieces' contour sums, seen from the point: all wound alike, so they add up.
-  D3 rel[lights::kMaxFormFactorVertices];
-  double sum = 0;
-  for (size_t k = 0; k < pieces.size(); ++k) {
-    const Polygon2& piece = pieces[k];
-    if (piece.size() > size_t(lights::kMaxFormFactorVertices))
-      return {0, false, int(pieces.size()), r.shadows};
-    for (size_t i = 0; i < piece.size(); ++i)
-      rel[i] = lights::sub(
-          lights::add(c, lights::add(lights::scale(e1, piece[i].u), lights::scale(e2, piece[i].v))),
-          x);
-    sum += lights::contour_sum_above(rel, int(piece.size()), n);
-  }
-  r.factor = std::fabs(sum) / (2 * kPi);
+  if (!pieces_factor(pieces, c, e1, e2, x, n, r.factor))
+    return {0, false, int(pieces.size()), r.shadows};
   r.pieces = int(pieces.size());
   return r;
 }
