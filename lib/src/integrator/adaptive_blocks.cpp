@@ -45,10 +45,13 @@ void AdaptiveEstimator::solve_block(Workspace& ws, int bx, int by, int w, int h)
     if (any_complex) {
       // Corners missed what the perimeter's fallback saw: the interior needs it too, even
       // where its own corners happen to agree.
+      thread_local std::vector<int> interior;
+      interior.clear();
       for (int y = by + 1; y < by + h - 1; ++y)
         for (int x = bx + 1; x < bx + w - 1; ++x)
           if (ws.point(ws.index(x, y)).valid && !ws.result(ws.index(x, y), l).solved)
-            solve_complex(ws, ws.index(x, y), l);
+            interior.push_back(ws.index(x, y));
+      solve_complex_points(ws, interior.data(), int(interior.size()), l, nullptr);
       interior_lights[l] = false;
       continue;
     }

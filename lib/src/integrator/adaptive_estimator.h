@@ -269,14 +269,13 @@ class AdaptiveEstimator final : public LightEstimator {
   // The fallback for light l at one point: the ratio estimator (analytic unoccluded factor times
   // the sampled visible fraction), seeded by the pixel so images do not depend on threads.
   // `total` is the point's unoccluded factor when the caller already has it (< 0: compute it).
-  // The fallback for light l at one point. Solved exactly (complex_exact) from `candidates`
-  // when given, else from the triangles of its own shaft when `own_shaft`, else sampled.
+  // The fallback for light l at one point: solved exactly (complex_exact) from `candidates`
+  // when given, else sampled.
   void solve_complex(Workspace& ws, int point, size_t l, double total = -1,
-                     const backend::TriangleList* candidates = nullptr,
-                     bool own_shaft = true) const;
-  // The fallback for every point of a packet (totals: their unoccluded factors): the exact
-  // solve's triangles collected once, from the packet's shaft.
-  void solve_complex_packet(Workspace& ws, const Packet& packet, size_t l,
+                     const backend::TriangleList* candidates = nullptr) const;
+  // The fallback for every point of a packet (totals: their unoccluded factors, or null), or of
+  // a block's interior: the exact solve's triangles collected once, from their shaft.
+  void solve_complex_points(Workspace& ws, const int* points, int count, size_t l,
                             const double* totals) const;
   bool solve_packet_exactly(Workspace& ws, const Packet& packet, size_t l,
                             const double* totals) const;

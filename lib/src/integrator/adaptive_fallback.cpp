@@ -11,8 +11,7 @@ namespace penumbra::integrator::adaptive {
 // the sampled visible fraction), seeded by the pixel so images do not depend on threads.
 // `total` is the point's unoccluded factor when the caller already has it (< 0: compute it).
 void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double total,
-                                      const backend::TriangleList* candidates,
-                                      bool own_shaft) const {
+                                      const backend::TriangleList* candidates) const {
   const ShadingPoint& p = ws.point(point);
   LightResult& r = ws.result(point, l);
   r.total = total >= 0 ? total : factor_total(l, p);
@@ -26,15 +25,9 @@ void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double
     ++ws.counters.named[kComplexPoints];
     return;
   }
-  if (exact_occluders_) {
-    thread_local backend::TriangleList own;
-    thread_local std::vector<const ShadingPoint*> one(1);
-    one[0] = &p;
-    if (!candidates && own_shaft && collect_exact(ws, one, l, own)) candidates = &own;
-    if (candidates && solve_exactly(ws, p, l, *candidates, r)) {
-      ++ws.counters.named[kComplexPoints];
-      return;
-    }
+  if (candidates && solve_exactly(ws, p, l, *candidates, r)) {
+    ++ws.counters.named[kComplexPoints];
+    return;
   }
   const uint64_t seed = mix64(pixel_seed(ws.seed, uint32_t(ws.grid.x0 + point % ws.grid.width),
                                          uint32_t(ws.grid.y0 + point / ws.grid.width),
@@ -51,20 +44,20 @@ void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double
   ++ws.counters.named[kComplexPoints];
 }
 
-void AdaptiveEstimator::solve_complex_packet(Workspace& ws, const Packet& packet, size_t l,
+void AdaptiveEstimator::solve_complex_points(Workspace& ws, const int* points, int count, size_t l,
                                              const double* totals) const {
   thread_local backend::TriangleList shared;
-  thread_local std::vector<const ShadingPoint*> points;
+  thread_local std::vector<const ShadingPoint*> list;
   bool collected = false;
   if (exact_occluders_) {
-    points.clear();
-    for (int k = 0; k < packet.count; ++k)
-      if (ws.point(packet.point[k]).valid) points.push_back(&ws.point(packet.point[k]));
-    collected = !points.empty() && collect_exact(ws, points, l, shared);
+    list.clear();
+    for (int k = 0; k < count; ++k)
+      if (ws.point(points[k]).valid) list.push_back(&ws.point(points[k]));
+    collected = !list.empty() && collect_exact(ws, list, l, shared);
   }
-  // Where the packet's shaft is crowded, so are its points': they are sampled.
-  for (int k = 0; k < packet.count; ++k)
-    solve_complex(ws, packet.point[k], l, totals[k], collected ? &shared : nullptr, false);
+  // Where their shaft is crowded, so are the points': they are sampled.
+  for (int k = 0; k < count; ++k)
+    solve_complex(ws, points[k], l, totals ? totals[k] : -1, collected ? &shared : nullptr);
 }
 
 // Exact first (exact_first): every point of the packet solved exactly from the triangles of
@@ -77,8 +70,7 @@ bool AdaptiveEstimator::solve_packet_exactly(Workspace& ws, const Packet& packet
   for (int k = 0; k < packet.count; ++k)
     if (ws.point(packet.point[k]).valid) points.push_back(&ws.point(packet.point[k]));
   if (points.empty() || !collect_exact(ws, points, l, shared)) return false;
-  for (int k = 0; k < packet.count; ++k)
-    solve_complex(ws, packet.point[k], l, totals[k], &shared, false);
+  for (int k = 0; k < packet.count; ++k) solve_complex(ws, packet.point[k], l, totals[k], &shared);
   return true;
 }
 

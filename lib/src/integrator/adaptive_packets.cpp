@@ -102,7 +102,7 @@ void AdaptiveEstimator::solve_packet(Workspace& ws, const Packet& packet, size_t
     if (level == 1 && ps.corner && ps.params->complex_samples > 0 &&
         ps.params->complex_probes > 0 && probe_disagreements(ws, ps)) {
       ws.counters.named[kTestsProbes] += tests - before_probes;
-      solve_complex_packet(ws, packet, l, ps.total);
+      solve_complex_points(ws, packet.point, packet.count, l, ps.total);
       if (ws.ring_recording) (*ws.ring_recording)[l - ws.first].spoil();
       return;
     }
@@ -110,7 +110,7 @@ void AdaptiveEstimator::solve_packet(Workspace& ws, const Packet& packet, size_t
     float level_noise[kMaxLanes] = {};
     if (ps.corner) corner_noise(ws, ps, distinct, level_noise);
     if (!classify_level(ws, ps, level_noise)) {
-      solve_complex_packet(ws, packet, l, ps.total);
+      solve_complex_points(ws, packet.point, packet.count, l, ps.total);
       if (ws.ring_recording) (*ws.ring_recording)[l - ws.first].spoil();
       return;
     }
