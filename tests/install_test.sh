@@ -45,8 +45,11 @@ int main() {
   scene.add_light(penumbra::PolygonLight{{{-0.2f, 1, -0.2f}, {0.2f, 1, 0}, {-0.2f, 1, 0.2f}}, {5, 5, 5}});
   scene.camera = penumbra::Camera::framing(scene.bounds(), 16, 16);
   const penumbra::RenderResult r = penumbra::render(scene);
-  std::printf("penumbra %s: %d tests\n", PENUMBRA_VERSION_STRING, int(r.stats.visibility_tests));
-  return r.stats.visibility_tests > 0 ? 0 : 1;
+  double light = 0;  // two triangles: solved exactly, with no visibility test
+  for (float v : r.image.at("R").values) light += v;
+  std::printf("penumbra %s: %d tests, light %g\n", PENUMBRA_VERSION_STRING,
+              int(r.stats.visibility_tests), light);
+  return light > 0 ? 0 : 1;
 }
 CPP
 export PKG_CONFIG_PATH=$prefix/lib/pkgconfig

@@ -269,8 +269,7 @@ TEST_CASE("with many lights, proofs leave every other point's packet as it was",
   check_same_pixels(r, {"R", "G", "B", "visibility.fraction"});
 }
 
-TEST_CASE("shaft culling is on by default wherever its tree's build pays",
-          "[adaptive][shaft]") {
+TEST_CASE("shaft culling is on by default wherever its tree's build pays", "[adaptive][shaft]") {
   using integrator::AdaptiveParams;
   CHECK(AdaptiveParams::shafts_pay(26, 1 << 20, 1));  // however few the triangles
   CHECK(AdaptiveParams::shafts_pay(3000, 1 << 20, 1));
@@ -536,7 +535,10 @@ TEST_CASE("leaf dither turns a straight shadow edge's bands into unbiased noise"
     double rmse, bias, along_edge;  // along_edge: correlation of vertically adjacent errors
   };
   auto errors = [&](bool dither) {
-    const RenderResult r = render_with(scene, [&](auto& s) { s.set("leaf_dither", dither); });
+    const RenderResult r = render_with(scene, [&](auto& s) {
+      s.set("leaf_dither", dither);
+      s.set("exact_first", "off");  // the half-plane would be solved exactly, with no leaves
+    });
     const auto& got = r.image.at("R").values;
     double se = 0, sum = 0, n = 0, cov = 0, var = 0;
     for (int y = 0; y + 1 < cam.height; ++y)

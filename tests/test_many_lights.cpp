@@ -225,6 +225,7 @@ TEST_CASE("with many lights the selection spends fewer tests for the same pictur
   RenderParams p;
   p.pixel_samples = 1;
   p.settings.set("light_selection", false);
+  p.settings.set("exact_first", "off");  // the selection's tests, not the exact solve
   const RenderResult every = render(scene, p);
   p.settings.set("light_selection", true);
   const RenderResult selected = render(scene, p);

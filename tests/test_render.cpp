@@ -107,6 +107,8 @@ TEST_CASE("every integrator matches the exact soft shadow of a half-plane", "[re
       if (ic.spp) params.settings.set("light_samples", ic.spp);
       if (ic.max_depth) params.settings.set("max_depth", ic.max_depth);
       if (ic.initial_patches) params.settings.set("initial_patches", ic.initial_patches);
+      // The half-plane's two triangles would be solved exactly: the adaptive method is tested.
+      if (std::string(ic.type) == "adaptive") params.settings.set("exact_first", "off");
       RenderResult r = render(scene, params);
       const Image& img = r.image;
       const int y = 8;
@@ -248,6 +250,7 @@ TEST_CASE("occlusion queries are counted by width with their lane occupancy", "[
     scene.camera.width = 32, scene.camera.height = 24;
     RenderParams p;
     p.settings.type = type;
+    if (type == "adaptive") p.settings.set("exact_first", "off");  // its rays, not the exact solve
     const RenderStats s = render(scene, p).stats;
     REQUIRE_FALSE(s.query_widths.empty());
     uint64_t active = 0;

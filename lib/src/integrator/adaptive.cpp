@@ -159,8 +159,10 @@ const Integrator& adaptive_integrator() {
           p.shaft_culling = tree_pays ? ShaftCulling::on : ShaftCulling::off;
         p.exact_tree = tree_pays || p.shaft_culling == ShaftCulling::on;
         if (p.exact_first == ExactFirst::automatic)
-          p.exact_first = c.scene.triangle_count() <= uint64_t(p.complex_exact) ? ExactFirst::on
-                                                                                : ExactFirst::off;
+          p.exact_first = c.scene.triangle_count() <= uint64_t(p.complex_exact) &&
+                                  !given.count("split_tolerance")
+                              ? ExactFirst::on
+                              : ExactFirst::off;
         return make_light_set_estimator(c, p, [&](const LightModels& models) {
           return std::make_unique<adaptive::AdaptiveEstimator>(c.scene, models, c.rays, p, c.cache);
         });

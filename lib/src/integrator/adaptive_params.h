@@ -167,12 +167,14 @@ struct AdaptiveParams : LightSelectionParams {
   /// points solved exactly; with 16, 0.59 s: docs/BENCHMARKS_HISTORY.md, "Exact visibility").
   static constexpr uint64_t kExactNodes = 16;
   /// Packets solved exactly before any ray, where their shaft to the light holds at most
-  /// complex_exact triangles; automatic: on where the whole scene holds at most that many (a
-  /// box, a grille: every packet is then solved, with no error, no bands and no rays: the
-  /// grille's render 0.262 s instead of 0.285, the cube's 0.123 instead of 0.143, at 512 px).
-  /// Off by default: on a scene of more triangles, trying each packet's shaft cost more than it
-  /// saved (the bunny on its ground +3%, the teapot by its tube +6%), and the default stays the
-  /// adaptive method the paper describes (docs/BENCHMARKS_HISTORY.md, "Exact visibility").
+  /// complex_exact triangles; automatic: on where the whole scene holds at most that many and
+  /// no split_tolerance is given (a quality goal's pilot gives one: it asks for the adaptive
+  /// method's own error and tests). A box, a grille: every packet is then solved, with no
+  /// error, no bands and no rays, in less time (at 512 px the grille's render 0.230 s instead of
+  /// 0.251, the cube's 0.117 instead of 0.143). Off by default: on scenes of more triangles,
+  /// trying each packet's shaft cost more than it saved (the bunny on its ground +3%, the teapot
+  /// by its tube +6%), and on by the rule it would make the adaptive method the exact one on
+  /// every small scene (docs/BENCHMARKS_HISTORY.md, "Exact visibility").
   ExactFirst exact_first = ExactFirst::off;
   /// Whether the occluder tree is built for them when shafts are off: where its build pays, by
   /// shafts_pay (the 871k dragon at 512 px solved 65 of its 3,335 complex points exactly).
@@ -311,8 +313,8 @@ inline const ParameterTable<AdaptiveParams>& adaptive_parameters() {
                        {"on", ExactFirst::on},
                        {"off", ExactFirst::off}},
                       "solve packets exactly before any ray where their shaft to the light holds "
-                      "at most complex_exact triangles (auto: where the whole scene does; "
-                      "default off)")
+                      "at most complex_exact triangles (auto: where the whole scene does, "
+                      "unless a split_tolerance or a quality goal is given; default off)")
               .integer("complex_probes", &P::complex_probes, 0, 16,
                        "Sobol' probes per packet (from its pivot) that check the corners' "
                        "classification")
