@@ -60,7 +60,7 @@ enum Counter {
   kSplitPackets,        // packets split into single points
   kInterpolatedPoints,  // inner points solved by boundary-value interpolation
   kClassifiedPoints,    // block-interior points their block's perimeter decided (no rays)
-  kComplexPoints,       // points x lights solved by the ratio-estimator fallback
+  kComplexPoints,       // points x lights solved by the guard's fallback (sampled or exact)
   kShaftTests,          // shafts tested (regions x lights)
   kProvenLitPoints,     // points x lights an empty shaft proved lit (no rays)
   kShaftNodes,          // occluder-tree nodes the shaft tests visited

@@ -1,14 +1,16 @@
 // The thin-occluder guard: probes from the pivot check the initial patches' corners, which can
-// miss an occluder thinner than a patch; where they disagree, the points take the ratio
-// estimator's fallback (complex_samples scrambled-Sobol' samples).
+// miss an occluder thinner than a patch; where they disagree, the points take the fallback:
+// exact visibility where their shaft holds at most complex_exact triangles, else the ratio
+// estimator (complex_samples scrambled-Sobol' samples).
 
 #include "adaptive_estimator.h"
 #include "exact_visibility.h"
 
 namespace penumbra::integrator::adaptive {
 
-// The fallback for light l at one point: the ratio estimator (analytic unoccluded factor times
-// the sampled visible fraction), seeded by the pixel so images do not depend on threads.
+// The fallback for light l at one point: exact from `candidates` when given and solvable, else
+// the ratio estimator (analytic unoccluded factor times the sampled visible fraction), seeded by
+// the pixel so images do not depend on threads.
 // `total` is the point's unoccluded factor when the caller already has it (< 0: compute it).
 void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double total,
                                       const backend::TriangleList* candidates) const {
