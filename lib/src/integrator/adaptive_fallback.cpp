@@ -80,11 +80,9 @@ bool AdaptiveEstimator::solve_packet_exactly(Workspace& ws, const Packet& packet
 // within kExactNodes of the occluder tree's nodes; false where there are more.
 bool AdaptiveEstimator::collect_exact(Workspace& ws, const std::vector<const ShadingPoint*>& points,
                                       size_t l, backend::TriangleList& out) const {
-  thread_local Shaft shaft;
-  shaft.reset(points, hulls_[l]);
-  return exact_occluders_->collect(shaft, size_t(params_.complex_exact),
-                                   AdaptiveParams::kExactNodes, out,
-                                   &ws.counters.named[kShaftNodes]);
+  return collect_shaft_triangles(*exact_occluders_, points, hulls_[l],
+                                 size_t(params_.complex_exact), AdaptiveParams::kExactNodes, out,
+                                 &ws.counters.named[kShaftNodes]);
 }
 
 // The complex point's light in closed form from `candidates` (exact_visibility.h). False where

@@ -76,14 +76,12 @@ class ExactEstimator final : public PointwiseEstimator {
   double visible_factor(const ShadingPoint& p, uint64_t seed, const LightTask& task, double whole,
                         EstimatorCounters& counters, uint32_t& tests) const {
     const lights::LightModel& model = *models_[task.light];
-    thread_local Shaft shaft;
     thread_local backend::TriangleList candidates;
     thread_local std::vector<const ShadingPoint*> point(1);
     point[0] = &p;
-    shaft.reset(point, hulls_[task.light]);
-    uint64_t* nodes = &counters.named[kOccluderNodes];
     const size_t cap = size_t(params_.max_candidates);
-    if (cap > 0 && occluders_->collect(shaft, cap, 64 * cap, candidates, nodes)) {
+    if (cap > 0 && collect_shaft_triangles(*occluders_, point, hulls_[task.light], cap, 64 * cap,
+                                           candidates, &counters.named[kOccluderNodes])) {
       const ExactVisibility v = exact_visibility(model, hulls_[task.light], p, candidates);
       if (v.solved) {
         ++counters.named[kSolvedTasks];

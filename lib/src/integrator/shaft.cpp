@@ -241,4 +241,13 @@ void Shaft::which_may_block(const backend::TriangleSpan& span, uint8_t* may) con
   shaft_which_may_block(data, span, may);
 }
 
+bool collect_shaft_triangles(const backend::OccluderTree& tree,
+                             const std::vector<const ShadingPoint*>& points,
+                             const std::vector<Vec3>& light_hull, size_t cap, uint64_t max_nodes,
+                             backend::TriangleList& out, uint64_t* visited) {
+  thread_local Shaft shaft;
+  shaft.reset(points, light_hull);
+  return tree.collect(shaft, cap, max_nodes, out, visited);
+}
+
 }  // namespace penumbra::integrator

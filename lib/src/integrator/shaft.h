@@ -68,4 +68,12 @@ class Shaft final : public backend::RegionQuery {
   std::vector<Receiver> receivers_;
 };
 
+/// The triangles of `tree` that may block a ray from `points` to the light of hull
+/// `light_hull`, into `out`: OccluderTree::collect through this thread's shaft (its storage
+/// kept). False where there are more than `cap`, or finding them visits more than `max_nodes`.
+bool collect_shaft_triangles(const backend::OccluderTree& tree,
+                             const std::vector<const ShadingPoint*>& points,
+                             const std::vector<Vec3>& light_hull, size_t cap, uint64_t max_nodes,
+                             backend::TriangleList& out, uint64_t* visited);
+
 }  // namespace penumbra::integrator
