@@ -48,7 +48,10 @@ add_library(penumbra_scene
   src/scene/json_scene.cpp
   src/scene/json_document.cpp
   src/scene/loader_registry.cpp
-  src/scene/transform.cpp)
+  src/scene/transform.cpp
+  src/shading/ggx.cpp
+  src/shading/glossy_lobe.cpp
+  src/shading/ltc.cpp)
 target_include_directories(penumbra_scene PUBLIC ${PENUMBRA_PUBLIC_INCLUDE})
 target_link_libraries(penumbra_scene PRIVATE OpenMeshCore TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
   ${CMAKE_DL_LIBS})
@@ -68,6 +71,13 @@ target_compile_definitions(penumbra_scene PRIVATE
   PENUMBRA_MESH_READER_INSTALLED="${CMAKE_INSTALL_FULL_LIBEXECDIR}/penumbra/penumbra-read-mesh"
   PENUMBRA_MESH_READER_BUILT="$<TARGET_FILE:penumbra_read_mesh>")
 install(TARGETS penumbra_read_mesh RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/penumbra)
+
+# The fit behind the glossy lobe's table (src/shading/ltc.h): run by hand when the lobe changes,
+#   penumbra-fit-ltc lib/src/shading/ltc_table.inc
+# never by the build, which uses the committed table.
+add_executable(penumbra_fit_ltc src/shading/fit_ltc_main.cpp)
+set_target_properties(penumbra_fit_ltc PROPERTIES OUTPUT_NAME penumbra-fit-ltc)
+target_link_libraries(penumbra_fit_ltc PRIVATE penumbra_scene Threads::Threads)
 
 add_library(penumbra_backend src/backend/ray_queries.cpp src/backend/occluder_tree.cpp)
 target_link_libraries(penumbra_backend PUBLIC penumbra_scene PRIVATE embree)

@@ -18,14 +18,33 @@
 
 namespace penumbra {
 
-/// A diffuse surface with an optional perfect-mirror component (RGB reflectances in [0,1]).
+/// A surface: a diffuse base, an optional GGX specular lobe (glTF's metallic-roughness model)
+/// and an optional perfect mirror (RGB reflectances in [0, 1]; docs/SCENE_FORMAT.md,
+/// "Materials").
+///  - diffuse: albedo * (1 - metallic), Lambert's;
+///  - specular: GGX of perceptual roughness `roughness` (alpha = roughness^2; below 0.05 it is
+///    rendered as 0.05: a sharper reflection is the mirror's), Fresnel by Schlick from F0 =
+///    specular (dielectrics: 0.04 is glass-like, index 1.5) mixed towards the albedo by
+///    metallic; energy-compensated (multiple scattering, shading/glossy_lobe.h);
+///  - the mirror: a perfect specular reflection traced to reflection_depth.
+/// With specular and metallic both 0 (the defaults) the surface is Lambertian.
 struct Material {
   std::string name = "default";
   Vec3 albedo{0.8f, 0.8f, 0.8f};
   Vec3 mirror{0, 0, 0};
+  bool glossy() const { return metallic > 0 || specular > 0; }
+  /// The lobe's F0 per channel, and the diffuse reflectance, for a base colour `base` (the
+  /// albedo times its texture and vertex colour).
+  Vec3 f0(Vec3 base) const {
+    return Vec3{specular, specular, specular} * (1 - metallic) + base * metallic;
+  }
+  Vec3 diffuse(Vec3 base) const { return base * (1 - metallic); }
   /// A texture the albedo is multiplied by, over the mesh's texture coordinates (none: the
   /// albedo alone); shared by the materials that name one file.
   std::shared_ptr<const Texture> albedo_map;
+  float roughness = 0.5f;
+  float metallic = 0;
+  float specular = 0;
 };
 
 /// A mesh in world space with its material (an index into Scene::materials).

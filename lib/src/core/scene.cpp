@@ -27,6 +27,11 @@ void check_material(const Material& material) {
       max_component(material.albedo + material.mirror) > 1)
     throw InputError("material '" + material.name +
                      "': albedo and mirror must be in [0, 1] and sum to at most 1");
+  for (auto [name, value] : {std::pair{"roughness", material.roughness},
+                             {"metallic", material.metallic},
+                             {"specular", material.specular}})
+    if (!(value >= 0 && value <= 1))
+      throw InputError("material '" + material.name + "': " + name + " must be in [0, 1]");
 }
 
 void check_light(const Light& light) {

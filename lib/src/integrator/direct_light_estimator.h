@@ -34,12 +34,20 @@ struct ShadingPoint {
   /// position, the one below which the light's factor has no share.
   Vec3 horizon_point, horizon_normal;
   uint32_t mesh = 0;
+  /// The specular lobe (penumbra::Material): its F0 per channel, zero where the surface has
+  /// none; its roughness; and the unit direction back along the ray that found the point.
+  Vec3 specular_f0{0, 0, 0};
+  float roughness = 1;
+  Vec3 to_viewer;
+  bool glossy() const { return max_component(specular_f0) > 0; }
 };
 
-/// Irradiance at a point, how much of the lights' unoccluded illumination reached it
-/// (luminance-weighted, for the visible-fraction AOV), and what it cost.
+/// Irradiance at a point, the specular lobe's reflected radiance, how much of the lights'
+/// unoccluded illumination reached it (luminance-weighted, for the visible-fraction AOV), and what
+/// it cost.
 struct DirectLight {
   Vec3 irradiance;
+  Vec3 specular;  ///< radiance the specular lobe reflects towards to_viewer (glossy points)
   float unoccluded = 0;
   float visible = 0;
   uint32_t visibility_tests = 0;

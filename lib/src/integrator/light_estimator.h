@@ -37,6 +37,7 @@ struct LightTask {
 /// What an estimator found for one task. For a representative only `seen` is read.
 struct LightEstimate {
   Vec3 irradiance;
+  Vec3 specular;         ///< the radiance the point's specular lobe reflects (glossy points)
   float unoccluded = 0;  ///< luminance of the light's unoccluded irradiance
   float visible = 0;     ///< luminance of its estimated visible irradiance
   float noise = 0;       ///< the largest noise measure a decision saw (adaptive)

@@ -57,6 +57,7 @@ class LightSetEstimator final : public DirectLightEstimator {
             continue;
           }
           d.irradiance += e.irradiance;
+          d.specular += e.specular;
           d.unoccluded += e.unoccluded;
           d.visible += e.visible;
           d.noise = std::max(d.noise, e.noise);

@@ -34,8 +34,8 @@ double contour_sum(const D3* v, int count, D3 n) {
   return sum;
 }
 
-// Sutherland-Hodgman clip of the polygon (relative to x) against the plane dot(p, n) >= 0.
-// Writes at most count+1 vertices to out.
+}  // namespace
+
 int clip_to_hemisphere(const D3* in, int count, D3 n, D3* out) {
   int m = 0;
   for (int i = 0; i < count; ++i) {
@@ -49,8 +49,6 @@ int clip_to_hemisphere(const D3* in, int count, D3 n, D3* out) {
   }
   return m;
 }
-
-}  // namespace
 
 double contour_sum_above(const D3* rel, int count, D3 n) {
   D3 unit[kMaxFormFactorVertices];

@@ -40,6 +40,10 @@ constexpr int kMaxFormFactorVertices = 63;
 /// either winding) seen from a point with unit normal n, clipped to its upper hemisphere.
 double form_factor_relative(const D3* rel, int count, D3 n);
 
+/// Sutherland-Hodgman clip of the polygon `in` (relative to the point) to the half-space
+/// dot(p, n) >= 0; writes at most count + 1 vertices to out and returns how many.
+int clip_to_hemisphere(const D3* in, int count, D3 n, D3* out);
+
 /// Lambert's contour sum, signed, of a polygon wholly on the upper side of n (no clip), each
 /// vertex's direction normalised once: polygons of one light's plane, wound alike, add up, and
 /// |sum| / (2 pi) is their form factor (exact_visibility.h's pieces).

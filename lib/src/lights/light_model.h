@@ -24,6 +24,10 @@
 
 #include "penumbra/light.h"
 
+namespace penumbra::shading {
+class GlossyLobe;
+}
+
 namespace penumbra::lights {
 
 /// A rectangle of the parameter domain (lines ignore t).
@@ -89,6 +93,11 @@ class LightModel {
   /// The unoccluded factor of a patch at (x, n): form factor for areas, the line integral G for
   /// lines. Irradiance = factor * irradiance_scale().
   virtual double factor(Vec3 x, Vec3 n, const ParamRect& p) const = 0;
+  /// The share of a glossy lobe (shading/glossy_lobe.h) the patch carries from x: the lobe's
+  /// linearly transformed cosine integrated over the patch's polygon (areas; 0 behind the
+  /// light), or along the segment per unit length (lines, by Gauss-Legendre quadrature). The
+  /// patch's specular radiance is emission() * lobe.weight() * lobe_share.
+  virtual double lobe_share(const shading::GlossyLobe& lobe, Vec3 x, const ParamRect& p) const = 0;
   /// Converts a factor to RGB irradiance: pi * radiance (areas) or intensity (lines).
   Vec3 irradiance_scale() const { return scale_; }
   /// The emission that multiplies LightSample::geometry: radiance (areas), intensity (lines).

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "../shading/glossy_lobe.h"
 #include "form_factor.h"
 #include "light_model.h"
 #include "penumbra/irradiance.h"
@@ -65,6 +66,28 @@ class LinearModel final : public LightModelOf<LinearModel> {
   std::vector<Vec3> hull() const override { return {light_.a, light_.b}; }
   double factor(Vec3 x, Vec3 n, const ParamRect& p) const override {
     return linear_light_factor(light_, x, n, p.s0, p.s1);
+  }
+  // The lobe's density over r^2 along the segment, by 8-point Gauss-Legendre on each of four
+  // pieces: there is no closed form for a segment of point emitters through an LTC.
+  double lobe_share(const shading::GlossyLobe& lobe, Vec3 x, const ParamRect& p) const override {
+    static constexpr double kNode[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
+                                        0.9602898564975363};
+    static constexpr double kWeight[4] = {0.3626837833783620, 0.3137066458778873,
+                                          0.2223810344533745, 0.1012285362903763};
+    const D3 a = sub(to_d(light_.a), to_d(x)), ab = sub(to_d(light_.b), to_d(light_.a));
+    const double piece = (p.s1 - p.s0) / 4;
+    double sum = 0;
+    for (int k = 0; k < 4; ++k) {
+      const double centre = p.s0 + piece * (k + 0.5);
+      for (int i = 0; i < 8; ++i) {
+        const double s = centre + 0.5 * piece * (i < 4 ? -kNode[i] : kNode[i - 4]);
+        const D3 d = add(a, scale(ab, s));
+        const double r2 = ddot(d, d);
+        if (!(r2 > 0)) continue;
+        sum += kWeight[i % 4] * lobe.density(scale(d, 1 / std::sqrt(r2))) / r2;
+      }
+    }
+    return sum * 0.5 * piece * length_;
   }
   double apparent_size(Vec3 x, Vec3 n) const override {
     Vec3 a = normalize(light_.a - x), b = normalize(light_.b - x);

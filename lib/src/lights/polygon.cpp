@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "../shading/glossy_lobe.h"
+#include "form_factor.h"
 #include "light_model.h"
 #include "penumbra/irradiance.h"
 
@@ -96,6 +98,15 @@ class PolygonModel final : public LightModelOf<PolygonModel> {
     thread_local std::vector<Vec3> poly;
     outline(p, poly);
     return polygon_form_factor(x, n, poly);
+  }
+  double lobe_share(const shading::GlossyLobe& lobe, Vec3 x, const ParamRect& p) const override {
+    if (dot(x - centre_, normal_) <= 0) return 0;
+    thread_local std::vector<Vec3> poly;
+    outline(p, poly);
+    D3 rel[kMaxFormFactorVertices];
+    const int count = int(std::min<size_t>(poly.size(), kMaxFormFactorVertices - 2));
+    for (int i = 0; i < count; ++i) rel[i] = sub(to_d(poly[size_t(i)]), to_d(x));
+    return lobe.share(rel, count);
   }
   double apparent_size(Vec3 x, Vec3 n) const override {
     return polygon_light_form_factor(light_, x, n);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "../shading/glossy_lobe.h"
 #include "form_factor.h"
 #include "light_model.h"
 #include "penumbra/irradiance.h"
@@ -59,6 +60,16 @@ class RectModel final : public LightModelOf<RectModel> {
   }
   double factor(Vec3 x, Vec3 n, const ParamRect& p) const override {
     return rect_patch_form_factor(light_, x, n, p.s0, p.s1, p.t0, p.t1);
+  }
+  double lobe_share(const shading::GlossyLobe& lobe, Vec3 x, const ParamRect& p) const override {
+    if (!sees_front(light_, x)) return 0;
+    const D3 c = sub(to_d(light_.corner), to_d(x)), eu = to_d(light_.edge_u),
+             ev = to_d(light_.edge_v);
+    const D3 rel[4] = {add(c, add(scale(eu, p.s0), scale(ev, p.t0))),
+                       add(c, add(scale(eu, p.s1), scale(ev, p.t0))),
+                       add(c, add(scale(eu, p.s1), scale(ev, p.t1))),
+                       add(c, add(scale(eu, p.s0), scale(ev, p.t1)))};
+    return lobe.share(rel, 4);
   }
   double apparent_size(Vec3 x, Vec3 n) const override { return rect_form_factor(light_, x, n); }
   double extent(const ParamRect& p, int axis) const override {

@@ -124,10 +124,13 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
     for (size_t i = 0; i < n; ++i) {
       if (!points[i].valid) continue;
       const Vec3 albedo = material[i].albedo;
-      out.radiance[i] += throughput[i] * albedo * light[i].irradiance * float(1.0 / kPi);
+      // The filter (below) swaps the diffuse part for each sample's own: `direct` is that part;
+      // the specular reflection is the shaded point's for all its pixel's samples.
+      const Vec3 diffuse = albedo * light[i].irradiance * float(1.0 / kPi);
+      out.radiance[i] += throughput[i] * (diffuse + light[i].specular);
       out.tests[i] += light[i].visibility_tests;
       if (bounce == 0) {
-        out.direct[i] = albedo * light[i].irradiance * float(1.0 / kPi);
+        out.direct[i] = diffuse;
         out.fraction[i] = light[i].unoccluded > 0 ? light[i].visible / light[i].unoccluded : 1.0f;
         out.noise[i] = light[i].noise;
       }
@@ -391,8 +394,12 @@ bool TileRenderer::take_hit(const backend::Ray& ray, const std::optional<backend
   sp.horizon_normal = lifted ? sp.normal : sp.geometric_normal;
   sp.mesh = hit->mesh;
   const Material& m = scene_.materials[hit->material];
-  material = {hit->material, m.albedo * hit->color};
-  if (m.albedo_map) material.albedo = material.albedo * m.albedo_map->lookup(hit->texcoord);
+  Vec3 base = m.albedo * hit->color;
+  if (m.albedo_map) base = base * m.albedo_map->lookup(hit->texcoord);
+  material = {hit->material, m.diffuse(base)};
+  sp.specular_f0 = m.glossy() ? m.f0(base) : Vec3{};
+  sp.roughness = m.roughness;
+  sp.to_viewer = -ray.direction;
   return true;
 }
 

@@ -333,10 +333,14 @@ std::map<std::string, uint32_t> read_materials(const Node& mats, const std::stri
   if (!mats.raw().is_object()) mats.fail("expected an object of named materials");
   for (auto it = mats.raw().begin(); it != mats.raw().end(); ++it) {
     Node m(it.value(), mats.file(), mats.pointer() + "/" + it.key());
-    m.expect_object({"albedo", "mirror", "albedo_map"});
-    Material mat{it.key(), {0.8f, 0.8f, 0.8f}, {0, 0, 0}, {}};
+    m.expect_object({"albedo", "mirror", "albedo_map", "roughness", "metallic", "specular"});
+    Material mat;
+    mat.name = it.key();
     if (m.has("albedo")) mat.albedo = m["albedo"].reflectance();
     if (m.has("mirror")) mat.mirror = m["mirror"].reflectance();
+    if (m.has("roughness")) mat.roughness = float(m["roughness"].number_in(0, 1));
+    if (m.has("metallic")) mat.metallic = float(m["metallic"].number_in(0, 1));
+    if (m.has("specular")) mat.specular = float(m["specular"].number_in(0, 1));
     if (m.has("albedo_map")) {
       std::filesystem::path file = m["albedo_map"].string();
       if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
