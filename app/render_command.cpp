@@ -52,6 +52,9 @@ SceneLoadOptions scene_load_options(const RenderOptions& o, const po::variables_
   load_options.up = *up_axis_named(o.up);  // checked by parse_render_options
   if (vm.count("smooth-angle")) load_options.smoothing.smooth_angle_degrees = float(o.smooth_angle);
   load_options.smoothing.flat = o.flat;
+  if (vm.count("roughness")) load_options.roughness = float(o.roughness);
+  if (vm.count("metallic")) load_options.metallic = float(o.metallic);
+  if (vm.count("specular")) load_options.specular = float(o.specular);
   FramingOptions& framing = load_options.framing;
   if (vm.count("orbit"))
     std::tie(framing.azimuth_degrees, framing.elevation_degrees) = *parse_orbit(o.orbit);

@@ -138,6 +138,11 @@ std::vector<std::string> options_without_effect(const RenderOptions& o, const po
     out.push_back("--light has no effect on a JSON scene (it picks a bare mesh's default light)");
   if (vm.count("light-from") && file_extension(o.input) == "json")
     out.push_back("--light-from has no effect on a JSON scene (it places a bare mesh's light)");
+  for (const char* key : {"roughness", "metallic", "specular"})
+    if (vm.count(key) && file_extension(o.input) == "json")
+      out.push_back(std::string("--") + key +
+                    " has no effect on a JSON scene (it sets a bare mesh's material; a scene's "
+                    "materials say their own)");
   if (vm.count("up") && file_extension(o.input) == "json")
     out.push_back("--up has no effect on a JSON scene (it turns a bare mesh)");
   if (vm.count("frames") && !scene.has_camera_path())
@@ -296,6 +301,15 @@ void add_scene_options(po::options_description_easy_init& add, RenderOptions& o)
   add("up", po::value(&o.up),
       "a bare mesh's up axis: x, y (default), z (Blender's: -y faces the viewer), -x, -y, -z "
       "(either case)");
+  add("roughness", po::value(&o.roughness),
+      "a bare mesh's material: GGX roughness of its specular lobe, 0 to 1 (default 0.5; "
+      "below 0.05 rendered as 0.05); with --specular or --metallic");
+  add("metallic", po::value(&o.metallic),
+      "a bare mesh's material: 0 (default: a dielectric) to 1 (a metal: its colour is the "
+      "reflection's)");
+  add("specular", po::value(&o.specular),
+      "a bare mesh's material: a dielectric's reflectance head-on, 0 (default: Lambertian "
+      "only) to 1; 0.04 is glass or plastic");
   add("smooth-angle", po::value(&o.smooth_angle),
       "meshes without normals of their own: edges bending by more than DEG degrees stay sharp "
       "(0: flat, 180: smooth everywhere; default auto: 30 where that separates the mesh's "
@@ -428,6 +442,10 @@ std::optional<int> check_choice_options(const RenderOptions& o, const po::variab
     return usage_error("--up must be x, y, z, -x, -y or -z, not '" + o.up + "'");
   if (o.alpha != "flatten" && o.alpha != "keep")
     return usage_error("--alpha must be flatten or keep, not '" + o.alpha + "'");
+  for (auto [key, value] :
+       {std::pair{"roughness", o.roughness}, {"metallic", o.metallic}, {"specular", o.specular}})
+    if (vm.count(key) && !(value >= 0 && value <= 1))
+      return usage_error(std::string("--") + key + " must be in [0, 1]");
   if (vm.count("smooth-angle") && !(o.smooth_angle >= 0 && o.smooth_angle <= 180))
     return usage_error("--smooth-angle must be in [0, 180] degrees");
   if (vm.count("smooth-angle") && o.flat)

@@ -40,6 +40,8 @@ struct RenderOptions {
   bool half = false, quiet = false, flat = false;
   std::string alpha = "flatten";  // the PNG's alpha: flatten or keep
   double smooth_angle = -1;       // given: in [0, 180]
+  // A bare mesh's specular lobe (given: each in [0, 1]).
+  double roughness = 0.5, metallic = 0, specular = 0;
   // Integrator parameters by key: the flag that sets one, and its text when given.
   struct ParameterOption {
     std::string flag, text;

@@ -3,11 +3,18 @@
 
 #include <catch2/catch.hpp>
 
+#include <fstream>
 #include <random>
 #include <vector>
 
+#include "ground_scene.h"
+#include "penumbra/error.h"
+#include "penumbra/metrics.h"
+#include "penumbra/render.h"
+#include "penumbra/scene_loader.h"
 #include "shading/ggx.h"
 #include "shading/ltc.h"
+#include "test_util.h"
 
 using namespace penumbra;
 using shading::D3;
@@ -154,4 +161,76 @@ TEST_CASE("linearly transformed cosines integrate GGX over polygons within 1% of
     }
   WARN("LTC against Monte Carlo: " << checked << " polygons, worst error beyond 4 sigma "
                                    << worst * 100 << "% of the lobe");
+}
+
+TEST_CASE("a glossy ground's penumbra: adaptive against brute force's sampled GGX", "[glossy]") {
+  // A rough metal ground (F0 = 1, no diffuse part) seen from above, under a rect light half
+  // hidden by a half-plane: the highlight and the penumbra overlap. Brute force samples the
+  // true lobe; adaptive and ratio integrate the fitted one per patch and per light.
+  RectLight light{{-0.5f, 2.0f, -0.5f}, {1, 0, 0}, {0, 0, 1}, {4, 4, 4}};
+  std::vector<TriangleMesh> occluders;
+  occluders.push_back(test::half_plane_occluder());
+  Scene scene = test::ground_scene(light, std::move(occluders), 90, 48, 48);
+  scene.materials[0].albedo = {1, 1, 1};
+  scene.materials[0].metallic = 1;
+  scene.materials[0].roughness = 0.5f;
+  const RenderResult reference = render(scene, test::brute_params(48, 48, 4096));
+  RenderParams adaptive;
+  adaptive.width = adaptive.height = 48;
+  adaptive.pixel_samples = 1;
+  const RenderResult a = render(scene, adaptive);
+  const std::vector<float>& fraction = reference.image.at("visibility.fraction").values;
+  const ImageMetrics m = compare_images(a.image, reference.image, &fraction);
+  const ImageMetrics brute = compare_images(render(scene, test::brute_params(48, 48, 64)).image,
+                                            reference.image, &fraction);
+  RenderParams ratio = test::brute_params(48, 48, 4096);
+  ratio.settings.type = "ratio";
+  const ImageMetrics mr = compare_images(render(scene, ratio).image, reference.image, &fraction);
+  INFO("adaptive: RMSE " << m.rmse << ", ratio-4096's penumbra relative RMSE "
+                         << mr.penumbra_relative_rmse.value_or(-1) << ", adaptive's "
+                         << *m.penumbra_relative_rmse << ", brute-64's "
+                         << *brute.penumbra_relative_rmse);
+  REQUIRE((m.penumbra_relative_rmse && brute.penumbra_relative_rmse && mr.penumbra_relative_rmse));
+  // The fitted lobe's own error is what is left: ratio at 4096 samples, whose visibility has
+  // converged, measures 5.6% here (the fit's 2% of the lobe, in a penumbra darker than the
+  // lobe's mean). Adaptive's visibility adds at most a point to it.
+  CHECK(*mr.penumbra_relative_rmse < 0.07);
+  CHECK(*m.penumbra_relative_rmse < *mr.penumbra_relative_rmse + 0.01);
+  // The lobe is what lights the picture: without it the ground would be black.
+  Scene matte = scene;
+  matte.materials[0].metallic = 0;
+  matte.materials[0].albedo = {0, 0, 0};
+  double lit = 0, dark = 0;
+  const RenderResult m0 = render(matte, adaptive);
+  const ImageChannel *r = a.image.find("R"), *r0 = m0.image.find("R");
+  REQUIRE((r && r0));
+  for (size_t i = 0; i < r->values.size(); ++i) lit += r->values[i], dark += r0->values[i];
+  CHECK(dark == 0);
+  CHECK(lit > 0);
+}
+
+TEST_CASE("scene files give materials a lobe, and refuse one out of range", "[glossy][scene]") {
+  test::ScratchDir dir;
+  auto write =
+      [&](const std::string& name, const std::string& material) {
+        std::ofstream(dir.file(name))
+            << R"({"camera": {"position": [0,1,3], "look_at": [0,0,0]},
+      "materials": {"m": )"
+            << material << R"(}, "meshes": [{"quad": {"corner": [0,0,0], "edge_u": [1,0,0],
+      "edge_v": [0,0,1]}, "material": "m"}], "lights": [{"type": "rect", "corner": [0,2,0],
+      "edge_u": [1,0,0], "edge_v": [0,0,1]}]})";
+        return dir.file(name);
+      };
+  const Scene s = load_scene(write("ok.json", R"({"roughness": 0.3, "metallic": 1})"));
+  REQUIRE(s.materials.size() == 2);
+  CHECK(s.materials[1].roughness == Approx(0.3));
+  CHECK(s.materials[1].glossy());
+  try {
+    load_scene(write("bad.json", R"({"roughness": 1.5})"));
+    FAIL("a roughness of 1.5 was taken");
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    CHECK(what.find("bad.json") != std::string::npos);
+    CHECK(what.find("roughness") != std::string::npos);
+  }
 }

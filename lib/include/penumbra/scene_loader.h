@@ -56,6 +56,9 @@ struct SceneLoadOptions {
   std::optional<Vec3> sky;
   /// A latitude-longitude image of the sky (read_scene_image), over the scene's; `sky` scales it.
   std::string sky_map;
+  /// Bare meshes: the mesh's specular lobe, over what its own materials say (the ground stays
+  /// Lambertian): penumbra::Material's fields.
+  std::optional<float> roughness, metallic, specular;
   /// How meshes are smoothed (smoothing.h); a scene file's `smooth_angle` or `flat` on a mesh
   /// wins for that mesh.
   SmoothingOptions smoothing;

@@ -70,6 +70,14 @@ void AdaptiveEstimator::solve(const LightJob& job) const {
       e.unoccluded = luminance(scale) * float(r.total);
       e.visible = luminance(scale) * float(r.visible);
       e.noise = r.noise;
+      if (const auto& lobe = ws.lobes[size_t(i)]) {
+        const double share =
+            r.lobe_visible >= 0
+                ? r.lobe_visible
+                : lights_[l]->lobe_share(*lobe, ws.point(i).position, lights::ParamRect{}) *
+                      fraction(r);
+        e.specular = lights_[l]->emission() * lobe->weight() * float(share);
+      }
     }
     job.tests[i] += ws.tests[size_t(i)];
   }
@@ -125,6 +133,12 @@ std::vector<ParameterSetting> AdaptiveEstimator::parameters() const {
 // are.
 void AdaptiveEstimator::open_tasks(Workspace& ws, const LightJob& job) {
   const int points = ws.grid.width * ws.grid.height;
+  ws.lobes.assign(size_t(points), std::nullopt);
+  for (int i = 0; i < points; ++i) {
+    const ShadingPoint& p = ws.point(i);
+    if (p.valid && p.glossy() && job.offset[i] < job.offset[i + 1])
+      ws.lobes[size_t(i)].emplace(p.normal, p.to_viewer, p.roughness, p.specular_f0);
+  }
   for (int i = 0; i < points; ++i)
     for (uint32_t k = job.offset[i]; k < job.offset[i + 1]; ++k) {
       const LightTask& task = job.tasks[k];

@@ -36,8 +36,10 @@
 
 #include <algorithm>
 #include <array>
+#include <optional>
 
 #include "../lights/light_model.h"
+#include "../shading/glossy_lobe.h"
 #include "adaptive_params.h"
 #include "direct_light_estimator.h"
 #include "light_estimator.h"
@@ -103,6 +105,10 @@ struct LightResult {
   bool preset = false;   // `total` was given by the light selection
   bool proven = false;   // a shaft proved it lit: its rays are not traced (they would all pass)
   bool coarse = false;   // a minor light of the selection: solved at the coarsest setting
+  // A glossy point's share of its lobe that the light's visible patches carry (the packet's
+  // patches, each its own closed form); < 0 where the visible part was found otherwise (block
+  // inference, interpolation, the fallback): the light's whole share times fraction().
+  double lobe_visible = -1;
 };
 
 struct Patch {
@@ -177,6 +183,8 @@ class AdaptiveEstimator final : public LightEstimator {
     EstimatorCounters& counters;
     std::vector<LightResult>& results;
     std::vector<uint32_t> tests;
+    // Per point: its specular lobe, where it has one (open_tasks makes them).
+    std::vector<std::optional<shading::GlossyLobe>> lobes;
     SampleCache cache;
     std::vector<Patch> level, next;
     std::vector<uint32_t> patch_samples;  // per patch of the level: its sample indices
@@ -184,6 +192,7 @@ class AdaptiveEstimator final : public LightEstimator {
     struct LeafDither {
       int lane;
       double factor;      // the patch's unoccluded factor at the lane's point
+      double lobe;        // ... and its share of the point's lobe (glossy points)
       double estimate;    // the corners' share, less their bilinear value at the sample
       double s, t;        // the lane's own sample
       LaneMask seen = 0;  // bit 0: the sample sees the light
@@ -308,6 +317,9 @@ class AdaptiveEstimator final : public LightEstimator {
     size_t l = 0;
     int n = 0, pivot = 0;
     double total[kMaxLanes], deficit[kMaxLanes] = {};
+    // Glossy lanes: the light's share of the lobe, and what occluded patches take from it.
+    LaneMask glossy = 0;
+    double lobe_total[kMaxLanes] = {}, lobe_deficit[kMaxLanes] = {};
     float noise[kMaxLanes] = {};
     LaneMask active = 0, any_occluded = 0, any_visible = 0;
     LaneMask proven = 0;  // lanes a shaft proved lit: "visible" for every sample, no ray
@@ -392,6 +404,7 @@ class AdaptiveEstimator final : public LightEstimator {
   // corrects the corners' estimate by v(u) - bilinear(u): unbiased (the bilinear interpolant's
   // mean over the patch is the corners' share), and its error is each point's own, noise
   // instead of steps.
+  double lobe_share(const Workspace& ws, const PacketSolve& ps, int k, const Patch& patch) const;
   Workspace::LeafDither leaf_dither(const Workspace& ws, const PacketSolve& ps, const Patch& patch,
                                     const uint32_t* idx, int k, double factor, double share) const;
 

@@ -20,6 +20,7 @@ void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double
   r.solved = r.complex = true;
   r.status = Status::none;
   r.visible = 0;
+  r.lobe_visible = -1;
   if (!(r.total > 0)) return;
   if (r.proven) {  // every sample would pass: the ratio estimate is the closed form
     r.visible = r.total;
@@ -93,6 +94,7 @@ bool AdaptiveEstimator::solve_exactly(Workspace& ws, const ShadingPoint& p, size
   const ExactVisibility v = exact_visibility(*lights_[l], hulls_[l], p, candidates);
   if (!v.solved) return false;
   r.visible = std::min(r.total, v.factor);
+  r.lobe_visible = -1;
   const double f = r.visible / r.total;
   r.status = f >= 1 - 1e-9 ? Status::lit : (f <= 0 ? Status::umbra : Status::mixed);
   ++ws.counters.named[kComplexExact];

@@ -150,6 +150,13 @@ void AdaptiveEstimator::start_packet(Workspace& ws, const Packet& packet, size_t
     if (ps.total[k] > 0) ps.active |= LaneMask(1u << k);
     if (r.proven) ps.proven |= LaneMask(1u << k);
     if (ps.total[k] > ps.total[ps.pivot]) ps.pivot = k;
+    if (const auto& lobe = ws.lobes[size_t(packet.point[k])]) {
+      ps.glossy |= LaneMask(1u << k);
+      ps.lobe_total[k] =
+          ps.total[k] > 0
+              ? ps.light->lobe_share(*lobe, ws.point(packet.point[k]).position, lights::ParamRect{})
+              : 0.0;
+    }
   }
   ps.seed = pixel_seed(ws.seed, uint32_t(ws.grid.x0 + packet.point[0] % ws.grid.width),
                        uint32_t(ws.grid.y0 + packet.point[0] / ws.grid.width),
@@ -175,6 +182,13 @@ void AdaptiveEstimator::finish_packet(Workspace& ws, const PacketSolve& ps, bool
     if (r.status == Status::umbra) r.visible = 0;
     if (r.status == Status::lit) r.visible = ps.total[k];
     r.noise = with_noise ? ps.noise[k] : 0.0f;
+    r.lobe_visible = -1;
+    if (ps.glossy >> k & 1)
+      r.lobe_visible =
+          r.status == Status::lit ? ps.lobe_total[k]
+          : r.status == Status::mixed
+              ? std::clamp(ps.lobe_total[k] - ps.lobe_deficit[k], 0.0, ps.lobe_total[k])
+              : 0.0;
   }
 }
 

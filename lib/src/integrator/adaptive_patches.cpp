@@ -129,14 +129,25 @@ bool AdaptiveEstimator::classify_level(Workspace& ws, PacketSolve& ps,
       const ShadingPoint& p = ws.point(ps.packet->point[k]);
       const double factor = ps.light->approximate_factor(p.position, p.normal, patch.r);
       const double share = double(visible_count) / ps.per_patch;
-      if (dither && (mixed >> k & 1))
+      const double lobe = ps.glossy >> k & 1 ? lobe_share(ws, ps, k, patch) : 0.0;
+      if (dither && (mixed >> k & 1)) {
         ws.dithers.push_back(leaf_dither(ws, ps, patch, idx, k, factor, share));
-      else
+        ws.dithers.back().lobe = lobe;
+      } else {
         ps.deficit[k] += factor * (1.0 - share);
+        ps.lobe_deficit[k] += lobe * (1.0 - share);
+      }
     }
   }
   trace_dithers(ws, ps);
   return true;
+}
+
+// A patch's share of lane k's lobe: the specular counterpart of its factor, kept the same way.
+double AdaptiveEstimator::lobe_share(const Workspace& ws, const PacketSolve& ps, int k,
+                                     const Patch& patch) const {
+  return ps.light->lobe_share(*ws.lobes[size_t(ps.packet->point[k])],
+                              ws.point(ps.packet->point[k]).position, patch.r);
 }
 
 // Leaf dither (AdaptiveParams::leaf_dither): a mixed leaf's corners give its visible share
@@ -158,7 +169,7 @@ AdaptiveEstimator::Workspace::LeafDither AdaptiveEstimator::leaf_dither(
                                                 : (1 - x) * v(0) + x * v(1);
   const double s = patch.r.s0 + (patch.r.s1 - patch.r.s0) * x;
   const double t = ps.domain.t(patch.r.t0 + (patch.r.t1 - patch.r.t0) * y);
-  return {k, factor, share - bilinear, s, t};
+  return {k, factor, 0.0, share - bilinear, s, t};
 }
 
 // Traces a level's leaf dithers and takes their shares.
@@ -170,8 +181,11 @@ void AdaptiveEstimator::trace_dithers(Workspace& ws, PacketSolve& ps) const {
     queue_ray(ws, ps.packet->point[d.lane], ps.light->point(d.s, d.t), &d.seen, 1, ps.batch);
   ps.batch.flush();
   ws.counters.named[kTestsDither] += tests - before;
-  for (const Workspace::LeafDither& d : ws.dithers)
-    ps.deficit[d.lane] += d.factor * (1.0 - (d.estimate + double(d.seen)));
+  for (const Workspace::LeafDither& d : ws.dithers) {
+    const double hidden = 1.0 - (d.estimate + double(d.seen));
+    ps.deficit[d.lane] += d.factor * hidden;
+    ps.lobe_deficit[d.lane] += d.lobe * hidden;
+  }
   ws.dithers.clear();
 }
 

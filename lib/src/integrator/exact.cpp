@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "../shading/glossy_lobe.h"
 #include "exact_visibility.h"
 #include "light_set_estimator.h"
 #include "parameter_table.h"
@@ -114,6 +115,13 @@ class ExactEstimator final : public PointwiseEstimator {
     out.irradiance = scale * float(visible);
     out.unoccluded = float(luminance(scale) * whole);
     out.visible = float(luminance(scale) * visible);
+    // The lobe: its closed form over the whole light times the visible share of the factor
+    // (the visible pieces' own lobe integrals are work left: docs/ALGORITHM.md, "Glossy").
+    if (p.glossy()) {
+      const shading::GlossyLobe lobe(p.normal, p.to_viewer, p.roughness, p.specular_f0);
+      out.specular = model.emission() * lobe.weight() *
+                     float(model.lobe_share(lobe, p.position, {}) * std::min(1.0, visible / whole));
+    }
     return out;
   }
 

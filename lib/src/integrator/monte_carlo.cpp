@@ -4,6 +4,7 @@
 // the adaptive estimator's rays, one point x up to 16 light samples per packet.
 
 #include <cmath>
+#include <optional>
 
 #include "light_set_estimator.h"
 #include "parameter_table.h"
@@ -63,8 +64,10 @@ class MonteCarloEstimator final : public PointwiseEstimator {
                        .fraction();
       return out;
     }
-    const SampledVisibility sum =
-        sample_visibility(model, p, light_seed, samples, rays_, counters.queries, &tests);
+    std::optional<shading::GlossyLobe> lobe;
+    if (p.glossy()) lobe.emplace(p.normal, p.to_viewer, p.roughness, p.specular_f0);
+    const SampledVisibility sum = sample_visibility(
+        model, p, light_seed, samples, rays_, counters.queries, &tests, lobe ? &*lobe : nullptr);
     if (ratio_) {
       // Analytic unoccluded irradiance times the weighted visible fraction: noise only where
       // the point is partly shadowed.
@@ -73,6 +76,11 @@ class MonteCarloEstimator final : public PointwiseEstimator {
       out.irradiance = exact * float(f);
       out.unoccluded = luminance(exact);
       out.visible = float(luminance(exact) * f);
+      // The lobe's closed form times its own weighting of the same samples' visibility.
+      if (lobe)
+        out.specular =
+            model.emission() * lobe->weight() *
+            float(model.lobe_share(*lobe, p.position, lights::ParamRect{}) * sum.lobe_fraction());
     } else {
       const Vec3 emission = model.emission();
       const float weight = luminance(emission);
@@ -80,6 +88,7 @@ class MonteCarloEstimator final : public PointwiseEstimator {
       out.irradiance = emission * float(sum.visible * inv_n);
       out.unoccluded = float(weight * sum.geometry * inv_n);
       out.visible = float(weight * sum.visible * inv_n);
+      out.specular = emission * sum.specular * float(inv_n);
     }
     return out;
   }

@@ -5,6 +5,7 @@
 // for occluders its patch corners can miss.
 
 #include "../lights/light_model.h"
+#include "../shading/glossy_lobe.h"
 #include "direct_light_estimator.h"
 #include "ray_batch.h"
 #include "sampler.h"
@@ -18,6 +19,12 @@ struct SampledVisibility {
   double visible = 0;
   /// The ratio estimate of the visible fraction (1 when no sample had any weight).
   double fraction() const { return geometry > 0 ? visible / geometry : 1.0; }
+  /// With a glossy lobe: the sum of g * brdf over the visible samples (emission * specular / N
+  /// estimates the reflected radiance), and of g * luminance(brdf) over all and the visible
+  /// ones (their ratio is the lobe-weighted visible fraction, Heitz et al. 2018).
+  Vec3 specular;
+  double lobe_all = 0, lobe_visible = 0;
+  double lobe_fraction() const { return lobe_all > 0 ? lobe_visible / lobe_all : 1.0; }
 };
 
 /// Samples `light` from `p`; `seed` selects the scramble (the caller makes it depend
@@ -26,7 +33,8 @@ struct SampledVisibility {
 inline SampledVisibility sample_visibility(const lights::LightModel& light, const ShadingPoint& p,
                                            uint64_t seed, int samples,
                                            const backend::RayQueries& rays,
-                                           backend::QueryCounters& counters, uint32_t* tests) {
+                                           backend::QueryCounters& counters, uint32_t* tests,
+                                           const shading::GlossyLobe* lobe = nullptr) {
   SampledVisibility sum;
   RayBatch batch(rays, counters);
   const bool area = light.is_area();
@@ -51,6 +59,13 @@ inline SampledVisibility sample_visibility(const lights::LightModel& light, cons
     batch.flush();
     for (LaneMask m = visible; m; m &= LaneMask(m - 1))
       sum.visible += ls[__builtin_ctz(m)].geometry;
+    if (lobe)
+      for (int i = 0; i < count; ++i) {
+        if (!(ls[i].geometry > 0)) continue;
+        const Vec3 f = lobe->brdf(normalize(ls[i].point - p.position)) * ls[i].geometry;
+        sum.lobe_all += luminance(f);
+        if (visible >> i & 1) sum.specular += f, sum.lobe_visible += luminance(f);
+      }
   }
   return sum;
 }

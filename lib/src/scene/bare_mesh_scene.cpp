@@ -93,6 +93,13 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
   // not fight it for the pixels.
   scene.meshes.push_back({"ground", make_ground_disk({c.x, b.lo.y - 1e-4f * r, c.z}, 100 * r), 1});
   scene::add_file_mesh(scene, {name, std::move(mesh), 0}, true);
+  for (size_t m = 0; m < scene.materials.size(); ++m) {
+    if (m == 1) continue;  // the ground's
+    Material& material = scene.materials[m];
+    if (options.roughness) material.roughness = *options.roughness;
+    if (options.metallic) material.metallic = *options.metallic;
+    if (options.specular) material.specular = *options.specular;
+  }
 
   // Camera: a three-quarter view from the front-left and above (CameraFraming's defaults),
   // unless the caller says otherwise; 16:9, so that --width 1920 alone is 1920x1080.
