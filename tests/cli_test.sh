@@ -302,18 +302,20 @@ done
 "$bin" info --json "$data/meshes/bunny.obj" | grep -q '"normals": "none"' && pass || fail "info --json: normals none"
 "$bin" convert "$data/meshes/cube_blender.obj" "$work/cube.ply" | grep -q "24 vertices, 6 faces; polygons kept; normals kept per corner" \
   && pass || fail "convert keeps per-corner normals by splitting vertices"
-"$bin" render "$data/meshes/cube_blender.obj" --up z -o "$work/cube_obj.exr" --width 48 -q \
+"$bin" render "$data/meshes/cube_blender.obj" --up z -o "$work/cube_obj.exr" --width 48 -q --specular 0 \
   && "$bin" render "$work/cube.ply" --up z -o "$work/cube_ply.exr" --width 48 -q \
   && "$bin" compare "$work/cube_obj.exr" "$work/cube_ply.exr" --json | grep -q '"rmse":0.0[,}]' \
   && pass || fail "the converted cube renders as the OBJ does"
-"$bin" render "$data/meshes/cube_blender.obj" --up z -o "$work/cube_flat.exr" --width 48 -q --flat \
+"$bin" render "$data/meshes/cube_blender.obj" --up z -o "$work/cube_flat.exr" --width 48 -q --flat --specular 0 \
   && "$bin" compare "$work/cube_obj.exr" "$work/cube_flat.exr" --json | grep -q '"relmse":[0-9.]*e-0[5-9]' \
   && pass || fail "--flat renders the cube as its file's corner normals do"
 "$bin" render "$data/meshes/bunny.obj" -o "$work/crease.exr" --width 48 -q --smooth-angle 20 \
   && "$bin" render "$data/meshes/bunny.obj" -o "$work/smooth.exr" --width 48 -q \
   && ! "$bin" compare "$work/crease.exr" "$work/smooth.exr" --json | grep -q '"rmse":0.0[,}]' \
   && pass || fail "--smooth-angle creases the bunny"
-expect_failure "render: --strict refuses what a material library holds that is not rendered" "cube_blender.mtl: not rendered (Penumbra's materials are diffuse): Ks, Ns" render "$data/meshes/cube_blender.obj" -o "$work/out.exr" --strict
+mkdir -p "$work/tf" && cp "$data/meshes/cube_blender.obj" "$work/tf/" \
+  && { cat "$data/meshes/cube_blender.mtl"; echo "Tf 1 1 1"; } > "$work/tf/cube_blender.mtl"
+expect_failure "render: --strict refuses what a material library holds that is not rendered" "cube_blender.mtl: not rendered (Penumbra's materials are diffuse, glossy and mirror): Tf" render "$work/tf/cube_blender.obj" -o "$work/out.exr" --strict
 expect_failure "render: --smooth-angle out of range" "--smooth-angle must be in [0, 180]" render "$data/meshes/bunny.obj" -o "$work/out.exr" --smooth-angle 200
 expect_failure "render: --smooth-angle with --flat" "alternatives" render "$data/meshes/bunny.obj" -o "$work/out.exr" --smooth-angle 10 --flat
 

@@ -145,14 +145,17 @@ TEST_CASE("a textured glTF from Blender shows its texture, embedded in a .glb or
     const Scene loaded = load_scene(scene);
     for (const std::string& w : loaded.warnings) CHECK(w.find("texture") == std::string::npos);
     const Image img = render(loaded, test::brute_params(64, 64, 4)).image;
-    const auto &R = img.at("R").values, &G = img.at("G").values;
-    // The image's left and right quarters of the plane: red and green (x runs along +x).
+    const auto &R = img.at("R").values, &G = img.at("G").values, &B = img.at("B").values;
+    // The image's left and right quarters of the plane: red and green (x runs along +x). The
+    // material is glTF's dielectric (F0 0.04, roughness 0.5): its highlight is grey, and what
+    // is above blue is the texture's.
     int red = 0, green = 0;
     for (int y = 24; y < 40; ++y)
       for (int x : {14, 16, 47, 49}) {
         const size_t i = size_t(y * 64 + x);
-        red += R[i] > 0.01f && R[i] > 20 * G[i];
-        green += G[i] > 0.01f && G[i] > 20 * R[i];
+        const float r = R[i] - B[i], g = G[i] - B[i];
+        red += r > 0.01f && r > 20 * std::fabs(g);
+        green += g > 0.01f && g > 20 * std::fabs(r);
       }
     CHECK(red == 32);
     CHECK(green == 32);

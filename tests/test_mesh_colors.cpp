@@ -94,8 +94,9 @@ TEST_CASE("an OBJ's materials give its faces their Kd, and what is not rendered 
           "[mesh][color]") {
   test::ScratchDir dir;
   // Two squares side by side, one per material; a third material is textured and shiny.
-  std::ofstream(dir.file("two.mtl")) << "newmtl red\nKd 0.9 0.1 0.05\nKs 0.5 0.5 0.5\nNs 200\n"
-                                        "newmtl green\nKd 0.1 0.7 0.2\nmap_Kd -s 1 1 1 wood.png\n";
+  std::ofstream(dir.file("two.mtl"))
+      << "newmtl red\nKd 0.9 0.1 0.05\nKs 0.5 0.5 0.5\nNs 200\nTf 1 1 1\n"
+         "newmtl green\nKd 0.1 0.7 0.2\nmap_Kd -s 1 1 1 wood.png\n";
   std::ofstream(dir.file("two.obj"))
       << "mtllib two.mtl\nv -1 -1 0\nv 0 -1 0\nv 0 1 0\nv -1 1 0\nv 1 -1 0\nv 1 1 0\n"
          "usemtl red\nf 1 2 3 4\nusemtl green\nf 2 5 6 3\n";
@@ -110,15 +111,20 @@ TEST_CASE("an OBJ's materials give its faces their Kd, and what is not rendered 
   std::string warnings;
   for (const std::string& w : report.warnings) warnings += w + "\n";
   INFO(warnings);
-  CHECK(warnings.find("not rendered (Penumbra's materials are diffuse): Ks, Ns") !=
+  CHECK(warnings.find("not rendered (Penumbra's materials are diffuse, glossy and mirror): Tf") !=
         std::string::npos);
+  // Ks and Ns are the lobe, as Blender writes them: F0 = 0.08 Ks, roughness 1 - sqrt(Ns) / 30.
+  CHECK(m.materials[0].has_specular);
+  CHECK(m.materials[0].specular == Approx(0.04));
+  CHECK(m.materials[0].roughness == Approx(1 - std::sqrt(200.0) / 30));
+  CHECK_FALSE(m.materials[1].has_specular);
 
   // Rendered as a bare mesh, each half shows its Kd: the ratio of red to green channels of a
   // pixel is the ratio of the Kd's, where both squares get the same light.
   SceneLoadOptions options;
   options.up = UpAxis::z;       // the squares face +z: up is z, and the camera looks down on them
   options.sky = Vec3{0, 0, 0};  // the rig's light alone: its colour is (1, 0.96, 0.9)
-  const Scene scene = load_scene(dir.file("two.obj"), options);
+  Scene scene = load_scene(dir.file("two.obj"), options);
   int parts = 0;
   for (const SceneMesh& sm : scene.meshes) {
     if (sm.name.find("(red)") != std::string::npos) {
@@ -138,6 +144,8 @@ TEST_CASE("an OBJ's materials give its faces their Kd, and what is not rendered 
   CHECK(said);
   CHECK(std::find(scene.warnings.begin(), scene.warnings.end(), report.warnings.front()) !=
         scene.warnings.end());
+  // The colours alone: the red one's white highlight aside.
+  for (Material& material : scene.materials) material.specular = 0;
   const Image img = render(scene, test::brute_params(64, 48, 4)).image;
   const auto &R = img.at("R").values, &G = img.at("G").values;
   int red = 0, green = 0;

@@ -348,8 +348,8 @@ TEST_CASE("sky maps as shipped: lossy codecs' small negative texels are clamped 
 }
 
 TEST_CASE("the adaptive integrator samples a sky map and splits a uniform sky", "[sky][map]") {
-  // Measured on Blender's studio lights (docs/BENCHMARKS_HISTORY.md, "Sky maps as shipped"): on a map,
-  // cosine-weighted samples beat the patches by FLIP at equal time; a uniform sky keeps them.
+  // Measured on Blender's studio lights (docs/BENCHMARKS_HISTORY.md, "Sky maps as shipped"): on a
+  // map, cosine-weighted samples beat the patches by FLIP at equal time; a uniform sky keeps them.
   auto settings = [](const char* method) {
     RenderParams p = sky_params("adaptive");
     if (method) p.settings.set("sky_method", method);

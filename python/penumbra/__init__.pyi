@@ -56,10 +56,14 @@ class Material:
     name: str
     albedo: Vec3
     mirror: Vec3
+    roughness: float
+    metallic: float
+    specular: float
     @property
     def has_albedo_map(self) -> bool: ...
     def __init__(self, *, name: str = ..., albedo: Vec3Like = ...,
-                 mirror: Vec3Like = ...) -> None: ...
+                 mirror: Vec3Like = ..., roughness: float = ..., metallic: float = ...,
+                 specular: float = ...) -> None: ...
 
 class RectLight:
     corner: Vec3

@@ -80,20 +80,31 @@ void bind_scene(py::module_& m) {
       });
 
   py::class_<Material>(m, "Material",
-                       "A diffuse surface with an optional perfect mirror (RGB reflectances in "
-                       "[0, 1], albedo + mirror at most 1).")
-      .def(py::init([](std::string name, Vec3 albedo, Vec3 mirror) {
+                       "A diffuse surface with an optional GGX specular lobe (glTF's "
+                       "metallic-roughness model: roughness, metallic, specular = a "
+                       "dielectric's F0, all in [0, 1]; specular and metallic 0: Lambertian) and "
+                       "an optional perfect mirror (RGB reflectances in [0, 1], albedo + mirror "
+                       "at most 1).")
+      .def(py::init([](std::string name, Vec3 albedo, Vec3 mirror, float roughness, float metallic,
+                       float specular) {
              Material mat;
              mat.name = std::move(name);
              mat.albedo = albedo;
              mat.mirror = mirror;
+             mat.roughness = roughness;
+             mat.metallic = metallic;
+             mat.specular = specular;
              return mat;
            }),
            py::kw_only(), py::arg("name") = "material", py::arg("albedo") = Vec3(0.8f, 0.8f, 0.8f),
-           py::arg("mirror") = Vec3(0, 0, 0))
+           py::arg("mirror") = Vec3(0, 0, 0), py::arg("roughness") = 0.5f,
+           py::arg("metallic") = 0.0f, py::arg("specular") = 0.0f)
       .def_readwrite("name", &Material::name)
       .def_readwrite("albedo", &Material::albedo)
       .def_readwrite("mirror", &Material::mirror)
+      .def_readwrite("roughness", &Material::roughness)
+      .def_readwrite("metallic", &Material::metallic)
+      .def_readwrite("specular", &Material::specular)
       .def_property_readonly("has_albedo_map",
                              [](const Material& mat) { return bool(mat.albedo_map); })
       .def("__repr__",

@@ -88,7 +88,11 @@ class RenderMatchesTheCommandLine(Tmp):
         self.assertEqual(mesh.normals.shape, (28, 3))  # computed
         self.assertEqual(np.abs(mesh.normals).max(axis=1).min(), 1)  # along the axes
         scene = penumbra.Scene()
-        grey = scene.add_material(penumbra.Material(name="grey", albedo=(0.6, 0.6, 0.6)))
+        glossy = penumbra.Material(name="grey", albedo=(0.6, 0.6, 0.6), specular=0.04,
+                                   roughness=0.3)
+        self.assertAlmostEqual(glossy.roughness, 0.3, places=6)
+        self.assertEqual(glossy.metallic, 0)
+        grey = scene.add_material(glossy)
         scene.add_mesh(mesh, material=grey, name="box")
         light = penumbra.RectLight((-1, 5, -1), (2, 0, 0), (0, 0, 2), radiance=(8, 8, 8))
         self.assertEqual(light.normal, (0, -1, 0))  # cross(edge_u, edge_v): it faces down
@@ -102,7 +106,8 @@ class RenderMatchesTheCommandLine(Tmp):
         with open(self.path("scene.json"), "w") as f:
             json.dump({"camera": {"position": [6, 5, 8], "look_at": [0, 1, 0], "fov": 40,
                                   "resolution": [96, 72]},
-                       "materials": {"grey": {"albedo": [0.6, 0.6, 0.6]}},
+                       "materials": {"grey": {"albedo": [0.6, 0.6, 0.6], "specular": 0.04,
+                                              "roughness": 0.3}},
                        "meshes": [{"file": "box.obj", "material": "grey"}],
                        "lights": [{"type": "rect", "corner": [-1, 5, -1], "edge_u": [2, 0, 0],
                                    "edge_v": [0, 0, 2], "radiance": [8, 8, 8]}]}, f)

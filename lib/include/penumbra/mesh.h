@@ -27,6 +27,11 @@ struct MeshMaterial {
   std::string diffuse_map;         ///< map_Kd or baseColorTexture: the image file's path
   /// An image embedded in the file (a .glb's PNG): its encoded bytes, `diffuse_map` naming it.
   std::shared_ptr<const std::vector<uint8_t>> diffuse_map_data;
+  /// The specular lobe as the file has it (penumbra::Material's fields), when it has one: glTF's
+  /// metallicFactor and roughnessFactor with F0 0.04; MTL's Ks, Ns, Pr and Pm
+  /// (docs/SCENE_FORMAT.md, "Materials from mesh files").
+  bool has_specular = false;
+  float roughness = 0.5f, metallic = 0, specular = 0;
 
   /// A material of that name with nothing from a file: the default grey, opaque.
   static MeshMaterial named(std::string name) {

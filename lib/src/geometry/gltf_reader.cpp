@@ -332,6 +332,15 @@ MeshMaterial read_material(const tinygltf::Model& model, size_t i, const std::st
     mat.opacity = std::isfinite(f[3]) ? float(std::clamp(f[3], 0.0, 1.0)) : 1.0f;
   }
   mat.has_diffuse = true;
+  // The metallic-roughness model as glTF defines it: a dielectric's F0 is 0.04 (index 1.5;
+  // KHR_materials_specular and _ior are not read), the factors default to 1.
+  const auto unit = [](double v) {
+    return std::isfinite(v) ? float(std::clamp(v, 0.0, 1.0)) : 1.0f;
+  };
+  mat.has_specular = true;
+  mat.metallic = unit(m.pbrMetallicRoughness.metallicFactor);
+  mat.roughness = unit(m.pbrMetallicRoughness.roughnessFactor);
+  mat.specular = 0.04f;
   const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
   if (texture < 0 || size_t(texture) >= model.textures.size()) return mat;
   const int source = model.textures[size_t(texture)].source;

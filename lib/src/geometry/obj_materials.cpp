@@ -19,6 +19,7 @@ struct Library {
   std::map<std::string, MeshMaterial> materials;
   std::set<std::string> unused_keywords;  // what the renderer does not use
   std::vector<std::string> problems;
+  std::set<std::string> given_roughness;  // materials with a Pr, which wins over Ns
 };
 
 Library read_library(const std::string& path) {
@@ -57,6 +58,26 @@ Library read_library(const std::string& path) {
         lib.problems.push_back(where + ": Kd " + shortest_text(r) + " " + shortest_text(g) + " " +
                                shortest_text(b) + " clamped to [0, 1]");
       current->diffuse = clamped, current->has_diffuse = true;
+    } else if (key == "Ks" || key == "Ns" || key == "Pr" || key == "Pm") {
+      // The lobe, as Blender writes and reads it: Ks the Principled BSDF's "Specular" (F0 =
+      // 0.08 Ks: 0.5 is 0.04), Ns = (30 (1 - roughness))^2; the PBR extension's Pr (roughness)
+      // and Pm (metallic) say it directly and win.
+      float x = 0;
+      if (!(l >> x) || !std::isfinite(x)) {
+        lib.problems.push_back(where + ": " + key + " needs a number");
+        continue;
+      }
+      float g = x, b = x;
+      if (key == "Ks" && (l >> g >> b) && std::isfinite(g) && std::isfinite(b)) x = (x + g + b) / 3;
+      current->has_specular = true;
+      if (key == "Ks") current->specular = std::clamp(0.08f * x, 0.0f, 1.0f);
+      if (key == "Ns" && !lib.given_roughness.count(current->name))
+        current->roughness = std::clamp(1.0f - std::sqrt(std::max(0.0f, x)) / 30.0f, 0.0f, 1.0f);
+      if (key == "Pr") {
+        current->roughness = std::clamp(x, 0.0f, 1.0f);
+        lib.given_roughness.insert(current->name);
+      }
+      if (key == "Pm") current->metallic = std::clamp(x, 0.0f, 1.0f);
     } else if (key == "d") {
       float x = 1;
       if (l >> x && std::isfinite(x)) current->opacity = std::clamp(x, 0.0f, 1.0f);
@@ -106,7 +127,7 @@ std::vector<MeshMaterial> obj_materials(const std::string& obj_path,
     for (const std::string& p : lib.problems) warnings.push_back(p);
     if (!lib.unused_keywords.empty())
       warnings.push_back(
-          path + ": not rendered (Penumbra's materials are diffuse): " +
+          path + ": not rendered (Penumbra's materials are diffuse, glossy and mirror): " +
           join(std::vector<std::string>(lib.unused_keywords.begin(), lib.unused_keywords.end())));
   }
   std::vector<MeshMaterial> out;

@@ -106,6 +106,10 @@ void add_file_mesh(Scene& scene, SceneMesh mesh, bool use_file_materials) {
     // Kd is the albedo; a material without one keeps the mesh's own.
     material.albedo = file.has_diffuse ? file.diffuse : scene.materials[mesh.material].albedo;
     material.mirror = file.has_diffuse ? Vec3{0, 0, 0} : scene.materials[mesh.material].mirror;
+    const Material& own = scene.materials[mesh.material];
+    material.roughness = file.has_specular ? file.roughness : own.roughness;
+    material.metallic = file.has_specular ? file.metallic : own.metallic;
+    material.specular = file.has_specular ? file.specular : own.specular;
     if (!file.diffuse_map.empty() && !m.texcoords.empty()) {
       try {
         material.albedo_map = file.diffuse_map_data ? embedded_albedo_map(scene, file.diffuse_map,
