@@ -234,3 +234,30 @@ TEST_CASE("scene files give materials a lobe, and refuse one out of range", "[gl
     CHECK(what.find("roughness") != std::string::npos);
   }
 }
+
+TEST_CASE("brute force's lobe samples: the same mean, less noise on a sharp lobe", "[glossy]") {
+  // A smooth metal ground straight under a rect light: the highlight is a sharp reflection of
+  // the light, which the light's own samples find rarely and the lobe's often.
+  RectLight light{{-0.5f, 2.0f, -0.5f}, {1, 0, 0}, {0, 0, 1}, {4, 4, 4}};
+  Scene scene = test::ground_scene(light, {}, 90, 32, 32);
+  scene.materials[0].albedo = {1, 1, 1};
+  scene.materials[0].metallic = 1;
+  scene.materials[0].roughness = 0.15f;
+  auto brute = [&](int samples, bool mis) {
+    RenderParams p = test::brute_params(32, 32, samples);
+    p.settings.set("mis", mis ? "on" : "off");
+    return render(scene, p).image;
+  };
+  const Image reference = brute(1024, true), light_only = brute(1024, false);
+  auto mean = [](const Image& image) {
+    double sum = 0;
+    for (float v : image.at("R").values) sum += v;
+    return sum / double(image.pixel_count());
+  };
+  INFO("mean with lobe samples " << mean(reference) << ", light samples only " << mean(light_only));
+  CHECK(mean(reference) == Approx(mean(light_only)).epsilon(0.01));
+  const double with = compare_images(brute(16, true), reference).rmse;
+  const double without = compare_images(brute(16, false), reference).rmse;
+  INFO("16 samples: RMSE with lobe samples " << with << ", without " << without);
+  CHECK(with < 0.7 * without);
+}

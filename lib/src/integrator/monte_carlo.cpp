@@ -22,6 +22,7 @@ struct MonteCarloParams : LightSelectionParams {
   MonteCarloParams() { light_selection = false; }
   int samples = 100;     ///< light samples per point and light
   int sky_samples = 64;  ///< cosine-weighted sky directions per point, where there is a sky
+  bool mis = true;       ///< brute force, glossy points: lobe samples too, by MIS
 };
 
 const ParameterTable<MonteCarloParams>& monte_carlo_parameters() {
@@ -31,6 +32,10 @@ const ParameterTable<MonteCarloParams>& monte_carlo_parameters() {
                    RenderLimits::kMaxSamplesPerPixel, "light samples per point per light")
           .integer("sky_samples", &MonteCarloParams::sky_samples, 1,
                    RenderLimits::kMaxSamplesPerPixel, "sky: cosine-weighted directions per point")
+          .boolean(
+              "mis", &MonteCarloParams::mis,
+              "glossy surfaces, brute force only: as many samples of the specular lobe as of the "
+              "light, weighed by multiple importance sampling (off: the light's alone)")
           .needing_sky();
   return table;
 }
@@ -66,8 +71,12 @@ class MonteCarloEstimator final : public PointwiseEstimator {
     }
     std::optional<shading::GlossyLobe> lobe;
     if (p.glossy()) lobe.emplace(p.normal, p.to_viewer, p.roughness, p.specular_f0);
-    const SampledVisibility sum = sample_visibility(
-        model, p, light_seed, samples, rays_, counters.queries, &tests, lobe ? &*lobe : nullptr);
+    // Brute force on a glossy point: as many lobe samples as light samples, weighed against
+    // them by the power heuristic, where the light has an area to hit.
+    const int lobe_samples = lobe && !ratio_ && params_.mis && model.is_area() ? samples : 0;
+    const SampledVisibility sum =
+        sample_visibility(model, p, light_seed, samples, rays_, counters.queries, &tests,
+                          lobe ? &*lobe : nullptr, lobe_samples);
     if (ratio_) {
       // Analytic unoccluded irradiance times the weighted visible fraction: noise only where
       // the point is partly shadowed.
@@ -89,6 +98,11 @@ class MonteCarloEstimator final : public PointwiseEstimator {
       out.unoccluded = float(weight * sum.geometry * inv_n);
       out.visible = float(weight * sum.visible * inv_n);
       out.specular = emission * sum.specular * float(inv_n);
+      if (lobe_samples > 0)
+        out.specular += emission *
+                        sample_lobe(model, p, *lobe, mix64(light_seed ^ 0x6c0beull), lobe_samples,
+                                    samples, rays_, counters.queries, &tests) *
+                        float(1.0 / lobe_samples);
     }
     return out;
   }

@@ -34,7 +34,8 @@ inline SampledVisibility sample_visibility(const lights::LightModel& light, cons
                                            uint64_t seed, int samples,
                                            const backend::RayQueries& rays,
                                            backend::QueryCounters& counters, uint32_t* tests,
-                                           const shading::GlossyLobe* lobe = nullptr) {
+                                           const shading::GlossyLobe* lobe = nullptr,
+                                           int bsdf_samples = 0) {
   SampledVisibility sum;
   RayBatch batch(rays, counters);
   const bool area = light.is_area();
@@ -62,10 +63,58 @@ inline SampledVisibility sample_visibility(const lights::LightModel& light, cons
     if (lobe)
       for (int i = 0; i < count; ++i) {
         if (!(ls[i].geometry > 0)) continue;
-        const Vec3 f = lobe->brdf(normalize(ls[i].point - p.position)) * ls[i].geometry;
+        const Vec3 wi = normalize(ls[i].point - p.position);
+        const Vec3 f = lobe->brdf(wi) * ls[i].geometry;
         sum.lobe_all += luminance(f);
-        if (visible >> i & 1) sum.specular += f, sum.lobe_visible += luminance(f);
+        if (!(visible >> i & 1)) continue;
+        sum.lobe_visible += luminance(f);
+        // With BSDF samples beside (lobe_samples), the power heuristic's share; the light's
+        // density per solid angle is cos_x / g for a sample picked uniformly by area.
+        double w = 1;
+        if (bsdf_samples > 0 && area) {
+          const double light_pdf = samples * double(dot(p.normal, wi)) / ls[i].geometry;
+          const double lobe_pdf = bsdf_samples * lobe->pdf(wi);
+          w = light_pdf * light_pdf / (light_pdf * light_pdf + lobe_pdf * lobe_pdf);
+        }
+        sum.specular += f * float(w);
       }
+  }
+  return sum;
+}
+
+/// The lobe's half of brute force's multiple importance sampling: `samples` directions drawn
+/// from the lobe's visible normals (scrambled Sobol' from `seed`); those that meet the light
+/// and are visible add brdf * cos / pdf times the power heuristic's share against the
+/// `light_samples` light samples. Returns the sum over the samples of the reflected radiance
+/// over the emission (emission * result / samples is the estimate).
+inline Vec3 sample_lobe(const lights::LightModel& light, const ShadingPoint& p,
+                        const shading::GlossyLobe& lobe, uint64_t seed, int samples,
+                        int light_samples, const backend::RayQueries& rays,
+                        backend::QueryCounters& counters, uint32_t* tests) {
+  Vec3 sum;
+  RayBatch batch(rays, counters);
+  Vec3 weight[16];
+  for (int chunk = 0; chunk < samples; chunk += 16) {
+    const int count = std::min(16, samples - chunk);
+    LaneMask visible = 0;
+    for (int i = 0; i < count; ++i) {
+      weight[i] = {};
+      const Sample2 q = sobol2(uint32_t(chunk + i), seed);
+      const Vec3 wi = normalize(lobe.sample(q.u, q.v));
+      const float cos_x = dot(p.normal, wi);
+      Vec3 y;
+      double light_pdf = 0;
+      if (!(cos_x > 0) || !light.intersect(p.position, wi, y, light_pdf)) continue;
+      const double lobe_pdf = samples * lobe.pdf(wi);
+      if (!(lobe_pdf > 0)) continue;
+      light_pdf *= light_samples;
+      const double w = lobe_pdf * lobe_pdf / (lobe_pdf * lobe_pdf + light_pdf * light_pdf);
+      weight[i] = lobe.brdf(wi) * float(cos_x * w * samples / lobe_pdf);
+      batch.add_from_surface(p.shadow_origin, p.horizon_point, p.horizon_normal, y, &visible,
+                             LaneMask(1u << i), tests);
+    }
+    batch.flush();
+    for (LaneMask m = visible; m; m &= LaneMask(m - 1)) sum += weight[__builtin_ctz(m)];
   }
   return sum;
 }

@@ -98,6 +98,10 @@ class LightModel {
   /// light), or along the segment per unit length (lines, by Gauss-Legendre quadrature). The
   /// patch's specular radiance is emission() * lobe.weight() * lobe_share.
   virtual double lobe_share(const shading::GlossyLobe& lobe, Vec3 x, const ParamRect& p) const = 0;
+  /// Where the ray from x along the unit direction d meets the light's emitting side, and the
+  /// density per solid angle with which sample() picks that point; false where it misses
+  /// (a line always: it has no area to hit). Brute force's BSDF samples ask it.
+  virtual bool intersect(Vec3 x, Vec3 d, Vec3& point, double& solid_angle_pdf) const = 0;
   /// Converts a factor to RGB irradiance: pi * radiance (areas) or intensity (lines).
   Vec3 irradiance_scale() const { return scale_; }
   /// The emission that multiplies LightSample::geometry: radiance (areas), intensity (lines).

@@ -89,6 +89,7 @@ class LinearModel final : public LightModelOf<LinearModel> {
     }
     return sum * 0.5 * piece * length_;
   }
+  bool intersect(Vec3, Vec3, Vec3&, double&) const override { return false; }
   double apparent_size(Vec3 x, Vec3 n) const override {
     Vec3 a = normalize(light_.a - x), b = normalize(light_.b - x);
     if (dot(a, n) <= 0 && dot(b, n) <= 0) return 0;

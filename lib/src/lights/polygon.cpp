@@ -108,6 +108,19 @@ class PolygonModel final : public LightModelOf<PolygonModel> {
     for (int i = 0; i < count; ++i) rel[i] = sub(to_d(poly[size_t(i)]), to_d(x));
     return lobe.share(rel, count);
   }
+  bool intersect(Vec3 x, Vec3 d, Vec3& point, double& pdf) const override {
+    const double facing = double(dot(d, normal_));
+    if (!(facing < 0)) return false;
+    const double t = double(dot(centre_ - x, normal_)) / facing;
+    if (!(t > 0)) return false;
+    const Vec3 y = x + d * float(t);
+    const std::vector<Vec3>& v = light_.vertices;
+    for (size_t i = 0; i < v.size(); ++i)
+      if (dot(cross(v[(i + 1) % v.size()] - v[i], y - v[i]), normal_) < 0) return false;
+    point = y;
+    pdf = t * t / (area_ * -facing);
+    return true;
+  }
   double apparent_size(Vec3 x, Vec3 n) const override {
     return polygon_light_form_factor(light_, x, n);
   }

@@ -71,6 +71,22 @@ class RectModel final : public LightModelOf<RectModel> {
                        add(c, add(scale(eu, p.s0), scale(ev, p.t1)))};
     return lobe.share(rel, 4);
   }
+  bool intersect(Vec3 x, Vec3 d, Vec3& point, double& pdf) const override {
+    const D3 N = dcross(to_d(light_.edge_u), to_d(light_.edge_v)), dir = to_d(d);
+    const double facing = ddot(dir, N);  // < 0: towards the emitting side
+    if (!(facing < 0)) return false;
+    const D3 c = to_d(light_.corner), o = to_d(x);
+    const double t = ddot(sub(c, o), N) / facing;
+    if (!(t > 0)) return false;
+    const D3 rel = sub(add(o, scale(dir, t)), c);
+    const double n2 = ddot(N, N);
+    const double s = ddot(dcross(rel, to_d(light_.edge_v)), N) / n2;
+    const double v = ddot(dcross(to_d(light_.edge_u), rel), N) / n2;
+    if (s < 0 || s > 1 || v < 0 || v > 1) return false;
+    point = this->point(s, v);
+    pdf = t * t / (area_ * (-facing / std::sqrt(n2)));
+    return true;
+  }
   double apparent_size(Vec3 x, Vec3 n) const override { return rect_form_factor(light_, x, n); }
   double extent(const ParamRect& p, int axis) const override {
     return axis == 0 ? (p.s1 - p.s0) * length_u_ : (p.t1 - p.t0) * length_v_;

@@ -41,3 +41,19 @@ Vec3 GlossyLobe::brdf(Vec3 direction) const {
 }
 
 }  // namespace penumbra::shading
+
+namespace penumbra::shading {
+
+Vec3 GlossyLobe::sample(double u1, double u2) const {
+  const D3 l = ggx_.sample(wo_, u1, u2);
+  const D3 w = lights::add(lights::add(lights::scale(t_, l.x), lights::scale(b_, l.y)),
+                           lights::scale(n_, l.z));
+  return {float(w.x), float(w.y), float(w.z)};
+}
+
+double GlossyLobe::pdf(Vec3 direction) const {
+  const D3 w = lights::to_d(direction);
+  return ggx_.pdf(wo_, {lights::ddot(w, t_), lights::ddot(w, b_), lights::ddot(w, n_)});
+}
+
+}  // namespace penumbra::shading

@@ -23,6 +23,11 @@ class GlossyLobe {
 
   /// The BRDF (no cosine), Fresnel and compensation included, toward the unit direction wi.
   Vec3 brdf(Vec3 wi) const;
+  /// A direction drawn from the lobe's visible normals (u1, u2 in [0, 1)), and the density per
+  /// solid angle of drawing `wi` so: brute force's BSDF samples and their MIS weights. The
+  /// direction may point below the surface (brdf() is then 0).
+  Vec3 sample(double u1, double u2) const;
+  double pdf(Vec3 wi) const;
   /// The LTC's share of the lobe over a polygon of directions (vertices relative to the point).
   double share(const D3* rel, int count) const { return ltc_.polygon(rel, count); }
   /// The LTC's density at the unit direction w (for lines' quadrature).
