@@ -70,7 +70,7 @@ void AdaptiveEstimator::solve(const LightJob& job) const {
       e.unoccluded = luminance(scale) * float(r.total);
       e.visible = luminance(scale) * float(r.visible);
       e.noise = r.noise;
-      if (const auto& lobe = ws.lobes[size_t(i)]) {
+      if (const shading::GlossyLobe* lobe = ws.lobe(i)) {
         const double share =
             r.lobe_visible >= 0
                 ? r.lobe_visible
@@ -133,11 +133,12 @@ std::vector<ParameterSetting> AdaptiveEstimator::parameters() const {
 // are.
 void AdaptiveEstimator::open_tasks(Workspace& ws, const LightJob& job) {
   const int points = ws.grid.width * ws.grid.height;
-  ws.lobes.assign(size_t(points), std::nullopt);
+  ws.lobes.clear();
   for (int i = 0; i < points; ++i) {
     const ShadingPoint& p = ws.point(i);
-    if (p.valid && p.glossy() && job.offset[i] < job.offset[i + 1])
-      ws.lobes[size_t(i)].emplace(p.normal, p.to_viewer, p.roughness, p.specular_f0);
+    if (!p.valid || !p.glossy() || job.offset[i] == job.offset[i + 1]) continue;
+    if (ws.lobes.empty()) ws.lobes.resize(size_t(points));
+    ws.lobes[size_t(i)].emplace(p.normal, p.to_viewer, p.roughness, p.specular_f0);
   }
   for (int i = 0; i < points; ++i)
     for (uint32_t k = job.offset[i]; k < job.offset[i + 1]; ++k) {

@@ -183,8 +183,12 @@ class AdaptiveEstimator final : public LightEstimator {
     EstimatorCounters& counters;
     std::vector<LightResult>& results;
     std::vector<uint32_t> tests;
-    // Per point: its specular lobe, where it has one (open_tasks makes them).
+    // Per point: its specular lobe, where it has one (open_tasks makes them; empty when no
+    // point of the grid is glossy).
     std::vector<std::optional<shading::GlossyLobe>> lobes;
+    const shading::GlossyLobe* lobe(int point) const {
+      return lobes.empty() || !lobes[size_t(point)] ? nullptr : &*lobes[size_t(point)];
+    }
     SampleCache cache;
     std::vector<Patch> level, next;
     std::vector<uint32_t> patch_samples;  // per patch of the level: its sample indices

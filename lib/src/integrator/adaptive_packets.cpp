@@ -150,7 +150,7 @@ void AdaptiveEstimator::start_packet(Workspace& ws, const Packet& packet, size_t
     if (ps.total[k] > 0) ps.active |= LaneMask(1u << k);
     if (r.proven) ps.proven |= LaneMask(1u << k);
     if (ps.total[k] > ps.total[ps.pivot]) ps.pivot = k;
-    if (const auto& lobe = ws.lobes[size_t(packet.point[k])]) {
+    if (const shading::GlossyLobe* lobe = ws.lobe(packet.point[k])) {
       ps.glossy |= LaneMask(1u << k);
       ps.lobe_total[k] =
           ps.total[k] > 0

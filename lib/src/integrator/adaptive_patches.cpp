@@ -146,7 +146,7 @@ bool AdaptiveEstimator::classify_level(Workspace& ws, PacketSolve& ps,
 // A patch's share of lane k's lobe: the specular counterpart of its factor, kept the same way.
 double AdaptiveEstimator::lobe_share(const Workspace& ws, const PacketSolve& ps, int k,
                                      const Patch& patch) const {
-  return ps.light->lobe_share(*ws.lobes[size_t(ps.packet->point[k])],
+  return ps.light->lobe_share(*ws.lobe(ps.packet->point[k]),
                               ws.point(ps.packet->point[k]).position, patch.r);
 }
 
