@@ -37,12 +37,17 @@ void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double
                                          uint32_t(ws.grid.seed_stream() * 64 + l)) ^
                               0x9e3779b97f4a7c15ull);
   const uint64_t before = ws.counters.queries.visibility_tests;
+  const shading::GlossyLobe* lobe = ws.lobe(point);
   const SampledVisibility v =
       sample_visibility(*lights_[l], p, seed, params_.fallback_samples(lights_[l]->domain()), rays_,
-                        ws.counters.queries, &ws.tests[size_t(point)]);
+                        ws.counters.queries, &ws.tests[size_t(point)], lobe);
   ws.counters.named[kTestsFallback] += ws.counters.queries.visibility_tests - before;
   const double f = v.fraction();
   r.visible = r.total * f;
+  // A glossy point's lobe sees the light through the same samples, weighted by itself (the
+  // ratio estimator's Heitz 2018 form): where the visible part is off the lobe's peak, the
+  // diffuse fraction would overstate it several times.
+  if (lobe) r.lobe_visible = lights_[l]->lobe_share(*lobe, p.position, {}) * v.lobe_fraction();
   r.status = f >= 1 ? Status::lit : (f <= 0 ? Status::umbra : Status::mixed);
   ++ws.counters.named[kComplexPoints];
 }
