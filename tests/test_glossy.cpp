@@ -196,6 +196,14 @@ TEST_CASE("a glossy ground's penumbra: adaptive against brute force's sampled GG
   // lobe's mean). Adaptive's visibility adds at most a point to it.
   CHECK(*mr.penumbra_relative_rmse < 0.07);
   CHECK(*m.penumbra_relative_rmse < *mr.penumbra_relative_rmse + 0.01);
+  // Exact: each visible piece's own closed form, no samples: the fit's error alone.
+  RenderParams exact = test::brute_params(48, 48, 1);
+  exact.settings.type = "exact";
+  exact.settings.parameters.clear();
+  const ImageMetrics me = compare_images(render(scene, exact).image, reference.image, &fraction);
+  INFO("exact's penumbra relative RMSE " << me.penumbra_relative_rmse.value_or(-1));
+  REQUIRE(me.penumbra_relative_rmse);
+  CHECK(*me.penumbra_relative_rmse < *mr.penumbra_relative_rmse + 0.005);
   // The lobe is what lights the picture: without it the ground would be black.
   Scene matte = scene;
   matte.materials[0].metallic = 0;

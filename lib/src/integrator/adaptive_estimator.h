@@ -450,8 +450,8 @@ class AdaptiveEstimator final : public LightEstimator {
   std::vector<std::vector<Vec3>> hulls_;                    // each light's hull, for its shafts
   // The exact solve of complex points (complex_exact): the same tree, shafts on or off.
   std::shared_ptr<const backend::OccluderTree> exact_occluders_;
-  bool solve_exactly(Workspace& ws, const ShadingPoint& p, size_t l,
-                     const backend::TriangleList& candidates, LightResult& r) const;
+  bool solve_exactly(Workspace& ws, int point, size_t l, const backend::TriangleList& candidates,
+                     LightResult& r) const;
   bool collect_exact(Workspace& ws, const std::vector<const ShadingPoint*>& points, size_t l,
                      backend::TriangleList& out) const;
 };

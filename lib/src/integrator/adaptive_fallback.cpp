@@ -28,7 +28,7 @@ void AdaptiveEstimator::solve_complex(Workspace& ws, int point, size_t l, double
     ++ws.counters.named[kComplexPoints];
     return;
   }
-  if (candidates && solve_exactly(ws, p, l, *candidates, r)) {
+  if (candidates && solve_exactly(ws, point, l, *candidates, r)) {
     ++ws.counters.named[kComplexPoints];
     return;
   }
@@ -93,13 +93,14 @@ bool AdaptiveEstimator::collect_exact(Workspace& ws, const std::vector<const Sha
 
 // The complex point's light in closed form from `candidates` (exact_visibility.h). False where
 // their shadows cut the light too finely: the point is then sampled.
-bool AdaptiveEstimator::solve_exactly(Workspace& ws, const ShadingPoint& p, size_t l,
+bool AdaptiveEstimator::solve_exactly(Workspace& ws, int point, size_t l,
                                       const backend::TriangleList& candidates,
                                       LightResult& r) const {
-  const ExactVisibility v = exact_visibility(*lights_[l], hulls_[l], p, candidates);
+  const ShadingPoint& p = ws.point(point);
+  const ExactVisibility v = exact_visibility(*lights_[l], hulls_[l], p, candidates, ws.lobe(point));
   if (!v.solved) return false;
   r.visible = std::min(r.total, v.factor);
-  r.lobe_visible = -1;
+  r.lobe_visible = v.lobe;
   const double f = r.visible / r.total;
   r.status = f >= 1 - 1e-9 ? Status::lit : (f <= 0 ? Status::umbra : Status::mixed);
   ++ws.counters.named[kComplexExact];

@@ -146,8 +146,8 @@ bool AdaptiveEstimator::classify_level(Workspace& ws, PacketSolve& ps,
 // A patch's share of lane k's lobe: the specular counterpart of its factor, kept the same way.
 double AdaptiveEstimator::lobe_share(const Workspace& ws, const PacketSolve& ps, int k,
                                      const Patch& patch) const {
-  return ps.light->lobe_share(*ws.lobe(ps.packet->point[k]),
-                              ws.point(ps.packet->point[k]).position, patch.r);
+  return ps.light->lobe_share(*ws.lobe(ps.packet->point[k]), ws.point(ps.packet->point[k]).position,
+                              patch.r);
 }
 
 // Leaf dither (AdaptiveParams::leaf_dither): a mixed leaf's corners give its visible share

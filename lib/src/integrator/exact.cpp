@@ -7,6 +7,7 @@
 // occluders (boxes, grilles, architecture) and is a reference for them; dense meshes fall back.
 
 #include <cmath>
+#include <optional>
 
 #include "../shading/glossy_lobe.h"
 #include "exact_visibility.h"
@@ -74,8 +75,10 @@ class ExactEstimator final : public PointwiseEstimator {
  private:
   // The light's visible factor at p: exact where the shaft's triangles are few enough, else
   // the ratio estimator's.
+  // The visible factor; with `lobe`, `lobe_visible` gets the visible share of it.
   double visible_factor(const ShadingPoint& p, uint64_t seed, const LightTask& task, double whole,
-                        EstimatorCounters& counters, uint32_t& tests) const {
+                        EstimatorCounters& counters, uint32_t& tests,
+                        const shading::GlossyLobe* lobe, double& lobe_visible) const {
     const lights::LightModel& model = *models_[task.light];
     thread_local backend::TriangleList candidates;
     thread_local std::vector<const ShadingPoint*> point(1);
@@ -83,8 +86,9 @@ class ExactEstimator final : public PointwiseEstimator {
     const size_t cap = size_t(params_.max_candidates);
     if (cap > 0 && collect_shaft_triangles(*occluders_, point, hulls_[task.light], cap, 64 * cap,
                                            candidates, &counters.named[kOccluderNodes])) {
-      const ExactVisibility v = exact_visibility(model, hulls_[task.light], p, candidates);
+      const ExactVisibility v = exact_visibility(model, hulls_[task.light], p, candidates, lobe);
       if (v.solved) {
+        lobe_visible = v.lobe;
         ++counters.named[kSolvedTasks];
         counters.named[kCandidates] += candidates.size();
         counters.named[kShadowTriangles] += uint64_t(v.shadows);
@@ -95,9 +99,10 @@ class ExactEstimator final : public PointwiseEstimator {
     ++counters.named[kSampledTasks];
     const int samples =
         task.coarse ? std::max(1, params_.fallback_samples / 8) : params_.fallback_samples;
-    return whole * sample_visibility(model, p, mix64(seed ^ (0x51ed27u + task.light)), samples,
-                                     rays_, counters.queries, &tests)
-                       .fraction();
+    const SampledVisibility v = sample_visibility(model, p, mix64(seed ^ (0x51ed27u + task.light)),
+                                                  samples, rays_, counters.queries, &tests, lobe);
+    if (lobe) lobe_visible = model.lobe_share(*lobe, p.position, {}) * v.lobe_fraction();
+    return whole * v.fraction();
   }
 
   LightEstimate estimate(const ShadingPoint& p, uint64_t seed, const LightTask& task,
@@ -106,7 +111,12 @@ class ExactEstimator final : public PointwiseEstimator {
     const lights::LightModel& model = *models_[task.light];
     const double whole = task.has_factor ? task.factor : model.factor(p.position, p.normal, {});
     if (!(whole > 0)) return out;
-    const double visible = visible_factor(p, seed, task, whole, counters, tests);
+    std::optional<shading::GlossyLobe> lobe;
+    if (p.glossy() && !task.representative)
+      lobe.emplace(p.normal, p.to_viewer, p.roughness, p.specular_f0);
+    double lobe_visible = -1;
+    const double visible = visible_factor(p, seed, task, whole, counters, tests,
+                                          lobe ? &*lobe : nullptr, lobe_visible);
     if (task.representative) {
       out.seen = std::min(1.0, visible / whole);
       return out;
@@ -115,12 +125,11 @@ class ExactEstimator final : public PointwiseEstimator {
     out.irradiance = scale * float(visible);
     out.unoccluded = float(luminance(scale) * whole);
     out.visible = float(luminance(scale) * visible);
-    // The lobe: its closed form over the whole light times the visible share of the factor
-    // (the visible pieces' own lobe integrals are work left: docs/ALGORITHM.md, "Glossy").
-    if (p.glossy()) {
-      const shading::GlossyLobe lobe(p.normal, p.to_viewer, p.roughness, p.specular_f0);
-      out.specular = model.emission() * lobe.weight() *
-                     float(model.lobe_share(lobe, p.position, {}) * std::min(1.0, visible / whole));
+    // The lobe: each visible piece's closed form (the fallback: the lobe-weighted fraction).
+    if (lobe) {
+      if (lobe_visible < 0)
+        lobe_visible = model.lobe_share(*lobe, p.position, {}) * std::min(1.0, visible / whole);
+      out.specular = model.emission() * lobe->weight() * float(lobe_visible);
     }
     return out;
   }

@@ -154,10 +154,12 @@ bool merge_convex(const Polygon2& a, const Polygon2& b, Polygon2& out) {
 
 // The form factor of the pieces (in the light's plane: corner c, axes e1 and e2) from x with
 // normal n; false where a piece has more vertices than the contour integral takes.
-bool pieces_factor(const PieceList& pieces, D3 c, D3 e1, D3 e2, D3 x, D3 n, double& factor) {
+bool pieces_factor(const PieceList& pieces, D3 c, D3 e1, D3 e2, D3 x, D3 n, double& factor,
+                   const shading::GlossyLobe* lobe, double& lobe_share) {
   // All wound alike and above the point's plane: their contour sums add up.
   D3 rel[lights::kMaxFormFactorVertices];
   double sum = 0;
+  lobe_share = lobe ? 0 : -1;
   for (size_t k = 0; k < pieces.size(); ++k) {
     const Polygon2& piece = pieces[k];
     if (piece.size() > size_t(lights::kMaxFormFactorVertices)) return false;
@@ -166,13 +168,15 @@ bool pieces_factor(const PieceList& pieces, D3 c, D3 e1, D3 e2, D3 x, D3 n, doub
           lights::add(c, lights::add(lights::scale(e1, piece[i].u), lights::scale(e2, piece[i].v))),
           x);
     sum += lights::contour_sum_above(rel, int(piece.size()), n);
+    if (lobe) lobe_share += lobe->share(rel, int(piece.size()));
   }
   factor = std::fabs(sum) / (2 * kPi);
   return true;
 }
 
 ExactVisibility polygon_visibility(const lights::LightModel& light, const std::vector<Vec3>& hull,
-                                   const ShadingPoint& p, const backend::TriangleList& triangles) {
+                                   const ShadingPoint& p, const backend::TriangleList& triangles,
+                                   const shading::GlossyLobe* lobe) {
   ExactVisibility r;
   r.solved = true;
   const D3 nl = unit(lights::to_d(light.normal())), c = lights::to_d(hull[0]);
@@ -256,7 +260,7 @@ ExactVisibility polygon_visibility(const lights::LightModel& light, const std::v
   }
   if (has_pending && !pieces.empty()) cast(pending);
   if (pieces.size() > size_t(kMaxExactPieces)) return {0, false, int(pieces.size()), r.shadows};
-  if (!pieces_factor(pieces, c, e1, e2, x, n, r.factor))
+  if (!pieces_factor(pieces, c, e1, e2, x, n, r.factor, lobe, r.lobe))
     return {0, false, int(pieces.size()), r.shadows};
   r.pieces = int(pieces.size());
   return r;
@@ -318,7 +322,8 @@ bool hidden_interval(D3 o, D3 A, D3 B, D3 m, const backend::Triangle& t, Interva
 }
 
 ExactVisibility linear_visibility(const lights::LightModel& light, const std::vector<Vec3>& ends,
-                                  const ShadingPoint& p, const backend::TriangleList& triangles) {
+                                  const ShadingPoint& p, const backend::TriangleList& triangles,
+                                  const shading::GlossyLobe* lobe) {
   ExactVisibility r;
   r.solved = true;
   const D3 a = lights::to_d(ends[0]), b = lights::to_d(ends[1]);
@@ -340,9 +345,11 @@ ExactVisibility linear_visibility(const lights::LightModel& light, const std::ve
   std::sort(hidden.begin(), hidden.end());
   double s = 0;
   const Vec3 x = p.position, n = p.normal;
+  if (lobe) r.lobe = 0;
   auto visible = [&](double s0, double s1) {
     if (s1 <= s0) return;
     r.factor += light.factor(x, n, {s0, s1, 0, 1});
+    if (lobe) r.lobe += light.lobe_share(*lobe, x, {s0, s1, 0, 1});
     ++r.pieces;
   };
   for (const Interval& h : hidden) {
@@ -356,9 +363,10 @@ ExactVisibility linear_visibility(const lights::LightModel& light, const std::ve
 }  // namespace
 
 ExactVisibility exact_visibility(const lights::LightModel& light, const std::vector<Vec3>& hull,
-                                 const ShadingPoint& p, const backend::TriangleList& triangles) {
-  return light.domain().axes == 2 ? polygon_visibility(light, hull, p, triangles)
-                                  : linear_visibility(light, hull, p, triangles);
+                                 const ShadingPoint& p, const backend::TriangleList& triangles,
+                                 const shading::GlossyLobe* lobe) {
+  return light.domain().axes == 2 ? polygon_visibility(light, hull, p, triangles, lobe)
+                                  : linear_visibility(light, hull, p, triangles, lobe);
 }
 
 }  // namespace penumbra::integrator

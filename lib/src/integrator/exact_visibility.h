@@ -28,6 +28,7 @@
 
 #include "../backend/triangle_list.h"
 #include "../lights/light_model.h"
+#include "../shading/glossy_lobe.h"
 #include "direct_light_estimator.h"
 
 namespace penumbra::integrator {
@@ -38,6 +39,9 @@ struct ExactVisibility {
   bool solved = false;  ///< false: the pieces grew past kMaxExactPieces; sample instead
   int pieces = 0;       ///< the visible pieces (polygons or intervals) at the end
   int shadows = 0;      ///< triangles that cast a shadow on the light
+  /// With a glossy lobe: the visible part's share of it, each piece by its own closed form
+  /// (LightModel::lobe_share); -1 without one.
+  double lobe = -1;
 };
 
 /// Past this many visible pieces a light's region is given up (a dense mesh's fine shadow).
@@ -45,8 +49,10 @@ constexpr int kMaxExactPieces = 512;
 
 /// The visible factor of `light` at `p` with `triangles` the only possible occluders; `hull`
 /// is light.hull(), which callers that solve many points keep.
+/// `lobe`, when given, is the point's glossy lobe, whose visible share is found too.
 ExactVisibility exact_visibility(const lights::LightModel& light, const std::vector<Vec3>& hull,
-                                 const ShadingPoint& p, const backend::TriangleList& triangles);
+                                 const ShadingPoint& p, const backend::TriangleList& triangles,
+                                 const shading::GlossyLobe* lobe = nullptr);
 inline ExactVisibility exact_visibility(const lights::LightModel& light, const ShadingPoint& p,
                                         const backend::TriangleList& triangles) {
   return exact_visibility(light, light.hull(), p, triangles);
