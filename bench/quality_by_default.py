@@ -31,7 +31,8 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEFAULT_SCENES = ["dragon-rect", "bunny-teapot-linear", "armadillo-mixed-mirror", "grille-rect",
                   "pebbles-small-light", "teapot-two-rects", "dragon-small-two-lights",
-                  "cube-large-light", "bunny-ground", "teapot-tube", "bunny-teapot-three-lights"]
+                  "cube-large-light", "bunny-ground", "teapot-tube", "bunny-teapot-three-lights",
+                  "glossy-teapot-rect", "glossy-teapot-tube"]
 
 
 def scene_path(name):
@@ -187,7 +188,10 @@ def write_summary(o, rows):
         "Each scene at its defaults against brute force at 100 and 16 light samples, rendered "
         "in turn through the `penumbra` command; the error is HDR-FLIP over the penumbra "
         "(`penumbra compare --metric flip-penumbra`), the time the median render time of the "
-        "rounds. The bars of issue #31: FLIP at most brute-100's, in at most half its time.",
+        "rounds. The bars of issue #31: FLIP at most brute-100's, in at most half its time. "
+        "On the glossy scenes (`glossy-*`, issue #35) brute force samples the true GGX lobe "
+        "with MIS where the light has an area, and the defaults integrate the fitted lobe "
+        "(docs/ALGORITHM.md, \"Glossy reflection\": the fit's own error is most of theirs).",
         "",
         "| scene | defaults' tests/px | HDR-FLIP over the penumbra, x brute-100's | x brute-16's "
         "| render time, x brute-100's |",
