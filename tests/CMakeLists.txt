@@ -31,6 +31,7 @@ add_executable(penumbra_tests
   test_estimator_conformance.cpp
   test_exact.cpp
   test_glossy.cpp
+  test_emissive.cpp
   estimators/plain_ratio.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra penumbra_color Catch2::Catch2WithMain
                       hwy::hwy)  # the shaft kernel's test runs every compiled target

@@ -86,7 +86,7 @@ void bind_scene(py::module_& m) {
                        "an optional perfect mirror (RGB reflectances in [0, 1], albedo + mirror "
                        "at most 1).")
       .def(py::init([](std::string name, Vec3 albedo, Vec3 mirror, float roughness, float metallic,
-                       float specular) {
+                       float specular, Vec3 emission) {
              Material mat;
              mat.name = std::move(name);
              mat.albedo = albedo;
@@ -94,17 +94,20 @@ void bind_scene(py::module_& m) {
              mat.roughness = roughness;
              mat.metallic = metallic;
              mat.specular = specular;
+             mat.emission = emission;
              return mat;
            }),
            py::kw_only(), py::arg("name") = "material", py::arg("albedo") = Vec3(0.8f, 0.8f, 0.8f),
            py::arg("mirror") = Vec3(0, 0, 0), py::arg("roughness") = 0.5f,
-           py::arg("metallic") = 0.0f, py::arg("specular") = 0.0f)
+           py::arg("metallic") = 0.0f, py::arg("specular") = 0.0f,
+           py::arg("emission") = Vec3(0, 0, 0))
       .def_readwrite("name", &Material::name)
       .def_readwrite("albedo", &Material::albedo)
       .def_readwrite("mirror", &Material::mirror)
       .def_readwrite("roughness", &Material::roughness)
       .def_readwrite("metallic", &Material::metallic)
       .def_readwrite("specular", &Material::specular)
+      .def_readwrite("emission", &Material::emission)
       .def_property_readonly("has_albedo_map",
                              [](const Material& mat) { return bool(mat.albedo_map); })
       .def("__repr__",
@@ -206,6 +209,9 @@ materials, lights, a camera, a sky. Edit it in place; render() checks it.)");
       .def(
           "add_light", [](PythonScene& s, const Light& light) { s.add_light(light); },
           py::arg("light"), "Adds a RectLight, LinearLight or PolygonLight.")
+      .def("add_emissive_lights", &Scene::add_emissive_lights,
+           "Adds a triangle light for each triangle of each mesh whose material emits; returns "
+           "how many (call it once the meshes are in).")
       .def("check", &Scene::check,
            "Raises InputError for what render() would refuse: a material index out of range, a "
            "bad light, arrays whose lengths disagree.");

@@ -32,6 +32,8 @@ struct MeshMaterial {
   /// (docs/SCENE_FORMAT.md, "Materials from mesh files").
   bool has_specular = false;
   float roughness = 0.5f, metallic = 0, specular = 0;
+  /// Emitted radiance: MTL's Ke, glTF's emissiveFactor (zero: none).
+  Vec3 emission{0, 0, 0};
 
   /// A material of that name with nothing from a file: the default grey, opaque.
   static MeshMaterial named(std::string name) {

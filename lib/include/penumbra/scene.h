@@ -45,6 +45,11 @@ struct Material {
   float roughness = 0.5f;
   float metallic = 0;
   float specular = 0;
+  /// Radiance the surface emits from the side its triangles wind counter-clockwise around
+  /// (W/(m^2 sr), RGB, >= 0; zero: none). Each of its meshes' triangles becomes a triangle light
+  /// (Scene::add_emissive_lights), and camera and mirror rays see it.
+  Vec3 emission{0, 0, 0};
+  bool emits() const { return max_component(emission) > 0; }
 };
 
 /// A mesh in world space with its material (an index into Scene::materials).
@@ -99,6 +104,10 @@ struct Scene {
   SceneMesh& add_mesh(TriangleMesh mesh, uint32_t material = 0, const std::string& name = "mesh");
   /// Adds a light. Throws InputError for a degenerate or non-emitting light.
   void add_light(const Light& light);
+  /// Adds a triangle light for each triangle of each mesh whose material emits (zero-area
+  /// triangles aside), with the material's emission as its radiance; returns how many. The
+  /// loaders call it once their meshes are in; a scene built in code calls it after its meshes.
+  size_t add_emissive_lights();
   /// Checks a scene edited in place (its fields set directly, as the Python module does) as
   /// add_material, add_mesh and add_light check what they add, and that every mesh has one
   /// normal per vertex. Throws InputError naming the mesh, material or light.

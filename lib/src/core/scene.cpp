@@ -22,6 +22,12 @@ bool in_unit(Vec3 c) {
   return is_finite(c) && c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x <= 1 && c.y <= 1 && c.z <= 1;
 }
 
+void check_emission(const Material& material) {
+  const Vec3 e = material.emission;
+  if (!is_finite(e) || e.x < 0 || e.y < 0 || e.z < 0 || max_component(e) > 1e30f)
+    throw InputError("material '" + material.name + "': emission must be finite and in [0, 1e30]");
+}
+
 void check_material(const Material& material) {
   if (!in_unit(material.albedo) || !in_unit(material.mirror) ||
       max_component(material.albedo + material.mirror) > 1)
@@ -32,6 +38,7 @@ void check_material(const Material& material) {
                              {"specular", material.specular}})
     if (!(value >= 0 && value <= 1))
       throw InputError("material '" + material.name + "': " + name + " must be in [0, 1]");
+  check_emission(material);
 }
 
 void check_light(const Light& light) {
@@ -94,6 +101,22 @@ SceneMesh& Scene::add_mesh(TriangleMesh mesh, uint32_t material, const std::stri
 void Scene::add_light(const Light& light) {
   check_light(light);
   lights.push_back(light);
+}
+
+size_t Scene::add_emissive_lights() {
+  size_t added = 0;
+  for (const SceneMesh& m : meshes) {
+    if (m.material >= materials.size() || !materials[m.material].emits()) continue;
+    const Vec3 radiance = materials[m.material].emission;
+    for (const auto& t : m.mesh.triangles) {
+      PolygonLight light{{m.mesh.positions[t[0]], m.mesh.positions[t[1]], m.mesh.positions[t[2]]},
+                         radiance};
+      if (!light_defect(light).empty()) continue;  // a sliver: it would give nothing
+      lights.push_back(std::move(light));
+      ++added;
+    }
+  }
+  return added;
 }
 
 void Scene::check() const {

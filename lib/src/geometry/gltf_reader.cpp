@@ -341,6 +341,11 @@ MeshMaterial read_material(const tinygltf::Model& model, size_t i, const std::st
   mat.metallic = unit(m.pbrMetallicRoughness.metallicFactor);
   mat.roughness = unit(m.pbrMetallicRoughness.roughnessFactor);
   mat.specular = 0.04f;
+  if (m.emissiveFactor.size() == 3) {
+    const Vec3 e{float(m.emissiveFactor[0]), float(m.emissiveFactor[1]),
+                 float(m.emissiveFactor[2])};
+    if (is_finite(e)) mat.emission = max(e, Vec3{0, 0, 0});
+  }
   const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
   if (texture < 0 || size_t(texture) >= model.textures.size()) return mat;
   const int source = model.textures[size_t(texture)].source;

@@ -94,10 +94,17 @@ Library read_library(const std::string& path) {
         current->diffuse_map = (std::filesystem::path(path).parent_path() / last).string();
     } else if (key == "Ka" || key == "illum") {
       // Ambient colour and the illumination model: no physically based renderer uses them.
-    } else if (key == "Ke" || key == "Ni") {
-      // Emission and an index of refraction matter only when not zero / not opaque.
+    } else if (key == "Ke") {
+      // Emission: the material's triangles become lights.
+      float r = 0, g = 0, b = 0;
+      if (!(l >> r)) continue;
+      if (!(l >> g >> b)) g = b = r;
+      const Vec3 ke{r, g, b};
+      if (is_finite(ke)) current->emission = max(ke, Vec3{0, 0, 0});
+    } else if (key == "Ni") {
+      // An index of refraction matters only when not opaque.
       float x = 0;
-      if (l >> x && (key == "Ke" ? x != 0 : current->opacity < 1)) lib.unused_keywords.insert(key);
+      if (l >> x && current->opacity < 1) lib.unused_keywords.insert(key);
     } else {
       lib.unused_keywords.insert(key);
     }

@@ -127,7 +127,7 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
       // The filter (below) swaps the diffuse part for each sample's own: `direct` is that part;
       // the specular reflection is the shaded point's for all its pixel's samples.
       const Vec3 diffuse = albedo * light[i].irradiance * float(1.0 / kPi);
-      out.radiance[i] += throughput[i] * (diffuse + light[i].specular);
+      out.radiance[i] += throughput[i] * (diffuse + light[i].specular + material[i].emission);
       out.tests[i] += light[i].visibility_tests;
       if (bounce == 0) {
         out.direct[i] = diffuse;
@@ -396,7 +396,9 @@ bool TileRenderer::take_hit(const backend::Ray& ray, const std::optional<backend
   const Material& m = scene_.materials[hit->material];
   Vec3 base = m.albedo * hit->color;
   if (m.albedo_map) base = base * m.albedo_map->lookup(hit->texcoord);
-  material = {hit->material, m.diffuse(base)};
+  // An emitter is seen from the side it emits to: the one its triangles wind round.
+  const bool front = dot(hit->geometric_normal, ray.direction) < 0;
+  material = {hit->material, m.diffuse(base), front ? m.emission : Vec3{}};
   sp.specular_f0 = m.glossy() ? m.f0(base) : Vec3{};
   sp.roughness = m.roughness;
   sp.to_viewer = -ray.direction;

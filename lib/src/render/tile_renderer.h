@@ -59,6 +59,7 @@ struct TileCounters {
 struct SurfaceMaterial {
   uint32_t index = 0;
   Vec3 albedo;
+  Vec3 emission;  ///< what the surface emits towards the ray (zero from its back)
 };
 
 class TileRenderer {

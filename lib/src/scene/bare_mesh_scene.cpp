@@ -100,6 +100,7 @@ Scene make_bare_mesh_scene(TriangleMesh mesh, const std::string& name,
     if (options.metallic) material.metallic = *options.metallic;
     if (options.specular) material.specular = *options.specular;
   }
+  scene.add_emissive_lights();  // a lamp modelled in the file (MTL Ke, glTF emissiveFactor)
 
   // Camera: a three-quarter view from the front-left and above (CameraFraming's defaults),
   // unless the caller says otherwise; 16:9, so that --width 1920 alone is 1920x1080.

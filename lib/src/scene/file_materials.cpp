@@ -110,6 +110,7 @@ void add_file_mesh(Scene& scene, SceneMesh mesh, bool use_file_materials) {
     material.roughness = file.has_specular ? file.roughness : own.roughness;
     material.metallic = file.has_specular ? file.metallic : own.metallic;
     material.specular = file.has_specular ? file.specular : own.specular;
+    material.emission = file.emission;
     if (!file.diffuse_map.empty() && !m.texcoords.empty()) {
       try {
         material.albedo_map = file.diffuse_map_data ? embedded_albedo_map(scene, file.diffuse_map,

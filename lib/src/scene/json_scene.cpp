@@ -333,7 +333,8 @@ std::map<std::string, uint32_t> read_materials(const Node& mats, const std::stri
   if (!mats.raw().is_object()) mats.fail("expected an object of named materials");
   for (auto it = mats.raw().begin(); it != mats.raw().end(); ++it) {
     Node m(it.value(), mats.file(), mats.pointer() + "/" + it.key());
-    m.expect_object({"albedo", "mirror", "albedo_map", "roughness", "metallic", "specular"});
+    m.expect_object(
+        {"albedo", "mirror", "albedo_map", "roughness", "metallic", "specular", "emission"});
     Material mat;
     mat.name = it.key();
     if (m.has("albedo")) mat.albedo = m["albedo"].reflectance();
@@ -341,6 +342,7 @@ std::map<std::string, uint32_t> read_materials(const Node& mats, const std::stri
     if (m.has("roughness")) mat.roughness = float(m["roughness"].number_in(0, 1));
     if (m.has("metallic")) mat.metallic = float(m["metallic"].number_in(0, 1));
     if (m.has("specular")) mat.specular = float(m["specular"].number_in(0, 1));
+    if (m.has("emission")) mat.emission = m["emission"].nonnegative_rgb();
     if (m.has("albedo_map")) {
       std::filesystem::path file = m["albedo_map"].string();
       if (file.is_relative()) file = std::filesystem::path(base_dir) / file;
@@ -448,17 +450,22 @@ Scene parse_json_scene(const std::string& text, const std::string& name,
   for (size_t i = 0; i < meshes.size(); ++i)
     read_mesh_node(meshes.at(i), base_dir, options, material_ids, scene, times);
 
-  // A sky alone lights a scene too.
-  if (root.has("lights") || !scene.has_sky()) {
+  // Emissive meshes' triangles are lights (after the file's own: their order is the scene's).
+  // A sky or an emissive mesh alone lights a scene too.
+  bool emissive = false;
+  for (const SceneMesh& m : scene.meshes)
+    emissive |= scene.materials[m.material].emits() && !m.mesh.triangles.empty();
+  if (root.has("lights") || !(scene.has_sky() || emissive)) {
     Node lights = root["lights"];
     lights.expect_array();
-    if (lights.size() == 0 && !scene.has_sky())
-      lights.fail("a scene needs at least one light, or a sky");
+    if (lights.size() == 0 && !(scene.has_sky() || emissive))
+      lights.fail("a scene needs at least one light, an emissive material or a sky");
     for (size_t i = 0; i < lights.size(); ++i) {
       if (i % 1024 == 1023 && cancel_requested()) throw CancelledError();
       scene.lights.push_back(read_light(lights.at(i)));
     }
   }
+  scene.add_emissive_lights();
 
   if (camera.framed) frame_camera(camera, scene, name, scene.camera);
   scene.turntable.center = camera.turntable_center.value_or(scene.camera.look_at);
