@@ -143,6 +143,7 @@ void describe_scene_file(const std::string& path, bool as_json, nlohmann::json& 
   j["bounds"] = {{"min", vec(b.lo)}, {"max", vec(b.hi)}};
   j["meshes"] = nlohmann::json::array();
   j["lights"] = nlohmann::json::array();
+  j["materials"] = nlohmann::json::array();
   if (!as_json)
     std::printf(
         "%s: scene, %zu meshes, %zu triangles, %zu lights\n  camera at [%g %g %g] "
@@ -150,6 +151,25 @@ void describe_scene_file(const std::string& path, bool as_json, nlohmann::json& 
         path.c_str(), scene.meshes.size(), scene.triangle_count(), scene.lights.size(),
         c.position.x, c.position.y, c.position.z, c.look_at.x, c.look_at.y, c.look_at.z,
         c.vertical_fov_degrees, c.width, c.height);
+  for (const Material& m : scene.materials) {
+    nlohmann::json mj = {{"name", m.name},
+                         {"albedo", vec(m.albedo)},
+                         {"mirror", vec(m.mirror)},
+                         {"roughness", m.roughness},
+                         {"metallic", m.metallic},
+                         {"specular", m.specular},
+                         {"emission", vec(m.emission)}};
+    j["materials"].push_back(mj);
+    if (as_json) continue;
+    std::printf("  material %s: albedo [%g %g %g]", m.name.c_str(), m.albedo.x, m.albedo.y,
+                m.albedo.z);
+    if (m.glossy())
+      std::printf(", specular %g, metallic %g, roughness %g", m.specular, m.metallic, m.roughness);
+    if (max_component(m.mirror) > 0)
+      std::printf(", mirror [%g %g %g]", m.mirror.x, m.mirror.y, m.mirror.z);
+    if (m.emits()) std::printf(", emission [%g %g %g]", m.emission.x, m.emission.y, m.emission.z);
+    std::printf("\n");
+  }
   for (const SceneMesh& m : scene.meshes) {
     const MeshAnalysis a = analyze_mesh(to_polygon_mesh(m.mesh));
     nlohmann::json mj = {{"name", m.name}, {"material", scene.materials[m.material].name}};

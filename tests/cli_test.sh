@@ -273,6 +273,9 @@ for key in '"format": "ply"' '"vertices": 1839' '"faces": 3674' '"bounds"' '"bou
   grep -q "$key" "$work/info.json" && pass || fail "info --json lacks $key"
 done
 "$bin" info "$data/scenes/default.json" | grep -q "9996 triangles, 1 lights" && pass || fail "info of a scene"
+"$bin" info "$data/scenes/bench/glossy-teapot-rect.json" | grep -q "material floor: albedo \[0.35 0.35 0.38\], specular 0.04, metallic 0, roughness 0.3" \
+  && "$bin" info --json "$data/scenes/bench/glossy-teapot-rect.json" | grep -q "\"metallic\": 1.0" \
+  && pass || fail "info lists the materials and their lobes"
 "$bin" info "$work/truncated.ply" >/dev/null 2>"$work/stderr" && fail "info of a truncated file exits 0" \
   || { grep -q "truncated.ply" "$work/stderr" && pass || fail "info error does not name the file"; }
 
