@@ -108,3 +108,39 @@ TEST_CASE("scene files and material libraries make emitters", "[emissive][scene]
   for (const Light& l : obj.lights) triangles += std::holds_alternative<PolygonLight>(l);
   CHECK(triangles == 2);
 }
+
+TEST_CASE("a visible rect light is seen by the camera at its radiance, from the front only",
+          "[emissive]") {
+  RectLight rect{{-0.5f, 2.0f, -0.5f}, {1, 0, 0}, {0, 0, 1}, {3, 2, 1}};
+  Scene s = test::ground_scene(rect, {}, 90, 8, 8);
+  s.camera.position = {0, 1, 0};  // below it, looking up at its emitting side
+  s.camera.look_at = {0, 2, 0};
+  s.camera.up = {0, 0, 1};
+  s.camera.vertical_fov_degrees = 20;
+  const RenderParams p = test::brute_params(8, 8, 4);
+  CHECK(render(s, p).image.at("R").values[27] == 0);  // invisible by default
+  std::get<RectLight>(s.lights[0]).visible = true;
+  const Image seen = render(s, p).image;
+  CHECK(seen.at("R").values[27] == Approx(3));
+  CHECK(seen.at("B").values[27] == Approx(1));
+  CHECK(seen.at("A").values[27] == 1);
+  s.camera.position = {0, 3, 0};  // above: its back, and the lit ground through it
+  const float through = render(s, p).image.at("R").values[27];
+  std::get<RectLight>(s.lights[0]).visible = false;
+  CHECK(through == render(s, p).image.at("R").values[27]);
+  CHECK(through > 0);
+  // A scene file says so per light, and refuses what is not true or false.
+  test::ScratchDir dir;
+  const std::string scene = R"({"camera": {"position": [0, 1, 3], "look_at": [0, 0, 0]},
+    "meshes": [{"quad": {"corner": [0, 0, 0], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1]}}],
+    "lights": [{"type": "rect", "corner": [0, 2, 0], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1],
+                "visible": VALUE}]})";
+  auto with = [&](const std::string& value) {
+    std::string text = scene;
+    text.replace(text.find("VALUE"), 5, value);
+    std::ofstream(dir.file("v.json")) << text;
+    return dir.file("v.json");
+  };
+  CHECK(std::get<RectLight>(load_scene(with("true")).lights[0]).visible);
+  CHECK_THROWS_WITH(load_scene(with("3")), Catch::Contains("visible"));
+}

@@ -71,6 +71,7 @@ class RectLight:
     edge_u: Vec3
     edge_v: Vec3
     radiance: Vec3
+    visible: bool
     @property
     def area(self) -> float: ...
     @property
@@ -89,6 +90,7 @@ class LinearLight:
 class PolygonLight:
     vertices: list[Vec3]
     radiance: Vec3
+    visible: bool
     @property
     def area(self) -> float: ...
     @property

@@ -125,6 +125,7 @@ void bind_scene(py::module_& m) {
       .def_readwrite("edge_u", &RectLight::edge_u)
       .def_readwrite("edge_v", &RectLight::edge_v)
       .def_readwrite("radiance", &RectLight::radiance)
+      .def_readwrite("visible", &RectLight::visible)
       .def_property_readonly("area", &RectLight::area)
       .def_property_readonly("normal", &RectLight::normal)
       .def("__repr__", [](const RectLight&) { return std::string("<penumbra.RectLight>"); });
@@ -148,6 +149,7 @@ void bind_scene(py::module_& m) {
            py::arg("vertices"), py::arg("radiance") = Vec3(1, 1, 1))
       .def_readwrite("vertices", &PolygonLight::vertices)
       .def_readwrite("radiance", &PolygonLight::radiance)
+      .def_readwrite("visible", &PolygonLight::visible)
       .def_property_readonly("area", &PolygonLight::area)
       .def_property_readonly("normal", &PolygonLight::normal)
       .def("__repr__", [](const PolygonLight&) { return std::string("<penumbra.PolygonLight>"); });

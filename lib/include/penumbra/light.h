@@ -18,6 +18,8 @@ struct RectLight {
   Vec3 edge_u;
   Vec3 edge_v;
   Vec3 radiance{1, 1, 1};
+  /// Camera and mirror rays see its front, at its radiance (off: it only lights the scene).
+  bool visible = false;
 
   Vec3 normal() const { return normalize(cross(edge_u, edge_v)); }
   float area() const { return length(cross(edge_u, edge_v)); }
@@ -44,6 +46,8 @@ struct PolygonLight {
   static constexpr size_t kMaxVertices = 16;
   std::vector<Vec3> vertices;
   Vec3 radiance{1, 1, 1};
+  /// Camera and mirror rays see its front, at its radiance (off: it only lights the scene).
+  bool visible = false;
 
   /// Unit normal of the emitting side (Newell's method, robust to near-collinear vertices).
   Vec3 normal() const;

@@ -133,6 +133,7 @@ class PolygonModel final : public LightModelOf<PolygonModel> {
     return area_ * (p.s1 * p.s1 - p.s0 * p.s0) * (p.t1 - p.t0);
   }
   Vec3 normal() const override { return normal_; }
+  bool visible() const override { return light_.visible; }
   // Uniform by area at (u, v) through the parameterisation (t = u around the boundary,
   // s = sqrt(v) out from the centroid): g = area * cos_x * cos_light / r^2.
   LightSample sample(Vec3 x, Vec3 n, float u, float v) const override {
@@ -235,13 +236,14 @@ std::vector<const char*> scene_type_names(Type<PolygonLight>) {
 std::optional<PolygonLight> read(Type<PolygonLight>, const std::string& type,
                                  const LightFields& f) {
   if (type != "triangle" && type != "polygon") return std::nullopt;
-  f.allow_only({"type", "vertices", "radiance"});
+  f.allow_only({"type", "vertices", "radiance", "visible"});
   PolygonLight light;
   light.vertices = f.points("vertices");
   if (type == "triangle" && light.vertices.size() != 3)
     f.fail("vertices", "a triangle light needs exactly 3 vertices, not " +
                            std::to_string(light.vertices.size()));
   if (f.has("radiance")) light.radiance = f.colour("radiance");
+  if (f.has("visible")) light.visible = f.flag("visible");
   if (std::string d = defect(light); !d.empty()) f.fail("vertices", d);
   return light;
 }

@@ -95,6 +95,7 @@ class RectModel final : public LightModelOf<RectModel> {
     return area_ * (p.s1 - p.s0) * (p.t1 - p.t0);
   }
   Vec3 normal() const override { return normal_; }
+  bool visible() const override { return light_.visible; }
   // Uniform by area at (s, t): g = area * cos_x * cos_light / r^2.
   LightSample sample(Vec3 x, Vec3 n, float s, float t) const override {
     LightSample ls;
@@ -150,9 +151,10 @@ std::vector<const char*> scene_type_names(Type<RectLight>) {
 
 std::optional<RectLight> read(Type<RectLight>, const std::string& type, const LightFields& f) {
   if (type != "rect") return std::nullopt;
-  f.allow_only({"type", "corner", "edge_u", "edge_v", "radiance"});
+  f.allow_only({"type", "corner", "edge_u", "edge_v", "radiance", "visible"});
   RectLight light{f.point("corner"), f.point("edge_u"), f.point("edge_v"), {1, 1, 1}};
   if (f.has("radiance")) light.radiance = f.colour("radiance");
+  if (f.has("visible")) light.visible = f.flag("visible");
   if (std::string d = defect(light); !d.empty()) f.fail("edge_v", d);
   return light;
 }

@@ -43,7 +43,11 @@ TileRenderer::Output TileRenderer::Output::window(size_t offset, int row, int x,
 TileRenderer::TileRenderer(const Scene& scene, const backend::RayQueries& rays,
                            const integrator::DirectLightEstimator& estimator,
                            const TileSettings& settings, const std::atomic<bool>* cancel)
-    : scene_(scene), rays_(rays), estimator_(estimator), settings_(settings), cancel_(cancel) {}
+    : scene_(scene), rays_(rays), estimator_(estimator), settings_(settings), cancel_(cancel) {
+  for (const Light& light : scene.lights)
+    if (auto model = lights::make_light_model(light); model->visible())
+      visible_lights_.push_back(std::move(model));
+}
 
 void TileRenderer::render(int x0, int y0, int w, int h, const Output& out,
                           TileCounters& counters) const {
@@ -108,10 +112,9 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
       const size_t i = traced[start + size_t(k)];
       points[i] = hit_points[k];
       material[i] = hit_materials[k];
-      if (hit[k])
-        out.alpha[i] = 1;
-      else
-        out.radiance[i] = escaped(direction[i]);
+      if (hit[k] || material[i].light) out.alpha[i] = 1;
+      if (!hit[k])
+        out.radiance[i] = material[i].light ? material[i].emission : escaped(direction[i]);
       out.key[i].primary = key_hit(points[i]);
     }
   }
@@ -150,7 +153,8 @@ void TileRenderer::shade(int x0, int y0, int w, int h, const std::vector<Vec3>& 
       throughput[i] = throughput[i] * scene_.materials[material[i].index].mirror;
       direction[i] = reflected;
       if (!trace(backend::Ray{p.shadow_origin, reflected, 0, INFINITY}, p, material[i], counters))
-        out.radiance[i] += throughput[i] * escaped(reflected);
+        out.radiance[i] +=
+            throughput[i] * (material[i].light ? material[i].emission : escaped(reflected));
       if (bounce == 0) out.key[i].reflected = key_hit(p);
     }
   }
@@ -377,6 +381,25 @@ void TileRenderer::trace(const backend::Ray* rays, int count, integrator::Shadin
 
 bool TileRenderer::take_hit(const backend::Ray& ray, const std::optional<backend::SurfaceHit>& hit,
                             integrator::ShadingPoint& sp, SurfaceMaterial& material) const {
+  // A visible light nearer than the surface (or with none behind it) is what the ray sees.
+  material.light = false;
+  if (!visible_lights_.empty()) {
+    float nearest = hit ? length(hit->position - ray.origin) : INFINITY;
+    for (const auto& model : visible_lights_) {
+      Vec3 y;
+      double pdf = 0;
+      if (!model->intersect(ray.origin, normalize(ray.direction), y, pdf)) continue;
+      if (const float t = length(y - ray.origin); t < nearest) {
+        nearest = t;
+        material.light = true;
+        material.emission = model->emission();
+      }
+    }
+    if (material.light) {
+      sp.valid = false;
+      return false;
+    }
+  }
   sp.valid = bool(hit);
   if (!hit) return false;
   sp.position = hit->position;

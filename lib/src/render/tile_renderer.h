@@ -21,6 +21,7 @@
 #include "../backend/ray_queries.h"
 #include "../integrator/direct_light_estimator.h"
 #include "../lights/environment.h"
+#include "../lights/light_model.h"
 #include "penumbra/camera.h"
 #include "penumbra/image.h"
 #include "penumbra/scene.h"
@@ -60,6 +61,9 @@ struct SurfaceMaterial {
   uint32_t index = 0;
   Vec3 albedo;
   Vec3 emission;  ///< what the surface emits towards the ray (zero from its back)
+  /// The ray saw a visible light (RectLight::visible) before any surface: `emission` is its
+  /// radiance, and there is no point to shade.
+  bool light = false;
 };
 
 class TileRenderer {
@@ -146,6 +150,8 @@ class TileRenderer {
   Vec3 escaped(Vec3 d) const;
   bool cancelled() const { return cancel_ && cancel_->load(std::memory_order_relaxed); }
 
+  // The lights camera and mirror rays see (RectLight::visible, PolygonLight::visible).
+  std::vector<std::unique_ptr<lights::LightModel>> visible_lights_;
   const Scene& scene_;
   const backend::RayQueries& rays_;
   const integrator::DirectLightEstimator& estimator_;

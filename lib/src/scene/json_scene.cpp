@@ -209,6 +209,7 @@ class JsonLightFields final : public lights::LightFields {
   bool has(const char* key) const override { return node_.has(key); }
   Vec3 point(const char* key) const override { return node_[key].point(); }
   Vec3 colour(const char* key) const override { return node_[key].nonnegative_rgb(); }
+  bool flag(const char* key) const override { return node_[key].boolean(); }
   std::vector<Vec3> points(const char* key) const override {
     Node list = node_[key];
     list.expect_array();
