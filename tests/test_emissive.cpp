@@ -3,9 +3,11 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
+#include <tuple>
 
 #include "ground_scene.h"
 #include "penumbra/error.h"
+#include "penumbra/metrics.h"
 #include "penumbra/render.h"
 #include "penumbra/scene_loader.h"
 #include "test_util.h"
@@ -143,4 +145,48 @@ TEST_CASE("a visible rect light is seen by the camera at its radiance, from the 
   };
   CHECK(std::get<RectLight>(load_scene(with("true")).lights[0]).visible);
   CHECK_THROWS_WITH(load_scene(with("3")), Catch::Contains("visible"));
+}
+
+TEST_CASE("a lamp modelled as an emissive cube lights a room as brute force does", "[emissive]") {
+  // Six emitting faces (outward), a wall beside, a small board under the lamp casting a soft
+  // shadow on the ground: 12 triangle lights, each face hiding the others' backs.
+  RectLight unused{{-0.5f, 2.0f, -0.5f}, {1, 0, 0}, {0, 0, 1}, {1, 1, 1}};
+  std::vector<TriangleMesh> board;
+  board.push_back(make_quad_mesh({-0.1f, 0.3f, -0.1f}, {0.2f, 0, 0}, {0, 0, 0.2f}));
+  Scene s = test::ground_scene(unused, std::move(board), 100, 40, 40);
+  s.lights.clear();
+  s.meshes.push_back({"wall", make_quad_mesh({0.6f, 0, -2}, {0, 0, 4}, {0, 2, 0}), 0});
+  Material glow;
+  glow.name = "glow";
+  glow.albedo = {0, 0, 0};
+  glow.emission = {6, 6, 6};
+  s.materials.push_back(glow);
+  const float h = 0.1f, lo = 0.9f;
+  const Vec3 x{2 * h, 0, 0}, y{0, 2 * h, 0}, z{0, 0, 2 * h};
+  for (auto [corner, u, v] : {std::tuple{Vec3{-h, lo, -h}, x, z},
+                              {Vec3{-h, lo + 2 * h, -h}, z, x},
+                              {Vec3{h, lo, -h}, y, z},
+                              {Vec3{-h, lo, -h}, z, y},
+                              {Vec3{-h, lo, h}, x, y},
+                              {Vec3{-h, lo, -h}, y, x}})
+    s.meshes.push_back({"lamp", make_quad_mesh(corner, u, v), 1});
+  REQUIRE(s.add_emissive_lights() == 12);
+  s.camera.position = {-0.3f, 0.8f, 0.9f};  // from the side, below the lamp: the shadow shows
+  s.camera.look_at = {0, 0, 0};
+  s.camera.up = {0, 1, 0};
+  s.camera.vertical_fov_degrees = 60;
+  const RenderResult reference = render(s, test::brute_params(40, 40, 2048));
+  const std::vector<float>& fraction = reference.image.at("visibility.fraction").values;
+  RenderParams adaptive;
+  adaptive.width = adaptive.height = 40;
+  adaptive.pixel_samples = 1;
+  const ImageMetrics a = compare_images(render(s, adaptive).image, reference.image, &fraction);
+  const ImageMetrics b =
+      compare_images(render(s, test::brute_params(40, 40, 64)).image, reference.image, &fraction);
+  INFO("penumbra relative RMSE: adaptive " << a.penumbra_relative_rmse.value_or(-1) << ", brute-64 "
+                                           << b.penumbra_relative_rmse.value_or(-1) << " over "
+                                           << a.penumbra_pixels << " pixels");
+  REQUIRE((a.penumbra_relative_rmse && b.penumbra_relative_rmse));
+  CHECK(a.penumbra_pixels > 40);
+  CHECK(*a.penumbra_relative_rmse < 0.05);
 }
