@@ -19,11 +19,6 @@ using lights::D3;
 constexpr double kRayEnd = 1 - 1e-4;
 constexpr double kRayStart = 1e-9;
 
-D3 unit(D3 v) {
-  const double l = lights::dlen(v);
-  return l > 0 ? lights::scale(v, 1 / l) : v;
-}
-
 // ---- polygonal lights: convex pieces of the light's plane ----
 
 struct P2 {
@@ -179,7 +174,7 @@ ExactVisibility polygon_visibility(const lights::LightModel& light, const std::v
                                    const shading::GlossyLobe* lobe) {
   ExactVisibility r;
   r.solved = true;
-  const D3 nl = unit(lights::to_d(light.normal())), c = lights::to_d(hull[0]);
+  const D3 nl = lights::dunit(lights::to_d(light.normal())), c = lights::to_d(hull[0]);
   const D3 o = lights::to_d(p.shadow_origin);
   const double d_o = lights::ddot(nl, lights::sub(o, c));
   if (!(d_o > 0)) return r;  // behind the emitting side
@@ -194,7 +189,7 @@ ExactVisibility polygon_visibility(const lights::LightModel& light, const std::v
   clip_to_plane(light3, hn, lights::ddot(hn, lights::to_d(p.horizon_point)), cut_light);
   clip_to_plane(cut_light, n, lights::ddot(n, x), clipped);
   if (clipped.size() < 3) return r;
-  const D3 e1 = unit(lights::sub(lights::to_d(hull[1]), c)), e2 = lights::dcross(nl, e1);
+  const D3 e1 = lights::dunit(lights::sub(lights::to_d(hull[1]), c)), e2 = lights::dcross(nl, e1);
   auto flat = [&](D3 q) {
     const D3 d = lights::sub(q, c);
     return P2{lights::ddot(d, e1), lights::ddot(d, e2)};

@@ -27,6 +27,12 @@ struct SampledVisibility {
   double lobe_fraction() const { return lobe_all > 0 ? lobe_visible / lobe_all : 1.0; }
 };
 
+/// The power heuristic's weight (Veach) of a sample drawn by a strategy of density `pdf`
+/// (times its sample count) beside another of density `other`.
+inline double power_heuristic(double pdf, double other) {
+  return pdf * pdf / (pdf * pdf + other * other);
+}
+
 /// Samples `light` from `p`; `seed` selects the scramble (the caller makes it depend
 /// only on the pixel, bounce and light, so images do not depend on threads). Adds the rays
 /// traced to *tests.
@@ -73,8 +79,7 @@ inline SampledVisibility sample_visibility(const lights::LightModel& light, cons
         double w = 1;
         if (bsdf_samples > 0 && area) {
           const double light_pdf = samples * double(dot(p.normal, wi)) / ls[i].geometry;
-          const double lobe_pdf = bsdf_samples * lobe->pdf(wi);
-          w = light_pdf * light_pdf / (light_pdf * light_pdf + lobe_pdf * lobe_pdf);
+          w = power_heuristic(light_pdf, bsdf_samples * lobe->pdf(wi));
         }
         sum.specular += f * float(w);
       }
@@ -107,8 +112,7 @@ inline Vec3 sample_lobe(const lights::LightModel& light, const ShadingPoint& p,
       if (!(cos_x > 0) || !light.intersect(p.position, wi, y, light_pdf)) continue;
       const double lobe_pdf = samples * lobe.pdf(wi);
       if (!(lobe_pdf > 0)) continue;
-      light_pdf *= light_samples;
-      const double w = lobe_pdf * lobe_pdf / (lobe_pdf * lobe_pdf + light_pdf * light_pdf);
+      const double w = power_heuristic(lobe_pdf, light_samples * light_pdf);
       weight[i] = lobe.brdf(wi) * float(cos_x * w * samples / lobe_pdf);
       batch.add_from_surface(p.shadow_origin, p.horizon_point, p.horizon_normal, y, &visible,
                              LaneMask(1u << i), tests);

@@ -32,6 +32,11 @@ inline D3 dcross(D3 a, D3 b) {
 inline double dlen(D3 a) {
   return std::sqrt(ddot(a, a));
 }
+/// a scaled to unit length (a zero vector stays zero).
+inline D3 dunit(D3 a) {
+  const double l = dlen(a);
+  return l > 0 ? scale(a, 1 / l) : a;
+}
 
 /// The most vertices a polygon given to the form factor may have.
 constexpr int kMaxFormFactorVertices = 63;

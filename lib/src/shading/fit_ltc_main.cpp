@@ -48,10 +48,6 @@ D3 mul(const Mat& m, D3 v) {
           m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
 }
 
-D3 normalised(D3 v) {
-  return l::scale(v, 1 / l::dlen(v));
-}
-
 double determinant(const Mat& m) {
   return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
          m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
@@ -91,7 +87,7 @@ struct Cosine {
   D3 sample(double u1, double u2) const {
     const double r = std::sqrt(u1), phi = 2 * kPi * u2;
     const D3 o{r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1 - u1))};
-    return normalised(mul(m, o));
+    return l::dunit(mul(m, o));
   }
 };
 
@@ -113,7 +109,7 @@ Lobe moments(double alpha, D3 wo, int n) {
       const double f = lobe.ggx.eval_cos(wo, wi);
       if (!(pdf > 0) || !(f > 0)) continue;
       const double w = f / pdf;
-      const D3 h = normalised(l::add(wo, wi));
+      const D3 h = l::dunit(l::add(wo, wi));
       lobe.magnitude += w;
       lobe.fresnel += w * penumbra::shading::schlick_weight(l::ddot(wo, h));
       sum = l::add(sum, l::scale(wi, w));
@@ -121,7 +117,7 @@ Lobe moments(double alpha, D3 wo, int n) {
   lobe.magnitude /= double(n) * n;
   lobe.fresnel /= double(n) * n;
   sum.y = 0;  // isotropic: the mean lies in the plane of the view
-  lobe.mean = l::dlen(sum) > 0 ? normalised(sum) : D3{0, 0, 1};
+  lobe.mean = l::dlen(sum) > 0 ? l::dunit(sum) : D3{0, 0, 1};
   return lobe;
 }
 

@@ -36,6 +36,23 @@ class Ggx {
   double alpha_, alpha2_;
 };
 
+/// The local frame of a view: z the unit normal n, x (`tangent`) the direction of the view wo
+/// along the surface (any, when looking straight down), y = z x x. The lobe's tables and
+/// samples are in this frame, the view in its xz-plane.
+struct ViewFrame {
+  D3 tangent, bitangent, normal;
+  ViewFrame(D3 n, D3 wo);
+  /// A world direction in the frame.
+  D3 local(D3 w) const {
+    return {lights::ddot(w, tangent), lights::ddot(w, bitangent), lights::ddot(w, normal)};
+  }
+  /// A direction in the frame, in the world.
+  D3 world(D3 l) const {
+    return lights::add(lights::add(lights::scale(tangent, l.x), lights::scale(bitangent, l.y)),
+                       lights::scale(normal, l.z));
+  }
+};
+
 /// Schlick's Fresnel weight (1 - cos)^5: F = F0 + (1 - F0) * weight.
 inline double schlick_weight(double cos_theta) {
   const double m = 1 - cos_theta;

@@ -38,7 +38,8 @@ class GlossyLobe {
   Vec3 weight() const { return weight_; }
 
  private:
-  D3 t_, b_, n_, wo_;  // the frame, and the view in it
+  ViewFrame frame_;
+  D3 wo_;  // the view in the frame
   Ggx ggx_;
   Vec3 f0_, compensation_, weight_;
   LtcLobe ltc_;

@@ -12,11 +12,6 @@ const LtcEntry kTable[kLtcSize * kLtcSize] = {
 #include "ltc_table.inc"
 };
 
-D3 normalised(D3 v) {
-  const double l = lights::dlen(v);
-  return l > 0 ? lights::scale(v, 1 / l) : v;
-}
-
 }  // namespace
 
 double ltc_view_cosine(int j) {
@@ -33,12 +28,9 @@ const LtcEntry& ltc_entry(int roughness_index, int view_index) {
 }
 
 LtcLobe::LtcLobe(D3 n, D3 wo, double roughness) {
-  // The frame: z the normal, x the view's tangent direction (any, when looking straight down).
-  double cos_view = std::clamp(lights::ddot(n, wo), 0.0, 1.0);
-  D3 t = lights::sub(wo, lights::scale(n, lights::ddot(n, wo)));
-  if (lights::dlen(t) < 1e-9) t = std::abs(n.x) < 0.9 ? D3{1, 0, 0} : D3{0, 1, 0};
-  t = normalised(lights::sub(t, lights::scale(n, lights::ddot(n, t))));
-  const D3 b = lights::dcross(n, t);
+  const ViewFrame frame(n, wo);
+  const D3 t = frame.tangent, b = frame.bitangent;
+  const double cos_view = std::clamp(lights::ddot(n, wo), 0.0, 1.0);
   // Bilinear in the table's coordinates.
   const double r = std::clamp(roughness, kLtcMinRoughness, 1.0);
   const double fi = (r - kLtcMinRoughness) / (1 - kLtcMinRoughness) * (kLtcSize - 1);

@@ -11,6 +11,7 @@
 // "Glossy reflection", has how it was fitted and how well it holds.
 
 #include "../lights/form_factor.h"
+#include "ggx.h"
 #include "penumbra/math.h"
 
 namespace penumbra::shading {
