@@ -63,6 +63,9 @@ using Light = std::variant<RectLight, LinearLight, PolygonLight>;
 /// "rect", "linear", "triangle" (a three-vertex polygon) or "polygon".
 const char* light_type_name(const Light& light);
 
+/// Whether camera and mirror rays see the light (its `visible`; a line has no area to see).
+bool light_is_visible(const Light& light);
+
 /// What makes `light` unusable, or empty when nothing does: a zero-area or zero-length light,
 /// non-finite coordinates or emission, negative emission, a polygon that is not planar, not
 /// convex, or has too few or too many vertices.

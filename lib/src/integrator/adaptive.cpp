@@ -71,11 +71,13 @@ void AdaptiveEstimator::solve(const LightJob& job) const {
       e.visible = luminance(scale) * float(r.visible);
       e.noise = r.noise;
       if (const shading::GlossyLobe* lobe = ws.lobe(i)) {
-        const double share =
-            r.lobe_visible >= 0
-                ? r.lobe_visible
-                : lights_[l]->lobe_share(*lobe, ws.point(i).position, lights::ParamRect{}) *
-                      fraction(r);
+        // Found with the visible part (packets, exact solves, the fallback), or the light's
+        // whole share times the visible fraction; none for a point in its umbra.
+        double share = r.lobe_visible;
+        if (share < 0) {
+          const double f = fraction(r);
+          share = f > 0 ? lights_[l]->lobe_share(*lobe, ws.point(i).position, {}) * f : 0.0;
+        }
         e.specular = lights_[l]->emission() * lobe->weight() * float(share);
       }
     }

@@ -410,7 +410,8 @@ class AdaptiveEstimator final : public LightEstimator {
   // instead of steps.
   double lobe_share(const Workspace& ws, const PacketSolve& ps, int k, const Patch& patch) const;
   Workspace::LeafDither leaf_dither(const Workspace& ws, const PacketSolve& ps, const Patch& patch,
-                                    const uint32_t* idx, int k, double factor, double share) const;
+                                    const uint32_t* idx, int k, double factor, double lobe,
+                                    double share) const;
 
   // Traces a level's leaf dithers and takes their shares.
   void trace_dithers(Workspace& ws, PacketSolve& ps) const;

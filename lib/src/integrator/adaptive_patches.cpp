@@ -131,8 +131,7 @@ bool AdaptiveEstimator::classify_level(Workspace& ws, PacketSolve& ps,
       const double share = double(visible_count) / ps.per_patch;
       const double lobe = ps.glossy >> k & 1 ? lobe_share(ws, ps, k, patch) : 0.0;
       if (dither && (mixed >> k & 1)) {
-        ws.dithers.push_back(leaf_dither(ws, ps, patch, idx, k, factor, share));
-        ws.dithers.back().lobe = lobe;
+        ws.dithers.push_back(leaf_dither(ws, ps, patch, idx, k, factor, lobe, share));
       } else {
         ps.deficit[k] += factor * (1.0 - share);
         ps.lobe_deficit[k] += lobe * (1.0 - share);
@@ -158,7 +157,7 @@ double AdaptiveEstimator::lobe_share(const Workspace& ws, const PacketSolve& ps,
 // instead of steps.
 AdaptiveEstimator::Workspace::LeafDither AdaptiveEstimator::leaf_dither(
     const Workspace& ws, const PacketSolve& ps, const Patch& patch, const uint32_t* idx, int k,
-    double factor, double share) const {
+    double factor, double lobe, double share) const {
   const uint64_t h =
       mix64(ps.seed ^ (uint64_t(patch.id) * 0x9e3779b97f4a7c15ull) ^ (uint64_t(k + 1) << 58));
   const double x = to_unit_float(uint32_t(h)), y = to_unit_float(uint32_t(h >> 32));
@@ -169,7 +168,7 @@ AdaptiveEstimator::Workspace::LeafDither AdaptiveEstimator::leaf_dither(
                                                 : (1 - x) * v(0) + x * v(1);
   const double s = patch.r.s0 + (patch.r.s1 - patch.r.s0) * x;
   const double t = ps.domain.t(patch.r.t0 + (patch.r.t1 - patch.r.t0) * y);
-  return {k, factor, 0.0, share - bilinear, s, t};
+  return {k, factor, lobe, share - bilinear, s, t};
 }
 
 // Traces a level's leaf dithers and takes their shares.

@@ -3,6 +3,7 @@
 
 #include "light_model.h"
 
+#include <type_traits>
 #include <variant>
 
 #include "penumbra/irradiance.h"
@@ -11,6 +12,17 @@ namespace penumbra {
 
 const char* light_type_name(const Light& light) {
   return std::visit([](const auto& l) { return lights::type_name(l); }, light);
+}
+
+bool light_is_visible(const Light& light) {
+  return std::visit(
+      [](const auto& l) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(l)>, LinearLight>)
+          return false;
+        else
+          return l.visible;
+      },
+      light);
 }
 
 std::string light_defect(const Light& light) {

@@ -102,8 +102,6 @@ class LightModel {
   /// density per solid angle with which sample() picks that point; false where it misses
   /// (a line always: it has no area to hit). Brute force's BSDF samples ask it.
   virtual bool intersect(Vec3 x, Vec3 d, Vec3& point, double& solid_angle_pdf) const = 0;
-  /// Whether camera and mirror rays see the light (RectLight::visible, PolygonLight::visible).
-  virtual bool visible() const { return false; }
   /// Converts a factor to RGB irradiance: pi * radiance (areas) or intensity (lines).
   Vec3 irradiance_scale() const { return scale_; }
   /// The emission that multiplies LightSample::geometry: radiance (areas), intensity (lines).

@@ -133,7 +133,6 @@ class PolygonModel final : public LightModelOf<PolygonModel> {
     return area_ * (p.s1 * p.s1 - p.s0 * p.s0) * (p.t1 - p.t0);
   }
   Vec3 normal() const override { return normal_; }
-  bool visible() const override { return light_.visible; }
   // Uniform by area at (u, v) through the parameterisation (t = u around the boundary,
   // s = sqrt(v) out from the centroid): g = area * cos_x * cos_light / r^2.
   LightSample sample(Vec3 x, Vec3 n, float u, float v) const override {

@@ -95,7 +95,6 @@ class RectModel final : public LightModelOf<RectModel> {
     return area_ * (p.s1 - p.s0) * (p.t1 - p.t0);
   }
   Vec3 normal() const override { return normal_; }
-  bool visible() const override { return light_.visible; }
   // Uniform by area at (s, t): g = area * cos_x * cos_light / r^2.
   LightSample sample(Vec3 x, Vec3 n, float s, float t) const override {
     LightSample ls;

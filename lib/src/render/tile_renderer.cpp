@@ -45,8 +45,7 @@ TileRenderer::TileRenderer(const Scene& scene, const backend::RayQueries& rays,
                            const TileSettings& settings, const std::atomic<bool>* cancel)
     : scene_(scene), rays_(rays), estimator_(estimator), settings_(settings), cancel_(cancel) {
   for (const Light& light : scene.lights)
-    if (auto model = lights::make_light_model(light); model->visible())
-      visible_lights_.push_back(std::move(model));
+    if (light_is_visible(light)) visible_lights_.push_back(lights::make_light_model(light));
 }
 
 void TileRenderer::render(int x0, int y0, int w, int h, const Output& out,
@@ -385,10 +384,11 @@ bool TileRenderer::take_hit(const backend::Ray& ray, const std::optional<backend
   material.light = false;
   if (!visible_lights_.empty()) {
     float nearest = hit ? length(hit->position - ray.origin) : INFINITY;
+    const Vec3 d = normalize(ray.direction);
     for (const auto& model : visible_lights_) {
       Vec3 y;
       double pdf = 0;
-      if (!model->intersect(ray.origin, normalize(ray.direction), y, pdf)) continue;
+      if (!model->intersect(ray.origin, d, y, pdf)) continue;
       if (const float t = length(y - ray.origin); t < nearest) {
         nearest = t;
         material.light = true;
