@@ -77,7 +77,6 @@ void AdaptiveEstimator::solve_block(Workspace& ws, int bx, int by, int w, int h)
         if (r.solved) continue;  // not this point's light, or proven lit
         r.total = factor_total(l, ws.point(p));
         r.visible = decided[l] == Status::lit ? r.total : 0.0;
-        r.lobe_visible = -1;
         r.status = r.total > 0 ? decided[l] : Status::none;
         r.solved = true;
       }
@@ -170,7 +169,6 @@ void AdaptiveEstimator::solve_4x4(Workspace& ws, int x0, int y0, int w, int h,
       if (r.solved) continue;
       r.total = factor_total(l, ws.point(p));
       r.visible = std::clamp(coons, 0.0, 1.0) * r.total;
-      r.lobe_visible = -1;
       r.status = r.total > 0 ? Status::mixed : Status::none;
       r.solved = true;
     }
