@@ -7,7 +7,6 @@
 // occluders (boxes, grilles, architecture) and is a reference for them; dense meshes fall back.
 
 #include <cmath>
-#include <optional>
 
 #include "../shading/glossy_lobe.h"
 #include "exact_visibility.h"
@@ -105,18 +104,17 @@ class ExactEstimator final : public PointwiseEstimator {
     return whole * v.fraction();
   }
 
-  LightEstimate estimate(const ShadingPoint& p, uint64_t seed, const LightTask& task,
-                         EstimatorCounters& counters, uint32_t& tests) const override {
+  LightEstimate estimate(const ShadingPoint& p, const shading::GlossyLobe* point_lobe,
+                         uint64_t seed, const LightTask& task, EstimatorCounters& counters,
+                         uint32_t& tests) const override {
     LightEstimate out;
     const lights::LightModel& model = *models_[task.light];
     const double whole = task.has_factor ? task.factor : model.factor(p.position, p.normal, {});
     if (!(whole > 0)) return out;
-    std::optional<shading::GlossyLobe> lobe;
-    if (p.glossy() && !task.representative)
-      lobe.emplace(p.normal, p.to_viewer, p.roughness, p.specular_f0);
+    const shading::GlossyLobe* lobe = task.representative ? nullptr : point_lobe;
     double lobe_visible = -1;
-    const double visible = visible_factor(p, seed, task, whole, counters, tests,
-                                          lobe ? &*lobe : nullptr, lobe_visible);
+    const double visible =
+        visible_factor(p, seed, task, whole, counters, tests, lobe, lobe_visible);
     if (task.representative) {
       out.seen = std::min(1.0, visible / whole);
       return out;

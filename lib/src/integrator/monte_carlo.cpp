@@ -4,7 +4,6 @@
 // the adaptive estimator's rays, one point x up to 16 light samples per packet.
 
 #include <cmath>
-#include <optional>
 
 #include "light_set_estimator.h"
 #include "parameter_table.h"
@@ -56,8 +55,9 @@ class MonteCarloEstimator final : public PointwiseEstimator {
 
  private:
   // Minor lights and representatives at the coarsest setting: an eighth of the samples.
-  LightEstimate estimate(const ShadingPoint& p, uint64_t seed, const LightTask& task,
-                         EstimatorCounters& counters, uint32_t& tests) const override {
+  LightEstimate estimate(const ShadingPoint& p, const shading::GlossyLobe* lobe, uint64_t seed,
+                         const LightTask& task, EstimatorCounters& counters,
+                         uint32_t& tests) const override {
     LightEstimate out;
     const size_t l = task.light;
     const int samples = task.coarse ? std::max(1, params_.samples / 8) : params_.samples;
@@ -69,14 +69,11 @@ class MonteCarloEstimator final : public PointwiseEstimator {
                        .fraction();
       return out;
     }
-    std::optional<shading::GlossyLobe> lobe;
-    if (p.glossy()) lobe.emplace(p.normal, p.to_viewer, p.roughness, p.specular_f0);
     // Brute force on a glossy point: as many lobe samples as light samples, weighed against
     // them by the power heuristic, where the light has an area to hit.
     const int lobe_samples = lobe && !ratio_ && params_.mis && model.is_area() ? samples : 0;
-    const SampledVisibility sum =
-        sample_visibility(model, p, light_seed, samples, rays_, counters.queries, &tests,
-                          lobe ? &*lobe : nullptr, lobe_samples);
+    const SampledVisibility sum = sample_visibility(model, p, light_seed, samples, rays_,
+                                                    counters.queries, &tests, lobe, lobe_samples);
     if (ratio_) {
       // Analytic unoccluded irradiance times the weighted visible fraction: noise only where
       // the point is partly shadowed.

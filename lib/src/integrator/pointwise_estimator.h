@@ -4,6 +4,9 @@
 // (exact.cpp). It walks a job's points and tasks, seeds each point by its pixel (so images do
 // not depend on threads or tiles), and lights the sky by cosine-weighted directions.
 
+#include <optional>
+
+#include "../shading/glossy_lobe.h"
 #include "light_estimator.h"
 #include "sampler.h"
 #include "sky.h"
@@ -19,9 +22,14 @@ class PointwiseEstimator : public LightEstimator {
         if (grid.cancelled()) return;
         const size_t i = size_t(y) * size_t(grid.width) + size_t(x);
         const uint64_t seed = seed_of(grid, x, y, job.seed);
+        const ShadingPoint& p = grid.points[i];
+        // The point's lobe, made once for all its lights.
+        std::optional<shading::GlossyLobe> lobe;
+        if (p.glossy() && job.offset[i] < job.offset[i + 1])
+          lobe.emplace(p.normal, p.to_viewer, p.roughness, p.specular_f0);
         for (uint32_t k = job.offset[i]; k < job.offset[i + 1]; ++k)
           job.estimates[k] =
-              estimate(grid.points[i], seed, job.tasks[k], job.counters, job.tests[i]);
+              estimate(p, lobe ? &*lobe : nullptr, seed, job.tasks[k], job.counters, job.tests[i]);
       }
   }
 
@@ -37,9 +45,11 @@ class PointwiseEstimator : public LightEstimator {
  protected:
   PointwiseEstimator(const backend::RayQueries& rays, int sky_samples)
       : rays_(rays), sky_samples_(sky_samples) {}
-  /// One task of one point; `seed` is the point's, `tests` its visibility tests.
-  virtual LightEstimate estimate(const ShadingPoint& p, uint64_t seed, const LightTask& task,
-                                 EstimatorCounters& counters, uint32_t& tests) const = 0;
+  /// One task of one point; `lobe` is its specular lobe (null where it has none), `seed` the
+  /// point's, `tests` its visibility tests.
+  virtual LightEstimate estimate(const ShadingPoint& p, const shading::GlossyLobe* lobe,
+                                 uint64_t seed, const LightTask& task, EstimatorCounters& counters,
+                                 uint32_t& tests) const = 0;
 
   const backend::RayQueries& rays_;
 
